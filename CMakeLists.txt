@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(nnfc LANGUAGES C CXX ASM)
+
+# Two worlds share this project (see ARCHITECTURE.md):
+#  - firmware/: freestanding C++17, built for the host (SITL, tests) and for the Cortex-M7;
+#  - host side: sim/, learn/, export/, cli/, tests/, bench/ (modern C++, Eigen, STL, threads).
+# NNFC_FIRMWARE_ONLY is set by the Cortex-M7 toolchain: only firmware/ is built then.
+option(NNFC_FIRMWARE_ONLY "Build only firmware/ (cross builds)" OFF)
+option(NNFC_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+add_compile_options(-Wall -Wextra -Werror)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(nnfc_firmware)   # nnfc_firmware_library(): the freestanding flags for firmware targets
+
+# Test data from other projects lives outside the tree (../shared/testdata), never copied in.
+get_filename_component(NNFC_TESTDATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" ABSOLUTE)
+
+add_subdirectory(firmware)
+if(NOT NNFC_FIRMWARE_ONLY)
+  enable_testing()
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(Threads REQUIRED)
+  add_subdirectory(sim)
+  add_subdirectory(export)
+  add_subdirectory(learn)
+  add_subdirectory(tests)
+  add_subdirectory(bench)
+  add_subdirectory(cli)        # last: links whatever libraries the folders above define
+else()
+  enable_testing()
+  add_subdirectory(firmware/boards/cortex_m7)
+endif()

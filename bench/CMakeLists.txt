@@ -1,0 +1,1 @@
+# bench: targets are defined as the folder's code lands.

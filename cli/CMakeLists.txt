@@ -1,0 +1,13 @@
+# Every cli/cmd_*.cpp registers one subcommand (see command.h); they are compiled straight into the
+# executable so their static registrars are never dropped by the linker.
+file(GLOB NNFC_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(nnfc main.cpp ${NNFC_CLI_COMMANDS})
+target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
+# The host libraries each folder defines; a folder that has none yet is simply skipped.
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_firmware nnfc_sitl nnfc_ulog nnfc_plot)
+  if(TARGET ${lib})
+    target_link_libraries(nnfc PRIVATE ${lib})
+  endif()
+endforeach()
+target_compile_definitions(nnfc PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

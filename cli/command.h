@@ -1,0 +1,29 @@
+// The `nnfc` command line is a set of subcommands; each lives in its own cli/cmd_*.cpp and registers
+// itself here at static-initialization time, so adding a command touches no other file.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace nnfc::cli {
+
+// setup() adds the subcommand's options to `sub` and returns the function that runs it (exit status).
+using RunFn = std::function<int()>;
+using SetupFn = std::function<RunFn(CLI::App& sub)>;
+
+struct Command {
+  std::string name;
+  std::string description;
+  SetupFn setup;
+};
+
+std::vector<Command>& command_registry();
+
+struct RegisterCommand {
+  RegisterCommand(std::string name, std::string description, SetupFn setup) {
+    command_registry().push_back({std::move(name), std::move(description), std::move(setup)});
+  }
+};
+
+}  // namespace nnfc::cli

@@ -1,0 +1,1 @@
+# export: targets are defined as the folder's code lands.

@@ -1,0 +1,1 @@
+# firmware/boards/sitl: targets are defined as the folder's code lands.

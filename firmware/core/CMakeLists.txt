@@ -1,0 +1,1 @@
+# firmware/core: targets are defined as the folder's code lands.

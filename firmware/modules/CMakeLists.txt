@@ -1,0 +1,1 @@
+# firmware/modules: targets are defined as the folder's code lands.

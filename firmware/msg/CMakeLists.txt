@@ -1,0 +1,1 @@
+# firmware/msg: targets are defined as the folder's code lands.

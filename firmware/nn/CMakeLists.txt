@@ -1,0 +1,1 @@
+# firmware/nn: targets are defined as the folder's code lands.

@@ -1,0 +1,1 @@
+# learn: targets are defined as the folder's code lands.

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs everything nnfc needs on a fresh Debian 12 machine (run as root): Debian packages, and the
+# pinned npm packages of the oracle tests. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PACKAGES=(
+  build-essential cmake ninja-build git pkg-config
+  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libyaml-cpp-dev
+  libflatbuffers-dev flatbuffers-compiler libpng-dev
+  clang libclang-rt-14-dev
+  gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev qemu-system-arm
+  nodejs npm
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+if [[ -f tests/oracles/package-lock.json && ! -d tests/oracles/node_modules ]]; then
+  (cd tests/oracles && npm ci --no-audit --no-fund)
+fi

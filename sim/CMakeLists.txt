@@ -1,0 +1,1 @@
+# sim: targets are defined as the folder's code lands.
