@@ -36,6 +36,7 @@ if(NOT NNFC_FIRMWARE_ONLY)
   add_subdirectory(sim)
   add_subdirectory(export)
   add_subdirectory(learn)
+  add_subdirectory(plot)
   add_subdirectory(tests)
   add_subdirectory(bench)
   add_subdirectory(cli)        # last: links whatever libraries the folders above define

@@ -6,7 +6,7 @@ set_target_properties(nnfc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
 # The host libraries each folder defines; a folder that has none yet is simply skipped.
-foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_firmware nnfc_sitl nnfc_ulog nnfc_plot)
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_ulog nnfc_plot)
   if(TARGET ${lib})
     target_link_libraries(nnfc PRIVATE ${lib})
   endif()

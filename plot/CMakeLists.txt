@@ -1,0 +1,1 @@
+# plot: PNG figures (learning curves, flights); targets land with the code.
