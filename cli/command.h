@@ -26,4 +26,13 @@ struct RegisterCommand {
   }
 };
 
+// `nnfc bench <name>`: benchmarks register the same way (cli/cmd_bench.cpp nests them under "bench").
+std::vector<Command>& bench_registry();
+
+struct RegisterBench {
+  RegisterBench(std::string name, std::string description, SetupFn setup) {
+    bench_registry().push_back({std::move(name), std::move(description), std::move(setup)});
+  }
+};
+
 }  // namespace nnfc::cli
