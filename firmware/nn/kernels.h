@@ -1,0 +1,59 @@
+// The kernels: small pure functions over flat arrays. Weights are read in place from the model,
+// FULLY_CONNECTED weights row-major [out][in] as TFLite stores them. Shapes and parameters were
+// checked by Model::open, so kernels do no checking.
+//
+// Target-specific implementations: the float kernels marked [M7] live in kernels_float.cpp; a build
+// with NNFC_NN_KERNELS_M7 defined (CMake option of the same name) compiles kernels_float_m7.cpp instead,
+// which must define the same functions with the same results (sum order: acc = sum_i x[i]*w[o][i]
+// in increasing i, starting from 0, then + bias[o], then clamp).
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+namespace nnfc::nn::kernels {
+
+// ---- float32 ----
+// [M7] y[b*out+o] = clamp(sum_i x[b*in+i]*w[o*in+i] (+ bias[o]), lo, hi); bias may be nullptr.
+void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
+                         int out_dim, float lo, float hi);
+
+enum class BinaryOp : uint8_t { kAdd, kSub, kMul };
+
+// Elementwise, no broadcasting (n elements each); y may alias a or b.
+void binary_f32(BinaryOp op, const float* a, const float* b, float* y, size_t n, float lo, float hi);
+
+// General broadcasting, shapes already padded to kBroadcastRank (leading 1s); dims of a and b are
+// either equal to y's or 1.
+inline constexpr int kBroadcastRank = 6;
+void binary_broadcast_f32(BinaryOp op, const float* a, const int32_t* a_dims, const float* b, const int32_t* b_dims,
+                          float* y, const int32_t* y_dims, float lo, float hi);
+
+void clamp_f32(const float* x, float* y, size_t n, float lo, float hi);  // RELU, RELU6, RELU_N1_TO_1
+void tanh_f32(const float* x, float* y, size_t n);
+void logistic_f32(const float* x, float* y, size_t n);
+
+// ---- int8 (TFLite reference integer arithmetic) ----
+// Requantization: x * multiplier * 2^shift in Q31 fixed point, TFLite's rounding.
+int32_t saturating_rounding_doubling_high_mul(int32_t a, int32_t b);
+int32_t rounding_divide_by_pot(int32_t x, int exponent);
+int32_t multiply_by_quantized_multiplier(int32_t x, int32_t multiplier, int shift);
+// real_multiplier -> (Q31 multiplier, shift) as TFLite's QuantizeMultiplier (frexp of a double).
+void quantize_multiplier(double real_multiplier, int32_t* multiplier, int* shift);
+
+struct FcInt8Params {
+  int32_t input_offset;      // -input zero point
+  int32_t output_offset;     // +output zero point
+  const int32_t* multiplier; // per output channel (or one entry, per_channel=false)
+  const int32_t* shift;
+  bool per_channel;
+  int32_t act_min, act_max;  // in output quantized units
+};
+// y[b*out+o] = clamp(requant(sum_i (x+input_offset)*w + bias[o]) + output_offset); weights zero point is 0.
+void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches,
+                        int in_dim, int out_dim, const FcInt8Params& p);
+
+// QUANTIZE float->int8 and DEQUANTIZE int8->float with one scale/zero point.
+void quantize_f32_i8(const float* x, int8_t* y, size_t n, float scale, int32_t zero_point);
+void dequantize_i8_f32(const int8_t* x, float* y, size_t n, float scale, int32_t zero_point);
+
+}  // namespace nnfc::nn::kernels

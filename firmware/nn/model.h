@@ -1,0 +1,117 @@
+// A verified, zero-copy view of a .tflite model held in memory (flash on the target).
+// Model::open() checks everything once (FlatBuffers structure, supported ops, tensor types and shapes,
+// buffers, operator order, arena plan); afterwards nothing in the file is re-checked or copied:
+// weights are read in place. Freestanding C++17: no heap, no exceptions; capacities are compile-time.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+#include "nn/status.h"
+#include "nn/types.h"
+
+namespace nnfc::nn {
+
+#ifndef NNFC_NN_MAX_TENSORS
+#define NNFC_NN_MAX_TENSORS 64
+#endif
+#ifndef NNFC_NN_MAX_OPERATORS
+#define NNFC_NN_MAX_OPERATORS 32
+#endif
+inline constexpr size_t kMaxTensors = NNFC_NN_MAX_TENSORS;
+inline constexpr size_t kMaxOperators = NNFC_NN_MAX_OPERATORS;
+inline constexpr size_t kMaxIo = 4;          // graph inputs/outputs
+inline constexpr size_t kMaxOpInputs = 3;    // FULLY_CONNECTED: input, weights, bias
+inline constexpr size_t kArenaAlign = 16;    // arena base and every planned offset
+
+struct TensorInfo {
+  TensorType type = TensorType::kFloat32;
+  uint8_t rank = 0;
+  int32_t dims[kMaxRank] = {};
+  uint32_t num_elements = 0;
+  uint32_t bytes = 0;
+  // Quantization (num_scales == 0: none). scale/zero_point are the first (or only) channel's;
+  // per-channel scales are read in place through scale_at().
+  uint32_t num_scales = 0;
+  float scale = 0.0f;
+  int32_t zero_point = 0;
+  int32_t quantized_dimension = 0;
+  const char* name = "";              // NUL-terminated, points into the model
+  const uint8_t* data = nullptr;      // constant tensor: its bytes in the model; else nullptr
+  int32_t arena_offset = -1;          // activation tensor: byte offset in the arena; else -1
+  float scale_at(uint32_t channel) const;   // per-channel scale (channel < num_scales)
+  int32_t zero_point_at(uint32_t channel) const;
+  bool is_constant() const { return data != nullptr; }
+  const uint8_t* scales_ = nullptr;   // in-model float vector (verified aligned)
+  const uint8_t* zero_points_ = nullptr;  // in-model int64 vector, or nullptr
+};
+
+struct OperatorInfo {
+  BuiltinOp op = BuiltinOp::kAdd;     // effective op code: max(builtin_code, deprecated_builtin_code)
+  int32_t version = 1;
+  Activation activation = Activation::kNone;
+  bool keep_num_dims = false;         // FULLY_CONNECTED
+  uint8_t num_inputs = 0;
+  uint8_t num_outputs = 0;
+  int16_t inputs[kMaxOpInputs] = {-1, -1, -1};  // tensor indices; -1 = absent optional input
+  int16_t output = -1;                // every supported op has exactly one output
+};
+
+struct MetadataInfo {
+  const char* name = "";
+  const uint8_t* data = nullptr;      // the metadata buffer's bytes in the model (may be empty)
+  uint32_t size = 0;
+};
+
+class Model {
+ public:
+  // Verifies the whole file. `data` must stay valid and unchanged while the Model is used, and be
+  // at least 4-byte aligned (16 recommended; TFLite aligns buffers to 16 from the file start).
+  // On failure returns the error, writes a message to *error (if given), and the Model is unusable.
+  Status open(const void* data, size_t size, Error* error = nullptr);
+  bool ok() const { return ok_; }
+
+  size_t arena_bytes() const { return arena_bytes_; }   // activations (with reuse) + persistent data
+  size_t activation_bytes() const { return activation_bytes_; }  // the activation part alone
+  size_t activation_bytes_without_reuse() const { return activation_bytes_no_reuse_; }
+
+  size_t num_tensors() const { return num_tensors_; }
+  const TensorInfo& tensor(size_t i) const { return tensors_[i]; }
+  size_t num_operators() const { return num_ops_; }
+  const OperatorInfo& op(size_t i) const { return ops_[i]; }
+  size_t num_inputs() const { return num_inputs_; }
+  size_t num_outputs() const { return num_outputs_; }
+  int input_index(size_t i) const { return inputs_[i]; }     // tensor index of graph input i
+  int output_index(size_t i) const { return outputs_[i]; }
+  const TensorInfo& input(size_t i) const { return tensors_[inputs_[i]]; }
+  const TensorInfo& output(size_t i) const { return tensors_[outputs_[i]]; }
+
+  size_t num_metadata() const { return num_metadata_; }
+  MetadataInfo metadata(size_t i) const;   // i < num_metadata()
+  const char* description() const { return description_; }
+  uint32_t schema_version() const { return version_; }
+
+  uint64_t macs() const;             // multiply-accumulates per inference
+  uint64_t parameter_count() const;  // elements of all constant tensors
+
+  // Internal (used by Interpreter); offsets into the arena's persistent part.
+  uint32_t persistent_offset(size_t op_index) const { return persistent_[op_index]; }
+
+ private:
+  const uint8_t* base_ = nullptr;
+  size_t size_ = 0;
+  bool ok_ = false;
+  uint32_t version_ = 0;
+  const char* description_ = "";
+  size_t num_tensors_ = 0, num_ops_ = 0, num_inputs_ = 0, num_outputs_ = 0, num_metadata_ = 0;
+  size_t arena_bytes_ = 0, activation_bytes_ = 0, activation_bytes_no_reuse_ = 0;
+  uint32_t metadata_vec_ = 0;        // file offset of Model.metadata vector (0 = none)
+  uint32_t buffers_vec_ = 0;         // file offset of Model.buffers vector
+  TensorInfo tensors_[kMaxTensors];
+  OperatorInfo ops_[kMaxOperators];
+  uint32_t persistent_[kMaxOperators] = {};
+  int16_t inputs_[kMaxIo] = {};
+  int16_t outputs_[kMaxIo] = {};
+  friend class ModelBuilder;
+};
+
+}  // namespace nnfc::nn
