@@ -1,1 +1,15 @@
-# firmware/boards/cortex_m7: targets are defined as the folder's code lands.
+# Cortex-M7 board: startup, linker scripts (QEMU mps2-an500 to run, STM32H743 to size), semihosting
+# console, SysTick clock, newlib stubs. Built only by the m7 preset (cmake/arm-none-eabi.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/nnfc_m7.cmake)
+
+# An OBJECT library: the vector table and handlers are linked into every image, never dropped as
+# unreferenced archive members.
+add_library(nnfc_m7_board OBJECT startup.cpp semihosting.cpp console.cpp clock.cpp bench.cpp syscalls.c)
+nnfc_firmware_target(nnfc_m7_board)
+target_include_directories(nnfc_m7_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The .data/.bss loops must stay loops: memcpy/memset are not callable before they have run.
+set_source_files_properties(startup.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
+
+# Firmware images that run under QEMU (CTest) and the instruction-count benchmarks.
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/m7 ${CMAKE_BINARY_DIR}/tests/m7)
+add_subdirectory(${PROJECT_SOURCE_DIR}/bench/m7 ${CMAKE_BINARY_DIR}/bench/m7)
