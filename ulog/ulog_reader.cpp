@@ -1,0 +1,485 @@
+#include "ulog_reader.h"
+
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <stdexcept>
+
+namespace nnfc::ulog {
+
+namespace {
+
+constexpr uint8_t kMagic[7] = {'U', 'L', 'o', 'g', 0x01, 0x12, 0x35};
+
+struct TypeName {
+  const char* name;
+  BaseType type;
+};
+constexpr TypeName kTypes[] = {
+    {"int8_t", BaseType::Int8},   {"uint8_t", BaseType::UInt8},   {"int16_t", BaseType::Int16},
+    {"uint16_t", BaseType::UInt16}, {"int32_t", BaseType::Int32},   {"uint32_t", BaseType::UInt32},
+    {"int64_t", BaseType::Int64},   {"uint64_t", BaseType::UInt64}, {"float", BaseType::Float},
+    {"double", BaseType::Double},   {"bool", BaseType::Bool},       {"char", BaseType::Char},
+};
+
+std::optional<BaseType> builtin(std::string_view name) {
+  for (const auto& t : kTypes)
+    if (name == t.name) return t.type;
+  return std::nullopt;
+}
+
+template <class T>
+T load(const uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+double load_number(BaseType t, const uint8_t* p) {
+  switch (t) {
+    case BaseType::Int8: return load<int8_t>(p);
+    case BaseType::UInt8: return load<uint8_t>(p);
+    case BaseType::Int16: return load<int16_t>(p);
+    case BaseType::UInt16: return load<uint16_t>(p);
+    case BaseType::Int32: return load<int32_t>(p);
+    case BaseType::UInt32: return load<uint32_t>(p);
+    case BaseType::Int64: return static_cast<double>(load<int64_t>(p));
+    case BaseType::UInt64: return static_cast<double>(load<uint64_t>(p));
+    case BaseType::Float: return load<float>(p);
+    case BaseType::Double: return load<double>(p);
+    case BaseType::Bool: return p[0] != 0 ? 1.0 : 0.0;
+    case BaseType::Char: return p[0];
+    case BaseType::Nested: break;
+  }
+  throw std::logic_error("ulog: load_number on a nested field");
+}
+
+// "float[4]" -> ("float", 4); "uint64_t" -> ("uint64_t", 0). Returns false if malformed.
+bool split_array(std::string_view t, std::string_view& base, uint32_t& len) {
+  const size_t open = t.find('[');
+  if (open == std::string_view::npos) {
+    base = t;
+    len = 0;
+    return !t.empty();
+  }
+  if (t.back() != ']' || open == 0 || open + 2 >= t.size()) return false;
+  base = t.substr(0, open);
+  uint64_t n = 0;
+  for (char c : t.substr(open + 1, t.size() - open - 2)) {
+    if (c < '0' || c > '9') return false;
+    n = n * 10 + static_cast<uint64_t>(c - '0');
+    if (n > 65535) return false;
+  }
+  len = static_cast<uint32_t>(n);
+  return len > 0;
+}
+
+// "type name" key of an info or parameter message.
+bool split_key(std::string_view key, std::string_view& type, std::string_view& name) {
+  const size_t sp = key.find(' ');
+  if (sp == std::string_view::npos || sp == 0 || sp + 1 >= key.size()) return false;
+  type = key.substr(0, sp);
+  name = key.substr(sp + 1);
+  return true;
+}
+
+}  // namespace
+
+uint32_t base_type_size(BaseType t) {
+  switch (t) {
+    case BaseType::Int8: case BaseType::UInt8: case BaseType::Bool: case BaseType::Char: return 1;
+    case BaseType::Int16: case BaseType::UInt16: return 2;
+    case BaseType::Int32: case BaseType::UInt32: case BaseType::Float: return 4;
+    case BaseType::Int64: case BaseType::UInt64: case BaseType::Double: return 8;
+    case BaseType::Nested: return 0;
+  }
+  return 0;
+}
+
+// ---- InfoValue ----
+
+std::string InfoValue::as_string() const {
+  if (type.rfind("char[", 0) != 0) throw std::runtime_error("ulog: info value of type " + type + " is not a string");
+  return std::string(bytes.begin(), bytes.end());
+}
+
+int64_t InfoValue::as_int() const {
+  const auto t = builtin(type);
+  if (!t || *t == BaseType::Float || *t == BaseType::Double || *t == BaseType::Char)
+    throw std::runtime_error("ulog: info value of type " + type + " is not an integer");
+  if (bytes.size() != base_type_size(*t)) throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
+  if (*t == BaseType::UInt64) return static_cast<int64_t>(load<uint64_t>(bytes.data()));
+  if (*t == BaseType::Int64) return load<int64_t>(bytes.data());
+  return static_cast<int64_t>(load_number(*t, bytes.data()));
+}
+
+double InfoValue::as_double() const {
+  const auto t = builtin(type);
+  if (!t || *t == BaseType::Char) throw std::runtime_error("ulog: info value of type " + type + " is not a number");
+  if (bytes.size() != base_type_size(*t)) throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
+  return load_number(*t, bytes.data());
+}
+
+// ---- Topic ----
+
+uint64_t Topic::timestamp_us(size_t i) const { return load<uint64_t>(data_.data() + i * format_->size + ts_offset_); }
+
+bool Topic::has(std::string_view path) const {
+  for (const auto& l : leaves_)
+    if (l.path == path) return true;
+  return false;
+}
+
+const Leaf& Topic::leaf(std::string_view path) const {
+  for (const auto& l : leaves_)
+    if (l.path == path) return l;
+  throw std::runtime_error("ulog: topic " + name_ + " has no field '" + std::string(path) + "'");
+}
+
+double Topic::value(size_t i, const Leaf& l) const {
+  if (l.string_len != 0) throw std::runtime_error("ulog: field " + name_ + "." + l.path + " is a string");
+  return load_number(l.type, data_.data() + i * format_->size + l.offset);
+}
+
+std::string Topic::string_value(size_t i, const Leaf& l) const {
+  if (l.string_len == 0) throw std::runtime_error("ulog: field " + name_ + "." + l.path + " is not a string");
+  const char* p = reinterpret_cast<const char*>(data_.data() + i * format_->size + l.offset);
+  size_t n = l.string_len;
+  while (n > 0 && p[n - 1] == '\0') --n;
+  return std::string(p, n);
+}
+
+std::vector<double> Topic::series(std::string_view path) const {
+  const Leaf& l = leaf(path);
+  std::vector<double> out(count_);
+  for (size_t i = 0; i < count_; ++i) out[i] = value(i, l);
+  return out;
+}
+
+std::vector<double> Topic::times_s() const {
+  std::vector<double> out(count_);
+  for (size_t i = 0; i < count_; ++i) out[i] = static_cast<double>(timestamp_us(i)) * 1e-6;
+  return out;
+}
+
+// ---- Log ----
+
+const Topic* Log::find(std::string_view name, uint8_t multi_id) const {
+  for (const auto& t : topics_)
+    if (t.name_ == name && t.multi_id_ == multi_id) return &t;
+  return nullptr;
+}
+
+const Topic& Log::topic(std::string_view name, uint8_t multi_id) const {
+  const Topic* t = find(name, multi_id);
+  if (t == nullptr)
+    throw std::runtime_error(source_ + ": no topic " + std::string(name) + " (multi id " + std::to_string(multi_id) + ")");
+  return *t;
+}
+
+Log Log::read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  return parse(bytes, path);
+}
+
+namespace {
+
+struct Cursor {
+  const uint8_t* p;
+  size_t n;
+  size_t pos = 0;
+  bool take(size_t k, const uint8_t*& out) {
+    if (k > n - pos) return false;
+    out = p + pos;
+    pos += k;
+    return true;
+  }
+  std::string_view rest() const { return {reinterpret_cast<const char*>(p + pos), n - pos}; }
+};
+
+}  // namespace
+
+Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
+  Log log;
+  log.source_ = source;
+  auto fail = [&](size_t offset, const std::string& what) -> void {
+    throw std::runtime_error(source + ": offset " + std::to_string(offset) + ": " + what);
+  };
+  if (bytes.size() < 16) fail(0, "too short for a ULog header (" + std::to_string(bytes.size()) + " bytes)");
+  if (std::memcmp(bytes.data(), kMagic, 7) != 0) fail(0, "not a ULog file (bad magic)");
+  log.version_ = bytes[7];
+  log.start_us_ = load<uint64_t>(bytes.data() + 8);
+
+  // Resolves a format's field offsets and size, nested formats first. `depth` guards against cycles.
+  std::function<const FormatDef*(const std::string&, size_t, int)> resolve =
+      [&](const std::string& name, size_t at, int depth) -> const FormatDef* {
+    auto it = log.formats_.find(name);
+    if (it == log.formats_.end()) fail(at, "unknown message format '" + name + "'");
+    FormatDef& f = it->second;
+    if (f.size != 0 || f.fields.empty()) return &f;
+    if (depth > 16) fail(at, "message format '" + name + "' nests too deeply (a cycle?)");
+    uint32_t off = 0;
+    for (auto& fd : f.fields) {
+      uint32_t elem;
+      if (fd.base == BaseType::Nested) {
+        const FormatDef* sub = resolve(fd.type, at, depth + 1);
+        elem = sub->size;
+      } else {
+        elem = base_type_size(fd.base);
+      }
+      fd.offset = off;
+      fd.size = elem * (fd.array_len == 0 ? 1 : fd.array_len);
+      off += fd.size;
+    }
+    if (off == 0) fail(at, "message format '" + name + "' has size 0");
+    f.size = off;
+    return &f;
+  };
+
+  std::function<void(const FormatDef&, const std::string&, uint32_t, std::vector<Leaf>&, int)> flatten =
+      [&](const FormatDef& f, const std::string& prefix, uint32_t base, std::vector<Leaf>& out, int depth) {
+        for (const auto& fd : f.fields) {
+          if (fd.is_padding()) continue;
+          const std::string path = prefix + fd.name;
+          if (fd.base == BaseType::Nested) {
+            const FormatDef& sub = log.formats_.at(fd.type);
+            if (fd.array_len == 0) {
+              flatten(sub, path + ".", base + fd.offset, out, depth + 1);
+            } else {
+              for (uint32_t i = 0; i < fd.array_len; ++i)
+                flatten(sub, path + "[" + std::to_string(i) + "].", base + fd.offset + i * sub.size, out, depth + 1);
+            }
+          } else if (fd.base == BaseType::Char && fd.array_len != 0) {
+            out.push_back({path, BaseType::Char, base + fd.offset, fd.array_len});
+          } else if (fd.array_len == 0) {
+            out.push_back({path, fd.base, base + fd.offset, 0});
+          } else {
+            const uint32_t es = base_type_size(fd.base);
+            for (uint32_t i = 0; i < fd.array_len; ++i)
+              out.push_back({path + "[" + std::to_string(i) + "]", fd.base, base + fd.offset + i * es, 0});
+          }
+        }
+      };
+
+  auto parse_format = [&](std::string_view s, size_t at) {
+    const size_t colon = s.find(':');
+    if (colon == std::string_view::npos || colon == 0) fail(at, "format message without 'name:'");
+    FormatDef f;
+    f.name = std::string(s.substr(0, colon));
+    std::string_view rest = s.substr(colon + 1);
+    while (!rest.empty()) {
+      const size_t semi = rest.find(';');
+      std::string_view item = rest.substr(0, semi);
+      rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
+      while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+      while (!item.empty() && (item.back() == ' ' || item.back() == '\0')) item.remove_suffix(1);
+      if (item.empty()) continue;
+      std::string_view type, name;
+      if (!split_key(item, type, name)) fail(at, "format '" + f.name + "': bad field '" + std::string(item) + "'");
+      std::string_view base;
+      uint32_t len;
+      if (!split_array(type, base, len)) fail(at, "format '" + f.name + "': bad type '" + std::string(type) + "'");
+      FieldDef fd;
+      fd.type = std::string(base);
+      fd.name = std::string(name);
+      fd.array_len = len;
+      fd.offset = 0;
+      fd.size = 0;
+      const auto bt = builtin(base);
+      fd.base = bt ? *bt : BaseType::Nested;
+      f.fields.push_back(std::move(fd));
+    }
+    if (f.fields.empty()) fail(at, "format '" + f.name + "' has no fields");
+    log.formats_[f.name] = std::move(f);
+  };
+
+  auto read_param = [&](std::string_view key, const uint8_t* value, size_t value_len, size_t at, std::string& name_out) {
+    std::string_view type, name;
+    if (!split_key(key, type, name)) fail(at, "parameter with a bad key '" + std::string(key) + "'");
+    Parameter p;
+    if (type == "float") p.is_float = true;
+    else if (type != "int32_t") fail(at, "parameter " + std::string(name) + " has type " + std::string(type) + " (int32_t or float expected)");
+    if (value_len != 4) fail(at, "parameter " + std::string(name) + " has " + std::to_string(value_len) + " value bytes, 4 expected");
+    if (p.is_float) p.f = load<float>(value);
+    else p.i = load<int32_t>(value);
+    name_out = std::string(name);
+    return p;
+  };
+
+  std::map<uint16_t, size_t> active;  // msg_id -> index into topics_
+  std::vector<uint64_t> appended;
+  bool in_data = false;
+  bool first = true;
+  uint64_t last_ts = 0;
+  size_t pos = 16;
+  const size_t end = bytes.size();
+  auto next_boundary = [&](size_t at) {
+    size_t b = end;
+    for (uint64_t o : appended)
+      if (o > at && o < b) b = static_cast<size_t>(o);
+    return b;
+  };
+
+  while (pos < end) {
+    const size_t boundary = next_boundary(pos);
+    if (boundary - pos < 3) {
+      if (boundary == end) {
+        log.truncated_ = true;
+        break;
+      }
+      pos = boundary;
+      continue;
+    }
+    const uint16_t msg_size = load<uint16_t>(bytes.data() + pos);
+    const uint8_t type = bytes[pos + 2];
+    if (msg_size > boundary - pos - 3) {
+      if (boundary == end) {  // the log was cut off inside this message
+        log.truncated_ = true;
+        break;
+      }
+      pos = boundary;  // appended data starts here
+      continue;
+    }
+    const size_t at = pos;
+    Cursor c{bytes.data() + pos + 3, msg_size};
+    pos += 3 + msg_size;
+    const uint8_t* p = nullptr;
+    auto need = [&](size_t k, const char* what) {
+      if (!c.take(k, p)) fail(at, std::string("message '") + static_cast<char>(type) + "' too short for " + what);
+      return p;
+    };
+    auto key_of = [&]() {
+      const uint8_t key_len = *need(1, "its key length");
+      const uint8_t* k = need(key_len, "its key");
+      return std::string_view(reinterpret_cast<const char*>(k), key_len);
+    };
+    const bool was_first = first;
+    first = false;
+    switch (type) {
+      case 'B': {
+        if (!was_first) fail(at, "flag bits message not directly after the header");
+        std::memcpy(log.compat_.data(), need(8, "compat flags"), 8);
+        std::memcpy(log.incompat_.data(), need(8, "incompat flags"), 8);
+        for (int i = 0; i < 3; ++i) appended.push_back(load<uint64_t>(need(8, "appended offsets")));
+        for (int i = 0; i < 8; ++i) {
+          const uint8_t known = i == 0 ? 0x01 : 0x00;  // bit 0: data appended
+          if ((log.incompat_[i] & ~known) != 0)
+            fail(at, "unknown incompatible flag bits in byte " + std::to_string(i) + ": this log cannot be read safely");
+        }
+        if ((log.incompat_[0] & 1) == 0) appended.clear();
+        break;
+      }
+      case 'F':
+        parse_format(c.rest(), at);
+        break;
+      case 'I': {
+        const std::string_view key = key_of();
+        std::string_view t, n;
+        if (!split_key(key, t, n)) fail(at, "info message with a bad key '" + std::string(key) + "'");
+        const std::string_view v = c.rest();
+        log.info_[std::string(n)] = InfoValue{std::string(t), std::vector<uint8_t>(v.begin(), v.end())};
+        break;
+      }
+      case 'M': {
+        need(1, "is_continued");
+        const std::string_view key = key_of();
+        std::string_view t, n;
+        if (!split_key(key, t, n)) fail(at, "multi info message with a bad key '" + std::string(key) + "'");
+        const std::string_view v = c.rest();
+        log.info_multi_[std::string(n)].push_back(InfoValue{std::string(t), std::vector<uint8_t>(v.begin(), v.end())});
+        break;
+      }
+      case 'P': {
+        const std::string_view key = key_of();
+        std::string name;
+        const Parameter prm = read_param(key, c.p + c.pos, c.n - c.pos, at, name);
+        if (in_data) log.param_changes_.push_back({last_ts, name, prm});
+        else log.params_[name] = prm;
+        break;
+      }
+      case 'Q': {
+        need(1, "default types");
+        const std::string_view key = key_of();
+        std::string name;
+        const Parameter prm = read_param(key, c.p + c.pos, c.n - c.pos, at, name);
+        log.default_params_[name] = prm;
+        break;
+      }
+      case 'A': {
+        in_data = true;
+        const uint8_t multi = *need(1, "multi id");
+        const uint16_t id = load<uint16_t>(need(2, "msg id"));
+        const std::string name(c.rest());
+        const FormatDef* f = resolve(name, at, 0);
+        Topic t;
+        t.name_ = name;
+        t.multi_id_ = multi;
+        t.msg_id_ = id;
+        t.format_ = f;
+        flatten(*f, "", 0, t.leaves_, 0);
+        bool has_ts = false;
+        for (const auto& l : t.leaves_)
+          if (l.path == "timestamp" && l.type == BaseType::UInt64) {
+            has_ts = true;
+            t.ts_offset_ = l.offset;
+          }
+        if (!has_ts) fail(at, "topic " + name + " has no 'uint64_t timestamp' field");
+        active[id] = log.topics_.size();
+        log.topics_.push_back(std::move(t));
+        break;
+      }
+      case 'R': {
+        in_data = true;
+        active.erase(load<uint16_t>(need(2, "msg id")));
+        break;
+      }
+      case 'D': {
+        in_data = true;
+        const uint16_t id = load<uint16_t>(need(2, "msg id"));
+        auto it = active.find(id);
+        if (it == active.end()) fail(at, "data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
+        Topic& t = log.topics_[it->second];
+        const uint32_t sz = t.format_->size;
+        if (c.n - c.pos < sz)
+          fail(at, "data message for " + t.name_ + " has " + std::to_string(c.n - c.pos) + " bytes, its format needs " + std::to_string(sz));
+        const uint8_t* d = need(sz, "its payload");
+        t.data_.insert(t.data_.end(), d, d + sz);
+        ++t.count_;
+        ++log.data_count_;
+        last_ts = load<uint64_t>(d + t.ts_offset_);
+        break;
+      }
+      case 'L':
+      case 'C': {
+        in_data = true;
+        LoggedString s{};
+        const uint8_t lvl = *need(1, "log level");
+        s.level = lvl >= '0' && lvl <= '7' ? static_cast<uint8_t>(lvl - '0') : lvl;
+        if (type == 'C') s.tag = load<uint16_t>(need(2, "tag"));
+        s.timestamp_us = load<uint64_t>(need(8, "timestamp"));
+        s.text = std::string(c.rest());
+        log.strings_.push_back(std::move(s));
+        break;
+      }
+      case 'S':
+        in_data = true;
+        need(8, "sync magic");
+        ++log.sync_count_;
+        break;
+      case 'O':
+        in_data = true;
+        log.dropouts_.push_back({last_ts, load<uint16_t>(need(2, "duration"))});
+        break;
+      default:
+        ++log.unknown_count_;  // the format says: skip what you do not know
+        break;
+    }
+  }
+  return log;
+}
+
+}  // namespace nnfc::ulog
