@@ -81,6 +81,12 @@ int main() {
   check(monotonic, "clock monotonic");
   check(prev - t0 >= 20000, "clock advanced 20 ms (SysTick interrupts arrive)");
 
+  // The same time through the firmware clock interface.
+  nnfc::m7::SysTickClock board_clock;
+  const nnfc::core::Clock& clock = board_clock;
+  const uint64_t c0 = clock.now_us();
+  check(c0 >= prev, "SysTickClock::now_us continues clock_micros");
+
 #ifdef NNFC_M7_INJECT_FAILURE
   check(g_constructed.value == 43, "deliberately failing check");
 #endif

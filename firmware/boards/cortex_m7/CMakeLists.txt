@@ -6,7 +6,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/nnfc_m7.cmake)
 # unreferenced archive members.
 add_library(nnfc_m7_board OBJECT startup.cpp semihosting.cpp console.cpp clock.cpp bench.cpp syscalls.c)
 nnfc_firmware_target(nnfc_m7_board)
-target_include_directories(nnfc_m7_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(nnfc_m7_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/firmware)
 # The .data/.bss loops must stay loops: memcpy/memset are not callable before they have run.
 set_source_files_properties(startup.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 
