@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 
+#include "core/msg_format.h"
 #include "modules/logger/ulog_fields.h"
 
 namespace nnfc::test {
@@ -14,18 +15,18 @@ struct padded_s {
   float value;
   uint16_t arr[3];
 };
-inline constexpr logger::Field padded_fields[] = {
-    NNFC_ULOG_FIELD(padded_s, timestamp), NNFC_ULOG_FIELD(padded_s, flag), NNFC_ULOG_FIELD(padded_s, value),
-    NNFC_ULOG_FIELD(padded_s, arr)};
-inline constexpr logger::MessageFormat padded_format = logger::make_format<padded_s>("padded", padded_fields);
+inline constexpr nnfc::core::Field padded_fields[] = {
+    NNFC_MSG_FIELD(padded_s, timestamp), NNFC_MSG_FIELD(padded_s, flag), NNFC_MSG_FIELD(padded_s, value),
+    NNFC_MSG_FIELD(padded_s, arr)};
+inline constexpr nnfc::core::MessageFormat padded_format = nnfc::core::make_format<padded_s>("padded", padded_fields);
 
 struct attitude_s {
   uint64_t timestamp;
   float q[4];
 };
-inline constexpr logger::Field attitude_fields[] = {NNFC_ULOG_FIELD(attitude_s, timestamp), NNFC_ULOG_FIELD(attitude_s, q)};
-inline constexpr logger::MessageFormat attitude_format =
-    logger::make_format<attitude_s>("vehicle_attitude", attitude_fields);
+inline constexpr nnfc::core::Field attitude_fields[] = {NNFC_MSG_FIELD(attitude_s, timestamp), NNFC_MSG_FIELD(attitude_s, q)};
+inline constexpr nnfc::core::MessageFormat attitude_format =
+    nnfc::core::make_format<attitude_s>("vehicle_attitude", attitude_fields);
 
 struct local_position_s {
   uint64_t timestamp;
@@ -39,16 +40,16 @@ struct local_position_s {
   int64_t i64;
   char name[5];
 };
-inline constexpr logger::Field local_position_fields[] = {
-    NNFC_ULOG_FIELD(local_position_s, timestamp), NNFC_ULOG_FIELD(local_position_s, x),
-    NNFC_ULOG_FIELD(local_position_s, y),         NNFC_ULOG_FIELD(local_position_s, z),
-    NNFC_ULOG_FIELD(local_position_s, vx),        NNFC_ULOG_FIELD(local_position_s, vy),
-    NNFC_ULOG_FIELD(local_position_s, vz),        NNFC_ULOG_FIELD(local_position_s, xy_valid),
-    NNFC_ULOG_FIELD(local_position_s, z_valid),   NNFC_ULOG_FIELD(local_position_s, i8),
-    NNFC_ULOG_FIELD(local_position_s, i16),       NNFC_ULOG_FIELD(local_position_s, d),
-    NNFC_ULOG_FIELD(local_position_s, i64),       NNFC_ULOG_FIELD(local_position_s, name)};
-inline constexpr logger::MessageFormat local_position_format =
-    logger::make_format<local_position_s>("vehicle_local_position", local_position_fields);
+inline constexpr nnfc::core::Field local_position_fields[] = {
+    NNFC_MSG_FIELD(local_position_s, timestamp), NNFC_MSG_FIELD(local_position_s, x),
+    NNFC_MSG_FIELD(local_position_s, y),         NNFC_MSG_FIELD(local_position_s, z),
+    NNFC_MSG_FIELD(local_position_s, vx),        NNFC_MSG_FIELD(local_position_s, vy),
+    NNFC_MSG_FIELD(local_position_s, vz),        NNFC_MSG_FIELD(local_position_s, xy_valid),
+    NNFC_MSG_FIELD(local_position_s, z_valid),   NNFC_MSG_FIELD(local_position_s, i8),
+    NNFC_MSG_FIELD(local_position_s, i16),       NNFC_MSG_FIELD(local_position_s, d),
+    NNFC_MSG_FIELD(local_position_s, i64),       NNFC_MSG_FIELD(local_position_s, name)};
+inline constexpr nnfc::core::MessageFormat local_position_format =
+    nnfc::core::make_format<local_position_s>("vehicle_local_position", local_position_fields);
 
 static_assert(logger::check_format(padded_format) == logger::FormatError::None);
 static_assert(logger::check_format(attitude_format) == logger::FormatError::None);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "modules/logger/ulog_writer.h"
+#include "msg/topics.h"
 #include "test_messages.h"
 
 using namespace nnfc::logger;
@@ -162,18 +163,18 @@ TEST(UlogWriter, BadTablesAreCaughtAtCompileTime) {
     uint64_t timestamp;
     float a, b;
   };
-  static constexpr Field wrong_first[] = {NNFC_ULOG_FIELD(s2, a), NNFC_ULOG_FIELD(s2, timestamp)};
-  static constexpr Field out_of_order[] = {NNFC_ULOG_FIELD(s2, timestamp), NNFC_ULOG_FIELD(s2, b), NNFC_ULOG_FIELD(s2, a)};
-  static constexpr Field ok[] = {NNFC_ULOG_FIELD(s2, timestamp), NNFC_ULOG_FIELD(s2, a), NNFC_ULOG_FIELD(s2, b)};
-  static_assert(check_format(make_format<s2>("s2", wrong_first)) == FormatError::FirstFieldNotTimestamp);
-  static_assert(check_format(make_format<s2>("s2", out_of_order)) == FormatError::FieldsOutOfOrder);
-  static_assert(check_format(make_format<s2>("bad name", ok)) == FormatError::EmptyName);
-  static_assert(check_format(make_format<s2>("s2", ok)) == FormatError::None);
+  static constexpr Field wrong_first[] = {NNFC_MSG_FIELD(s2, a), NNFC_MSG_FIELD(s2, timestamp)};
+  static constexpr Field out_of_order[] = {NNFC_MSG_FIELD(s2, timestamp), NNFC_MSG_FIELD(s2, b), NNFC_MSG_FIELD(s2, a)};
+  static constexpr Field ok[] = {NNFC_MSG_FIELD(s2, timestamp), NNFC_MSG_FIELD(s2, a), NNFC_MSG_FIELD(s2, b)};
+  static_assert(check_format(nnfc::core::make_format<s2>("s2", wrong_first)) == FormatError::FirstFieldNotTimestamp);
+  static_assert(check_format(nnfc::core::make_format<s2>("s2", out_of_order)) == FormatError::FieldsOutOfOrder);
+  static_assert(check_format(nnfc::core::make_format<s2>("bad name", ok)) == FormatError::EmptyName);
+  static_assert(check_format(nnfc::core::make_format<s2>("s2", ok)) == FormatError::None);
   static_assert(ok[1].type == FieldType::Float && ok[1].offset == 8 && ok[1].count == 1);
   static_assert(nnfc::test::attitude_fields[1].count == 4);
   Fixture f;
   ASSERT_EQ(f.w.header(0), WriteStatus::Ok);
-  EXPECT_EQ(f.w.format(make_format<s2>("s2", out_of_order)), WriteStatus::BadFormat);
+  EXPECT_EQ(f.w.format(nnfc::core::make_format<s2>("s2", out_of_order)), WriteStatus::BadFormat);
 }
 
 // A sink whose free space the test controls, as the board's RAM buffer that the SD card drains.
@@ -221,4 +222,21 @@ TEST(UlogWriter, FullSinkDropsWholeMessagesThenLogsTheGap) {
   ASSERT_EQ(w.data(0, &a), WriteStatus::Ok);
   EXPECT_EQ(split(sink.bytes.data(), sink.bytes.size()).back().type, 'D');
   EXPECT_EQ(split(sink.bytes.data(), sink.bytes.size()).size(), m.size() + 1);
+}
+
+// Every topic of the flight stack can be logged: its table passes the writer's check and yields a format.
+TEST(UlogWriter, EveryFlightStackTopicHasALoggableFormat) {
+  nnfc::msg::Topics topics;
+  int n = 0;
+  topics.for_each([&](nnfc::core::TopicBase& t) {
+    ++n;
+    EXPECT_EQ(check_format(t.format()), FormatError::None) << t.name();
+    EXPECT_LE(logged_size(t.format()), t.format().struct_size) << t.name();
+    Fixture f;
+    ASSERT_EQ(f.w.header(0), WriteStatus::Ok);
+    EXPECT_EQ(f.w.format(t.format()), WriteStatus::Ok) << t.name();
+    EXPECT_EQ(f.w.add_logged(t.format(), 0), WriteStatus::Ok) << t.name();
+    EXPECT_EQ(f.w.data(0, t.raw()), WriteStatus::Ok) << t.name();
+  });
+  EXPECT_GE(n, 7);
 }
