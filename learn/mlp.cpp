@@ -1,0 +1,112 @@
+#include "learn/mlp.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace nnfc::learn {
+
+Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output)
+    : sizes_(std::move(sizes)), hidden_(hidden), output_(output) {
+  if (sizes_.size() < 2) throw std::invalid_argument("Mlp: need at least input and output sizes");
+  std::size_t off = 0;
+  for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
+    if (sizes_[l] <= 0 || sizes_[l + 1] <= 0)
+      throw std::invalid_argument("Mlp: layer size must be positive (layer " + std::to_string(l) + ")");
+    w_off_.push_back(off);
+    off += static_cast<std::size_t>(sizes_[l]) * sizes_[l + 1];
+    b_off_.push_back(off);
+    off += sizes_[l + 1];
+  }
+  params_.assign(off, 0.f);
+}
+
+void Mlp::init(std::mt19937_64& rng, float out_scale) {
+  for (int l = 0; l < num_layers(); ++l) {
+    const float bound = 1.f / std::sqrt(static_cast<float>(sizes_[l]));
+    std::uniform_real_distribution<float> u(-bound, bound);
+    const float ws = (l + 1 == num_layers()) ? out_scale : 1.f;
+    const std::size_t nw = static_cast<std::size_t>(sizes_[l]) * sizes_[l + 1];
+    for (std::size_t i = 0; i < nw; ++i) params_[w_off_[l] + i] = ws * u(rng);
+    for (int i = 0; i < sizes_[l + 1]; ++i) params_[b_off_[l] + i] = (l + 1 == num_layers()) ? 0.f : u(rng);
+  }
+}
+
+static void apply_activation(Activation a, Mat& m) {
+  switch (a) {
+    case Activation::Relu: m = m.cwiseMax(0.f); break;
+    case Activation::Tanh: m = m.array().tanh().matrix(); break;
+    case Activation::Elu: m = (m.array() > 0.f).select(m.array(), m.array().exp() - 1.f).matrix(); break;
+    case Activation::None: break;
+  }
+}
+
+// delta *= f'(z), written in terms of the post-activation y = f(z).
+static void apply_derivative(Activation a, const Mat& y, Mat& delta) {
+  switch (a) {
+    case Activation::Relu: delta = (y.array() > 0.f).select(delta.array(), 0.f).matrix(); break;
+    case Activation::Tanh: delta.array() *= 1.f - y.array().square(); break;
+    case Activation::Elu: delta = (y.array() > 0.f).select(delta.array(), delta.array() * (y.array() + 1.f)).matrix(); break;
+    case Activation::None: break;
+  }
+}
+
+const Mat& Mlp::forward(const MatRef& X, Cache& cache) const {
+  if (X.rows() != input_size())
+    throw std::invalid_argument("Mlp::forward: input has " + std::to_string(X.rows()) + " rows, expected " +
+                                std::to_string(input_size()));
+  const int L = num_layers();
+  cache.a.resize(L + 1);
+  cache.a[0] = X;
+  for (int l = 0; l < L; ++l) {
+    Mat& y = cache.a[l + 1];
+    y.resize(sizes_[l + 1], X.cols());
+    y.noalias() = W(l) * cache.a[l];
+    y.colwise() += b(l);
+    apply_activation(act(l), y);
+  }
+  return cache.a[L];
+}
+
+void Mlp::backward(Cache& cache, const MatRef& dY, float* grad, Mat* dX) const {
+  const int L = num_layers();
+  cache.delta.resize(2);
+  Mat* cur = &cache.delta[0];
+  Mat* prev = &cache.delta[1];
+  *cur = dY;
+  for (int l = L - 1; l >= 0; --l) {
+    apply_derivative(act(l), cache.a[l + 1], *cur);
+    Eigen::Map<Mat> gW(grad + w_off_[l], sizes_[l + 1], sizes_[l]);
+    Eigen::Map<Vec> gb(grad + b_off_[l], sizes_[l + 1]);
+    gW.noalias() += (*cur) * cache.a[l].transpose();
+    // Column loop rather than rowwise().sum(): Eigen's reductions peel by the buffer's address, which
+    // would make the summation order (and the result's last bits) depend on where malloc put it.
+    for (Eigen::Index c = 0; c < cur->cols(); ++c) gb += cur->col(c);
+    if (l > 0 || dX) {
+      prev->resize(sizes_[l], cur->cols());
+      prev->noalias() = W(l).transpose() * (*cur);
+      std::swap(cur, prev);
+    }
+  }
+  if (dX) *dX = *cur;
+}
+
+DenseNet Mlp::to_dense(bool clip_output) const {
+  DenseNet net;
+  net.clip_output = clip_output;
+  for (int l = 0; l < num_layers(); ++l) {
+    DenseLayer d;
+    d.in = sizes_[l];
+    d.out = sizes_[l + 1];
+    d.act = act(l);
+    d.weight.resize(static_cast<std::size_t>(d.in) * d.out);
+    const auto w = W(l);
+    for (int o = 0; o < d.out; ++o)
+      for (int i = 0; i < d.in; ++i) d.weight[static_cast<std::size_t>(o) * d.in + i] = w(o, i);
+    d.bias.assign(b(l).data(), b(l).data() + d.out);
+    net.layers.push_back(std::move(d));
+  }
+  return net;
+}
+
+}  // namespace nnfc::learn

@@ -1,0 +1,435 @@
+#include "learn/ppo.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "learn/checkpoint.h"
+
+namespace nnfc::learn {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr float kLog2Pi = 1.8378770664093453f;
+
+std::vector<int> layer_sizes(int in, const std::vector<int>& hidden, int out) {
+  std::vector<int> s{in};
+  s.insert(s.end(), hidden.begin(), hidden.end());
+  s.push_back(out);
+  return s;
+}
+}  // namespace
+
+Ppo::Ppo(VecEnv& env, const PpoConfig& cfg)
+    : env_(env),
+      cfg_(cfg),
+      pool_(cfg.threads > 0 ? cfg.threads : ThreadPool::default_threads()),
+      actor_(layer_sizes(env.obs_size(), cfg.actor_hidden, env.action_size()), cfg.activation, Activation::None),
+      critic_(layer_sizes(env.obs_size(), cfg.critic_hidden, 1), cfg.activation, Activation::None),
+      log_std_(env.action_size(), cfg.init_log_std),
+      actor_opt_(actor_.num_params()),
+      critic_opt_(critic_.num_params()),
+      log_std_opt_(env.action_size()),
+      obs_stats_(env.obs_size()),
+      value_stats_(1),
+      lr_(cfg.lr),
+      N_(env.num_envs()),
+      O_(env.obs_size()),
+      A_(env.action_size()),
+      T_(cfg.horizon) {
+  if (T_ <= 0 || cfg.mini_epochs <= 0 || cfg.minibatch_size <= 0)
+    throw std::invalid_argument("ppo: horizon, mini_epochs and minibatch_size must be positive");
+  std::mt19937_64 init_rng(cfg.seed);
+  actor_.init(init_rng, 0.01f);  // near-zero initial actions: start from the middle of the action range
+  critic_.init(init_rng, 1.f);
+  const std::size_t B = static_cast<std::size_t>(N_) * T_;
+  obs_raw_.resize(B * O_);
+  obs_.resize(B * O_);
+  act_.resize(B * A_);
+  mu_.resize(B * A_);
+  logp_.resize(B);
+  val_.resize(B);
+  rew_.resize(B);
+  adv_.resize(B);
+  ret_.resize(B);
+  done_.resize(B);
+  timeout_.resize(B);
+  cur_obs_raw_.resize(static_cast<std::size_t>(N_) * O_);
+  next_value_.resize(N_);
+  ep_return_.assign(N_, 0.0);
+  ep_length_.assign(N_, 0);
+  caches_.resize(pool_.size() * 2);
+  env_.reset(cfg.seed, cur_obs_raw_.data());
+}
+
+Ppo::~Ppo() = default;
+
+void Ppo::normalize_obs(const float* raw, float* out, int n) const {
+  if (!cfg_.normalize_obs) {
+    std::copy(raw, raw + static_cast<std::size_t>(n) * O_, out);
+    return;
+  }
+  std::vector<float> m(O_), is(O_);
+  for (int k = 0; k < O_; ++k) {
+    m[k] = obs_stats_.mean(k);
+    is[k] = obs_stats_.inv_std(k);
+  }
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < O_; ++k) out[static_cast<std::size_t>(i) * O_ + k] = (raw[static_cast<std::size_t>(i) * O_ + k] - m[k]) * is[k];
+}
+
+IterationStats Ppo::iterate() {
+  IterationStats st;
+  const auto t_iter = Clock::now();
+  if (!cfg_.learn_log_std) {
+    const float f = std::min(1.f, static_cast<float>(iteration_) / std::max(1, cfg_.log_std_schedule_iters));
+    for (float& v : log_std_) v = cfg_.init_log_std + f * (cfg_.final_log_std - cfg_.init_log_std);
+  }
+  std::vector<float> sigma(A_);
+  float sum_log_std = 0;
+  for (int j = 0; j < A_; ++j) {
+    sigma[j] = std::exp(log_std_[j]);
+    sum_log_std += log_std_[j];
+  }
+  const float vstd = cfg_.normalize_value ? value_stats_.stddev(0) : 1.f;
+  const float vmean = cfg_.normalize_value ? value_stats_.mean(0) : 0.f;
+  double ret_sum = 0, len_sum = 0;
+  int episodes = 0;
+
+  auto policy_step = [&](int t, bool sample) {
+    // Forward actor and critic on the current observations; sample actions (fixed split per part).
+    const std::size_t base = static_cast<std::size_t>(t) * N_;
+    float* obs = obs_.data() + base * O_;
+    std::copy(cur_obs_raw_.begin(), cur_obs_raw_.end(), obs_raw_.begin() + base * O_);
+    normalize_obs(cur_obs_raw_.data(), obs, N_);
+    const int parts = pool_.size();
+    pool_.run(parts, [&](int p) {
+      int b, e;
+      split_range(N_, parts, p, b, e);
+      if (b >= e) return;
+      Eigen::Map<const Mat> X(obs + static_cast<std::size_t>(b) * O_, O_, e - b);
+      const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
+      if (!sample) {
+        for (int i = b; i < e; ++i) next_value_[i] = v(0, i - b) * vstd + vmean;
+        return;
+      }
+      const Mat& mu = actor_.forward(X, caches_[2 * p]);
+      Rng rng(cfg_.seed, static_cast<std::uint64_t>(iteration_) * 1000003ull + t, static_cast<std::uint64_t>(p) + 1);
+      for (int i = b; i < e; ++i) {
+        const std::size_t s = base + i;
+        float lp = 0;
+        for (int j = 0; j < A_; ++j) {
+          const float z = static_cast<float>(rng.normal());
+          const float m = mu(j, i - b);
+          mu_[s * A_ + j] = m;
+          act_[s * A_ + j] = m + sigma[j] * z;
+          lp += -0.5f * z * z;
+        }
+        logp_[s] = lp - sum_log_std - 0.5f * A_ * kLog2Pi;
+        val_[s] = v(0, i - b) * vstd + vmean;
+      }
+    });
+  };
+
+  for (int t = 0; t < T_; ++t) {
+    auto t0 = Clock::now();
+    policy_step(t, true);
+    st.t_rollout_forward += seconds_since(t0);
+    const std::size_t base = static_cast<std::size_t>(t) * N_;
+    t0 = Clock::now();
+    env_.step(act_.data() + base * A_, cur_obs_raw_.data(), rew_.data() + base, done_.data() + base, timeout_.data() + base);
+    st.t_sim += seconds_since(t0);
+    for (int i = 0; i < N_; ++i) {
+      const std::size_t s = base + i;
+      ep_return_[i] += rew_[s];
+      ep_length_[i] += 1;
+      if (done_[s]) {
+        ret_sum += ep_return_[i];
+        len_sum += ep_length_[i];
+        ++episodes;
+        ep_return_[i] = 0;
+        ep_length_[i] = 0;
+      }
+      if (cfg_.value_bootstrap && timeout_[s]) rew_[s] += cfg_.gamma * val_[s];
+    }
+  }
+  {
+    auto t0 = Clock::now();
+    // Value of the state after the last step (normalized into the spare column block of obs_ scratch).
+    std::vector<float> tmp(static_cast<std::size_t>(N_) * O_);
+    normalize_obs(cur_obs_raw_.data(), tmp.data(), N_);
+    const int parts = pool_.size();
+    pool_.run(parts, [&](int p) {
+      int b, e;
+      split_range(N_, parts, p, b, e);
+      if (b >= e) return;
+      Eigen::Map<const Mat> X(tmp.data() + static_cast<std::size_t>(b) * O_, O_, e - b);
+      const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
+      for (int i = b; i < e; ++i) next_value_[i] = v(0, i - b) * vstd + vmean;
+    });
+    st.t_rollout_forward += seconds_since(t0);
+  }
+  // GAE(lambda), backwards in time.
+  for (int i = 0; i < N_; ++i) {
+    float last = 0, next_v = next_value_[i];
+    for (int t = T_ - 1; t >= 0; --t) {
+      const std::size_t s = static_cast<std::size_t>(t) * N_ + i;
+      const float nonterminal = done_[s] ? 0.f : 1.f;
+      const float delta = rew_[s] + cfg_.gamma * next_v * nonterminal - val_[s];
+      last = delta + cfg_.gamma * cfg_.lambda * nonterminal * last;
+      adv_[s] = last;
+      ret_[s] = last + val_[s];
+      next_v = val_[s];
+    }
+  }
+  env_steps_ += static_cast<long>(N_) * T_;
+  st.episodes = episodes;
+  st.mean_return = episodes ? ret_sum / episodes : 0;
+  st.mean_length = episodes ? len_sum / episodes : 0;
+  st.env_stats = env_.take_episode_stats();
+
+  train(st);
+  if (cfg_.normalize_obs) obs_stats_.update(obs_raw_.data(), static_cast<long>(N_) * T_);
+  ++iteration_;
+  st.iteration = iteration_;
+  st.env_steps = env_steps_;
+  st.lr = lr_;
+  double ms = 0;
+  for (float v : log_std_) ms += std::exp(v);
+  st.mean_std = ms / A_;
+  st.t_other = seconds_since(t_iter) - st.t_sim - st.t_rollout_forward - st.t_train_forward - st.t_train_backward;
+  return st;
+}
+
+void Ppo::train(IterationStats& st) {
+  const int B = N_ * T_;
+  // Value targets in normalized units.
+  float vmean = 0, vstd = 1;
+  if (cfg_.normalize_value) {
+    value_stats_.update(ret_.data(), B);
+    vmean = value_stats_.mean(0);
+    vstd = value_stats_.stddev(0);
+  }
+  std::vector<float> ret_n(B), val_n(B);
+  for (int s = 0; s < B; ++s) {
+    ret_n[s] = (ret_[s] - vmean) / vstd;
+    val_n[s] = (val_[s] - vmean) / vstd;
+  }
+  if (cfg_.normalize_advantage) {
+    double m = 0, v = 0;
+    for (float a : adv_) m += a;
+    m /= B;
+    for (float a : adv_) v += (a - m) * (a - m);
+    const float inv = static_cast<float>(1.0 / (std::sqrt(v / B) + 1e-8));
+    for (float& a : adv_) a = static_cast<float>((a - m) * inv);
+  }
+
+  const std::vector<float> old_log_std = log_std_;
+  std::vector<float> old_sigma(A_);
+  for (int j = 0; j < A_; ++j) old_sigma[j] = std::exp(old_log_std[j]);
+
+  const int M = std::min(cfg_.minibatch_size, B);
+  const int num_mb = std::max(1, B / M);
+  const int parts = pool_.size();
+  std::vector<std::vector<float>> ga(parts, std::vector<float>(actor_.num_params()));
+  std::vector<std::vector<float>> gc(parts, std::vector<float>(critic_.num_params()));
+  std::vector<std::vector<double>> gls(parts, std::vector<double>(A_));
+  struct PartSums {
+    double pg = 0, vl = 0, kl = 0;
+    double t_fwd = 0, t_bwd = 0;
+  };
+  std::vector<PartSums> sums(parts);
+  std::vector<int> perm(B);
+  Mat X(O_, M), Aa(A_, M), MuOld(A_, M);
+  std::vector<float> lp_old(M), advm(M), retm(M), valm(M);
+  std::vector<float> g_actor(actor_.num_params()), g_critic(critic_.num_params()), g_ls(A_);
+  double pg_tot = 0, vl_tot = 0, kl_tot = 0;
+  int steps = 0;
+
+  for (int epoch = 0; epoch < cfg_.mini_epochs; ++epoch) {
+    for (int i = 0; i < B; ++i) perm[i] = i;
+    Rng rng(cfg_.seed, 0x5EEDull + static_cast<std::uint64_t>(iteration_), static_cast<std::uint64_t>(epoch));
+    for (int i = B - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+    for (int mb = 0; mb < num_mb; ++mb) {
+      // Gather the minibatch into contiguous columns.
+      for (int c = 0; c < M; ++c) {
+        const int s = perm[static_cast<std::size_t>(mb) * M + c];
+        for (int k = 0; k < O_; ++k) X(k, c) = obs_[static_cast<std::size_t>(s) * O_ + k];
+        for (int j = 0; j < A_; ++j) {
+          Aa(j, c) = act_[static_cast<std::size_t>(s) * A_ + j];
+          MuOld(j, c) = mu_[static_cast<std::size_t>(s) * A_ + j];
+        }
+        lp_old[c] = logp_[s];
+        advm[c] = adv_[s];
+        retm[c] = ret_n[s];
+        valm[c] = val_n[s];
+      }
+      std::vector<float> sigma(A_), inv_var(A_);
+      float sum_ls = 0;
+      for (int j = 0; j < A_; ++j) {
+        sigma[j] = std::exp(log_std_[j]);
+        inv_var[j] = 1.f / (sigma[j] * sigma[j]);
+        sum_ls += log_std_[j];
+      }
+      const float invM = 1.f / M;
+      pool_.run(parts, [&](int p) {
+        int b, e;
+        split_range(M, parts, p, b, e);
+        std::fill(ga[p].begin(), ga[p].end(), 0.f);
+        std::fill(gc[p].begin(), gc[p].end(), 0.f);
+        std::fill(gls[p].begin(), gls[p].end(), 0.0);
+        sums[p] = PartSums{};
+        if (b >= e) return;
+        const int m = e - b;
+        auto t0 = Clock::now();
+        const Mat& mu = actor_.forward(X.middleCols(b, m), caches_[2 * p]);
+        const Mat& v = critic_.forward(X.middleCols(b, m), caches_[2 * p + 1]);
+        sums[p].t_fwd += seconds_since(t0);
+        Mat dmu(A_, m), dv(1, m);
+        for (int c = 0; c < m; ++c) {
+          const int g = b + c;
+          float lp = -sum_ls - 0.5f * A_ * kLog2Pi;
+          for (int j = 0; j < A_; ++j) {
+            const float d = Aa(j, g) - mu(j, c);
+            lp -= 0.5f * d * d * inv_var[j];
+          }
+          const float ratio = std::exp(lp - lp_old[c + b]);
+          const float A = advm[g];
+          const float rc = std::clamp(ratio, 1.f - cfg_.clip, 1.f + cfg_.clip);
+          const float s1 = -A * ratio, s2 = -A * rc;
+          sums[p].pg += std::max(s1, s2);
+          // d loss / d logp (mean over the minibatch); zero where the clipped term is the active one.
+          const float dlp = (s1 >= s2) ? -A * ratio * invM : 0.f;
+          for (int j = 0; j < A_; ++j) {
+            const float d = Aa(j, g) - mu(j, c);
+            float gm = dlp * d * inv_var[j];  // d loss/d mu = dlp * dlogp/dmu, dlogp/dmu = d/var
+            const float m_ = mu(j, c);
+            if (m_ > 1.1f) gm += cfg_.bounds_coef * 2.f * (m_ - 1.1f) * invM;
+            if (m_ < -1.1f) gm += cfg_.bounds_coef * 2.f * (m_ + 1.1f) * invM;
+            dmu(j, c) = gm;
+            gls[p][j] += dlp * (d * d * inv_var[j] - 1.f);
+            // KL(old || new) for this sample and dimension.
+            const float so = old_sigma[j], sn = sigma[j];
+            const float dm = MuOld(j, g) - mu(j, c);
+            sums[p].kl += std::log(sn / so) + (so * so + dm * dm) / (2.f * sn * sn) - 0.5f;
+          }
+          // Clipped value loss on normalized values.
+          const float vv = v(0, c), R = retm[g], vo = valm[g];
+          const float vcl = vo + std::clamp(vv - vo, -cfg_.clip, cfg_.clip);
+          const float l1 = (vv - R) * (vv - R), l2 = (vcl - R) * (vcl - R);
+          const float k = 0.5f * cfg_.critic_coef * invM;
+          if (!cfg_.clip_value || l1 >= l2) {
+            dv(0, c) = k * 2.f * (vv - R);
+            sums[p].vl += l1;
+          } else {
+            const bool inside = std::abs(vv - vo) < cfg_.clip;
+            dv(0, c) = inside ? k * 2.f * (vcl - R) : 0.f;
+            sums[p].vl += l2;
+          }
+        }
+        t0 = Clock::now();
+        actor_.backward(caches_[2 * p], dmu, ga[p].data());
+        critic_.backward(caches_[2 * p + 1], dv, gc[p].data());
+        sums[p].t_bwd += seconds_since(t0);
+      });
+      // Fixed-order reduction.
+      std::fill(g_actor.begin(), g_actor.end(), 0.f);
+      std::fill(g_critic.begin(), g_critic.end(), 0.f);
+      double pg = 0, vl = 0, kl = 0;
+      std::vector<double> gl(A_, 0.0);
+      for (int p = 0; p < parts; ++p) {
+        for (std::size_t i = 0; i < g_actor.size(); ++i) g_actor[i] += ga[p][i];
+        for (std::size_t i = 0; i < g_critic.size(); ++i) g_critic[i] += gc[p][i];
+        for (int j = 0; j < A_; ++j) gl[j] += gls[p][j];
+        pg += sums[p].pg;
+        vl += sums[p].vl;
+        kl += sums[p].kl;
+        if (p == 0) {
+          st.t_train_forward += sums[p].t_fwd;
+          st.t_train_backward += sums[p].t_bwd;
+        }
+      }
+      for (int j = 0; j < A_; ++j) g_ls[j] = static_cast<float>(gl[j]) - cfg_.entropy_coef;
+      // Joint gradient-norm clipping over all parameters.
+      if (cfg_.max_grad_norm > 0) {
+        double n2 = 0;
+        for (float g : g_actor) n2 += static_cast<double>(g) * g;
+        for (float g : g_critic) n2 += static_cast<double>(g) * g;
+        if (cfg_.learn_log_std)
+          for (float g : g_ls) n2 += static_cast<double>(g) * g;
+        const double norm = std::sqrt(n2);
+        if (norm > cfg_.max_grad_norm) {
+          const float k = static_cast<float>(cfg_.max_grad_norm / (norm + 1e-6));
+          for (float& g : g_actor) g *= k;
+          for (float& g : g_critic) g *= k;
+          for (float& g : g_ls) g *= k;
+        }
+      }
+      actor_opt_.step(actor_.params(), g_actor, lr_);
+      critic_opt_.step(critic_.params(), g_critic, lr_);
+      if (cfg_.learn_log_std) log_std_opt_.step(log_std_, g_ls, lr_);
+      kl /= M;
+      if (cfg_.kl_adaptive) {
+        if (kl > 2.0 * cfg_.kl_threshold) lr_ = std::max(cfg_.lr_min, lr_ / 1.5f);
+        else if (kl < 0.5 * cfg_.kl_threshold) lr_ = std::min(cfg_.lr_max, lr_ * 1.5f);
+      }
+      pg_tot += pg / M;
+      vl_tot += vl / M;
+      kl_tot += kl;
+      ++steps;
+    }
+  }
+  st.policy_loss = pg_tot / steps;
+  st.value_loss = vl_tot / steps;
+  st.kl = kl_tot / steps;
+  double ent = 0;
+  for (float v : log_std_) ent += v + 0.5 * (1.0 + kLog2Pi);
+  st.entropy = ent;
+}
+
+DenseNet Ppo::export_policy() const { return fold_observation_normalization(actor_, obs_stats_, cfg_.normalize_obs); }
+
+void Ppo::save(const std::string& path) const {
+  TrainerState s;
+  s.actor = actor_;
+  s.critic = critic_;
+  s.log_std = log_std_;
+  s.obs_stats = obs_stats_;
+  s.value_stats = value_stats_;
+  s.normalize_obs = cfg_.normalize_obs;
+  s.actor_m = actor_opt_.m();
+  s.actor_v = actor_opt_.v();
+  s.critic_m = critic_opt_.m();
+  s.critic_v = critic_opt_.v();
+  s.adam_steps = actor_opt_.steps();
+  s.lr = lr_;
+  s.iteration = iteration_;
+  s.env_steps = env_steps_;
+  save_checkpoint(path, s);
+}
+
+void Ppo::load(const std::string& path) {
+  TrainerState s = load_checkpoint(path);
+  if (s.actor.sizes() != actor_.sizes() || s.critic.sizes() != critic_.sizes())
+    throw std::runtime_error(path + ": checkpoint network sizes differ from the configuration");
+  actor_ = s.actor;
+  critic_ = s.critic;
+  log_std_ = s.log_std;
+  obs_stats_ = s.obs_stats;
+  value_stats_ = s.value_stats;
+  if (s.actor_m.size() == actor_.num_params()) {
+    actor_opt_.m() = s.actor_m;
+    actor_opt_.v() = s.actor_v;
+    critic_opt_.m() = s.critic_m;
+    critic_opt_.v() = s.critic_v;
+    actor_opt_.set_steps(s.adam_steps);
+    critic_opt_.set_steps(s.adam_steps);
+  }
+  lr_ = s.lr;
+  iteration_ = s.iteration;
+  env_steps_ = s.env_steps;
+}
+
+}  // namespace nnfc::learn
