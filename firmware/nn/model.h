@@ -17,11 +17,15 @@ namespace nnfc::nn {
 #ifndef NNFC_NN_MAX_OPERATORS
 #define NNFC_NN_MAX_OPERATORS 32
 #endif
+#ifndef NNFC_NN_MAX_ARENA_BYTES
+#define NNFC_NN_MAX_ARENA_BYTES (16u << 20)
+#endif
 inline constexpr size_t kMaxTensors = NNFC_NN_MAX_TENSORS;
 inline constexpr size_t kMaxOperators = NNFC_NN_MAX_OPERATORS;
 inline constexpr size_t kMaxIo = 4;          // graph inputs/outputs
 inline constexpr size_t kMaxOpInputs = 3;    // FULLY_CONNECTED: input, weights, bias
 inline constexpr size_t kArenaAlign = 16;    // arena base and every planned offset
+inline constexpr size_t kMaxArenaBytes = NNFC_NN_MAX_ARENA_BYTES;
 
 struct TensorInfo {
   TensorType type = TensorType::kFloat32;
@@ -55,6 +59,31 @@ struct OperatorInfo {
   int16_t inputs[kMaxOpInputs] = {-1, -1, -1};  // tensor indices; -1 = absent optional input
   int16_t output = -1;                // every supported op has exactly one output
 };
+
+namespace detail {
+// One step of the execution plan built by open(): ops after fusion (FULLY_CONNECTED without bias
+// followed by ADD of a constant bias runs as one step), with everything the kernel needs.
+enum class StepKind : uint8_t {
+  kFcF32, kFcI8, kBinaryF32, kBinaryBroadcastF32, kClampF32, kTanhF32, kLogisticF32, kCopy,
+  kQuantize, kDequantize,
+};
+struct Step {
+  StepKind kind = StepKind::kCopy;
+  uint8_t binop = 0;                  // kernels::BinaryOp
+  bool per_channel = false;           // kFcI8
+  int16_t a = -1, b = -1, c = -1;     // tensor indices: input, weights/rhs, bias (-1 = none)
+  int16_t out = -1;
+  int16_t op = -1;                    // index of the (last) operator it implements
+  int32_t batches = 0, in_dim = 0, out_dim = 0;
+  uint32_t n = 0;                     // elements (elementwise ops) or bytes (kCopy)
+  float lo = 0, hi = 0;               // float activation range
+  int32_t qlo = 0, qhi = 0;           // int8 activation range
+  int32_t in_offset = 0, out_offset = 0;
+  float scale = 0;                    // quantize/dequantize
+  int32_t zero_point = 0;
+  uint32_t persistent = 0;            // kFcI8: byte offset of multipliers then shifts in the arena
+};
+}  // namespace detail
 
 struct MetadataInfo {
   const char* name = "";
@@ -93,8 +122,9 @@ class Model {
   uint64_t macs() const;             // multiply-accumulates per inference
   uint64_t parameter_count() const;  // elements of all constant tensors
 
-  // Internal (used by Interpreter); offsets into the arena's persistent part.
-  uint32_t persistent_offset(size_t op_index) const { return persistent_[op_index]; }
+  // The execution plan (after fusion); used by Interpreter, shown by `nnfc inspect`.
+  size_t num_steps() const { return num_steps_; }
+  const detail::Step& step(size_t i) const { return steps_[i]; }
 
  private:
   const uint8_t* base_ = nullptr;
@@ -104,14 +134,16 @@ class Model {
   const char* description_ = "";
   size_t num_tensors_ = 0, num_ops_ = 0, num_inputs_ = 0, num_outputs_ = 0, num_metadata_ = 0;
   size_t arena_bytes_ = 0, activation_bytes_ = 0, activation_bytes_no_reuse_ = 0;
-  uint32_t metadata_vec_ = 0;        // file offset of Model.metadata vector (0 = none)
-  uint32_t buffers_vec_ = 0;         // file offset of Model.buffers vector
+  uint32_t metadata_vec_ = 0;        // file offset of Model.metadata's first element (0 = none)
+  uint32_t buffers_vec_ = 0;         // file offset of Model.buffers' first element
+  uint32_t num_buffers_ = 0;
   TensorInfo tensors_[kMaxTensors];
   OperatorInfo ops_[kMaxOperators];
-  uint32_t persistent_[kMaxOperators] = {};
+  detail::Step steps_[kMaxOperators];
+  size_t num_steps_ = 0;
   int16_t inputs_[kMaxIo] = {};
   int16_t outputs_[kMaxIo] = {};
-  friend class ModelBuilder;
+  friend class Loader;
 };
 
 }  // namespace nnfc::nn

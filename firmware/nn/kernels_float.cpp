@@ -1,0 +1,102 @@
+// Portable float kernels (the reference for kernels_float_m7.cpp). TFLite's reference arithmetic:
+// FULLY_CONNECTED sums from 0 in input order, then adds the bias, then clamps.
+#include <math.h>
+
+#include "nn/kernels.h"
+
+namespace nnfc::nn::kernels {
+
+namespace {
+inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+}  // namespace
+
+#ifndef NNFC_NN_KERNELS_M7
+void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
+                         int out_dim, float lo, float hi) {
+  for (int b = 0; b < batches; ++b) {
+    const float* xb = x + b * in_dim;
+    float* yb = y + b * out_dim;
+    for (int o = 0; o < out_dim; ++o) {
+      const float* wo = w + o * in_dim;
+      float acc = 0.0f;
+      for (int i = 0; i < in_dim; ++i) acc += xb[i] * wo[i];
+      if (bias) acc += bias[o];
+      yb[o] = clampf(acc, lo, hi);
+    }
+  }
+}
+#endif
+
+void binary_f32(BinaryOp op, const float* a, const float* b, float* y, size_t n, float lo, float hi) {
+  switch (op) {
+    case BinaryOp::kAdd:
+      for (size_t i = 0; i < n; ++i) y[i] = clampf(a[i] + b[i], lo, hi);
+      break;
+    case BinaryOp::kSub:
+      for (size_t i = 0; i < n; ++i) y[i] = clampf(a[i] - b[i], lo, hi);
+      break;
+    case BinaryOp::kMul:
+      for (size_t i = 0; i < n; ++i) y[i] = clampf(a[i] * b[i], lo, hi);
+      break;
+  }
+}
+
+void binary_broadcast_f32(BinaryOp op, const float* a, const int32_t* a_dims, const float* b, const int32_t* b_dims,
+                          float* y, const int32_t* y_dims, float lo, float hi) {
+  constexpr int R = kBroadcastRank;
+  // Strides of a and b per output dimension; 0 where the input dimension is broadcast.
+  int32_t sa[R], sb[R];
+  int32_t ra = 1, rb = 1;
+  for (int d = R - 1; d >= 0; --d) {
+    sa[d] = a_dims[d] == 1 ? 0 : ra;
+    sb[d] = b_dims[d] == 1 ? 0 : rb;
+    ra *= a_dims[d];
+    rb *= b_dims[d];
+  }
+  int32_t idx[R] = {};
+  size_t n = 1;
+  for (int d = 0; d < R; ++d) n *= size_t(y_dims[d]);
+  for (size_t k = 0; k < n; ++k) {
+    int32_t ia = 0, ib = 0;
+    for (int d = 0; d < R; ++d) {
+      ia += idx[d] * sa[d];
+      ib += idx[d] * sb[d];
+    }
+    float v = op == BinaryOp::kAdd ? a[ia] + b[ib] : op == BinaryOp::kSub ? a[ia] - b[ib] : a[ia] * b[ib];
+    y[k] = clampf(v, lo, hi);
+    for (int d = R - 1; d >= 0; --d) {  // odometer increment
+      if (++idx[d] < y_dims[d]) break;
+      idx[d] = 0;
+    }
+  }
+}
+
+void clamp_f32(const float* x, float* y, size_t n, float lo, float hi) {
+  for (size_t i = 0; i < n; ++i) y[i] = clampf(x[i], lo, hi);
+}
+
+void tanh_f32(const float* x, float* y, size_t n) {
+  for (size_t i = 0; i < n; ++i) y[i] = tanhf(x[i]);
+}
+
+void logistic_f32(const float* x, float* y, size_t n) {
+  for (size_t i = 0; i < n; ++i) y[i] = 1.0f / (1.0f + expf(-x[i]));
+}
+
+void quantize_f32_i8(const float* x, int8_t* y, size_t n, float scale, int32_t zero_point) {
+  for (size_t i = 0; i < n; ++i) {
+    float q = roundf(x[i] / scale);
+    // Clamp before converting: out-of-range float->int conversion is undefined.
+    q = q > 1000.0f ? 1000.0f : (q < -1000.0f ? -1000.0f : q);
+    if (q != q) q = 0.0f;  // NaN
+    int32_t v = int32_t(q) + zero_point;
+    y[i] = int8_t(v < -128 ? -128 : (v > 127 ? 127 : v));
+  }
+}
+
+void dequantize_i8_f32(const int8_t* x, float* y, size_t n, float scale, int32_t zero_point) {
+  const double s = double(scale);
+  for (size_t i = 0; i < n; ++i) y[i] = float(s * double(int32_t(x[i]) - zero_point));
+}
+
+}  // namespace nnfc::nn::kernels

@@ -1,0 +1,75 @@
+// int8 kernels with TFLite's reference integer arithmetic (bit-exact requantization).
+#include <math.h>
+#include <stdint.h>
+
+#include "nn/kernels.h"
+
+namespace nnfc::nn::kernels {
+
+int32_t saturating_rounding_doubling_high_mul(int32_t a, int32_t b) {
+  if (a == b && a == INT32_MIN) return INT32_MAX;
+  int64_t ab = int64_t(a) * int64_t(b);
+  int64_t nudge = ab >= 0 ? (int64_t(1) << 30) : (1 - (int64_t(1) << 30));
+  return int32_t((ab + nudge) / (int64_t(1) << 31));
+}
+
+int32_t rounding_divide_by_pot(int32_t x, int exponent) {
+  const int32_t mask = int32_t((int64_t(1) << exponent) - 1);
+  const int32_t remainder = x & mask;
+  const int32_t threshold = (mask >> 1) + (x < 0 ? 1 : 0);
+  return (x >> exponent) + (remainder > threshold ? 1 : 0);
+}
+
+int32_t multiply_by_quantized_multiplier(int32_t x, int32_t multiplier, int shift) {
+  const int left = shift > 0 ? shift : 0;
+  const int right = shift > 0 ? 0 : -shift;
+  // x * 2^left in two's complement (wraps like TFLite's int32 arithmetic, without UB).
+  const int32_t shifted = int32_t(uint32_t(x) << left);
+  return rounding_divide_by_pot(saturating_rounding_doubling_high_mul(shifted, multiplier), right);
+}
+
+void quantize_multiplier(double real_multiplier, int32_t* multiplier, int* shift) {
+  if (real_multiplier == 0.0) {
+    *multiplier = 0;
+    *shift = 0;
+    return;
+  }
+  int e = 0;
+  const double q = frexp(real_multiplier, &e);
+  int64_t q_fixed = int64_t(round(q * double(int64_t(1) << 31)));
+  if (q_fixed == (int64_t(1) << 31)) {
+    q_fixed /= 2;
+    ++e;
+  }
+  if (e < -31) {
+    e = 0;
+    q_fixed = 0;
+  }
+  if (e > 30) {
+    e = 30;
+    q_fixed = (int64_t(1) << 31) - 1;
+  }
+  *multiplier = int32_t(q_fixed);
+  *shift = e;
+}
+
+void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches, int in_dim,
+                        int out_dim, const FcInt8Params& p) {
+  for (int b = 0; b < batches; ++b) {
+    const int8_t* xb = x + b * in_dim;
+    int8_t* yb = y + b * out_dim;
+    for (int o = 0; o < out_dim; ++o) {
+      const int8_t* wo = w + o * in_dim;
+      int32_t acc = 0;
+      for (int i = 0; i < in_dim; ++i) acc += (int32_t(xb[i]) + p.input_offset) * int32_t(wo[i]);
+      if (bias) acc = int32_t(uint32_t(acc) + uint32_t(bias[o]));  // wraps as int32 would, without UB
+      const int c = p.per_channel ? o : 0;
+      acc = multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c]);
+      acc += p.output_offset;
+      acc = acc < p.act_min ? p.act_min : (acc > p.act_max ? p.act_max : acc);
+      yb[o] = int8_t(acc);
+    }
+  }
+}
+
+}  // namespace nnfc::nn::kernels
