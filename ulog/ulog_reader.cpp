@@ -428,6 +428,8 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
             t.ts_offset_ = l.offset;
           }
         if (!has_ts) fail(at, "topic " + name + " has no 'uint64_t timestamp' field");
+        t.min_size_ = f->size;
+        for (auto it = f->fields.rbegin(); it != f->fields.rend() && it->is_padding(); ++it) t.min_size_ = it->offset;
         active[id] = log.topics_.size();
         log.topics_.push_back(std::move(t));
         break;
@@ -443,11 +445,17 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
         auto it = active.find(id);
         if (it == active.end()) fail(at, "data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
         Topic& t = log.topics_[it->second];
+        // PX4 leaves the trailing padding out of the data (its format still lists it): accept any length
+        // that holds every real field, and fill the rest with zeros.
         const uint32_t sz = t.format_->size;
-        if (c.n - c.pos < sz)
-          fail(at, "data message for " + t.name_ + " has " + std::to_string(c.n - c.pos) + " bytes, its format needs " + std::to_string(sz));
-        const uint8_t* d = need(sz, "its payload");
-        t.data_.insert(t.data_.end(), d, d + sz);
+        const size_t have = c.n - c.pos;
+        if (have < t.min_size_)
+          fail(at, "data message for " + t.name_ + " has " + std::to_string(have) + " bytes, its format needs " +
+                       std::to_string(t.min_size_));
+        const size_t take = have < sz ? have : sz;
+        const uint8_t* d = need(take, "its payload");
+        t.data_.insert(t.data_.end(), d, d + take);
+        t.data_.resize(t.data_.size() + (sz - take), 0);
         ++t.count_;
         ++log.data_count_;
         last_ts = load<uint64_t>(d + t.ts_offset_);

@@ -102,6 +102,7 @@ class Topic {
   uint16_t msg_id_ = 0;
   const FormatDef* format_ = nullptr;
   uint32_t ts_offset_ = 0;
+  uint32_t min_size_ = 0;  // payload bytes up to the end of the last non-padding field
   std::vector<Leaf> leaves_;
   std::vector<uint8_t> data_;  // count_ payloads of format_->size bytes, in file order
   size_t count_ = 0;

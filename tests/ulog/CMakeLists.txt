@@ -1,1 +1,20 @@
-nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp LIBS nnfc_ulog)
+add_library(nnfc_test_sample_flight STATIC sample_flight.cpp)
+target_link_libraries(nnfc_test_sample_flight PUBLIC nnfc_fw_logger)
+nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp test_ulog_reader.cpp test_ulog_roundtrip.cpp
+           LIBS nnfc_ulog nnfc_test_sample_flight)
+
+# Oracle: a log written by our writer, opened by @foxglove/ulog (tests/oracles/ulog_check.js). The
+# writer program runs first (fixture), then Node checks topics, counts and values against its JSON.
+add_executable(ulog_oracle_log ulog_oracle_log.cpp)
+target_link_libraries(ulog_oracle_log PRIVATE nnfc_test_sample_flight)
+find_program(NNFC_NODE_EXE node)
+if(NOT NNFC_NODE_EXE)
+  set(NNFC_NODE_EXE node)  # the test then fails, saying node is missing
+endif()
+set(ulog_oracle_dir ${CMAKE_CURRENT_BINARY_DIR}/oracle)
+file(MAKE_DIRECTORY ${ulog_oracle_dir})
+add_test(NAME ulog_oracle_write COMMAND ulog_oracle_log ${ulog_oracle_dir})
+set_tests_properties(ulog_oracle_write PROPERTIES FIXTURES_SETUP ulog_oracle)
+add_test(NAME ulog_oracle_foxglove COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/ulog_check.js
+                                           ${ulog_oracle_dir}/flight.json)
+set_tests_properties(ulog_oracle_foxglove PROPERTIES FIXTURES_REQUIRED ulog_oracle)
