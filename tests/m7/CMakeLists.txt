@@ -13,3 +13,6 @@ nnfc_m7_executable(m7_fault SOURCES fault.cpp QEMU_TEST EXPECT_STATUS 3)
 # The link check must reject an image that uses the heap, operator new and exceptions' typeinfo.
 nnfc_m7_executable(m7_links_heap SOURCES links_heap.cpp NO_LINK_CHECK)
 nnfc_m7_link_check(m7_links_heap EXPECT_FAILURE)
+
+# The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
+nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp QEMU_TEST TIMEOUT 120)
