@@ -1,1 +1,29 @@
-# sim: targets are defined as the folder's code lands.
+# nnfc_sim: multirotor dynamics, motor model, sensors, batched environments (host only).
+add_library(nnfc_sim
+  robot_config.cpp
+  motor_model.cpp
+  batch.cpp
+  sensors.cpp
+  detail/kernel_select.cpp)
+target_include_directories(nnfc_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(nnfc_sim PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
+
+# The step kernel, once per instruction set (same arithmetic: no FMA contraction, so every variant and
+# every lane gives bitwise the same numbers); the widest one the CPU supports is chosen at run time.
+set(NNFC_SIM_KERNEL_FLAGS -O3 -fopenmp-simd -ffp-contract=off -fno-math-errno)
+function(nnfc_sim_kernel ns)
+  set(obj nnfc_sim_kernel_${ns})
+  add_library(${obj} OBJECT detail/step_kernel.cpp)
+  target_include_directories(${obj} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${obj} PRIVATE Eigen3::Eigen)
+  target_compile_definitions(${obj} PRIVATE NNFC_KERNEL_NS=${ns})
+  target_compile_options(${obj} PRIVATE ${NNFC_SIM_KERNEL_FLAGS} ${ARGN})
+  set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(nnfc_sim PRIVATE $<TARGET_OBJECTS:${obj}>)
+endfunction()
+nnfc_sim_kernel(generic)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  nnfc_sim_kernel(avx2 -mavx2)
+  nnfc_sim_kernel(avx512 -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
+  target_compile_definitions(nnfc_sim PRIVATE NNFC_SIM_HAVE_AVX2 NNFC_SIM_HAVE_AVX512)
+endif()

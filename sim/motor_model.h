@@ -19,7 +19,7 @@ inline double thrust_curve(double f, double c) {
 // Inverse: the command that gives thrust fraction u (clamped to [0,1]).
 inline double inverse_thrust_curve(double f, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  if (f < 1e-9) return u;
+  if (f < 1e-9 || u <= 0.0) return u;
   const double b = 1.0 - f;
   // Root of f c^2 + b c - u = 0 written without cancellation for small f.
   return std::clamp(2.0 * u / (b + std::sqrt(b * b + 4.0 * f * u)), 0.0, 1.0);
