@@ -1,0 +1,2 @@
+# commander module: sources of nnfc_fw_modules.
+target_sources(nnfc_fw_modules PRIVATE builtin_modes.cpp commander.cpp )

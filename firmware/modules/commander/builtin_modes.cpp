@@ -1,0 +1,88 @@
+#include "modules/commander/builtin_modes.h"
+
+#include <math.h>
+
+namespace nnfc::commander {
+
+namespace {
+float param(const ModeInputs& in, const char* name) { return in.params->get(in.params->find(name)); }
+void fill_nan(msg::trajectory_setpoint_s& s) {
+  for (int i = 0; i < 3; ++i) s.position[i] = s.velocity[i] = s.acceleration[i] = s.jerk[i] = NAN;
+  s.yaw = s.yawspeed = NAN;
+}
+}  // namespace
+
+void PositionMode::on_enter(const ModeInputs& in) {
+  const auto& lp = *in.local_position;
+  hold_[0] = lp.x, hold_[1] = lp.y, hold_[2] = lp.z;
+  yaw_ = lp.heading;
+  if (in.setpoint_recent && in.setpoint) {
+    const auto& sp = *in.setpoint;
+    for (int i = 0; i < 3; ++i)
+      if (isfinite(sp.position[i])) hold_[i] = sp.position[i];
+    if (isfinite(sp.yaw)) yaw_ = sp.yaw;
+  }
+}
+
+void PositionMode::update(const ModeInputs&, ModeOutput& out) {
+  fill_nan(out.setpoint);
+  for (int i = 0; i < 3; ++i) out.setpoint.position[i] = hold_[i];
+  out.setpoint.yaw = yaw_;
+  out.publish_setpoint = true;
+}
+
+void TakeoffMode::on_enter(const ModeInputs& in) {
+  const auto& lp = *in.local_position;
+  xy_[0] = in.home[0], xy_[1] = in.home[1];
+  z_start_ = lp.z;
+  z_target_ = in.home[2] - in.takeoff_altitude;
+  yaw_ = lp.heading;
+}
+
+void TakeoffMode::update(const ModeInputs& in, ModeOutput& out) {
+  const float speed = param(in, "MPC_TKO_SPEED");
+  const float t = (in.now - in.entered_at) * 1e-6f;
+  // Setpoint ramps from the start height to the target (NED: up is -z).
+  float dir = z_target_ < z_start_ ? -1.f : 1.f;
+  float z = z_start_ + dir * speed * t;
+  bool ramp_done = dir < 0 ? z <= z_target_ : z >= z_target_;
+  if (ramp_done) z = z_target_;
+  fill_nan(out.setpoint);
+  out.setpoint.position[0] = xy_[0];
+  out.setpoint.position[1] = xy_[1];
+  out.setpoint.position[2] = z;
+  out.setpoint.velocity[0] = out.setpoint.velocity[1] = 0.f;
+  out.setpoint.velocity[2] = ramp_done ? 0.f : dir * speed;
+  out.setpoint.yaw = yaw_;
+  out.publish_setpoint = true;
+  const auto& lp = *in.local_position;
+  if (ramp_done && fabsf(lp.z - z_target_) < 0.1f && fabsf(lp.vz) < 0.3f) out.next_mode = "position";
+}
+
+void LandMode::on_enter(const ModeInputs& in) {
+  xy_[0] = in.local_position->x, xy_[1] = in.local_position->y;
+  yaw_ = in.local_position->heading;
+  if (in.setpoint_recent && in.setpoint) {
+    if (isfinite(in.setpoint->position[0]) && isfinite(in.setpoint->position[1]))
+      xy_[0] = in.setpoint->position[0], xy_[1] = in.setpoint->position[1];
+    if (isfinite(in.setpoint->yaw)) yaw_ = in.setpoint->yaw;
+  }
+}
+
+void LandMode::update(const ModeInputs& in, ModeOutput& out) {
+  fill_nan(out.setpoint);
+  out.setpoint.position[0] = xy_[0];
+  out.setpoint.position[1] = xy_[1];
+  out.setpoint.velocity[2] = param(in, "MPC_LAND_SPEED");
+  out.setpoint.yaw = yaw_;
+  out.publish_setpoint = true;
+}
+
+void OffboardMode::update(const ModeInputs& in, ModeOutput& out) {
+  const float loss_t = param(in, "COM_OF_LOSS_T");
+  const uint64_t last = in.setpoint ? in.setpoint->timestamp : 0;
+  const uint64_t since = last > in.entered_at ? last : in.entered_at;  // wait loss_t for the first one
+  if (in.now > since && (in.now - since) * 1e-6f > loss_t) out.failsafe_reason = "offboard setpoints lost";
+}
+
+}  // namespace nnfc::commander

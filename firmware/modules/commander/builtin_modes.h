@@ -1,0 +1,57 @@
+// The commander's own flight modes: position (hold), takeoff, land, offboard (track a mission's setpoints
+// with the classical cascade). Registered by Commander::init() in this order (ids 0..3).
+#pragma once
+#include "modules/commander/flight_mode.h"
+
+namespace nnfc::commander {
+
+// Holds a position: the recent setpoint it took over from (what the previous mode was flying to), or
+// where the vehicle is. The failsafe target.
+class PositionMode final : public FlightMode {
+ public:
+  const char* name() const override { return "position"; }
+  ModeFlags flags() const override { ModeFlags f; f.allow_arming = true; return f; }
+  void on_enter(const ModeInputs& in) override;
+  void update(const ModeInputs& in, ModeOutput& out) override;
+
+ private:
+  float hold_[3] = {0, 0, 0};
+  float yaw_ = 0;
+};
+
+// Climbs straight up from where it started to takeoff_altitude above home at MPC_TKO_SPEED, then
+// hands over to position mode.
+class TakeoffMode final : public FlightMode {
+ public:
+  const char* name() const override { return "takeoff"; }
+  ModeFlags flags() const override { ModeFlags f; f.allow_arming = true; return f; }
+  void on_enter(const ModeInputs& in) override;
+  void update(const ModeInputs& in, ModeOutput& out) override;
+
+ private:
+  float xy_[2] = {0, 0}, z_start_ = 0, z_target_ = 0, yaw_ = 0;
+};
+
+// Descends at MPC_LAND_SPEED holding the horizontal position where it was entered. The commander's
+// land detector ends it (disarm after COM_DISARM_LAND).
+class LandMode final : public FlightMode {
+ public:
+  const char* name() const override { return "land"; }
+  ModeFlags flags() const override { return ModeFlags{}; }
+  void on_enter(const ModeInputs& in) override;
+  void update(const ModeInputs& in, ModeOutput& out) override;
+
+ private:
+  float xy_[2] = {0, 0}, yaw_ = 0;
+};
+
+// Tracks the trajectory_setpoint a mission module publishes (setpoint_square) with the cascade; holds
+// where it was entered until the first one comes; failsafe when they stop for COM_OF_LOSS_T.
+class OffboardMode final : public FlightMode {
+ public:
+  const char* name() const override { return "offboard"; }
+  ModeFlags flags() const override { ModeFlags f; f.external_setpoint = true; return f; }
+  void update(const ModeInputs& in, ModeOutput& out) override;
+};
+
+}  // namespace nnfc::commander

@@ -1,0 +1,293 @@
+#include "modules/commander/commander.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/math.h"
+#include "modules/commander/commander_params.h"
+
+namespace nnfc::commander {
+
+using msg::vehicle_command_ack_s;
+using msg::vehicle_command_s;
+
+namespace {
+void copy_str(char* dst, size_t n, const char* src) {
+  size_t i = 0;
+  for (; src && src[i] && i + 1 < n; ++i) dst[i] = src[i];
+  dst[i] = '\0';
+}
+}  // namespace
+
+void Commander::CommandInbox::on_publish() {
+  // Copy every command as it is published (none is lost when several come before the commander runs).
+  if (count == kSize) {
+    ++dropped;
+    return;
+  }
+  ring[(head + count) % kSize] = owner->ctx_.topics.vehicle_command.latest();
+  ++count;
+  owner->schedule();
+}
+
+Commander::Commander(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx) { inbox_.owner = this; }
+
+bool Commander::init() {
+  if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
+  if (register_mode(position_mode_) != kPositionMode || register_mode(takeoff_mode_) != kTakeoffMode ||
+      register_mode(land_mode_) != kLandMode || register_mode(offboard_mode_) != kOffboardMode)
+    return false;
+  auto& t = ctx_.topics;
+  lpos_sub_.subscribe(t.vehicle_local_position);
+  att_sub_.subscribe(t.vehicle_attitude);
+  angvel_sub_.subscribe(t.vehicle_angular_velocity);
+  traj_sub_.subscribe(t.trajectory_setpoint);
+  thrust_sub_.subscribe(t.vehicle_thrust_setpoint);
+  float total = 0;
+  for (int j = 0; j < ctx_.airframe.num_motors; ++j) total += ctx_.airframe.motors[j].max_thrust * -ctx_.airframe.motors[j].axis[2];
+  if (total > 0) hover_thrust_ = ctx_.airframe.mass * core::kGravity / total;
+  return t.vehicle_command.register_callback(inbox_) && trigger_on(t.vehicle_angular_velocity);
+}
+
+int Commander::register_mode(FlightMode& mode) {
+  if (mode_count_ >= kMaxModes || mode_id(mode.name()) >= 0 || strlen(mode.name()) > 15) return -1;
+  modes_[mode_count_] = &mode;
+  return mode_count_++;
+}
+
+int Commander::mode_id(const char* name) const {
+  for (int i = 0; i < mode_count_; ++i)
+    if (strcmp(modes_[i]->name(), name) == 0) return i;
+  return -1;
+}
+
+void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
+  lpos_sub_.copy(lpos_);
+  att_sub_.copy(att_);
+  angvel_sub_.copy(angvel_);
+  traj_sub_.copy(traj_);
+  in.now = now;
+  in.entered_at = mode_time_;
+  in.armed = armed_;
+  in.landed = landed_;
+  in.local_position = &lpos_;
+  in.attitude = &att_;
+  in.angular_velocity = &angvel_;
+  in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= kLocalPositionTimeout && lpos_.xy_valid && lpos_.z_valid;
+  in.attitude_fresh = att_.timestamp && now - att_.timestamp <= kAttitudeTimeout;
+  in.angular_velocity_fresh = angvel_.timestamp && now - angvel_.timestamp <= kAngularVelocityTimeout;
+  in.setpoint = &traj_;
+  in.setpoint_recent = traj_.timestamp && now - traj_.timestamp < 200000;
+  for (int i = 0; i < 3; ++i) in.home[i] = home_[i];
+  in.takeoff_altitude = takeoff_alt_;
+  in.params = &ctx_.params;
+}
+
+const char* Commander::prearm_check() {
+  ModeInputs in;
+  fill_inputs(in, ctx_.clock.now_us());
+  if (!in.angular_velocity_fresh) return "angular velocity missing or stale (> 10 ms)";
+  if (!in.attitude_fresh) return "attitude estimate missing or stale (> 50 ms)";
+  if (!in.local_position_fresh) return "local position missing, invalid or stale (> 100 ms)";
+  const FlightMode& m = *modes_[current_];
+  if (!m.flags().allow_arming) return "the selected mode cannot be armed in";
+  return m.entry_check(in);
+}
+
+const char* Commander::switch_mode(int id, bool failsafe, const char* reason) {
+  if (id < 0 || id >= mode_count_) return "unknown flight mode";
+  const uint64_t now = ctx_.clock.now_us();
+  ModeInputs in;
+  fill_inputs(in, now);
+  FlightMode& m = *modes_[id];
+  if (armed_) {
+    if (m.flags().needs_position && !in.local_position_fresh) return "local position missing, invalid or stale";
+    if (const char* why = m.entry_check(in)) return why;
+  } else if (!m.flags().allow_arming) {
+    return "mode needs an armed, flying vehicle";
+  }
+  if (id != current_ || failsafe) {
+    modes_[current_]->on_exit();
+    current_ = id;
+    mode_time_ = now;
+    in.entered_at = now;
+    if (armed_) m.on_enter(in);
+    setpoint_gate_.reset();
+  }
+  failsafe_ = failsafe;
+  if (failsafe) copy_str(failsafe_reason_, sizeof failsafe_reason_, reason);
+  status_dirty_ = true;
+  return nullptr;
+}
+
+void Commander::ack(const vehicle_command_s& cmd, uint8_t result, const char* reason) {
+  vehicle_command_ack_s a{};
+  a.timestamp = ctx_.clock.now_us();
+  a.command = cmd.command;
+  a.result = result;
+  a.source = cmd.source;
+  copy_str(a.reason, sizeof a.reason, reason ? reason : "");
+  ctx_.topics.vehicle_command_ack.publish(a);
+}
+
+void Commander::disarm(uint64_t) {
+  armed_ = false;
+  armed_time_ = 0;
+  landed_ = true;
+  took_off_ = false;
+  status_dirty_ = true;
+}
+
+void Commander::handle(const vehicle_command_s& cmd) {
+  const uint64_t now = ctx_.clock.now_us();
+  switch (cmd.command) {
+    case vehicle_command_s::kComponentArmDisarm: {
+      if (cmd.param1 > 0.5f) {
+        if (armed_) return ack(cmd, vehicle_command_ack_s::kAccepted, nullptr);
+        if (const char* why = prearm_check()) return ack(cmd, vehicle_command_ack_s::kDenied, why);
+        armed_ = true;
+        armed_time_ = now;
+        landed_ = true;
+        took_off_ = false;
+        home_[0] = lpos_.x, home_[1] = lpos_.y, home_[2] = lpos_.z;
+        failsafe_ = false;
+        failsafe_reason_[0] = '\0';
+        switch_mode(current_, false, nullptr);
+        ModeInputs in;
+        fill_inputs(in, now);
+        mode_time_ = now;
+        in.entered_at = now;
+        modes_[current_]->on_enter(in);
+        status_dirty_ = true;
+        return ack(cmd, vehicle_command_ack_s::kAccepted, nullptr);
+      }
+      if (!armed_) return ack(cmd, vehicle_command_ack_s::kAccepted, nullptr);
+      if (!landed_ && cmd.param2 != vehicle_command_s::kForceMagic)
+        return ack(cmd, vehicle_command_ack_s::kDenied, "not landed (land first, or force with param2 = 21196)");
+      disarm(now);
+      return ack(cmd, vehicle_command_ack_s::kAccepted, nullptr);
+    }
+    case vehicle_command_s::kNavTakeoff: {
+      if (!armed_) return ack(cmd, vehicle_command_ack_s::kDenied, "not armed");
+      float alt = isfinite(cmd.param7) && cmd.param7 > 0 ? cmd.param7 : ctx_.params.get(ctx_.params.find("MIS_TAKEOFF_ALT"));
+      takeoff_alt_ = alt;
+      const char* why = switch_mode(kTakeoffMode, false, nullptr);
+      return ack(cmd, why ? vehicle_command_ack_s::kDenied : vehicle_command_ack_s::kAccepted, why);
+    }
+    case vehicle_command_s::kNavLand: {
+      if (!armed_) return ack(cmd, vehicle_command_ack_s::kDenied, "not armed");
+      const char* why = switch_mode(kLandMode, false, nullptr);
+      return ack(cmd, why ? vehicle_command_ack_s::kDenied : vehicle_command_ack_s::kAccepted, why);
+    }
+    case vehicle_command_s::kDoSetMode: {
+      if (!isfinite(cmd.param1) || cmd.param1 < 0 || cmd.param1 >= mode_count_ || cmd.param1 != floorf(cmd.param1))
+        return ack(cmd, vehicle_command_ack_s::kDenied, "unknown flight mode id");
+      const char* why = switch_mode(static_cast<int>(cmd.param1), false, nullptr);
+      return ack(cmd, why ? vehicle_command_ack_s::kDenied : vehicle_command_ack_s::kAccepted, why);
+    }
+    default:
+      return;  // not the commander's (e.g. MISSION_START is the mission module's)
+  }
+}
+
+void Commander::update_land_detector(uint64_t now) {
+  if (!armed_) {
+    landed_ = true;
+    return;
+  }
+  const float alt = home_[2] - lpos_.z;
+  const float speed_xy = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
+  if (landed_) {
+    if (alt > 0.15f || lpos_.vz < -0.5f) {
+      landed_ = false;
+      took_off_ = true;
+      landed_candidate_since_ = 0;
+      status_dirty_ = true;
+    }
+    return;
+  }
+  // Airborne -> landed: still, and the classical stack asks for clearly less than hover thrust.
+  const bool classical = modes_[current_]->flags().control_allocation;
+  msg::vehicle_thrust_setpoint_s th{};
+  thrust_sub_.copy(th);
+  const bool low_thrust = classical && -th.xyz[2] < 0.6f * hover_thrust_;
+  const bool still = fabsf(lpos_.vz) < 0.15f && speed_xy < 0.25f;
+  if (low_thrust && still) {
+    if (!landed_candidate_since_) landed_candidate_since_ = now;
+    if (now - landed_candidate_since_ > 400000) {
+      landed_ = true;
+      landed_since_ = now;
+      status_dirty_ = true;
+    }
+  } else {
+    landed_candidate_since_ = 0;
+  }
+}
+
+void Commander::publish_status(uint64_t now) {
+  msg::vehicle_control_mode_s cm{};
+  cm.timestamp = now;
+  ModeFlags f = modes_[current_]->flags();
+  cm.nav_state = static_cast<uint8_t>(current_);
+  cm.flag_armed = armed_;
+  cm.flag_control_position_enabled = f.control_position;
+  cm.flag_control_velocity_enabled = f.control_velocity;
+  cm.flag_control_attitude_enabled = f.control_attitude;
+  cm.flag_control_rates_enabled = f.control_rates;
+  cm.flag_control_allocation_enabled = f.control_allocation;
+  cm.flag_external_setpoint = f.external_setpoint;
+  ctx_.topics.vehicle_control_mode.publish(cm);
+
+  msg::vehicle_status_s s{};
+  s.timestamp = now;
+  s.armed_time = armed_time_;
+  s.nav_state_timestamp = mode_time_;
+  s.arming_state = armed_ ? msg::vehicle_status_s::kArmingStateArmed : msg::vehicle_status_s::kArmingStateDisarmed;
+  s.nav_state = static_cast<uint8_t>(current_);
+  s.failsafe = failsafe_;
+  s.pre_flight_checks_pass = armed_ || prearm_check() == nullptr;
+  s.landed = landed_;
+  copy_str(s.nav_state_name, sizeof s.nav_state_name, modes_[current_]->name());
+  copy_str(s.failsafe_reason, sizeof s.failsafe_reason, failsafe_reason_);
+  ctx_.topics.vehicle_status.publish(s);
+  status_dirty_ = false;
+}
+
+void Commander::run() {
+  const uint64_t now = ctx_.clock.now_us();
+  while (inbox_.count > 0) {
+    msg::vehicle_command_s cmd = inbox_.ring[inbox_.head];
+    inbox_.head = (inbox_.head + 1) % CommandInbox::kSize;
+    --inbox_.count;
+    handle(cmd);
+  }
+  ModeInputs in;
+  fill_inputs(in, now);
+  update_land_detector(now);
+  in.landed = landed_;
+
+  if (armed_) {
+    ModeOutput out;
+    modes_[current_]->update(in, out);
+    if (out.failsafe_reason) {
+      const char* why = switch_mode(kPositionMode, true, out.failsafe_reason);
+      if (why) switch_mode(kLandMode, true, out.failsafe_reason);
+    } else if (out.next_mode) {
+      switch_mode(mode_id(out.next_mode), false, nullptr);
+    } else if (out.publish_setpoint && !modes_[current_]->flags().external_setpoint &&
+               setpoint_gate_.due(now, 20000)) {  // 50 Hz, as a position loop needs
+      out.setpoint.timestamp = now;
+      ctx_.topics.trajectory_setpoint.publish(out.setpoint);
+    }
+    // Auto-disarm: landed in land mode, or never took off.
+    const float disarm_land = ctx_.params.get(ctx_.params.find("COM_DISARM_LAND"));
+    const float disarm_preflight = ctx_.params.get(ctx_.params.find("COM_DISARM_PRFLT"));
+    if (landed_ && took_off_ && disarm_land > 0 && (now - landed_since_) * 1e-6f > disarm_land) disarm(now);
+    if (landed_ && !took_off_ && disarm_preflight > 0 && current_ != kTakeoffMode &&
+        (now - armed_time_) * 1e-6f > disarm_preflight)
+      disarm(now);
+  }
+  if (status_dirty_ || status_gate_.due(now, 100000)) publish_status(now);
+}
+
+}  // namespace nnfc::commander

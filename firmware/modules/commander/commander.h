@@ -1,0 +1,88 @@
+// The commander: arming (pre-arm checks: fresh estimates, and whatever the mode's entry_check demands,
+// e.g. a loaded and verified model), flight modes from a registry, mode switching at any time, failsafe
+// back to position mode, land detection and auto-disarm. vehicle_command in (every one answered with a
+// vehicle_command_ack: accepted, or refused with the reason), vehicle_status and vehicle_control_mode out.
+//
+// Adding a flight mode: implement FlightMode and call register_mode() before the flight; its id is the
+// registry index (nav_state) and DO_SET_MODE takes it in param1. Nothing else in the commander changes.
+#pragma once
+#include "core/context.h"
+#include "modules/commander/builtin_modes.h"
+#include "modules/commander/flight_mode.h"
+
+namespace nnfc::commander {
+
+class Commander final : public core::WorkItem {
+ public:
+  static constexpr int kMaxModes = 12;
+  static constexpr int kPositionMode = 0, kTakeoffMode = 1, kLandMode = 2, kOffboardMode = 3;
+  // Staleness limits for pre-arm checks (PX4's later checks, CONVENTIONS.md).
+  static constexpr uint64_t kLocalPositionTimeout = 100000, kAttitudeTimeout = 50000, kAngularVelocityTimeout = 10000;
+
+  explicit Commander(core::Context& ctx);
+  bool init();
+  void run() override;
+
+  // Returns the new mode's id, or -1 (registry full, or a mode of that name exists).
+  int register_mode(FlightMode& mode);
+  int mode_id(const char* name) const;
+  int mode_count() const { return mode_count_; }
+  const FlightMode& mode(int id) const { return *modes_[id]; }
+  int current_mode() const { return current_; }
+  bool armed() const { return armed_; }
+  bool landed() const { return landed_; }
+
+ private:
+  struct CommandInbox final : core::PublishCallback {
+    static constexpr int kSize = 16;
+    Commander* owner = nullptr;
+    msg::vehicle_command_s ring[kSize];
+    int head = 0, count = 0;
+    uint32_t dropped = 0;
+    void on_publish() override;
+  };
+
+  void handle(const msg::vehicle_command_s& cmd);
+  void ack(const msg::vehicle_command_s& cmd, uint8_t result, const char* reason);
+  // nullptr on success, else the reason; failsafe=true marks the switch as a failsafe.
+  const char* switch_mode(int id, bool failsafe, const char* failsafe_reason);
+  const char* prearm_check();
+  void fill_inputs(ModeInputs& in, uint64_t now);
+  void update_land_detector(uint64_t now);
+  void disarm(uint64_t now);
+  void publish_status(uint64_t now);
+
+  core::Context& ctx_;
+  CommandInbox inbox_;
+  PositionMode position_mode_;
+  TakeoffMode takeoff_mode_;
+  LandMode land_mode_;
+  OffboardMode offboard_mode_;
+  FlightMode* modes_[kMaxModes] = {};
+  int mode_count_ = 0;
+  int current_ = kPositionMode;
+
+  core::Subscription<msg::vehicle_local_position_s> lpos_sub_;
+  core::Subscription<msg::vehicle_attitude_s> att_sub_;
+  core::Subscription<msg::vehicle_angular_velocity_s> angvel_sub_;
+  core::Subscription<msg::trajectory_setpoint_s> traj_sub_;
+  core::Subscription<msg::vehicle_thrust_setpoint_s> thrust_sub_;
+  msg::vehicle_local_position_s lpos_{};
+  msg::vehicle_attitude_s att_{};
+  msg::vehicle_angular_velocity_s angvel_{};
+  msg::trajectory_setpoint_s traj_{};
+
+  bool armed_ = false;
+  bool landed_ = true;
+  bool failsafe_ = false;
+  bool status_dirty_ = true;
+  uint64_t armed_time_ = 0, mode_time_ = 0, landed_candidate_since_ = 0, landed_since_ = 0;
+  bool took_off_ = false;
+  float home_[3] = {0, 0, 0};
+  float takeoff_alt_ = 0;
+  float hover_thrust_ = 0.5f;  // normalized, from the airframe
+  char failsafe_reason_[48] = "";
+  core::IntervalGate setpoint_gate_, status_gate_;
+};
+
+}  // namespace nnfc::commander

@@ -1,0 +1,56 @@
+#include "modules/estimator/state_filter.h"
+
+#include <math.h>
+
+namespace nnfc::estimator {
+
+using core::Quat;
+using core::Vec3;
+
+void ExternalPoseFilter::predict(const msg::sensor_gyro_s& g, const msg::sensor_accel_s& a) {
+  Vec3 w{g.x, g.y, g.z};
+  float dt = last_gyro_t_ ? (g.timestamp_sample - last_gyro_t_) * 1e-6f : 0.f;
+  if (dt < 0.f || dt > 0.05f) dt = 0.f;
+  last_gyro_t_ = g.timestamp_sample;
+  hist_[head_] = GyroSample{g.timestamp_sample, w, dt};
+  head_ = (head_ + 1) % kHistory;
+  if (count_ < kHistory) ++count_;
+  if (out_.attitude_valid && dt > 0.f) out_.attitude = (out_.attitude * Quat::from_rotation_vector(w * dt)).normalized();
+  out_.timestamp_sample = g.timestamp_sample;
+  out_.acceleration = out_.attitude.rotate(Vec3{a.x, a.y, a.z}) + Vec3{0, 0, core::kGravity};
+  if (out_.position_valid) {
+    float age = (g.timestamp_sample - ext_t_) * 1e-6f;
+    out_.position = ext_pos_ + ext_vel_ * core::clamp(age, 0.f, 0.2f);
+  }
+}
+
+void ExternalPoseFilter::correct(const msg::vehicle_odometry_s& o) {
+  Quat q = Quat::from(o.q);
+  if (q.finite() && q.norm() > 0.5f) {
+    q = q.normalized();
+    // Re-apply the gyro samples taken after the measurement's sample time (oldest first).
+    for (int k = count_; k > 0; --k) {
+      const GyroSample& s = hist_[(head_ - k + kHistory) % kHistory];
+      if (s.t > o.timestamp_sample && s.dt > 0.f) q = q * Quat::from_rotation_vector(s.w * s.dt);
+    }
+    out_.attitude = q.normalized();
+    out_.attitude_valid = true;
+  }
+  Vec3 p = Vec3::from(o.position), v = Vec3::from(o.velocity);
+  out_.velocity_valid = v.finite();
+  if (v.finite()) {
+    ext_vel_ = v;
+    out_.velocity = v;
+  }
+  if (p.finite()) {
+    ext_pos_ = p;
+    ext_t_ = o.timestamp_sample;
+    out_.position_valid = true;
+    float age = last_gyro_t_ > ext_t_ ? (last_gyro_t_ - ext_t_) * 1e-6f : 0.f;
+    out_.position = ext_pos_ + (out_.velocity_valid ? ext_vel_ : Vec3{}) * core::clamp(age, 0.f, 0.2f);
+  } else {
+    out_.position_valid = false;
+  }
+}
+
+}  // namespace nnfc::estimator

@@ -1,0 +1,52 @@
+// The estimator's filter interface: what a real filter (an EKF fusing IMU and motion capture) implements.
+// The estimator module feeds it sensor topics and publishes what it returns.
+#pragma once
+#include "core/math.h"
+#include "msg/sensor_accel.h"
+#include "msg/sensor_gyro.h"
+#include "msg/vehicle_odometry.h"
+
+namespace nnfc::estimator {
+
+struct FilterOutput {
+  uint64_t timestamp_sample = 0;  // us, the time the estimate is for
+  core::Quat attitude;            // body FRD -> NED
+  core::Vec3 position, velocity, acceleration;  // NED
+  bool attitude_valid = false, position_valid = false, velocity_valid = false;
+};
+
+class StateFilter {
+ public:
+  // IMU sample (gyro bias-corrected by the filter if it estimates bias); accel is the latest one.
+  virtual void predict(const msg::sensor_gyro_s& gyro, const msg::sensor_accel_s& accel) = 0;
+  // External pose/velocity measurement (possibly delayed: timestamp_sample < now).
+  virtual void correct(const msg::vehicle_odometry_s& odom) = 0;
+  virtual const FilterOutput& output() const = 0;
+
+ protected:
+  ~StateFilter() = default;
+};
+
+// The default filter for motion-capture style estimates (the simulator's estimate model, a mocap feed):
+// attitude from the latest external attitude, carried forward to now with the gyro samples taken since
+// its (delayed) sample time, so the attitude loop gets a fresh attitude at gyro rate; position and
+// velocity from the external estimate, position extrapolated over its latency with the velocity;
+// acceleration from the accelerometer rotated to NED plus gravity.
+class ExternalPoseFilter final : public StateFilter {
+ public:
+  void predict(const msg::sensor_gyro_s& gyro, const msg::sensor_accel_s& accel) override;
+  void correct(const msg::vehicle_odometry_s& odom) override;
+  const FilterOutput& output() const override { return out_; }
+
+ private:
+  static constexpr int kHistory = 128;  // gyro samples kept for latency compensation (~200 ms at 650 Hz)
+  struct GyroSample { uint64_t t; core::Vec3 w; float dt; };
+  GyroSample hist_[kHistory] = {};
+  int head_ = 0, count_ = 0;
+  uint64_t last_gyro_t_ = 0;
+  FilterOutput out_;
+  core::Vec3 ext_pos_, ext_vel_;
+  uint64_t ext_t_ = 0;
+};
+
+}  // namespace nnfc::estimator

@@ -1,0 +1,2 @@
+# setpoint_square module: sources of nnfc_fw_modules.
+target_sources(nnfc_fw_modules PRIVATE setpoint_square.cpp )
