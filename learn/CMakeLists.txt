@@ -4,9 +4,16 @@ add_library(nnfc_learn
   mlp.cpp
   ppo.cpp
   checkpoint.cpp
+  task_config.cpp
 )
 target_include_directories(nnfc_learn PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(nnfc_learn PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(nnfc_learn PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp)
+# The position task runs on the simulator (sim/ is configured before learn/).
+if(TARGET nnfc_sim)
+  target_sources(nnfc_learn PRIVATE position_task.cpp evaluate.cpp)
+  target_link_libraries(nnfc_learn PUBLIC nnfc_sim)
+  target_compile_definitions(nnfc_learn PUBLIC NNFC_LEARN_HAVE_SIM=1)
+endif()
 # Training speed is the product here: vectorize for the machine we train on (opt out for portable builds).
 option(NNFC_LEARN_NATIVE "Build nnfc_learn with -march=native" ON)
 if(NNFC_LEARN_NATIVE AND NOT CMAKE_CROSSCOMPILING)

@@ -1,3 +1,5 @@
-nnfc_gtest(test_learn
-  SOURCES test_mlp.cpp test_ppo.cpp test_checkpoint.cpp
-  LIBS nnfc_learn)
+set(NNFC_LEARN_TEST_SOURCES test_mlp.cpp test_ppo.cpp test_checkpoint.cpp)
+if(TARGET nnfc_sim)
+  list(APPEND NNFC_LEARN_TEST_SOURCES test_position_task.cpp)
+endif()
+nnfc_gtest(test_learn SOURCES ${NNFC_LEARN_TEST_SOURCES} LIBS nnfc_learn)

@@ -1,0 +1,258 @@
+#include "learn/position_task.h"
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+
+#include "sim/motor_model.h"
+
+namespace nnfc::learn {
+
+void make_observation(const float target_ned[3], const float p[3], const float v[3], const float q[4], const float w[3],
+                      float obs[kObsSize]) {
+  // NED -> ENU: (x, y, z) -> (y, x, -z).
+  obs[0] = target_ned[1] - p[1];
+  obs[1] = target_ned[0] - p[0];
+  obs[2] = -(target_ned[2] - p[2]);
+  // R_NED<-FRD from q; R_ENU<-FLU = M R F with M = [[0,1,0],[1,0,0],[0,0,-1]], F = diag(1,-1,-1):
+  // row 0 = (R10, -R11, -R12), row 1 = (R00, -R01, -R02).
+  const float qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+  const float r00 = 1 - 2 * (qy * qy + qz * qz), r01 = 2 * (qx * qy - qw * qz), r02 = 2 * (qx * qz + qw * qy);
+  const float r10 = 2 * (qx * qy + qw * qz), r11 = 1 - 2 * (qx * qx + qz * qz), r12 = 2 * (qy * qz - qw * qx);
+  obs[3] = r10;
+  obs[4] = -r11;
+  obs[5] = -r12;
+  obs[6] = r00;
+  obs[7] = -r01;
+  obs[8] = -r02;
+  obs[9] = v[1];
+  obs[10] = v[0];
+  obs[11] = -v[2];
+  // FRD -> FLU: (x, -y, -z).
+  obs[12] = w[0];
+  obs[13] = -w[1];
+  obs[14] = -w[2];
+}
+
+RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const float a[kActSize], const float ap[kActSize],
+                         float dt_scale) {
+  RewardTerms t;
+  const float d = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+  t.position = static_cast<float>(r.pos_far_weight * std::exp(-d / r.pos_far_scale) + r.pos_near_weight * std::exp(-d / r.pos_near_scale));
+  // Rotation angle to identity (level, yaw 0): trace R = 1 + 2 cos(angle). The third row follows from the
+  // first two: R22 = R00 R11 - R01 R10.
+  const float r22 = o[3 + 0] * o[3 + 4] - o[3 + 1] * o[3 + 3];
+  const float one_minus_cos = 1.f - 0.5f * (o[3] + o[7] + r22 - 1.f);
+  t.orientation = static_cast<float>(r.ori_weight * std::exp(-one_minus_cos / r.ori_scale));
+  t.lin_vel = static_cast<float>(r.lin_vel_weight) * (o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);
+  t.ang_vel = static_cast<float>(r.ang_vel_weight) * (o[12] * o[12] + o[13] * o[13] + o[14] * o[14]);
+  float aa = 0, da = 0;
+  for (int j = 0; j < kActSize; ++j) {
+    aa += a[j] * a[j];
+    da += (a[j] - ap[j]) * (a[j] - ap[j]);
+  }
+  t.action = static_cast<float>(r.action_weight) * aa;
+  t.action_rate = static_cast<float>(r.action_rate_weight) * da;
+  t.position *= dt_scale;
+  t.orientation *= dt_scale;
+  t.lin_vel *= dt_scale;
+  t.ang_vel *= dt_scale;
+  t.action *= dt_scale;
+  t.action_rate *= dt_scale;
+  return t;
+}
+
+sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed) {
+  sim::VehicleStateT<float> s;
+  const auto& in = task.init;
+  const float deg = 3.14159265358979f / 180.f;
+  for (int k = 0; k < 3; ++k) {
+    s.position[k] = rng.uniform(-1.f, 1.f) * static_cast<float>(in.position);
+    s.velocity[k] = rng.uniform(-1.f, 1.f) * static_cast<float>(in.velocity);
+    s.angular_velocity[k] = rng.uniform(-1.f, 1.f) * static_cast<float>(in.rates);
+  }
+  const float roll = rng.uniform(-1.f, 1.f) * static_cast<float>(in.roll_pitch_deg) * deg;
+  const float pitch = rng.uniform(-1.f, 1.f) * static_cast<float>(in.roll_pitch_deg) * deg;
+  const float yaw = rng.uniform(-1.f, 1.f) * static_cast<float>(in.yaw_deg) * deg;
+  s.attitude = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()) *
+               Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitX());
+  s.rotor_speed.fill(hover_rotor_speed);
+  return s;
+}
+
+PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, int num_envs, std::uint64_t seed, int threads)
+    : robot_(robot), task_(task), n_(num_envs), seed_(seed), pool_(threads > 0 ? threads : ThreadPool::default_threads()) {
+  if (static_cast<int>(robot.motors.size()) != kActSize)
+    throw std::invalid_argument(robot.source + ": the position task needs a 4-motor vehicle, this one has " +
+                                std::to_string(robot.motors.size()));
+  sim::SimOptions opt;
+  opt.dt = 1.0 / (task.policy_rate_hz * task.sim_substeps);
+  opt.ground = false;  // the task flies in free space around the target
+  opt.seed = seed;
+  batch_ = std::make_unique<sim::Batch>(robot_, n_, opt, 1, 0);
+  const double hover_n = sim::hover_thrust_per_motor(robot_, opt.gravity);
+  hover_speed_ = static_cast<float>(std::sqrt(hover_n / sim::thrust_coefficient(robot_.motors[0])));
+  rng_.resize(n_);
+  prev_action_.assign(static_cast<std::size_t>(n_) * kActSize, 0.f);
+  cur_action_.assign(static_cast<std::size_t>(n_) * kActSize, 0.f);
+  thrust_.assign(static_cast<std::size_t>(n_) * kActSize, 0.f);
+  noise_scale_.assign(n_, 1.f);
+  steps_.assign(n_, 0);
+  latency_.assign(n_, 0);
+  episode_index_.assign(n_, 0);
+  max_steps_ = static_cast<int>(std::lround(task.episode_s * task.policy_rate_hz));
+}
+
+PositionEnv::~PositionEnv() = default;
+
+void PositionEnv::start_episode(int i) {
+  Rng& rng = rng_[i];
+  batch_->reset(i, sample_start(task_, rng, hover_speed_));
+  const auto& dr = task_.randomization;
+  sim::ScaleRanges ranges{dr.mass, dr.inertia, dr.thrust_coefficient, dr.motor_time_constant};
+  batch_->set_scales(i, sim::sample_scales(ranges, seed_ ^ 0xD0A1ull, static_cast<std::uint64_t>(i) * 1000003ull + episode_index_[i]));
+  noise_scale_[i] = rng.uniform(static_cast<float>(dr.obs_noise_scale_min), static_cast<float>(dr.obs_noise_scale_max));
+  latency_[i] = static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.latency_max_substeps) + 1));
+  steps_[i] = 0;
+  ++episode_index_[i];
+  // Actions start at the hover thrust, so the first action-rate penalty is relative to hover.
+  const float hover_a = 2.f * (static_cast<float>(sim::hover_thrust_per_motor(robot_, batch_->options().gravity)) -
+                               static_cast<float>(task_.thrust_min)) /
+                            static_cast<float>(task_.thrust_max - task_.thrust_min) - 1.f;
+  for (int j = 0; j < kActSize; ++j) {
+    prev_action_[static_cast<std::size_t>(i) * kActSize + j] = hover_a;
+    cur_action_[static_cast<std::size_t>(i) * kActSize + j] = hover_a;
+  }
+}
+
+void PositionEnv::observe(int i, float* obs, bool noisy) {
+  using F = sim::Batch::Field;
+  const float target[3] = {0, 0, 0};
+  const float p[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
+  const float v[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
+  float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i], batch_->field(F::kQz)[i]};
+  const float w[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
+  float* o = obs + static_cast<std::size_t>(i) * kObsSize;
+  if (!noisy) {
+    make_observation(target, p, v, q, w, o);
+    return;
+  }
+  Rng& rng = rng_[i];
+  const float k = noise_scale_[i];
+  // Small random rotation (Euler-angle noise) applied in the body frame.
+  const float ex = k * rng.normal(0.f, static_cast<float>(task_.noise.euler));
+  const float ey = k * rng.normal(0.f, static_cast<float>(task_.noise.euler));
+  const float ez = k * rng.normal(0.f, static_cast<float>(task_.noise.euler));
+  Eigen::Quaternionf qn(q[0], q[1], q[2], q[3]);
+  qn = qn * Eigen::Quaternionf(1.f, 0.5f * ex, 0.5f * ey, 0.5f * ez).normalized();
+  q[0] = qn.w();
+  q[1] = qn.x();
+  q[2] = qn.y();
+  q[3] = qn.z();
+  make_observation(target, p, v, q, w, o);
+  for (int j = 0; j < 3; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.position));
+  for (int j = 9; j < 12; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.velocity));
+  for (int j = 12; j < 15; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.rates));
+}
+
+void PositionEnv::reset(std::uint64_t seed, float* obs) {
+  seed_ = seed;
+  for (int i = 0; i < n_; ++i) {
+    rng_[i] = Rng(seed, 0xE5Full, static_cast<std::uint64_t>(i));
+    episode_index_[i] = 0;
+    start_episode(i);
+    // Stagger episode clocks so timeouts don't arrive all at once.
+    steps_[i] = static_cast<int>(rng_[i].below(static_cast<std::uint64_t>(max_steps_)));
+    observe(i, obs, true);
+  }
+}
+
+void PositionEnv::step(const float* actions, float* obs, float* reward, std::uint8_t* done, std::uint8_t* timeout) {
+  const float tmin = static_cast<float>(task_.thrust_min), tmax = static_cast<float>(task_.thrust_max);
+  const int S = task_.sim_substeps;
+  const float dt_scale = static_cast<float>(1.0 / (task_.policy_rate_hz * 0.01));
+  // Actions: clip, keep the previous one for the latency substeps.
+  for (int i = 0; i < n_ * kActSize; ++i) {
+    prev_action_[i] = cur_action_[i];
+    const float a = actions[i];
+    cur_action_[i] = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const int blocks = batch_->block_count();
+  for (int s = 0; s < S; ++s) {
+    for (int i = 0; i < n_; ++i) {
+      const float* a = (s < latency_[i] ? prev_action_.data() : cur_action_.data()) + static_cast<std::size_t>(i) * kActSize;
+      for (int j = 0; j < kActSize; ++j) thrust_[static_cast<std::size_t>(i) * kActSize + j] = action_to_thrust(a[j], tmin, tmax);
+    }
+    batch_->set_thrusts(thrust_);
+    pool_.run(pool_.size(), [&](int p) {
+      int b, e;
+      split_range(blocks, pool_.size(), p, b, e);
+      if (b < e) batch_->step_blocks(b, e);
+    });
+  }
+  sim_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const float crash2 = static_cast<float>(task_.crash_distance * task_.crash_distance);
+  const int parts = pool_.size();
+  std::vector<long> fin(parts, 0), cr(parts, 0), near(parts, 0);
+  std::vector<double> fd(parts, 0.0);
+  pool_.run(parts, [&](int p) {
+    int b, e;
+    split_range(n_, parts, p, b, e);
+    for (int i = b; i < e; ++i) {
+      float o[kObsSize];
+      // Noise-free observation for the reward and termination.
+      using F = sim::Batch::Field;
+      const float target[3] = {0, 0, 0};
+      const float pp[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
+      const float vv[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
+      const float qq[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i], batch_->field(F::kQz)[i]};
+      const float ww[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
+      make_observation(target, pp, vv, qq, ww, o);
+      const std::size_t ai = static_cast<std::size_t>(i) * kActSize;
+      RewardTerms t = reward_terms(task_.reward, o, cur_action_.data() + ai, prev_action_.data() + ai, dt_scale);
+      float r = t.total();
+      const float d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+      const bool crash = !(d2 < crash2);  // also catches NaN
+      ++steps_[i];
+      const bool tout = !crash && steps_[i] >= max_steps_;
+      if (crash) r -= static_cast<float>(task_.reward.crash_penalty);
+      reward[i] = r;
+      done[i] = crash || tout;
+      timeout[i] = tout;
+      if (done[i]) {
+        ++fin[p];
+        if (crash) ++cr[p];
+        const float d = std::sqrt(d2);
+        if (!crash) {
+          fd[p] += d;
+          if (d < task_.eval_tolerance) ++near[p];
+        }
+        start_episode(i);
+      }
+      observe(i, obs, true);
+    }
+  });
+  for (int p = 0; p < parts; ++p) {
+    finished_ += fin[p];
+    crashed_ += cr[p];
+    final_dist_sum_ += fd[p];
+    near_count_ += near[p];
+  }
+}
+
+std::vector<std::pair<std::string, double>> PositionEnv::take_episode_stats() {
+  std::vector<std::pair<std::string, double>> s;
+  if (finished_ > 0) {
+    const long ok = finished_ - crashed_;
+    s.push_back({"crash_rate", static_cast<double>(crashed_) / finished_});
+    s.push_back({"final_dist", ok ? final_dist_sum_ / ok : 0.0});
+    s.push_back({"success", static_cast<double>(near_count_) / finished_});
+  }
+  finished_ = crashed_ = near_count_ = 0;
+  final_dist_sum_ = 0;
+  return s;
+}
+
+}  // namespace nnfc::learn

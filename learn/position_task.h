@@ -1,0 +1,80 @@
+// Aerial Gym's PX4 position-setpoint task on nnfc's simulator: 15 observations in ENU/FLU
+// (CONVENTIONS.md), 4 actions in [-1, 1] mapped to per-motor newtons, a shaped reward, crash and time
+// limits, random starts, domain randomization (mass, inertia, thrust coefficient, motor time constants,
+// observation noise, actuation latency).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "learn/rng.h"
+#include "learn/task_config.h"
+#include "learn/thread_pool.h"
+#include "learn/vec_env.h"
+#include "sim/batch.h"
+
+namespace nnfc::learn {
+
+inline constexpr int kObsSize = 15;
+inline constexpr int kActSize = 4;
+
+// The policy's observation from the simulator's NED/FRD state (CONVENTIONS.md table).
+// q = (w, x, y, z) rotates body FRD into world NED.
+void make_observation(const float target_ned[3], const float pos_ned[3], const float vel_ned[3], const float q_wxyz[4],
+                      const float rates_frd[3], float obs[kObsSize]);
+
+// Per-motor thrust (N) for actions clipped to [-1, 1].
+inline float action_to_thrust(float a, float tmin, float tmax) {
+  a = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
+  return (a + 1.f) * 0.5f * (tmax - tmin) + tmin;
+}
+
+struct RewardTerms {
+  float position = 0, orientation = 0, lin_vel = 0, ang_vel = 0, action = 0, action_rate = 0;
+  float total() const { return position + orientation - lin_vel - ang_vel - action - action_rate; }
+};
+// From a noise-free observation and clipped actions; dt_scale = dt / 0.01 s.
+RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const float a[kActSize], const float a_prev[kActSize],
+                         float dt_scale);
+
+// Random start (world NED relative to the target at the origin) per the task's init ranges.
+sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed);
+
+class PositionEnv : public VecEnv {
+ public:
+  PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, int num_envs, std::uint64_t seed, int threads);
+  ~PositionEnv() override;
+  int num_envs() const override { return n_; }
+  int obs_size() const override { return kObsSize; }
+  int action_size() const override { return kActSize; }
+  void reset(std::uint64_t seed, float* obs) override;
+  void step(const float* actions, float* obs, float* reward, std::uint8_t* done, std::uint8_t* timeout) override;
+  std::vector<std::pair<std::string, double>> take_episode_stats() override;
+
+  double sim_seconds() const { return sim_seconds_; }  // time spent inside the physics step
+
+ private:
+  void start_episode(int i);
+  void observe(int i, float* obs, bool noisy);
+
+  sim::RobotConfig robot_;
+  TaskConfig task_;
+  int n_;
+  std::uint64_t seed_;
+  std::unique_ptr<sim::Batch> batch_;
+  ThreadPool pool_;
+  float hover_speed_;
+  std::vector<Rng> rng_;
+  std::vector<float> prev_action_, cur_action_, noise_scale_, thrust_;
+  std::vector<int> steps_, latency_;
+  std::vector<std::uint64_t> episode_index_;
+  int max_steps_;
+  double sim_seconds_ = 0;
+  // Stats of finished episodes.
+  long finished_ = 0, crashed_ = 0;
+  double final_dist_sum_ = 0;
+  long near_count_ = 0;
+};
+
+}  // namespace nnfc::learn

@@ -1,0 +1,73 @@
+// The position-setpoint task's settings, read from configs/tasks/*.yaml (strict: unknown keys and bad
+// values are errors naming the file and key).
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "learn/ppo.h"
+
+namespace nnfc::learn {
+
+class TaskConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RewardConfig {
+  // Position: w_far * exp(-d / scale_far) + w_near * exp(-d / scale_near), d = |position error| (m).
+  double pos_far_weight = 1.0, pos_far_scale = 1.0;
+  double pos_near_weight = 1.0, pos_near_scale = 0.1;
+  // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
+  double ori_weight = 0.5, ori_scale = 0.2;
+  // Penalties (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are rate-independent).
+  double lin_vel_weight = 0.02;    // |v|^2
+  double ang_vel_weight = 0.01;    // |omega|^2
+  double action_weight = 0.02;     // |a|^2
+  double action_rate_weight = 0.1; // |a - a_prev|^2
+  double crash_penalty = 10.0;
+};
+
+struct ObsNoise {  // standard deviations (Aerial Gym's training noise)
+  double position = 0.001, euler = 3.14159265358979 / 1032, velocity = 0.002, rates = 0.001;
+};
+
+struct Randomization {  // uniform multiplicative ranges [1 - x, 1 + x]
+  double mass = 0.1, inertia = 0.1, thrust_coefficient = 0.1, motor_time_constant = 0.3;
+  double obs_noise_scale_min = 0.5, obs_noise_scale_max = 2.0;
+  int latency_max_substeps = 1;  // actions take effect after 0..max physics substeps
+};
+
+struct InitRanges {
+  double position = 1.0, roll_pitch_deg = 30, yaw_deg = 180, velocity = 0.5, rates = 0.2;
+};
+
+struct TaskConfig {
+  std::string source;
+  double policy_rate_hz = 100;
+  int sim_substeps = 2;            // physics steps per policy step
+  double episode_s = 5;
+  double thrust_min = 0, thrust_max = 8;  // action -1..1 -> newtons
+  double crash_distance = 6.5;     // m from the target ends the episode as a failure
+  InitRanges init;
+  ObsNoise noise;
+  Randomization randomization;
+  RewardConfig reward;
+  // Training run
+  int num_envs = 4096;
+  long max_env_steps = 100'000'000;
+  double max_minutes = 10;
+  int checkpoint_every = 50;       // iterations
+  PpoConfig ppo;
+  // Evaluation (nnfc eval and the training run's periodic checks)
+  int eval_starts = 100;
+  double eval_distance = 1.0;
+  double eval_reach_s = 2.0;
+  double eval_tolerance = 0.05;
+  std::uint64_t eval_seed = 1000;
+};
+
+TaskConfig load_task_config(const std::string& path);
+TaskConfig parse_task_config(const std::string& yaml_text, const std::string& source);
+
+}  // namespace nnfc::learn

@@ -1,0 +1,153 @@
+// The position task: observation frames against CONVENTIONS' PX4 formula, hand-computed observation
+// and reward cases, action mapping, termination, config errors.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "learn/position_task.h"
+#include "learn/task_config.h"
+#include "sim/robot_config.h"
+
+using namespace nnfc::learn;
+
+namespace {
+std::string robot_path() { return std::string(NNFC_SOURCE_DIR) + "/configs/robots/x500.yaml"; }
+}
+
+TEST(Observation, RotationMatchesPx4FormulaOnRandomAttitudes) {
+  // PX4: R_ENU<-FLU = F P R_NED<-FRD F^T, v_ENU = F P v_NED (CONVENTIONS.md).
+  Eigen::Matrix3d F = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  Eigen::Matrix3d P;
+  P << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> n(0, 1);
+  for (int k = 0; k < 200; ++k) {
+    Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    q.normalize();
+    const Eigen::Matrix3d R_enu = F * P * q.toRotationMatrix() * F.transpose();
+    const Eigen::Vector3d p(n(rng), n(rng), n(rng)), v(n(rng), n(rng), n(rng)), w(n(rng), n(rng), n(rng)), tgt(n(rng), n(rng), n(rng));
+    const float pf[3] = {float(p.x()), float(p.y()), float(p.z())}, vf[3] = {float(v.x()), float(v.y()), float(v.z())};
+    const float wf[3] = {float(w.x()), float(w.y()), float(w.z())}, tf[3] = {float(tgt.x()), float(tgt.y()), float(tgt.z())};
+    const float qf[4] = {float(q.w()), float(q.x()), float(q.y()), float(q.z())};
+    float o[kObsSize];
+    make_observation(tf, pf, vf, qf, wf, o);
+    const Eigen::Vector3d e_enu = F * P * (tgt - p), v_enu = F * P * v, w_flu = F * w;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(o[i], e_enu[i], 1e-5);
+      EXPECT_NEAR(o[3 + i], R_enu(0, i), 1e-5);
+      EXPECT_NEAR(o[6 + i], R_enu(1, i), 1e-5);
+      EXPECT_NEAR(o[9 + i], v_enu[i], 1e-5);
+      EXPECT_NEAR(o[12 + i], w_flu[i], 1e-5);
+    }
+  }
+}
+
+TEST(Observation, HandComputedCase) {
+  // Level, nose north: in ENU/FLU the body x axis points along world +y (R row 0 = (0,-1,0), row 1 = (1,0,0)).
+  const float target[3] = {0, 0, -1};
+  const float p[3] = {1, 2, 3}, v[3] = {0.5f, -1, 2}, q[4] = {1, 0, 0, 0}, w[3] = {0.1f, 0.2f, 0.3f};
+  float o[kObsSize];
+  make_observation(target, p, v, q, w, o);
+  // error NED = (-1, -2, -4) -> ENU (-2, -1, 4)
+  const float expect[kObsSize] = {-2, -1, 4, 0, -1, 0, 1, 0, 0, -1, 0.5f, -2, 0.1f, -0.2f, -0.3f};
+  for (int i = 0; i < kObsSize; ++i) EXPECT_NEAR(o[i], expect[i], 1e-6f) << i;
+}
+
+TEST(Action, MapsToNewtonsAndClips) {
+  EXPECT_FLOAT_EQ(action_to_thrust(-1.f, 0.f, 8.f), 0.f);
+  EXPECT_FLOAT_EQ(action_to_thrust(0.f, 0.f, 8.f), 4.f);
+  EXPECT_FLOAT_EQ(action_to_thrust(1.f, 0.f, 8.f), 8.f);
+  EXPECT_FLOAT_EQ(action_to_thrust(3.f, 0.f, 8.f), 8.f);
+  EXPECT_FLOAT_EQ(action_to_thrust(-7.f, 1.f, 9.f), 1.f);
+  EXPECT_FLOAT_EQ(action_to_thrust(0.5f, 1.f, 9.f), 7.f);
+}
+
+TEST(Reward, HandComputedTerms) {
+  RewardConfig r;  // defaults: far 1 / 1 m, near 1 / 0.1 m, ori 0.5 / 0.2, v 0.02, w 0.01, a 0.02, da 0.1
+  // Level with yaw 0 in ENU (R = I): rows (1,0,0), (0,1,0).
+  const float o[kObsSize] = {0.3f, 0.4f, 0.f, 1, 0, 0, 0, 1, 0, 1, 2, 2, 0.f, 0.3f, 0.4f};
+  const float a[4] = {0.5f, 0, 0, 0}, ap[4] = {0.f, 0, 0, 0.5f};
+  RewardTerms t = reward_terms(r, o, a, ap, 1.f);
+  EXPECT_NEAR(t.position, std::exp(-0.5) + std::exp(-5.0), 1e-6);
+  EXPECT_NEAR(t.orientation, 0.5, 1e-6);
+  EXPECT_NEAR(t.lin_vel, 0.02 * 9, 1e-6);
+  EXPECT_NEAR(t.ang_vel, 0.01 * 0.25, 1e-6);
+  EXPECT_NEAR(t.action, 0.02 * 0.25, 1e-6);
+  EXPECT_NEAR(t.action_rate, 0.1 * 0.5, 1e-6);
+  EXPECT_NEAR(t.total(), t.position + t.orientation - 0.18 - 0.0025 - 0.005 - 0.05, 1e-6);
+  // Yawed 90 degrees: angle 90, 1 - cos = 1.
+  const float o2[kObsSize] = {0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, o2, a, a, 1.f).orientation, 0.5 * std::exp(-1.0 / 0.2), 1e-6);
+  // Upside down (roll 180): R = diag(1,-1,-1), angle 180, 1 - cos = 2.
+  const float o3[kObsSize] = {0, 0, 0, 1, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, o3, a, a, 1.f).orientation, 0.5 * std::exp(-2.0 / 0.2), 1e-6);
+  // Rate scaling: at 650 Hz every term is 100/650 of the 100 Hz value.
+  EXPECT_NEAR(reward_terms(r, o, a, ap, 100.f / 650.f).total(), t.total() * 100.0 / 650.0, 1e-6);
+}
+
+TEST(PositionEnv, CrashEndsEpisodeWithoutTimeout) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.crash_distance = 0.01;  // every random start (+-1 m) is already "crashed"
+  PositionEnv env(robot, task, 8, 3, 2);
+  std::vector<float> obs(8 * kObsSize), act(8 * kActSize, 0.f), rew(8);
+  std::vector<std::uint8_t> done(8), tout(8);
+  env.reset(3, obs.data());
+  env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_TRUE(done[i]);
+    EXPECT_FALSE(tout[i]);
+    EXPECT_LT(rew[i], -task.reward.crash_penalty + 3.0);
+  }
+}
+
+TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.init = InitRanges{0, 0, 0, 0, 0};  // start exactly at the target, level, at rest
+  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
+  task.noise = ObsNoise{0, 0, 0, 0};
+  auto run = [&](std::uint64_t seed) {
+    PositionEnv env(robot, task, 4, seed, 2);
+    std::vector<float> obs(4 * kObsSize), rew(4);
+    std::vector<std::uint8_t> done(4), tout(4);
+    // Hover: each motor carries m g / 4; a = 2 T / 8 - 1.
+    const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+    std::vector<float> act(4 * kActSize, hover_a);
+    env.reset(seed, obs.data());
+    for (int t = 0; t < 50; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+    return obs;
+  };
+  const auto a = run(5), b = run(5);
+  EXPECT_EQ(a, b);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(a[i * kObsSize + 2], 0.f, 0.01f);   // altitude error after 0.5 s of hover thrust
+    EXPECT_NEAR(a[i * kObsSize + 11], 0.f, 0.02f);  // vertical velocity
+  }
+}
+
+TEST(TaskConfig, ShippedConfigLoads) {
+  const auto c = load_task_config(std::string(NNFC_SOURCE_DIR) + "/configs/tasks/position.yaml");
+  EXPECT_GT(c.policy_rate_hz, 0);
+  EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{64, 32}));
+}
+
+TEST(TaskConfig, ErrorsNameFileAndKey) {
+  try {
+    parse_task_config("reward:\n  pos_far_wieght: 1\n", "t.yaml");
+    FAIL();
+  } catch (const TaskConfigError& e) {
+    EXPECT_STREQ(e.what(), "t.yaml: reward.pos_far_wieght: unknown key");
+  }
+  try {
+    parse_task_config("policy_rate_hz: -5\n", "t.yaml");
+    FAIL();
+  } catch (const TaskConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml: policy_rate_hz: value -5"), std::string::npos);
+  }
+  EXPECT_THROW(parse_task_config("ppo: {activation: swish}\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(parse_task_config("ppo: {horizon: abc}\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(load_task_config("/nonexistent/task.yaml"), TaskConfigError);
+}
