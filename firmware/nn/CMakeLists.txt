@@ -8,3 +8,7 @@ if(NNFC_NN_KERNELS_M7 AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels_float_m7.cp
   target_compile_definitions(nnfc_nn PUBLIC NNFC_NN_KERNELS_M7)
 endif()
 nnfc_firmware_target(nnfc_nn)
+# Coverage feedback for the libFuzzer target (tests/nn/fuzz_model.cpp).
+if(NNFC_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND NOT NNFC_FIRMWARE_ONLY)
+  target_compile_options(nnfc_nn PRIVATE -fsanitize=fuzzer-no-link)
+endif()

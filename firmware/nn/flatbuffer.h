@@ -76,6 +76,14 @@ class Reader {
     return true;
   }
 
+  // bool fields: any non-zero byte is true (a raw load of other values into bool is undefined).
+  bool flag(const Table& t, int id, bool* v, const char* what) {
+    uint8_t b = 0;
+    if (!scalar<uint8_t>(t, id, 0, &b, what)) return false;
+    *v = b != 0;
+    return true;
+  }
+
   // Follows the uoffset in field `id`; *target = 0 when the field is absent.
   bool ref(const Table& t, int id, uint32_t* target, const char* what) {
     uint32_t at;

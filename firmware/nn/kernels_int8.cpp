@@ -64,10 +64,9 @@ void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, i
       for (int i = 0; i < in_dim; ++i) acc += (int32_t(xb[i]) + p.input_offset) * int32_t(wo[i]);
       if (bias) acc = int32_t(uint32_t(acc) + uint32_t(bias[o]));  // wraps as int32 would, without UB
       const int c = p.per_channel ? o : 0;
-      acc = multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c]);
-      acc += p.output_offset;
-      acc = acc < p.act_min ? p.act_min : (acc > p.act_max ? p.act_max : acc);
-      yb[o] = int8_t(acc);
+      // int64 so that an extreme accumulator cannot overflow when the offset is added
+      const int64_t v = int64_t(multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c])) + p.output_offset;
+      yb[o] = int8_t(v < p.act_min ? p.act_min : (v > p.act_max ? p.act_max : v));
     }
   }
 }

@@ -135,7 +135,7 @@ uint64_t Model::parameter_count() const {
 
 class Loader {
  public:
-  Loader(Model& m, const uint8_t* p, uint32_t n, Error* e) : m_(m), r_(p, n, e), e_(e) {}
+  Loader(Model& m, const uint8_t* p, uint32_t n, Error* e) : m_(m), r_(p, n, e) {}
 
   bool run() {
     const uint32_t n = r_.size();
@@ -303,7 +303,7 @@ class Loader {
           !r_.vec(tt, f::kTensorShapeSignature, 4, &sig, "Tensor.shape_signature") ||
           !r_.scalar<int8_t>(tt, f::kTensorType, 0, &type, "Tensor") ||
           !r_.scalar<uint32_t>(tt, f::kTensorBuffer, 0, &buf, "Tensor") ||
-          !r_.scalar<bool>(tt, f::kTensorIsVariable, false, &is_var, "Tensor"))
+          !r_.flag(tt, f::kTensorIsVariable, &is_var, "Tensor"))
         return false;
       uint32_t sparsity = 0;
       if (!r_.ref(tt, f::kTensorSparsity, &sparsity, "Tensor.sparsity")) return false;
@@ -478,7 +478,7 @@ class Loader {
       int8_t wf = 0;
       if (!r_.scalar<int8_t>(opts, f::kFcActivation, 0, &act, "FullyConnectedOptions") ||
           !r_.scalar<int8_t>(opts, f::kFcWeightsFormat, 0, &wf, "FullyConnectedOptions") ||
-          !r_.scalar<bool>(opts, f::kFcKeepNumDims, false, &op.keep_num_dims, "FullyConnectedOptions"))
+          !r_.flag(opts, f::kFcKeepNumDims, &op.keep_num_dims, "FullyConnectedOptions"))
         return false;
       if (wf != 0) return ofail(Status::kUnsupportedOp, k).s("shuffled weights format not supported"), false;
     } else if (op.op == BuiltinOp::kAdd || op.op == BuiltinOp::kSub || op.op == BuiltinOp::kMul) {
@@ -863,7 +863,6 @@ class Loader {
 
   Model& m_;
   fb::Reader r_;
-  Error* e_;
   fb::Vec opcodes_, buffers_;
   int16_t producer_[kMaxTensors];
 };

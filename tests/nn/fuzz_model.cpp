@@ -1,15 +1,15 @@
 // libFuzzer target: any byte string through Model::open, and an accepted model through invoke().
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <memory>
-#include <vector>
 
 #include "nn/nn.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  // Exactly-sized, 16-aligned copy: reads past the end are caught by ASan.
-  std::unique_ptr<uint8_t[]> copy(new (std::align_val_t(16)) uint8_t[size ? size : 1]);
+  // Exactly-sized copy (malloc is 16-aligned here): reads past the end are caught by ASan.
+  std::unique_ptr<uint8_t, decltype(&free)> copy(static_cast<uint8_t*>(malloc(size ? size : 1)), &free);
   if (size) memcpy(copy.get(), data, size);
   static nnfc::nn::Model model;
   nnfc::nn::Error err;
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   if (model.arena_bytes() > (1u << 22)) return 0;
-  std::unique_ptr<uint8_t[]> arena(new (std::align_val_t(16)) uint8_t[model.arena_bytes() + 1]);
+  std::unique_ptr<uint8_t, decltype(&free)> arena(static_cast<uint8_t*>(aligned_alloc(16, (model.arena_bytes() + 16) & ~size_t(15))), &free);
   nnfc::nn::Interpreter interp;
   if (interp.init(model, arena.get(), model.arena_bytes(), &err) != nnfc::nn::Status::kOk) __builtin_trap();
   interp.invoke();
