@@ -7,3 +7,19 @@ set(NNFC_M7COUNT ${PROJECT_SOURCE_DIR}/../shared/tools/m7count/m7count CACHE FIL
 
 # The X500 layer shapes through the M7 kernel alone, against a plain loop.
 nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp)
+
+# One X500 policy inference through the nn engine: M7 kernel, portable kernel, and the M7 kernel
+# linked for the STM32H743 memory map (sizes from its map file; not run).
+if(TARGET nnfc_nn_m7)
+  foreach(variant IN ITEMS m7 portable h743)
+    set(lib nnfc_nn_m7)
+    set(board qemu)
+    if(variant STREQUAL "portable")
+      set(lib nnfc_nn)
+    elseif(variant STREQUAL "h743")
+      set(board stm32h743)
+    endif()
+    nnfc_m7_executable(m7_policy_bench_${variant} SOURCES policy_bench.cpp LIBS ${lib} BOARD ${board})
+    nnfc_m7_embed_file(m7_policy_bench_${variant} ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
+  endforeach()
+endif()

@@ -17,19 +17,6 @@ nnfc_m7_link_check(m7_links_heap EXPECT_FAILURE)
 # The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
 nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp QEMU_TEST TIMEOUT 120)
 
-# The nn engine with the M7 float kernel: nnfc_nn's own sources compiled again with the kernel
-# switched on (nnfc_nn itself keeps the portable one until firmware/nn selects kernels_m7.cpp).
-if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_m7)
-  get_target_property(nn_sources nnfc_nn SOURCES)
-  get_target_property(nn_dir nnfc_nn SOURCE_DIR)
-  list(TRANSFORM nn_sources PREPEND ${nn_dir}/)
-  list(FILTER nn_sources EXCLUDE REGEX "kernels_m7\\.cpp$")
-  add_library(nnfc_nn_m7 STATIC ${nn_sources} ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp)
-  target_include_directories(nnfc_nn_m7 PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-  target_compile_definitions(nnfc_nn_m7 PUBLIC NNFC_NN_KERNELS_M7=1)
-  nnfc_firmware_target(nnfc_nn_m7)
-endif()
-
 if(TARGET nnfc_nn_m7)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden_header.cmake)
   nnfc_m7_golden_header(${NNFC_TESTDATA}/tflite/policy_golden.json ${CMAKE_CURRENT_BINARY_DIR}/golden/golden.h)
