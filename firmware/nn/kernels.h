@@ -2,10 +2,10 @@
 // FULLY_CONNECTED weights row-major [out][in] as TFLite stores them. Shapes and parameters were
 // checked by Model::open, so kernels do no checking.
 //
-// Target-specific implementations: the float kernels marked [M7] live in kernels_float.cpp; a build
-// with NNFC_NN_KERNELS_M7 defined (CMake option of the same name) compiles kernels_float_m7.cpp instead,
-// which must define the same functions with the same results (sum order: acc = sum_i x[i]*w[o][i]
-// in increasing i, starting from 0, then + bias[o], then clamp).
+// Target-specific implementations: the kernels marked [M7] have a Cortex-M7 version in kernels_m7.cpp,
+// chosen at compile time by kernels_m7.h (NNFC_NN_KERNELS_M7); the portable ones are in
+// kernels_float.cpp (sum from 0 in input order, + bias, clamp). The M7 one starts from the bias and
+// uses FMA, so results agree to float rounding, not bit for bit.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "nn/kernels.h"
+#include "nn/kernels_m7.h"
 
 namespace nnfc::nn::kernels {
 
@@ -10,7 +11,7 @@ namespace {
 inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 }  // namespace
 
-#ifndef NNFC_NN_KERNELS_M7
+#if !NNFC_NN_KERNELS_M7  // else kernels_m7.cpp defines it
 void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
                          int out_dim, float lo, float hi) {
   for (int b = 0; b < batches; ++b) {
