@@ -2,6 +2,7 @@
 // is attributed to a part by its object file or section name, and counted as flash (code, constants,
 // .data's load image) and/or RAM (.data, .bss, .big, .stack). Host code (nnfc bench m7, its test).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <functional>
@@ -101,7 +102,14 @@ inline std::map<std::string, PartSize> sizes_by_part(const std::vector<InputSect
                                                      const std::function<std::string(const InputSection&)>& classify) {
   std::map<std::string, PartSize> parts;
   std::string last_part, last_output;
+  uint64_t end = 0;  // highest address covered so far in this output section
   for (const auto& s : sections) {
+    // Merged string sections (.str1.1) are listed at their original size but overlap the one before
+    // them: count only the bytes not covered yet.
+    if (s.output != last_output) end = 0;
+    const uint64_t from = std::max(s.address, end), to = s.address + s.size;
+    const uint64_t size = to > from ? to - from : 0;
+    end = std::max(end, to);
     std::string part;
     if (s.name == "*fill*") {
       part = (s.output == last_output && !last_part.empty()) ? last_part : "padding";
@@ -109,8 +117,8 @@ inline std::map<std::string, PartSize> sizes_by_part(const std::vector<InputSect
     } else {
       part = classify(s);
     }
-    if (in_flash(s.output)) parts[part].flash += s.size;
-    if (in_ram(s.output)) parts[part].ram += s.size;
+    if (in_flash(s.output)) parts[part].flash += size;
+    if (in_ram(s.output)) parts[part].ram += size;
     last_part = part;
     last_output = s.output;
   }

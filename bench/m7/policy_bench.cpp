@@ -14,7 +14,7 @@ extern const unsigned char px4_x500_tflite[];
 extern const unsigned int px4_x500_tflite_len;
 extern uint32_t _sstack[];
 // Named C symbols so that the size report finds them in the map file.
-alignas(16) uint8_t nnfc_policy_arena[1024];
+alignas(16) uint8_t nnfc_policy_arena[384];  // Model::arena_bytes() of the X500 policy; init() checks
 nnfc::nn::Model nnfc_policy_model;
 nnfc::nn::Interpreter nnfc_policy_interpreter;
 }

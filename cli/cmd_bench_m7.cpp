@@ -1,0 +1,168 @@
+// `nnfc bench m7 [--json]`: the Cortex-M7 figures from the m7 preset's build (build/m7): instructions
+// per X500 policy inference on the emulated M7 (../shared/tools/m7count; the empty bench pair
+// subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
+// and flash/RAM per part from the STM32H743 image's map file.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../bench/m7/map_sizes.h"
+#include "command.h"
+
+namespace nnfc::cli {
+namespace {
+namespace fs = std::filesystem;
+namespace m7 = nnfc::bench::m7;
+
+constexpr uint64_t kBarInstructions = 5000;  // issue: X500 inference on the emulated M7
+
+struct Run {
+  std::vector<uint64_t> regions;               // m7count's region0..N
+  std::map<std::string, std::string> values;   // the firmware's "bench: key=value" lines
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+Run run_m7count(const std::string& m7count, const fs::path& elf) {
+  if (!fs::exists(elf))
+    throw std::runtime_error(elf.string() + " not found: build the Cortex-M7 images first "
+                             "(cmake --preset m7 && cmake --build --preset m7)");
+  const std::string cmd = shell_quote(m7count) + " " + shell_quote(elf.string()) + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + m7count);
+  std::string out;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int status = pclose(p);
+  if (status != 0) throw std::runtime_error(m7count + " " + elf.string() + " failed (status " +
+                                            std::to_string(status) + "):\n" + out);
+  Run r;
+  // QEMU's semihosting text and m7count's line may share a line: search for the tokens anywhere.
+  const size_t at = out.find("insncount:");
+  if (at == std::string::npos) throw std::runtime_error(elf.string() + ": no insncount line in m7count output:\n" + out);
+  std::istringstream counts(out.substr(at, out.find('\n', at) - at));
+  for (std::string tok; counts >> tok;)
+    if (tok.rfind("region", 0) == 0 && tok.find('=') != std::string::npos)
+      r.regions.push_back(std::stoull(tok.substr(tok.find('=') + 1)));
+  for (size_t pos = 0; (pos = out.find("bench: ", pos)) != std::string::npos;) {
+    const size_t end = out.find('\n', pos);
+    const std::string kv = out.substr(pos + 7, end - pos - 7);
+    const size_t eq = kv.find('=');
+    if (eq != std::string::npos) r.values[kv.substr(0, eq)] = kv.substr(eq + 1);
+    pos = end;
+  }
+  return r;
+}
+
+// Instructions per measured pass: each region minus the empty pair (region 0); all passes must agree
+// to within a few instructions (data-dependent branches only), the largest is reported.
+uint64_t per_pass(const Run& r, const fs::path& elf) {
+  if (r.regions.size() < 2) throw std::runtime_error(elf.string() + ": expected an empty pair and at least one measured pass");
+  uint64_t worst = 0;
+  for (size_t i = 1; i < r.regions.size(); ++i) worst = std::max(worst, r.regions[i] - r.regions[0]);
+  return worst;
+}
+
+std::string part_of(const m7::InputSection& s) {
+  const std::string& f = s.file;
+  if (s.name == ".bss.nnfc_policy_arena") return "arena";
+  if (s.name == ".bss.nnfc_policy_model" || s.name == ".data.nnfc_policy_model" ||
+      s.name == ".bss.nnfc_policy_interpreter" || s.name == ".data.nnfc_policy_interpreter")
+    return "engine_state";
+  if (s.output == ".stack") return "stack";
+  if (f.find("/embedded/") != std::string::npos) return "weights";
+  if (f.find("libnnfc_nn") != std::string::npos) return "engine";
+  if (f.find("nnfc_m7_board") != std::string::npos) return "board";
+  if (f.find("/arm-none-eabi/") != std::string::npos) return "libc_libgcc";
+  return "bench_main";
+}
+
+struct Report {
+  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0;
+  std::map<std::string, std::string> values;
+  std::map<std::string, m7::PartSize> parts;
+  m7::PartSize total;
+  fs::path map;
+};
+
+void print_json(const Report& r) {
+  std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted by m7count\",\n");
+  std::printf("  \"x500_inference_instructions\": {\"m7_kernel\": %llu, \"portable_kernel\": %llu, \"speedup\": %.2f},\n",
+              (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
+  std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu},\n",
+              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain);
+  std::printf("  \"bar_instructions\": %llu, \"meets_bar\": %s,\n", (unsigned long long)kBarInstructions,
+              r.m7 <= kBarInstructions ? "true" : "false");
+  std::printf("  \"issue_reference_instructions\": {\"tflm_invoke_O2\": 20986, \"plain_triple_loop_O2\": 16988},\n");
+  for (const char* k : {"arena_bytes", "stack_bytes_invoke", "model_object_bytes", "interpreter_object_bytes", "model_file_bytes"})
+    if (r.values.count(k)) std::printf("  \"%s\": %s,\n", k, r.values.at(k).c_str());
+  std::printf("  \"stm32h743\": {\n    \"map\": \"%s\",\n    \"parts\": {\n", r.map.string().c_str());
+  size_t i = 0;
+  for (const auto& [name, s] : r.parts)
+    std::printf("      \"%s\": {\"flash\": %llu, \"ram\": %llu}%s\n", name.c_str(), (unsigned long long)s.flash,
+                (unsigned long long)s.ram, ++i < r.parts.size() ? "," : "");
+  const m7::PartSize& e = r.parts.count("engine") ? r.parts.at("engine") : m7::PartSize{};
+  const m7::PartSize& w = r.parts.count("weights") ? r.parts.at("weights") : m7::PartSize{};
+  std::printf("    },\n    \"neural_flash_engine_plus_weights\": %llu,\n", (unsigned long long)(e.flash + w.flash));
+  std::printf("    \"total\": {\"flash\": %llu, \"ram\": %llu},\n", (unsigned long long)r.total.flash,
+              (unsigned long long)r.total.ram);
+  std::printf("    \"capacity\": {\"flash\": 2097152, \"dtcm\": 131072, \"axi_sram\": 524288}\n  }\n}\n");
+}
+
+void print_text(const Report& r) {
+  std::printf("Cortex-M7 (QEMU mps2-an500, m7count instructions)\n");
+  std::printf("  X500 policy inference: %llu (M7 kernel), %llu (portable kernel), %.2fx; bar %llu: %s\n",
+              (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7),
+              (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "met" : "NOT met");
+  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop)\n", (unsigned long long)r.layers_m7,
+              (unsigned long long)r.layers_plain);
+  for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());
+  std::printf("STM32H743 image sizes (%s), bytes:\n  %-14s %8s %8s\n", r.map.string().c_str(), "part", "flash", "ram");
+  for (const auto& [name, s] : r.parts)
+    std::printf("  %-14s %8llu %8llu\n", name.c_str(), (unsigned long long)s.flash, (unsigned long long)s.ram);
+  std::printf("  %-14s %8llu %8llu\n", "total", (unsigned long long)r.total.flash, (unsigned long long)r.total.ram);
+}
+
+RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
+  auto json = std::make_shared<bool>(false);
+  auto build = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/build/m7");
+  auto m7count = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/../shared/tools/m7count/m7count");
+  sub.add_flag("--json", *json, "Print JSON");
+  sub.add_option("--build-dir", *build, "The m7 preset's build directory")->capture_default_str();
+  sub.add_option("--m7count", *m7count, "The m7count script")->capture_default_str();
+  return [=]() {
+    if (!fs::exists(*m7count)) throw std::runtime_error(*m7count + ": m7count not found (--m7count)");
+    const fs::path dir = fs::path(*build) / "bench" / "m7";
+    Report r;
+    const Run fast = run_m7count(*m7count, dir / "m7_policy_bench_m7.elf");
+    const Run port = run_m7count(*m7count, dir / "m7_policy_bench_portable.elf");
+    const Run layers = run_m7count(*m7count, dir / "m7_fc_layers_bench.elf");
+    r.m7 = per_pass(fast, dir / "m7_policy_bench_m7.elf");
+    r.portable = per_pass(port, dir / "m7_policy_bench_portable.elf");
+    if (layers.regions.size() < 3) throw std::runtime_error("m7_fc_layers_bench: expected 3 regions");
+    r.layers_m7 = layers.regions[1] - layers.regions[0];
+    r.layers_plain = layers.regions[2] - layers.regions[0];
+    r.values = fast.values;
+    r.values.erase("last_output");
+    r.map = dir / "m7_policy_bench_h743.map";
+    r.parts = m7::sizes_by_part(m7::parse_map_file(r.map.string()), part_of);
+    for (const auto& [name, s] : r.parts) {
+      r.total.flash += s.flash;
+      r.total.ram += s.ram;
+    }
+    if (*json) print_json(r);
+    else print_text(r);
+    return 0;
+  };
+}};
+}  // namespace
+}  // namespace nnfc::cli
