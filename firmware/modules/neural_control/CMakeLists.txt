@@ -1,0 +1,36 @@
+# neural_control: the neural controller module and its flight mode (freestanding; host and Cortex-M7),
+# and the default policy compiled in as a C array generated at build time (never committed).
+add_library(nnfc_fw_neural_control STATIC neural_control.cpp policy_model.cpp)
+target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
+nnfc_firmware_target(nnfc_fw_neural_control)
+
+# Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped policy in models/, else PX4's X500
+# policy from the shared test data (until models/ has one).
+set(NNFC_DEFAULT_POLICY "" CACHE FILEPATH "Policy (.tflite) compiled into the firmware as the default")
+set(_policy "${NNFC_DEFAULT_POLICY}")
+if(NOT _policy)
+  foreach(candidate ${PROJECT_SOURCE_DIR}/models/x500_policy.tflite ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
+    if(EXISTS ${candidate})
+      set(_policy ${candidate})
+      break()
+    endif()
+  endforeach()
+endif()
+if(_policy AND NOT EXISTS ${_policy})
+  message(FATAL_ERROR "NNFC_DEFAULT_POLICY: no such file: ${_policy}")
+endif()
+if(NOT _policy)
+  message(WARNING "neural_control: no default policy file found; the firmware gets none (load one at start)")
+endif()
+set(_generated ${CMAKE_CURRENT_BINARY_DIR}/generated/default_policy.cpp)
+add_custom_command(
+  OUTPUT ${_generated}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${_policy} -DOUTPUT=${_generated} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_policy.cmake
+  DEPENDS ${_policy} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_policy.cmake
+  COMMENT "neural_control: default policy from ${_policy}"
+  VERBATIM)
+add_library(nnfc_fw_neural_default_policy STATIC ${_generated})
+target_include_directories(nnfc_fw_neural_default_policy PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
+nnfc_firmware_target(nnfc_fw_neural_default_policy)
+
+target_link_libraries(nnfc_fw_modules PUBLIC nnfc_fw_neural_control nnfc_fw_neural_default_policy)

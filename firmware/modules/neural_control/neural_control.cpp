@@ -1,0 +1,164 @@
+#include "modules/neural_control/neural_control.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/math.h"
+#include "modules/neural_control/action_mapping.h"
+#include "modules/neural_control/neural_control_params.h"
+
+namespace nnfc::neural_control {
+
+namespace {
+void set_error(nn::Error* e, nn::Status s, const char* text) {
+  if (!e) return;
+  e->status = s;
+  size_t i = 0;
+  for (; text[i] && i + 1 < sizeof e->message; ++i) e->message[i] = text[i];
+  e->message[i] = '\0';
+}
+}  // namespace
+
+bool NeuralControl::init() {
+  if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
+  auto& t = ctx_.topics;
+  angvel_sub_.subscribe(t.vehicle_angular_velocity);
+  att_sub_.subscribe(t.vehicle_attitude);
+  lpos_sub_.subscribe(t.vehicle_local_position);
+  traj_sub_.subscribe(t.trajectory_setpoint);
+  mode_sub_.subscribe(t.vehicle_control_mode);
+  update_params();
+  return trigger_on(t.vehicle_angular_velocity);
+}
+
+bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) {
+  model_ok_ = false;
+  nn::Error local;
+  nn::Error* err = error ? error : &local;
+  if (model_.open(data, size, err) != nn::Status::kOk) return false;
+  char detail[sizeof err->message];
+  if (check_policy_model(model_, &policy_, detail, sizeof detail)) {
+    set_error(err, nn::Status::kBadTensor, detail);
+    return false;
+  }
+  if (model_.arena_bytes() > kArenaBytes) {
+    set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
+    return false;
+  }
+  if (interp_.init(model_, arena_, sizeof arena_, err) != nn::Status::kOk) return false;
+  model_ok_ = true;
+  return true;
+}
+
+const char* NeuralControl::entry_check() const {
+  if (!model_ok_) return "no verified policy model loaded";
+  if (ctx_.airframe.num_motors != kActionSize) return "the policy drives 4 motors; the airframe has another count";
+  for (int i = 0; i < kActionSize; ++i)
+    if (!(ctx_.airframe.motors[i].max_thrust > 0)) return "airframe motor max_thrust must be > 0";
+  return nullptr;
+}
+
+void NeuralControl::update_params() {
+  const core::Params& p = ctx_.params;
+  param_generation_ = p.generation();
+  auto v = [&](const char* name) { return p.get(p.find(name)); };
+  cos_max_tilt_ = cosf(v("NN_MAX_TILT") * (core::kPi / 180.f));
+  const float e = v("NN_MAX_POS_ERR");
+  max_pos_err_sq_ = e * e;
+  inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
+  thr_mdl_fac_ = v("THR_MDL_FAC");
+}
+
+void NeuralControl::on_mode_enter() {
+  fault_ = Fault::kNone;
+  enter_pending_ = true;
+}
+
+void NeuralControl::run() {
+  const uint64_t t_start = timing_->now_us();
+  msg::vehicle_angular_velocity_s angvel;
+  angvel_sub_.copy(angvel);
+  msg::vehicle_control_mode_s mode{};
+  mode_sub_.copy(mode);
+  const bool active = mode_id_ >= 0 && mode.flag_armed && mode.nav_state == mode_id_ && mode.timestamp != 0;
+  if (!active) {
+    active_ = false;
+    return;
+  }
+  const uint64_t now = ctx_.clock.now_us();
+  if (!active_ || enter_pending_) {
+    active_ = true;
+    enter_pending_ = false;
+    fault_ = Fault::kNone;
+    entered_at_ = now;
+    msg::vehicle_local_position_s lpos{};
+    lpos_sub_.copy(lpos);
+    hold_[0] = lpos.x, hold_[1] = lpos.y, hold_[2] = lpos.z;
+  }
+  if (fault_ != Fault::kNone) return;  // latched: the commander is taking over
+  if (ctx_.params.generation() != param_generation_) update_params();
+
+  fault_ = step(now, angvel);
+  report_.timestamp = now;
+  report_.controller_time = static_cast<int32_t>(timing_->now_us() - t_start);
+  ctx_.topics.neural_control.publish(report_);
+}
+
+Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel) {
+  report_.inference_time = 0;
+  if (!model_ok_) return Fault::kNoModel;
+  msg::vehicle_local_position_s lpos;
+  msg::vehicle_attitude_s att;
+  msg::trajectory_setpoint_s traj;
+  lpos_sub_.copy(lpos);
+  att_sub_.copy(att);
+  traj_sub_.copy(traj);
+  if (!lpos.timestamp || now - lpos.timestamp > kPositionTimeoutUs || !lpos.xy_valid || !lpos.z_valid ||
+      !lpos.v_xy_valid || !lpos.v_z_valid)
+    return Fault::kStalePosition;
+  if (!att.timestamp || now - att.timestamp > kAttitudeTimeoutUs) return Fault::kStaleAttitude;
+  if (!angvel.timestamp || now - angvel.timestamp > kAngularVelocityTimeoutUs) return Fault::kStaleAngularVelocity;
+
+  // The mission's setpoint if one came since entry and is recent; per axis, else the entry position.
+  const bool sp_ok = traj.timestamp >= entered_at_ && now - traj.timestamp <= kSetpointTimeoutUs;
+  float sp[3];
+  for (int i = 0; i < 3; ++i) sp[i] = sp_ok && isfinite(traj.position[i]) ? traj.position[i] : hold_[i];
+
+  const float pos[3] = {lpos.x, lpos.y, lpos.z};
+  const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};
+  float* obs = report_.observation;
+  build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
+  for (int i = 0; i < kObservationSize; ++i)
+    if (!isfinite(obs[i])) return Fault::kNonFiniteInput;
+  if (cos_tilt(att.q) < cos_max_tilt_) return Fault::kTiltLimit;
+  if (obs[0] * obs[0] + obs[1] * obs[1] + obs[2] * obs[2] > max_pos_err_sq_) return Fault::kPositionErrorLimit;
+
+  float* in = interp_.input_f32(0);
+  memcpy(in, obs, sizeof(float) * kObservationSize);
+  const uint64_t t0 = timing_->now_us();
+  interp_.invoke();
+  const uint64_t t1 = timing_->now_us();
+  report_.inference_time = static_cast<int32_t>(t1 - t0);
+  const float* out = interp_.output_f32(0);
+  bool finite = true;
+  for (int i = 0; i < kActionSize; ++i) {
+    report_.network_output[i] = out[i];
+    finite = finite && isfinite(out[i]);
+  }
+  if (!finite) return Fault::kNonFiniteOutput;
+  if (t1 - t0 > inference_budget_us_) return Fault::kInferenceOverBudget;
+
+  msg::actuator_motors_s m;
+  m.timestamp = now;
+  m.timestamp_sample = angvel.timestamp_sample;
+  m.reversible_flags = 0;
+  for (int i = 0; i < kActionSize; ++i)
+    m.control[i] = thrust_to_command(action_to_thrust(out[i], policy_.thrust), ctx_.airframe.motors[i].max_thrust,
+                                     thr_mdl_fac_);
+  for (int i = kActionSize; i < msg::actuator_motors_s::kMaxMotors; ++i) m.control[i] = NAN;
+  ctx_.topics.actuator_motors.publish(m);
+  ++steps_;
+  return Fault::kNone;
+}
+
+}  // namespace nnfc::neural_control

@@ -1,0 +1,96 @@
+// The neural controller (PX4 mc_nn_control's job): on every vehicle_angular_velocity publish while the
+// neural flight mode is active, build the 15 observations from the latest vehicle_attitude,
+// vehicle_local_position and trajectory_setpoint, check them, run the policy, map its 4 actions to
+// normalized motor commands and publish actuator_motors and neural_control. A failed check (Fault) is
+// latched until the mode is entered again: the module stops publishing motor commands and the neural
+// flight mode (neural_mode.h) makes the commander fall back to position mode on its next run.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/context.h"
+#include "modules/neural_control/neural_fault.h"
+#include "modules/neural_control/observation.h"
+#include "modules/neural_control/policy_model.h"
+#include "nn/nn.h"
+
+#ifndef NNFC_NEURAL_ARENA_BYTES
+#define NNFC_NEURAL_ARENA_BYTES 8192
+#endif
+
+namespace nnfc::neural_control {
+
+// Input staleness limits (PX4's later checks, CONVENTIONS.md), and how long a setpoint stays usable.
+inline constexpr uint64_t kPositionTimeoutUs = 100000;
+inline constexpr uint64_t kAttitudeTimeoutUs = 50000;
+inline constexpr uint64_t kAngularVelocityTimeoutUs = 10000;
+inline constexpr uint64_t kSetpointTimeoutUs = 500000;
+
+class NeuralControl final : public core::WorkItem {
+ public:
+  static constexpr size_t kArenaBytes = NNFC_NEURAL_ARENA_BYTES;
+
+  explicit NeuralControl(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx), timing_(&ctx.clock) {}
+  // Adds the parameters, subscribes, triggers on vehicle_angular_velocity. False if the parameters clash.
+  bool init();
+  // Opens and verifies a policy (read in place: `data` must stay valid, 16-byte aligned). On failure the
+  // module has no model (the neural mode refuses entry) and *error says why.
+  bool load_model(const void* data, size_t size, nn::Error* error = nullptr);
+  bool model_ok() const { return model_ok_; }
+  // nullptr when the mode may be entered as far as the module is concerned, else why not.
+  const char* entry_check() const;
+  const PolicyInfo& policy() const { return policy_; }
+  const nn::Model& model() const { return model_; }
+
+  // The neural mode's nav_state id (Commander::register_mode's result); the module acts while
+  // vehicle_control_mode has it and is armed. -1: never.
+  void set_mode_id(int id) { mode_id_ = id; }
+  int mode_id() const { return mode_id_; }
+  // Clock that times inference and the whole step (default: the board clock). Boards with lockstep
+  // time can pass a real one so the timings mean something.
+  void set_timing_clock(const core::Clock& clock) { timing_ = &clock; }
+  // Called by the mode on entry: clears a latched fault, takes the hold position on the next run.
+  void on_mode_enter();
+
+  Fault fault() const { return fault_; }
+  bool active() const { return active_; }
+  uint32_t steps() const { return steps_; }  // control steps that published motor commands
+  const msg::neural_control_s& last_report() const { return report_; }
+
+  void run() override;
+
+ private:
+  void update_params();
+  Fault step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel);
+
+  core::Context& ctx_;
+  const core::Clock* timing_;
+  nn::Model model_;
+  nn::Interpreter interp_;
+  alignas(16) uint8_t arena_[kArenaBytes];
+  bool model_ok_ = false;
+  PolicyInfo policy_;
+
+  core::Subscription<msg::vehicle_angular_velocity_s> angvel_sub_;
+  core::Subscription<msg::vehicle_attitude_s> att_sub_;
+  core::Subscription<msg::vehicle_local_position_s> lpos_sub_;
+  core::Subscription<msg::trajectory_setpoint_s> traj_sub_;
+  core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
+
+  uint32_t param_generation_ = 0;
+  float cos_max_tilt_ = 0.5f;
+  float max_pos_err_sq_ = 6.25f;
+  uint32_t inference_budget_us_ = 1000;
+  float thr_mdl_fac_ = 0.f;
+
+  int mode_id_ = -1;
+  bool active_ = false;
+  bool enter_pending_ = false;
+  uint64_t entered_at_ = 0;
+  float hold_[3] = {0, 0, 0};
+  Fault fault_ = Fault::kNone;
+  uint32_t steps_ = 0;
+  msg::neural_control_s report_{};
+};
+
+}  // namespace nnfc::neural_control

@@ -1,0 +1,37 @@
+// Why the neural module stopped flying: each fault makes the neural flight mode fail over to position
+// mode (the commander logs the reason in vehicle_status.failsafe_reason).
+#pragma once
+#include <stdint.h>
+
+namespace nnfc::neural_control {
+
+enum class Fault : uint8_t {
+  kNone = 0,
+  kNoModel,             // no verified model loaded
+  kStalePosition,       // vehicle_local_position older than 100 ms, never published, or invalid
+  kStaleAttitude,       // vehicle_attitude older than 50 ms or never published
+  kStaleAngularVelocity,// vehicle_angular_velocity older than 10 ms
+  kNonFiniteInput,      // NaN/inf in the observation
+  kNonFiniteOutput,     // NaN/inf in the network's actions
+  kInferenceOverBudget, // invoke took longer than NN_INF_BUDGET_US
+  kTiltLimit,           // tilt beyond NN_MAX_TILT
+  kPositionErrorLimit,  // |setpoint - position| beyond NN_MAX_POS_ERR
+};
+
+inline const char* fault_reason(Fault f) {
+  switch (f) {
+    case Fault::kNone: return "";
+    case Fault::kNoModel: return "neural: no verified model";
+    case Fault::kStalePosition: return "neural: local position stale";
+    case Fault::kStaleAttitude: return "neural: attitude stale";
+    case Fault::kStaleAngularVelocity: return "neural: angular velocity stale";
+    case Fault::kNonFiniteInput: return "neural: non-finite observation";
+    case Fault::kNonFiniteOutput: return "neural: non-finite network output";
+    case Fault::kInferenceOverBudget: return "neural: inference over budget";
+    case Fault::kTiltLimit: return "neural: tilt beyond NN_MAX_TILT";
+    case Fault::kPositionErrorLimit: return "neural: position error beyond NN_MAX_POS_ERR";
+  }
+  return "neural: unknown fault";
+}
+
+}  // namespace nnfc::neural_control

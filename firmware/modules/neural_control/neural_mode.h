@@ -1,0 +1,40 @@
+// The neural flight mode as the commander sees it: no classical loop runs (the neural module drives the
+// motors), setpoints come from a mission module; entry needs a verified policy; any module fault is a
+// failsafe back to position mode with the fault as the logged reason. Register it with
+// Commander::register_mode() and hand the id to the module:
+//   NeuralMode mode{neural};  neural.set_mode_id(commander.register_mode(mode));
+#pragma once
+#include "modules/commander/flight_mode.h"
+#include "modules/neural_control/neural_control.h"
+
+namespace nnfc::neural_control {
+
+class NeuralMode final : public commander::FlightMode {
+ public:
+  explicit NeuralMode(NeuralControl& module) : module_(module) {}
+  const char* name() const override { return "neural"; }
+  commander::ModeFlags flags() const override {
+    commander::ModeFlags f;
+    f.control_position = f.control_velocity = f.control_attitude = f.control_rates = false;
+    f.control_allocation = false;
+    f.external_setpoint = true;
+    f.allow_arming = false;
+    f.needs_position = true;
+    return f;
+  }
+  const char* entry_check(const commander::ModeInputs& in) const override {
+    if (const char* why = module_.entry_check()) return why;
+    if (!in.attitude_fresh) return "attitude missing or stale";
+    if (!in.angular_velocity_fresh) return "angular velocity missing or stale";
+    return nullptr;
+  }
+  void on_enter(const commander::ModeInputs&) override { module_.on_mode_enter(); }
+  void update(const commander::ModeInputs&, commander::ModeOutput& out) override {
+    if (module_.fault() != Fault::kNone) out.failsafe_reason = fault_reason(module_.fault());
+  }
+
+ private:
+  NeuralControl& module_;
+};
+
+}  // namespace nnfc::neural_control

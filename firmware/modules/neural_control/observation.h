@@ -1,0 +1,44 @@
+// The policy's 15 observations (CONVENTIONS.md, PX4 mc_nn_control / Aerial Gym), built from the flight
+// stack's NED/FRD state:
+//   [0..2]  position error setpoint - position, world ENU
+//   [3..8]  first two rows of R (body FLU -> world ENU), row-major
+//   [9..11] velocity, world ENU
+//   [12..14] angular velocity, body FLU
+// With M = F P (NED -> ENU: (y, x, -z)) and F = diag(1, -1, -1) (FRD <-> FLU), R_ENU = M R_NED F, so
+// row 0 of R_ENU is (R10, -R11, -R12) and row 1 is (R00, -R01, -R02) of R_NED; only those six entries of
+// R_NED are computed from the quaternion.
+#pragma once
+
+namespace nnfc::neural_control {
+
+inline constexpr int kObservationSize = 15;
+inline constexpr int kActionSize = 4;
+
+// q: (w, x, y, z) body FRD -> world NED, unit. pos, vel, setpoint: NED. rates: body FRD.
+inline void build_observation(const float q[4], const float pos[3], const float vel[3], const float rates[3],
+                              const float setpoint[3], float obs[kObservationSize]) {
+  const float w = q[0], x = q[1], y = q[2], z = q[3];
+  obs[0] = setpoint[1] - pos[1];
+  obs[1] = setpoint[0] - pos[0];
+  obs[2] = pos[2] - setpoint[2];
+  // R_NED rows 0 and 1 (Hamilton, unit quaternion).
+  const float r00 = 1.f - 2.f * (y * y + z * z), r01 = 2.f * (x * y - w * z), r02 = 2.f * (x * z + w * y);
+  const float r10 = 2.f * (x * y + w * z), r11 = 1.f - 2.f * (x * x + z * z), r12 = 2.f * (y * z - w * x);
+  obs[3] = r10;
+  obs[4] = -r11;
+  obs[5] = -r12;
+  obs[6] = r00;
+  obs[7] = -r01;
+  obs[8] = -r02;
+  obs[9] = vel[1];
+  obs[10] = vel[0];
+  obs[11] = -vel[2];
+  obs[12] = rates[0];
+  obs[13] = -rates[1];
+  obs[14] = -rates[2];
+}
+
+// cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.
+inline float cos_tilt(const float q[4]) { return 1.f - 2.f * (q[1] * q[1] + q[2] * q[2]); }
+
+}  // namespace nnfc::neural_control

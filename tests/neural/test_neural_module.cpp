@@ -1,0 +1,415 @@
+// The neural_control module on a bare board (topics, params, clock, queue; no simulator, no commander):
+// when it acts, what it publishes, the setpoint it tracks, and each failsafe check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "core/context.h"
+#include "core/math.h"
+#include "modules/neural_control/neural_control.h"
+#include "policies.h"
+
+namespace nc = nnfc::neural_control;
+namespace nt = nnfc::neural_test;
+namespace core = nnfc::core;
+namespace msg = nnfc::msg;
+
+namespace {
+
+constexpr int kModeId = 5;
+
+// A clock that moves by `step` every time it is read: makes inference take measurable time.
+struct TickingClock final : core::Clock {
+  mutable uint64_t t = 0;
+  uint64_t step = 0;
+  uint64_t now_us() const override { return t += step; }
+};
+
+struct Board {
+  msg::Topics topics;
+  core::Params params;
+  core::ManualClock clock;
+  core::WorkQueue queue;
+  core::Airframe airframe;
+  core::Context ctx{topics, params, clock, queue, airframe};
+  nc::NeuralControl neural{ctx};
+  core::Subscription<msg::actuator_motors_s> motors{topics.actuator_motors};
+  core::Subscription<msg::neural_control_s> report{topics.neural_control};
+  nt::AlignedBlob policy;
+
+  float q[4] = {1, 0, 0, 0};
+  float pos[3] = {0, 0, -1};
+  float vel[3] = {0, 0, 0};
+  float rates[3] = {0, 0, 0};
+
+  explicit Board(int motors_count = 4) {
+    airframe.num_motors = motors_count;
+    for (int i = 0; i < motors_count; ++i) airframe.motors[i].max_thrust = 20.f;
+    airframe.mass = 1.656f;
+    EXPECT_TRUE(neural.init());
+    neural.set_mode_id(kModeId);
+    clock.set_us(1000000);
+  }
+  void load(nt::AlignedBlob b) {
+    policy = std::move(b);
+    nnfc::nn::Error err;
+    ASSERT_TRUE(neural.load_model(policy.data, policy.size, &err)) << err.message;
+  }
+  void set_mode(int nav_state, bool armed = true) {
+    msg::vehicle_control_mode_s m{};
+    m.timestamp = clock.now_us();
+    m.nav_state = static_cast<uint8_t>(nav_state);
+    m.flag_armed = armed;
+    topics.vehicle_control_mode.publish(m);
+  }
+  void publish_attitude() {
+    msg::vehicle_attitude_s a{};
+    a.timestamp = a.timestamp_sample = clock.now_us();
+    for (int i = 0; i < 4; ++i) a.q[i] = q[i];
+    topics.vehicle_attitude.publish(a);
+  }
+  void publish_position() {
+    msg::vehicle_local_position_s l{};
+    l.timestamp = l.timestamp_sample = clock.now_us();
+    l.x = pos[0], l.y = pos[1], l.z = pos[2];
+    l.vx = vel[0], l.vy = vel[1], l.vz = vel[2];
+    l.xy_valid = l.z_valid = l.v_xy_valid = l.v_z_valid = true;
+    topics.vehicle_local_position.publish(l);
+  }
+  void publish_setpoint(float x, float y, float z) {
+    msg::trajectory_setpoint_s s{};
+    s.timestamp = clock.now_us();
+    s.position[0] = x, s.position[1] = y, s.position[2] = z;
+    for (int i = 0; i < 3; ++i) s.velocity[i] = s.acceleration[i] = NAN;
+    topics.trajectory_setpoint.publish(s);
+  }
+  // One control step: fresh estimates (unless told otherwise), then the gyro publish that triggers.
+  void step(bool attitude = true, bool position = true, uint64_t dt_us = 1538) {
+    clock.advance_us(dt_us);
+    if (attitude) publish_attitude();
+    if (position) publish_position();
+    msg::vehicle_angular_velocity_s w{};
+    w.timestamp = w.timestamp_sample = clock.now_us();
+    for (int i = 0; i < 3; ++i) w.xyz[i] = rates[i];
+    topics.vehicle_angular_velocity.publish(w);
+    queue.run_pending();
+  }
+  bool motors_published(msg::actuator_motors_s* out = nullptr) {
+    msg::actuator_motors_s m;
+    bool got = motors.update(m);
+    if (got && out) *out = m;
+    return got;
+  }
+};
+
+std::unique_ptr<Board> flying(nt::AlignedBlob policy) {
+  auto b = std::make_unique<Board>();
+  b->load(std::move(policy));
+  b->set_mode(kModeId);
+  return b;
+}
+
+}  // namespace
+
+TEST(NeuralModule, ActsOnlyInItsModeWhileArmed) {
+  auto b = std::make_unique<Board>();
+  b->load(nt::constant_policy({0, 0, 0, 0}));
+  b->step();
+  EXPECT_FALSE(b->motors_published()) << "no vehicle_control_mode yet";
+  b->set_mode(0);
+  b->step();
+  EXPECT_FALSE(b->motors_published()) << "position mode";
+  b->set_mode(kModeId, false);
+  b->step();
+  EXPECT_FALSE(b->motors_published()) << "disarmed";
+  b->set_mode(kModeId);
+  b->step();
+  EXPECT_TRUE(b->motors_published());
+  EXPECT_TRUE(b->neural.active());
+  b->set_mode(0);
+  b->step();
+  EXPECT_FALSE(b->motors_published());
+  EXPECT_FALSE(b->neural.active());
+}
+
+TEST(NeuralModule, ActionsToMotorCommandsLinearCurve) {
+  auto b = flying(nt::constant_policy({-1.f, 0.f, 0.5f, 1.f}));
+  ASSERT_EQ(b->params.set("THR_MDL_FAC", 0.f), core::ParamResult::Ok);
+  b->step();
+  msg::actuator_motors_s m;
+  ASSERT_TRUE(b->motors_published(&m));
+  // T = 4 (a + 1) = 0, 4, 6, 8 N of 20 N motors.
+  EXPECT_FLOAT_EQ(m.control[0], 0.f);
+  EXPECT_FLOAT_EQ(m.control[1], 0.2f);
+  EXPECT_FLOAT_EQ(m.control[2], 0.3f);
+  EXPECT_FLOAT_EQ(m.control[3], 0.4f);
+  for (int i = 4; i < 8; ++i) EXPECT_TRUE(std::isnan(m.control[i])) << "motor " << i + 1 << " absent";
+  EXPECT_EQ(m.timestamp_sample, b->clock.now_us());
+}
+
+TEST(NeuralModule, ActionsClippedAndQuadraticCurve) {
+  auto b = flying(nt::constant_policy({3.f, -7.f, 0.f, 0.5f}));
+  ASSERT_EQ(b->params.set("THR_MDL_FAC", 1.f), core::ParamResult::Ok);
+  b->step();
+  msg::actuator_motors_s m;
+  ASSERT_TRUE(b->motors_published(&m));
+  EXPECT_FLOAT_EQ(m.control[0], std::sqrt(0.4f));  // a clipped to 1: 8 N
+  EXPECT_FLOAT_EQ(m.control[1], 0.f);              // a clipped to -1: 0 N
+  EXPECT_FLOAT_EQ(m.control[2], std::sqrt(0.2f));
+  EXPECT_FLOAT_EQ(m.control[3], std::sqrt(0.3f));
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.network_output[0], 3.f) << "the report has the raw network output";
+  EXPECT_FLOAT_EQ(r.network_output[1], -7.f);
+}
+
+TEST(NeuralModule, ThrustRangeFromPolicyMetadata) {
+  nnfc::exporter::PolicySpec spec = nnfc::exporter::x500_policy_spec();
+  spec.thrust_min_n = 2;
+  spec.thrust_max_n = 10;
+  auto b = flying(nt::constant_policy({-1.f, 0.f, 1.f, 0.5f}, &spec));
+  ASSERT_EQ(b->params.set("THR_MDL_FAC", 0.f), core::ParamResult::Ok);
+  b->step();
+  msg::actuator_motors_s m;
+  ASSERT_TRUE(b->motors_published(&m));
+  EXPECT_FLOAT_EQ(m.control[0], 0.1f);  // 2 N
+  EXPECT_FLOAT_EQ(m.control[1], 0.3f);  // 6 N
+  EXPECT_FLOAT_EQ(m.control[2], 0.5f);  // 10 N
+  EXPECT_FLOAT_EQ(m.control[3], 0.4f);  // 8 N
+}
+
+TEST(NeuralModule, NetworkSeesTheObservation) {
+  const int pick[4] = {1, 4, 10, 13};  // pos err ENU y, R01, vel ENU y, rate FLU y
+  auto b = flying(nt::picking_policy(pick));
+  b->step();  // enter: holds (0, 0, -1)
+  b->publish_setpoint(0.5f, 0.25f, -1.5f);
+  // Yaw +90: R_ENU<-FLU = I, so R01 = 0; pick R11 via a second check below.
+  const float s = std::sqrt(0.5f);
+  b->q[0] = s, b->q[3] = s;
+  b->pos[0] = 0.1f;
+  b->vel[0] = 0.7f, b->vel[1] = -0.2f;
+  b->rates[1] = 0.3f;
+  b->step();
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.observation[0], 0.25f);          // east error
+  EXPECT_FLOAT_EQ(r.observation[1], 0.5f - 0.1f);    // north error
+  EXPECT_FLOAT_EQ(r.observation[2], 0.5f);           // up error: -1.5 set vs -1 -> 0.5 m higher
+  EXPECT_NEAR(r.observation[3], 1.f, 1e-6f);
+  EXPECT_NEAR(r.observation[7], 1.f, 1e-6f);
+  EXPECT_FLOAT_EQ(r.observation[9], -0.2f);
+  EXPECT_FLOAT_EQ(r.observation[10], 0.7f);
+  EXPECT_FLOAT_EQ(r.observation[13], -0.3f);
+  EXPECT_FLOAT_EQ(r.network_output[0], 0.4f);
+  EXPECT_NEAR(r.network_output[1], 0.f, 1e-6f);
+  EXPECT_FLOAT_EQ(r.network_output[2], 0.7f);
+  EXPECT_FLOAT_EQ(r.network_output[3], -0.3f);
+}
+
+TEST(NeuralModule, HoldsEntryPositionWithoutSetpoint) {
+  const int pick[4] = {0, 1, 2, 0};
+  auto b = std::make_unique<Board>();
+  b->load(nt::picking_policy(pick));
+  b->publish_setpoint(9.f, 9.f, -9.f);  // before the mode: not ours to fly to
+  b->pos[0] = 1, b->pos[1] = 2, b->pos[2] = -3;
+  b->set_mode(kModeId);
+  b->step();  // entry at (1, 2, -3)
+  b->pos[0] = 1.5f, b->pos[2] = -2.8f;
+  b->step();
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.observation[0], 0.f);
+  EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
+  EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
+  // A setpoint after entry is tracked; once it is older than 0.5 s the hold point returns.
+  b->publish_setpoint(2.f, 2.f, -3.f);
+  b->step();
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.observation[1], 0.5f);
+  EXPECT_FLOAT_EQ(r.observation[0], 0.f);
+  for (int i = 0; i < 330; ++i) b->step();
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
+  // A NaN component (as land sets z) falls back to the hold point for that axis only.
+  b->publish_setpoint(2.f, 2.f, NAN);
+  b->step();
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_FLOAT_EQ(r.observation[1], 0.5f);
+  EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+}
+
+TEST(NeuralModule, NanOutputIsAFaultAndNoMotorCommand) {
+  auto b = flying(nt::nan_policy());
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNonFiniteOutput);
+  EXPECT_FALSE(b->motors_published());
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r)) << "the faulty step is reported";
+  EXPECT_TRUE(std::isnan(r.network_output[0]));
+}
+
+TEST(NeuralModule, StaleInputs) {
+  {  // attitude: ok at 40 ms old, fault beyond 50 ms
+    auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+    b->step();
+    for (int i = 0; i < 26; ++i) b->step(false);  // 26 x 1538 us = 40 ms
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+    for (int i = 0; i < 8; ++i) b->step(false);
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kStaleAttitude);
+  }
+  {  // position: fault beyond 100 ms
+    auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+    b->step();
+    for (int i = 0; i < 64; ++i) b->step(true, false);  // 98 ms
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+    b->step(true, false);
+    b->step(true, false);
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kStalePosition);
+  }
+  {  // angular velocity: the triggering sample itself older than 10 ms
+    auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+    b->step();
+    msg::vehicle_angular_velocity_s w{};
+    w.timestamp = b->clock.now_us();
+    b->clock.advance_us(11000);
+    b->publish_attitude();
+    b->publish_position();
+    b->topics.vehicle_angular_velocity.publish(w);
+    b->queue.run_pending();
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kStaleAngularVelocity);
+  }
+  {  // never published position
+    auto b = std::make_unique<Board>();
+    b->load(nt::constant_policy({0, 0, 0, 0}));
+    b->set_mode(kModeId);
+    b->step(true, false);
+    EXPECT_EQ(b->neural.fault(), nc::Fault::kStalePosition);
+  }
+}
+
+TEST(NeuralModule, NonFiniteInput) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  b->step();
+  b->motors_published();
+  b->vel[2] = NAN;
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNonFiniteInput);
+  EXPECT_FALSE(b->motors_published());
+}
+
+TEST(NeuralModule, TiltLimit) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  ASSERT_EQ(b->params.set("NN_MAX_TILT", 45.f), core::ParamResult::Ok);
+  const float deg = nnfc::core::kPi / 180.f;
+  b->q[0] = std::cos(40 * deg / 2), b->q[1] = std::sin(40 * deg / 2);  // 40 deg roll
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  b->q[0] = std::cos(50 * deg / 2), b->q[1] = 0, b->q[2] = std::sin(50 * deg / 2);  // 50 deg pitch
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kTiltLimit);
+}
+
+TEST(NeuralModule, PositionErrorLimit) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  ASSERT_EQ(b->params.set("NN_MAX_POS_ERR", 2.f), core::ParamResult::Ok);
+  b->step();
+  b->publish_setpoint(1.f, 1.5f, -1.f);  // 1.80 m away
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  b->publish_setpoint(1.f, 1.5f, -2.f);  // 2.06 m away
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kPositionErrorLimit);
+}
+
+TEST(NeuralModule, InferenceOverBudgetAndTimings) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  TickingClock slow;
+  slow.step = 300;  // each read 300 us later: one inference "takes" 300 us
+  b->neural.set_timing_clock(slow);
+  ASSERT_EQ(b->params.set("NN_INF_BUDGET_US", 400.f), core::ParamResult::Ok);
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_EQ(r.inference_time, 300);
+  EXPECT_GT(r.controller_time, r.inference_time);
+  EXPECT_TRUE(b->motors_published());
+  ASSERT_EQ(b->params.set("NN_INF_BUDGET_US", 299.f), core::ParamResult::Ok);
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kInferenceOverBudget);
+  EXPECT_FALSE(b->motors_published()) << "one motor command from the good step only";
+}
+
+TEST(NeuralModule, FaultLatchedUntilModeEnteredAgain) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  b->step();
+  b->step(false, true, 60000);
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kStaleAttitude);
+  b->motors_published();
+  b->step();  // inputs fine again, still latched
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kStaleAttitude);
+  EXPECT_FALSE(b->motors_published());
+  b->set_mode(0);
+  b->step();
+  b->set_mode(kModeId);
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  EXPECT_TRUE(b->motors_published());
+  // The mode's on_enter clears it too, when the switch away and back happens between two steps.
+  b->step(false, true, 60000);
+  EXPECT_NE(b->neural.fault(), nc::Fault::kNone);
+  b->neural.on_mode_enter();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  b->step();
+  EXPECT_TRUE(b->motors_published());
+}
+
+TEST(NeuralModule, RefusesModelsAndAirframesThatDoNotFit) {
+  auto b = std::make_unique<Board>();
+  EXPECT_STREQ(b->neural.entry_check(), "no verified policy model loaded");
+  nt::AlignedBlob bad = nt::shaped_policy(15, 6);
+  nnfc::nn::Error err;
+  EXPECT_FALSE(b->neural.load_model(bad.data, bad.size, &err));
+  EXPECT_NE(std::string(err.message).find("output"), std::string::npos) << err.message;
+  EXPECT_FALSE(b->neural.model_ok());
+  const unsigned char junk[64] = {1, 2, 3};
+  EXPECT_FALSE(b->neural.load_model(junk, sizeof junk, &err));
+  EXPECT_NE(err.message[0], '\0');
+  b->set_mode(kModeId);
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNoModel);
+  EXPECT_FALSE(b->motors_published());
+
+  auto hexa = std::make_unique<Board>(6);
+  hexa->load(nt::constant_policy({0, 0, 0, 0}));
+  EXPECT_NE(hexa->neural.entry_check(), nullptr);
+}
+
+TEST(NeuralModule, Px4X500PolicyHoversFacingEast) {
+  // Level, at the setpoint, at rest, facing east (NED yaw +90 deg: R_ENU<-FLU = I, Aerial Gym's yaw 0):
+  // the Aerial Gym policy asks for about the hover thrust, 1.656 kg * g / 4 = 4.06 N per motor.
+  auto b = flying(nt::read_file(nt::px4_x500_policy_path()));
+  const float s = std::sqrt(0.5f);
+  b->q[0] = s, b->q[3] = s;
+  b->step();
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  float mean = 0;
+  for (float a : r.network_output) {
+    EXPECT_NEAR(a, 0.f, 0.2f);
+    mean += (a + 1.f);  // 4 (a + 1) N, averaged over 4 motors
+  }
+  EXPECT_NEAR(mean, 1.656f * 9.80665f / 4.f, 0.2f);
+}
+
+TEST(NeuralModule, Px4X500PolicyTurnsNorthFacingVehicleEast) {
+  // The policy has no yaw input: facing north (ENU yaw +90 deg) it yaws right (clockwise seen from
+  // above) toward ENU yaw 0 with the counter-clockwise motors 1 and 2 (reaction torque +z FRD).
+  auto b = flying(nt::read_file(nt::px4_x500_policy_path()));
+  b->step();
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_GT(r.network_output[0] + r.network_output[1], r.network_output[2] + r.network_output[3] + 2.f);
+}

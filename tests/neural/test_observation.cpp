@@ -1,0 +1,105 @@
+// The observation builder against hand-computed frames and against PX4's formula
+// R_ENU = F P R_NED F^T, v_ENU = F P v_NED (CONVENTIONS.md) on random attitudes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "modules/neural_control/observation.h"
+
+namespace nc = nnfc::neural_control;
+
+namespace {
+constexpr float kTol = 1e-6f;
+
+struct Obs {
+  float v[15];
+};
+Obs build(const float q[4], const float pos[3] = nullptr, const float vel[3] = nullptr, const float rates[3] = nullptr,
+          const float sp[3] = nullptr) {
+  const float z[3] = {0, 0, 0};
+  Obs o;
+  nc::build_observation(q, pos ? pos : z, vel ? vel : z, rates ? rates : z, sp ? sp : z, o.v);
+  return o;
+}
+void expect_rot6d(const Obs& o, std::initializer_list<float> want) {
+  int i = 3;
+  for (float w : want) EXPECT_NEAR(o.v[i++], w, kTol) << "observation " << i - 1;
+}
+}  // namespace
+
+TEST(Observation, LevelFacingNorth) {
+  // Body FLU x = north = ENU (0,1,0); FLU y = left = west = ENU (-1,0,0); FLU z = up.
+  // R_ENU<-FLU columns are those vectors: rows (0,-1,0), (1,0,0).
+  const float q[4] = {1, 0, 0, 0};
+  expect_rot6d(build(q), {0, -1, 0, 1, 0, 0});
+}
+
+TEST(Observation, LevelFacingEast) {
+  // Yaw +90 deg (NED, about down): forward = east, left = north, so R_ENU<-FLU = I.
+  const float s = std::sqrt(0.5f);
+  const float q[4] = {s, 0, 0, s};
+  expect_rot6d(build(q), {1, 0, 0, 0, 1, 0});
+}
+
+TEST(Observation, RolledRightFacingNorth) {
+  // Roll +90 deg (right side down): forward = north (0,1,0), left = up (0,0,1), up = east (1,0,0).
+  const float s = std::sqrt(0.5f);
+  const float q[4] = {s, s, 0, 0};
+  expect_rot6d(build(q), {0, 0, 1, 1, 0, 0});
+}
+
+TEST(Observation, PitchedUpFacingNorth) {
+  // Pitch +90 deg (nose up): forward = up (0,0,1), left = west (-1,0,0), up = south (0,-1,0).
+  const float s = std::sqrt(0.5f);
+  const float q[4] = {s, 0, s, 0};
+  expect_rot6d(build(q), {0, -1, 0, 0, 0, -1});
+}
+
+TEST(Observation, PositionVelocityRatesHandComputed) {
+  const float q[4] = {1, 0, 0, 0};
+  const float pos[3] = {1, 2, -3};    // NED
+  const float sp[3] = {0, 0, -1};     // NED: error (-1, -2, 2) NED = (-2, -1, -2) ENU
+  const float vel[3] = {1, 2, 3};     // NED -> ENU (2, 1, -3)
+  const float rates[3] = {0.1f, 0.2f, 0.3f};  // FRD -> FLU (0.1, -0.2, -0.3)
+  Obs o = build(q, pos, vel, rates, sp);
+  const float want_pos[3] = {-2, -1, -2}, want_vel[3] = {2, 1, -3}, want_rates[3] = {0.1f, -0.2f, -0.3f};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FLOAT_EQ(o.v[i], want_pos[i]);
+    EXPECT_FLOAT_EQ(o.v[9 + i], want_vel[i]);
+    EXPECT_FLOAT_EQ(o.v[12 + i], want_rates[i]);
+  }
+}
+
+TEST(Observation, MatchesPx4FormulaOnRandomAttitudes) {
+  Eigen::Matrix3d F = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  Eigen::Matrix3d P;
+  P << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  std::mt19937 rng(42);
+  std::normal_distribution<double> n(0, 1);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Eigen::Quaterniond qd(n(rng), n(rng), n(rng), n(rng));
+    qd.normalize();
+    const Eigen::Matrix3d R = qd.toRotationMatrix();  // FRD -> NED
+    const Eigen::Matrix3d R_enu = F * P * R * F.transpose();
+    Eigen::Vector3d pos(n(rng), n(rng), n(rng)), sp(n(rng), n(rng), n(rng)), vel(n(rng), n(rng), n(rng)),
+        rates(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d err_enu = F * P * (sp - pos), vel_enu = F * P * vel, rates_flu = F * rates;
+
+    const float q[4] = {float(qd.w()), float(qd.x()), float(qd.y()), float(qd.z())};
+    const float pf[3] = {float(pos.x()), float(pos.y()), float(pos.z())};
+    const float sf[3] = {float(sp.x()), float(sp.y()), float(sp.z())};
+    const float vf[3] = {float(vel.x()), float(vel.y()), float(vel.z())};
+    const float rf[3] = {float(rates.x()), float(rates.y()), float(rates.z())};
+    Obs o = build(q, pf, vf, rf, sf);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_NEAR(o.v[i], err_enu(i), 1e-5) << "trial " << trial;
+      ASSERT_NEAR(o.v[3 + i], R_enu(0, i), 1e-5) << "trial " << trial;
+      ASSERT_NEAR(o.v[6 + i], R_enu(1, i), 1e-5) << "trial " << trial;
+      ASSERT_NEAR(o.v[9 + i], vel_enu(i), 1e-5) << "trial " << trial;
+      ASSERT_NEAR(o.v[12 + i], rates_flu(i), 1e-5) << "trial " << trial;
+    }
+    ASSERT_NEAR(nc::cos_tilt(q), R(2, 2), 1e-5);
+  }
+}
