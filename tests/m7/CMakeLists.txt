@@ -14,9 +14,11 @@ nnfc_m7_executable(m7_selftest SOURCES selftest.cpp QEMU_TEST)
 nnfc_m7_executable(m7_selftest_failing SOURCES selftest.cpp DEFINES NNFC_M7_INJECT_FAILURE QEMU_TEST EXPECT_STATUS 1)
 # A fault is reported and ends the run with status 3 instead of hanging QEMU.
 nnfc_m7_executable(m7_fault SOURCES fault.cpp QEMU_TEST EXPECT_STATUS 3)
-# The link check must reject an image that uses the heap, operator new and exceptions' typeinfo.
+# The link check must reject an image that uses malloc, and one with operator new/delete.
 nnfc_m7_executable(m7_links_heap SOURCES links_heap.cpp NO_LINK_CHECK)
 nnfc_m7_link_check(m7_links_heap EXPECT_FAILURE)
+nnfc_m7_executable(m7_links_new SOURCES links_new.cpp NO_LINK_CHECK)
+nnfc_m7_link_check(m7_links_new EXPECT_FAILURE)
 
 # The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
 nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp QEMU_TEST TIMEOUT 120)

@@ -32,8 +32,10 @@ function(nnfc_m7_executable name)
   endif()
   add_executable(${name} ${E_SOURCES})
   nnfc_firmware_target(${name})
-  set_target_properties(${name} PROPERTIES SUFFIX .elf)
-  target_link_libraries(${name} PRIVATE nnfc_m7_board ${E_LIBS})
+  # Linked by the C driver: no libstdc++/libsupc++ at all (the firmware needs none of it, and Debian's
+  # libstdc++-arm-none-eabi-dev has headers only), libm named explicitly.
+  set_target_properties(${name} PROPERTIES SUFFIX .elf LINKER_LANGUAGE C)
+  target_link_libraries(${name} PRIVATE nnfc_m7_board ${E_LIBS} m)
   target_compile_definitions(${name} PRIVATE ${E_DEFINES})
   target_link_options(${name} PRIVATE
     -nostartfiles --specs=nano.specs
