@@ -3,19 +3,17 @@ if(NOT NNFC_FIRMWARE_ONLY)
   return()
 endif()
 
-set(NNFC_M7COUNT ${PROJECT_SOURCE_DIR}/../shared/tools/m7count/m7count CACHE FILEPATH "m7count script")
-
 # The X500 layer shapes through the M7 kernel alone, against a plain loop.
-nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp)
+nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp LIBS nnfc_nn)
 
 # One X500 policy inference through the nn engine: M7 kernel, portable kernel, and the M7 kernel
 # linked for the STM32H743 memory map (sizes from its map file; not run).
-if(TARGET nnfc_nn_m7)
+if(TARGET nnfc_nn AND TARGET nnfc_nn_portable)
   foreach(variant IN ITEMS m7 portable h743)
-    set(lib nnfc_nn_m7)
+    set(lib nnfc_nn)
     set(board qemu)
     if(variant STREQUAL "portable")
-      set(lib nnfc_nn)
+      set(lib nnfc_nn_portable)
     elseif(variant STREQUAL "h743")
       set(board stm32h743)
     endif()

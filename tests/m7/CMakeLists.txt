@@ -21,21 +21,21 @@ nnfc_m7_executable(m7_links_new SOURCES links_new.cpp NO_LINK_CHECK)
 nnfc_m7_link_check(m7_links_new EXPECT_FAILURE)
 
 # The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
-nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp QEMU_TEST TIMEOUT 120)
+nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp LIBS nnfc_nn QEMU_TEST TIMEOUT 120)
 
-if(TARGET nnfc_nn_m7)
+if(TARGET nnfc_nn)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden_header.cmake)
   nnfc_m7_golden_header(${NNFC_TESTDATA}/tflite/policy_golden.json ${CMAKE_CURRENT_BINARY_DIR}/golden/golden.h)
   # The PX4 policies on the M7 engine against policy_golden.json (1e-5).
-  nnfc_m7_executable(m7_policy_test SOURCES policy_test.cpp LIBS nnfc_nn_m7 QEMU_TEST)
+  nnfc_m7_executable(m7_policy_test SOURCES policy_test.cpp LIBS nnfc_nn QEMU_TEST)
   target_include_directories(m7_policy_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden)
   nnfc_m7_embed_file(m7_policy_test ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   nnfc_m7_embed_file(m7_policy_test ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
 
-# The same with nnfc_nn as built for every target (portable float kernel).
-if(TARGET nnfc_nn AND TARGET nnfc_nn_m7)
-  nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp LIBS nnfc_nn QEMU_TEST)
+# The same with the portable float kernel.
+if(TARGET nnfc_nn_portable)
+  nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp LIBS nnfc_nn_portable QEMU_TEST)
   target_include_directories(m7_policy_test_portable PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)

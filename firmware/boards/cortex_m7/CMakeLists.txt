@@ -10,20 +10,16 @@ target_include_directories(nnfc_m7_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PR
 # The .data/.bss loops must stay loops: memcpy/memset are not callable before they have run.
 set_source_files_properties(startup.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 
-# The nn engine with the M7 float kernel: nnfc_nn's own sources compiled again with the kernel
-# switched on (nnfc_nn itself keeps the portable one until firmware/nn selects kernels_m7.cpp).
-if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_m7)
+# The nn engine with the portable float kernel for the M7 (the "before" of the benchmark): nnfc_nn's
+# own sources compiled again with NNFC_NN_KERNELS_M7=0. nnfc_nn itself uses kernels_m7.cpp here.
+if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_portable)
   get_target_property(nn_sources nnfc_nn SOURCES)
   get_target_property(nn_dir nnfc_nn SOURCE_DIR)
   list(TRANSFORM nn_sources PREPEND ${nn_dir}/)
-  list(FILTER nn_sources EXCLUDE REGEX "kernels_m7\\.cpp$")
-  add_library(nnfc_nn_m7 STATIC ${nn_sources} ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7.cpp)
-  target_include_directories(nnfc_nn_m7 PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-  target_compile_definitions(nnfc_nn_m7 PUBLIC NNFC_NN_KERNELS_M7=1)
-  nnfc_firmware_target(nnfc_nn_m7)
-  # Model::open() (the verifier) and the op-name table run once at start-up: optimise them for size,
-  # the kernels and invoke() for speed. (Source properties are per directory: nnfc_nn is unaffected.)
-  set_source_files_properties(${nn_dir}/model.cpp ${nn_dir}/names.cpp PROPERTIES COMPILE_OPTIONS -Os)
+  add_library(nnfc_nn_portable STATIC ${nn_sources})
+  target_include_directories(nnfc_nn_portable PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
+  target_compile_definitions(nnfc_nn_portable PUBLIC NNFC_NN_KERNELS_M7=0)
+  nnfc_firmware_target(nnfc_nn_portable)
 endif()
 
 # Firmware images that run under QEMU (CTest) and the instruction-count benchmarks.
