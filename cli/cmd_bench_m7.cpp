@@ -1,8 +1,10 @@
 // `nnfc bench m7 [--json]`: the Cortex-M7 figures from the m7 preset's build (build/m7): instructions
 // per X500 policy inference on the emulated M7 (../shared/tools/m7count; the empty bench pair
 // subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
-// and flash/RAM per part from the STM32H743 image's map file.
+// one whole neural control step (module + default policy), and flash/RAM per part from the STM32H743
+// images' map files.
 #include <array>
+#include <initializer_list>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -19,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace m7 = nnfc::bench::m7;
 
-constexpr uint64_t kBarInstructions = 5000;  // issue: X500 inference on the emulated M7
+constexpr uint64_t kBarInstructions = 5000;      // issue: X500 inference on the emulated M7
+constexpr uint64_t kBarStepInstructions = 7000;  // issue: whole neural control step
 
 struct Run {
   std::vector<uint64_t> regions;               // m7count's region0..N
@@ -78,21 +81,70 @@ std::string part_of(const m7::InputSection& s) {
   if (s.name == ".bss.nnfc_policy_model" || s.name == ".data.nnfc_policy_model" ||
       s.name == ".bss.nnfc_policy_interpreter" || s.name == ".data.nnfc_policy_interpreter")
     return "engine_state";
+  if (s.name == ".bss.nnfc_neural_module") return "neural_module_state";
+  if (s.name == ".bss.nnfc_topics") return "topics";
   if (s.output == ".stack") return "stack";
   if (f.find("/embedded/") != std::string::npos) return "weights";
   if (f.find("libnnfc_nn") != std::string::npos) return "engine";
+  if (f.find("libnnfc_fw_neural_default_policy") != std::string::npos) return "weights";
+  if (f.find("libnnfc_fw_neural_control") != std::string::npos) return "neural_module";
+  if (f.find("libnnfc_fw_core") != std::string::npos || f.find("libnnfc_fw_msg") != std::string::npos) return "core";
   if (f.find("nnfc_m7_board") != std::string::npos) return "board";
   if (f.find("/arm-none-eabi/") != std::string::npos) return "libc_libgcc";
   return "bench_main";
 }
 
-struct Report {
-  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0;
-  std::map<std::string, std::string> values;
+struct Sizes {
+  fs::path map;
   std::map<std::string, m7::PartSize> parts;
   m7::PartSize total;
-  fs::path map;
 };
+
+Sizes sizes_of(const fs::path& map) {
+  Sizes s;
+  s.map = map;
+  s.parts = m7::sizes_by_part(m7::parse_map_file(map.string()), part_of);
+  for (const auto& [name, p] : s.parts) {
+    s.total.flash += p.flash;
+    s.total.ram += p.ram;
+  }
+  return s;
+}
+
+uint64_t flash_of(const Sizes& s, std::initializer_list<const char*> parts) {
+  uint64_t n = 0;
+  for (const char* p : parts)
+    if (s.parts.count(p)) n += s.parts.at(p).flash;
+  return n;
+}
+
+struct Report {
+  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0;
+  std::map<std::string, std::string> values;
+  Sizes inference, neural;
+};
+
+void print_sizes_json(const char* key, const Sizes& s, bool last) {
+  std::printf("  \"%s\": {\n    \"map\": \"%s\",\n    \"parts\": {\n", key, s.map.string().c_str());
+  size_t i = 0;
+  for (const auto& [name, p] : s.parts)
+    std::printf("      \"%s\": {\"flash\": %llu, \"ram\": %llu}%s\n", name.c_str(), (unsigned long long)p.flash,
+                (unsigned long long)p.ram, ++i < s.parts.size() ? "," : "");
+  std::printf("    },\n    \"neural_flash_engine_module_weights\": %llu,\n",
+              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights"}));
+  std::printf("    \"total\": {\"flash\": %llu, \"ram\": %llu},\n", (unsigned long long)s.total.flash,
+              (unsigned long long)s.total.ram);
+  std::printf("    \"capacity\": {\"flash\": 2097152, \"dtcm\": 131072, \"axi_sram\": 524288}\n  }%s\n", last ? "" : ",");
+}
+
+void print_sizes_text(const char* title, const Sizes& s) {
+  std::printf("%s (%s), bytes:\n  %-20s %8s %8s\n", title, s.map.string().c_str(), "part", "flash", "ram");
+  for (const auto& [name, p] : s.parts)
+    std::printf("  %-20s %8llu %8llu\n", name.c_str(), (unsigned long long)p.flash, (unsigned long long)p.ram);
+  std::printf("  %-20s %8llu %8llu\n", "total", (unsigned long long)s.total.flash, (unsigned long long)s.total.ram);
+  std::printf("  neural flash (engine + module + weights): %llu\n",
+              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights"}));
+}
 
 void print_json(const Report& r) {
   std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted by m7count\",\n");
@@ -100,22 +152,15 @@ void print_json(const Report& r) {
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
   std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu},\n",
               (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain);
-  std::printf("  \"bar_instructions\": %llu, \"meets_bar\": %s,\n", (unsigned long long)kBarInstructions,
-              r.m7 <= kBarInstructions ? "true" : "false");
+  std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
+  std::printf("  \"bars\": {\"inference\": %llu, \"inference_met\": %s, \"step\": %llu, \"step_met\": %s},\n",
+              (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "true" : "false",
+              (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "true" : "false");
   std::printf("  \"issue_reference_instructions\": {\"tflm_invoke_O2\": 20986, \"plain_triple_loop_O2\": 16988},\n");
-  for (const char* k : {"arena_bytes", "stack_bytes_invoke", "model_object_bytes", "interpreter_object_bytes", "model_file_bytes"})
-    if (r.values.count(k)) std::printf("  \"%s\": %s,\n", k, r.values.at(k).c_str());
-  std::printf("  \"stm32h743\": {\n    \"map\": \"%s\",\n    \"parts\": {\n", r.map.string().c_str());
-  size_t i = 0;
-  for (const auto& [name, s] : r.parts)
-    std::printf("      \"%s\": {\"flash\": %llu, \"ram\": %llu}%s\n", name.c_str(), (unsigned long long)s.flash,
-                (unsigned long long)s.ram, ++i < r.parts.size() ? "," : "");
-  const m7::PartSize& e = r.parts.count("engine") ? r.parts.at("engine") : m7::PartSize{};
-  const m7::PartSize& w = r.parts.count("weights") ? r.parts.at("weights") : m7::PartSize{};
-  std::printf("    },\n    \"neural_flash_engine_plus_weights\": %llu,\n", (unsigned long long)(e.flash + w.flash));
-  std::printf("    \"total\": {\"flash\": %llu, \"ram\": %llu},\n", (unsigned long long)r.total.flash,
-              (unsigned long long)r.total.ram);
-  std::printf("    \"capacity\": {\"flash\": 2097152, \"dtcm\": 131072, \"axi_sram\": 524288}\n  }\n}\n");
+  for (const auto& [k, v] : r.values) std::printf("  \"%s\": %s,\n", k.c_str(), v.c_str());
+  print_sizes_json("stm32h743_inference_image", r.inference, false);
+  print_sizes_json("stm32h743_neural_step_image", r.neural, true);
+  std::printf("}\n");
 }
 
 void print_text(const Report& r) {
@@ -123,13 +168,13 @@ void print_text(const Report& r) {
   std::printf("  X500 policy inference: %llu (M7 kernel), %llu (portable kernel), %.2fx; bar %llu: %s\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7),
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "met" : "NOT met");
+  std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
+              (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
   std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop)\n", (unsigned long long)r.layers_m7,
               (unsigned long long)r.layers_plain);
   for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());
-  std::printf("STM32H743 image sizes (%s), bytes:\n  %-14s %8s %8s\n", r.map.string().c_str(), "part", "flash", "ram");
-  for (const auto& [name, s] : r.parts)
-    std::printf("  %-14s %8llu %8llu\n", name.c_str(), (unsigned long long)s.flash, (unsigned long long)s.ram);
-  std::printf("  %-14s %8llu %8llu\n", "total", (unsigned long long)r.total.flash, (unsigned long long)r.total.ram);
+  print_sizes_text("STM32H743 inference image", r.inference);
+  print_sizes_text("STM32H743 neural step image", r.neural);
 }
 
 RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
@@ -153,12 +198,11 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     r.layers_plain = layers.regions[2] - layers.regions[0];
     r.values = fast.values;
     r.values.erase("last_output");
-    r.map = dir / "m7_policy_bench_h743.map";
-    r.parts = m7::sizes_by_part(m7::parse_map_file(r.map.string()), part_of);
-    for (const auto& [name, s] : r.parts) {
-      r.total.flash += s.flash;
-      r.total.ram += s.ram;
-    }
+    const Run step = run_m7count(*m7count, dir / "m7_neural_step_bench_qemu.elf");
+    r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
+    for (const auto& [k, v] : step.values) r.values[k] = v;
+    r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
+    r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");
     if (*json) print_json(r);
     else print_text(r);
     return 0;

@@ -21,3 +21,12 @@ if(TARGET nnfc_nn AND TARGET nnfc_nn_portable)
     nnfc_m7_embed_file(m7_policy_bench_${variant} ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   endforeach()
 endif()
+
+# One whole neural control step (neural_control module, default policy), for QEMU and for the STM32H743
+# map (module and policy sizes).
+if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
+  foreach(board IN ITEMS qemu stm32h743)
+    nnfc_m7_executable(m7_neural_step_bench_${board} SOURCES neural_step_bench.cpp BOARD ${board}
+                       LIBS nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+  endforeach()
+endif()

@@ -11,6 +11,9 @@
 #   Compiles <file>'s bytes into <target> as `extern "C" alignas(16) const unsigned char symbol[]` and
 #   `const unsigned int symbol_len`, generated in the build directory at build time.
 set(NNFC_M7_BOARD_DIR ${CMAKE_CURRENT_LIST_DIR}/..)
+# The images link with the C driver (see below), which does not add libm itself: put it at the very end
+# of every link line, after all libraries that may need it.
+set(CMAKE_C_STANDARD_LIBRARIES "-lm")
 
 function(nnfc_m7_executable name)
   cmake_parse_arguments(E "QEMU_TEST;NO_LINK_CHECK" "BOARD;EXPECT_STATUS;TIMEOUT;STACK_SIZE" "SOURCES;LIBS;DEFINES" ${ARGN})
@@ -33,9 +36,9 @@ function(nnfc_m7_executable name)
   add_executable(${name} ${E_SOURCES})
   nnfc_firmware_target(${name})
   # Linked by the C driver: no libstdc++/libsupc++ at all (the firmware needs none of it, and Debian's
-  # libstdc++-arm-none-eabi-dev has headers only), libm named explicitly.
+  # libstdc++-arm-none-eabi-dev has headers only); libm through CMAKE_C_STANDARD_LIBRARIES.
   set_target_properties(${name} PROPERTIES SUFFIX .elf LINKER_LANGUAGE C)
-  target_link_libraries(${name} PRIVATE nnfc_m7_board ${E_LIBS} m)
+  target_link_libraries(${name} PRIVATE nnfc_m7_board ${E_LIBS})
   target_compile_definitions(${name} PRIVATE ${E_DEFINES})
   target_link_options(${name} PRIVATE
     -nostartfiles --specs=nano.specs
