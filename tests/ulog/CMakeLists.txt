@@ -1,6 +1,6 @@
 add_library(nnfc_test_sample_flight STATIC sample_flight.cpp)
 target_link_libraries(nnfc_test_sample_flight PUBLIC nnfc_fw_logger)
-nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp test_ulog_reader.cpp test_ulog_roundtrip.cpp
+nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp test_ulog_reader.cpp test_ulog_roundtrip.cpp test_logger_module.cpp
            LIBS nnfc_ulog nnfc_test_sample_flight)
 
 # Oracle: a log written by our writer, opened by @foxglove/ulog (tests/oracles/ulog_check.js). The
