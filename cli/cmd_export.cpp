@@ -1,0 +1,143 @@
+// `nnfc export WEIGHTS --out model.tflite [--int8 --calibration FILE] [--c-array model.c]`
+// WEIGHTS: an nnfc weights file (YAML, export/weights_file.h), a training checkpoint (learn/), or a
+// float32 .tflite whose dense network is read back (e.g. to quantize a policy converted elsewhere).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "command.h"
+#include "export/c_array.h"
+#include "export/from_learn.h"
+#include "export/quantize.h"
+#include "export/tflite_reader.h"
+#include "export/tflite_writer.h"
+#include "export/weights_file.h"
+#include "learn/checkpoint.h"
+
+namespace nnfc::cli {
+namespace {
+
+using namespace nnfc::exporter;
+
+struct ExportArgs {
+  std::string weights, out, calibration, c_array, name, policy, description = "nnfc export";
+  bool int8 = false, int8_io = false, per_tensor = false;
+};
+
+Network load_network(const std::string& path) {
+  const std::vector<uint8_t> bytes = read_file(path);
+  if (bytes.size() >= 8 && std::equal(bytes.begin() + 4, bytes.begin() + 8, "TFL3")) return network_from_tflite(bytes, path);
+  if (bytes.size() >= 8 && std::equal(bytes.begin(), bytes.begin() + 8, "NNFCPPO1"))
+    return from_dense_net(learn::load_policy(path));
+  return parse_weights(std::string(bytes.begin(), bytes.end()), path);
+}
+
+// One sample per line, comma-separated; blank lines and lines starting with '#' are skipped.
+std::vector<std::vector<float>> load_calibration(const std::string& path, int size) {
+  const std::vector<uint8_t> bytes = read_file(path);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
+  std::vector<std::vector<float>> rows;
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    std::vector<float> row;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) {
+      char* end = nullptr;
+      const float v = std::strtof(cell.c_str(), &end);
+      if (end == cell.c_str() || std::string(end).find_first_not_of(" \t\r") != std::string::npos || !std::isfinite(v))
+        throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": '" + cell + "' is not a finite number");
+      row.push_back(v);
+    }
+    if (row.size() != static_cast<size_t>(size))
+      throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": " + std::to_string(row.size()) +
+                                  " values, the network takes " + std::to_string(size));
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty()) throw std::invalid_argument(path + ": no calibration samples");
+  return rows;
+}
+
+std::string layer_sizes(const Network& net) {
+  std::string s = std::to_string(net.input_size());
+  for (const DenseLayer& d : net.layers) s += std::string(" -> ") + std::to_string(d.out) + " " + activation_name(d.act);
+  return s;
+}
+
+int run_export(const ExportArgs& a) {
+  Network net = load_network(a.weights);
+  if (!a.policy.empty()) {
+    if (a.policy == "x500") net.policy = x500_policy_spec();
+    else {
+      const auto text = read_file(a.policy);
+      net.policy = parse_policy_spec(std::string(text.begin(), text.end()), a.policy);
+    }
+  }
+  validate(net);
+  WriteOptions wo;
+  wo.description = a.description;
+  wo.int8_io = a.int8_io;
+  std::vector<uint8_t> model;
+  std::printf("network: %s%s\n", layer_sizes(net).c_str(), net.policy ? " (with policy spec)" : "");
+  if (a.int8) {
+    const auto calib = load_calibration(a.calibration, net.input_size());
+    const QuantizedNetwork q = quantize(net, calib, {.per_channel = !a.per_tensor});
+    model = write_tflite(q, wo);
+    double worst = 0;
+    for (const auto& x : calib) {
+      const auto yf = evaluate(net, x);
+      const auto yq = evaluate_quantized(q, x);
+      for (size_t i = 0; i < yf.size(); ++i) worst = std::max(worst, std::fabs(yf[i] - yq[i]));
+    }
+    std::printf("int8 (%s weights, %s I/O): worst |int8 - float| on the %zu calibration samples: %.6g\n",
+                a.per_tensor ? "per-tensor" : "per-channel", a.int8_io ? "int8" : "float", calib.size(), worst);
+  } else {
+    model = write_tflite(net, wo);
+  }
+  write_file(a.out, model);
+  std::printf("wrote %s (%zu bytes)\n", a.out.c_str(), model.size());
+  if (!a.c_array.empty()) {
+    const std::filesystem::path c(a.c_array);
+    const std::filesystem::path h = std::filesystem::path(c).replace_extension(".h");
+    const std::string name = a.name.empty() ? c_identifier(std::filesystem::path(a.out).filename().string()) : a.name;
+    const CArray arr = to_c_array(model, name, h.filename().string());
+    write_file(c.string(), arr.source);
+    write_file(h.string(), arr.header);
+    std::printf("wrote %s and %s (symbol %s, %s_len)\n", c.string().c_str(), h.string().c_str(), name.c_str(), name.c_str());
+  }
+  return 0;
+}
+
+RegisterCommand reg{
+    "export", "Convert a weights file / checkpoint / float .tflite to .tflite (float32 or int8) and a C array",
+    [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<ExportArgs>();
+      sub.add_option("weights", a->weights, "nnfc weights file (YAML), training checkpoint, or float32 .tflite")
+          ->required()
+          ->check(CLI::ExistingFile);
+      sub.add_option("--out,-o", a->out, "output .tflite")->required();
+      auto* int8 = sub.add_flag("--int8", a->int8, "post-training int8 quantization (needs --calibration)");
+      sub.add_option("--calibration", a->calibration,
+                     "representative inputs: one sample per line, comma-separated (# comments)")
+          ->check(CLI::ExistingFile);
+      sub.add_flag("--int8-io", a->int8_io, "int8 graph input/output (default: float in, float out)")->needs(int8);
+      sub.add_flag("--per-tensor", a->per_tensor, "one weight scale per layer instead of per output channel")->needs(int8);
+      sub.add_option("--c-array", a->c_array, "also write the model as C source (and a .h beside it)");
+      sub.add_option("--name", a->name, "C array symbol (default: from the --out file name, as xxd -i)");
+      sub.add_option("--policy", a->policy, "policy spec to embed: 'x500' or a JSON file (overrides the weights file's)");
+      sub.add_option("--description", a->description, "Model.description");
+      return [a]() {
+        if (a->int8 && a->calibration.empty()) throw std::invalid_argument("--int8 needs --calibration FILE");
+        if (!a->int8 && !a->calibration.empty()) throw std::invalid_argument("--calibration is only used with --int8");
+        return run_export(*a);
+      };
+    }};
+
+}  // namespace
+}  // namespace nnfc::cli

@@ -1,0 +1,255 @@
+// export/'s models in the real TensorFlow Lite interpreter (tests/oracles/tflite_run.js), compared with
+// a plain double-precision evaluation of the network (float models) and with TFLite's integer
+// arithmetic as export/quantize.h reproduces it (int8 models). The harness itself is checked first on
+// models this project did not write, so a broken oracle cannot pass silently.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "export/quantize.h"
+#include "export/tflite_reader.h"
+#include "export/tflite_writer.h"
+#include "oracle.h"
+#include "test_networks.h"
+#if NNFC_TEST_HAVE_NN
+#include "nn_runner.h"
+#endif
+
+namespace nnfc {
+namespace {
+
+using exporter::Activation;
+using test::LayerSpec;
+
+const std::string kTestdata = std::string(NNFC_TESTDATA) + "/tflite/";
+
+// The engines every exported model runs in: the real TFLite interpreter, and nnfc's own (firmware/nn)
+// when it is part of the build.
+struct EngineRun {
+  std::string name;
+  std::vector<std::vector<double>> out;
+};
+std::vector<EngineRun> run_engines(const std::vector<uint8_t>& model, const std::vector<std::vector<double>>& inputs) {
+  std::vector<EngineRun> runs{{"tflite", test::run_tflite_oracle(model, inputs)}};
+#if NNFC_TEST_HAVE_NN
+  runs.push_back({"nn", test::run_nn(model, inputs)});
+#endif
+  return runs;
+}
+
+
+TEST(TfliteOracle, HelloWorldFloatGivesTflmValues) {
+  const std::string m = kTestdata + "hello_world_float.tflite";
+  const auto out = test::run_tflite_oracle(m, {{0.0}, {1.0}, {3.0}, {5.0}});
+  EXPECT_NEAR(out[0][0], 0.0264, 1e-4);
+  EXPECT_NEAR(out[1][0], 0.8630436, 1e-6);
+  EXPECT_NEAR(out[2][0], 0.1276, 1e-4);
+  EXPECT_NEAR(out[3][0], -0.9565, 1e-4);
+}
+
+TEST(TfliteOracle, HelloWorldInt8GivesExactOutputs) {
+  const auto out = test::run_tflite_oracle(kTestdata + "hello_world_int8.tflite", {{-96}, {-63}, {-34}, {0}});
+  EXPECT_EQ(out[0][0], 89);
+  EXPECT_EQ(out[1][0], 125);
+  EXPECT_EQ(out[2][0], 93);
+  EXPECT_EQ(out[3][0], 4);
+}
+
+TEST(TfliteOracle, RejectsAFileThatIsNotAModel) {
+  test::TempDir d;
+  exporter::write_file(d.path("junk.tflite"), std::string(64, 'x'));
+  EXPECT_THROW(test::run_tflite_oracle(d.path("junk.tflite"), {{1.0}}), std::runtime_error);
+}
+
+// The PX4 policies: oracle and our own reader (evaluated in double) both give policy_golden.json.
+TEST(TfliteOracle, Px4PoliciesGiveGoldenOutputsInOracleAndReader) {
+  const YAML::Node golden = YAML::LoadFile(kTestdata + "policy_golden.json");
+  int checked = 0;
+  for (const char* model : {"px4_x500_e2e_15088.tflite", "px4_fork_e2e_tanh_15248.tflite"}) {
+    const auto bytes = exporter::read_file(kTestdata + model);
+    const exporter::Network net = exporter::network_from_tflite(bytes, model);
+    for (const auto& kv : golden["models"][model]) {
+      const std::string name = kv.first.as<std::string>();
+      const auto in = golden["inputs"][name].as<std::vector<double>>();
+      const auto want = kv.second.as<std::vector<double>>();
+      const auto oracle = test::run_tflite_oracle(kTestdata + model, {in}).at(0);
+      const std::vector<float> inf(in.begin(), in.end());
+      const auto ours = exporter::evaluate(net, inf);
+      ASSERT_EQ(oracle.size(), want.size());
+      ASSERT_EQ(ours.size(), want.size());
+      for (size_t i = 0; i < want.size(); ++i) {
+        EXPECT_NEAR(oracle[i], want[i], 1e-5) << model << " " << name << " [" << i << "]";
+        EXPECT_NEAR(ours[i], want[i], 1e-5) << model << " " << name << " [" << i << "]";
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 6);
+}
+
+struct Case {
+  const char* name;
+  int in;
+  std::vector<LayerSpec> layers;
+  bool normalize = false;
+};
+
+std::vector<Case> cases() {
+  return {
+      {"relu_3_8_2", 3, {{8, Activation::Relu}, {2, Activation::None}}},
+      {"policy_15_64_32_4_tanh", 15, {{64, Activation::Relu}, {32, Activation::Relu}, {4, Activation::Tanh}}},
+      {"tanh_logistic_5_16_16_3", 5, {{16, Activation::Tanh}, {16, Activation::Logistic}, {3, Activation::None}}},
+      {"relu6_7_10_1_logistic", 7, {{10, Activation::Relu6}, {1, Activation::Logistic}}},
+      {"normalized_1_16_16_1", 1, {{16, Activation::Relu}, {16, Activation::Relu}, {1, Activation::None}}, true},
+      {"single_layer_4_6", 4, {{6, Activation::None}}},
+  };
+}
+
+exporter::Network make(const Case& c, unsigned seed) {
+  exporter::Network net = test::random_network(c.in, c.layers, seed);
+  if (c.normalize) {
+    net.input_norm = exporter::Affine{std::vector<float>(c.in, 0.5f), std::vector<float>(c.in, 1.7f)};
+    const int n = net.output_size();
+    net.output_norm = exporter::Affine{std::vector<float>(n, -0.25f), std::vector<float>(n, 3.0f)};
+  }
+  return net;
+}
+
+// |a - b| <= 1e-6 relative to |b|, with a floor of 1 so outputs near 0 are compared absolutely.
+void expect_float_close(const std::vector<std::vector<double>>& got, const std::vector<std::vector<double>>& want,
+                        const std::string& what) {
+  ASSERT_EQ(got.size(), want.size());
+  double worst = 0;
+  for (size_t s = 0; s < got.size(); ++s) {
+    ASSERT_EQ(got[s].size(), want[s].size()) << what;
+    for (size_t i = 0; i < got[s].size(); ++i) {
+      const double rel = std::fabs(got[s][i] - want[s][i]) / std::max(1.0, std::fabs(want[s][i]));
+      worst = std::max(worst, rel);
+      EXPECT_LE(rel, 1e-6) << what << " sample " << s << " output " << i << ": " << got[s][i] << " vs " << want[s][i];
+    }
+  }
+  std::printf("  %-40s worst relative difference %.3g\n", what.c_str(), worst);
+}
+
+TEST(ExportOracle, FloatModelsAgreeWithDoubleReference) {
+  unsigned seed = 1;
+  for (const Case& c : cases()) {
+    const exporter::Network net = make(c, seed++);
+    const auto bytes = exporter::write_tflite(net);
+    const auto inputs = test::random_inputs(c.in, 200, seed++);
+    std::vector<std::vector<double>> ref;
+    for (const auto& x : inputs) ref.push_back(exporter::evaluate(net, x));
+    const auto runs = run_engines(bytes, test::to_double(inputs));
+    for (const EngineRun& r : runs) expect_float_close(r.out, ref, std::string(c.name) + " " + r.name + " vs double");
+    if (runs.size() > 1) {
+      expect_float_close(runs[1].out, runs[0].out, std::string(c.name) + " nn vs tflite");
+    }
+  }
+}
+
+// int8, one operator at a time: each layer alone (with the quantization it has inside its network) on
+// random int8 inputs over the whole range, in the oracle and in TFLite's integer arithmetic as
+// export/quantize.h reproduces it: every output within 1 LSB.
+TEST(ExportOracle, Int8LayersAgreeToOneLsb) {
+  unsigned seed = 100;
+  for (const Case& c : cases()) {
+    for (bool per_channel : {true, false}) {
+      const exporter::Network net = make(c, seed++);
+      const exporter::QuantizedNetwork q =
+          exporter::quantize(net, test::random_inputs(c.in, 500, seed++), {.per_channel = per_channel});
+      exporter::QParams in = q.input;
+      for (size_t l = 0; l < q.layers.size(); ++l) {
+        exporter::QuantizedNetwork one;
+        one.input = in;
+        one.layers = {q.layers[l]};
+        in = q.layers[l].output();
+        std::mt19937 rng(seed++);
+        std::uniform_int_distribution<int> u(-128, 127);
+        std::vector<std::vector<double>> xs;
+        for (int s = 0; s < 200; ++s) {
+          std::vector<double> x(one.input_size());
+          for (double& v : x) v = u(rng);
+          xs.push_back(x);
+        }
+        const auto runs = run_engines(exporter::write_tflite(one, {.int8_io = true}), xs);
+        int off = 0;
+        for (size_t s = 0; s < xs.size(); ++s) {
+          const std::vector<int8_t> x8(xs[s].begin(), xs[s].end());
+          const auto want = exporter::evaluate_int8(one, x8);
+          for (const EngineRun& r : runs) {
+            ASSERT_EQ(r.out[s].size(), want.size());
+            for (size_t i = 0; i < want.size(); ++i) {
+              const double d = std::fabs(r.out[s][i] - want[i]);
+              EXPECT_LE(d, 1.0) << r.name << " " << c.name << (per_channel ? " per-channel" : " per-tensor") << " layer "
+                                << l << " sample " << s << " output " << i << ": " << r.out[s][i] << " vs " << int(want[i]);
+              if (runs.size() > 1) {
+                EXPECT_LE(std::fabs(runs[1].out[s][i] - runs[0].out[s][i]), 1.0) << "nn vs tflite";
+              }
+              off += r.name == "tflite" && d != 0;
+            }
+          }
+        }
+        std::printf("  %-28s %-11s layer %zu (%s): %4d of %5zu outputs 1 LSB off (tflite vs reference)\n", c.name,
+                    per_channel ? "per-channel" : "per-tensor", l, exporter::activation_name(q.layers[l].act), off,
+                    xs.size() * one.output_size());
+      }
+    }
+  }
+}
+
+// int8, whole networks with float I/O (QUANTIZE ... DEQUANTIZE, the default) and with int8 I/O. The
+// real interpreter runs int8 FULLY_CONNECTED through XNNPACK, which requantizes in float: a 1 LSB
+// difference in a hidden layer can grow through the next layer's weights, so end to end almost all
+// outputs agree within 1 LSB and none is further than a few. Also int8 against the float network, so a
+// self-consistent but useless quantization fails.
+TEST(ExportOracle, Int8NetworksAgreeWithIntegerReference) {
+  unsigned seed = 300;
+  for (const Case& c : cases()) {
+    const exporter::Network net = make(c, seed++);
+    const exporter::QuantizedNetwork q = exporter::quantize(net, test::random_inputs(c.in, 2000, seed++));
+    const auto inputs = test::random_inputs(c.in, 300, seed++, -1.9f, 1.9f);
+
+    std::vector<std::vector<double>> qin;
+    for (const auto& x : inputs) {
+      std::vector<double> v;
+      for (float e : x) v.push_back(exporter::quantize_value(e, q.input));
+      qin.push_back(v);
+    }
+    const auto runs8 = run_engines(exporter::write_tflite(q, {.int8_io = true}), qin);
+    const auto runsf = run_engines(exporter::write_tflite(q), test::to_double(inputs));
+    const float lsb = q.output().scale;
+    int total = 0, within1 = 0;
+    double worst_lsb = 0, worst_vs_float = 0, out_range = 0;
+    for (size_t s = 0; s < inputs.size(); ++s) {
+      const std::vector<int8_t> x8(qin[s].begin(), qin[s].end());
+      const auto want8 = exporter::evaluate_int8(q, x8);
+      const auto wantf = exporter::evaluate_quantized(q, inputs[s]);
+      const auto real = exporter::evaluate(net, inputs[s]);
+      for (size_t e = 0; e < runs8.size(); ++e) {
+        for (size_t i = 0; i < want8.size(); ++i) {
+          const double d8 = std::fabs(runs8[e].out[s][i] - want8[i]);
+          const double df = std::fabs(runsf[e].out[s][i] - wantf[i]) / lsb;
+          for (double d : {d8, df}) {
+            ++total;
+            within1 += d <= 1.0001;
+            worst_lsb = std::max(worst_lsb, d);
+          }
+          worst_vs_float = std::max(worst_vs_float, std::fabs(runsf[e].out[s][i] - real[i]));
+          out_range = std::max(out_range, std::fabs(real[i]));
+        }
+      }
+    }
+    EXPECT_GE(within1, 0.98 * total) << c.name;
+    EXPECT_LE(worst_lsb, 4.0001) << c.name;
+    EXPECT_LE(worst_vs_float, 0.05 * std::max(out_range, 1.0)) << c.name;
+    std::printf("  %-28s %d of %d outputs within 1 LSB, worst %.0f LSB; int8 vs float worst %.4f (|y| <= %.2f, LSB %.4g)\n",
+                c.name, within1, total, worst_lsb, worst_vs_float, out_range, lsb);
+  }
+}
+
+}  // namespace
+}  // namespace nnfc
