@@ -40,3 +40,61 @@ if(TARGET nnfc_nn_portable)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
+
+# The whole flight firmware (all modules, the neural mode with the compiled-in policy, a ULog writer
+# into RAM) replaying a deterministic flight: every motor command published on the M7 must match the
+# host build's for the same inputs. The host reference is computed at build time by the same sources
+# compiled with the build machine's compiler (flight/flight_expected_gen.cpp).
+set(flight_libs nnfc_fw_core nnfc_nn nnfc_fw_modules nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_fw_logger)
+set(flight_ok TRUE)
+foreach(t IN LISTS flight_libs)
+  if(NOT TARGET ${t})
+    set(flight_ok FALSE)
+  endif()
+endforeach()
+if(flight_ok)
+  find_program(NNFC_HOST_CXX NAMES c++ g++ clang++ REQUIRED DOC "Host C++ compiler for the flight replay's reference")
+  set(host_sources ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.cpp ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected_gen.cpp)
+  foreach(t IN LISTS flight_libs)
+    get_target_property(srcs ${t} SOURCES)
+    get_target_property(dir ${t} SOURCE_DIR)
+    foreach(s IN LISTS srcs)
+      if(NOT s MATCHES "\\.(cpp|c)$")
+        continue()
+      endif()
+      if(NOT IS_ABSOLUTE ${s})
+        if(EXISTS ${dir}/${s})
+          set(s ${dir}/${s})
+        else()
+          get_target_property(bdir ${t} BINARY_DIR)
+          set(s ${bdir}/${s})
+        endif()
+      endif()
+      list(APPEND host_sources ${s})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES host_sources)
+  file(GLOB_RECURSE firmware_headers ${PROJECT_SOURCE_DIR}/firmware/*.h)
+  set(gen_exe ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected_gen)
+  set(expected ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected.cpp)
+  add_custom_command(OUTPUT ${expected}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/flight
+    COMMAND ${NNFC_HOST_CXX} -std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR}/flight
+            ${host_sources} -o ${gen_exe}
+    COMMAND ${gen_exe} ${expected}
+    DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.h
+            ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected.h
+    COMMENT "Flight replay: host build of the firmware computes the expected motor commands" VERBATIM)
+  foreach(board IN ITEMS qemu stm32h743)
+    set(name m7_flight_replay)
+    set(extra QEMU_TEST TIMEOUT 180)
+    if(board STREQUAL "stm32h743")
+      set(name m7_flight_image_h743)  # the same image on the real target's memory map: sizes only
+      set(extra "")
+    endif()
+    nnfc_m7_executable(${name} BOARD ${board} ${extra}
+      SOURCES flight/flight_replay_test.cpp flight/flight_firmware.cpp ${expected}
+      LIBS nnfc_fw_modules nnfc_fw_logger)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight)
+  endforeach()
+endif()

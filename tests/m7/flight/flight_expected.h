@@ -1,0 +1,16 @@
+// What the host build of the flight firmware published at each replay step (generated at build time).
+#pragma once
+#include "flight_firmware.h"
+
+namespace nnfc::m7_flight {
+
+struct ExpectedStep {
+  int motors_published;
+  unsigned nav_state;
+  int armed;
+  float motors[4];
+};
+extern const ExpectedStep kExpected[kSteps];
+extern const unsigned kExpectedNeuralSteps;
+
+}  // namespace nnfc::m7_flight

@@ -1,0 +1,89 @@
+// The flight firmware on the emulated Cortex-M7 replaying the scenario of flight_firmware.h: at every
+// step it must publish motor commands exactly when the host build did, be in the same flight mode and
+// arming state, and its commands must agree with the host's within kTolerance. Exits 0 or 1.
+//
+// Tolerance: both builds run the same float32 code, but GCC contracts a*b+c into fused multiply-adds
+// on the M7 (not on the x86-64 host), the M7 uses its own FULLY_CONNECTED kernel (bias first, fused),
+// and newlib's and glibc's sinf/cosf/atan2f may differ in the last ulp: rounding differences of ~1e-7
+// per operation. The replay is open loop (fixed inputs, no feedback through a simulator), so they do
+// not grow through the flight, only through the controllers' integrators and filters. Measured: the
+// worst difference over the whole flight is 1.2e-7 (one float ulp at 1.0). 1e-5 of the normalized
+// command leaves two orders of magnitude for other compilers and flags, and any real divergence (a
+// different branch, a lost message, a wrong kernel) shows as 1e-3 or more.
+#include <math.h>
+
+#include "console.h"
+#include "flight_expected.h"
+#include "flight_firmware.h"
+
+namespace con = nnfc::m7::console;
+namespace fl = nnfc::m7_flight;
+
+namespace {
+constexpr float kTolerance = 1e-5f;
+}
+
+int main() {
+  const char* why = nullptr;
+  if (!fl::init(&why)) {
+    con::write("m7_flight_replay: ");
+    con::write(why);
+    con::write("\n");
+    return 1;
+  }
+  uint32_t mismatches = 0, compared = 0, neural_compared = 0;
+  float worst = 0;
+  uint32_t worst_step = 0;
+  for (uint32_t i = 0; i < fl::kSteps; ++i) {
+    const fl::StepResult r = fl::step(i);
+    const fl::ExpectedStep& e = fl::kExpected[i];
+    bool ok = (r.motors_published ? 1 : 0) == e.motors_published && r.nav_state == e.nav_state &&
+              (r.armed ? 1 : 0) == e.armed;
+    if (ok && r.motors_published) {
+      ++compared;
+      if (int(r.nav_state) == fl::neural_mode_id()) ++neural_compared;
+      for (int k = 0; k < 4; ++k) {
+        const bool both_off = r.motors[k] != r.motors[k] && e.motors[k] != e.motors[k];  // NaN: motor off
+        const float d = both_off ? 0.f : fabsf(r.motors[k] - e.motors[k]);
+        if (!(d <= kTolerance)) ok = false;
+        if (d > worst || d != d) worst = d, worst_step = i;
+      }
+    }
+    if (!ok && mismatches++ < 5) {
+      con::write("  FAIL step ");
+      con::write_int(i);
+      con::write(": M7 mode ");
+      con::write_int(r.nav_state);
+      con::write(r.armed ? " armed" : " disarmed");
+      con::write(r.motors_published ? " motors " : " no motors ");
+      for (int k = 0; k < 4; ++k) con::write_float(r.motors[k], 7), con::write(" ");
+      con::write("| host mode ");
+      con::write_int(e.nav_state);
+      con::write(e.armed ? " armed" : " disarmed");
+      con::write(e.motors_published ? " motors " : " no motors ");
+      for (int k = 0; k < 4; ++k) con::write_float(e.motors[k], 7), con::write(" ");
+      con::write("\n");
+    }
+  }
+  const bool neural_ran = fl::neural_steps() == fl::kExpectedNeuralSteps && fl::neural_steps() > 0;
+  con::write("m7_flight_replay: ");
+  con::write_int(fl::kSteps);
+  con::write(" steps, ");
+  con::write_int(compared);
+  con::write(" motor commands compared (");
+  con::write_int(neural_compared);
+  con::write(" from the neural mode), ");
+  con::write_int(mismatches);
+  con::write(" mismatches; worst |M7 - host| ");
+  con::write_float(worst, 3);
+  con::write(" at step ");
+  con::write_int(worst_step);
+  con::write("; neural steps ");
+  con::write_int(fl::neural_steps());
+  con::write(" (host ");
+  con::write_int(fl::kExpectedNeuralSteps);
+  con::write("); log ");
+  con::write_uint(fl::log_bytes());
+  con::write(" bytes\n");
+  return mismatches == 0 && neural_ran && neural_compared > 0 && fl::log_bytes() > 0 ? 0 : 1;
+}
