@@ -2,7 +2,7 @@
 // per X500 policy inference on the emulated M7 (../shared/tools/m7count; the empty bench pair
 // subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
 // one whole neural control step (module + default policy), and flash/RAM per part from the STM32H743
-// images' map files.
+// images' map files (inference alone, neural step, the whole flight firmware).
 #include <array>
 #include <initializer_list>
 #include <cstdio>
@@ -82,6 +82,8 @@ std::string part_of(const m7::InputSection& s) {
       s.name == ".bss.nnfc_policy_interpreter" || s.name == ".data.nnfc_policy_interpreter")
     return "engine_state";
   if (s.name == ".bss.nnfc_neural_module") return "neural_module_state";
+  if (s.name == ".bss.big.flight_log") return "log_buffer";
+  if (f.find("flight_expected.cpp") != std::string::npos) return "replay_expected_data";
   if (s.name == ".bss.nnfc_topics") return "topics";
   if (s.output == ".stack") return "stack";
   if (f.find("/embedded/") != std::string::npos) return "weights";
@@ -89,9 +91,12 @@ std::string part_of(const m7::InputSection& s) {
   if (f.find("libnnfc_fw_neural_default_policy") != std::string::npos) return "weights";
   if (f.find("libnnfc_fw_neural_control") != std::string::npos) return "neural_module";
   if (f.find("libnnfc_fw_core") != std::string::npos || f.find("libnnfc_fw_msg") != std::string::npos) return "core";
+  if (f.find("libnnfc_fw_modules") != std::string::npos) return "flight_modules";
+  if (f.find("libnnfc_fw_logger") != std::string::npos) return "logger";
+  if (f.find("flight_firmware.cpp") != std::string::npos) return "flight_board_glue";
   if (f.find("nnfc_m7_board") != std::string::npos) return "board";
   if (f.find("/arm-none-eabi/") != std::string::npos) return "libc_libgcc";
-  return "bench_main";
+  return "main";
 }
 
 struct Sizes {
@@ -121,7 +126,7 @@ uint64_t flash_of(const Sizes& s, std::initializer_list<const char*> parts) {
 struct Report {
   uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0;
   std::map<std::string, std::string> values;
-  Sizes inference, neural;
+  Sizes inference, neural, flight;
 };
 
 void print_sizes_json(const char* key, const Sizes& s, bool last) {
@@ -159,7 +164,8 @@ void print_json(const Report& r) {
   std::printf("  \"issue_reference_instructions\": {\"tflm_invoke_O2\": 20986, \"plain_triple_loop_O2\": 16988},\n");
   for (const auto& [k, v] : r.values) std::printf("  \"%s\": %s,\n", k.c_str(), v.c_str());
   print_sizes_json("stm32h743_inference_image", r.inference, false);
-  print_sizes_json("stm32h743_neural_step_image", r.neural, true);
+  print_sizes_json("stm32h743_neural_step_image", r.neural, false);
+  print_sizes_json("stm32h743_flight_image", r.flight, true);
   std::printf("}\n");
 }
 
@@ -175,6 +181,7 @@ void print_text(const Report& r) {
   for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());
   print_sizes_text("STM32H743 inference image", r.inference);
   print_sizes_text("STM32H743 neural step image", r.neural);
+  print_sizes_text("STM32H743 whole flight image (with the replay test's expected data)", r.flight);
 }
 
 RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
@@ -203,6 +210,7 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     for (const auto& [k, v] : step.values) r.values[k] = v;
     r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
     r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");
+    r.flight = sizes_of(fs::path(*build) / "tests" / "m7" / "m7_flight_image_h743.map");
     if (*json) print_json(r);
     else print_text(r);
     return 0;
