@@ -34,6 +34,13 @@ if(TARGET nnfc_nn)
 endif()
 
 # The same with the portable float kernel.
+if(TARGET nnfc_nn)
+  # TFLM's hello_world models, int8 (exact) and float, on the M7 engine.
+  nnfc_m7_executable(m7_hello_world_test SOURCES hello_world_test.cpp LIBS nnfc_nn QEMU_TEST)
+  nnfc_m7_embed_file(m7_hello_world_test ${NNFC_TESTDATA}/tflite/hello_world_int8.tflite hello_int8_tflite)
+  nnfc_m7_embed_file(m7_hello_world_test ${NNFC_TESTDATA}/tflite/hello_world_float.tflite hello_float_tflite)
+endif()
+
 if(TARGET nnfc_nn_portable)
   nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp LIBS nnfc_nn_portable QEMU_TEST)
   target_include_directories(m7_policy_test_portable PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden)
