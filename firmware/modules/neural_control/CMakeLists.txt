@@ -3,6 +3,9 @@
 add_library(nnfc_fw_neural_control STATIC neural_control.cpp policy_model.cpp)
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
+if(NOT NNFC_FIRMWARE_ONLY)
+  target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536)
+endif()
 
 # Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped policy in models/, else PX4's X500
 # policy from the shared test data (until models/ has one).
@@ -34,3 +37,10 @@ target_include_directories(nnfc_fw_neural_default_policy PUBLIC ${PROJECT_SOURCE
 nnfc_firmware_target(nnfc_fw_neural_default_policy)
 
 target_link_libraries(nnfc_fw_modules PUBLIC nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+
+# Host-only: the SITL glue (adds the module and mode to a Sitl, registers `nnfc fly --controller neural`).
+# An OBJECT library so that its static registrar is linked into whatever uses it.
+if(NOT NNFC_FIRMWARE_ONLY)
+  add_library(nnfc_neural_sitl OBJECT sitl/neural_controller.cpp)
+  target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+endif()

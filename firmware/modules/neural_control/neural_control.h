@@ -14,8 +14,11 @@
 #include "modules/neural_control/policy_model.h"
 #include "nn/nn.h"
 
+// Arena for the policy's activations; set per build by CMake (PUBLIC define, so every user agrees on the
+// class layout): 64 KiB on the host (any policy SITL may load), 1 KiB on the microcontroller (the X500
+// policy needs 384 B).
 #ifndef NNFC_NEURAL_ARENA_BYTES
-#define NNFC_NEURAL_ARENA_BYTES 8192
+#define NNFC_NEURAL_ARENA_BYTES 1024
 #endif
 
 namespace nnfc::neural_control {

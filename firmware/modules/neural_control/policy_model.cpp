@@ -85,7 +85,7 @@ bool json_number(const char* json, size_t size, const char* key, float* out) {
       bool edigits = false;
       while (j < size && json[j] >= '0' && json[j] <= '9' && e < 400) e = e * 10 + (json[j++] - '0'), edigits = true;
       if (!edigits) return false;
-      v *= pow(10.0, esign * e);
+      for (int k = 0; k < e; ++k) v = esign > 0 ? v * 10.0 : v / 10.0;
     }
     *out = static_cast<float>(sign * v);
     return isfinite(*out);

@@ -1,0 +1,65 @@
+#include "modules/neural_control/sitl/neural_controller.h"
+
+#include <time.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "modules/neural_control/default_policy.h"
+
+namespace nnfc::neural_control {
+
+uint64_t ThreadCpuClock::now_us() const {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1000000u + static_cast<uint64_t>(ts.tv_nsec) / 1000u;
+}
+
+std::shared_ptr<NeuralSitl> add_neural_controller(sitl::Sitl& sitl, const std::string& policy_file) {
+  auto r = std::make_shared<NeuralSitl>();
+  if (policy_file.empty()) {
+    const PolicyBlob p = default_policy();
+    if (p.size == 0) throw std::runtime_error("neural: this build has no compiled-in policy; pass --policy FILE");
+    r->policy_data = p.data;
+    r->policy_size = p.size;
+    r->policy_source = std::string("compiled-in ") + p.source;
+  } else {
+    std::ifstream f(policy_file, std::ios::binary);
+    if (!f) throw std::runtime_error(policy_file + ": cannot open policy file");
+    std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (bytes.empty()) throw std::runtime_error(policy_file + ": empty policy file");
+    r->storage.resize(bytes.size() + 16);
+    uint8_t* base = r->storage.data();
+    uint8_t* aligned = base + (16 - reinterpret_cast<uintptr_t>(base) % 16) % 16;
+    std::memcpy(aligned, bytes.data(), bytes.size());
+    r->policy_data = aligned;
+    r->policy_size = bytes.size();
+    r->policy_source = policy_file;
+  }
+  r->module = std::make_unique<NeuralControl>(sitl.context());
+  if (!r->module->init()) throw std::runtime_error("neural_control: parameters clash with another module's");
+  nn::Error err;
+  if (!r->module->load_model(r->policy_data, r->policy_size, &err))
+    throw std::runtime_error(r->policy_source + ": not a usable policy: " + err.message);
+  if (const char* why = r->module->entry_check()) throw std::runtime_error(r->policy_source + ": " + why);
+  r->mode = std::make_unique<NeuralMode>(*r->module);
+  r->mode_id = sitl.commander().register_mode(*r->mode);
+  if (r->mode_id < 0) throw std::runtime_error("neural: the commander refused the mode (registry full or name taken)");
+  r->module->set_mode_id(r->mode_id);
+  r->module->set_timing_clock(r->cpu_clock);
+  return r;
+}
+
+sitl::PreparedController prepare_neural_controller(sitl::Sitl& sitl, const sitl::ControllerOptions& options) {
+  return sitl::PreparedController{"neural", add_neural_controller(sitl, options.policy)};
+}
+
+namespace {
+const sitl::RegisterController kRegister{
+    {"neural", "neural policy (neural_control module; --policy FILE or the compiled-in default)",
+     prepare_neural_controller}};
+}  // namespace
+
+}  // namespace nnfc::neural_control

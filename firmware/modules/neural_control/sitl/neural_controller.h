@@ -1,0 +1,41 @@
+// Host-only glue (SITL, tests, `nnfc fly --controller neural`): adds the neural module and its flight
+// mode to a Sitl, loads and verifies the policy (--policy FILE, or the compiled-in default), and times
+// inference with the thread's CPU clock (lockstep time does not move during a step; CPU time does not
+// jump when the host preempts the thread, so the budget check stays deterministic in practice).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "boards/sitl/controllers.h"
+#include "boards/sitl/sitl.h"
+#include "modules/neural_control/neural_control.h"
+#include "modules/neural_control/neural_mode.h"
+
+namespace nnfc::neural_control {
+
+// core::Clock over CLOCK_THREAD_CPUTIME_ID.
+struct ThreadCpuClock final : core::Clock {
+  uint64_t now_us() const override;
+};
+
+struct NeuralSitl {
+  std::vector<uint8_t> storage;  // the policy file, 16-byte aligned inside
+  const uint8_t* policy_data = nullptr;
+  size_t policy_size = 0;
+  std::string policy_source;
+  ThreadCpuClock cpu_clock;
+  std::unique_ptr<NeuralControl> module;
+  std::unique_ptr<NeuralMode> mode;
+  int mode_id = -1;
+};
+
+// Adds the module (after the board's own modules, so it runs after the commander in each step) and
+// registers the "neural" mode. policy_file "" = the compiled-in default. Throws std::runtime_error
+// naming the file and the problem if the policy cannot be read or verified.
+std::shared_ptr<NeuralSitl> add_neural_controller(sitl::Sitl& sitl, const std::string& policy_file);
+
+// The `nnfc fly --controller neural` entry (registered in the controller registry).
+sitl::PreparedController prepare_neural_controller(sitl::Sitl& sitl, const sitl::ControllerOptions& options);
+
+}  // namespace nnfc::neural_control

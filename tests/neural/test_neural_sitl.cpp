@@ -1,0 +1,258 @@
+// The neural mode in SITL with the x500: the Aerial Gym policy flies the square; mode switch round
+// trips; each failsafe injected in flight returns to position mode within one control step and the
+// vehicle recovers without touching the ground.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "boards/sitl/param_file.h"
+#include "boards/sitl/sitl.h"
+#include "boards/sitl/square_flight.h"
+#include "modules/neural_control/sitl/neural_controller.h"
+#include "policies.h"
+#include "sim/robot_config.h"
+
+namespace nc = nnfc::neural_control;
+namespace nt = nnfc::neural_test;
+namespace sitl = nnfc::sitl;
+namespace msg = nnfc::msg;
+using nnfc::commander::Commander;
+
+namespace {
+
+std::string source(const std::string& rel) { return std::string(NNFC_SOURCE_DIR) + "/" + rel; }
+
+struct Flight {
+  nnfc::sim::RobotConfig robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+  std::unique_ptr<sitl::Sitl> sim;
+  std::shared_ptr<nc::NeuralSitl> neural;
+  double gyro_period = 1.0 / 650.0;
+
+  explicit Flight(const std::string& policy_file = "", uint64_t seed = 1) {
+    sitl::SitlOptions o;
+    o.seed = seed;
+    sim = std::make_unique<sitl::Sitl>(robot, o);
+    sitl::load_param_file(source("configs/params/x500.yaml"), sim->params());
+    sitl::load_param_file(source("configs/missions/square.yaml"), sim->params());
+    neural = nc::add_neural_controller(*sim, policy_file);
+  }
+  bool ok(const msg::vehicle_command_ack_s& a) { return a.result == msg::vehicle_command_ack_s::kAccepted; }
+  // Arm, take off to 1 m, settle in position mode.
+  void take_off() {
+    sim->run_for(0.5);
+    ASSERT_TRUE(ok(sim->command(msg::vehicle_command_s::kComponentArmDisarm, 1)));
+    ASSERT_TRUE(ok(sim->command(msg::vehicle_command_s::kNavTakeoff, 0, 0, 1.f)));
+    ASSERT_TRUE(sim->run_until([&] { return sim->commander().current_mode() == Commander::kPositionMode; }, 10));
+    sim->run_for(2.0);
+    ASSERT_NEAR(-sim->vehicle().state().position.z(), 1.0, 0.1);
+  }
+  double altitude() const { return -sim->vehicle().state().position.z(); }
+  int mode() const { return sim->commander().current_mode(); }
+};
+
+// Watches every SITL step for the first fault and for the switch to position mode; also the lowest
+// altitude and ground contact after the fault.
+struct FaultWatch {
+  double fault_time = -1, switch_time = -1, min_alt = 1e9;
+  uint64_t neural_steps_at_switch = 0;
+  bool ground = false, mc_motors_after_switch = false;
+  uint32_t motors_gen_at_switch = 0;
+  std::string reason;
+  void attach(Flight& f) {
+    f.sim->add_step_observer([this, &f](const sitl::Sitl& s) {
+      const double t = s.time();
+      if (fault_time < 0 && f.neural->module->fault() != nc::Fault::kNone) fault_time = t;
+      if (fault_time >= 0) {
+        min_alt = std::min(min_alt, -double(s.vehicle().state().position.z()));
+        ground = ground || s.vehicle().on_ground() || s.vehicle().crashed();
+      }
+      auto& sim = *f.sim;
+      if (fault_time >= 0 && switch_time < 0 && sim.commander().current_mode() == Commander::kPositionMode) {
+        switch_time = t;
+        reason = sim.topics().vehicle_status.latest().failsafe_reason;
+        neural_steps_at_switch = f.neural->module->steps();
+        motors_gen_at_switch = sim.topics().actuator_motors.generation();
+      }
+      if (switch_time >= 0 && t > switch_time && sim.topics().actuator_motors.generation() != motors_gen_at_switch &&
+          f.neural->module->steps() == neural_steps_at_switch)
+        mc_motors_after_switch = true;
+    });
+  }
+};
+
+void expect_failsafe_recovery(Flight& f, FaultWatch& w, nc::Fault want, double hold_target_alt = 1.0) {
+  f.sim->run_for(6.0);
+  ASSERT_GE(w.fault_time, 0) << "no fault";
+  EXPECT_EQ(f.neural->module->fault(), want) << nc::fault_reason(f.neural->module->fault());
+  ASSERT_GE(w.switch_time, 0) << "never back in position mode";
+  // Within one control step (one gyro period) of the step that found the fault.
+  EXPECT_LE(w.switch_time - w.fault_time, f.gyro_period + 1e-6);
+  EXPECT_EQ(w.reason, nc::fault_reason(want));
+  EXPECT_TRUE(f.sim->topics().vehicle_status.latest().failsafe);
+  EXPECT_TRUE(w.mc_motors_after_switch) << "mc_control drives the motors after the switch";
+  EXPECT_FALSE(w.ground) << "touched the ground";
+  EXPECT_GT(w.min_alt, 0.2);
+  EXPECT_EQ(f.mode(), Commander::kPositionMode);
+  EXPECT_TRUE(f.sim->commander().armed());
+  if (std::isfinite(hold_target_alt)) {
+    EXPECT_NEAR(f.altitude(), hold_target_alt, 0.3) << "position mode holds again";
+  }
+  EXPECT_LT(f.sim->vehicle().state().velocity.norm(), 0.3) << "settled";
+}
+
+}  // namespace
+
+TEST(NeuralSitl, AerialGymX500PolicyFliesTheSquare) {
+  Flight neural_flight(nt::px4_x500_policy_path());
+  sitl::SquareFlightOptions o;
+  o.flight_mode = "neural";
+  sitl::SquareFlight nf = sitl::fly_square(*neural_flight.sim, o);
+
+  Flight classical_flight;
+  o.flight_mode = "offboard";
+  sitl::SquareFlight cf = sitl::fly_square(*classical_flight.sim, o);
+
+  std::printf("square RMSE: neural (PX4 X500 policy) %.3f m (max %.3f), classical cascade %.3f m (max %.3f); "
+              "neural inference %d us (last step)\n",
+              nf.summary.rmse, nf.summary.max_error, cf.summary.rmse, cf.summary.max_error,
+              neural_flight.neural->module->last_report().inference_time);
+  EXPECT_TRUE(nf.summary.completed) << nf.summary.failure;
+  EXPECT_FALSE(nf.summary.crashed);
+  EXPECT_EQ(nf.summary.failsafes, 0);
+  EXPECT_GT(neural_flight.neural->module->steps(), 6u * 5u * 600u) << "the policy flew the whole square";
+  EXPECT_LT(nf.summary.rmse, 0.5);
+  EXPECT_TRUE(cf.summary.completed) << cf.summary.failure;
+}
+
+TEST(NeuralSitl, ModeSwitchRoundTrips) {
+  Flight f;  // compiled-in default policy
+  f.take_off();
+  const int neural = f.neural->mode_id;
+  for (int round = 0; round < 3; ++round) {
+    const uint64_t before = f.neural->module->steps();
+    ASSERT_TRUE(f.ok(f.sim->set_mode("neural"))) << f.sim->set_mode("neural").reason;
+    f.sim->run_for(2.0);
+    EXPECT_EQ(f.mode(), neural);
+    EXPECT_EQ(f.sim->topics().vehicle_status.latest().nav_state, neural);
+    EXPECT_STREQ(f.sim->topics().vehicle_status.latest().nav_state_name, "neural");
+    EXPECT_GT(f.neural->module->steps(), before + 1200) << "about 650 steps per second";
+    EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+    EXPECT_NEAR(f.altitude(), 1.0, 0.3);
+    ASSERT_TRUE(f.ok(f.sim->set_mode("position")));
+    const uint64_t at_switch = f.neural->module->steps();
+    f.sim->run_for(1.0);
+    EXPECT_EQ(f.neural->module->steps(), at_switch) << "silent outside its mode";
+    EXPECT_FALSE(f.sim->topics().vehicle_status.latest().failsafe);
+    EXPECT_NEAR(f.altitude(), 1.0, 0.3);
+  }
+}
+
+TEST(NeuralSitl, EntryRefusedWithoutVerifiedModelOrOnTheGround) {
+  Flight f;
+  // Disarmed: the neural mode cannot be selected.
+  EXPECT_FALSE(f.ok(f.sim->set_mode("neural")));
+  EXPECT_THROW(nc::add_neural_controller(*f.sim, "/nonexistent/policy.tflite"), std::runtime_error);
+  const std::string bad = ::testing::TempDir() + "/neural_bad_shape.tflite";
+  {
+    nt::AlignedBlob b = nt::shaped_policy(15, 6);
+    std::FILE* out = std::fopen(bad.c_str(), "wb");
+    std::fwrite(b.data, 1, b.size, out);
+    std::fclose(out);
+  }
+  try {
+    nc::add_neural_controller(*f.sim, bad);
+    ADD_FAILURE() << "a 15 -> 6 policy was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("output"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NeuralSitl, FailsafeNanPolicy) {
+  const std::string path = ::testing::TempDir() + "/neural_nan.tflite";
+  {
+    nt::AlignedBlob b = nt::nan_policy();
+    std::FILE* out = std::fopen(path.c_str(), "wb");
+    std::fwrite(b.data, 1, b.size, out);
+    std::fclose(out);
+  }
+  Flight f(path);
+  f.take_off();
+  FaultWatch w;
+  w.attach(f);
+  ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+  expect_failsafe_recovery(f, w, nc::Fault::kNonFiniteOutput);
+}
+
+TEST(NeuralSitl, FailsafeFullThrustPolicy) {
+  const std::string path = ::testing::TempDir() + "/neural_full.tflite";
+  {
+    nt::AlignedBlob b = nt::constant_policy({1, 1, 1, 1});
+    std::FILE* out = std::fopen(path.c_str(), "wb");
+    std::fwrite(b.data, 1, b.size, out);
+    std::fclose(out);
+  }
+  Flight f(path);
+  f.take_off();
+  FaultWatch w;
+  w.attach(f);
+  ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+  expect_failsafe_recovery(f, w, nc::Fault::kPositionErrorLimit, /*position mode holds where it took over*/ NAN);
+}
+
+TEST(NeuralSitl, FailsafeFrozenAttitude) {
+  Flight f;
+  f.take_off();
+  ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+  f.sim->run_for(1.0);
+  ASSERT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+  // Freeze vehicle_attitude for 80 ms: every estimator publish is overwritten at once with the last
+  // value before the freeze (old timestamp), as a hung estimator output would look.
+  struct Freezer final : nnfc::core::PublishCallback {
+    nnfc::core::Topic<msg::vehicle_attitude_s>* topic = nullptr;
+    msg::vehicle_attitude_s frozen{};
+    bool active = false, inside = false;
+    void on_publish() override {
+      if (!active || inside) return;
+      inside = true;
+      topic->publish(frozen);
+      inside = false;
+    }
+  } freezer;
+  freezer.topic = &f.sim->topics().vehicle_attitude;
+  freezer.frozen = freezer.topic->latest();
+  ASSERT_TRUE(freezer.topic->register_callback(freezer));
+  FaultWatch w;
+  w.attach(f);
+  freezer.active = true;
+  const double t_freeze = f.sim->time();
+  f.sim->run_for(0.08);
+  freezer.active = false;
+  freezer.topic->unregister_callback(freezer);
+  expect_failsafe_recovery(f, w, nc::Fault::kStaleAttitude);
+  EXPECT_GT(w.fault_time - t_freeze, 0.05 - 0.011) << "not before the attitude is 50 ms old";
+  EXPECT_LT(w.fault_time - t_freeze, 0.05 + 0.011);
+}
+
+TEST(NeuralSitl, FailsafeSlowInference) {
+  Flight f;
+  f.take_off();
+  ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+  f.sim->run_for(1.0);
+  ASSERT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+  // From now on every clock read is 1.5 ms after the previous one: each inference "takes" 1500 us,
+  // over the default NN_INF_BUDGET_US (1000).
+  struct SlowClock final : nnfc::core::Clock {
+    mutable uint64_t t = 0;
+    uint64_t now_us() const override { return t += 1500; }
+  } slow;
+  FaultWatch w;
+  w.attach(f);
+  f.neural->module->set_timing_clock(slow);
+  expect_failsafe_recovery(f, w, nc::Fault::kInferenceOverBudget);
+  f.neural->module->set_timing_clock(f.neural->cpu_clock);
+}
