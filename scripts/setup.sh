@@ -9,8 +9,16 @@ PACKAGES=(
   libflatbuffers-dev flatbuffers-compiler libpng-dev
   clang libclang-rt-14-dev
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev qemu-system-arm
-  nodejs npm xxd
+  xxd
 )
+# Node.js runs the oracle tests; machines of this kind ship Node 20 with npm 11 outside dpkg, so
+# Debian's nodejs/npm are only installed where no node is found (they conflict with that install).
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+# Node.js runs the oracle tests; machines of this kind ship Node 20 with npm 11 outside dpkg, so
+# Debian's nodejs/npm are only installed where no node is found (they conflict with that install).
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
