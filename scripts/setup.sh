@@ -15,10 +15,6 @@ PACKAGES=(
 # Debian's nodejs/npm are only installed where no node is found (they conflict with that install).
 command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
-# Node.js runs the oracle tests; machines of this kind ship Node 20 with npm 11 outside dpkg, so
-# Debian's nodejs/npm are only installed where no node is found (they conflict with that install).
-command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
-command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
