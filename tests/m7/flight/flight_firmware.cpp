@@ -5,7 +5,7 @@
 #include "core/context.h"
 #include "modules/commander/commander.h"
 #include "modules/estimator/estimator.h"
-#include "modules/logger/ulog_writer.h"
+#include "modules/logger/logger.h"
 #include "modules/mc_control/mc_control.h"
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
@@ -40,7 +40,19 @@ core::Airframe x500() {
   return a;
 }
 
-// Module storage (static: no heap, and too large for a stack frame). Constructed in init().
+// The log: ULog in a RAM buffer (large; in the AXI SRAM on the STM32H743). The fast topics at 100 Hz,
+// the rest at their own rates, so that the 5 s flight fits.
+constexpr size_t kLogBytes = 256 * 1024;
+__attribute__((section(".bss.big.flight_log"))) uint8_t g_log[kLogBytes];
+logger::BufferSink g_sink{g_log, kLogBytes};
+constexpr logger::LoggedTopic kLogged[] = {
+    {"vehicle_local_position", 0},      {"vehicle_attitude", 10000}, {"vehicle_angular_velocity", 10000},
+    {"trajectory_setpoint", 0},         {"actuator_motors", 10000},  {"vehicle_status", 0},
+    {"neural_control", 10000},          {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
+};
+
+// Module storage (static: no heap, and too large for a stack frame); the logger last, so that it runs
+// after the other modules in a step.
 struct Firmware {
   msg::Topics topics;
   core::Params params;
@@ -54,6 +66,7 @@ struct Firmware {
   setpoint_square::SetpointSquare square{ctx};
   neural_control::NeuralControl neural{ctx};
   neural_control::NeuralMode neural_mode{neural};
+  logger::Logger logger{ctx, g_sink, "cortex_m7"};
   core::Subscription<msg::actuator_motors_s> motors{topics.actuator_motors};
   core::Subscription<msg::vehicle_status_s> status{topics.vehicle_status};
   int neural_id = -1;
@@ -62,15 +75,6 @@ struct Firmware {
 Firmware g_firmware;
 Firmware* g_fw = nullptr;  // set once init() ran
 msg::vehicle_status_s g_status{};
-
-// The log: a RAM buffer (large; in the AXI SRAM on the STM32H743).
-constexpr size_t kLogBytes = 128 * 1024;
-__attribute__((section(".bss.big.flight_log"))) uint8_t g_log[kLogBytes];
-logger::BufferSink g_sink_obj{g_log, kLogBytes};
-logger::UlogWriter g_ulog_obj{g_sink_obj};
-logger::BufferSink* g_sink = &g_sink_obj;
-logger::UlogWriter* g_ulog = &g_ulog_obj;
-constexpr uint16_t kLogMotors = 0, kLogPosition = 1;
 
 // The vehicle's motion in the scenario (NED, FRD): on the ground until 0.7 s, a smooth climb to 1 m
 // over 2 s, a slow drift in x afterwards; attitude a small roll/pitch/yaw oscillation.
@@ -145,12 +149,7 @@ bool init(const char** why) {
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
 
-  if (g_ulog->header(0) != logger::WriteStatus::Ok ||
-      g_ulog->format(core::format_of<msg::actuator_motors_s>()) != logger::WriteStatus::Ok ||
-      g_ulog->format(core::format_of<msg::vehicle_local_position_s>()) != logger::WriteStatus::Ok ||
-      g_ulog->add_logged(core::format_of<msg::actuator_motors_s>(), kLogMotors) != logger::WriteStatus::Ok ||
-      g_ulog->add_logged(core::format_of<msg::vehicle_local_position_s>(), kLogPosition) != logger::WriteStatus::Ok)
-    return *why = "logger: cannot start the log", false;
+  if (!f.logger.init(kLogged)) return *why = f.logger.error(), false;
   return true;
 }
 
@@ -192,9 +191,7 @@ StepResult step(uint32_t i) {
   if (f.motors.update(m)) {
     r.motors_published = true;
     for (int k = 0; k < 4; ++k) r.motors[k] = m.control[k];
-    if (i % kPoseEvery == 0) g_ulog->data(kLogMotors, &m);
   }
-  if (i % kPoseEvery == 0) g_ulog->data(kLogPosition, &f.topics.vehicle_local_position.latest());
   f.status.update(g_status);
   r.nav_state = g_status.nav_state;
   r.armed = g_status.arming_state == msg::vehicle_status_s::kArmingStateArmed;
@@ -203,6 +200,8 @@ StepResult step(uint32_t i) {
 
 int neural_mode_id() { return g_fw ? g_fw->neural_id : -1; }
 uint32_t neural_steps() { return g_fw ? g_fw->neural.steps() : 0; }
-size_t log_bytes() { return g_sink->size(); }
+size_t log_bytes() { return g_sink.size(); }
+uint32_t log_dropped() { return g_fw ? g_fw->logger.dropped() : 0; }
+const uint8_t* log_data() { return g_sink.data(); }
 
 }  // namespace nnfc::m7_flight

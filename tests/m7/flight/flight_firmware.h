@@ -1,6 +1,6 @@
 // The whole flight firmware of the Cortex-M7 image, board-agnostic: the same modules SITL runs
 // (estimator, commander, mc_control, setpoint_square, neural_control with its flight mode and the
-// compiled-in policy), the X500 airframe as constants, and a ULog writer logging to a RAM buffer.
+// compiled-in policy), the X500 airframe as constants, and the logger writing ULog to a RAM buffer.
 //
 // The replay scenario feeds it a deterministic sensor sequence (IMU at 650 Hz, external pose at
 // 100 Hz: a take-off to 1 m with small attitude oscillations and a slow drift) and the commands of a
@@ -30,5 +30,7 @@ StepResult step(uint32_t i);
 int neural_mode_id();
 uint32_t neural_steps();
 size_t log_bytes();
+uint32_t log_dropped();          // messages the full log buffer refused
+const uint8_t* log_data();
 
 }  // namespace nnfc::m7_flight

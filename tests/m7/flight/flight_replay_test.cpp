@@ -1,6 +1,7 @@
 // The flight firmware on the emulated Cortex-M7 replaying the scenario of flight_firmware.h: at every
 // step it must publish motor commands exactly when the host build did, be in the same flight mode and
-// arming state, and its commands must agree with the host's within kTolerance. Exits 0 or 1.
+// arming state, and its commands must agree with the host's within kTolerance; the logger's RAM log
+// must be a ULog that lost no message. Exits 0 or 1.
 //
 // Tolerance: both builds run the same float32 code, but GCC contracts a*b+c into fused multiply-adds
 // on the M7 (not on the x86-64 host), the M7 uses its own FULLY_CONNECTED kernel (bias first, fused),
@@ -84,6 +85,13 @@ int main() {
   con::write_int(fl::kExpectedNeuralSteps);
   con::write("); log ");
   con::write_uint(fl::log_bytes());
-  con::write(" bytes\n");
-  return mismatches == 0 && neural_ran && neural_compared > 0 && fl::log_bytes() > 0 ? 0 : 1;
+  con::write(" bytes, ");
+  con::write_uint(fl::log_dropped());
+  con::write(" messages dropped\n");
+  // The log: a ULog file (magic "ULog" 0x01 0x12 0x35, version 1) that lost nothing.
+  const uint8_t* log = fl::log_data();
+  const bool log_ok = fl::log_bytes() > 16 && log[0] == 'U' && log[1] == 'L' && log[2] == 'o' && log[3] == 'g' &&
+                      log[4] == 0x01 && log[5] == 0x12 && log[6] == 0x35 && fl::log_dropped() == 0;
+  if (!log_ok) con::write("  FAIL the RAM log is not a complete ULog\n");
+  return mismatches == 0 && neural_ran && neural_compared > 0 && log_ok ? 0 : 1;
 }
