@@ -23,12 +23,57 @@ nnfc_m7_link_check(m7_links_new EXPECT_FAILURE)
 # The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
 nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp LIBS nnfc_nn QEMU_TEST TIMEOUT 120)
 
+# Host C++ compiler: references computed at build time by the same sources built for the build machine.
+find_program(NNFC_HOST_CXX NAMES c++ g++ clang++ REQUIRED DOC "Host C++ compiler for the M7 tests' references")
+
+# nnfc_m7_host_sources(<out_var> <targets...>): the absolute .c/.cpp sources of firmware targets.
+function(nnfc_m7_host_sources out)
+  set(all "")
+  foreach(t IN LISTS ARGN)
+    get_target_property(srcs ${t} SOURCES)
+    get_target_property(dir ${t} SOURCE_DIR)
+    get_target_property(bdir ${t} BINARY_DIR)
+    foreach(s IN LISTS srcs)
+      if(NOT s MATCHES "\\.(cpp|c)$")
+        continue()
+      endif()
+      if(NOT IS_ABSOLUTE ${s})
+        if(EXISTS ${dir}/${s})
+          set(s ${dir}/${s})
+        else()
+          set(s ${bdir}/${s})
+        endif()
+      endif()
+      list(APPEND all ${s})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES all)
+  set(${out} ${all} PARENT_SCOPE)
+endfunction()
+file(GLOB_RECURSE firmware_headers ${PROJECT_SOURCE_DIR}/firmware/*.h)
+
 if(TARGET nnfc_nn)
+  # The host engine's outputs on 100 random observations per policy.
+  nnfc_m7_host_sources(nn_host_sources nnfc_nn)
+  set(policy_gen ${CMAKE_CURRENT_BINARY_DIR}/policy/policy_expected_gen)
+  set(policy_expected ${CMAKE_CURRENT_BINARY_DIR}/policy/policy_expected.cpp)
+  add_custom_command(OUTPUT ${policy_expected}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/policy
+    COMMAND ${NNFC_HOST_CXX} -std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/policy_expected_gen.cpp ${nn_host_sources} -o ${policy_gen}
+    COMMAND ${policy_gen} ${policy_expected} X500=${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite
+            ForkTanh=${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite
+    DEPENDS ${nn_host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/policy_expected_gen.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/policy_expected.h ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite
+            ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite
+    COMMENT "Policy test: host build of nn computes the expected outputs" VERBATIM)
+  add_custom_target(m7_policy_expected DEPENDS ${policy_expected})
+
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden_header.cmake)
   nnfc_m7_golden_header(${NNFC_TESTDATA}/tflite/policy_golden.json ${CMAKE_CURRENT_BINARY_DIR}/golden/golden.h)
   # The PX4 policies on the M7 engine against policy_golden.json (1e-5).
-  nnfc_m7_executable(m7_policy_test SOURCES policy_test.cpp LIBS nnfc_nn QEMU_TEST)
-  target_include_directories(m7_policy_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden)
+  nnfc_m7_executable(m7_policy_test SOURCES policy_test.cpp ${policy_expected} LIBS nnfc_nn QEMU_TEST)
+  target_include_directories(m7_policy_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden ${CMAKE_CURRENT_SOURCE_DIR})
   nnfc_m7_embed_file(m7_policy_test ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   nnfc_m7_embed_file(m7_policy_test ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
@@ -42,8 +87,8 @@ if(TARGET nnfc_nn)
 endif()
 
 if(TARGET nnfc_nn_portable)
-  nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp LIBS nnfc_nn_portable QEMU_TEST)
-  target_include_directories(m7_policy_test_portable PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden)
+  nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp ${policy_expected} LIBS nnfc_nn_portable QEMU_TEST)
+  target_include_directories(m7_policy_test_portable PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden ${CMAKE_CURRENT_SOURCE_DIR})
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
@@ -60,28 +105,8 @@ foreach(t IN LISTS flight_libs)
   endif()
 endforeach()
 if(flight_ok)
-  find_program(NNFC_HOST_CXX NAMES c++ g++ clang++ REQUIRED DOC "Host C++ compiler for the flight replay's reference")
-  set(host_sources ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.cpp ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected_gen.cpp)
-  foreach(t IN LISTS flight_libs)
-    get_target_property(srcs ${t} SOURCES)
-    get_target_property(dir ${t} SOURCE_DIR)
-    foreach(s IN LISTS srcs)
-      if(NOT s MATCHES "\\.(cpp|c)$")
-        continue()
-      endif()
-      if(NOT IS_ABSOLUTE ${s})
-        if(EXISTS ${dir}/${s})
-          set(s ${dir}/${s})
-        else()
-          get_target_property(bdir ${t} BINARY_DIR)
-          set(s ${bdir}/${s})
-        endif()
-      endif()
-      list(APPEND host_sources ${s})
-    endforeach()
-  endforeach()
-  list(REMOVE_DUPLICATES host_sources)
-  file(GLOB_RECURSE firmware_headers ${PROJECT_SOURCE_DIR}/firmware/*.h)
+  nnfc_m7_host_sources(host_sources ${flight_libs})
+  list(APPEND host_sources ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.cpp ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected_gen.cpp)
   set(gen_exe ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected_gen)
   set(expected ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected.cpp)
   add_custom_command(OUTPUT ${expected}

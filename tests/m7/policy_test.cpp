@@ -1,11 +1,14 @@
 // The shipped PX4 policies (../shared/testdata/tflite, embedded at build time) run by the nn engine on
 // the emulated Cortex-M7: every policy_golden.json input gives the reference outputs within 1e-5
-// (the bound the reference's note gives for float32 engines). Exits 0 when all agree, 1 otherwise.
+// (the bound the reference's note gives for float32 engines), and 100 pseudo-random observations per
+// policy give the host build's outputs within 1e-5 (policy_expected_gen.cpp, run at build time).
+// Exits 0 when all agree, 1 otherwise.
 #include <stdint.h>
 
 #include "console.h"
 #include "golden.h"
 #include "nn/nn.h"
+#include "policy_expected.h"
 
 extern "C" {
 extern const unsigned char px4_x500_tflite[];
@@ -75,13 +78,40 @@ int check_model(const char* name, const unsigned char* data, unsigned int size, 
   }
   return failures;
 }
+
+// The model opened last by check_model() against the host's outputs on the same observations.
+int check_against_host(const PolicyCase* cases) {
+  float worst = 0;
+  int failures = 0;
+  for (int c = 0; c < kPolicyCases; ++c) {
+    float* in = g_interp.input_f32(0);
+    for (int i = 0; i < kPolicyInputs; ++i) in[i] = cases[c].input[i];
+    g_interp.invoke();
+    const float* out = g_interp.output_f32(0);
+    for (int k = 0; k < kPolicyOutputs; ++k) {
+      float d = out[k] - cases[c].output[k];
+      d = d < 0 ? -d : d;
+      if (!(d <= kTolerance)) ++failures;
+      worst = d > worst || d != d ? d : worst;
+    }
+  }
+  con::write(failures ? "  FAIL " : "  ok   ");
+  con::write_int(kPolicyCases);
+  con::write(" random observations against the host build: max |diff| ");
+  con::write_float(worst, 3);
+  con::write("\n");
+  return failures ? 1 : 0;
+}
 }  // namespace
 
 int main() {
   int failures = check_model("px4_x500_e2e_15088.tflite", px4_x500_tflite, px4_x500_tflite_len,
                              kGolden_px4_x500_e2e_15088);
+  failures += failures ? 0 : check_against_host(kX500);
+  const int before = failures;
   failures += check_model("px4_fork_e2e_tanh_15248.tflite", px4_fork_tanh_tflite, px4_fork_tanh_tflite_len,
                           kGolden_px4_fork_e2e_tanh_15248);
+  failures += failures != before ? 0 : check_against_host(kForkTanh);
   con::write(failures ? "m7_policy_test: FAILED\n" : "m7_policy_test: passed\n");
   return failures ? 1 : 0;
 }
