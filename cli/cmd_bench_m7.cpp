@@ -208,6 +208,9 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     const Run step = run_m7count(*m7count, dir / "m7_neural_step_bench_qemu.elf");
     r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
     for (const auto& [k, v] : step.values) r.values[k] = v;
+    // The whole flight firmware's deepest stack use (painted stack, the replay test's flight).
+    const Run flight = run_m7count(*m7count, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf");
+    for (const auto& [k, v] : flight.values) r.values[k] = v;
     r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
     r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");
     r.flight = sizes_of(fs::path(*build) / "tests" / "m7" / "m7_flight_image_h743.map");

@@ -20,11 +20,23 @@
 namespace con = nnfc::m7::console;
 namespace fl = nnfc::m7_flight;
 
+extern "C" uint32_t _sstack[];
+
 namespace {
 constexpr float kTolerance = 1e-5f;
+constexpr uint32_t kPaint = 0xA5A5A5A5u;
+
+__attribute__((noinline)) uint32_t* stack_pointer() {
+  uint32_t* sp;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
 }
+}  // namespace
 
 int main() {
+  // Paint the free stack to measure the deepest use of the whole flight (reported for `nnfc bench m7`).
+  uint32_t* const sp = stack_pointer() - 16;
+  for (uint32_t* p = _sstack; p < sp; ++p) *p = kPaint;
   const char* why = nullptr;
   if (!fl::init(&why)) {
     con::write("m7_flight_replay: ");
@@ -88,6 +100,11 @@ int main() {
   con::write(" bytes, ");
   con::write_uint(fl::log_dropped());
   con::write(" messages dropped\n");
+  uint32_t* low = _sstack;
+  while (low < sp && *low == kPaint) ++low;
+  con::write("bench: flight_stack_bytes=");
+  con::write_uint(reinterpret_cast<uintptr_t>(sp) - reinterpret_cast<uintptr_t>(low) + 64);
+  con::write("\n");
   // The log: a ULog file (magic "ULog" 0x01 0x12 0x35, version 1) that lost nothing.
   const uint8_t* log = fl::log_data();
   const bool log_ok = fl::log_bytes() > 16 && log[0] == 'U' && log[1] == 'L' && log[2] == 'o' && log[3] == 'g' &&
