@@ -115,6 +115,7 @@ if(flight_ok)
             ${host_sources} -o ${gen_exe}
     COMMAND ${gen_exe} ${expected}
     DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.h
+            nnfc_fw_neural_default_policy  # target: its generated policy source exists first
             ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected.h
     COMMENT "Flight replay: host build of the firmware computes the expected motor commands" VERBATIM)
   foreach(board IN ITEMS qemu stm32h743)
