@@ -6,3 +6,5 @@ endif()
 add_library(nnfc_ulog STATIC ulog_reader.cpp file_sink.cpp)
 target_include_directories(nnfc_ulog PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(nnfc_ulog PUBLIC nnfc_fw_logger)
+# FileSink derives from a firmware class compiled without RTTI (see tests/ulog/CMakeLists.txt).
+target_compile_options(nnfc_ulog PUBLIC $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=vptr>)

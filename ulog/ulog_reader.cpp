@@ -222,21 +222,24 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
     FormatDef& f = it->second;
     if (f.size != 0 || f.fields.empty()) return &f;
     if (depth > 16) fail(at, "message format '" + name + "' nests too deeply (a cycle?)");
-    uint32_t off = 0;
+    uint64_t off = 0;
     for (auto& fd : f.fields) {
-      uint32_t elem;
+      uint64_t elem;
       if (fd.base == BaseType::Nested) {
         const FormatDef* sub = resolve(fd.type, at, depth + 1);
         elem = sub->size;
       } else {
         elem = base_type_size(fd.base);
       }
-      fd.offset = off;
-      fd.size = elem * (fd.array_len == 0 ? 1 : fd.array_len);
-      off += fd.size;
+      fd.offset = static_cast<uint32_t>(off);
+      const uint64_t size = elem * (fd.array_len == 0 ? 1 : fd.array_len);
+      off += size;
+      // A data message holds at most 65535 bytes: a larger format can never be logged.
+      if (off > 65535) fail(at, "message format '" + name + "' is larger than any ULog message");
+      fd.size = static_cast<uint32_t>(size);
     }
     if (off == 0) fail(at, "message format '" + name + "' has size 0");
-    f.size = off;
+    f.size = static_cast<uint32_t>(off);
     return &f;
   };
 
@@ -294,6 +297,8 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
       f.fields.push_back(std::move(fd));
     }
     if (f.fields.empty()) fail(at, "format '" + f.name + "' has no fields");
+    // Topics keep pointers to their formats: a second definition would change what their data means.
+    if (log.formats_.count(f.name) != 0) fail(at, "message format '" + f.name + "' defined twice");
     log.formats_[f.name] = std::move(f);
   };
 

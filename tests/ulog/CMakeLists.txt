@@ -1,7 +1,11 @@
 add_library(nnfc_test_sample_flight STATIC sample_flight.cpp)
 target_link_libraries(nnfc_test_sample_flight PUBLIC nnfc_fw_logger)
+# Firmware classes with virtual functions are compiled without RTTI, so UBSan's vptr check (asan preset)
+# finds no typeinfo for them in host code that uses them: that one check is off where they are used.
+target_compile_options(nnfc_test_sample_flight PUBLIC $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=vptr>)
 nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp test_ulog_reader.cpp test_ulog_roundtrip.cpp test_logger_module.cpp
            LIBS nnfc_ulog nnfc_test_sample_flight)
+target_compile_options(test_ulog PRIVATE $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=vptr>)
 
 # Oracle: a log written by our writer, opened by @foxglove/ulog (tests/oracles/ulog_check.js). The
 # writer program runs first (fixture), then Node checks topics, counts and values against its JSON.
@@ -18,3 +22,18 @@ set_tests_properties(ulog_oracle_write PROPERTIES FIXTURES_SETUP ulog_oracle)
 add_test(NAME ulog_oracle_foxglove COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/ulog_check.js
                                            ${ulog_oracle_dir}/flight.json)
 set_tests_properties(ulog_oracle_foxglove PROPERTIES FIXTURES_REQUIRED ulog_oracle)
+
+# libFuzzer target over the reader (asan preset: clang, NNFC_FUZZ=ON), run for a bounded time, seeded
+# with the oracle's log and a short PX4 log.
+if(NNFC_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(ulog_fuzz_reader fuzz_ulog.cpp)
+  target_link_libraries(ulog_fuzz_reader PRIVATE nnfc_ulog)
+  target_compile_options(ulog_fuzz_reader PRIVATE -fsanitize=fuzzer)
+  target_link_options(ulog_fuzz_reader PRIVATE -fsanitize=fuzzer)
+  set(ULOG_FUZZ_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/ulog_fuzz_corpus)
+  file(MAKE_DIRECTORY ${ULOG_FUZZ_CORPUS})
+  add_test(NAME ulog_fuzz_reader
+           COMMAND ulog_fuzz_reader -max_total_time=20 -rss_limit_mb=2048 -timeout=10 -seed=1 -max_len=65536
+                   ${ULOG_FUZZ_CORPUS} ${ulog_oracle_dir})
+  set_tests_properties(ulog_fuzz_reader PROPERTIES FIXTURES_REQUIRED ulog_oracle)
+endif()
