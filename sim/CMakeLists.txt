@@ -10,7 +10,7 @@ target_link_libraries(nnfc_sim PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
 
 # The step kernel, once per instruction set (same arithmetic: no FMA contraction, so every variant and
 # every lane gives bitwise the same numbers); the widest one the CPU supports is chosen at run time.
-set(NNFC_SIM_KERNEL_FLAGS -O3 -fopenmp-simd -ffp-contract=off -fno-math-errno)
+set(NNFC_SIM_KERNEL_FLAGS -O3 -ffp-contract=off -fno-math-errno -Wno-psabi)
 function(nnfc_sim_kernel ns)
   set(obj nnfc_sim_kernel_${ns})
   add_library(${obj} OBJECT detail/step_kernel.cpp)
@@ -21,7 +21,7 @@ function(nnfc_sim_kernel ns)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_sources(nnfc_sim PRIVATE $<TARGET_OBJECTS:${obj}>)
 endfunction()
-nnfc_sim_kernel(generic)
+nnfc_sim_kernel(generic -DNNFC_KERNEL_WITH_DOUBLE)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   nnfc_sim_kernel(avx2 -mavx2)
   nnfc_sim_kernel(avx512 -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)

@@ -138,7 +138,8 @@ BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, in
   auto alloc = [&](std::vector<T>& v, T value) { v.assign(static_cast<size_t>(padded_), value); };
   for (auto& v : d.state) alloc(v, T(0));
   alloc(d.state[6], T(1));  // qw
-  for (int j = 0; j < m_; ++j) {
+  km_ = detail::kernel_motor_count(m_);  // extra motors: k = 0, never thrust
+  for (int j = 0; j < km_; ++j) {
     for (auto* v : {&d.rotor[j], &d.rotor_cmd[j], &d.cmd[j], &d.k_thrust[j], &d.lag_up_half[j], &d.lag_up_full[j],
                     &d.lag_down_half[j], &d.lag_down_full[j]})
       alloc(*v, T(0));
@@ -373,7 +374,7 @@ void BatchT<T>::step_blocks(int first_block, int last_block) {
         }
       }
     }
-    d.kernel(d.kc, d.lanes(first, m_), m_, options_.integrator == Integrator::kRk4);
+    d.kernel(d.kc, d.lanes(first, km_), km_, options_.integrator == Integrator::kRk4);
   }
 }
 
@@ -394,6 +395,8 @@ void BatchT<T>::step() {
 
 template class BatchT<float>;
 template class BatchT<double>;
+
+const char* step_kernel_name() { return detail::kernel_name(); }
 
 ParamScales sample_scales(const ScaleRanges& r, uint64_t seed, uint64_t index) {
   Rng rng(seed ^ 0x5CA1E5ull, index);

@@ -80,10 +80,13 @@ class BatchT {
   struct Impl;
   RobotConfig robot_;
   SimOptions options_;
-  int n_, m_, padded_;
+  int n_, m_, km_ = 0, padded_;  // km_: motors the kernel steps (m_ padded to 4, 6 or 8)
   uint64_t steps_ = 0;
   std::unique_ptr<Impl> impl_;
 };
+
+// The step kernel variant this CPU runs ("avx512", "avx2" or "generic"; NNFC_SIM_KERNEL caps it).
+const char* step_kernel_name();
 
 using Batch = BatchT<float>;
 using BatchD = BatchT<double>;

@@ -19,9 +19,14 @@ NNFC_DECLARE_KERNEL_VARIANT(avx512)
 template <typename T>
 using StepBlockFn = void (*)(const KernelConstants<T>&, const KernelLanes<T>&, int, bool);
 
+// Motor counts the kernel is built for; a batch pads its motors up to the next one.
+inline int kernel_motor_count(int motors) { return motors <= 4 ? 4 : motors <= 6 ? 6 : 8; }
+
 // The widest variant this CPU runs (and this build has); name() for reports.
 template <typename T>
 StepBlockFn<T> select_kernel();
+template <>
+StepBlockFn<double> select_kernel<double>();  // always the generic variant
 const char* kernel_name();
 
 }  // namespace nnfc::sim::detail

@@ -37,7 +37,10 @@ StepBlockFn<T> select_kernel() {
   }
 }
 template StepBlockFn<float> select_kernel<float>();
-template StepBlockFn<double> select_kernel<double>();
+template <>
+StepBlockFn<double> select_kernel<double>() {  // double is for tests and reference runs: one variant
+  return &generic::step_block_any<double>;
+}
 
 const char* kernel_name() {
   switch (best_isa()) {

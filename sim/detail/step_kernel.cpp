@@ -8,16 +8,12 @@ namespace nnfc::sim::detail::NNFC_KERNEL_NS {
 
 template <typename T, bool kRk4>
 static void run_m(const KernelConstants<T>& c, const KernelLanes<T>& L, int motors) {
-  constexpr int B = kKernelBlock;
+  static_assert(kKernelBlock == kLanes);
+  // The batch pads its motor count to 4, 6 or 8 with motors that never thrust.
   switch (motors) {
-    case 1: step_block<T, 1, kRk4, B>(c, L); break;
-    case 2: step_block<T, 2, kRk4, B>(c, L); break;
-    case 3: step_block<T, 3, kRk4, B>(c, L); break;
-    case 4: step_block<T, 4, kRk4, B>(c, L); break;
-    case 5: step_block<T, 5, kRk4, B>(c, L); break;
-    case 6: step_block<T, 6, kRk4, B>(c, L); break;
-    case 7: step_block<T, 7, kRk4, B>(c, L); break;
-    default: step_block<T, 8, kRk4, B>(c, L); break;
+    case 4: step_block<T, 4, kRk4>(c, L); break;
+    case 6: step_block<T, 6, kRk4>(c, L); break;
+    default: step_block<T, 8, kRk4>(c, L); break;
   }
 }
 
@@ -30,6 +26,8 @@ void step_block_any(const KernelConstants<T>& c, const KernelLanes<T>& L, int mo
 }
 
 template void step_block_any<float>(const KernelConstants<float>&, const KernelLanes<float>&, int, bool);
+#if defined(NNFC_KERNEL_WITH_DOUBLE)  // double (tests, reference runs) only in the generic variant
 template void step_block_any<double>(const KernelConstants<double>&, const KernelLanes<double>&, int, bool);
+#endif
 
 }  // namespace nnfc::sim::detail::NNFC_KERNEL_NS

@@ -1,0 +1,85 @@
+// `nnfc bench sim [--json]`: vehicle-steps per second of the batched simulator on 1 and 2 threads.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "sim/batch.h"
+#include "sim/motor_model.h"
+
+namespace nnfc::cli {
+namespace {
+
+struct Options {
+  std::string robot = std::string(NNFC_SOURCE_DIR) + "/configs/robots/x500.yaml";
+  int vehicles = 4096;
+  double seconds = 1.0;
+  std::string integrator = "rk4";
+  std::vector<int> threads{1, 2};
+  bool json = false;
+};
+
+// Steps the batch repeatedly for at least `seconds`; returns vehicle-steps per second.
+double measure(sim::Batch& b, double seconds) {
+  using clock = std::chrono::steady_clock;
+  for (int k = 0; k < 20; ++k) b.step();  // warm-up: pages, caches, worker threads
+  long steps = 0;
+  const auto t0 = clock::now();
+  double elapsed = 0;
+  int chunk = 10;
+  while (elapsed < seconds) {
+    for (int k = 0; k < chunk; ++k) b.step();
+    steps += chunk;
+    elapsed = std::chrono::duration<double>(clock::now() - t0).count();
+    if (elapsed < seconds / 20) chunk *= 2;
+  }
+  return static_cast<double>(steps) * b.size() / elapsed;
+}
+
+RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 RK4 by default", [](CLI::App& sub) -> RunFn {
+  auto o = std::make_shared<Options>();
+  sub.add_option("--robot", o->robot, "Robot config YAML");
+  sub.add_option("--vehicles", o->vehicles, "Vehicles in the batch")->check(CLI::Range(1, 1 << 22));
+  sub.add_option("--seconds", o->seconds, "Minimum time per measurement")->check(CLI::PositiveNumber);
+  sub.add_option("--integrator", o->integrator, "rk4 or euler")->check(CLI::IsMember({"rk4", "euler"}));
+  sub.add_option("--threads", o->threads, "Thread counts to measure")->check(CLI::Range(1, 256));
+  sub.add_flag("--json", o->json, "Print JSON");
+  return [o]() {
+    const sim::RobotConfig robot = sim::load_robot_config(o->robot);
+    sim::SimOptions so;
+    so.dt = 0.01;  // Aerial Gym's physics step
+    so.integrator = o->integrator == "rk4" ? sim::Integrator::kRk4 : sim::Integrator::kSemiImplicitEuler;
+    so.ground = true;
+    struct Row {
+      int threads;
+      double rate;
+    };
+    std::vector<Row> rows;
+    for (int t : o->threads) {
+      sim::Batch b(robot, o->vehicles, so, t);
+      const float hover = static_cast<float>(sim::hover_command(robot, so.gravity));
+      for (int i = 0; i < b.size(); ++i) {
+        sim::Batch::State s;
+        s.position = {0, 0, -1.0f - 0.001f * static_cast<float>(i % 100)};
+        b.reset(i, s);
+        for (int j = 0; j < b.motor_count(); ++j) b.set_command(i, j, hover * (1.0f + 0.01f * static_cast<float>((i + j) % 7 - 3)));
+      }
+      rows.push_back({t, measure(b, o->seconds)});
+    }
+    if (o->json) {
+      std::printf("{\"bench\": \"sim\", \"robot\": \"%s\", \"integrator\": \"%s\", \"dt\": %g, \"vehicles\": %d, \"kernel\": \"%s\", \"float\": \"float32\", \"results\": [",
+                  robot.name.c_str(), o->integrator.c_str(), so.dt, o->vehicles, sim::step_kernel_name());
+      for (size_t k = 0; k < rows.size(); ++k)
+        std::printf("%s{\"threads\": %d, \"vehicle_steps_per_s\": %.0f}", k ? ", " : "", rows[k].threads, rows[k].rate);
+      std::printf("]}\n");
+    } else {
+      std::printf("sim bench: %s, %s, %d vehicles, kernel %s\n", robot.name.c_str(), o->integrator.c_str(), o->vehicles, sim::step_kernel_name());
+      for (const Row& r : rows) std::printf("  %d thread(s): %.2f M vehicle-steps/s\n", r.threads, r.rate / 1e6);
+    }
+    return 0;
+  };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli
