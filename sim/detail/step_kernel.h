@@ -10,20 +10,23 @@
 
 namespace nnfc::sim::detail {
 
-inline constexpr int kLanes = 16;  // = kKernelBlock
+inline constexpr int kLanes = 16;  // = kKernelBlock: vehicles per block, stepped W at a time
 
-template <typename T>
+// W-lane vectors of T (W = the instruction set's register width: wider ones lower badly).
+template <typename T, int W>
 struct VecOf;
-template <>
-struct VecOf<float> {
-  typedef float V __attribute__((vector_size(sizeof(float) * kLanes)));
-  typedef int I __attribute__((vector_size(sizeof(float) * kLanes)));
+template <int W>
+struct VecOf<float, W> {
+  typedef float V __attribute__((vector_size(sizeof(float) * W)));
+  typedef int I __attribute__((vector_size(sizeof(float) * W)));
 };
-template <>
-struct VecOf<double> {
-  typedef double V __attribute__((vector_size(sizeof(double) * kLanes)));
-  typedef long long I __attribute__((vector_size(sizeof(double) * kLanes)));
+template <int W>
+struct VecOf<double, W> {
+  typedef double V __attribute__((vector_size(sizeof(double) * W)));
+  typedef long long I __attribute__((vector_size(sizeof(double) * W)));
 };
+template <typename V>
+inline constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(V{}[0]));
 
 #define NNFC_INLINE inline __attribute__((always_inline))
 
@@ -50,7 +53,7 @@ NNFC_INLINE V splat(T x) {
 template <typename V>
 NNFC_INLINE V vsqrt(V x) {
   V r;
-  for (int i = 0; i < kLanes; ++i) r[i] = std::sqrt(x[i]);
+  for (int i = 0; i < kWidth<V>; ++i) r[i] = std::sqrt(x[i]);
   return r;
 }
 
@@ -94,7 +97,7 @@ NNFC_INLINE void motor_wrench(const KernelConstants<T>& c, const V* thrust, V* f
 // Time derivative of the rigid body given the motors' body wrench (fb, tb).
 template <typename T, typename V>
 NNFC_INLINE void derivative(const KernelConstants<T>& c, const LaneParams<V>& lp, const Rigid<V>& s, const V* fb, const V* tb, Rigid<V>& d) {
-  using I = typename VecOf<T>::I;
+  using I = typename VecOf<T, kWidth<V>>::I;
   V vb[3];
   rotate(s.q, s.v, vb, T(-1));
   V f[3];
@@ -140,43 +143,43 @@ NNFC_INLINE void axpy(const Rigid<V>& s, T h, const Rigid<V>& d, Rigid<V>& out) 
 // One step of a block. RK4: the rotor speeds follow their exact exponential lag inside the step, so the
 // thrust at the stages is taken at t, t + dt/2 and t + dt. Semi-implicit Euler: rotors first, then
 // velocities with the new thrust, then positions and attitude with the new velocities and rates.
-template <typename T, int M, bool kRk4>
-NNFC_INLINE void step_block(const KernelConstants<T>& c, const KernelLanes<T>& L) {
-  using V = typename VecOf<T>::V;
-  using I = typename VecOf<T>::I;
+template <typename T, int W, int M, bool kRk4>
+NNFC_INLINE void step_lanes(const KernelConstants<T>& c, const KernelLanes<T>& L, int o) {
+  using V = typename VecOf<T, W>::V;
+  using I = typename VecOf<T, W>::I;
   LaneParams<V> lp;
-  lp.inv_mass = load<V>(L.inv_mass);
+  lp.inv_mass = load<V>(L.inv_mass + o);
   for (int a = 0; a < 6; ++a) {
-    lp.I[a] = load<V>(L.inertia[a]);
-    lp.Ii[a] = load<V>(L.inv_inertia[a]);
+    lp.I[a] = load<V>(L.inertia[a] + o);
+    lp.Ii[a] = load<V>(L.inv_inertia[a] + o);
   }
   for (int a = 0; a < 3; ++a) {
-    lp.fext[a] = load<V>(L.force_ext[a]);
-    lp.text[a] = load<V>(L.torque_ext[a]);
+    lp.fext[a] = load<V>(L.force_ext[a] + o);
+    lp.text[a] = load<V>(L.torque_ext[a] + o);
   }
   Rigid<V> s0;
   for (int a = 0; a < 3; ++a) {
-    s0.p[a] = load<V>(L.state[a]);
-    s0.v[a] = load<V>(L.state[3 + a]);
-    s0.w[a] = load<V>(L.state[10 + a]);
+    s0.p[a] = load<V>(L.state[a] + o);
+    s0.v[a] = load<V>(L.state[3 + a] + o);
+    s0.w[a] = load<V>(L.state[10 + a] + o);
   }
-  for (int a = 0; a < 4; ++a) s0.q[a] = load<V>(L.state[6 + a]);
+  for (int a = 0; a < 4; ++a) s0.q[a] = load<V>(L.state[6 + a] + o);
 
   // Rotor speeds: exact first-order lag toward the command; the up or down constant by the sign of the error.
   V th0[M], thh[M], th1[M];
   for (int j = 0; j < M; ++j) {
-    const V w0 = load<V>(L.rotor[j]);
-    const V err = load<V>(L.rotor_cmd[j]) - w0;
+    const V w0 = load<V>(L.rotor[j] + o);
+    const V err = load<V>(L.rotor_cmd[j] + o) - w0;
     const I up = (I)(err > T(0));
-    const V a_half = select(up, load<V>(L.lag_up_half[j]), load<V>(L.lag_down_half[j]));
-    const V a_full = select(up, load<V>(L.lag_up_full[j]), load<V>(L.lag_down_full[j]));
+    const V a_half = select(up, load<V>(L.lag_up_half[j] + o), load<V>(L.lag_down_half[j] + o));
+    const V a_full = select(up, load<V>(L.lag_up_full[j] + o), load<V>(L.lag_down_full[j] + o));
     const V wh = w0 + a_half * err;
     const V w1 = w0 + a_full * err;
-    const V k = load<V>(L.k_thrust[j]);
+    const V k = load<V>(L.k_thrust[j] + o);
     th0[j] = k * w0 * w0;
     thh[j] = k * wh * wh;
     th1[j] = k * w1 * w1;
-    store(L.rotor[j], w1);
+    store(L.rotor[j] + o, w1);
   }
   const T dt = c.dt;
   Rigid<V> s1;
@@ -226,7 +229,7 @@ NNFC_INLINE void step_block(const KernelConstants<T>& c, const KernelLanes<T>& L
   const V zero = splat<V>(T(0)), one = splat<V>(T(1));
   const I ground = (I)(splat<V>(c.ground ? T(1) : T(0)) > T(0));
   const I contact = ground & (I)(s1.p[2] >= c.ground_z);
-  const I was_on_ground = (I)(load<V>(L.on_ground) > T(0));
+  const I was_on_ground = (I)(load<V>(L.on_ground + o) > T(0));
   const I touchdown = contact & ~was_on_ground;
   const V speed_sq = s1.v[0] * s1.v[0] + s1.v[1] * s1.v[1] + s1.v[2] * s1.v[2];
   const V cos_tilt = T(1) - T(2) * (s1.q[1] * s1.q[1] + s1.q[2] * s1.q[2]);
@@ -236,18 +239,25 @@ NNFC_INLINE void step_block(const KernelConstants<T>& c, const KernelLanes<T>& L
     s1.v[a] = select(contact, zero, s1.v[a]);
     s1.w[a] = select(contact, zero, s1.w[a]);
   }
-  store(L.on_ground, select(contact, one, zero));
-  store(L.touchdown, select(touchdown, one, zero));
-  store(L.crashed, select(crash | (I)(load<V>(L.crashed) > T(0)), one, zero));
+  store(L.on_ground + o, select(contact, one, zero));
+  store(L.touchdown + o, select(touchdown, one, zero));
+  store(L.crashed + o, select(crash | (I)(load<V>(L.crashed + o) > T(0)), one, zero));
 
   const T inv_dt = T(1) / dt;
   for (int a = 0; a < 3; ++a) {
-    store(L.accel[a], (s1.v[a] - s0.v[a]) * inv_dt);
-    store(L.state[a], s1.p[a]);
-    store(L.state[3 + a], s1.v[a]);
-    store(L.state[10 + a], s1.w[a]);
+    store(L.accel[a] + o, (s1.v[a] - s0.v[a]) * inv_dt);
+    store(L.state[a] + o, s1.p[a]);
+    store(L.state[3 + a] + o, s1.v[a]);
+    store(L.state[10 + a] + o, s1.w[a]);
   }
-  for (int a = 0; a < 4; ++a) store(L.state[6 + a], s1.q[a]);
+  for (int a = 0; a < 4; ++a) store(L.state[6 + a] + o, s1.q[a]);
+}
+
+// A block of kLanes vehicles, W at a time.
+template <typename T, int W, int M, bool kRk4>
+inline void step_block(const KernelConstants<T>& c, const KernelLanes<T>& L) {
+  static_assert(kLanes % W == 0);
+  for (int o = 0; o < kLanes; o += W) step_lanes<T, W, M, kRk4>(c, L, o);
 }
 
 #undef NNFC_INLINE
