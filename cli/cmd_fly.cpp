@@ -1,0 +1,142 @@
+// `nnfc fly`: flies the paper's square in SITL (arm, take off to 1 m, the square in the controller's
+// mode, land, disarm), prints the scores and writes a CSV of the flight.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "boards/sitl/controllers.h"
+#include "boards/sitl/param_file.h"
+#include "boards/sitl/square_flight.h"
+#include "command.h"
+#include "sim/robot_config.h"
+
+namespace nnfc::cli {
+namespace {
+
+struct FlyArgs {
+  std::string robot = "configs/robots/x500.yaml";
+  std::string controller = "classical";
+  std::string policy;
+  std::string params;   // "" = configs/params/<robot>.yaml
+  std::string mission = "configs/missions/square.yaml";
+  std::vector<std::string> param_overrides;
+  std::string csv = "runs/fly.csv";
+  bool json = false;
+  uint64_t seed = 1;
+  bool no_noise = false;
+  float takeoff_alt = 1.f;
+  // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
+  double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
+};
+
+std::string json_array(const std::array<double, 5>& a) {
+  std::string s = "[";
+  for (size_t i = 0; i < a.size(); ++i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%.4f", i ? ", " : "", a[i]);
+    s += b;
+  }
+  return s + "]";
+}
+
+int run_fly(const FlyArgs& a) {
+  const sim::RobotConfig robot = sim::load_robot_config(a.robot);
+  const sitl::Controller* controller = sitl::find_controller(a.controller);
+  if (!controller) {
+    std::string known;
+    for (const auto& c : sitl::controller_registry()) known += " " + c.name;
+    throw std::runtime_error("--controller: unknown controller '" + a.controller + "' (known:" + known + ")");
+  }
+  sitl::SitlOptions so;
+  so.seed = a.seed;
+  so.sensor_noise = !a.no_noise;
+  so.vehicle_scales.motor_time_constant = a.motor_tau_scale;
+  so.vehicle_scales.mass = a.mass_scale;
+  so.vehicle_scales.thrust_coefficient = a.thrust_scale;
+  so.vehicle_scales.inertia = Eigen::Vector3d::Constant(a.inertia_scale);
+  sitl::Sitl sitl(robot, so);
+
+  std::string param_file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
+  if (param_file.empty())
+    std::fprintf(stderr, "nnfc fly: no configs/params/%s.yaml; flying on the default parameters\n", robot.name.c_str());
+  else
+    sitl::load_param_file(param_file, sitl.params());
+  if (!a.mission.empty() && std::filesystem::exists(a.mission)) sitl::load_param_file(a.mission, sitl.params());
+  for (const auto& p : a.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
+
+  sitl::ControllerOptions co;
+  co.policy = a.policy;
+  sitl::PreparedController prepared = controller->prepare(sitl, co);
+  for (auto& addon : sitl::fly_addon_registry())
+    if (addon.before_flight) addon.before_flight(sitl);
+
+  sitl::SquareFlightOptions fo;
+  fo.flight_mode = prepared.flight_mode;
+  fo.takeoff_altitude = a.takeoff_alt;
+  sitl::SquareFlight flight = sitl::fly_square(sitl, fo);
+  for (auto& addon : sitl::fly_addon_registry())
+    if (addon.after_flight) addon.after_flight(sitl, flight);
+
+  if (!a.csv.empty()) {
+    auto dir = std::filesystem::path(a.csv).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+    sitl::write_flight_csv(flight, a.csv);
+  }
+  const auto& s = flight.summary;
+  if (a.json) {
+    std::printf(
+        "{\"robot\": \"%s\", \"controller\": \"%s\", \"completed\": %s, \"failure\": \"%s\", \"crashed\": %s, "
+        "\"failsafes\": %d, \"rmse_m\": %.4f, \"max_error_m\": %.4f, \"reach_time_s\": %s, \"overshoot_m\": %s, "
+        "\"max_overshoot_m\": %.4f, \"hover_error_m\": %.4f, \"flight_time_s\": %.2f, \"wall_time_s\": %.3f, "
+        "\"realtime_factor\": %.1f, \"csv\": \"%s\"}\n",
+        robot.name.c_str(), a.controller.c_str(), s.completed ? "true" : "false", s.failure.c_str(),
+        s.crashed ? "true" : "false", s.failsafes, s.rmse, s.max_error, json_array(s.reach_time).c_str(),
+        json_array(s.overshoot).c_str(), s.max_overshoot, s.hover_error, s.flight_time, s.wall_time,
+        s.realtime_factor, a.csv.c_str());
+  } else {
+    std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
+                prepared.flight_mode.c_str());
+    if (!s.completed) std::printf("  FAILED: %s\n", s.failure.c_str());
+    std::printf("  square: position RMSE %.3f m, max error %.3f m, max overshoot %.3f m\n", s.rmse, s.max_error,
+                s.max_overshoot);
+    const char* names[5] = {"corner 1", "corner 2", "corner 3", "corner 4", "start"};
+    for (int i = 0; i < 5; ++i)
+      std::printf("  %-8s reached within 10 cm after %s, overshoot %.3f m\n", names[i],
+                  s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
+                  s.overshoot[i]);
+    std::printf("  hover error %.3f m RMS, failsafes %d\n", s.hover_error, s.failsafes);
+    std::printf("  %.1f s flown in %.2f s wall (%.0fx real time)%s%s\n", s.flight_time, s.wall_time, s.realtime_factor,
+                a.csv.empty() ? "" : ", CSV ", a.csv.c_str());
+  }
+  return s.completed ? 0 : 2;
+}
+
+RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, square, land) and score it",
+                    [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<FlyArgs>();
+  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
+  sub.add_option("--controller", a->controller, "controller flying the square (classical, ...)")->capture_default_str();
+  sub.add_option("--policy", a->policy, "policy file for a learned controller (.tflite)");
+  sub.add_option("--params", a->params, "firmware parameter file (default configs/params/<robot>.yaml)");
+  sub.add_option("--mission", a->mission, "mission parameter file")->capture_default_str();
+  sub.add_option("--param", a->param_overrides, "override a parameter: NAME=VALUE (repeatable)");
+  sub.add_option("--csv", a->csv, "CSV of the flight (\"\" for none)")->capture_default_str();
+  sub.add_flag("--json", a->json, "print the summary as JSON");
+  sub.add_option("--seed", a->seed, "sensor noise / disturbance seed")->capture_default_str();
+  sub.add_flag("--no-noise", a->no_noise, "ideal sensors (no noise, bias or latency)");
+  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str();
+  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str();
+  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str();
+  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str();
+  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str();
+  for (auto& addon : sitl::fly_addon_registry())
+    if (addon.add_options) addon.add_options(sub);
+  return [a]() { return run_fly(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli

@@ -1,0 +1,55 @@
+// `nnfc params`: the firmware's parameters (name, type, default, range, unit, description), and the
+// values a robot's parameter file sets.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "boards/sitl/param_file.h"
+#include "boards/sitl/sitl.h"
+#include "command.h"
+#include "sim/robot_config.h"
+
+namespace nnfc::cli {
+namespace {
+
+struct ParamsArgs {
+  std::string robot = "configs/robots/x500.yaml";
+  std::string params;
+  bool json = false;
+};
+
+int run_params(const ParamsArgs& a) {
+  const sim::RobotConfig robot = sim::load_robot_config(a.robot);
+  sitl::Sitl sitl(robot);  // a board with every module registered: the full parameter set
+  std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
+  if (!file.empty()) sitl::load_param_file(file, sitl.params());
+  const core::Params& p = sitl.params();
+  if (a.json) std::printf("[\n");
+  for (int i = 0; i < p.count(); ++i) {
+    const auto& d = p.def(i);
+    const bool is_int = d.type == core::ParamType::Int32;
+    if (a.json) {
+      std::printf("  {\"name\": \"%s\", \"type\": \"%s\", \"value\": %g, \"default\": %g, \"min\": %g, \"max\": %g, "
+                  "\"unit\": \"%s\", \"description\": \"%s\"}%s\n",
+                  d.name, is_int ? "int32" : "float", p.get(i), d.def, d.min, d.max, d.unit, d.description,
+                  i + 1 < p.count() ? "," : "");
+    } else {
+      std::printf("%-17s %-5s %10g%s [%g .. %g] %-8s %s\n", d.name, is_int ? "int32" : "float", p.get(i),
+                  p.is_default(i) ? " " : "*", d.min, d.max, d.unit, d.description);
+    }
+  }
+  if (a.json) std::printf("]\n");
+  else std::printf("(%d parameters; * = set by %s)\n", p.count(), file.empty() ? "nothing" : file.c_str());
+  return 0;
+}
+
+RegisterCommand reg{"params", "List the firmware parameters (as set for a robot)", [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<ParamsArgs>();
+  sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
+  sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
+  sub.add_flag("--json", a->json, "JSON output");
+  return [a]() { return run_params(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli

@@ -1,0 +1,63 @@
+#include "boards/sitl/param_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace nnfc::sitl {
+
+void set_param_or_throw(core::Params& params, const std::string& name, float value, const std::string& where) {
+  core::ParamResult r = params.set(name.c_str(), value);
+  if (r == core::ParamResult::Ok) return;
+  std::ostringstream os;
+  os << where << ": " << name << " = " << value << " refused: " << core::to_string(r);
+  int i = params.find(name.c_str());
+  if (r == core::ParamResult::OutOfRange && i >= 0)
+    os << " (allowed " << params.def(i).min << " .. " << params.def(i).max << ")";
+  throw std::runtime_error(os.str());
+}
+
+std::vector<std::pair<std::string, float>> load_param_file(const std::string& path, core::Params& params) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": cannot read parameter file: " + e.what());
+  }
+  std::vector<std::pair<std::string, float>> applied;
+  if (root.IsNull()) return applied;
+  if (!root.IsMap()) throw std::runtime_error(path + ": a parameter file is a map NAME: value");
+  for (const auto& kv : root) {
+    const std::string name = kv.first.as<std::string>();
+    float v;
+    try {
+      v = kv.second.as<float>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(path + ": " + name + ": not a number");
+    }
+    set_param_or_throw(params, name, v, path);
+    applied.emplace_back(name, v);
+  }
+  return applied;
+}
+
+void apply_param_override(const std::string& a, core::Params& params, const std::string& origin) {
+  auto eq = a.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::runtime_error(origin + ": expected NAME=VALUE, got '" + a + "'");
+  std::string name = a.substr(0, eq), value = a.substr(eq + 1);
+  char* end = nullptr;
+  float v = std::strtof(value.c_str(), &end);
+  if (value.empty() || *end != '\0') throw std::runtime_error(origin + ": " + name + ": '" + value + "' is not a number");
+  set_param_or_throw(params, name, v, origin);
+}
+
+std::string default_param_file(const std::string& robot_path, const std::string& robot_name) {
+  namespace fs = std::filesystem;
+  fs::path p = fs::path(robot_path).parent_path().parent_path() / "params" / (robot_name + ".yaml");
+  return fs::exists(p) ? p.string() : std::string();
+}
+
+}  // namespace nnfc::sitl

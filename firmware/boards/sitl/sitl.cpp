@@ -1,0 +1,173 @@
+#include "boards/sitl/sitl.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace nnfc::sitl {
+
+core::Airframe airframe_from_robot(const sim::RobotConfig& robot) {
+  core::Airframe a;
+  if (robot.motors.size() > static_cast<size_t>(core::Airframe::kMaxMotors))
+    throw std::runtime_error(robot.source + ": motors: the firmware supports at most 8");
+  a.num_motors = static_cast<int>(robot.motors.size());
+  for (int j = 0; j < a.num_motors; ++j) {
+    const auto& m = robot.motors[j];
+    auto& o = a.motors[j];
+    for (int i = 0; i < 3; ++i) {
+      o.position[i] = static_cast<float>(m.position[i]);
+      o.axis[i] = static_cast<float>(m.axis[i]);
+    }
+    // sim: reaction torque = -direction * c_q * T * axis; firmware (PX4 CA_ROTORn_KM): -km * T * axis.
+    o.km = static_cast<float>(m.direction * m.torque_coefficient);
+    o.max_thrust = static_cast<float>(m.max_thrust);
+  }
+  a.mass = static_cast<float>(robot.mass);
+  for (int i = 0; i < 3; ++i) a.inertia[i] = static_cast<float>(robot.inertia(i, i));
+  return a;
+}
+
+namespace {
+sim::SimOptions sim_options(const sim::RobotConfig& robot, const SitlOptions& o) {
+  sim::SimOptions s;
+  double gyro_rate = robot.gyro.rate_hz > 0 ? robot.gyro.rate_hz : 650.0;
+  s.dt = o.sim_dt > 0 ? o.sim_dt : 0.5 / gyro_rate;
+  s.integrator = o.integrator;
+  s.disturbances = o.disturbances;
+  s.seed = o.seed;
+  return s;
+}
+sim::ImuAxisConfig quiet(sim::ImuAxisConfig c, bool noise) {
+  if (!noise) c.noise_std = c.bias_std = c.bias_walk_std = 0;
+  return c;
+}
+sim::EstimateConfig quiet(sim::EstimateConfig c, bool noise) {
+  if (!noise) c.latency_ms = c.position_noise_std = c.velocity_noise_std = c.attitude_noise_std = 0;
+  return c;
+}
+}  // namespace
+
+Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
+    : robot_(robot),
+      options_(options),
+      airframe_(airframe_from_robot(robot)),
+      ctx_{topics_, params_, clock_, queue_, airframe_},
+      estimator_(ctx_),
+      commander_(ctx_),
+      mc_control_(ctx_),
+      square_(ctx_),
+      vehicle_(robot, sim_options(robot, options)),
+      imu_(quiet(robot.gyro, options.sensor_noise), quiet(robot.accel, options.sensor_noise), options.seed, 1),
+      estimate_(quiet(robot.estimate, options.sensor_noise), options.seed, 2),
+      applied_(robot.motors.size(), 0.f) {
+  // Module order = run order within a step: estimator, commander, controller, mission.
+  if (!estimator_.init()) throw std::runtime_error("estimator: init failed");
+  if (!commander_.init()) throw std::runtime_error("commander: init failed");
+  if (!mc_control_.init())
+    throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
+  if (!square_.init()) throw std::runtime_error("setpoint_square: init failed");
+  motors_sub_.subscribe(topics_.actuator_motors);
+  vehicle_.set_scales(options.vehicle_scales);
+  sim::Vehicle::State s = vehicle_.state();
+  vehicle_.reset(s);
+}
+
+Sitl::~Sitl() = default;
+
+void Sitl::step() {
+  msg::actuator_motors_s m;
+  if (motors_sub_.update(m)) {
+    for (size_t j = 0; j < applied_.size(); ++j) {
+      float c = m.control[j];
+      applied_[j] = std::isfinite(c) ? std::clamp(c, 0.f, 1.f) : 0.f;
+      vehicle_.set_command(static_cast<int>(j), applied_[j]);
+    }
+  }
+  vehicle_.step();
+  ++steps_;
+  const double t = vehicle_.time();
+  clock_.set_us(static_cast<uint64_t>(std::llround(t * 1e6)));
+  const uint64_t now = clock_.now_us();
+  const auto s = vehicle_.state();
+  const Eigen::Vector3d omega = s.angular_velocity.cast<double>();
+  const Eigen::Vector3d f_body = vehicle_.specific_force_body().cast<double>();
+  if (imu_.update(t, omega, f_body)) {
+    const auto& smp = imu_.sample();
+    const uint64_t ts = static_cast<uint64_t>(std::llround(smp.time * 1e6));
+    msg::sensor_accel_s a{};
+    a.timestamp = now;
+    a.timestamp_sample = ts;
+    a.x = float(smp.accel.x()), a.y = float(smp.accel.y()), a.z = float(smp.accel.z());
+    topics_.sensor_accel.publish(a);
+    msg::sensor_gyro_s g{};
+    g.timestamp = now;
+    g.timestamp_sample = ts;
+    g.x = float(smp.gyro.x()), g.y = float(smp.gyro.y()), g.z = float(smp.gyro.z());
+    topics_.sensor_gyro.publish(g);
+  }
+  const Eigen::Quaterniond q = s.attitude.cast<double>();
+  if (estimate_.update(t, s.position.cast<double>(), s.velocity.cast<double>(), q)) {
+    const auto& e = estimate_.latest();
+    msg::vehicle_odometry_s o{};
+    o.timestamp = now;
+    o.timestamp_sample = static_cast<uint64_t>(std::llround(e.time * 1e6));
+    for (int i = 0; i < 3; ++i) {
+      o.position[i] = float(e.position[i]);
+      o.velocity[i] = float(e.velocity[i]);
+    }
+    o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()), o.q[3] = float(e.attitude.z());
+    topics_.vehicle_odometry.publish(o);
+  }
+  queue_.run_pending();
+  for (auto& f : observers_) f(*this);
+}
+
+void Sitl::run_for(double seconds) {
+  const double end = time() + seconds - 1e-9;
+  while (time() < end) step();
+}
+
+bool Sitl::run_until(const std::function<bool()>& pred, double timeout) {
+  const double end = time() + timeout;
+  while (time() < end) {
+    if (pred()) return true;
+    step();
+  }
+  return pred();
+}
+
+msg::vehicle_command_ack_s Sitl::command(uint32_t command, float p1, float p2, float p7) {
+  msg::vehicle_command_s c{};
+  c.timestamp = now_us();
+  c.command = command;
+  c.param1 = p1;
+  c.param2 = p2;
+  c.param3 = c.param4 = c.param5 = c.param6 = NAN;
+  c.param7 = p7;
+  c.source = 0;
+  const uint32_t before = topics_.vehicle_command_ack.generation();
+  topics_.vehicle_command.publish(c);
+  queue_.run_pending();
+  msg::vehicle_command_ack_s a = topics_.vehicle_command_ack.latest();
+  if (topics_.vehicle_command_ack.generation() == before || a.command != command) {
+    a = msg::vehicle_command_ack_s{};
+    a.command = command;
+    a.result = msg::vehicle_command_ack_s::kUnsupported;
+    std::snprintf(a.reason, sizeof a.reason, "no answer");
+  }
+  return a;
+}
+
+msg::vehicle_command_ack_s Sitl::set_mode(const std::string& name) {
+  int id = commander_.mode_id(name.c_str());
+  if (id < 0) {
+    msg::vehicle_command_ack_s a{};
+    a.command = msg::vehicle_command_s::kDoSetMode;
+    a.result = msg::vehicle_command_ack_s::kDenied;
+    std::snprintf(a.reason, sizeof a.reason, "unknown flight mode '%s'", name.c_str());
+    return a;
+  }
+  return command(msg::vehicle_command_s::kDoSetMode, static_cast<float>(id));
+}
+
+}  // namespace nnfc::sitl

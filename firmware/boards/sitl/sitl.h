@@ -1,0 +1,95 @@
+// SITL board: the firmware (estimator, commander, mc_control, setpoint_square, plus any module a caller
+// adds through context()) against the simulator in lockstep. Each step: the simulator advances one dt
+// with the motor commands last published on actuator_motors; the clock jumps to the simulator's time;
+// the IMU and estimate models publish sensor_gyro/sensor_accel/vehicle_odometry when they have a new
+// sample (at their own rates); the work queue runs the modules those publishes triggered.
+//
+// The firmware gets the robot as plain data (core::Airframe, built from the nominal RobotConfig); the
+// flown vehicle may differ (SitlOptions::vehicle_scales: e.g. slower motors), as a real one would.
+#pragma once
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/context.h"
+#include "modules/commander/commander.h"
+#include "modules/estimator/estimator.h"
+#include "modules/mc_control/mc_control.h"
+#include "modules/setpoint_square/setpoint_square.h"
+#include "sim/robot_config.h"
+#include "sim/sensors.h"
+#include "sim/vehicle.h"
+
+namespace nnfc::sitl {
+
+struct SitlOptions {
+  double sim_dt = 0;            // s; 0: half the gyro period (two physics steps per gyro sample)
+  uint64_t seed = 1;            // sensor noise and disturbances
+  bool sensor_noise = true;     // false: IMU and estimate without noise, bias and latency
+  bool disturbances = true;     // the robot config's random wrench
+  sim::ParamScales vehicle_scales;  // the flown vehicle relative to the robot config (firmware unaware)
+  sim::Integrator integrator = sim::Integrator::kRk4;
+};
+
+// Plain-data robot description for the firmware.
+core::Airframe airframe_from_robot(const sim::RobotConfig& robot);
+
+class Sitl {
+ public:
+  // Throws std::runtime_error if the firmware refuses the robot (e.g. allocation impossible).
+  explicit Sitl(const sim::RobotConfig& robot, const SitlOptions& options = {});
+  ~Sitl();
+
+  core::Context& context() { return ctx_; }
+  msg::Topics& topics() { return topics_; }
+  core::Params& params() { return params_; }
+  commander::Commander& commander() { return commander_; }
+  const mc_control::McControl& mc_control() const { return mc_control_; }
+  const core::Airframe& airframe() const { return airframe_; }
+  const sim::RobotConfig& robot() const { return robot_; }
+  sim::Vehicle& vehicle() { return vehicle_; }
+  const sim::Vehicle& vehicle() const { return vehicle_; }
+
+  void step();
+  void run_for(double seconds);
+  // Steps until pred() holds (true) or `timeout` seconds pass (false).
+  bool run_until(const std::function<bool()>& pred, double timeout);
+  double time() const { return vehicle_.time(); }
+  uint64_t now_us() const { return clock_.now_us(); }
+  uint64_t steps() const { return steps_; }
+
+  // Publishes a vehicle_command, runs the queue, returns its acknowledgement (result kDenied with a
+  // reason on refusal; kUnsupported "no answer" if nobody acknowledged it).
+  msg::vehicle_command_ack_s command(uint32_t command, float p1 = 0, float p2 = 0, float p7 = NAN);
+  msg::vehicle_command_ack_s set_mode(const std::string& name);
+
+  // Called after every step (recorders, loggers on the host side).
+  void add_step_observer(std::function<void(const Sitl&)> f) { observers_.push_back(std::move(f)); }
+  // Last motor commands applied to the simulator (NaN -> 0).
+  const std::vector<float>& applied_commands() const { return applied_; }
+
+ private:
+  sim::RobotConfig robot_;
+  SitlOptions options_;
+  core::Airframe airframe_;
+  msg::Topics topics_;
+  core::Params params_;
+  core::ManualClock clock_;
+  core::WorkQueue queue_;
+  core::Context ctx_;
+  estimator::Estimator estimator_;
+  commander::Commander commander_;
+  mc_control::McControl mc_control_;
+  setpoint_square::SetpointSquare square_;
+  sim::Vehicle vehicle_;
+  sim::ImuModel imu_;
+  sim::EstimateModel estimate_;
+  core::Subscription<msg::actuator_motors_s> motors_sub_;
+  std::vector<float> applied_;
+  std::vector<std::function<void(const Sitl&)>> observers_;
+  uint64_t steps_ = 0;
+};
+
+}  // namespace nnfc::sitl

@@ -1,0 +1,166 @@
+#include "boards/sitl/square_flight.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace nnfc::sitl {
+
+namespace {
+using msg::vehicle_command_ack_s;
+using msg::vehicle_command_s;
+
+bool ok(const vehicle_command_ack_s& a) { return a.result == vehicle_command_ack_s::kAccepted; }
+
+double dist(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  double s = 0;
+  for (int i = 0; i < 3; ++i) s += double(a[i] - b[i]) * double(a[i] - b[i]);
+  return std::sqrt(s);
+}
+}  // namespace
+
+SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
+  SquareFlight flight;
+  for (int i = 0; i < sitl.commander().mode_count(); ++i) flight.mode_names.push_back(sitl.commander().mode(i).name());
+  SquareSummary& sum = flight.summary;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double t0 = sitl.time();
+  double next_record = t0;
+  int last_nav = -1;
+  bool last_failsafe = false;
+  sitl.add_step_observer([&](const Sitl& s) {
+    auto& t = sitl.topics();
+    const auto& st = t.vehicle_status.latest();
+    if (st.failsafe && (!last_failsafe || st.nav_state != last_nav)) ++sum.failsafes;
+    last_failsafe = st.failsafe;
+    last_nav = st.nav_state;
+    if (s.vehicle().crashed()) sum.crashed = true;
+    if (s.time() + 1e-9 < next_record) return;
+    next_record += opt.record_interval;
+    FlightSample f;
+    f.t = s.time() - t0;
+    const auto x = s.vehicle().state();
+    for (int i = 0; i < 3; ++i) {
+      f.position[i] = x.position[i];
+      f.velocity[i] = x.velocity[i];
+      f.angular_velocity[i] = x.angular_velocity[i];
+      f.setpoint[i] = t.trajectory_setpoint.latest().position[i];
+    }
+    f.attitude = {x.attitude.w(), x.attitude.x(), x.attitude.y(), x.attitude.z()};
+    const auto& applied = s.applied_commands();
+    for (size_t j = 0; j < applied.size() && j < 8; ++j) f.motors[j] = applied[j];
+    f.nav_state = st.nav_state;
+    f.armed = st.arming_state == msg::vehicle_status_s::kArmingStateArmed;
+    const auto& ms = t.mission_status.latest();
+    f.mission_segment = (t.mission_status.published() && ms.running) ? ms.segment : -1;
+    flight.samples.push_back(f);
+  });
+
+  auto fail = [&](const std::string& why) {
+    sum.failure = why;
+    sum.flight_time = sitl.time() - t0;
+    return flight;
+  };
+  // Let the estimator see a few estimates before arming.
+  sitl.run_for(0.5);
+  auto a = sitl.command(vehicle_command_s::kComponentArmDisarm, 1.f);
+  if (!ok(a)) return fail(std::string("arming refused: ") + a.reason);
+  a = sitl.command(vehicle_command_s::kNavTakeoff, 0, 0, opt.takeoff_altitude);
+  if (!ok(a)) return fail(std::string("takeoff refused: ") + a.reason);
+  auto& cmdr = sitl.commander();
+  if (!sitl.run_until([&] { return cmdr.current_mode() == commander::Commander::kPositionMode; }, 20.0))
+    return fail("takeoff did not reach its altitude within 20 s");
+  sitl.run_for(opt.hover_before);
+  a = sitl.set_mode(opt.flight_mode);
+  if (!ok(a)) return fail("mode '" + opt.flight_mode + "' refused: " + a.reason);
+  a = sitl.command(vehicle_command_s::kMissionStart);
+  if (!ok(a)) return fail(std::string("mission start refused: ") + a.reason);
+  const size_t mission_first = flight.samples.size();
+  const double mission_t0 = sitl.time() - t0;
+  const float period = sitl.params().get(sitl.params().find("NN_TEST_TIME"));
+  const auto& ms_topic = sitl.topics().mission_status;
+  if (!sitl.run_until([&] { return ms_topic.latest().finished; }, 6.0 * period + 10.0))
+    return fail("mission did not finish");
+  const size_t mission_last = flight.samples.size();
+  a = sitl.set_mode("position");
+  if (!ok(a)) return fail(std::string("position mode refused: ") + a.reason);
+  a = sitl.command(vehicle_command_s::kNavLand);
+  if (!ok(a)) return fail(std::string("land refused: ") + a.reason);
+  if (!sitl.run_until([&] { return !cmdr.armed(); }, 30.0)) return fail("did not land and disarm within 30 s");
+  sitl.run_for(0.2);
+
+  // Scores over the square: setpoint timeline recomputed from the mission's start (the published one is
+  // the same, at 10 Hz).
+  double se = 0;
+  size_t n = 0;
+  double hover_se = 0;
+  size_t hover_n = 0;
+  sum.reach_time.fill(-1);
+  sum.overshoot.fill(0);
+  const float d = sitl.params().get(sitl.params().find("NN_TEST_DIST"));
+  const float alt = sitl.params().get(sitl.params().find("NN_TEST_ALT"));
+  const bool clockwise = sitl.params().get_int(sitl.params().find("NN_TEST_CLK")) != 0;
+  for (size_t i = mission_first; i < mission_last; ++i) {
+    const auto& f = flight.samples[i];
+    const double tm = f.t - mission_t0;
+    if (tm < 0 || tm >= 6.0 * period) continue;
+    // Setpoint at the 10 Hz tick at or before tm.
+    const double tick = std::floor(tm * 10.0 + 1e-9) / 10.0;
+    std::array<float, 3> sp;
+    int seg = 0;
+    setpoint_square::square_setpoint(float(tick), d, period, alt, clockwise, sp.data(), &seg);
+    const double e = dist(f.position, sp);
+    se += e * e;
+    ++n;
+    sum.max_error = std::max(sum.max_error, e);
+    const double ts = tm - seg * period;
+    if (seg == 0 && ts >= 1.0) {
+      hover_se += e * e;
+      ++hover_n;
+    }
+    if (seg >= 1) {
+      if (sum.reach_time[seg - 1] < 0 && e < 0.1) sum.reach_time[seg - 1] = ts;
+      std::array<float, 3> prev;
+      setpoint_square::square_setpoint(float((seg - 1) * period), d, period, alt, clockwise, prev.data(), nullptr);
+      double dir[3], len = 0;
+      for (int k = 0; k < 3; ++k) dir[k] = sp[k] - prev[k], len += dir[k] * dir[k];
+      len = std::sqrt(len);
+      if (len > 1e-6) {
+        double past = 0;
+        for (int k = 0; k < 3; ++k) past += (f.position[k] - sp[k]) * dir[k] / len;
+        sum.overshoot[seg - 1] = std::max(sum.overshoot[seg - 1], past);
+      }
+    }
+  }
+  sum.rmse = n ? std::sqrt(se / n) : 0;
+  sum.hover_error = hover_n ? std::sqrt(hover_se / hover_n) : 0;
+  for (double o : sum.overshoot) sum.max_overshoot = std::max(sum.max_overshoot, o);
+  sum.flight_time = sitl.time() - t0;
+  sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  sum.realtime_factor = sum.wall_time > 0 ? sum.flight_time / sum.wall_time : 0;
+  sum.completed = !sum.crashed && sitl.vehicle().on_ground();
+  if (!sum.completed) sum.failure = sum.crashed ? "crashed" : "disarmed but not on the ground";
+  return flight;
+}
+
+void write_flight_csv(const SquareFlight& flight, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,sp_x,sp_y,sp_z,m1,m2,m3,m4,m5,m6,m7,m8,armed,mode,mission_segment\n";
+  for (const auto& f : flight.samples) {
+    out << f.t;
+    for (float v : f.position) out << ',' << v;
+    for (float v : f.velocity) out << ',' << v;
+    for (float v : f.attitude) out << ',' << v;
+    for (float v : f.angular_velocity) out << ',' << v;
+    for (float v : f.setpoint) out << ',' << v;
+    for (float v : f.motors) out << ',' << v;
+    out << ',' << int(f.armed) << ','
+        << (f.nav_state < int(flight.mode_names.size()) ? flight.mode_names[f.nav_state] : std::string("?")) << ','
+        << f.mission_segment << '\n';
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace nnfc::sitl

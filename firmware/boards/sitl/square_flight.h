@@ -1,0 +1,58 @@
+// The square flight, as `nnfc fly` runs it: arm, take off to 1 m (takeoff mode), hold, switch to the
+// flight mode that flies the square ("offboard" = the classical cascade; "neural" once registered),
+// start the mission (setpoint_square), wait until it is done (6T), switch back to position mode, land,
+// wait for the auto-disarm. Records the flight and scores it.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "boards/sitl/sitl.h"
+
+namespace nnfc::sitl {
+
+struct SquareFlightOptions {
+  std::string flight_mode = "offboard";  // mode the square is flown in
+  float takeoff_altitude = 1.f;          // m
+  double hover_before = 2.0;             // s in position mode after the takeoff, before the square
+  double record_interval = 0.005;        // s between recorded samples
+};
+
+struct FlightSample {
+  double t = 0;
+  std::array<float, 3> position{}, velocity{}, angular_velocity{}, setpoint{};
+  std::array<float, 4> attitude{};  // w x y z
+  std::array<float, 8> motors{};
+  int nav_state = 0;
+  int mission_segment = -1;  // -1 when the mission is not running
+  bool armed = false;
+};
+
+struct SquareSummary {
+  bool completed = false;       // every step happened and the vehicle disarmed on the ground
+  std::string failure;          // what went wrong otherwise
+  bool crashed = false;
+  int failsafes = 0;            // failsafe switches seen
+  double rmse = 0;              // m, 3D position error against the mission's setpoint, over the square (6T)
+  double max_error = 0;         // m, same span
+  std::array<double, 5> reach_time{};  // s from each segment's start (corners 1-4, back at start) to within 10 cm; -1 never
+  std::array<double, 5> overshoot{};   // m past each target along the direction of travel
+  double max_overshoot = 0;
+  double hover_error = 0;       // m RMS, first segment (hold at the start point), after its first second
+  double flight_time = 0;       // s simulated
+  double wall_time = 0;         // s
+  double realtime_factor = 0;   // simulated / wall
+};
+
+struct SquareFlight {
+  SquareSummary summary;
+  std::vector<FlightSample> samples;
+  std::vector<std::string> mode_names;  // by nav_state
+};
+
+SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& options);
+
+// CSV of the samples (header line, one row per sample).
+void write_flight_csv(const SquareFlight& flight, const std::string& path);
+
+}  // namespace nnfc::sitl
