@@ -1,9 +1,12 @@
 // `nnfc bench m7 [--json]`: the Cortex-M7 figures from the m7 preset's build (build/m7): instructions
 // per X500 policy inference on the emulated M7 (../shared/tools/m7count; the empty bench pair
 // subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
-// one whole neural control step (module + default policy), and flash/RAM per part from the STM32H743
+// one whole neural control step (module + default policy), the X500 policy quantized to int8 by
+// export/ (loaded by the M7 image at run time through semihosting), and flash/RAM per part from the STM32H743
 // images' map files (inference alone, neural step, the whole flight firmware).
 #include <array>
+#include <cstdint>
+#include <random>
 #include <initializer_list>
 #include <cstdio>
 #include <filesystem>
@@ -13,8 +16,13 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "../bench/m7/map_sizes.h"
 #include "command.h"
+#include "export/quantize.h"
+#include "export/tflite_reader.h"
+#include "export/tflite_writer.h"
 
 namespace nnfc::cli {
 namespace {
@@ -35,11 +43,12 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-Run run_m7count(const std::string& m7count, const fs::path& elf) {
+Run run_m7count(const std::string& m7count, const fs::path& elf, const std::string& qemu_args = "") {
   if (!fs::exists(elf))
     throw std::runtime_error(elf.string() + " not found: build the Cortex-M7 images first "
                              "(cmake --preset m7 && cmake --build --preset m7)");
-  const std::string cmd = shell_quote(m7count) + " " + shell_quote(elf.string()) + " 2>&1";
+  const std::string cmd = shell_quote(m7count) + " " + shell_quote(elf.string()) +
+                          (qemu_args.empty() ? "" : " -- " + qemu_args) + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("cannot run " + m7count);
   std::string out;
@@ -123,8 +132,25 @@ uint64_t flash_of(const Sizes& s, std::initializer_list<const char*> parts) {
   return n;
 }
 
+// The X500 policy quantized to int8 by export/ (TFLite's post-training scheme, per-channel weights,
+// float input and output), calibrated on observations in a flight's ranges; written to `out`.
+void write_int8_x500(const fs::path& x500, const fs::path& out) {
+  const auto net = nnfc::exporter::network_from_tflite(nnfc::exporter::read_file(x500.string()), x500.string());
+  std::mt19937 rng(7);
+  std::vector<std::vector<float>> calibration(1000, std::vector<float>(15));
+  for (auto& obs : calibration)
+    for (int i = 0; i < 15; ++i) {
+      const float r = i < 3 ? 2.f : i < 9 ? 1.f : i < 12 ? 3.f : 4.f;  // pos err, rotation, vel, rates
+      obs[i] = std::uniform_real_distribution<float>(-r, r)(rng);
+    }
+  const auto q = nnfc::exporter::quantize(net, calibration);
+  nnfc::exporter::WriteOptions options;
+  options.description = "X500 policy, int8 (nnfc bench m7)";
+  nnfc::exporter::write_file(out.string(), nnfc::exporter::write_tflite(q, options));
+}
+
 struct Report {
-  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0;
+  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0, int8 = 0, float_file = 0;
   std::map<std::string, std::string> values;
   Sizes inference, neural, flight;
 };
@@ -158,6 +184,8 @@ void print_json(const Report& r) {
   std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu},\n",
               (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain);
   std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
+  std::printf("  \"x500_int8_inference_instructions\": %llu,\n", (unsigned long long)r.int8);
+  std::printf("  \"x500_float_from_file_instructions\": %llu,\n", (unsigned long long)r.float_file);
   std::printf("  \"bars\": {\"inference\": %llu, \"inference_met\": %s, \"step\": %llu, \"step_met\": %s},\n",
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "true" : "false",
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "true" : "false");
@@ -174,6 +202,8 @@ void print_text(const Report& r) {
   std::printf("  X500 policy inference: %llu (M7 kernel), %llu (portable kernel), %.2fx; bar %llu: %s\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7),
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "met" : "NOT met");
+  std::printf("  X500 policy int8 (export/ PTQ, float I/O): %llu; float, same file-loading image: %llu\n",
+              (unsigned long long)r.int8, (unsigned long long)r.float_file);
   std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
   std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop)\n", (unsigned long long)r.layers_m7,
@@ -208,6 +238,17 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     const Run step = run_m7count(*m7count, dir / "m7_neural_step_bench_qemu.elf");
     r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
     for (const auto& [k, v] : step.values) r.values[k] = v;
+    // The X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
+    const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / ".." / "shared" / "testdata" / "tflite" / "px4_x500_e2e_15088.tflite";
+    const fs::path int8_file = fs::temp_directory_path() / ("nnfc_bench_m7_x500_int8_" + std::to_string(getpid()) + ".tflite");
+    write_int8_x500(x500, int8_file);
+    const fs::path file_elf = dir / "m7_model_file_bench.elf";
+    const Run int8_run = run_m7count(*m7count, file_elf, "-append " + shell_quote(int8_file.string()));
+    fs::remove(int8_file);
+    r.int8 = per_pass(int8_run, file_elf);
+    r.values["x500_int8_file_bytes"] = int8_run.values.count("file_model_bytes") ? int8_run.values.at("file_model_bytes") : "0";
+    r.values["x500_int8_arena_bytes"] = int8_run.values.count("file_model_arena_bytes") ? int8_run.values.at("file_model_arena_bytes") : "0";
+    r.float_file = per_pass(run_m7count(*m7count, file_elf, "-append " + shell_quote(x500.string())), file_elf);
     // The whole flight firmware's deepest stack use (painted stack, the replay test's flight).
     const Run flight = run_m7count(*m7count, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf");
     for (const auto& [k, v] : flight.values) r.values[k] = v;

@@ -30,3 +30,9 @@ if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
                        LIBS nnfc_fw_neural_control nnfc_fw_neural_default_policy)
   endforeach()
 endif()
+
+# Any .tflite read at run time from the host (semihosting): `nnfc bench m7` measures the models it
+# makes (int8 X500) with it.
+if(TARGET nnfc_nn)
+  nnfc_m7_executable(m7_model_file_bench SOURCES model_file_bench.cpp LIBS nnfc_nn)
+endif()

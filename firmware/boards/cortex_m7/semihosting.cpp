@@ -2,7 +2,12 @@
 
 namespace nnfc::m7 {
 namespace {
+constexpr uint32_t kSysOpen = 0x01;
+constexpr uint32_t kSysClose = 0x02;
 constexpr uint32_t kSysWrite0 = 0x04;
+constexpr uint32_t kSysRead = 0x06;
+constexpr uint32_t kSysFlen = 0x0C;
+constexpr uint32_t kSysGetCmdline = 0x15;
 constexpr uint32_t kSysExitExtended = 0x20;
 constexpr uint32_t kAdpStoppedApplicationExit = 0x20026;
 
@@ -15,6 +20,28 @@ inline uint32_t semihost_call(uint32_t op, const void* arg) {
 }  // namespace
 
 void semihost_write0(const char* text) { semihost_call(kSysWrite0, text); }
+
+bool semihost_cmdline(char* buf, uint32_t size) {
+  uint32_t block[2] = {reinterpret_cast<uintptr_t>(buf), size};
+  return semihost_call(kSysGetCmdline, block) == 0;
+}
+
+int32_t semihost_read_file(const char* path, void* buf, uint32_t capacity) {
+  uint32_t len = 0;
+  while (path[len]) ++len;
+  const uint32_t open_block[3] = {reinterpret_cast<uintptr_t>(path), 1 /* "rb" */, len};
+  const int32_t fd = static_cast<int32_t>(semihost_call(kSysOpen, open_block));
+  if (fd < 0) return -1;
+  const uint32_t fd_block[1] = {static_cast<uint32_t>(fd)};
+  const int32_t size = static_cast<int32_t>(semihost_call(kSysFlen, fd_block));
+  int32_t result = -1;
+  if (size >= 0 && static_cast<uint32_t>(size) <= capacity) {
+    const uint32_t read_block[3] = {static_cast<uint32_t>(fd), reinterpret_cast<uintptr_t>(buf), static_cast<uint32_t>(size)};
+    if (semihost_call(kSysRead, read_block) == 0) result = size;  // returns the bytes NOT read
+  }
+  semihost_call(kSysClose, fd_block);
+  return result;
+}
 
 void semihost_exit(int status) {
   const uint32_t block[2] = {kAdpStoppedApplicationExit, static_cast<uint32_t>(status)};
