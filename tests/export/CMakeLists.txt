@@ -35,3 +35,8 @@ if(TARGET nnfc_nn)
   target_link_libraries(export_tests PRIVATE nnfc_nn)
   target_compile_definitions(export_tests PRIVATE NNFC_TEST_HAVE_NN=1)
 endif()
+
+# `nnfc export` end to end (the nnfc binary is built by cli/, configured after tests/).
+add_test(NAME export_cli
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh $<TARGET_FILE:nnfc> "${NNFC_NODE_EXE}"
+                 ${PROJECT_SOURCE_DIR} ${NNFC_TESTDATA})

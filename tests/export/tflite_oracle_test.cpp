@@ -151,51 +151,75 @@ TEST(ExportOracle, FloatModelsAgreeWithDoubleReference) {
   }
 }
 
-// int8, one operator at a time: each layer alone (with the quantization it has inside its network) on
-// random int8 inputs over the whole range, in the oracle and in TFLite's integer arithmetic as
-// export/quantize.h reproduces it: every output within 1 LSB.
+// TFLite's int8 TANH/LOGISTIC table entry for an int8 FULLY_CONNECTED output q (written out here so
+// the check does not lean on the code under test).
+int table_activation(const exporter::QuantizedLayer& l, int q) {
+  const double real = double(l.fc_output.scale) * (q - l.fc_output.zero_point);
+  const double f = l.act == Activation::Tanh ? std::tanh(real) : 1 / (1 + std::exp(-real));
+  return std::clamp(int(std::lround(f / l.act_output->scale)) + l.act_output->zero_point, -128, 127);
+}
+
+// int8, one layer at a time: each layer alone (with the quantization it has inside its network) on
+// random int8 inputs over the whole range, in the engines and in TFLite's integer arithmetic as
+// export/quantize.h reproduces it. FULLY_CONNECTED (with fused relu/relu6): every output within 1 LSB.
+// A TANH/LOGISTIC after it maps a 1 LSB difference of its input to up to scale_fc * slope / scale_out
+// output LSB, so there the engine's output must be within 1 LSB of the table at one of the FC outputs
+// within 1 LSB of ours.
 TEST(ExportOracle, Int8LayersAgreeToOneLsb) {
   unsigned seed = 100;
   for (const Case& c : cases()) {
     for (bool per_channel : {true, false}) {
       const exporter::Network net = make(c, seed++);
-      const exporter::QuantizedNetwork q =
-          exporter::quantize(net, test::random_inputs(c.in, 500, seed++), {.per_channel = per_channel});
+      exporter::QuantizeOptions opts;
+      opts.per_channel = per_channel;
+      const exporter::QuantizedNetwork q = exporter::quantize(net, test::random_inputs(c.in, 500, seed++), opts);
       exporter::QParams in = q.input;
       for (size_t l = 0; l < q.layers.size(); ++l) {
-        exporter::QuantizedNetwork one;
-        one.input = in;
-        one.layers = {q.layers[l]};
-        in = q.layers[l].output();
+        const exporter::QuantizedLayer& layer = q.layers[l];
+        const bool table = layer.act_output.has_value();
+        exporter::QuantizedNetwork fc_only;  // the FULLY_CONNECTED op alone
+        fc_only.input = in;
+        fc_only.layers = {layer};
+        if (table) {
+          fc_only.layers[0].act = Activation::None;
+          fc_only.layers[0].act_output.reset();
+        }
+        exporter::QuantizedNetwork whole = fc_only;
+        whole.layers = {layer};
+        in = layer.output();
         std::mt19937 rng(seed++);
         std::uniform_int_distribution<int> u(-128, 127);
         std::vector<std::vector<double>> xs;
         for (int s = 0; s < 200; ++s) {
-          std::vector<double> x(one.input_size());
+          std::vector<double> x(fc_only.input_size());
           for (double& v : x) v = u(rng);
           xs.push_back(x);
         }
-        const auto runs = run_engines(exporter::write_tflite(one, {.int8_io = true}), xs);
+        const auto runs_fc = run_engines(exporter::write_tflite(fc_only, {.int8_io = true}), xs);
+        const auto runs = table ? run_engines(exporter::write_tflite(whole, {.int8_io = true}), xs) : runs_fc;
+        const std::string what = std::string(c.name) + (per_channel ? " per-channel" : " per-tensor") + " layer " +
+                                 std::to_string(l) + " (" + exporter::activation_name(layer.act) + ")";
         int off = 0;
         for (size_t s = 0; s < xs.size(); ++s) {
           const std::vector<int8_t> x8(xs[s].begin(), xs[s].end());
-          const auto want = exporter::evaluate_int8(one, x8);
-          for (const EngineRun& r : runs) {
-            ASSERT_EQ(r.out[s].size(), want.size());
-            for (size_t i = 0; i < want.size(); ++i) {
-              const double d = std::fabs(r.out[s][i] - want[i]);
-              EXPECT_LE(d, 1.0) << r.name << " " << c.name << (per_channel ? " per-channel" : " per-tensor") << " layer "
-                                << l << " sample " << s << " output " << i << ": " << r.out[s][i] << " vs " << int(want[i]);
-              if (runs.size() > 1) {
-                EXPECT_LE(std::fabs(runs[1].out[s][i] - runs[0].out[s][i]), 1.0) << "nn vs tflite";
-              }
-              off += r.name == "tflite" && d != 0;
+          const auto want_fc = exporter::evaluate_int8(fc_only, x8);
+          for (size_t e = 0; e < runs.size(); ++e) {
+            ASSERT_EQ(runs[e].out[s].size(), want_fc.size());
+            for (size_t i = 0; i < want_fc.size(); ++i) {
+              const double d = std::fabs(runs_fc[e].out[s][i] - want_fc[i]);
+              EXPECT_LE(d, 1.0) << runs[e].name << " " << what << " FULLY_CONNECTED sample " << s << " output " << i;
+              off += e == 0 && d != 0;
+              if (!table) continue;
+              bool near = false;
+              for (int k = -1; k <= 1; ++k)
+                near |= std::fabs(runs[e].out[s][i] - table_activation(layer, std::clamp(want_fc[i] + k, -128, 127))) <= 1;
+              EXPECT_TRUE(near) << runs[e].name << " " << what << " sample " << s << " output " << i << ": "
+                                << runs[e].out[s][i] << ", FC output " << int(want_fc[i]);
             }
           }
         }
-        std::printf("  %-28s %-11s layer %zu (%s): %4d of %5zu outputs 1 LSB off (tflite vs reference)\n", c.name,
-                    per_channel ? "per-channel" : "per-tensor", l, exporter::activation_name(q.layers[l].act), off,
-                    xs.size() * one.output_size());
+        std::printf("  %-50s FULLY_CONNECTED: %4d of %5zu outputs 1 LSB off (tflite vs reference)\n", what.c_str(), off,
+                    xs.size() * fc_only.output_size());
       }
     }
   }
