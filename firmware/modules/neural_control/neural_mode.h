@@ -13,25 +13,10 @@ class NeuralMode final : public commander::FlightMode {
  public:
   explicit NeuralMode(NeuralControl& module) : module_(module) {}
   const char* name() const override { return "neural"; }
-  commander::ModeFlags flags() const override {
-    commander::ModeFlags f;
-    f.control_position = f.control_velocity = f.control_attitude = f.control_rates = false;
-    f.control_allocation = false;
-    f.external_setpoint = true;
-    f.allow_arming = false;
-    f.needs_position = true;
-    return f;
-  }
-  const char* entry_check(const commander::ModeInputs& in) const override {
-    if (const char* why = module_.entry_check()) return why;
-    if (!in.attitude_fresh) return "attitude missing or stale";
-    if (!in.angular_velocity_fresh) return "angular velocity missing or stale";
-    return nullptr;
-  }
-  void on_enter(const commander::ModeInputs&) override { module_.on_mode_enter(); }
-  void update(const commander::ModeInputs&, commander::ModeOutput& out) override {
-    if (module_.fault() != Fault::kNone) out.failsafe_reason = fault_reason(module_.fault());
-  }
+  commander::ModeFlags flags() const override;
+  const char* entry_check(const commander::ModeInputs& in) const override;
+  void on_enter(const commander::ModeInputs&) override;
+  void update(const commander::ModeInputs&, commander::ModeOutput& out) override;
 
  private:
   NeuralControl& module_;

@@ -1,0 +1,28 @@
+#include "modules/neural_control/neural_mode.h"
+
+namespace nnfc::neural_control {
+
+commander::ModeFlags NeuralMode::flags() const {
+  commander::ModeFlags f;
+  f.control_position = f.control_velocity = f.control_attitude = f.control_rates = false;
+  f.control_allocation = false;  // the neural module publishes actuator_motors
+  f.external_setpoint = true;    // the mission's setpoints; without them the module holds its entry point
+  f.allow_arming = false;
+  f.needs_position = true;
+  return f;
+}
+
+const char* NeuralMode::entry_check(const commander::ModeInputs& in) const {
+  if (const char* why = module_.entry_check()) return why;
+  if (!in.attitude_fresh) return "attitude missing or stale";
+  if (!in.angular_velocity_fresh) return "angular velocity missing or stale";
+  return nullptr;
+}
+
+void NeuralMode::on_enter(const commander::ModeInputs&) { module_.on_mode_enter(); }
+
+void NeuralMode::update(const commander::ModeInputs&, commander::ModeOutput& out) {
+  if (module_.fault() != Fault::kNone) out.failsafe_reason = fault_reason(module_.fault());
+}
+
+}  // namespace nnfc::neural_control
