@@ -28,6 +28,8 @@ bool McControl::init() {
   traj_sub_.subscribe(t.trajectory_setpoint);
   mode_sub_.subscribe(t.vehicle_control_mode);
   status_sub_.subscribe(t.vehicle_status);
+  att_sp_sub_.subscribe(t.vehicle_attitude_setpoint);
+  rates_sp_sub_.subscribe(t.vehicle_rates_setpoint);
   update_params();
   return trigger_on(t.vehicle_angular_velocity);
 }
@@ -152,6 +154,16 @@ void McControl::run() {
     ctx_.topics.vehicle_attitude_setpoint.publish(a);
   }
 
+  if (!mode.flag_control_velocity_enabled && mode.flag_control_attitude_enabled) {
+    msg::vehicle_attitude_setpoint_s a;
+    if (att_sp_sub_.update(a)) {
+      att_sp_.q_d = Quat::from(a.q_d).normalized();
+      att_sp_.thrust_normalized = -a.thrust_body[2];
+      att_sp_.thrust = att_sp_.thrust_normalized * allocation_.max_total_thrust();
+      att_sp_.yaw_rate_ff = a.yaw_sp_move_rate;
+      have_att_sp_ = true;
+    }
+  }
   // Attitude loop: its setpoint from the position loop, or else hold level with the thrust for hover.
   if (!have_att_sp_) {
     att_sp_.q_d = Quat::from_euler(0, 0, q.yaw());
@@ -160,12 +172,21 @@ void McControl::run() {
     att_sp_.yaw_rate_ff = 0;
     have_att_sp_ = true;
   }
-  Vec3 rate_sp = attitude_.update(q, att_sp_.q_d, att_sp_.yaw_rate_ff);
-  msg::vehicle_rates_setpoint_s r{};
-  r.timestamp = now;
-  r.roll = rate_sp.x, r.pitch = rate_sp.y, r.yaw = rate_sp.z;
-  r.thrust_body[2] = -att_sp_.thrust_normalized;
-  ctx_.topics.vehicle_rates_setpoint.publish(r);
+  Vec3 rate_sp;
+  if (mode.flag_control_attitude_enabled) {
+    rate_sp = attitude_.update(q, att_sp_.q_d, att_sp_.yaw_rate_ff);
+    msg::vehicle_rates_setpoint_s r{};
+    r.timestamp = now;
+    r.roll = rate_sp.x, r.pitch = rate_sp.y, r.yaw = rate_sp.z;
+    r.thrust_body[2] = -att_sp_.thrust_normalized;
+    ctx_.topics.vehicle_rates_setpoint.publish(r);
+  } else {
+    msg::vehicle_rates_setpoint_s r{};
+    rates_sp_sub_.copy(r);
+    rate_sp = Vec3{r.roll, r.pitch, r.yaw};
+    att_sp_.thrust_normalized = -r.thrust_body[2];
+    att_sp_.thrust = att_sp_.thrust_normalized * allocation_.max_total_thrust();
+  }
 
   // Rate loop -> torque = I alpha + omega x I omega.
   float dt = last_rate_sample_ ? (angvel.timestamp_sample - last_rate_sample_) * 1e-6f : 0.f;

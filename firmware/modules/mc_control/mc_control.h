@@ -3,7 +3,9 @@
 // allocation -> actuator_motors. vehicle_control_mode says which stages run; when allocation is off
 // (another mode drives the motors) it keeps its integrators reset so that taking over again is smooth.
 // Intermediate setpoints are published for logging (vehicle_attitude_setpoint, vehicle_rates_setpoint,
-// vehicle_torque_setpoint, vehicle_thrust_setpoint).
+// vehicle_torque_setpoint, vehicle_thrust_setpoint). A mode that disables the outer loops supplies the
+// inner setpoint itself: with velocity control off the attitude loop follows vehicle_attitude_setpoint,
+// with attitude control off the rate loop follows vehicle_rates_setpoint (as PX4's attitude/rate modes).
 #pragma once
 #include "core/context.h"
 #include "modules/mc_control/attitude_control.h"
@@ -42,6 +44,8 @@ class McControl final : public core::WorkItem {
   core::Subscription<msg::trajectory_setpoint_s> traj_sub_;
   core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
   core::Subscription<msg::vehicle_status_s> status_sub_;
+  core::Subscription<msg::vehicle_attitude_setpoint_s> att_sp_sub_;    // input when velocity control is off
+  core::Subscription<msg::vehicle_rates_setpoint_s> rates_sp_sub_;     // input when attitude control is off
 
   uint32_t param_generation_ = 0;
   int p_base_ = -1;
