@@ -151,6 +151,7 @@ void write_int8_x500(const fs::path& x500, const fs::path& out) {
 
 struct Report {
   uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0, int8 = 0, float_file = 0;
+  uint64_t layers_i8_portable = 0, layers_i8_m7 = 0;
   std::map<std::string, std::string> values;
   Sizes inference, neural, flight;
 };
@@ -181,8 +182,10 @@ void print_json(const Report& r) {
   std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted by m7count\",\n");
   std::printf("  \"x500_inference_instructions\": {\"m7_kernel\": %llu, \"portable_kernel\": %llu, \"speedup\": %.2f},\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
-  std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu},\n",
-              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain);
+  std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu, "
+              "\"int8_portable_kernel\": %llu, \"int8_m7_kernel\": %llu},\n",
+              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
+              (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
   std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
   std::printf("  \"x500_int8_inference_instructions\": %llu,\n", (unsigned long long)r.int8);
   std::printf("  \"x500_float_from_file_instructions\": %llu,\n", (unsigned long long)r.float_file);
@@ -206,8 +209,9 @@ void print_text(const Report& r) {
               (unsigned long long)r.int8, (unsigned long long)r.float_file);
   std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
-  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop)\n", (unsigned long long)r.layers_m7,
-              (unsigned long long)r.layers_plain);
+  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (portable), %llu (M7 DSP kernel)\n",
+              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
+              (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
   for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());
   print_sizes_text("STM32H743 inference image", r.inference);
   print_sizes_text("STM32H743 neural step image", r.neural);
@@ -230,9 +234,11 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     const Run layers = run_m7count(*m7count, dir / "m7_fc_layers_bench.elf");
     r.m7 = per_pass(fast, dir / "m7_policy_bench_m7.elf");
     r.portable = per_pass(port, dir / "m7_policy_bench_portable.elf");
-    if (layers.regions.size() < 3) throw std::runtime_error("m7_fc_layers_bench: expected 3 regions");
+    if (layers.regions.size() < 5) throw std::runtime_error("m7_fc_layers_bench: expected 5 regions");
     r.layers_m7 = layers.regions[1] - layers.regions[0];
     r.layers_plain = layers.regions[2] - layers.regions[0];
+    r.layers_i8_portable = layers.regions[3] - layers.regions[0];
+    r.layers_i8_m7 = layers.regions[4] - layers.regions[0];
     r.values = fast.values;
     r.values.erase("last_output");
     const Run step = run_m7count(*m7count, dir / "m7_neural_step_bench_qemu.elf");

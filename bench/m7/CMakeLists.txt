@@ -4,7 +4,8 @@ if(NOT NNFC_FIRMWARE_ONLY)
 endif()
 
 # The X500 layer shapes through the M7 kernel alone, against a plain loop.
-nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp LIBS nnfc_nn)
+nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7_int8.cpp
+                   LIBS nnfc_nn)
 
 # One X500 policy inference through the nn engine: M7 kernel, portable kernel, and the M7 kernel
 # linked for the STM32H743 memory map (sizes from its map file; not run).

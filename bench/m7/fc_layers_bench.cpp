@@ -1,11 +1,13 @@
 // Instruction counts (../shared/tools/m7count) of the X500 policy's layer shapes, 15-64-32-4 with
 // ReLU, ReLU, none, with random weights: the M7 kernel against a plain triple loop compiled by GCC.
-// Regions: 0 empty pair, 1 M7 kernel (three layers), 2 plain loop (three layers).
+// Regions: 0 empty pair, 1 M7 kernel (three layers), 2 plain loop (three layers); the same shapes in
+// int8 (random weights, per-channel scales): 3 portable int8 kernel, 4 the M7 int8 kernel.
 #include <stdint.h>
 
 #include "bench.h"
 #include "console.h"
 #include "nn/kernels.h"
+#include "nn/kernels_m7.h"
 
 namespace {
 constexpr int kIn = 15, kH1 = 64, kH2 = 32, kOut = 4;
@@ -17,6 +19,10 @@ float uniform() {
   g_rng = g_rng * 1664525u + 1013904223u;
   return static_cast<float>(g_rng >> 8) * (2.0f / 16777216.0f) - 1.0f;
 }
+
+int8_t g_q_w1[kH1 * kIn], g_q_w2[kH2 * kH1], g_q_w3[kOut * kH2], g_q_x[kIn], g_q_h1[kH1], g_q_h2[kH2];
+int8_t g_q_y[kOut], g_q_y_m7[kOut];
+int32_t g_q_b1[kH1], g_q_b2[kH2], g_q_b3[kOut], g_mult[kH1], g_shift[kH1];
 
 __attribute__((noinline)) void plain_fc(const float* x, const float* w, const float* b, float* y, int in, int out,
                                         bool relu) {
@@ -54,6 +60,36 @@ int main() {
   plain_fc(g_h1, g_w2, g_b2, g_h2, kH1, kH2, true);
   plain_fc(g_h2, g_w3, g_b3, g_y_plain, kH2, kOut, false);
   bench_end();
+
+  // int8: per-channel multipliers ~ 0.004, zero points as a real converter would give.
+  for (int8_t& v : g_q_w1) v = static_cast<int8_t>(uniform() * 127);
+  for (int8_t& v : g_q_w2) v = static_cast<int8_t>(uniform() * 127);
+  for (int8_t& v : g_q_w3) v = static_cast<int8_t>(uniform() * 127);
+  for (int8_t& v : g_q_x) v = static_cast<int8_t>(uniform() * 127);
+  for (int32_t& v : g_q_b1) v = static_cast<int32_t>(uniform() * 2000);
+  for (int32_t& v : g_q_b2) v = static_cast<int32_t>(uniform() * 2000);
+  for (int32_t& v : g_q_b3) v = static_cast<int32_t>(uniform() * 2000);
+  for (int o = 0; o < kH1; ++o) {
+    int shift;
+    k::quantize_multiplier(0.003 + 0.002 * (o % 7) / 7.0, &g_mult[o], &shift);
+    g_shift[o] = shift;
+  }
+  k::FcInt8Params relu{5, -128, g_mult, g_shift, true, -128, 127}, none{128, 3, g_mult, g_shift, true, -128, 127};
+  bench_begin();
+  k::fully_connected_i8(g_q_x, g_q_w1, g_q_b1, g_q_h1, 1, kIn, kH1, relu);
+  k::fully_connected_i8(g_q_h1, g_q_w2, g_q_b2, g_q_h2, 1, kH1, kH2, relu);
+  k::fully_connected_i8(g_q_h2, g_q_w3, g_q_b3, g_q_y, 1, kH2, kOut, none);
+  bench_end();
+  bench_begin();
+  k::m7::fully_connected_i8(g_q_x, g_q_w1, g_q_b1, g_q_h1, 1, kIn, kH1, relu);
+  k::m7::fully_connected_i8(g_q_h1, g_q_w2, g_q_b2, g_q_h2, 1, kH1, kH2, relu);
+  k::m7::fully_connected_i8(g_q_h2, g_q_w3, g_q_b3, g_q_y_m7, 1, kH2, kOut, none);
+  bench_end();
+  for (int i = 0; i < kOut; ++i)
+    if (g_q_y[i] != g_q_y_m7[i]) {
+      nnfc::m7::console::write("fc_layers_bench: int8 M7 kernel differs from the portable one\n");
+      return 1;
+    }
 
   float worst = 0;
   for (int i = 0; i < kOut; ++i) {

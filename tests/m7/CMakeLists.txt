@@ -22,6 +22,9 @@ nnfc_m7_link_check(m7_links_new EXPECT_FAILURE)
 
 # The M7 FULLY_CONNECTED kernel against a reference, every remainder and clamp.
 nnfc_m7_executable(m7_fc_kernel_test SOURCES fc_kernel_test.cpp LIBS nnfc_nn QEMU_TEST TIMEOUT 120)
+# The M7 int8 FULLY_CONNECTED against the portable one, bit for bit.
+nnfc_m7_executable(m7_fc_int8_kernel_test SOURCES fc_int8_kernel_test.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7_int8.cpp
+                   LIBS nnfc_nn QEMU_TEST TIMEOUT 120)
 
 # Host C++ compiler: references computed at build time by the same sources built for the build machine.
 find_program(NNFC_HOST_CXX NAMES c++ g++ clang++ REQUIRED DOC "Host C++ compiler for the M7 tests' references")
