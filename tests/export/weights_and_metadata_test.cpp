@@ -224,3 +224,26 @@ TEST(Quantize, FollowsTflitesScheme) {
 
 }  // namespace
 }  // namespace nnfc
+
+#include "export/from_learn.h"
+
+namespace nnfc {
+namespace {
+
+TEST(FromLearn, TakesTheTrainersNetworkAndRefusesElu) {
+  learn::DenseNet d;
+  d.layers.push_back({2, 3, {1, 2, 3, 4, 5, 6}, {0.1f, 0.2f, 0.3f}, learn::Activation::Relu});
+  d.layers.push_back({3, 1, {1, -1, 0.5f}, {0}, learn::Activation::Tanh});
+  const exporter::Network n = exporter::from_dense_net(d);
+  ASSERT_EQ(n.layers.size(), 2u);
+  EXPECT_EQ(n.layers[0].act, Activation::Relu);
+  EXPECT_EQ(n.layers[1].act, Activation::Tanh);
+  const std::vector<float> x{0.3f, -0.7f};
+  const auto want = d(x);  // the trainer's own evaluation (its clip does not bite here)
+  EXPECT_NEAR(exporter::evaluate(n, x)[0], want[0], 1e-6);
+  d.layers[0].act = learn::Activation::Elu;
+  EXPECT_THROW(exporter::from_dense_net(d), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nnfc
