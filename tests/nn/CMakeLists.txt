@@ -16,3 +16,19 @@ if(NNFC_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
            COMMAND nn_fuzz_model -max_total_time=20 -rss_limit_mb=1024 -timeout=5 -seed=1
                    ${NN_FUZZ_CORPUS} ${NNFC_TESTDATA}/tflite)
 endif()
+
+# The nnfc infer / inspect commands on the real models (outputs as in policy_golden.json / PROVENANCE.md).
+set(NN_TFLITE ${NNFC_TESTDATA}/tflite)
+add_test(NAME nn_cli_infer_int8 COMMAND nnfc infer ${NN_TFLITE}/hello_world_int8.tflite --input -96)
+set_tests_properties(nn_cli_infer_int8 PROPERTIES PASS_REGULAR_EXPRESSION "^89\n$")
+add_test(NAME nn_cli_infer_x500_json COMMAND nnfc infer ${NN_TFLITE}/px4_x500_e2e_15088.tflite --json
+         --input 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4)
+set_tests_properties(nn_cli_infer_x500_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "^\\{\"outputs\": \\[\\[0\\.56576[0-9]*, -1\\.02538[0-9]*, 0\\.44990[0-9]*, -3\\.88212[0-9]*\\]\\]\\}\n$")
+add_test(NAME nn_cli_infer_wrong_count COMMAND nnfc infer ${NN_TFLITE}/px4_x500_e2e_15088.tflite --input 1,2)
+set_tests_properties(nn_cli_infer_wrong_count PROPERTIES WILL_FAIL TRUE)
+add_test(NAME nn_cli_infer_not_tflite COMMAND nnfc infer ${NN_TFLITE}/policy_golden.json --input 0)
+set_tests_properties(nn_cli_infer_not_tflite PROPERTIES PASS_REGULAR_EXPRESSION "policy_golden.json: file identifier")
+add_test(NAME nn_cli_inspect_x500 COMMAND nnfc inspect ${NN_TFLITE}/px4_x500_e2e_15088.tflite)
+set_tests_properties(nn_cli_inspect_x500 PROPERTIES
+  PASS_REGULAR_EXPRESSION "MACs per inference: 3136\nparameters: 3236\n.*min_runtime_version")
