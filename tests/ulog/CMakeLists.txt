@@ -22,6 +22,9 @@ set_tests_properties(ulog_oracle_write PROPERTIES FIXTURES_SETUP ulog_oracle)
 add_test(NAME ulog_oracle_foxglove COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/ulog_check.js
                                            ${ulog_oracle_dir}/flight.json)
 set_tests_properties(ulog_oracle_foxglove PROPERTIES FIXTURES_REQUIRED ulog_oracle)
+add_test(NAME ulog_oracle_foxglove_logger COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/ulog_check.js
+                                                  ${ulog_oracle_dir}/logger.json)
+set_tests_properties(ulog_oracle_foxglove_logger PROPERTIES FIXTURES_REQUIRED ulog_oracle)
 
 # libFuzzer target over the reader (asan preset: clang, NNFC_FUZZ=ON), run for a bounded time, seeded
 # with the oracle's log and a short PX4 log.

@@ -3,8 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 
+#include "core/context.h"
+#include "modules/logger/logger.h"
 #include "modules/logger/ulog_writer.h"
 #include "msg/topics.h"
 
@@ -222,6 +225,107 @@ SampleFlight write_sample_flight(double seconds) {
   return f;
 }
 
+SampleFlight run_logger_module(double seconds) {
+  static constexpr core::ParamDef kParams[] = {
+      {"MPC_XY_P", core::ParamType::Float, 0.95f, 0.f, 2.f, "1/s", "position gain"},
+      {"NN_MAX_ATT", core::ParamType::Float, 0.7853982f, 0.f, 3.2f, "rad", "failsafe attitude"},
+      {"NN_ENABLE", core::ParamType::Int32, 0.f, 0.f, 1.f, "", "neural mode allowed"},
+  };
+  struct Board {
+    msg::Topics topics;
+    core::Params params;
+    core::ManualClock clock;
+    core::WorkQueue queue;
+    core::Airframe airframe;
+    core::Context ctx{topics, params, clock, queue, airframe};
+  };
+  auto b = std::make_unique<Board>();
+  if (b->params.add(kParams) != core::ParamResult::Ok) throw std::runtime_error("sample flight: params");
+  SampleFlight f;
+  f.start_us = 2'000'000;
+  f.has_ver_sw_release = false;
+  f.info_strings = {{"sys_name", "nnfc"}, {"ver_hw", "sitl"}};
+  f.float_params = {{"MPC_XY_P", 0.95f}, {"NN_MAX_ATT", 0.7853982f}};
+  f.int_params = {{"NN_ENABLE", 0}};
+  b->clock.set_us(f.start_us);
+  VectorSink sink(f.bytes);
+  logger::Logger lg(b->ctx, sink, "sitl");
+  if (!lg.init()) throw std::runtime_error(lg.error());
+  uint16_t id = 0;
+  for (const auto& t : logger::kDefaultTopics) f.topics.push_back({&b->topics.find(t.name)->format(), 0, id++, {}});
+  auto pub = [&](auto& topic, const auto& v) {
+    topic.publish(v);
+    for (auto& lt : f.topics)
+      if (lt.format == &topic.format()) lt.messages.push_back(bytes_of(v));
+  };
+  const uint64_t dt = 1538;  // 650 Hz, the paper's rate
+  const uint64_t steps = static_cast<uint64_t>(seconds * 1e6) / dt;
+  for (uint64_t k = 0; k < steps; ++k) {
+    b->clock.advance_us(dt);
+    const uint64_t t = b->clock.now_us();
+    const double s = static_cast<double>(t - f.start_us) * 1e-6;
+    const bool neural = k >= steps / 3 && k < 2 * steps / 3;
+    msg::vehicle_angular_velocity_s av{};
+    av.timestamp = t;
+    av.xyz[0] = static_cast<float>(std::sin(s));
+    pub(b->topics.vehicle_angular_velocity, av);
+    if (k % 2 == 0) {
+      msg::vehicle_attitude_s a{};
+      a.timestamp = t;
+      a.q[0] = static_cast<float>(std::cos(0.1 * s));
+      a.q[3] = static_cast<float>(std::sin(0.1 * s));
+      pub(b->topics.vehicle_attitude, a);
+    }
+    if (k % 6 == 0) {
+      msg::vehicle_local_position_s p{};
+      p.timestamp = t;
+      p.x = static_cast<float>(0.5 * s);
+      p.z = -1.0f;
+      p.xy_valid = p.z_valid = true;
+      pub(b->topics.vehicle_local_position, p);
+    }
+    if (k % 65 == 0) {
+      msg::trajectory_setpoint_s sp{};
+      sp.timestamp = t;
+      sp.position[0] = 0.7f;
+      sp.position[2] = -1.0f;
+      sp.yawspeed = NAN;
+      pub(b->topics.trajectory_setpoint, sp);
+    }
+    if (k == 0 || k == steps / 3 || k == 2 * steps / 3) {
+      msg::vehicle_status_s st{};
+      st.timestamp = t;
+      st.arming_state = msg::vehicle_status_s::kArmingStateArmed;
+      st.nav_state = neural ? 4 : 0;
+      st.failsafe = k == 2 * steps / 3;
+      std::strncpy(st.nav_state_name, neural ? "neural" : "position", sizeof st.nav_state_name - 1);
+      if (st.failsafe) std::strncpy(st.failsafe_reason, "stale attitude", sizeof st.failsafe_reason - 1);
+      pub(b->topics.vehicle_status, st);
+      std::string text = std::string("[commander] mode: ") + st.nav_state_name;
+      if (st.failsafe) text += " (failsafe: stale attitude)";
+      f.strings.push_back({static_cast<uint8_t>(st.failsafe ? 4 : 6), t, text});
+    }
+    if (neural) {
+      msg::neural_control_s nc{};
+      nc.timestamp = t;
+      nc.observation[0] = static_cast<float>(k);
+      nc.inference_time = 93;
+      nc.controller_time = 137;
+      pub(b->topics.neural_control, nc);
+    }
+    if (k == steps / 2) {
+      if (b->params.set("NN_ENABLE", 1.f) != core::ParamResult::Ok) throw std::runtime_error("sample flight: param set");
+    }
+    msg::actuator_motors_s m{};
+    m.timestamp = t;
+    for (int i = 0; i < 4; ++i) m.control[i] = static_cast<float>(0.5 + 0.01 * i);
+    pub(b->topics.actuator_motors, m);
+    b->queue.run_pending();
+  }
+  if (lg.lost() != 0 || lg.dropped() != 0) throw std::runtime_error("sample flight: the logger lost messages");
+  return f;
+}
+
 std::string expectation_json(const SampleFlight& f, const std::string& ulg_path, size_t stride) {
   std::string j = "{\n\"file\": ";
   append_escaped(j, ulg_path);
@@ -236,8 +340,10 @@ std::string expectation_json(const SampleFlight& f, const std::string& ulg_path,
     j += ": ";
     append_escaped(j, v);
   }
-  j += ", \"ver_sw_release\": ";
-  j += std::to_string(0x01020304);
+  if (f.has_ver_sw_release) {
+    j += ", \"ver_sw_release\": ";
+    j += std::to_string(0x01020304);
+  }
   j += "},\n\"info_multi\": {\"boot_console_output\": [";
   for (size_t i = 0; i < f.multi_pieces.size(); ++i) {
     j += i ? ", " : "";
@@ -258,7 +364,9 @@ std::string expectation_json(const SampleFlight& f, const std::string& ulg_path,
     j += ": ";
     j += std::to_string(v);
   }
-  j += "},\n\"parameter_changes\": 1,\n\"logs\": [";
+  j += "},\n\"parameter_changes\": ";
+  j += std::to_string(f.parameter_changes);
+  j += ",\n\"logs\": [";
   for (size_t i = 0; i < f.strings.size(); ++i) {
     j += i ? ",\n  " : "\n  ";
     j += "{\"level\": ";

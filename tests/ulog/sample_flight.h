@@ -35,10 +35,16 @@ struct SampleFlight {
   std::vector<uint16_t> dropouts_ms;
   std::string changed_param = "NN_ENABLE";
   int32_t changed_value = 1;
+  size_t parameter_changes = 1;
+  bool has_ver_sw_release = true;  // info "ver_sw_release" = 0x01020304
 };
 
 // `seconds` of flight; the neural mode is on from 1/3 to 2/3 of it.
 SampleFlight write_sample_flight(double seconds);
+
+// The same kind of flight through the logger module on the real middleware (topics published as a
+// board does, the module deciding what goes in the log); what was published is kept as above.
+SampleFlight run_logger_module(double seconds);
 
 // JSON that tests/oracles/ulog_check.js checks a .ulg against: header, info, parameters, topics with
 // counts and sampled values (every `stride`-th message plus the last), logged strings, dropouts.
