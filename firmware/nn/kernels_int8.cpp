@@ -3,6 +3,7 @@
 #include <stdint.h>
 
 #include "nn/kernels.h"
+#include "nn/kernels_m7.h"
 
 namespace nnfc::nn::kernels {
 
@@ -55,6 +56,10 @@ void quantize_multiplier(double real_multiplier, int32_t* multiplier, int* shift
 
 void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches, int in_dim,
                         int out_dim, const FcInt8Params& p) {
+#if NNFC_NN_KERNELS_M7
+  // The DSP-extension kernel (bit-identical); it packs at most 512 inputs and calls back here beyond.
+  if (in_dim <= 512) return m7::fully_connected_i8(x, w, bias, y, batches, in_dim, out_dim, p);
+#endif
   for (int b = 0; b < batches; ++b) {
     const int8_t* xb = x + b * in_dim;
     int8_t* yb = y + b * out_dim;
