@@ -14,13 +14,6 @@ if(TARGET nnfc_sim)
   target_link_libraries(nnfc_learn PUBLIC nnfc_sim)
   target_compile_definitions(nnfc_learn PUBLIC NNFC_LEARN_HAVE_SIM=1)
 endif()
-# Training speed is the product here: vectorize for the machine we train on (opt out for portable builds).
-option(NNFC_LEARN_NATIVE "Build nnfc_learn with -march=native" ON)
-if(NNFC_LEARN_NATIVE AND NOT CMAKE_CROSSCOMPILING)
-  # GCC 12 warns falsely inside its own AVX-512 intrinsics (_mm512_undefined_ps).
-  target_compile_options(nnfc_learn PRIVATE -march=native -Wno-maybe-uninitialized)
-endif()
-# Same Eigen alignment and allocator in every target, whatever its instruction set, so Eigen objects may
-# cross library boundaries (these are the x86-64 SSE defaults; AVX-512 would make it 64-byte handmade).
-target_compile_definitions(nnfc_learn PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# No -march=native here: Eigen's internal GEMM buffers assume the allocator's alignment matches the
+# widest packet (64 bytes with AVX-512), which breaks when objects cross targets built for plain x86-64.
 target_compile_options(nnfc_learn PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -44,15 +44,17 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   const float r22 = o[3 + 0] * o[3 + 4] - o[3 + 1] * o[3 + 3];
   const float one_minus_cos = 1.f - 0.5f * (o[3] + o[7] + r22 - 1.f);
   t.orientation = static_cast<float>(r.ori_weight * std::exp(-one_minus_cos / r.ori_scale));
-  t.lin_vel = static_cast<float>(r.lin_vel_weight) * (o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);
-  t.ang_vel = static_cast<float>(r.ang_vel_weight) * (o[12] * o[12] + o[13] * o[13] + o[14] * o[14]);
+  // Penalties saturate (w (1 - exp(-x))): bounded below, so ending an episode early never pays.
+  auto sat = [](double w, float x) { return static_cast<float>(w * (1.0 - std::exp(-static_cast<double>(x)))); };
+  t.lin_vel = sat(r.lin_vel_weight, o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);
+  t.ang_vel = sat(r.ang_vel_weight, o[12] * o[12] + o[13] * o[13] + o[14] * o[14]);
   float aa = 0, da = 0;
   for (int j = 0; j < kActSize; ++j) {
     aa += a[j] * a[j];
     da += (a[j] - ap[j]) * (a[j] - ap[j]);
   }
-  t.action = static_cast<float>(r.action_weight) * aa;
-  t.action_rate = static_cast<float>(r.action_rate_weight) * da;
+  t.action = sat(r.action_weight, aa);
+  t.action_rate = sat(r.action_rate_weight, da);
   t.position *= dt_scale;
   t.orientation *= dt_scale;
   t.lin_vel *= dt_scale;

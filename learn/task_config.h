@@ -20,11 +20,12 @@ struct RewardConfig {
   double pos_near_weight = 1.0, pos_near_scale = 0.1;
   // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
   double ori_weight = 0.5, ori_scale = 0.2;
-  // Penalties (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are rate-independent).
-  double lin_vel_weight = 0.02;    // |v|^2
-  double ang_vel_weight = 0.01;    // |omega|^2
-  double action_weight = 0.02;     // |a|^2
-  double action_rate_weight = 0.1; // |a - a_prev|^2
+  // Penalties w (1 - exp(-x)) (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are
+  // rate-independent).
+  double lin_vel_weight = 0.1;     // x = |v|^2
+  double ang_vel_weight = 0.05;    // x = |omega|^2
+  double action_weight = 0.05;     // x = |a|^2
+  double action_rate_weight = 0.2; // x = |a - a_prev|^2
   double crash_penalty = 10.0;
 };
 

@@ -31,10 +31,10 @@ reward:
   pos_near_scale: 0.1
   ori_weight: 0.5
   ori_scale: 0.2
-  lin_vel_weight: 0.02
-  ang_vel_weight: 0.01
-  action_weight: 0.02
-  action_rate_weight: 0.1
+  lin_vel_weight: 0.1         # penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2
+  ang_vel_weight: 0.05
+  action_weight: 0.05
+  action_rate_weight: 0.2
   crash_penalty: 10.0
 train:
   num_envs: 4096
@@ -43,10 +43,10 @@ train:
   checkpoint_every: 50
 ppo:
   actor_hidden: [64, 32]     # deployed shape 15-64-32-4
-  critic_hidden: [128, 64]
+  critic_hidden: [64, 64]
   activation: relu
   horizon: 32
-  mini_epochs: 4
+  mini_epochs: 3
   minibatch_size: 32768
   gamma: 0.99
   lambda: 0.95
@@ -58,6 +58,8 @@ ppo:
   lr: 0.0003
   kl_adaptive: true
   kl_threshold: 0.016
+  lr_min: 0.00001
+  lr_max: 0.001
   max_grad_norm: 1.0
   init_log_std: -0.5
   learn_log_std: true

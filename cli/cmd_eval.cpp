@@ -1,0 +1,103 @@
+// `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) in the
+// simulator over seeded start states 1 m from the target; success rate, hover error, time to reach.
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <optional>
+
+#include "command.h"
+#include "learn/checkpoint.h"
+#include "learn/evaluate.h"
+#include "learn/position_task.h"
+#include "nn/nn.h"
+#include "sim/robot_config.h"
+
+namespace nnfc::cli {
+namespace {
+
+struct EvalArgs {
+  std::string robot, task, policy;
+  std::optional<double> rate;
+  std::optional<int> substeps, starts;
+  std::optional<std::uint64_t> seed;
+  bool json = false;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The .tflite run by the flight controller's engine, one sample at a time, actions clipped as
+// neural_control does.
+learn::BatchPolicy tflite_policy(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  auto bytes = std::make_shared<std::vector<unsigned char>>(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  auto model = std::make_shared<nn::Model>();
+  nn::Error err;
+  if (model->open(bytes->data(), bytes->size(), &err) != nn::Status::kOk) throw std::runtime_error(path + ": " + err.message);
+  if (model->input(0).num_elements != learn::kObsSize || model->output(0).num_elements != learn::kActSize)
+    throw std::runtime_error(path + ": expected 15 inputs and 4 outputs");
+  auto arena = std::make_shared<std::vector<std::uint8_t>>(model->arena_bytes() + 16);
+  auto interp = std::make_shared<nn::Interpreter>();
+  void* aligned = arena->data() + ((16 - reinterpret_cast<std::uintptr_t>(arena->data()) % 16) % 16);
+  if (interp->init(*model, aligned, model->arena_bytes(), &err) != nn::Status::kOk) throw std::runtime_error(path + ": " + err.message);
+  return [bytes, model, arena, interp](const float* obs, int n, float* act) {
+    for (int i = 0; i < n; ++i) {
+      float* in = interp->input_f32(0);
+      for (int k = 0; k < learn::kObsSize; ++k) in[k] = obs[static_cast<std::size_t>(i) * learn::kObsSize + k];
+      interp->invoke();
+      const float* out = interp->output_f32(0);
+      for (int j = 0; j < learn::kActSize; ++j) {
+        const float a = out[j];
+        act[static_cast<std::size_t>(i) * learn::kActSize + j] = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
+      }
+    }
+  };
+}
+
+int run_eval(const EvalArgs& a) {
+  const auto robot = sim::load_robot_config(a.robot);
+  const auto task = learn::load_task_config(a.task);
+  learn::EvalOptions eo = learn::eval_options(task);
+  if (a.rate) {
+    eo.rate_hz = *a.rate;
+    eo.substeps = 1;
+  }
+  if (a.substeps) eo.substeps = *a.substeps;
+  if (a.starts) eo.starts = *a.starts;
+  if (a.seed) eo.seed = *a.seed;
+  const learn::BatchPolicy policy =
+      ends_with(a.policy, ".tflite") ? tflite_policy(a.policy) : learn::dense_policy(learn::load_policy(a.policy));
+  const auto r = learn::evaluate_position(robot, task, policy, eo);
+  if (a.json) {
+    std::string j = r.to_json();
+    j.pop_back();
+    std::printf("%s, \"rate_hz\": %g, \"substeps\": %d, \"distance_m\": %g, \"reach_s\": %g, \"tolerance_m\": %g, \"seed\": %llu}\n",
+                j.c_str(), eo.rate_hz, eo.substeps, eo.distance, eo.reach_s, eo.tolerance, static_cast<unsigned long long>(eo.seed));
+  } else {
+    std::printf("%s on %s at %g Hz: %d starts %g m from the target\n", a.policy.c_str(), robot.name.c_str(), eo.rate_hz, r.starts, eo.distance);
+    std::printf("  success (within %g m by %g s and after): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s, r.successes, r.starts,
+                100 * r.success_rate, r.crashes);
+    std::printf("  hover error over the last second: mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
+    std::printf("  time to reach (successful starts): mean %.3f s, worst %.3f s\n", r.time_to_reach_mean, r.time_to_reach_max);
+  }
+  return 0;
+}
+
+RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded starts: success rate, hover error, time to reach", [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<EvalArgs>();
+  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
+  sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
+  sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")->required();
+  sub.add_option("--rate", a->rate, "policy rate in Hz (default: the task's; physics then steps once per policy step)");
+  sub.add_option("--substeps", a->substeps, "physics steps per policy step");
+  sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)");
+  sub.add_option("--seed", a->seed, "seed of the start states");
+  sub.add_flag("--json", a->json, "one JSON object");
+  return [a] { return run_eval(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli

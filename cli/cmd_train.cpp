@@ -1,0 +1,204 @@
+// `nnfc train`: PPO on the position task in the simulator; progress, learning curve (CSV + PNG),
+// checkpoints, periodic evaluation (time to quality), and at the end the .tflite and its C array.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "command.h"
+#include "export/c_array.h"
+#include "export/from_learn.h"
+#include "export/tflite_writer.h"
+#include "learn/checkpoint.h"
+#include "learn/evaluate.h"
+#include "learn/position_task.h"
+#include "learn/ppo.h"
+#include "plot/figure.h"
+#include "sim/robot_config.h"
+
+namespace nnfc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct TrainArgs {
+  std::string robot, task, out, name = "policy";
+  std::optional<double> minutes;
+  std::optional<long> steps;
+  std::optional<int> envs;
+  std::optional<std::uint64_t> seed;
+  int eval_every = 10;
+  bool stop_at_quality = false;
+  bool quiet = false;
+};
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) s = 0;
+  char buf[32];
+  const long t = std::lround(s);
+  std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+double stat(const learn::IterationStats& st, const std::string& key, double fallback = NAN) {
+  for (const auto& [k, v] : st.env_stats)
+    if (k == key) return v;
+  return fallback;
+}
+
+void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& task, const fs::path& dir, const std::string& name) {
+  exporter::Network n = exporter::from_dense_net(net);
+  exporter::PolicySpec spec = exporter::x500_policy_spec();
+  spec.rate_hz = task.policy_rate_hz;
+  spec.thrust_min_n = task.thrust_min;
+  spec.thrust_max_n = task.thrust_max;
+  n.policy = spec;
+  exporter::WriteOptions wo;
+  wo.description = "nnfc train (PPO, position task)";
+  const auto bytes = exporter::write_tflite(n, wo);
+  const std::string file = name + ".tflite";
+  {
+    std::ofstream f(dir / file, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw std::runtime_error((dir / file).string() + ": write failed");
+  }
+  const std::string ident = exporter::c_identifier(file);
+  const auto arr = exporter::to_c_array(bytes, ident, ident + ".h");
+  std::ofstream(dir / (ident + ".h")) << arr.header;
+  std::ofstream(dir / (ident + ".c")) << arr.source;
+}
+
+int run_train(const TrainArgs& a) {
+  const auto robot = sim::load_robot_config(a.robot);
+  auto task = learn::load_task_config(a.task);
+  if (a.minutes) task.max_minutes = *a.minutes;
+  if (a.steps) task.max_env_steps = *a.steps;
+  if (a.envs) task.num_envs = *a.envs;
+  if (a.seed) task.ppo.seed = *a.seed;
+  const fs::path out(a.out);
+  fs::create_directories(out);
+
+  const auto t0 = Clock::now();
+  learn::PositionEnv env(robot, task, task.num_envs, task.ppo.seed, task.ppo.threads);
+  learn::Ppo ppo(env, task.ppo);
+  const learn::EvalOptions eo = learn::eval_options(task);
+
+  std::ofstream csv(out / "curve.csv");
+  csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
+         "eval_success,eval_hover_error_m,eval_time_to_reach_s,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
+  std::vector<double> xs, rets, ev_t, ev_s;
+  double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
+  double time_to_quality = -1;
+  long steps_to_quality = -1;
+  learn::EvalResult last_eval;
+  const double max_s = task.max_minutes * 60.0;
+  for (;;) {
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (wall >= max_s || (!xs.empty() && static_cast<long>(xs.back()) >= task.max_env_steps)) break;
+    const auto st = ppo.iterate();
+    tot_sim += st.t_sim;
+    tot_fwd += st.t_rollout_forward;
+    tot_tf += st.t_train_forward;
+    tot_tb += st.t_train_backward;
+    tot_other += st.t_other;
+    std::optional<learn::EvalResult> ev;
+    if (st.iteration % a.eval_every == 0) {
+      const auto te = Clock::now();
+      ev = learn::evaluate_position(robot, task, learn::dense_policy(ppo.export_policy()), eo);
+      tot_eval += std::chrono::duration<double>(Clock::now() - te).count();
+      last_eval = *ev;
+    }
+    const double now = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (ev) {
+      ev_t.push_back(now);
+      ev_s.push_back(ev->success_rate);
+      if (time_to_quality < 0 && ev->success_rate >= 0.95) {
+        time_to_quality = now;
+        steps_to_quality = st.env_steps;
+        ppo.save((out / "quality.ckpt").string());
+      }
+    }
+    xs.push_back(static_cast<double>(st.env_steps));
+    rets.push_back(st.mean_return);
+    char line[512];
+    std::snprintf(line, sizeof line, "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                  st.iteration, st.env_steps, now, st.mean_return, st.mean_length, stat(st, "success"), stat(st, "crash_rate"),
+                  stat(st, "final_dist"), st.kl, st.lr, st.mean_std, ev ? std::to_string(ev->success_rate).c_str() : "",
+                  ev ? std::to_string(ev->hover_error_mean).c_str() : "", ev ? std::to_string(ev->time_to_reach_mean).c_str() : "",
+                  st.t_sim, st.t_rollout_forward, st.t_train_forward, st.t_train_backward, st.t_other);
+    csv << line;
+    csv.flush();
+    if (st.iteration % task.checkpoint_every == 0) ppo.save((out / "checkpoint.ckpt").string());
+    if (!a.quiet) {
+      const double frac = std::min(1.0, std::max(now / max_s, static_cast<double>(st.env_steps) / task.max_env_steps));
+      const double eta = frac > 0 ? now / frac - now : 0;
+      const int width = 24, filled = static_cast<int>(frac * width);
+      std::string bar(filled, '#');
+      bar.resize(width, '.');
+      std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f  ",
+                   bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
+                   st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate);
+    }
+    if (a.stop_at_quality && time_to_quality >= 0) break;
+  }
+  if (!a.quiet) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ppo.save((out / "checkpoint.ckpt").string());
+  const learn::DenseNet policy = ppo.export_policy();
+  const auto final_eval = learn::evaluate_position(robot, task, learn::dense_policy(policy), eo);
+  write_policy_files(policy, task, out, a.name);
+
+  plot::Figure fig;
+  fig.title = "nnfc train: " + robot.name;
+  fig.xlabel = "env steps";
+  fig.add_axes("mean episode return").add_series("PPO", xs, rets);
+  auto& ax2 = fig.add_axes("evaluation success rate (x: wall seconds)");
+  ax2.add_series("success", ev_t, ev_s);
+  ax2.ylim = std::make_pair(0.0, 1.0);
+  try {
+    fig.save_png((out / "curve.png").string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nnfc train: warning: curve.png: %s\n", e.what());
+  }
+
+  std::ofstream js(out / "summary.json");
+  js << "{\"robot\": \"" << robot.name << "\", \"iterations\": " << ppo.iteration() << ", \"env_steps\": " << (xs.empty() ? 0 : (long)xs.back())
+     << ", \"wall_s\": " << wall << ", \"time_to_quality_s\": " << time_to_quality << ", \"steps_to_quality\": " << steps_to_quality
+     << ", \"time_s\": {\"simulation\": " << tot_sim << ", \"rollout_forward\": " << tot_fwd << ", \"train_forward\": " << tot_tf
+     << ", \"train_backward\": " << tot_tb << ", \"other\": " << tot_other << ", \"eval\": " << tot_eval << "}"
+     << ", \"final_eval\": " << final_eval.to_json() << "}\n";
+  std::printf("trained %ld iterations, %.1fM env steps in %s (%.0f steps/s)\n", ppo.iteration(), (xs.empty() ? 0 : xs.back()) / 1e6,
+              hms(wall).c_str(), (xs.empty() ? 0 : xs.back()) / wall);
+  std::printf("time: simulation %.1f s, rollout forward %.1f s, train forward %.1f s, train backward %.1f s, other %.1f s, eval %.1f s\n",
+              tot_sim, tot_fwd, tot_tf, tot_tb, tot_other, tot_eval);
+  if (time_to_quality >= 0)
+    std::printf("quality bar (eval success >= 95%%) first reached at %.1f s, %.1fM env steps\n", time_to_quality, steps_to_quality / 1e6);
+  else
+    std::printf("quality bar (eval success >= 95%%) not reached\n");
+  std::printf("final eval: %s\n", final_eval.to_json().c_str());
+  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, summary.json}\n", out.string().c_str(),
+              a.name.c_str(), a.name.c_str());
+  return 0;
+}
+
+RegisterCommand reg{"train", "Train a policy with PPO in the simulator (position task) and export it", [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<TrainArgs>();
+  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
+  sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
+  sub.add_option("--out", a->out, "output folder")->required();
+  sub.add_option("--name", a->name, "base name of the exported policy files");
+  sub.add_option("--minutes", a->minutes, "wall-clock limit (overrides train.max_minutes)");
+  sub.add_option("--steps", a->steps, "env-step limit (overrides train.max_env_steps)");
+  sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)");
+  sub.add_option("--seed", a->seed, "seed (overrides ppo.seed)");
+  sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(CLI::PositiveNumber);
+  sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation reaches 95% success");
+  sub.add_flag("--quiet", a->quiet, "no progress bar");
+  return [a] { return run_train(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli
