@@ -24,7 +24,8 @@ class Reader {
     if (!n.IsMap()) fail(key.empty() ? "(top level)" : key, "expected a mapping");
     const std::set<std::string> ok(allowed.begin(), allowed.end());
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(key.empty() ? "(top level)" : key, "keys must be plain names");
+      const std::string k = kv.first.Scalar();
       if (!ok.count(k)) fail(join(key, k), "unknown key");
     }
   }
@@ -150,14 +151,8 @@ void validate_robot_config(const RobotConfig& rc) {
   if (!(rc.disturbance.correlation_time > 0)) r.fail("disturbance.correlation_time", "must be > 0");
 }
 
-RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source) {
-  const Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    r.fail("(yaml)", "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+namespace {
+RobotConfig read_robot(const Reader& r, const YAML::Node& root, const std::string& source) {
   r.expect_map(root, "", {"name", "mass", "inertia", "motor_model", "motors", "drag", "ground_contact", "gyro", "accel",
                           "estimate", "disturbance"});
   RobotConfig rc;
@@ -226,6 +221,34 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
 
   validate_robot_config(rc);
   return rc;
+}
+
+}  // namespace
+
+// yaml-cpp recurses once per nesting level: refuse absurd flow nesting before it can exhaust the stack.
+static void check_nesting(const Reader& r, const std::string& text) {
+  int depth = 0;
+  for (char ch : text) {
+    if (ch == '[' || ch == '{') ++depth;
+    if (ch == ']' || ch == '}') --depth;
+    if (depth > 64) r.fail("(yaml)", "nested more than 64 levels deep");
+  }
+}
+
+RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& source) {
+  const Reader r(source);
+  check_nesting(r, yaml_text);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    r.fail("(yaml)", "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  try {
+    return read_robot(r, root, source);
+  } catch (const YAML::Exception& e) {  // anything the checks above did not foresee, still with the file named
+    r.fail("(yaml)", e.what());
+  }
 }
 
 RobotConfig load_robot_config(const std::string& path) {
