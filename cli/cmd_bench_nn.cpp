@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -26,25 +27,39 @@ struct Options {
   bool json = false;
 };
 
-// Median over 7 repetitions of ns per call of f(i), each repetition at least seconds/7 long.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall_ns, cpu_ns;  // medians over 7 repetitions
+};
+
+// ns per call of f(i): wall clock and this thread's CPU time (the latter is what to compare on a
+// shared, loaded machine), each repetition at least seconds/7 of wall time.
 template <typename F>
-double ns_per_call(F&& f, double seconds) {
+Timing ns_per_call(F&& f, double seconds) {
   using clock = std::chrono::steady_clock;
   for (int i = 0; i < 1000; ++i) f(i);  // warm-up
-  std::vector<double> reps;
+  std::vector<double> wall, cpu;
   for (int r = 0; r < 7; ++r) {
     long n = 0, chunk = 1000;
     const auto t0 = clock::now();
+    const double c0 = thread_cpu_seconds();
     double el = 0;
     while (el < seconds / 7) {
       for (long i = 0; i < chunk; ++i) f(int(n + i));
       n += chunk;
       el = std::chrono::duration<double>(clock::now() - t0).count();
     }
-    reps.push_back(el * 1e9 / double(n));
+    wall.push_back(el * 1e9 / double(n));
+    cpu.push_back((thread_cpu_seconds() - c0) * 1e9 / double(n));
   }
-  std::sort(reps.begin(), reps.end());
-  return reps[3];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[3], cpu[3]};
 }
 
 RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X500 policy by default)",
@@ -85,25 +100,26 @@ RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X
     }
     volatile float sink = 0;
     float* x = interp.input_f32(0);
-    const double engine = ns_per_call([&](int i) {
+    const Timing engine = ns_per_call([&](int i) {
       std::copy_n(&inputs[size_t(i & 63) * n_in], n_in, x);
       interp.invoke();
       sink = interp.output_f32(0)[0];
     }, o->seconds);
-    const double plain = ns_per_call([&](int i) { sink = mlp.run(&inputs[size_t(i & 63) * n_in])[0]; }, o->seconds);
+    const Timing plain = ns_per_call([&](int i) { sink = mlp.run(&inputs[size_t(i & 63) * n_in])[0]; }, o->seconds);
     (void)sink;
     const std::string name = o->model.substr(o->model.find_last_of('/') + 1);
     if (o->json) {
       std::printf("{\"bench\": \"nn\", \"model\": \"%s\", \"host_ns_per_inference\": %.1f, "
-                  "\"plain_loop_ns_per_inference\": %.1f, \"ratio_engine_over_plain\": %.3f, \"macs\": %llu, "
-                  "\"arena_bytes\": %zu, \"max_abs_output_diff\": %.3g}\n",
-                  name.c_str(), engine, plain, engine / plain, (unsigned long long)model->macs(), model->arena_bytes(),
-                  max_diff);
+                  "\"plain_loop_ns_per_inference\": %.1f, \"ratio_engine_over_plain\": %.3f, "
+                  "\"host_wall_ns_per_inference\": %.1f, \"plain_loop_wall_ns_per_inference\": %.1f, "
+                  "\"macs\": %llu, \"arena_bytes\": %zu, \"max_abs_output_diff\": %.3g}\n",
+                  name.c_str(), engine.cpu_ns, plain.cpu_ns, engine.cpu_ns / plain.cpu_ns, engine.wall_ns, plain.wall_ns,
+                  (unsigned long long)model->macs(), model->arena_bytes(), max_diff);
     } else {
-      std::printf("%s: nn engine %.1f ns/inference, plain loop %.1f ns/inference (ratio %.2f); %llu MACs, arena %zu B, "
-                  "max |diff| %.3g\n",
-                  name.c_str(), engine, plain, engine / plain, (unsigned long long)model->macs(), model->arena_bytes(),
-                  max_diff);
+      std::printf("%s: nn engine %.1f ns/inference, plain loop %.1f ns/inference (thread CPU time; ratio %.2f); "
+                  "wall clock %.1f vs %.1f ns; %llu MACs, arena %zu B, max |diff| %.3g\n",
+                  name.c_str(), engine.cpu_ns, plain.cpu_ns, engine.cpu_ns / plain.cpu_ns, engine.wall_ns, plain.wall_ns,
+                  (unsigned long long)model->macs(), model->arena_bytes(), max_diff);
     }
     return 0;
   };

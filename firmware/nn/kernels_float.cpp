@@ -12,12 +12,39 @@ inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi 
 }  // namespace
 
 #if !NNFC_NN_KERNELS_M7  // else kernels_m7.cpp defines it
+// Four output rows at a time: four independent accumulator chains (each still summed in input
+// order, so results are bit-identical to the one-row loop) instead of one latency-bound chain.
 void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
                          int out_dim, float lo, float hi) {
   for (int b = 0; b < batches; ++b) {
     const float* xb = x + b * in_dim;
     float* yb = y + b * out_dim;
-    for (int o = 0; o < out_dim; ++o) {
+    int o = 0;
+    for (; o + 4 <= out_dim; o += 4) {
+      const float* w0 = w + o * in_dim;
+      const float* w1 = w0 + in_dim;
+      const float* w2 = w1 + in_dim;
+      const float* w3 = w2 + in_dim;
+      float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
+      for (int i = 0; i < in_dim; ++i) {
+        const float xi = xb[i];
+        a0 += xi * w0[i];
+        a1 += xi * w1[i];
+        a2 += xi * w2[i];
+        a3 += xi * w3[i];
+      }
+      if (bias) {
+        a0 += bias[o];
+        a1 += bias[o + 1];
+        a2 += bias[o + 2];
+        a3 += bias[o + 3];
+      }
+      yb[o] = clampf(a0, lo, hi);
+      yb[o + 1] = clampf(a1, lo, hi);
+      yb[o + 2] = clampf(a2, lo, hi);
+      yb[o + 3] = clampf(a3, lo, hi);
+    }
+    for (; o < out_dim; ++o) {
       const float* wo = w + o * in_dim;
       float acc = 0.0f;
       for (int i = 0; i < in_dim; ++i) acc += xb[i] * wo[i];
