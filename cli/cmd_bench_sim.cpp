@@ -1,4 +1,6 @@
 // `nnfc bench sim [--json]`: vehicle-steps per second of the batched simulator on 1 and 2 threads.
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -20,11 +22,23 @@ struct Options {
   bool json = false;
 };
 
-// Steps the batch repeatedly for at least `seconds`; returns vehicle-steps per second.
-double measure(sim::Batch& b, double seconds) {
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Measurement {
+  double rate;       // vehicle-steps per wall-clock second
+  double cpu_share;  // CPU time this process got / (wall time x threads): < 1 when the machine is busy
+};
+
+// Steps the batch repeatedly for at least `seconds`.
+Measurement measure(sim::Batch& b, double seconds) {
   using clock = std::chrono::steady_clock;
   for (int k = 0; k < 20; ++k) b.step();  // warm-up: pages, caches, worker threads
   long steps = 0;
+  const double cpu0 = process_cpu_seconds();
   const auto t0 = clock::now();
   double elapsed = 0;
   int chunk = 10;
@@ -34,7 +48,8 @@ double measure(sim::Batch& b, double seconds) {
     elapsed = std::chrono::duration<double>(clock::now() - t0).count();
     if (elapsed < seconds / 20) chunk *= 2;
   }
-  return static_cast<double>(steps) * b.size() / elapsed;
+  const double cpu = process_cpu_seconds() - cpu0;
+  return {static_cast<double>(steps) * b.size() / elapsed, cpu / (elapsed * b.threads())};
 }
 
 RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 RK4 by default", [](CLI::App& sub) -> RunFn {
@@ -53,7 +68,7 @@ RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 R
     so.ground = true;
     struct Row {
       int threads;
-      double rate;
+      Measurement m;
     };
     std::vector<Row> rows;
     for (int t : o->threads) {
@@ -71,11 +86,14 @@ RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 R
       std::printf("{\"bench\": \"sim\", \"robot\": \"%s\", \"integrator\": \"%s\", \"dt\": %g, \"vehicles\": %d, \"kernel\": \"%s\", \"float\": \"float32\", \"results\": [",
                   robot.name.c_str(), o->integrator.c_str(), so.dt, o->vehicles, sim::step_kernel_name());
       for (size_t k = 0; k < rows.size(); ++k)
-        std::printf("%s{\"threads\": %d, \"vehicle_steps_per_s\": %.0f}", k ? ", " : "", rows[k].threads, rows[k].rate);
+        std::printf("%s{\"threads\": %d, \"vehicle_steps_per_s\": %.0f, \"cpu_share\": %.3f}", k ? ", " : "", rows[k].threads,
+                    rows[k].m.rate, rows[k].m.cpu_share);
       std::printf("]}\n");
     } else {
       std::printf("sim bench: %s, %s, %d vehicles, kernel %s\n", robot.name.c_str(), o->integrator.c_str(), o->vehicles, sim::step_kernel_name());
-      for (const Row& r : rows) std::printf("  %d thread(s): %.2f M vehicle-steps/s\n", r.threads, r.rate / 1e6);
+      for (const Row& r : rows)
+        std::printf("  %d thread(s): %.2f M vehicle-steps/s (this process got %.0f%% of those threads' CPU time)\n", r.threads,
+                    r.m.rate / 1e6, 100 * r.m.cpu_share);
     }
     return 0;
   };
