@@ -183,7 +183,7 @@ void print_json(const Report& r) {
   std::printf("  \"x500_inference_instructions\": {\"m7_kernel\": %llu, \"portable_kernel\": %llu, \"speedup\": %.2f},\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
   std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu, "
-              "\"int8_portable_kernel\": %llu, \"int8_m7_kernel\": %llu},\n",
+              "\"int8_reference_loop\": %llu, \"int8_m7_kernel\": %llu},\n",
               (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
               (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
   std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
@@ -209,7 +209,7 @@ void print_text(const Report& r) {
               (unsigned long long)r.int8, (unsigned long long)r.float_file);
   std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
-  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (portable), %llu (M7 DSP kernel)\n",
+  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (reference loop), %llu (M7 DSP kernel)\n",
               (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
               (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
   for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());

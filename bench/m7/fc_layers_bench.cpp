@@ -1,7 +1,7 @@
 // Instruction counts (../shared/tools/m7count) of the X500 policy's layer shapes, 15-64-32-4 with
 // ReLU, ReLU, none, with random weights: the M7 kernel against a plain triple loop compiled by GCC.
 // Regions: 0 empty pair, 1 M7 kernel (three layers), 2 plain loop (three layers); the same shapes in
-// int8 (random weights, per-channel scales): 3 portable int8 kernel, 4 the M7 int8 kernel.
+// int8 (random weights, per-channel scales): 3 TFLite's reference loop, 4 the M7 int8 kernel.
 #include <stdint.h>
 
 #include "bench.h"
@@ -23,6 +23,19 @@ float uniform() {
 int8_t g_q_w1[kH1 * kIn], g_q_w2[kH2 * kH1], g_q_w3[kOut * kH2], g_q_x[kIn], g_q_h1[kH1], g_q_h2[kH2];
 int8_t g_q_y[kOut], g_q_y_m7[kOut];
 int32_t g_q_b1[kH1], g_q_b2[kH2], g_q_b3[kOut], g_mult[kH1], g_shift[kH1];
+
+// TFLite's reference int8 FULLY_CONNECTED, plainly (nnfc_nn forwards to the M7 kernel on this target).
+__attribute__((noinline)) void plain_fc_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int in,
+                                           int out, const nnfc::nn::kernels::FcInt8Params& p) {
+  for (int o = 0; o < out; ++o) {
+    int32_t acc = 0;
+    for (int i = 0; i < in; ++i) acc += (x[i] + p.input_offset) * w[o * in + i];
+    acc += bias[o];
+    const int c = p.per_channel ? o : 0;
+    const int32_t v = nnfc::nn::kernels::multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c]) + p.output_offset;
+    y[o] = int8_t(v < p.act_min ? p.act_min : (v > p.act_max ? p.act_max : v));
+  }
+}
 
 __attribute__((noinline)) void plain_fc(const float* x, const float* w, const float* b, float* y, int in, int out,
                                         bool relu) {
@@ -76,9 +89,9 @@ int main() {
   }
   k::FcInt8Params relu{5, -128, g_mult, g_shift, true, -128, 127}, none{128, 3, g_mult, g_shift, true, -128, 127};
   bench_begin();
-  k::fully_connected_i8(g_q_x, g_q_w1, g_q_b1, g_q_h1, 1, kIn, kH1, relu);
-  k::fully_connected_i8(g_q_h1, g_q_w2, g_q_b2, g_q_h2, 1, kH1, kH2, relu);
-  k::fully_connected_i8(g_q_h2, g_q_w3, g_q_b3, g_q_y, 1, kH2, kOut, none);
+  plain_fc_i8(g_q_x, g_q_w1, g_q_b1, g_q_h1, kIn, kH1, relu);
+  plain_fc_i8(g_q_h1, g_q_w2, g_q_b2, g_q_h2, kH1, kH2, relu);
+  plain_fc_i8(g_q_h2, g_q_w3, g_q_b3, g_q_y, kH2, kOut, none);
   bench_end();
   bench_begin();
   k::m7::fully_connected_i8(g_q_x, g_q_w1, g_q_b1, g_q_h1, 1, kIn, kH1, relu);
@@ -87,7 +100,7 @@ int main() {
   bench_end();
   for (int i = 0; i < kOut; ++i)
     if (g_q_y[i] != g_q_y_m7[i]) {
-      nnfc::m7::console::write("fc_layers_bench: int8 M7 kernel differs from the portable one\n");
+      nnfc::m7::console::write("fc_layers_bench: int8 M7 kernel differs from the reference loop\n");
       return 1;
     }
 

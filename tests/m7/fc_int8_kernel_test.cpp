@@ -1,8 +1,8 @@
-// The Cortex-M7 int8 FULLY_CONNECTED (firmware/nn/kernels_m7_int8.cpp) against the portable kernel
-// (kernels::fully_connected_i8, TFLite's reference arithmetic): bit-identical outputs on every shape
+// The Cortex-M7 int8 FULLY_CONNECTED (firmware/nn/kernels_m7_int8.cpp) against TFLite's reference
+// arithmetic (written out below; requantization from nnfc_nn): bit-identical outputs on every shape
 // up to 40 x 9 (each input-block remainder and partial row group), 1-2 batches, per-tensor and
-// per-channel scales, with and without bias, random offsets, multipliers and clamps; extreme inputs
-// and weights (-128/127) included. Exits 0 when all agree, 1 otherwise.
+// per-channel scales, with and without bias, random offsets, multipliers (below and above 1) and
+// clamps; extreme inputs and weights (-128/127) included. Exits 0 when all agree, 1 otherwise.
 #include <stdint.h>
 
 #include "console.h"
@@ -32,12 +32,29 @@ int32_t g_bias[kMaxOut], g_mult[kMaxOut];
 int g_shift_int[kMaxOut];
 int32_t g_shift[kMaxOut];
 
+// The int8 FULLY_CONNECTED as TFLite's reference kernel computes it, written out here so that the
+// comparison does not depend on which kernel nnfc_nn dispatches to on this target.
+void reference_fc_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches, int in_dim,
+                     int out_dim, const k::FcInt8Params& p) {
+  for (int b = 0; b < batches; ++b)
+    for (int o = 0; o < out_dim; ++o) {
+      uint32_t acc = 0;  // int32 arithmetic with wrap-around
+      for (int i = 0; i < in_dim; ++i) acc += uint32_t((x[b * in_dim + i] + p.input_offset) * w[o * in_dim + i]);
+      if (bias) acc += uint32_t(bias[o]);
+      const int c = p.per_channel ? o : 0;
+      const int64_t v = int64_t(k::multiply_by_quantized_multiplier(int32_t(acc), p.multiplier[c], p.shift[c])) +
+                        p.output_offset;
+      y[b * out_dim + o] = int8_t(v < p.act_min ? p.act_min : (v > p.act_max ? p.act_max : v));
+    }
+}
+
 int run_case(int batches, int in, int out, bool with_bias, bool per_channel, bool extreme) {
   for (int i = 0; i < batches * in; ++i) g_x[i] = rand_i8(extreme);
   for (int i = 0; i < out * in; ++i) g_w[i] = extreme ? rand_i8(true) : int8_t(int(next() % 255) - 127);
   for (int o = 0; o < out; ++o) {
     g_bias[o] = int32_t(next() % 20001) - 10000;
-    const double real = 1e-4 + double(next() % 10000) * 1e-4 * 0.9;  // (1e-4, 0.9]
+    // mostly (1e-4, 0.9] as real models have; every 8th above 1 (positive shift: the left-shift path)
+    const double real = (next() % 8 == 0) ? 1.0 + double(next() % 1000) * 1e-3 : 1e-4 + double(next() % 10000) * 0.9e-4;
     k::quantize_multiplier(real, &g_mult[o], &g_shift_int[o]);
     g_shift[o] = g_shift_int[o];
   }
@@ -49,7 +66,7 @@ int run_case(int batches, int in, int out, bool with_bias, bool per_channel, boo
   p.per_channel = per_channel;
   p.act_min = (next() & 1) ? -128 : int32_t(next() % 64) - 128;
   p.act_max = (next() & 1) ? 127 : int32_t(next() % 64) + 64;
-  k::fully_connected_i8(g_x, g_w, with_bias ? g_bias : nullptr, g_ref, batches, in, out, p);
+  reference_fc_i8(g_x, g_w, with_bias ? g_bias : nullptr, g_ref, batches, in, out, p);
   k::m7::fully_connected_i8(g_x, g_w, with_bias ? g_bias : nullptr, g_y, batches, in, out, p);
   for (int i = 0; i < batches * out; ++i)
     if (g_y[i] != g_ref[i]) {
@@ -63,7 +80,7 @@ int run_case(int batches, int in, int out, bool with_bias, bool per_channel, boo
       con::write_int(i);
       con::write(": ");
       con::write_int(g_y[i]);
-      con::write(" vs portable ");
+      con::write(" vs reference ");
       con::write_int(g_ref[i]);
       con::write("\n");
       return 1;
