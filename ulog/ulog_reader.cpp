@@ -179,10 +179,13 @@ const Topic& Log::topic(std::string_view name, uint8_t multi_id) const {
 }
 
 Log Log::read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(path + ": cannot open");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(path + ": read error");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw std::runtime_error(path + ": cannot read its size");
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) throw std::runtime_error(path + ": read error");
   return parse(bytes, path);
 }
 
@@ -315,7 +318,7 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
     return p;
   };
 
-  std::map<uint16_t, size_t> active;  // msg_id -> index into topics_
+  std::vector<int32_t> active(65536, -1);  // msg_id -> index into topics_, -1: none
   std::vector<uint64_t> appended;
   bool in_data = false;
   bool first = true;
@@ -435,21 +438,20 @@ Log Log::parse(std::span<const uint8_t> bytes, const std::string& source) {
         if (!has_ts) fail(at, "topic " + name + " has no 'uint64_t timestamp' field");
         t.min_size_ = f->size;
         for (auto it = f->fields.rbegin(); it != f->fields.rend() && it->is_padding(); ++it) t.min_size_ = it->offset;
-        active[id] = log.topics_.size();
+        active[id] = static_cast<int32_t>(log.topics_.size());
         log.topics_.push_back(std::move(t));
         break;
       }
       case 'R': {
         in_data = true;
-        active.erase(load<uint16_t>(need(2, "msg id")));
+        active[load<uint16_t>(need(2, "msg id"))] = -1;
         break;
       }
       case 'D': {
         in_data = true;
         const uint16_t id = load<uint16_t>(need(2, "msg id"));
-        auto it = active.find(id);
-        if (it == active.end()) fail(at, "data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
-        Topic& t = log.topics_[it->second];
+        if (active[id] < 0) fail(at, "data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
+        Topic& t = log.topics_[static_cast<size_t>(active[id])];
         // PX4 leaves the trailing padding out of the data (its format still lists it): accept any length
         // that holds every real field, and fill the rest with zeros.
         const uint32_t sz = t.format_->size;
