@@ -8,7 +8,7 @@ using core::Vec3;
 
 float thrust_fraction_to_command(float u, float f) {
   u = core::clamp(u, 0.f, 1.f);
-  if (f < 1e-6f) return u;
+  if (f < 1e-6f || u <= 0.f) return u;
   const float b = 1.f - f;
   // Root of f c^2 + b c - u = 0, in the form without cancellation for small f.
   return core::clamp(2.f * u / (b + sqrtf(b * b + 4.f * f * u)), 0.f, 1.f);

@@ -1,0 +1,96 @@
+// Whole flights through the square (arm, take off, square, land, disarm) with sensor noise and latency
+// as configured, and the per-robot parameter files' error handling.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "boards/sitl/param_file.h"
+#include "boards/sitl/square_flight.h"
+
+namespace nnfc {
+namespace {
+
+sitl::SquareFlight fly(const char* name, const sitl::SitlOptions& o = {}) {
+  auto robot = sim::load_robot_config(std::string(NNFC_SOURCE_DIR) + "/configs/robots/" + name + ".yaml");
+  sitl::Sitl s(robot, o);
+  sitl::load_param_file(std::string(NNFC_SOURCE_DIR) + "/configs/params/" + name + ".yaml", s.params());
+  sitl::load_param_file(std::string(NNFC_SOURCE_DIR) + "/configs/missions/square.yaml", s.params());
+  return sitl::fly_square(s, {});
+}
+
+// Bars set from measured flights (seed 1, configs as committed), with margin:
+//   x500: RMSE 0.442 m (the 1.4 m steps dominate it), hover 0.011 m, overshoot 0.005 m, corners in ~1.8 s.
+//   lmf:  RMSE 0.444 m, hover 0.014 m.
+// The RMSE floor for this mission is set by the steps themselves: an ideal first-order position loop with
+// the default gain (0.95/s) would score ~0.42 m.
+void check(const sitl::SquareFlight& f, double rmse_bar, double hover_bar) {
+  const auto& s = f.summary;
+  EXPECT_TRUE(s.completed) << s.failure;
+  EXPECT_FALSE(s.crashed);
+  EXPECT_EQ(s.failsafes, 0);
+  EXPECT_LT(s.rmse, rmse_bar);
+  EXPECT_GT(s.rmse, 0.3);  // a 1.4 m step every 5 s cannot be tracked better than this
+  EXPECT_LT(s.hover_error, hover_bar);
+  EXPECT_LT(s.max_overshoot, 0.05);
+  for (double t : s.reach_time) {
+    EXPECT_GT(t, 0.5);
+    EXPECT_LT(t, 2.5);
+  }
+  EXPECT_LT(s.max_error, 1.45);
+}
+
+TEST(SquareFlight, X500) { check(fly("x500"), 0.47, 0.03); }
+TEST(SquareFlight, Lmf) { check(fly("lmf"), 0.47, 0.03); }
+TEST(SquareFlight, CrazyflieAndHexarotorFlyOnTheirParameterFiles) {
+  check(fly("crazyflie"), 0.5, 0.04);
+  check(fly("hexa"), 0.5, 0.04);
+}
+
+TEST(SquareFlight, SlowerMotorsStillFly) {
+  sitl::SitlOptions o;
+  o.vehicle_scales.motor_time_constant = 1.5;  // the paper's sim-to-real gap
+  auto f = fly("x500", o);
+  EXPECT_TRUE(f.summary.completed) << f.summary.failure;
+  EXPECT_LT(f.summary.rmse, 0.5);
+}
+
+TEST(SquareFlight, CsvHasOneRowPerSample) {
+  auto f = fly("x500");
+  const std::string path = testing::TempDir() + "/flight.csv";
+  sitl::write_flight_csv(f, path);
+  std::ifstream in(path);
+  std::string line;
+  size_t rows = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t,x,y,z,", 0), 0u);
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, f.samples.size());
+  EXPECT_GT(rows, 5000u);
+}
+
+TEST(ParamFile, ErrorsNameFileAndKey) {
+  auto robot = sim::load_robot_config(std::string(NNFC_SOURCE_DIR) + "/configs/robots/x500.yaml");
+  sitl::Sitl s(robot);
+  const std::string path = testing::TempDir() + "/bad_params.yaml";
+  auto expect_error = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(path) << text;
+    try {
+      sitl::load_param_file(path, s.params());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  };
+  expect_error("NO_SUCH_PARAM: 1\n", "NO_SUCH_PARAM");
+  expect_error("MPC_XY_P: 99\n", "out of range");
+  expect_error("MPC_XY_P: fast\n", "MPC_XY_P: not a number");
+  expect_error("NN_TEST_CLK: 0.5\n", "NN_TEST_CLK");
+  expect_error("[1, 2]\n", "map");
+  EXPECT_THROW(sitl::apply_param_override("MPC_XY_P", s.params(), "--param"), std::runtime_error);
+  sitl::apply_param_override("MPC_XY_P=1.2", s.params(), "--param");
+  EXPECT_FLOAT_EQ(s.params().get(s.params().find("MPC_XY_P")), 1.2f);
+}
+
+}  // namespace
+}  // namespace nnfc
