@@ -1,0 +1,75 @@
+// `nnfc fly` writes the flight's ULog (the logger module on the SITL board) and the paper-like figure
+// made from that log: --ulog FILE, --figure FILE ("" for none). An add-on of the fly command.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "boards/sitl/controllers.h"
+#include "boards/sitl/sitl.h"
+#include "boards/sitl/square_flight.h"
+#include "modules/logger/logger.h"
+#include "plot/flight_figure.h"
+#include "ulog/file_sink.h"
+#include "ulog/ulog_reader.h"
+
+namespace nnfc::cli {
+namespace {
+
+struct FlyLog {
+  std::string ulog = "runs/fly.ulg";
+  std::string figure = "runs/fly.png";
+  std::unique_ptr<ulog::FileSink> sink;
+  std::unique_ptr<logger::Logger> logger;
+};
+
+FlyLog& state() {
+  static FlyLog s;
+  return s;
+}
+
+void make_parent(const std::string& path) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+}
+
+sitl::RegisterFlyAddon reg{{
+    "ulog",
+    [](CLI::App& sub) {
+      sub.add_option("--ulog", state().ulog, "ULog of the flight (\"\" for none)")->capture_default_str();
+      sub.add_option("--figure", state().figure, "PNG figure of the flight, from its ULog (\"\" for none)")
+          ->capture_default_str();
+    },
+    [](sitl::Sitl& sitl) {
+      FlyLog& s = state();
+      if (s.ulog.empty()) return;
+      make_parent(s.ulog);
+      s.sink = std::make_unique<ulog::FileSink>(s.ulog);
+      // Constructed after the board's modules, so it runs after them in each step and logs their outputs.
+      s.logger = std::make_unique<logger::Logger>(sitl.context(), *s.sink, "sitl");
+      if (!s.logger->init()) throw std::runtime_error(s.ulog + ": " + s.logger->error());
+    },
+    [](sitl::Sitl&, const sitl::SquareFlight& flight) {
+      FlyLog& s = state();
+      if (!s.logger) return;
+      s.logger->log_string(flight.summary.completed ? logger::LogLevel::Info : logger::LogLevel::Error,
+                           flight.summary.completed ? "[fly] square completed" : "[fly] square failed");
+      s.logger->stop_triggers();
+      if (s.logger->dropped() != 0 || s.logger->lost() != 0)
+        std::fprintf(stderr, "nnfc fly: the log lost %u messages (sink) and %u publications\n", s.logger->dropped(),
+                     s.logger->lost());
+      s.logger.reset();
+      s.sink->close();
+      s.sink.reset();
+      if (s.figure.empty()) return;
+      const ulog::Log log = ulog::Log::read_file(s.ulog);
+      make_parent(s.figure);
+      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}).save_png(s.figure);
+      std::printf("nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());
+    },
+}};
+
+}  // namespace
+}  // namespace nnfc::cli
