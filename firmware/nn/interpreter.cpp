@@ -28,6 +28,14 @@ Status Interpreter::init(const Model& model, void* arena, size_t arena_size, Err
   // int8 requantization multipliers, once (TFLite computes them in Prepare).
   for (size_t k = 0; k < model.num_steps(); ++k) {
     const Step& s = model.step(k);
+    if (s.kind == StepKind::kLutI8) {
+      const bool tanh = model.op(size_t(s.op)).op == BuiltinOp::kTanh;
+      const TensorInfo& in = model.tensor(size_t(s.a));
+      const TensorInfo& out = model.tensor(size_t(s.out));
+      kernels::build_lut_i8(tanh ? kernels::LutFunction::kTanh : kernels::LutFunction::kLogistic, in.scale,
+                            in.zero_point, out.scale, out.zero_point, reinterpret_cast<int8_t*>(base + s.persistent));
+      continue;
+    }
     if (s.kind != StepKind::kFcI8) continue;
     const TensorInfo& in = model.tensor(size_t(s.a));
     const TensorInfo& w = model.tensor(size_t(s.b));
@@ -140,6 +148,10 @@ Status Interpreter::invoke() {
         break;
       case StepKind::kQuantize:
         kernels::quantize_f32_i8(fptr(s.a), static_cast<int8_t*>(out), s.n, s.scale, s.zero_point);
+        break;
+      case StepKind::kLutI8:
+        kernels::lut_i8(static_cast<const int8_t*>(ptr(s.a)), static_cast<int8_t*>(out), s.n,
+                        reinterpret_cast<const int8_t*>(arena_ + s.persistent));
         break;
       case StepKind::kDequantize:
         kernels::dequantize_i8_f32(static_cast<const int8_t*>(ptr(s.a)), static_cast<float*>(out), s.n, s.scale,

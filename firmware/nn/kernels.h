@@ -52,6 +52,13 @@ struct FcInt8Params {
 void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches,
                         int in_dim, int out_dim, const FcInt8Params& p);
 
+// int8 TANH / LOGISTIC as TFLite does them: a table over all 256 inputs, each entry
+// clamp(round(f(in_scale * (q - in_zp)) / out_scale) + out_zp), computed in float.
+enum class LutFunction : uint8_t { kTanh, kLogistic };
+void build_lut_i8(LutFunction f, float in_scale, int32_t in_zero_point, float out_scale, int32_t out_zero_point,
+                  int8_t* table);
+void lut_i8(const int8_t* x, int8_t* y, size_t n, const int8_t* table);  // y[i] = table[uint8_t(x[i])]
+
 // QUANTIZE float->int8 and DEQUANTIZE int8->float with one scale/zero point.
 void quantize_f32_i8(const float* x, int8_t* y, size_t n, float scale, int32_t zero_point);
 void dequantize_i8_f32(const int8_t* x, float* y, size_t n, float scale, int32_t zero_point);

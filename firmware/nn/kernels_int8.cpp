@@ -76,4 +76,20 @@ void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, i
   }
 }
 
+void build_lut_i8(LutFunction f, float in_scale, int32_t in_zero_point, float out_scale, int32_t out_zero_point,
+                  int8_t* table) {
+  const float inverse = 1.0f / out_scale;
+  for (int32_t q = -128; q <= 127; ++q) {
+    const float real = in_scale * float(q - in_zero_point);
+    const float t = f == LutFunction::kTanh ? tanhf(real) : 1.0f / (1.0f + expf(-real));
+    float r = roundf(t * inverse) + float(out_zero_point);
+    r = r < -128.0f ? -128.0f : (r > 127.0f ? 127.0f : r);
+    table[uint8_t(int8_t(q))] = int8_t(r);
+  }
+}
+
+void lut_i8(const int8_t* x, int8_t* y, size_t n, const int8_t* table) {
+  for (size_t i = 0; i < n; ++i) y[i] = table[uint8_t(x[i])];
+}
+
 }  // namespace nnfc::nn::kernels

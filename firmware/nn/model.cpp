@@ -606,7 +606,18 @@ class Loader {
         case BuiltinOp::kRelu6:
         case BuiltinOp::kTanh:
         case BuiltinOp::kLogistic: {
-          if (!need_inputs(1, 1) || !check_type(k, s.a, TensorType::kFloat32, "input") ||
+          if (!need_inputs(1, 1)) return false;
+          if ((op.op == BuiltinOp::kTanh || op.op == BuiltinOp::kLogistic) &&
+              m_.tensors_[s.a].type == TensorType::kInt8) {
+            // int8: TFLite's lookup table over the 256 inputs, computed in float at init.
+            if (!check_type(k, s.out, TensorType::kInt8, "output") || !check_quant_per_tensor(k, s.a, "input") ||
+                !check_quant_per_tensor(k, s.out, "output") || !same_shape(k, s.a, s.out))
+              return false;
+            s.kind = detail::StepKind::kLutI8;
+            s.n = out.num_elements;
+            break;
+          }
+          if (!check_type(k, s.a, TensorType::kFloat32, "input") ||
               !check_type(k, s.out, TensorType::kFloat32, "output") || !same_shape(k, s.a, s.out))
             return false;
           s.n = out.num_elements;
@@ -851,6 +862,11 @@ class Loader {
     m_.activation_bytes_no_reuse_ = size_t(no_reuse);
     for (size_t k = 0; k < m_.num_steps_; ++k) {
       detail::Step& s = m_.steps_[k];
+      if (s.kind == detail::StepKind::kLutI8) {
+        s.persistent = uint32_t(total);
+        total += 256;
+        continue;
+      }
       if (s.kind != detail::StepKind::kFcI8) continue;
       s.persistent = uint32_t(total);
       total += align_up(uint64_t(8) * (s.per_channel ? uint32_t(s.out_dim) : 1u));

@@ -66,6 +66,7 @@ namespace detail {
 enum class StepKind : uint8_t {
   kFcF32, kFcI8, kBinaryF32, kBinaryBroadcastF32, kClampF32, kTanhF32, kLogisticF32, kCopy,
   kQuantize, kDequantize,
+  kLutI8,                             // int8 TANH / LOGISTIC: 256-entry table built by Interpreter::init
 };
 struct Step {
   StepKind kind = StepKind::kCopy;
@@ -81,7 +82,8 @@ struct Step {
   int32_t in_offset = 0, out_offset = 0;
   float scale = 0;                    // quantize/dequantize
   int32_t zero_point = 0;
-  uint32_t persistent = 0;            // kFcI8: byte offset of multipliers then shifts in the arena
+  uint32_t persistent = 0;            // kFcI8: byte offset of multipliers then shifts in the arena;
+                                      // kLutI8: of the 256-byte table (indexed by uint8_t(x))
 };
 }  // namespace detail
 

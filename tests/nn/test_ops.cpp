@@ -188,6 +188,32 @@ TEST(Ops, Int8FullyConnectedPerChannel) {
   EXPECT_EQ(b.open(m), Status::kBadTensor);
 }
 
+TEST(Ops, Int8TanhAndLogisticByTable) {
+  // input scale 0.05, zero point 3 (q = 13 is 0.5); outputs as the export/ int8 models write them:
+  // tanh scale 1/128 zp 0, logistic scale 1/256 zp -128. Values: round(f(x) * 128) or round(f(x) * 256) - 128.
+  for (int32_t code : {kTanh, kLogistic}) {
+    TModel m;
+    int x = m.add_tensor(TTensor{{5}, 9, 0, "x", {0.05f}, {3}, 0});
+    int y = code == kTanh ? m.add_tensor(TTensor{{5}, 9, 0, "y", {1.0f / 128}, {0}, 0})
+                          : m.add_tensor(TTensor{{5}, 9, 0, "y", {1.0f / 256}, {-128}, 0});
+    TOp op{code, {x}, {y}};
+    op.version = 2;
+    m.ops.push_back(op);
+    m.inputs = {x};
+    m.outputs = {y};
+    Built b;
+    ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
+    const int8_t in[5] = {-128, 3, 13, -7, 23};
+    for (int i = 0; i < 5; ++i) b.r.interp.input_i8(0)[i] = in[i];
+    ASSERT_EQ(b.r.interp.invoke(), Status::kOk);
+    // tanh: -6.55 -> -128 (saturated), 0 -> 0, 0.5 -> 59.15 -> 59, -0.5 -> -59, 1.0 -> 97.48 -> 97
+    // logistic: -6.55 -> 0.37 -> -128, 0 -> 128 - 128 = 0, 0.5 -> 159.35 -> 31, -0.5 -> 96.65 -> -31, 1.0 -> 187.15 -> 59
+    const int want_tanh[5] = {-128, 0, 59, -59, 97}, want_logistic[5] = {-128, 0, 31, -31, 59};
+    for (int i = 0; i < 5; ++i)
+      EXPECT_EQ(int(b.r.interp.output_i8(0)[i]), code == kTanh ? want_tanh[i] : want_logistic[i]) << code << " " << i;
+  }
+}
+
 TEST(Ops, EffectiveOpCodeIsMaxOfBothFields) {
   TModel m = fc_model(true, false, {1, 3}, {1, 2}, 0);
   m.ops[0].code = 0;              // builtin_code says ADD ...
