@@ -200,7 +200,22 @@ Image Figure::render(std::vector<AxesFrame>* frames) const {
       if (n > 0) {
         const int row = Canvas::text_height(kLabelScale) + 8;
         const int w = 12 + 28 + 8 + tw + 12, h = n * row + 10;
-        const Rect box{plot.right - 10 - w, plot.top + 10, plot.right - 10, plot.top + 10 + h};
+        // The corner that hides the fewest data points.
+        const Rect corners[4] = {{plot.right - 10 - w, plot.top + 10, plot.right - 10, plot.top + 10 + h},
+                                 {plot.left + 10, plot.top + 10, plot.left + 10 + w, plot.top + 10 + h},
+                                 {plot.right - 10 - w, plot.bottom - 10 - h, plot.right - 10, plot.bottom - 10},
+                                 {plot.left + 10, plot.bottom - 10 - h, plot.left + 10 + w, plot.bottom - 10}};
+        size_t hidden[4] = {0, 0, 0, 0};
+        for (const Series& s : ax.series)
+          for (size_t i = 0; i < s.x.size(); ++i) {
+            const double qx = fr.px(s.x[i]), qy = fr.py(s.y[i]);
+            for (int c = 0; c < 4; ++c)
+              hidden[c] += qx >= corners[c].left && qx < corners[c].right && qy >= corners[c].top && qy < corners[c].bottom;
+          }
+        int best = 0;
+        for (int c = 1; c < 4; ++c)
+          if (hidden[c] < hidden[best]) best = c;
+        const Rect box = corners[best];
         cv.fill_rect({box.left - 1, box.top - 1, box.right + 1, box.bottom + 1}, kLegendEdge);
         cv.fill_rect(box, kWhite);
         int y = box.top + 9;
