@@ -19,7 +19,7 @@ Status open_copy(const uint8_t* data, size_t size, Error* e, Model* m) {
   return m->open(copy.get(), size, e);
 }
 
-TEST(BadInput, EveryTruncationOfThePx4ModelIsAnError) {
+TEST(NnBadInput, EveryTruncationOfThePx4ModelIsAnError) {
   Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
   ASSERT_EQ(bytes.size(), 15088u);
   static Model m;
@@ -34,7 +34,7 @@ TEST(BadInput, EveryTruncationOfThePx4ModelIsAnError) {
   EXPECT_EQ(open_copy(bytes.data(), bytes.size(), &e, &m), Status::kOk) << e.message;
 }
 
-TEST(BadInput, TenThousandMutationsNeverCrash) {
+TEST(NnBadInput, TenThousandMutationsNeverCrash) {
   Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
   std::mt19937 rng(20240611);
   static Model m;
@@ -79,7 +79,7 @@ TEST(BadInput, TenThousandMutationsNeverCrash) {
   std::printf("mutations: %d rejected, %d accepted (weight/name edits) and run\n", rejected, accepted);
 }
 
-TEST(BadInput, WrongFileIdentifier) {
+TEST(NnBadInput, WrongFileIdentifier) {
   Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
   std::memcpy(&bytes.v[4], "TFL2", 4);
   Model m;
@@ -89,7 +89,7 @@ TEST(BadInput, WrongFileIdentifier) {
   EXPECT_FALSE(m.ok());
 }
 
-TEST(BadInput, NullAndMisalignedData) {
+TEST(NnBadInput, NullAndMisalignedData) {
   Model m;
   Error e;
   EXPECT_EQ(m.open(nullptr, 100, &e), Status::kBadArgument);
@@ -119,12 +119,12 @@ Status open_model(const TModel& tm, std::string* msg) {
   return s;
 }
 
-TEST(BadInput, BuilderModelIsValid) {
+TEST(NnBadInput, BuilderModelIsValid) {
   std::string msg;
   EXPECT_EQ(open_model(add_model(), &msg), Status::kOk) << msg;
 }
 
-TEST(BadInput, TensorIndexOutOfRange) {
+TEST(NnBadInput, TensorIndexOutOfRange) {
   std::string msg;
   TModel m = add_model();
   m.ops[0].inputs[1] = 99;
@@ -147,7 +147,7 @@ TEST(BadInput, TensorIndexOutOfRange) {
   EXPECT_EQ(open_model(m, &msg), Status::kBadGraph) << msg;
 }
 
-TEST(BadInput, BufferIndexOutOfRangeOrWrongSize) {
+TEST(NnBadInput, BufferIndexOutOfRangeOrWrongSize) {
   std::string msg;
   TModel m = add_model();
   m.tensors[1].buffer = 42;
@@ -162,7 +162,7 @@ TEST(BadInput, BufferIndexOutOfRangeOrWrongSize) {
   EXPECT_EQ(open_model(m, &msg), Status::kBadBuffer) << msg;
 }
 
-TEST(BadInput, Cycles) {
+TEST(NnBadInput, Cycles) {
   std::string msg;
   // op0: t1 = x + t2 ; op1: t2 = t1 + x  -> op0 reads what op1 writes later
   TModel m;
@@ -180,7 +180,7 @@ TEST(BadInput, Cycles) {
   EXPECT_NE(msg.find("cycle"), std::string::npos) << msg;
 }
 
-TEST(BadInput, GraphWiring) {
+TEST(NnBadInput, GraphWiring) {
   std::string msg;
   TModel m = add_model();
   m.ops.push_back(TOp{kAdd, {0, 1}, {2}});  // second writer of y
@@ -195,7 +195,7 @@ TEST(BadInput, GraphWiring) {
   EXPECT_EQ(open_model(m, &msg), Status::kBadGraph) << msg;
 }
 
-TEST(BadInput, TypesAndShapes) {
+TEST(NnBadInput, TypesAndShapes) {
   std::string msg;
   TModel m = add_model();
   m.tensors[2].type = 2;  // int32 output of a float add
@@ -232,7 +232,7 @@ TEST(BadInput, TypesAndShapes) {
   EXPECT_NE(msg.find("constant"), std::string::npos) << msg;
 }
 
-TEST(BadInput, SchemaVersionAndSubgraphs) {
+TEST(NnBadInput, SchemaVersionAndSubgraphs) {
   std::string msg;
   TModel m = add_model();
   m.version = 2;
@@ -240,7 +240,7 @@ TEST(BadInput, SchemaVersionAndSubgraphs) {
   EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
 }
 
-TEST(BadInput, MessagesNameTheTensor) {
+TEST(NnBadInput, MessagesNameTheTensor) {
   std::string msg;
   TModel m = add_model();
   m.tensors[1].name = "dense/bias";

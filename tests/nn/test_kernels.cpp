@@ -9,7 +9,7 @@
 namespace nnfc::nn::kernels {
 namespace {
 
-TEST(FixedPoint, SaturatingRoundingDoublingHighMul) {
+TEST(NnFixedPoint, SaturatingRoundingDoublingHighMul) {
   EXPECT_EQ(saturating_rounding_doubling_high_mul(INT32_MIN, INT32_MIN), INT32_MAX);
   EXPECT_EQ(saturating_rounding_doubling_high_mul(1 << 30, 1 << 30), 1 << 29);
   EXPECT_EQ(saturating_rounding_doubling_high_mul(3, 1 << 30), 2);    // 1.5 -> 2
@@ -17,7 +17,7 @@ TEST(FixedPoint, SaturatingRoundingDoublingHighMul) {
   EXPECT_EQ(saturating_rounding_doubling_high_mul(-(1 << 30), 1 << 30), -(1 << 29));
 }
 
-TEST(FixedPoint, RoundingDivideByPowerOfTwo) {
+TEST(NnFixedPoint, RoundingDivideByPowerOfTwo) {
   EXPECT_EQ(rounding_divide_by_pot(5, 1), 3);    // 2.5 -> 3
   EXPECT_EQ(rounding_divide_by_pot(-5, 1), -3);  // -2.5 -> -3
   EXPECT_EQ(rounding_divide_by_pot(-3, 1), -2);  // -1.5 -> -2
@@ -26,7 +26,7 @@ TEST(FixedPoint, RoundingDivideByPowerOfTwo) {
   EXPECT_EQ(rounding_divide_by_pot(77, 0), 77);
 }
 
-TEST(FixedPoint, QuantizeMultiplierFromDouble) {
+TEST(NnFixedPoint, QuantizeMultiplierFromDouble) {
   int32_t m;
   int s;
   quantize_multiplier(0.5, &m, &s);
@@ -46,14 +46,14 @@ TEST(FixedPoint, QuantizeMultiplierFromDouble) {
   EXPECT_EQ(s, 0);
 }
 
-TEST(FixedPoint, MultiplyByQuantizedMultiplier) {
+TEST(NnFixedPoint, MultiplyByQuantizedMultiplier) {
   EXPECT_EQ(multiply_by_quantized_multiplier(100, 1 << 30, 0), 50);
   EXPECT_EQ(multiply_by_quantized_multiplier(100, 1 << 30, -1), 25);
   EXPECT_EQ(multiply_by_quantized_multiplier(100, 1 << 30, 1), 100);
   EXPECT_EQ(multiply_by_quantized_multiplier(7, 1 << 30, -1), 2);  // 1.75 -> 2
 }
 
-TEST(FullyConnected, FloatWithBiasAndClamp) {
+TEST(NnFullyConnected, FloatWithBiasAndClamp) {
   const float x[] = {1, 2, 3, -1, 0, 1};    // 2 batches of 3
   const float w[] = {1, 0, -1, 0.5f, 0.5f, 0.5f};  // [2 out][3 in]
   const float bias[] = {10, -1};
@@ -70,7 +70,7 @@ TEST(FullyConnected, FloatWithBiasAndClamp) {
   EXPECT_FLOAT_EQ(y[3], 0.0f);
 }
 
-TEST(FullyConnected, Int8PerTensorAndPerChannel) {
+TEST(NnFullyConnected, Int8PerTensorAndPerChannel) {
   const int8_t x[] = {10, -20};
   const int8_t w[] = {1, 2, 3, -4};
   const int32_t bias[] = {5, -6};
@@ -95,7 +95,7 @@ TEST(FullyConnected, Int8PerTensorAndPerChannel) {
   EXPECT_EQ(y[1], 20);
 }
 
-TEST(Binary, BroadcastAddSubMul) {
+TEST(NnBinary, BroadcastAddSubMul) {
   const float a[] = {1, 2};          // [2, 1]
   const float b[] = {10, 20, 30};    // [1, 3]
   const int32_t da[] = {1, 1, 1, 1, 2, 1}, db[] = {1, 1, 1, 1, 1, 3}, dy[] = {1, 1, 1, 1, 2, 3};
@@ -111,7 +111,7 @@ TEST(Binary, BroadcastAddSubMul) {
   for (int i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(y[i], mul[i]);
 }
 
-TEST(Binary, ElementwiseInPlace) {
+TEST(NnBinary, ElementwiseInPlace) {
   float a[] = {1, -2, 3};
   const float b[] = {1, 1, 1};
   binary_f32(BinaryOp::kSub, a, b, a, 3, 0.0f, INFINITY);  // y aliases a, fused RELU
@@ -120,7 +120,7 @@ TEST(Binary, ElementwiseInPlace) {
   EXPECT_FLOAT_EQ(a[2], 2.0f);
 }
 
-TEST(Unary, ActivationsAgainstLibm) {
+TEST(NnUnary, ActivationsAgainstLibm) {
   const float x[] = {-20, -1, -0.1f, 0, 0.3f, 2, 20};
   float y[7];
   tanh_f32(x, y, 7);
@@ -133,7 +133,7 @@ TEST(Unary, ActivationsAgainstLibm) {
   EXPECT_FLOAT_EQ(y[6], 6.0f);
 }
 
-TEST(Quantization, QuantizeRoundsHalfAwayAndSaturates) {
+TEST(NnQuantization, QuantizeRoundsHalfAwayAndSaturates) {
   const float x[] = {0.5f, -0.5f, 1.26f, 100.0f, -100.0f, 0.25f, -0.25f, NAN};
   int8_t y[8];
   quantize_f32_i8(x, y, 8, 0.5f, 1);
@@ -141,7 +141,7 @@ TEST(Quantization, QuantizeRoundsHalfAwayAndSaturates) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(int(y[i]), want[i]) << "x=" << x[i];
 }
 
-TEST(Quantization, Dequantize) {
+TEST(NnQuantization, Dequantize) {
   const int8_t x[] = {-128, 0, 127};
   float y[3];
   dequantize_i8_f32(x, y, 3, 0.5f, 1);

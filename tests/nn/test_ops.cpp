@@ -39,7 +39,7 @@ TModel fc_model(bool bias, bool keep, std::vector<int32_t> in_shape, std::vector
   return m;
 }
 
-TEST(Ops, FullyConnectedKeepNumDims) {
+TEST(NnOps, FullyConnectedKeepNumDims) {
   Built b;
   ASSERT_EQ(b.open(fc_model(true, true, {2, 1, 3}, {2, 1, 2}, 0)), Status::kOk) << b.r.error.message;
   auto y = b.r.run_f32({1, 2, 3, -1, 0, 1});
@@ -52,7 +52,7 @@ TEST(Ops, FullyConnectedKeepNumDims) {
   EXPECT_EQ(b.open(fc_model(true, true, {2, 1, 3}, {2, 2}, 0)), Status::kBadTensor);
 }
 
-TEST(Ops, FullyConnectedFlattensWithoutKeepNumDims) {
+TEST(NnOps, FullyConnectedFlattensWithoutKeepNumDims) {
   Built b;
   ASSERT_EQ(b.open(fc_model(false, false, {2, 1, 3}, {2, 2}, 3)), Status::kOk) << b.r.error.message;  // RELU6
   auto y = b.r.run_f32({1, 2, 3, 7, 7, 7});
@@ -62,7 +62,7 @@ TEST(Ops, FullyConnectedFlattensWithoutKeepNumDims) {
   EXPECT_FLOAT_EQ(y[3], 6.0f);  // 10.5 -> 6
 }
 
-TEST(Ops, FusedBiasAddGivesSameAsSeparateOps) {
+TEST(NnOps, FusedBiasAddGivesSameAsSeparateOps) {
   // FC (no bias) -> ADD(const [2], RELU): fused into one step, same values as the two ops by hand.
   TModel m = fc_model(false, true, {1, 3}, {1, 2}, 0);
   int y1 = m.add_tensor(f32({1, 2}));
@@ -81,7 +81,7 @@ TEST(Ops, FusedBiasAddGivesSameAsSeparateOps) {
   EXPECT_FLOAT_EQ(y[1], 0.0f);  // 3 - 5 -> RELU
 }
 
-TEST(Ops, AddSubMulWithBroadcasting) {
+TEST(NnOps, AddSubMulWithBroadcasting) {
   const std::pair<int32_t, uint8_t> ops[] = {{kAdd, kAddOpts}, {kSub, kSubOpts}, {kMul, kMulOpts}};
   const float want[3][6] = {{11, 21, 31, 12, 22, 32}, {-9, -19, -29, -8, -18, -28}, {10, 20, 30, 20, 40, 60}};
   for (int k = 0; k < 3; ++k) {
@@ -101,7 +101,7 @@ TEST(Ops, AddSubMulWithBroadcasting) {
   }
 }
 
-TEST(Ops, BroadcastOutputShapeChecked) {
+TEST(NnOps, BroadcastOutputShapeChecked) {
   TModel m;
   int a = m.add_tensor(f32({2, 1}));
   int c = m.add_tensor(f32({3}, m.add_buffer(std::vector<float>{1, 2, 3})));
@@ -114,7 +114,7 @@ TEST(Ops, BroadcastOutputShapeChecked) {
   EXPECT_NE(std::string(b.r.error.message).find("broadcast"), std::string::npos) << b.r.error.message;
 }
 
-TEST(Ops, UnaryActivationsAndReshape) {
+TEST(NnOps, UnaryActivationsAndReshape) {
   // x[2,3] -> RELU -> RELU6 -> RESHAPE [3,2] -> TANH ; and LOGISTIC in a second model
   TModel m;
   int x = m.add_tensor(f32({2, 3}));
@@ -141,7 +141,7 @@ TEST(Ops, UnaryActivationsAndReshape) {
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(out[i], 1.0 / (1.0 + std::exp(-double(clamped[i]))), 1e-6);
 }
 
-TEST(Ops, QuantizeDequantizeRoundTrip) {
+TEST(NnOps, QuantizeDequantizeRoundTrip) {
   TModel m;
   int x = m.add_tensor(f32({4}));
   TTensor q{{4}, 9, 0, "q", {0.5f}, {1}, 0};
@@ -161,7 +161,7 @@ TEST(Ops, QuantizeDequantizeRoundTrip) {
   EXPECT_FLOAT_EQ(out[3], 0.0f);
 }
 
-TEST(Ops, Int8FullyConnectedPerChannel) {
+TEST(NnOps, Int8FullyConnectedPerChannel) {
   // input scale 1, zero point -1; weight scales {1, 0.5} on dim 0; output scale 2, zero point 3:
   // effective multipliers 0.5 and 0.25 (hand values as in the kernel test): outputs -8 and 29.
   TModel m;
@@ -188,7 +188,7 @@ TEST(Ops, Int8FullyConnectedPerChannel) {
   EXPECT_EQ(b.open(m), Status::kBadTensor);
 }
 
-TEST(Ops, Int8TanhAndLogisticByTable) {
+TEST(NnOps, Int8TanhAndLogisticByTable) {
   // input scale 0.05, zero point 3 (q = 13 is 0.5); outputs as the export/ int8 models write them:
   // tanh scale 1/128 zp 0, logistic scale 1/256 zp -128. Values: round(f(x) * 128) or round(f(x) * 256) - 128.
   for (int32_t code : {kTanh, kLogistic}) {
@@ -214,7 +214,7 @@ TEST(Ops, Int8TanhAndLogisticByTable) {
   }
 }
 
-TEST(Ops, EffectiveOpCodeIsMaxOfBothFields) {
+TEST(NnOps, EffectiveOpCodeIsMaxOfBothFields) {
   TModel m = fc_model(true, false, {1, 3}, {1, 2}, 0);
   m.ops[0].code = 0;              // builtin_code says ADD ...
   m.ops[0].deprecated_code = kFc;  // ... deprecated_builtin_code says FULLY_CONNECTED: max wins
@@ -227,7 +227,7 @@ TEST(Ops, EffectiveOpCodeIsMaxOfBothFields) {
   EXPECT_NE(std::string(b.r.error.message).find("GELU"), std::string::npos) << b.r.error.message;
 }
 
-TEST(Ops, UnsupportedOpsReportedByName) {
+TEST(NnOps, UnsupportedOpsReportedByName) {
   TModel m = fc_model(true, false, {1, 3}, {1, 2}, 0);
   m.ops[0].code = 3;
   m.ops[0].options_type = 0;
@@ -247,7 +247,7 @@ TEST(Ops, UnsupportedOpsReportedByName) {
   EXPECT_EQ(b.open(m), Status::kUnsupportedOp);
 }
 
-TEST(Ops, MetadataNamesAndContents) {
+TEST(NnOps, MetadataNamesAndContents) {
   TModel m = fc_model(true, false, {1, 3}, {1, 2}, 0);
   std::string json = "{\"observation\": 15}";
   m.metadata.push_back({"nnfc_spec", m.add_buffer(std::vector<char>(json.begin(), json.end()))});

@@ -9,9 +9,9 @@
 namespace nnfc::nn::test {
 namespace {
 
-class PolicyGolden : public ::testing::TestWithParam<const char*> {};
+class NnPolicyGolden : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(PolicyGolden, MatchesArmNnWithin1e5) {
+TEST_P(NnPolicyGolden, MatchesArmNnWithin1e5) {
   const std::string name = GetParam();
   YAML::Node golden = YAML::LoadFile(testdata("tflite/policy_golden.json"));
   Bytes bytes = read_file(testdata("tflite/" + name));
@@ -32,10 +32,10 @@ TEST_P(PolicyGolden, MatchesArmNnWithin1e5) {
   EXPECT_EQ(cases, 3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Px4, PolicyGolden,
+INSTANTIATE_TEST_SUITE_P(Px4, NnPolicyGolden,
                          ::testing::Values("px4_x500_e2e_15088.tflite", "px4_fork_e2e_tanh_15248.tflite"));
 
-TEST(Px4Policy, ShapesPlanAndFusion) {
+TEST(NnPx4Policy, ShapesPlanAndFusion) {
   Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
   Model m;
   Error e;
@@ -64,7 +64,7 @@ TEST(Px4Policy, ShapesPlanAndFusion) {
   EXPECT_LE(w.data + w.bytes, bytes.data() + bytes.size());
 }
 
-TEST(Px4Policy, ArenaChecks) {
+TEST(NnPx4Policy, ArenaChecks) {
   Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
   Model m;
   ASSERT_EQ(m.open(bytes.data(), bytes.size()), Status::kOk);
@@ -80,7 +80,7 @@ TEST(Px4Policy, ArenaChecks) {
   EXPECT_EQ(it.init(unopened, arena, sizeof arena, &e), Status::kBadArgument);
 }
 
-TEST(Px4Policy, TanhVariantHasTanhStep) {
+TEST(NnPx4Policy, TanhVariantHasTanhStep) {
   Bytes bytes = read_file(testdata("tflite/px4_fork_e2e_tanh_15248.tflite"));
   Runner r;
   ASSERT_EQ(r.open(bytes.data(), bytes.size()), Status::kOk) << r.error.message;
@@ -93,7 +93,7 @@ TEST(Px4Policy, TanhVariantHasTanhStep) {
   }
 }
 
-TEST(HelloWorld, FloatMatchesTflmValues) {
+TEST(NnHelloWorld, FloatMatchesTflmValues) {
   Bytes bytes = read_file(testdata("tflite/hello_world_float.tflite"));
   Runner r;
   ASSERT_EQ(r.open(bytes.data(), bytes.size()), Status::kOk) << r.error.message;
@@ -102,7 +102,7 @@ TEST(HelloWorld, FloatMatchesTflmValues) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.run_f32({xs[i]})[0], want[i], 1e-4) << "x=" << xs[i];
 }
 
-TEST(HelloWorld, Int8MatchesTfliteExactly) {
+TEST(NnHelloWorld, Int8MatchesTfliteExactly) {
   Bytes bytes = read_file(testdata("tflite/hello_world_int8.tflite"));
   Runner r;
   ASSERT_EQ(r.open(bytes.data(), bytes.size()), Status::kOk) << r.error.message;
@@ -120,7 +120,7 @@ TEST(HelloWorld, Int8MatchesTfliteExactly) {
   EXPECT_EQ(r.interp.input_f32(0), nullptr);  // typed accessors refuse the wrong type
 }
 
-TEST(HelloWorld, MetadataIsReadable) {
+TEST(NnHelloWorld, MetadataIsReadable) {
   Bytes bytes = read_file(testdata("tflite/hello_world_float.tflite"));
   Model m;
   ASSERT_EQ(m.open(bytes.data(), bytes.size()), Status::kOk);
