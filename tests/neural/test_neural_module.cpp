@@ -222,20 +222,22 @@ TEST(NeuralModule, HoldsEntryPositionWithoutSetpoint) {
   EXPECT_FLOAT_EQ(r.observation[0], 0.f);
   EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
   EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
-  // A setpoint after entry is tracked; once it is older than 0.5 s the hold point returns.
+  // A setpoint after entry is tracked; once setpoints stop (older than 0.5 s) the last one is held.
   b->publish_setpoint(2.f, 2.f, -3.f);
   b->step();
   ASSERT_TRUE(b->report.update(r));
   EXPECT_FLOAT_EQ(r.observation[1], 0.5f);
   EXPECT_FLOAT_EQ(r.observation[0], 0.f);
+  b->publish_setpoint(2.5f, 2.f, -3.f);
   for (int i = 0; i < 330; ++i) b->step();
   ASSERT_TRUE(b->report.update(r));
-  EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
-  // A NaN component (as land sets z) falls back to the hold point for that axis only.
-  b->publish_setpoint(2.f, 2.f, NAN);
+  EXPECT_FLOAT_EQ(r.observation[1], 1.f);
+  EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
+  // A NaN component (as land sets z) keeps the held value for that axis only.
+  b->publish_setpoint(1.f, 2.f, NAN);
   b->step();
   ASSERT_TRUE(b->report.update(r));
-  EXPECT_FLOAT_EQ(r.observation[1], 0.5f);
+  EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
   EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
   EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
 }

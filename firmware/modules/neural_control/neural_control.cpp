@@ -119,10 +119,14 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   if (!att.timestamp || now - att.timestamp > kAttitudeTimeoutUs) return Fault::kStaleAttitude;
   if (!angvel.timestamp || now - angvel.timestamp > kAngularVelocityTimeoutUs) return Fault::kStaleAngularVelocity;
 
-  // The mission's setpoint if one came since entry and is recent; per axis, else the entry position.
+  // The mission's setpoint if one came since entry and is recent (per axis: finite components); else the
+  // hold point: where the mode was entered, or the last setpoint once setpoints stop coming.
   const bool sp_ok = traj.timestamp >= entered_at_ && now - traj.timestamp <= kSetpointTimeoutUs;
   float sp[3];
-  for (int i = 0; i < 3; ++i) sp[i] = sp_ok && isfinite(traj.position[i]) ? traj.position[i] : hold_[i];
+  for (int i = 0; i < 3; ++i) {
+    if (sp_ok && isfinite(traj.position[i])) hold_[i] = traj.position[i];
+    sp[i] = hold_[i];
+  }
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};
   const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};

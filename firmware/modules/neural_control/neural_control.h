@@ -4,6 +4,8 @@
 // normalized motor commands and publish actuator_motors and neural_control. A failed check (Fault) is
 // latched until the mode is entered again: the module stops publishing motor commands and the neural
 // flight mode (neural_mode.h) makes the commander fall back to position mode on its next run.
+// Setpoint: the mission's trajectory_setpoint while recent (0.5 s); without one, the position where the
+// mode was entered; after setpoints stop, the last one.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -90,7 +92,7 @@ class NeuralControl final : public core::WorkItem {
   bool active_ = false;
   bool enter_pending_ = false;
   uint64_t entered_at_ = 0;
-  float hold_[3] = {0, 0, 0};
+  float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;
   msg::neural_control_s report_{};
