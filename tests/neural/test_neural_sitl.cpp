@@ -172,6 +172,32 @@ TEST(NeuralSitl, EntryRefusedWithoutVerifiedModelOrOnTheGround) {
   }
 }
 
+TEST(NeuralSitl, CommanderRefusesModeWithoutVerifiedModel) {
+  Flight f;
+  // A second module and mode whose model never verified: the commander must refuse the switch.
+  nc::NeuralControl unloaded(f.sim->context());
+  ASSERT_TRUE(unloaded.init());
+  nt::AlignedBlob bad = nt::shaped_policy(15, 6);
+  EXPECT_FALSE(unloaded.load_model(bad.data, bad.size));
+  struct Named final : nnfc::commander::FlightMode {
+    nc::NeuralMode inner;
+    explicit Named(nc::NeuralControl& m) : inner(m) {}
+    const char* name() const override { return "nn_unverified"; }
+    nnfc::commander::ModeFlags flags() const override { return inner.flags(); }
+    const char* entry_check(const nnfc::commander::ModeInputs& in) const override { return inner.entry_check(in); }
+  } mode(unloaded);
+  const int id = f.sim->commander().register_mode(mode);
+  ASSERT_GE(id, 0);
+  unloaded.set_mode_id(id);
+  f.take_off();
+  msg::vehicle_command_ack_s a = f.sim->set_mode("nn_unverified");
+  EXPECT_EQ(a.result, msg::vehicle_command_ack_s::kDenied);
+  EXPECT_STREQ(a.reason, "no verified policy model loaded");
+  EXPECT_EQ(f.mode(), Commander::kPositionMode);
+  // The verified one is accepted.
+  EXPECT_TRUE(f.ok(f.sim->set_mode("neural")));
+}
+
 TEST(NeuralSitl, FailsafeNanPolicy) {
   const std::string path = ::testing::TempDir() + "/neural_nan.tflite";
   {
