@@ -9,7 +9,7 @@
 
 namespace nc = nnfc::neural_control;
 
-TEST(ActionMapping, ActionToThrustX500Spec) {
+TEST(NeuralActionMapping, ActionToThrustX500Spec) {
   const nc::ThrustSpec x500{0.f, 8.f};  // T = 4 (a + 1)
   EXPECT_FLOAT_EQ(nc::action_to_thrust(-1.f, x500), 0.f);
   EXPECT_FLOAT_EQ(nc::action_to_thrust(0.f, x500), 4.f);
@@ -17,7 +17,7 @@ TEST(ActionMapping, ActionToThrustX500Spec) {
   EXPECT_FLOAT_EQ(nc::action_to_thrust(1.f, x500), 8.f);
 }
 
-TEST(ActionMapping, ActionsClippedToUnitRange) {
+TEST(NeuralActionMapping, ActionsClippedToUnitRange) {
   const nc::ThrustSpec x500{0.f, 8.f};
   EXPECT_FLOAT_EQ(nc::action_to_thrust(1.7f, x500), 8.f);
   EXPECT_FLOAT_EQ(nc::action_to_thrust(-30.f, x500), 0.f);
@@ -27,7 +27,7 @@ TEST(ActionMapping, ActionsClippedToUnitRange) {
   EXPECT_FLOAT_EQ(nc::action_to_thrust(0.f, offset), 3.5f);
 }
 
-TEST(ActionMapping, ThrustCurveInverseHandValues) {
+TEST(NeuralActionMapping, ThrustCurveInverseHandValues) {
   // f = 0: linear.
   EXPECT_FLOAT_EQ(nc::thrust_to_command(5.f, 20.f, 0.f), 0.25f);
   // f = 1: thrust = c^2 T_max -> c = sqrt(5/20) = 0.5.
@@ -38,7 +38,7 @@ TEST(ActionMapping, ThrustCurveInverseHandValues) {
   EXPECT_NEAR(nc::thrust_to_command(1.656f * 9.80665f / 4, 20.f, 1.f), 0.45056f, 1e-4f);
 }
 
-TEST(ActionMapping, CommandsClampedToZeroOne) {
+TEST(NeuralActionMapping, CommandsClampedToZeroOne) {
   for (float f : {0.f, 0.3f, 1.f}) {
     EXPECT_EQ(nc::thrust_to_command(25.f, 20.f, f), 1.f);
     EXPECT_EQ(nc::thrust_to_command(20.f, 20.f, f), 1.f);
@@ -50,7 +50,7 @@ TEST(ActionMapping, CommandsClampedToZeroOne) {
   EXPECT_EQ(nc::thrust_to_command(nc::action_to_thrust(1.f, {0.f, 8.f}), 6.f, 0.f), 1.f);
 }
 
-TEST(ActionMapping, MatchesSimulatorInverseAndRoundTrips) {
+TEST(NeuralActionMapping, MatchesSimulatorInverseAndRoundTrips) {
   for (double f : {0.0, 1e-4, 0.2, 0.5, 0.8, 1.0}) {
     for (int i = 0; i <= 200; ++i) {
       const double thrust = 20.0 * i / 200.0;

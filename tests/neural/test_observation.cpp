@@ -29,35 +29,35 @@ void expect_rot6d(const Obs& o, std::initializer_list<float> want) {
 }
 }  // namespace
 
-TEST(Observation, LevelFacingNorth) {
+TEST(NeuralObservation, LevelFacingNorth) {
   // Body FLU x = north = ENU (0,1,0); FLU y = left = west = ENU (-1,0,0); FLU z = up.
   // R_ENU<-FLU columns are those vectors: rows (0,-1,0), (1,0,0).
   const float q[4] = {1, 0, 0, 0};
   expect_rot6d(build(q), {0, -1, 0, 1, 0, 0});
 }
 
-TEST(Observation, LevelFacingEast) {
+TEST(NeuralObservation, LevelFacingEast) {
   // Yaw +90 deg (NED, about down): forward = east, left = north, so R_ENU<-FLU = I.
   const float s = std::sqrt(0.5f);
   const float q[4] = {s, 0, 0, s};
   expect_rot6d(build(q), {1, 0, 0, 0, 1, 0});
 }
 
-TEST(Observation, RolledRightFacingNorth) {
+TEST(NeuralObservation, RolledRightFacingNorth) {
   // Roll +90 deg (right side down): forward = north (0,1,0), left = up (0,0,1), up = east (1,0,0).
   const float s = std::sqrt(0.5f);
   const float q[4] = {s, s, 0, 0};
   expect_rot6d(build(q), {0, 0, 1, 1, 0, 0});
 }
 
-TEST(Observation, PitchedUpFacingNorth) {
+TEST(NeuralObservation, PitchedUpFacingNorth) {
   // Pitch +90 deg (nose up): forward = up (0,0,1), left = west (-1,0,0), up = south (0,-1,0).
   const float s = std::sqrt(0.5f);
   const float q[4] = {s, 0, s, 0};
   expect_rot6d(build(q), {0, -1, 0, 0, 0, -1});
 }
 
-TEST(Observation, PositionVelocityRatesHandComputed) {
+TEST(NeuralObservation, PositionVelocityRatesHandComputed) {
   const float q[4] = {1, 0, 0, 0};
   const float pos[3] = {1, 2, -3};    // NED
   const float sp[3] = {0, 0, -1};     // NED: error (-1, -2, 2) NED = (-2, -1, -2) ENU
@@ -72,7 +72,7 @@ TEST(Observation, PositionVelocityRatesHandComputed) {
   }
 }
 
-TEST(Observation, MatchesPx4FormulaOnRandomAttitudes) {
+TEST(NeuralObservation, MatchesPx4FormulaOnRandomAttitudes) {
   Eigen::Matrix3d F = Eigen::Vector3d(1, -1, -1).asDiagonal();
   Eigen::Matrix3d P;
   P << 0, 1, 0, -1, 0, 0, 0, 0, 1;

@@ -24,7 +24,7 @@ const char* check(const nt::AlignedBlob& b, nc::PolicyInfo* info, std::string* d
 }
 }  // namespace
 
-TEST(PolicyModel, Px4X500PolicyFitsWithDefaultSpec) {
+TEST(NeuralPolicyModel, Px4X500PolicyFitsWithDefaultSpec) {
   nt::AlignedBlob b = nt::read_file(nt::px4_x500_policy_path());
   nc::PolicyInfo info;
   info.thrust = {5.f, 6.f};
@@ -34,7 +34,7 @@ TEST(PolicyModel, Px4X500PolicyFitsWithDefaultSpec) {
   EXPECT_EQ(info.thrust.t_max_n, 8.f);
 }
 
-TEST(PolicyModel, SpecReadFromNnfcMetadata) {
+TEST(NeuralPolicyModel, SpecReadFromNnfcMetadata) {
   nnfc::exporter::PolicySpec spec = nnfc::exporter::x500_policy_spec();
   spec.thrust_min_n = 0.5;
   spec.thrust_max_n = 6.25;
@@ -48,7 +48,7 @@ TEST(PolicyModel, SpecReadFromNnfcMetadata) {
   EXPECT_FLOAT_EQ(info.rate_hz, 250.f);
 }
 
-TEST(PolicyModel, WrongShapesRefusedWithNumbers) {
+TEST(NeuralPolicyModel, WrongShapesRefusedWithNumbers) {
   std::string detail;
   nc::PolicyInfo info;
   EXPECT_NE(check(nt::shaped_policy(12, 4), &info, &detail), nullptr);
@@ -64,7 +64,7 @@ TEST(PolicyModel, WrongShapesRefusedWithNumbers) {
   EXPECT_NE(detail.find("input"), std::string::npos) << detail;
 }
 
-TEST(PolicyModel, QuantizedIoRefused) {
+TEST(NeuralPolicyModel, QuantizedIoRefused) {
   nt::AlignedBlob b = nt::read_file(std::string(NNFC_TESTDATA) + "/tflite/hello_world_int8.tflite");
   std::string detail;
   nc::PolicyInfo info;
@@ -72,7 +72,7 @@ TEST(PolicyModel, QuantizedIoRefused) {
   EXPECT_NE(detail.find("float32"), std::string::npos) << detail;
 }
 
-TEST(PolicyModel, JsonNumber) {
+TEST(NeuralPolicyModel, JsonNumber) {
   const char* j = R"({"a": 1, "thrust": {"t_min_n": -0.25, "t_max_n":8e0}, "x": "t_max_n", "big": 1.5E+3})";
   float v = 0;
   ASSERT_TRUE(nc::json_number(j, strlen(j), "t_min_n", &v));
@@ -88,7 +88,7 @@ TEST(PolicyModel, JsonNumber) {
   EXPECT_FALSE(nc::json_number(j, 10, "t_min_n", &v));
 }
 
-TEST(PolicyModel, DefaultPolicyCompiledInIsAVerifiedPolicy) {
+TEST(NeuralPolicyModel, DefaultPolicyCompiledInIsAVerifiedPolicy) {
   nc::PolicyBlob p = nc::default_policy();
   ASSERT_GT(p.size, 0u) << "no default policy compiled in";
   EXPECT_EQ(reinterpret_cast<uintptr_t>(p.data) % 16, 0u);
