@@ -6,6 +6,8 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "sim/detail/kernel_dispatch.h"
@@ -75,6 +77,10 @@ class WorkerPool {
   uint64_t generation_ = 0;
   bool stop_ = false;
 };
+
+void check_index(int i, int n, const char* what) {
+  if (i < 0 || i >= n) throw std::out_of_range(std::string("sim::Batch: ") + what + " index " + std::to_string(i) + " out of range [0, " + std::to_string(n) + ")");
+}
 
 }  // namespace
 
@@ -204,6 +210,7 @@ int BatchT<T>::threads() const {
 
 template <typename T>
 typename BatchT<T>::State BatchT<T>::state(int i) const {
+  check_index(i, padded_, "vehicle");
   const Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   State s;
@@ -219,6 +226,9 @@ typename BatchT<T>::State BatchT<T>::state(int i) const {
 
 template <typename T>
 void BatchT<T>::set_state(int i, const State& s) {
+  check_index(i, padded_, "vehicle");
+  if (!(s.attitude.norm() > T(1e-6)) || !s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite())
+    throw std::invalid_argument("sim::Batch::set_state: non-finite state or zero quaternion");
   Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   for (int a = 0; a < 3; ++a) {
@@ -261,6 +271,7 @@ const T* BatchT<T>::rotor_speed(int motor) const {
 }
 template <typename T>
 uint8_t BatchT<T>::flags(int i) const {
+  check_index(i, n_, "vehicle");
   const Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   return static_cast<uint8_t>((d.on_ground[u] > 0 ? kOnGround : 0) | (d.touchdown[u] > 0 ? kTouchdown : 0) |
@@ -279,6 +290,7 @@ typename BatchT<T>::Vec3 BatchT<T>::specific_force_body(int i) const {
 
 template <typename T>
 void BatchT<T>::set_scales(int i, const ParamScales& s) {
+  check_index(i, padded_, "vehicle");
   Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   if (!(s.mass > 0 && s.thrust_coefficient > 0 && s.motor_time_constant > 0 && (s.inertia.array() > 0).all()))
@@ -317,6 +329,8 @@ void BatchT<T>::randomize_scales(const ScaleRanges& ranges, uint64_t seed) {
 
 template <typename T>
 void BatchT<T>::set_command(int i, int motor, T command) {
+  check_index(i, n_, "vehicle");
+  check_index(motor, m_, "motor");
   Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   const MotorConfig& mc = robot_.motors[static_cast<size_t>(motor)];
@@ -333,6 +347,7 @@ void BatchT<T>::set_commands(std::span<const T> row_major) {
 }
 template <typename T>
 void BatchT<T>::set_thrust(int i, int motor, T newtons) {
+  check_index(motor, m_, "motor");
   const double f = std::isnan(static_cast<double>(newtons)) ? 0.0 : static_cast<double>(newtons);
   set_command(i, motor, static_cast<T>(thrust_to_command(robot_.motors[static_cast<size_t>(motor)], f)));
 }
@@ -345,10 +360,13 @@ void BatchT<T>::set_thrusts(std::span<const T> row_major) {
 }
 template <typename T>
 T BatchT<T>::command(int i, int motor) const {
+  check_index(i, n_, "vehicle");
+  check_index(motor, m_, "motor");
   return impl_->cmd[motor][static_cast<size_t>(i)];
 }
 template <typename T>
 void BatchT<T>::set_external_wrench(int i, const Vec3& force_world, const Vec3& torque_body) {
+  check_index(i, n_, "vehicle");
   Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
   for (int a = 0; a < 3; ++a) {
@@ -359,6 +377,7 @@ void BatchT<T>::set_external_wrench(int i, const Vec3& force_world, const Vec3& 
 
 template <typename T>
 void BatchT<T>::step_blocks(int first_block, int last_block) {
+  if (first_block < 0 || last_block > block_count() || first_block > last_block) throw std::out_of_range("sim::Batch::step_blocks: bad block range");
   Impl& d = *impl_;
   for (int b = first_block; b < last_block; ++b) {
     const int first = b * kBlock;

@@ -1,4 +1,4 @@
-# A 2 kg hexarotor, PX4 Hexa-X motor order: 1 right (90 deg), 2 left (270), 3 front-left (330),
+# A 2 kg hexarotor in the motor order of PX4's Hexarotor X airframe (as we read PX4's airframe reference): 1 right (90 deg), 2 left (270), 3 front-left (330),
 # 4 rear-right (150), 5 front-right (30), 6 rear-left (210); angles from the nose, clockwise seen from
 # above; arm 0.275 m. Spin alternates around the frame. Body FRD, metres.
 name: hexa

@@ -187,6 +187,12 @@ TEST(Batch, BadArgumentsAreErrors) {
   ParamScales s;
   s.mass = 0;
   EXPECT_THROW(b.set_scales(0, s), std::invalid_argument);
+  EXPECT_THROW(b.set_command(3, 0, 0.5f), std::out_of_range);
+  EXPECT_THROW(b.set_command(0, 4, 0.5f), std::out_of_range);
+  EXPECT_THROW(b.state(-1), std::out_of_range);
+  Batch::State zero_q;
+  zero_q.attitude.coeffs().setZero();
+  EXPECT_THROW(b.reset(0, zero_q), std::invalid_argument);
   RobotConfig none = r;
   none.motors.clear();
   EXPECT_THROW(Batch(none, 1, SimOptions{}), ConfigError);
