@@ -89,7 +89,7 @@ int run_train(const TrainArgs& a) {
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
          "eval_success,eval_hover_error_m,eval_time_to_reach_s,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
-  std::vector<double> xs, rets, ev_t, ev_s;
+  std::vector<double> xs, rets, ev_x, ev_s, ev_h;
   double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
   double time_to_quality = -1;
   long steps_to_quality = -1;
@@ -113,8 +113,9 @@ int run_train(const TrainArgs& a) {
     }
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     if (ev) {
-      ev_t.push_back(now);
+      ev_x.push_back(static_cast<double>(st.env_steps));
       ev_s.push_back(ev->success_rate);
+      ev_h.push_back(ev->hover_error_mean);
       if (time_to_quality < 0 && ev->success_rate >= 0.95) {
         time_to_quality = now;
         steps_to_quality = st.env_steps;
@@ -155,9 +156,10 @@ int run_train(const TrainArgs& a) {
   fig.title = "nnfc train: " + robot.name;
   fig.xlabel = "env steps";
   fig.add_axes("mean episode return").add_series("PPO", xs, rets);
-  auto& ax2 = fig.add_axes("evaluation success rate (x: wall seconds)");
-  ax2.add_series("success", ev_t, ev_s);
+  auto& ax2 = fig.add_axes("evaluation success rate (1 m step, 5 cm by 2 s)");
+  ax2.add_series("success", ev_x, ev_s);
   ax2.ylim = std::make_pair(0.0, 1.0);
+  fig.add_axes("evaluation hover error, m (mean over the last second)").add_series("hover error", ev_x, ev_h);
   try {
     fig.save_png((out / "curve.png").string());
   } catch (const std::exception& e) {

@@ -43,10 +43,20 @@ static void apply_activation(Activation a, Mat& m) {
 
 // delta *= f'(z), written in terms of the post-activation y = f(z).
 static void apply_derivative(Activation a, const Mat& y, Mat& delta) {
+  // Plain loops over the raw buffers: they vectorize, unlike Eigen's select().
+  const float* py = y.data();
+  float* pd = delta.data();
+  const Eigen::Index n = delta.size();
   switch (a) {
-    case Activation::Relu: delta = (y.array() > 0.f).select(delta.array(), 0.f).matrix(); break;
-    case Activation::Tanh: delta.array() *= 1.f - y.array().square(); break;
-    case Activation::Elu: delta = (y.array() > 0.f).select(delta.array(), delta.array() * (y.array() + 1.f)).matrix(); break;
+    case Activation::Relu:
+      for (Eigen::Index i = 0; i < n; ++i) pd[i] = py[i] > 0.f ? pd[i] : 0.f;
+      break;
+    case Activation::Tanh:
+      for (Eigen::Index i = 0; i < n; ++i) pd[i] *= 1.f - py[i] * py[i];
+      break;
+    case Activation::Elu:
+      for (Eigen::Index i = 0; i < n; ++i) pd[i] = py[i] > 0.f ? pd[i] : pd[i] * (py[i] + 1.f);
+      break;
     case Activation::None: break;
   }
 }
@@ -81,7 +91,13 @@ void Mlp::backward(Cache& cache, const MatRef& dY, float* grad, Mat* dX) const {
     gW.noalias() += (*cur) * cache.a[l].transpose();
     // Column loop rather than rowwise().sum(): Eigen's reductions peel by the buffer's address, which
     // would make the summation order (and the result's last bits) depend on where malloc put it.
-    for (Eigen::Index c = 0; c < cur->cols(); ++c) gb += cur->col(c);
+    {
+      const Eigen::Index rows = cur->rows();
+      float* g = gb.data();
+      const float* d = cur->data();
+      for (Eigen::Index c = 0; c < cur->cols(); ++c, d += rows)
+        for (Eigen::Index r = 0; r < rows; ++r) g[r] += d[r];
+    }
     if (l > 0 || dX) {
       prev->resize(sizes_[l], cur->cols());
       prev->noalias() = W(l).transpose() * (*cur);

@@ -275,64 +275,68 @@ void Ppo::train(IterationStats& st) {
       }
       const float invM = 1.f / M;
       pool_.run(parts, [&](int p) {
-        int b, e;
-        split_range(M, parts, p, b, e);
+        int b0, e0;
+        split_range(M, parts, p, b0, e0);
         std::fill(ga[p].begin(), ga[p].end(), 0.f);
         std::fill(gc[p].begin(), gc[p].end(), 0.f);
         std::fill(gls[p].begin(), gls[p].end(), 0.0);
         sums[p] = PartSums{};
-        if (b >= e) return;
-        const int m = e - b;
-        auto t0 = Clock::now();
-        const Mat& mu = actor_.forward(X.middleCols(b, m), caches_[2 * p]);
-        const Mat& v = critic_.forward(X.middleCols(b, m), caches_[2 * p + 1]);
-        sums[p].t_fwd += seconds_since(t0);
-        Mat dmu(A_, m), dv(1, m);
-        for (int c = 0; c < m; ++c) {
-          const int g = b + c;
-          float lp = -sum_ls - 0.5f * A_ * kLog2Pi;
-          for (int j = 0; j < A_; ++j) {
-            const float d = Aa(j, g) - mu(j, c);
-            lp -= 0.5f * d * d * inv_var[j];
+        // Cache-sized column chunks (activations stay in L2); gradients accumulate across chunks.
+        constexpr int kChunk = 512;
+        for (int b = b0; b < e0; b += kChunk) {
+          const int e = std::min(b + kChunk, e0);
+          const int m = e - b;
+          auto t0 = Clock::now();
+          const Mat& mu = actor_.forward(X.middleCols(b, m), caches_[2 * p]);
+          const Mat& v = critic_.forward(X.middleCols(b, m), caches_[2 * p + 1]);
+          sums[p].t_fwd += seconds_since(t0);
+          Mat dmu(A_, m), dv(1, m);
+          for (int c = 0; c < m; ++c) {
+            const int g = b + c;
+            float lp = -sum_ls - 0.5f * A_ * kLog2Pi;
+            for (int j = 0; j < A_; ++j) {
+              const float d = Aa(j, g) - mu(j, c);
+              lp -= 0.5f * d * d * inv_var[j];
+            }
+            const float ratio = std::exp(lp - lp_old[c + b]);
+            const float A = advm[g];
+            const float rc = std::clamp(ratio, 1.f - cfg_.clip, 1.f + cfg_.clip);
+            const float s1 = -A * ratio, s2 = -A * rc;
+            sums[p].pg += std::max(s1, s2);
+            // d loss / d logp (mean over the minibatch); zero where the clipped term is the active one.
+            const float dlp = (s1 >= s2) ? -A * ratio * invM : 0.f;
+            for (int j = 0; j < A_; ++j) {
+              const float d = Aa(j, g) - mu(j, c);
+              float gm = dlp * d * inv_var[j];  // d loss/d mu = dlp * dlogp/dmu, dlogp/dmu = d/var
+              const float m_ = mu(j, c);
+              if (m_ > 1.1f) gm += cfg_.bounds_coef * 2.f * (m_ - 1.1f) * invM;
+              if (m_ < -1.1f) gm += cfg_.bounds_coef * 2.f * (m_ + 1.1f) * invM;
+              dmu(j, c) = gm;
+              gls[p][j] += dlp * (d * d * inv_var[j] - 1.f);
+              // KL(old || new) for this sample and dimension.
+              const float so = old_sigma[j], sn = sigma[j];
+              const float dm = MuOld(j, g) - mu(j, c);
+              sums[p].kl += std::log(sn / so) + (so * so + dm * dm) / (2.f * sn * sn) - 0.5f;
+            }
+            // Clipped value loss on normalized values.
+            const float vv = v(0, c), R = retm[g], vo = valm[g];
+            const float vcl = vo + std::clamp(vv - vo, -cfg_.clip, cfg_.clip);
+            const float l1 = (vv - R) * (vv - R), l2 = (vcl - R) * (vcl - R);
+            const float k = 0.5f * cfg_.critic_coef * invM;
+            if (!cfg_.clip_value || l1 >= l2) {
+              dv(0, c) = k * 2.f * (vv - R);
+              sums[p].vl += l1;
+            } else {
+              const bool inside = std::abs(vv - vo) < cfg_.clip;
+              dv(0, c) = inside ? k * 2.f * (vcl - R) : 0.f;
+              sums[p].vl += l2;
+            }
           }
-          const float ratio = std::exp(lp - lp_old[c + b]);
-          const float A = advm[g];
-          const float rc = std::clamp(ratio, 1.f - cfg_.clip, 1.f + cfg_.clip);
-          const float s1 = -A * ratio, s2 = -A * rc;
-          sums[p].pg += std::max(s1, s2);
-          // d loss / d logp (mean over the minibatch); zero where the clipped term is the active one.
-          const float dlp = (s1 >= s2) ? -A * ratio * invM : 0.f;
-          for (int j = 0; j < A_; ++j) {
-            const float d = Aa(j, g) - mu(j, c);
-            float gm = dlp * d * inv_var[j];  // d loss/d mu = dlp * dlogp/dmu, dlogp/dmu = d/var
-            const float m_ = mu(j, c);
-            if (m_ > 1.1f) gm += cfg_.bounds_coef * 2.f * (m_ - 1.1f) * invM;
-            if (m_ < -1.1f) gm += cfg_.bounds_coef * 2.f * (m_ + 1.1f) * invM;
-            dmu(j, c) = gm;
-            gls[p][j] += dlp * (d * d * inv_var[j] - 1.f);
-            // KL(old || new) for this sample and dimension.
-            const float so = old_sigma[j], sn = sigma[j];
-            const float dm = MuOld(j, g) - mu(j, c);
-            sums[p].kl += std::log(sn / so) + (so * so + dm * dm) / (2.f * sn * sn) - 0.5f;
-          }
-          // Clipped value loss on normalized values.
-          const float vv = v(0, c), R = retm[g], vo = valm[g];
-          const float vcl = vo + std::clamp(vv - vo, -cfg_.clip, cfg_.clip);
-          const float l1 = (vv - R) * (vv - R), l2 = (vcl - R) * (vcl - R);
-          const float k = 0.5f * cfg_.critic_coef * invM;
-          if (!cfg_.clip_value || l1 >= l2) {
-            dv(0, c) = k * 2.f * (vv - R);
-            sums[p].vl += l1;
-          } else {
-            const bool inside = std::abs(vv - vo) < cfg_.clip;
-            dv(0, c) = inside ? k * 2.f * (vcl - R) : 0.f;
-            sums[p].vl += l2;
-          }
+          t0 = Clock::now();
+          actor_.backward(caches_[2 * p], dmu, ga[p].data());
+          critic_.backward(caches_[2 * p + 1], dv, gc[p].data());
+          sums[p].t_bwd += seconds_since(t0);
         }
-        t0 = Clock::now();
-        actor_.backward(caches_[2 * p], dmu, ga[p].data());
-        critic_.backward(caches_[2 * p + 1], dv, gc[p].data());
-        sums[p].t_bwd += seconds_since(t0);
       });
       // Fixed-order reduction.
       std::fill(g_actor.begin(), g_actor.end(), 0.f);
