@@ -68,6 +68,7 @@ const char* step_name(nn::detail::StepKind k) {
     case K::kQuantize: return "quantize_f32_i8";
     case K::kDequantize: return "dequantize_i8_f32";
     case K::kLutI8: return "lut_i8";
+    case K::kBinaryI8: return "binary_broadcast_i8";
   }
   return "?";
 }

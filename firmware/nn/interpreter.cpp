@@ -36,6 +36,15 @@ Status Interpreter::init(const Model& model, void* arena, size_t arena_size, Err
                             in.zero_point, out.scale, out.zero_point, reinterpret_cast<int8_t*>(base + s.persistent));
       continue;
     }
+    if (s.kind == StepKind::kBinaryI8) {
+      const TensorInfo& a = model.tensor(size_t(s.a));
+      const TensorInfo& b = model.tensor(size_t(s.b));
+      const TensorInfo& out = model.tensor(size_t(s.out));
+      kernels::binary_params_i8(kernels::BinaryOp(s.binop), a.scale, a.zero_point, b.scale, b.zero_point, out.scale,
+                                out.zero_point, s.qlo, s.qhi,
+                                reinterpret_cast<kernels::BinaryInt8Params*>(base + s.persistent));
+      continue;
+    }
     if (s.kind != StepKind::kFcI8) continue;
     const TensorInfo& in = model.tensor(size_t(s.a));
     const TensorInfo& w = model.tensor(size_t(s.b));
@@ -149,6 +158,16 @@ Status Interpreter::invoke() {
       case StepKind::kQuantize:
         kernels::quantize_f32_i8(fptr(s.a), static_cast<int8_t*>(out), s.n, s.scale, s.zero_point);
         break;
+      case StepKind::kBinaryI8: {
+        int32_t da[kernels::kBroadcastRank], db[kernels::kBroadcastRank], dy[kernels::kBroadcastRank];
+        pad_dims(m.tensor(size_t(s.a)), da);
+        pad_dims(m.tensor(size_t(s.b)), db);
+        pad_dims(m.tensor(size_t(s.out)), dy);
+        kernels::binary_broadcast_i8(static_cast<const int8_t*>(ptr(s.a)), da, static_cast<const int8_t*>(ptr(s.b)), db,
+                                     static_cast<int8_t*>(out), dy,
+                                     *reinterpret_cast<const kernels::BinaryInt8Params*>(arena_ + s.persistent));
+        break;
+      }
       case StepKind::kLutI8:
         kernels::lut_i8(static_cast<const int8_t*>(ptr(s.a)), static_cast<int8_t*>(out), s.n,
                         reinterpret_cast<const int8_t*>(arena_ + s.persistent));

@@ -52,6 +52,21 @@ struct FcInt8Params {
 void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches,
                         int in_dim, int out_dim, const FcInt8Params& p);
 
+// int8 ADD / SUB / MUL with broadcasting (dims padded to kBroadcastRank), TFLite's reference integer
+// arithmetic. ADD/SUB: inputs rescaled to a common scale with 20 bits of headroom, summed, requantized;
+// MUL: product of the offset inputs requantized by in1_scale * in2_scale / out_scale.
+struct BinaryInt8Params {
+  BinaryOp op;
+  int32_t input1_offset, input2_offset, output_offset;
+  int32_t input1_multiplier, input2_multiplier, output_multiplier;
+  int input1_shift, input2_shift, output_shift;
+  int32_t act_min, act_max;
+};
+void binary_params_i8(BinaryOp op, float in1_scale, int32_t in1_zero_point, float in2_scale, int32_t in2_zero_point,
+                      float out_scale, int32_t out_zero_point, int32_t act_min, int32_t act_max, BinaryInt8Params* p);
+void binary_broadcast_i8(const int8_t* a, const int32_t* a_dims, const int8_t* b, const int32_t* b_dims, int8_t* y,
+                         const int32_t* y_dims, const BinaryInt8Params& p);
+
 // int8 TANH / LOGISTIC as TFLite does them: a table over all 256 inputs, each entry
 // clamp(round(f(in_scale * (q - in_zp)) / out_scale) + out_zp), computed in float.
 enum class LutFunction : uint8_t { kTanh, kLogistic };

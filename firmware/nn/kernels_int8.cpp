@@ -92,4 +92,69 @@ void lut_i8(const int8_t* x, int8_t* y, size_t n, const int8_t* table) {
   for (size_t i = 0; i < n; ++i) y[i] = table[uint8_t(x[i])];
 }
 
+void binary_params_i8(BinaryOp op, float in1_scale, int32_t in1_zero_point, float in2_scale, int32_t in2_zero_point,
+                      float out_scale, int32_t out_zero_point, int32_t act_min, int32_t act_max, BinaryInt8Params* p) {
+  *p = BinaryInt8Params{};
+  p->op = op;
+  p->input1_offset = -in1_zero_point;
+  p->input2_offset = -in2_zero_point;
+  p->output_offset = out_zero_point;
+  p->act_min = act_min;
+  p->act_max = act_max;
+  if (op == BinaryOp::kMul) {
+    quantize_multiplier(double(in1_scale) * double(in2_scale) / double(out_scale), &p->output_multiplier,
+                        &p->output_shift);
+    return;
+  }
+  constexpr int kLeftShift = 20;  // TFLite's headroom for int8
+  const double twice_max = double(2 * (in1_scale > in2_scale ? in1_scale : in2_scale));
+  quantize_multiplier(double(in1_scale) / twice_max, &p->input1_multiplier, &p->input1_shift);
+  quantize_multiplier(double(in2_scale) / twice_max, &p->input2_multiplier, &p->input2_shift);
+  quantize_multiplier(twice_max / double(float(1 << kLeftShift) * out_scale), &p->output_multiplier, &p->output_shift);
+}
+
+namespace {
+inline int8_t binary_one_i8(int8_t x1, int8_t x2, const BinaryInt8Params& p) {
+  const int32_t v1 = p.input1_offset + x1, v2 = p.input2_offset + x2;
+  int64_t raw;
+  if (p.op == BinaryOp::kMul) {
+    raw = int64_t(multiply_by_quantized_multiplier(v1 * v2, p.output_multiplier, p.output_shift)) + p.output_offset;
+  } else {
+    const int32_t s1 = multiply_by_quantized_multiplier(v1 * (1 << 20), p.input1_multiplier, p.input1_shift);
+    const int32_t s2 = multiply_by_quantized_multiplier(v2 * (1 << 20), p.input2_multiplier, p.input2_shift);
+    const int32_t sum = p.op == BinaryOp::kAdd ? s1 + s2 : s1 - s2;
+    raw = int64_t(multiply_by_quantized_multiplier(sum, p.output_multiplier, p.output_shift)) + p.output_offset;
+  }
+  return int8_t(raw < p.act_min ? p.act_min : (raw > p.act_max ? p.act_max : raw));
+}
+}  // namespace
+
+void binary_broadcast_i8(const int8_t* a, const int32_t* a_dims, const int8_t* b, const int32_t* b_dims, int8_t* y,
+                         const int32_t* y_dims, const BinaryInt8Params& p) {
+  constexpr int R = kBroadcastRank;
+  int32_t sa[R], sb[R];
+  int32_t ra = 1, rb = 1;
+  for (int d = R - 1; d >= 0; --d) {
+    sa[d] = a_dims[d] == 1 ? 0 : ra;
+    sb[d] = b_dims[d] == 1 ? 0 : rb;
+    ra *= a_dims[d];
+    rb *= b_dims[d];
+  }
+  int32_t idx[R] = {};
+  size_t n = 1;
+  for (int d = 0; d < R; ++d) n *= size_t(y_dims[d]);
+  for (size_t k = 0; k < n; ++k) {
+    int32_t ia = 0, ib = 0;
+    for (int d = 0; d < R; ++d) {
+      ia += idx[d] * sa[d];
+      ib += idx[d] * sb[d];
+    }
+    y[k] = binary_one_i8(a[ia], b[ib], p);
+    for (int d = R - 1; d >= 0; --d) {
+      if (++idx[d] < y_dims[d]) break;
+      idx[d] = 0;
+    }
+  }
+}
+
 }  // namespace nnfc::nn::kernels

@@ -735,8 +735,10 @@ class Loader {
     const TensorInfo& a = m_.tensors_[s.a];
     const TensorInfo& b = m_.tensors_[s.b];
     const TensorInfo& out = m_.tensors_[s.out];
-    if (a.type != TensorType::kFloat32 || b.type != TensorType::kFloat32 || out.type != TensorType::kFloat32)
-      return ofail(Status::kUnsupportedOp, k).s("only float32 inputs and output supported (have ").s(tensor_type_name(a.type)).s(", ").s(tensor_type_name(b.type)).s(" -> ").s(tensor_type_name(out.type)).s(")"), false;
+    const bool all_f32 = a.type == TensorType::kFloat32 && b.type == TensorType::kFloat32 && out.type == TensorType::kFloat32;
+    const bool all_i8 = a.type == TensorType::kInt8 && b.type == TensorType::kInt8 && out.type == TensorType::kInt8;
+    if (!all_f32 && !all_i8)
+      return ofail(Status::kUnsupportedOp, k).s("inputs and output must be all float32 or all int8 (have ").s(tensor_type_name(a.type)).s(", ").s(tensor_type_name(b.type)).s(" -> ").s(tensor_type_name(out.type)).s(")"), false;
     // Output shape must be the broadcast of the input shapes (aligned at the last dimension).
     int rank = a.rank > b.rank ? a.rank : b.rank;
     bool ok = out.rank == rank;
@@ -747,6 +749,13 @@ class Loader {
     }
     if (!ok) return ofail(Status::kBadTensor, k).s("output shape is not the broadcast of the input shapes"), false;
     s.n = out.num_elements;
+    if (all_i8) {
+      if (!check_quant_per_tensor(k, s.a, "input") || !check_quant_per_tensor(k, s.b, "input") ||
+          !check_quant_per_tensor(k, s.out, "output"))
+        return false;
+      s.kind = detail::StepKind::kBinaryI8;
+      return int8_range(k, op.activation, out, &s.qlo, &s.qhi);
+    }
     s.kind = (a.num_elements == out.num_elements && b.num_elements == out.num_elements) ? detail::StepKind::kBinaryF32
                                                                                          : detail::StepKind::kBinaryBroadcastF32;
     return float_range(k, op.activation, &s.lo, &s.hi);
@@ -862,9 +871,9 @@ class Loader {
     m_.activation_bytes_no_reuse_ = size_t(no_reuse);
     for (size_t k = 0; k < m_.num_steps_; ++k) {
       detail::Step& s = m_.steps_[k];
-      if (s.kind == detail::StepKind::kLutI8) {
+      if (s.kind == detail::StepKind::kLutI8 || s.kind == detail::StepKind::kBinaryI8) {
         s.persistent = uint32_t(total);
-        total += 256;
+        total += s.kind == detail::StepKind::kLutI8 ? 256 : align_up(sizeof(kernels::BinaryInt8Params));
         continue;
       }
       if (s.kind != detail::StepKind::kFcI8) continue;

@@ -67,6 +67,7 @@ enum class StepKind : uint8_t {
   kFcF32, kFcI8, kBinaryF32, kBinaryBroadcastF32, kClampF32, kTanhF32, kLogisticF32, kCopy,
   kQuantize, kDequantize,
   kLutI8,                             // int8 TANH / LOGISTIC: 256-entry table built by Interpreter::init
+  kBinaryI8,                          // int8 ADD / SUB / MUL (broadcasting); parameters built by init
 };
 struct Step {
   StepKind kind = StepKind::kCopy;
@@ -83,7 +84,8 @@ struct Step {
   float scale = 0;                    // quantize/dequantize
   int32_t zero_point = 0;
   uint32_t persistent = 0;            // kFcI8: byte offset of multipliers then shifts in the arena;
-                                      // kLutI8: of the 256-byte table (indexed by uint8_t(x))
+                                      // kLutI8: of the 256-byte table (indexed by uint8_t(x));
+                                      // kBinaryI8: of its kernels::BinaryInt8Params
 };
 }  // namespace detail
 

@@ -101,6 +101,34 @@ TEST(NnOps, AddSubMulWithBroadcasting) {
   }
 }
 
+TEST(NnOps, Int8AddSubMulWithBroadcasting) {
+  // a [2,1] scale 0.5 zp -1: q {9, 1} = {5, 1}; b [3] scale 0.25 zp 2: q {10, 6, -2} = {2, 1, -1};
+  // output scale 1 zp 3. Real results are integers, so any correct requantization gives them exactly.
+  const std::pair<int32_t, uint8_t> ops[] = {{kAdd, kAddOpts}, {kSub, kSubOpts}, {kMul, kMulOpts}};
+  const int want[3][6] = {{10, 9, 7, 6, 5, 3},   // a + b: 7 6 4 / 3 2 0
+                          {6, 7, 9, 3, 3, 5},    // a - b: 3 4 6 / -1 0 2, fused RELU clamps -1 to 0 (q 3)
+                          {13, 8, -2, 5, 4, 2}};  // a * b: 10 5 -5 / 2 1 -1
+  for (int k = 0; k < 3; ++k) {
+    TModel m;
+    int a = m.add_tensor(TTensor{{2, 1}, 9, 0, "a", {0.5f}, {-1}, 0});
+    int c = m.add_tensor(TTensor{{3}, 9, m.add_buffer(std::vector<int8_t>{10, 6, -2}), "b", {0.25f}, {2}, 0});
+    int y = m.add_tensor(TTensor{{2, 3}, 9, 0, "y", {1.0f}, {3}, 0});
+    TOp op{ops[k].first, {a, c}, {y}};
+    op.options_type = ops[k].second;
+    op.activation = k == 1 ? 1 : 0;
+    op.version = 2;
+    m.ops.push_back(op);
+    m.inputs = {a};
+    m.outputs = {y};
+    Built b;
+    ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
+    b.r.interp.input_i8(0)[0] = 9;
+    b.r.interp.input_i8(0)[1] = 1;
+    ASSERT_EQ(b.r.interp.invoke(), Status::kOk);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(int(b.r.interp.output_i8(0)[i]), want[k][i]) << "op " << k << " element " << i;
+  }
+}
+
 TEST(NnOps, BroadcastOutputShapeChecked) {
   TModel m;
   int a = m.add_tensor(f32({2, 1}));
