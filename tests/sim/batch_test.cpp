@@ -62,7 +62,7 @@ std::vector<Batch::State> run_batch(const RobotConfig& r, const SimOptions& o, i
   return out;
 }
 
-TEST(Batch, EqualsSingleVehiclesBitwise) {
+TEST(SimBatch, EqualsSingleVehiclesBitwise) {
   const RobotConfig r = noisy_x500();
   for (Integrator integ : {Integrator::kRk4, Integrator::kSemiImplicitEuler}) {
     SimOptions o;
@@ -89,7 +89,7 @@ TEST(Batch, EqualsSingleVehiclesBitwise) {
   }
 }
 
-TEST(Batch, ThreadCountAndBatchSizeDoNotChangeResults) {
+TEST(SimBatch, ThreadCountAndBatchSizeDoNotChangeResults) {
   const RobotConfig r = noisy_x500();
   SimOptions o;
   o.dt = 0.002;
@@ -100,7 +100,7 @@ TEST(Batch, ThreadCountAndBatchSizeDoNotChangeResults) {
   for (size_t i = 0; i < c.size(); ++i) EXPECT_TRUE(same_bits(a[i], c[i])) << i;
 }
 
-TEST(Batch, KernelVariantsAgreeBitwise) {
+TEST(SimBatch, KernelVariantsAgreeBitwise) {
   const RobotConfig r = noisy_x500();
   SimOptions o;
   o.dt = 0.002;
@@ -113,7 +113,7 @@ TEST(Batch, KernelVariantsAgreeBitwise) {
   }
 }
 
-TEST(Batch, DeterministicForASeedAndDifferentForAnother) {
+TEST(SimBatch, DeterministicForASeedAndDifferentForAnother) {
   const RobotConfig r = noisy_x500();
   SimOptions o;
   o.dt = 0.002;
@@ -130,7 +130,7 @@ TEST(Batch, DeterministicForASeedAndDifferentForAnother) {
   EXPECT_EQ(differ, 20);  // the disturbance streams depend on the seed
 }
 
-TEST(Batch, ScalesAreSeededAndWithinRanges) {
+TEST(SimBatch, ScalesAreSeededAndWithinRanges) {
   const ScaleRanges ranges{0.2, 0.1, 0.15, 0.3};
   double lo = 10, hi = 0;
   for (uint64_t i = 0; i < 200; ++i) {
@@ -152,7 +152,7 @@ TEST(Batch, ScalesAreSeededAndWithinRanges) {
   EXPECT_NE(sample_scales(ranges, 3, 0).mass, sample_scales(ranges, 4, 0).mass);
 }
 
-TEST(Batch, HeavierVehicleSinksUnderNominalHoverThrust) {
+TEST(SimBatch, HeavierVehicleSinksUnderNominalHoverThrust) {
   const RobotConfig r = test::ideal("x500");
   SimOptions o;
   o.dt = 0.002;
@@ -175,7 +175,7 @@ TEST(Batch, HeavierVehicleSinksUnderNominalHoverThrust) {
   EXPECT_NEAR(b.state(1).position.z(), -10.0 + 0.5 * o.gravity * (1 - 1 / 1.2), 0.01);
 }
 
-TEST(Batch, BadArgumentsAreErrors) {
+TEST(SimBatch, BadArgumentsAreErrors) {
   const RobotConfig r = test::ideal("x500");
   EXPECT_THROW(Batch(r, 0, SimOptions{}), std::invalid_argument);
   SimOptions o;

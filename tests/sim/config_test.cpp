@@ -15,7 +15,7 @@ std::string read_text(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-TEST(RobotConfig, X500HasTheConventionsValues) {
+TEST(SimRobotConfig, X500HasTheConventionsValues) {
   const RobotConfig r = load_robot_config(test::robot_path("x500"));
   EXPECT_EQ(r.name, "x500");
   EXPECT_DOUBLE_EQ(r.mass, 1.656);
@@ -38,7 +38,7 @@ TEST(RobotConfig, X500HasTheConventionsValues) {
   }
 }
 
-TEST(RobotConfig, LmfHasTheConventionsValues) {
+TEST(SimRobotConfig, LmfHasTheConventionsValues) {
   const RobotConfig r = load_robot_config(test::robot_path("lmf"));
   EXPECT_DOUBLE_EQ(r.mass, 1.235);
   EXPECT_DOUBLE_EQ(r.inertia(0, 0), 0.013);
@@ -54,7 +54,7 @@ TEST(RobotConfig, LmfHasTheConventionsValues) {
   }
 }
 
-TEST(RobotConfig, CrazyflieAndHexaLoadAndCanHover) {
+TEST(SimRobotConfig, CrazyflieAndHexaLoadAndCanHover) {
   const RobotConfig cf = load_robot_config(test::robot_path("crazyflie"));
   EXPECT_NEAR(cf.mass, 0.027, 1e-12);
   EXPECT_EQ(cf.motors.size(), 4u);
@@ -77,9 +77,9 @@ struct BadCase {
   std::string key;       // the key the message must name
 };
 
-class RobotConfigErrors : public ::testing::TestWithParam<BadCase> {};
+class SimRobotConfigErrors : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(RobotConfigErrors, NameFileAndKey) {
+TEST_P(SimRobotConfigErrors, NameFileAndKey) {
   const BadCase& c = GetParam();
   const std::string good = read_text(test::robot_path("x500"));
   const std::string bad = std::regex_replace(good, std::regex(c.from), c.to, std::regex_constants::format_first_only);
@@ -96,7 +96,7 @@ TEST_P(RobotConfigErrors, NameFileAndKey) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Cases, RobotConfigErrors,
+    Cases, SimRobotConfigErrors,
     ::testing::Values(BadCase{"missing mass", "mass: 1.656[^\n]*\n", "", "mass"},
                       BadCase{"unknown key", "mass: 1.656", "mass: 1.656\nmas: 2.0", "mas"},
                       BadCase{"zero mass", "mass: 1.656", "mass: 0.0", "mass"},
@@ -126,7 +126,7 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
-TEST(RobotConfig, UnreadableFileNamesTheFile) {
+TEST(SimRobotConfig, UnreadableFileNamesTheFile) {
   try {
     load_robot_config("/nonexistent/robot.yaml");
     FAIL();
@@ -136,7 +136,7 @@ TEST(RobotConfig, UnreadableFileNamesTheFile) {
   }
 }
 
-TEST(ThrustCurve, KnownValuesAndInverse) {
+TEST(SimThrustCurve, KnownValuesAndInverse) {
   EXPECT_DOUBLE_EQ(thrust_curve(0.5, 0.5), 0.375);  // 0.5*0.5 + 0.5*0.25
   EXPECT_DOUBLE_EQ(thrust_curve(0.0, 0.3), 0.3);
   EXPECT_DOUBLE_EQ(thrust_curve(1.0, 0.3), 0.09);

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double g = kStandardGravity;
 
-TEST(Ground, RestingNeitherSinksNorBounces) {
+TEST(SimGround, RestingNeitherSinksNorBounces) {
   const RobotConfig r = test::ideal("x500");
   SimOptions o;
   o.dt = 0.001;
@@ -40,7 +40,7 @@ TEST(Ground, RestingNeitherSinksNorBounces) {
   EXPECT_FALSE(v.on_ground());
 }
 
-TEST(Ground, GentleLandingIsATouchdownAndAHardOneACrash) {
+TEST(SimGround, GentleLandingIsATouchdownAndAHardOneACrash) {
   const RobotConfig r = test::ideal("x500");  // crash_speed 3 m/s
   SimOptions o;
   o.dt = 0.001;
@@ -65,7 +65,7 @@ TEST(Ground, GentleLandingIsATouchdownAndAHardOneACrash) {
   }
 }
 
-TEST(Ground, LandingTiltedIsACrash) {
+TEST(SimGround, LandingTiltedIsACrash) {
   const RobotConfig r = test::ideal("x500");  // crash tilt 60 deg
   SimOptions o;
   o.dt = 0.001;
@@ -80,7 +80,7 @@ TEST(Ground, LandingTiltedIsACrash) {
   EXPECT_FALSE(v.crashed());  // reset clears it
 }
 
-TEST(Imu, RateNoiseAndBias) {
+TEST(SimImu, RateNoiseAndBias) {
   ImuAxisConfig gyro{650, 0.01, 0.0, 0.0}, accel{650, 0.1, 0.05, 0.0};
   ImuModel imu(gyro, accel, 42);
   const double dt = 1.0 / 4000;
@@ -105,7 +105,7 @@ TEST(Imu, RateNoiseAndBias) {
   EXPECT_GT(std::abs(imu.accel_bias().z()) + std::abs(imu.accel_bias().x()) + std::abs(imu.accel_bias().y()), 0.0);
 }
 
-TEST(Estimate, RateLatencyAndNoise) {
+TEST(SimEstimate, RateLatencyAndNoise) {
   EstimateConfig cfg{100, 10, 0.002, 0.0, 0.0};
   EstimateModel est(cfg, 1);
   const double dt = 0.0005;

@@ -32,7 +32,7 @@ void hold_thrusts(VehicleT<T>& v, const std::vector<double>& thrust, typename Ve
   v.reset(s);
 }
 
-TEST(Dynamics, HoverThrustHoldsWithinOneMillimetreForTenSeconds) {
+TEST(SimDynamics, HoverThrustHoldsWithinOneMillimetreForTenSeconds) {
   const RobotConfig r = test::ideal("x500");
   Vehicle v(r, air(0.001));
   Vehicle::State s;
@@ -49,7 +49,7 @@ TEST(Dynamics, HoverThrustHoldsWithinOneMillimetreForTenSeconds) {
   EXPECT_LT(v.state().angular_velocity.norm(), 1e-5f);
 }
 
-TEST(Dynamics, FreeFallFollowsHalfGTSquared) {
+TEST(SimDynamics, FreeFallFollowsHalfGTSquared) {
   const RobotConfig r = test::ideal("x500");
   for (Integrator integ : {Integrator::kRk4, Integrator::kSemiImplicitEuler}) {
     VehicleD v(r, air(0.002, integ));
@@ -72,7 +72,7 @@ TEST(Dynamics, FreeFallFollowsHalfGTSquared) {
   }
 }
 
-TEST(Dynamics, PureRollTorqueFromMotorsGivesIInverseTau) {
+TEST(SimDynamics, PureRollTorqueFromMotorsGivesIInverseTau) {
   const RobotConfig r = test::ideal("x500");
   VehicleD v(r, air(1e-5));
   VehicleD::State s;
@@ -88,7 +88,7 @@ TEST(Dynamics, PureRollTorqueFromMotorsGivesIInverseTau) {
   EXPECT_NEAR(alpha.z(), 0.0, 1e-9);
 }
 
-TEST(Dynamics, TorqueOnFullInertiaGivesIInverseTau) {
+TEST(SimDynamics, TorqueOnFullInertiaGivesIInverseTau) {
   RobotConfig r = test::ideal("x500");
   r.inertia << 0.02, 0.003, -0.002, 0.003, 0.03, 0.001, -0.002, 0.001, 0.04;
   VehicleD v(r, air(1e-5));
@@ -106,7 +106,7 @@ TEST(Dynamics, TorqueOnFullInertiaGivesIInverseTau) {
 
 // direction +1 motors (PX4 quad-X 1 and 2, CCW seen from above) push the body about +z FRD: the nose
 // turns clockwise seen from above (north -> east), the yaw angle grows.
-TEST(Dynamics, YawReactionTorqueSignFollowsSpinDirections) {
+TEST(SimDynamics, YawReactionTorqueSignFollowsSpinDirections) {
   const RobotConfig r = test::ideal("x500");
   VehicleD v(r, air(1e-4));
   VehicleD::State s;
@@ -158,7 +158,7 @@ double state_error(const VehicleD::State& a, const VehicleD::State& b) {
          (a.attitude.coeffs() - b.attitude.coeffs()).norm();
 }
 
-TEST(Dynamics, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
+TEST(SimDynamics, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
   const VehicleD::State ref = tumble(0.01 / 64, 1.0, Integrator::kRk4);
   const double e1 = state_error(tumble(0.02, 1.0, Integrator::kRk4), ref);
   const double e2 = state_error(tumble(0.01, 1.0, Integrator::kRk4), ref);
@@ -169,7 +169,7 @@ TEST(Dynamics, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
   EXPECT_LT(e2 / e3, 20.0) << e2 << " " << e3;
 }
 
-TEST(Dynamics, SemiImplicitEulerIsFirstOrder) {
+TEST(SimDynamics, SemiImplicitEulerIsFirstOrder) {
   const VehicleD::State ref = tumble(0.01 / 64, 1.0, Integrator::kRk4);
   const double e1 = state_error(tumble(0.002, 1.0, Integrator::kSemiImplicitEuler), ref);
   const double e2 = state_error(tumble(0.001, 1.0, Integrator::kSemiImplicitEuler), ref);
@@ -177,7 +177,7 @@ TEST(Dynamics, SemiImplicitEulerIsFirstOrder) {
   EXPECT_LT(e1 / e2, 2.3) << e1 << " " << e2;
 }
 
-TEST(Dynamics, TorqueFreeRotationConservesEnergyAndAngularMomentum) {
+TEST(SimDynamics, TorqueFreeRotationConservesEnergyAndAngularMomentum) {
   RobotConfig r = test::ideal("x500");
   r.inertia << 0.01, 0.001, 0, 0.001, 0.02, 0.002, 0, 0.002, 0.03;  // asymmetric, not diagonal
   VehicleD v(r, air(0.001));
@@ -201,7 +201,7 @@ TEST(Dynamics, TorqueFreeRotationConservesEnergyAndAngularMomentum) {
   EXPECT_GT((v.state().angular_velocity - s.angular_velocity).norm(), 0.5);
 }
 
-TEST(Dynamics, SpecificForceInHoverIsMinusGAlongBodyZ) {
+TEST(SimDynamics, SpecificForceInHoverIsMinusGAlongBodyZ) {
   const RobotConfig r = test::ideal("x500");
   VehicleD v(r, air(0.001));
   VehicleD::State s;
@@ -211,7 +211,7 @@ TEST(Dynamics, SpecificForceInHoverIsMinusGAlongBodyZ) {
   EXPECT_LT((v.specific_force_body() - Eigen::Vector3d(0, 0, -g)).norm(), 1e-6);
 }
 
-TEST(Dynamics, LinearDragOpposesBodyVelocity) {
+TEST(SimDynamics, LinearDragOpposesBodyVelocity) {
   RobotConfig r = test::ideal("x500");
   r.drag_linear = {0.3, 0.3, 0.5};
   SimOptions o = air(0.001);

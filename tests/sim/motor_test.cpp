@@ -20,9 +20,9 @@ SimOptions air(double dt, Integrator integ) {
   return o;
 }
 
-class MotorLag : public ::testing::TestWithParam<std::tuple<const char*, Integrator>> {};
+class SimMotorLag : public ::testing::TestWithParam<std::tuple<const char*, Integrator>> {};
 
-TEST_P(MotorLag, EachMotorReaches63PercentAtItsUpAndDownTimeConstant) {
+TEST_P(SimMotorLag, EachMotorReaches63PercentAtItsUpAndDownTimeConstant) {
   const RobotConfig r = test::ideal(std::get<0>(GetParam()));
   const double dt = 0.0005;
   for (double scale : {1.0, 2.0}) {
@@ -56,11 +56,11 @@ TEST_P(MotorLag, EachMotorReaches63PercentAtItsUpAndDownTimeConstant) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, MotorLag,
+INSTANTIATE_TEST_SUITE_P(Robots, SimMotorLag,
                          ::testing::Combine(::testing::Values("x500", "lmf", "crazyflie", "hexa"),
                                             ::testing::Values(Integrator::kRk4, Integrator::kSemiImplicitEuler)));
 
-TEST(Motor, FullSpeedGivesMaxThrustAndScaledCoefficientScalesIt) {
+TEST(SimMotor, FullSpeedGivesMaxThrustAndScaledCoefficientScalesIt) {
   const RobotConfig r = test::ideal("x500");
   SimOptions o = air(0.001, Integrator::kRk4);
   o.gravity = 0;
@@ -79,7 +79,7 @@ TEST(Motor, FullSpeedGivesMaxThrustAndScaledCoefficientScalesIt) {
   }
 }
 
-TEST(Motor, CommandFollowsThrustCurve) {
+TEST(SimMotor, CommandFollowsThrustCurve) {
   // Hexa has thrust_curve_factor 0.5: command 0.5 -> 0.375 of max thrust once settled.
   const RobotConfig r = test::ideal("hexa");
   SimOptions o = air(0.001, Integrator::kRk4);
@@ -102,7 +102,7 @@ TEST(Motor, CommandFollowsThrustCurve) {
   EXPECT_DOUBLE_EQ(b.command(0, 2), 0.0);
 }
 
-TEST(Motor, SetThrustUsesTheNominalInverseCurve) {
+TEST(SimMotor, SetThrustUsesTheNominalInverseCurve) {
   const RobotConfig r = test::ideal("hexa");
   BatchD b(r, 1, SimOptions{});
   b.set_thrust(0, 2, 5.625);  // 0.375 * 15 N
