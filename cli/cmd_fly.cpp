@@ -19,7 +19,7 @@ namespace {
 
 struct FlyArgs {
   std::string robot = "configs/robots/x500.yaml";
-  std::string controller = "classical";
+  std::string controller = sitl::find_controller("neural") ? "neural" : "classical";  // the main job: neural
   std::string policy;
   std::string params;   // "" = configs/params/<robot>.yaml
   std::string mission = "configs/missions/square.yaml";
@@ -60,6 +60,11 @@ int run_fly(const FlyArgs& a) {
   so.vehicle_scales.inertia = Eigen::Vector3d::Constant(a.inertia_scale);
   sitl::Sitl sitl(robot, so);
 
+  // The controller first: its module adds its own parameters, which the files and --param may then set.
+  sitl::ControllerOptions co;
+  co.policy = a.policy;
+  sitl::PreparedController prepared = controller->prepare(sitl, co);
+
   std::string param_file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
   if (param_file.empty())
     std::fprintf(stderr, "nnfc fly: no configs/params/%s.yaml; flying on the default parameters\n", robot.name.c_str());
@@ -67,10 +72,6 @@ int run_fly(const FlyArgs& a) {
     sitl::load_param_file(param_file, sitl.params());
   if (!a.mission.empty() && std::filesystem::exists(a.mission)) sitl::load_param_file(a.mission, sitl.params());
   for (const auto& p : a.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
-
-  sitl::ControllerOptions co;
-  co.policy = a.policy;
-  sitl::PreparedController prepared = controller->prepare(sitl, co);
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.before_flight) addon.before_flight(sitl);
 
@@ -119,7 +120,7 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
                     [](CLI::App& sub) -> RunFn {
   auto a = std::make_shared<FlyArgs>();
   sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
-  sub.add_option("--controller", a->controller, "controller flying the square (classical, ...)")->capture_default_str();
+  sub.add_option("--controller", a->controller, "controller flying the square (neural, classical)")->capture_default_str();
   sub.add_option("--policy", a->policy, "policy file for a learned controller (.tflite)");
   sub.add_option("--params", a->params, "firmware parameter file (default configs/params/<robot>.yaml)");
   sub.add_option("--mission", a->mission, "mission parameter file")->capture_default_str();

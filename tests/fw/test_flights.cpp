@@ -39,8 +39,8 @@ void check(const sitl::SquareFlight& f, double rmse_bar, double hover_bar) {
   EXPECT_LT(s.max_error, 1.45);
 }
 
-TEST(SquareFlight, X500) { check(fly("x500"), 0.47, 0.03); }
-TEST(SquareFlight, Lmf) { check(fly("lmf"), 0.47, 0.03); }
+TEST(SquareFlight, X500) { check(fly("x500"), 0.47, 0.02); }
+TEST(SquareFlight, Lmf) { check(fly("lmf"), 0.47, 0.025); }
 TEST(SquareFlight, CrazyflieAndHexarotorFlyOnTheirParameterFiles) {
   check(fly("crazyflie"), 0.5, 0.04);
   check(fly("hexa"), 0.5, 0.04);
