@@ -32,3 +32,12 @@ set_tests_properties(nn_cli_infer_not_tflite PROPERTIES PASS_REGULAR_EXPRESSION 
 add_test(NAME nn_cli_inspect_x500 COMMAND nnfc inspect ${NN_TFLITE}/px4_x500_e2e_15088.tflite)
 set_tests_properties(nn_cli_inspect_x500 PROPERTIES
   PASS_REGULAR_EXPRESSION "MACs per inference: 3136\nparameters: 3236\n.*min_runtime_version")
+
+# int8 binary ops and tables against the real TFLite interpreter (Node, tests/oracles).
+find_program(NNFC_NN_NODE node)
+add_executable(nn_oracle_models oracle_models.cpp)
+if(NNFC_NN_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/tests/oracles/node_modules)
+  add_test(NAME nn_oracle_int8_ops
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/nn_oracle_test.sh $<TARGET_FILE:nnfc> $<TARGET_FILE:nn_oracle_models>
+                   ${NNFC_NN_NODE} ${PROJECT_SOURCE_DIR}/tests/oracles/tflite_run.js ${CMAKE_CURRENT_BINARY_DIR}/oracle_models)
+endif()
