@@ -18,8 +18,14 @@ constexpr float kDeg = 3.14159265f / 180.f;
 
 struct StageMode final : commander::FlightMode {
   commander::ModeFlags f;
+  int fail_after = -1;  // commander runs until an injected failure (-1: never)
+  int runs = 0;
   const char* name() const override { return "stage_test"; }
   commander::ModeFlags flags() const override { return f; }
+  void on_enter(const commander::ModeInputs&) override { runs = 0; }
+  void update(const commander::ModeInputs&, commander::ModeOutput& out) override {
+    if (fail_after >= 0 && ++runs > fail_after) out.failsafe_reason = "injected fault";
+  }
 };
 
 struct Rig {
@@ -196,6 +202,37 @@ TEST(Cascade, RateStep) {
   EXPECT_GT(t90, 0.05);
   EXPECT_LT(t90, 0.2);
   EXPECT_LT(pmax, 1.25);
+}
+
+// Failsafe in flight: a mode that drives the motors itself (as the neural mode) reports a fault; the
+// commander falls back to position mode on that run, and mc_control, running after it on the same gyro
+// sample, drives the motors again in that very step; the vehicle holds its altitude.
+TEST(Cascade, FailsafeBackToPositionModeRecovers) {
+  commander::ModeFlags f;
+  f.control_position = f.control_velocity = f.control_attitude = f.control_rates = f.control_allocation = false;
+  Rig rig("x500", f);
+  rig.mode.fail_after = 20;  // ~31 ms with the motors frozen at the last classical command
+  rig.hover_at_1m();
+  auto& s = *rig.sitl;
+  ASSERT_EQ(s.set_mode("stage_test").result, vehicle_command_ack_s::kAccepted);
+  const uint32_t motors_gen = s.topics().actuator_motors.generation();
+  ASSERT_TRUE(s.run_until([&] { return s.commander().current_mode() == 0; }, 1.0));
+  // Nobody drove the motors during the faulty mode; exactly one command since: the failsafe step's own.
+  EXPECT_EQ(s.topics().actuator_motors.generation(), motors_gen + 1);
+  double zmin = 0, zmax = -10;
+  const double t0 = s.time();
+  while (s.time() - t0 < 3.0) {
+    s.step();
+    zmin = std::min<double>(zmin, s.vehicle().state().position.z());
+    zmax = std::max<double>(zmax, s.vehicle().state().position.z());
+  }
+  const auto& st = s.topics().vehicle_status.latest();
+  EXPECT_TRUE(st.failsafe);
+  EXPECT_STREQ(st.failsafe_reason, "injected fault");
+  EXPECT_STREQ(st.nav_state_name, "position");
+  EXPECT_GT(zmin, -1.1);
+  EXPECT_LT(zmax, -0.9);
+  EXPECT_FALSE(s.vehicle().on_ground());
 }
 
 }  // namespace
