@@ -5,4 +5,6 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
-./build/release/nnfc sim --robot configs/robots/x500.yaml --csv build/sim_demo.csv
+# The paper's experiment: x500, take off in position mode, fly the square in the neural mode, land.
+# Writes runs/fly.ulg (ULog), runs/fly.csv and runs/fly.png (the figure) and prints the summary.
+./build/release/nnfc fly
