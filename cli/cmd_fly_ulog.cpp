@@ -67,7 +67,7 @@ sitl::RegisterFlyAddon reg{{
       const ulog::Log log = ulog::Log::read_file(s.ulog);
       make_parent(s.figure);
       plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}).save_png(s.figure);
-      std::printf("nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());
+      std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
     },
 }};
 
