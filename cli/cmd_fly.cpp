@@ -1,5 +1,6 @@
 // `nnfc fly`: flies the paper's square in SITL (arm, take off to 1 m, the square in the controller's
 // mode, land, disarm), prints the scores and writes a CSV of the flight.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,16 @@ std::string json_array(const std::array<double, 5>& a) {
   return s + "]";
 }
 
+// Timings a learned controller reports on neural_control (us per control step); none for the cascade.
+struct ControllerTiming {
+  uint32_t seen = 0;
+  uint64_t steps = 0;
+  double inference_sum = 0, step_sum = 0;
+  int32_t inference_max = 0, step_max = 0;
+  double inference_mean() const { return steps ? inference_sum / double(steps) : 0; }
+  double step_mean() const { return steps ? step_sum / double(steps) : 0; }
+};
+
 int run_fly(const FlyArgs& a) {
   const sim::RobotConfig robot = sim::load_robot_config(a.robot);
   const sitl::Controller* controller = sitl::find_controller(a.controller);
@@ -75,6 +86,18 @@ int run_fly(const FlyArgs& a) {
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.before_flight) addon.before_flight(sitl);
 
+  auto timing = std::make_shared<ControllerTiming>();
+  sitl.add_step_observer([timing, &topic = sitl.topics().neural_control](const sitl::Sitl&) {
+    if (topic.generation() == timing->seen) return;
+    timing->seen = topic.generation();
+    const msg::neural_control_s& m = topic.latest();
+    ++timing->steps;
+    timing->inference_sum += m.inference_time;
+    timing->step_sum += m.controller_time;
+    timing->inference_max = std::max(timing->inference_max, m.inference_time);
+    timing->step_max = std::max(timing->step_max, m.controller_time);
+  });
+
   sitl::SquareFlightOptions fo;
   fo.flight_mode = prepared.flight_mode;
   fo.takeoff_altitude = a.takeoff_alt;
@@ -93,11 +116,13 @@ int run_fly(const FlyArgs& a) {
         "{\"robot\": \"%s\", \"controller\": \"%s\", \"completed\": %s, \"failure\": \"%s\", \"crashed\": %s, "
         "\"failsafes\": %d, \"rmse_m\": %.4f, \"max_error_m\": %.4f, \"reach_time_s\": %s, \"overshoot_m\": %s, "
         "\"max_overshoot_m\": %.4f, \"hover_error_m\": %.4f, \"flight_time_s\": %.2f, \"wall_time_s\": %.3f, "
-        "\"realtime_factor\": %.1f, \"csv\": \"%s\"}\n",
+        "\"realtime_factor\": %.1f, \"neural_steps\": %llu, \"inference_us_mean\": %.3f, \"inference_us_max\": %d, "
+        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"csv\": \"%s\"}\n",
         robot.name.c_str(), a.controller.c_str(), s.completed ? "true" : "false", s.failure.c_str(),
         s.crashed ? "true" : "false", s.failsafes, s.rmse, s.max_error, json_array(s.reach_time).c_str(),
         json_array(s.overshoot).c_str(), s.max_overshoot, s.hover_error, s.flight_time, s.wall_time,
-        s.realtime_factor, a.csv.c_str());
+        s.realtime_factor, static_cast<unsigned long long>(timing->steps), timing->inference_mean(),
+        timing->inference_max, timing->step_mean(), timing->step_max, a.csv.c_str());
   } else {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
@@ -110,6 +135,10 @@ int run_fly(const FlyArgs& a) {
                   s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
                   s.overshoot[i]);
     std::printf("  hover error %.3f m RMS, failsafes %d\n", s.hover_error, s.failsafes);
+    if (timing->steps)
+      std::printf("  neural steps %llu: inference %.2f us mean (max %d), whole step %.2f us mean (max %d), host CPU\n",
+                  static_cast<unsigned long long>(timing->steps), timing->inference_mean(), timing->inference_max,
+                  timing->step_mean(), timing->step_max);
     std::printf("  %.1f s flown in %.2f s wall (%.0fx real time)%s%s\n", s.flight_time, s.wall_time, s.realtime_factor,
                 a.csv.empty() ? "" : ", CSV ", a.csv.c_str());
   }
