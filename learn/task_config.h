@@ -17,12 +17,12 @@ class TaskConfigError : public std::runtime_error {
 struct RewardConfig {
   // Position: w_far * exp(-d / scale_far) + w_near * exp(-d / scale_near), d = |position error| (m).
   double pos_far_weight = 1.0, pos_far_scale = 1.0;
-  double pos_near_weight = 1.0, pos_near_scale = 0.1;
+  double pos_near_weight = 2.0, pos_near_scale = 0.1;
   // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
   double ori_weight = 0.5, ori_scale = 0.2;
   // Penalties w (1 - exp(-x)) (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are
   // rate-independent).
-  double lin_vel_weight = 0.1;     // x = |v|^2
+  double lin_vel_weight = 0.02;    // x = |v|^2
   double ang_vel_weight = 0.05;    // x = |omega|^2
   double action_weight = 0.05;     // x = |a|^2
   double action_rate_weight = 0.2; // x = |a - a_prev|^2

@@ -27,11 +27,11 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 1.0
-  pos_near_weight: 1.0
+  pos_near_weight: 2.0
   pos_near_scale: 0.1
   ori_weight: 0.5
   ori_scale: 0.2
-  lin_vel_weight: 0.1         # penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2
+  lin_vel_weight: 0.02        # penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2
   ang_vel_weight: 0.05
   action_weight: 0.05
   action_rate_weight: 0.2

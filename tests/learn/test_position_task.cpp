@@ -65,20 +65,20 @@ TEST(Action, MapsToNewtonsAndClips) {
 }
 
 TEST(Reward, HandComputedTerms) {
-  RewardConfig r;  // defaults: far 1 / 1 m, near 1 / 0.1 m, ori 0.5 / 0.2, v 0.1, w 0.05, a 0.05, da 0.2
+  RewardConfig r;  // defaults: far 1 / 1 m, near 2 / 0.1 m, ori 0.5 / 0.2, v 0.02, w 0.05, a 0.05, da 0.2
   // Level with yaw 0 in ENU (R = I): rows (1,0,0), (0,1,0).
   const float o[kObsSize] = {0.3f, 0.4f, 0.f, 1, 0, 0, 0, 1, 0, 1, 2, 2, 0.f, 0.3f, 0.4f};
   const float a[4] = {0.5f, 0, 0, 0}, ap[4] = {0.f, 0, 0, 0.5f};
   RewardTerms t = reward_terms(r, o, a, ap, 1.f);
-  EXPECT_NEAR(t.position, std::exp(-0.5) + std::exp(-5.0), 1e-6);
+  EXPECT_NEAR(t.position, std::exp(-0.5) + 2 * std::exp(-5.0), 1e-6);
   EXPECT_NEAR(t.orientation, 0.5, 1e-6);
   // Saturating penalties w (1 - exp(-x)).
-  EXPECT_NEAR(t.lin_vel, 0.1 * (1 - std::exp(-9.0)), 1e-6);
+  EXPECT_NEAR(t.lin_vel, 0.02 * (1 - std::exp(-9.0)), 1e-6);
   EXPECT_NEAR(t.ang_vel, 0.05 * (1 - std::exp(-0.25)), 1e-6);
   EXPECT_NEAR(t.action, 0.05 * (1 - std::exp(-0.25)), 1e-6);
   EXPECT_NEAR(t.action_rate, 0.2 * (1 - std::exp(-0.5)), 1e-6);
   EXPECT_NEAR(t.total(), t.position + t.orientation - t.lin_vel - t.ang_vel - t.action - t.action_rate, 1e-6);
-  EXPECT_NEAR(t.total(), std::exp(-0.5) + std::exp(-5.0) + 0.5 - 0.1 * (1 - std::exp(-9.0)) - 0.05 * (1 - std::exp(-0.25)) -
+  EXPECT_NEAR(t.total(), std::exp(-0.5) + 2 * std::exp(-5.0) + 0.5 - 0.02 * (1 - std::exp(-9.0)) - 0.05 * (1 - std::exp(-0.25)) -
                              0.05 * (1 - std::exp(-0.25)) - 0.2 * (1 - std::exp(-0.5)),
               1e-5);
   // Yawed 90 degrees: angle 90, 1 - cos = 1.

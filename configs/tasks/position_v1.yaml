@@ -1,0 +1,72 @@
+# Version 1 of position.yaml (stronger velocity penalty, weaker near-target term): reproduces models/lmf_ppo.
+task: position
+policy_rate_hz: 100          # policy (and action hold) rate
+sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
+episode_s: 5
+crash_distance: 6.5          # m from the target
+action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
+init:                        # uniform ranges of the random starts (target at the origin)
+  position: 1.0              # m per axis
+  roll_pitch_deg: 30
+  yaw_deg: 180
+  velocity: 0.5              # m/s per axis
+  rates: 0.2                 # rad/s per axis
+observation_noise:           # std devs (Aerial Gym's)
+  position: 0.001
+  euler: 0.0030442           # pi / 1032
+  velocity: 0.002
+  rates: 0.001
+randomization:               # uniform multiplicative ranges [1-x, 1+x] per episode
+  mass: 0.1
+  inertia: 0.1
+  thrust_coefficient: 0.1
+  motor_time_constant: 0.3   # the paper's sim-to-real gap
+  obs_noise_scale_min: 0.5
+  obs_noise_scale_max: 2.0
+  latency_max_substeps: 1    # 0..1 physics substeps (0-5 ms) before a new action acts
+reward:
+  pos_far_weight: 1.0
+  pos_far_scale: 1.0
+  pos_near_weight: 1.0
+  pos_near_scale: 0.1
+  ori_weight: 0.5
+  ori_scale: 0.2
+  lin_vel_weight: 0.1         # penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2
+  ang_vel_weight: 0.05
+  action_weight: 0.05
+  action_rate_weight: 0.2
+  crash_penalty: 10.0
+train:
+  num_envs: 4096
+  max_env_steps: 200000000
+  max_minutes: 10
+  checkpoint_every: 50
+ppo:
+  actor_hidden: [64, 32]     # deployed shape 15-64-32-4
+  critic_hidden: [64, 64]
+  activation: relu
+  horizon: 32
+  mini_epochs: 3
+  minibatch_size: 32768
+  gamma: 0.99
+  lambda: 0.95
+  clip: 0.2
+  clip_value: true
+  critic_coef: 2.0
+  entropy_coef: 0.0
+  bounds_coef: 0.0001
+  lr: 0.0003
+  kl_adaptive: true
+  kl_threshold: 0.016
+  lr_min: 0.00001
+  lr_max: 0.001
+  max_grad_norm: 1.0
+  init_log_std: -0.5
+  learn_log_std: true
+  seed: 1
+eval:
+  starts: 100
+  distance: 1.0
+  reach_s: 2.0
+  tolerance: 0.05
+  seed: 1000
