@@ -7,12 +7,12 @@ if(NOT NNFC_FIRMWARE_ONLY)
   target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536)
 endif()
 
-# Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped policy in models/, else PX4's X500
-# policy from the shared test data (until models/ has one).
+# Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped x500 policy (models/x500_ppo.tflite,
+# trained by `nnfc train`), else PX4's X500 policy from the shared test data.
 set(NNFC_DEFAULT_POLICY "" CACHE FILEPATH "Policy (.tflite) compiled into the firmware as the default")
 set(_policy "${NNFC_DEFAULT_POLICY}")
 if(NOT _policy)
-  foreach(candidate ${PROJECT_SOURCE_DIR}/models/x500_policy.tflite ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
+  foreach(candidate ${PROJECT_SOURCE_DIR}/models/x500_ppo.tflite ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
     if(EXISTS ${candidate})
       set(_policy ${candidate})
       break()
