@@ -4,34 +4,16 @@
 #include <chrono>
 #include <cmath>
 
+#include "firmware/modules/neural_control/observation.h"
 #include "sim/motor_model.h"
 
 namespace nnfc::learn {
 
+// The flight side's own builder (header-only, freestanding): training and flight cannot drift apart.
 void make_observation(const float target_ned[3], const float p[3], const float v[3], const float q[4], const float w[3],
                       float obs[kObsSize]) {
-  // NED -> ENU: (x, y, z) -> (y, x, -z).
-  obs[0] = target_ned[1] - p[1];
-  obs[1] = target_ned[0] - p[0];
-  obs[2] = -(target_ned[2] - p[2]);
-  // R_NED<-FRD from q; R_ENU<-FLU = M R F with M = [[0,1,0],[1,0,0],[0,0,-1]], F = diag(1,-1,-1):
-  // row 0 = (R10, -R11, -R12), row 1 = (R00, -R01, -R02).
-  const float qw = q[0], qx = q[1], qy = q[2], qz = q[3];
-  const float r00 = 1 - 2 * (qy * qy + qz * qz), r01 = 2 * (qx * qy - qw * qz), r02 = 2 * (qx * qz + qw * qy);
-  const float r10 = 2 * (qx * qy + qw * qz), r11 = 1 - 2 * (qx * qx + qz * qz), r12 = 2 * (qy * qz - qw * qx);
-  obs[3] = r10;
-  obs[4] = -r11;
-  obs[5] = -r12;
-  obs[6] = r00;
-  obs[7] = -r01;
-  obs[8] = -r02;
-  obs[9] = v[1];
-  obs[10] = v[0];
-  obs[11] = -v[2];
-  // FRD -> FLU: (x, -y, -z).
-  obs[12] = w[0];
-  obs[13] = -w[1];
-  obs[14] = -w[2];
+  static_assert(kObsSize == neural_control::kObservationSize);
+  neural_control::build_observation(q, p, v, w, target_ned, obs);
 }
 
 RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const float a[kActSize], const float ap[kActSize],
