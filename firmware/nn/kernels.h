@@ -25,6 +25,37 @@ void binary_f32(BinaryOp op, const float* a, const float* b, float* y, size_t n,
 // General broadcasting, shapes already padded to kBroadcastRank (leading 1s); dims of a and b are
 // either equal to y's or 1.
 inline constexpr int kBroadcastRank = 6;
+
+// Walks y's elements in order and calls f(k, ia, ib) with the flat indices of the a and b elements that
+// broadcast to y[k]; shared by the float and int8 broadcasting kernels.
+template <class F>
+inline void for_each_broadcast(const int32_t* a_dims, const int32_t* b_dims, const int32_t* y_dims, F&& f) {
+  constexpr int R = kBroadcastRank;
+  // Strides of a and b per output dimension; 0 where the input dimension is broadcast.
+  int32_t sa[R], sb[R];
+  int32_t ra = 1, rb = 1;
+  for (int d = R - 1; d >= 0; --d) {
+    sa[d] = a_dims[d] == 1 ? 0 : ra;
+    sb[d] = b_dims[d] == 1 ? 0 : rb;
+    ra *= a_dims[d];
+    rb *= b_dims[d];
+  }
+  int32_t idx[R] = {};
+  size_t n = 1;
+  for (int d = 0; d < R; ++d) n *= size_t(y_dims[d]);
+  for (size_t k = 0; k < n; ++k) {
+    int32_t ia = 0, ib = 0;
+    for (int d = 0; d < R; ++d) {
+      ia += idx[d] * sa[d];
+      ib += idx[d] * sb[d];
+    }
+    f(k, ia, ib);
+    for (int d = R - 1; d >= 0; --d) {  // odometer increment
+      if (++idx[d] < y_dims[d]) break;
+      idx[d] = 0;
+    }
+  }
+}
 void binary_broadcast_f32(BinaryOp op, const float* a, const int32_t* a_dims, const float* b, const int32_t* b_dims,
                           float* y, const int32_t* y_dims, float lo, float hi);
 

@@ -131,30 +131,8 @@ inline int8_t binary_one_i8(int8_t x1, int8_t x2, const BinaryInt8Params& p) {
 
 void binary_broadcast_i8(const int8_t* a, const int32_t* a_dims, const int8_t* b, const int32_t* b_dims, int8_t* y,
                          const int32_t* y_dims, const BinaryInt8Params& p) {
-  constexpr int R = kBroadcastRank;
-  int32_t sa[R], sb[R];
-  int32_t ra = 1, rb = 1;
-  for (int d = R - 1; d >= 0; --d) {
-    sa[d] = a_dims[d] == 1 ? 0 : ra;
-    sb[d] = b_dims[d] == 1 ? 0 : rb;
-    ra *= a_dims[d];
-    rb *= b_dims[d];
-  }
-  int32_t idx[R] = {};
-  size_t n = 1;
-  for (int d = 0; d < R; ++d) n *= size_t(y_dims[d]);
-  for (size_t k = 0; k < n; ++k) {
-    int32_t ia = 0, ib = 0;
-    for (int d = 0; d < R; ++d) {
-      ia += idx[d] * sa[d];
-      ib += idx[d] * sb[d];
-    }
-    y[k] = binary_one_i8(a[ia], b[ib], p);
-    for (int d = R - 1; d >= 0; --d) {
-      if (++idx[d] < y_dims[d]) break;
-      idx[d] = 0;
-    }
-  }
+  for_each_broadcast(a_dims, b_dims, y_dims,
+                     [&](size_t k, int32_t ia, int32_t ib) { y[k] = binary_one_i8(a[ia], b[ib], p); });
 }
 
 }  // namespace nnfc::nn::kernels
