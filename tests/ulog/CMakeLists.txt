@@ -26,17 +26,9 @@ add_test(NAME ulog_oracle_foxglove_logger COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOU
                                                   ${ulog_oracle_dir}/logger.json)
 set_tests_properties(ulog_oracle_foxglove_logger PROPERTIES FIXTURES_REQUIRED ulog_oracle)
 
-# libFuzzer target over the reader (asan preset: clang, NNFC_FUZZ=ON), run for a bounded time, seeded
-# with the oracle's log and a short PX4 log.
-if(NNFC_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  add_executable(ulog_fuzz_reader fuzz_ulog.cpp)
-  target_link_libraries(ulog_fuzz_reader PRIVATE nnfc_ulog)
-  target_compile_options(ulog_fuzz_reader PRIVATE -fsanitize=fuzzer)
-  target_link_options(ulog_fuzz_reader PRIVATE -fsanitize=fuzzer)
-  set(ULOG_FUZZ_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/ulog_fuzz_corpus)
-  file(MAKE_DIRECTORY ${ULOG_FUZZ_CORPUS})
-  add_test(NAME ulog_fuzz_reader
-           COMMAND ulog_fuzz_reader -max_total_time=20 -rss_limit_mb=2048 -timeout=10 -seed=1 -max_len=65536
-                   ${ULOG_FUZZ_CORPUS} ${ulog_oracle_dir})
+# libFuzzer target over the reader, seeded with the oracle test's logs.
+nnfc_fuzz_test(ulog_fuzz_reader SOURCES fuzz_ulog.cpp LIBS nnfc_ulog SECONDS 20 RSS_MB 2048 TIMEOUT 10
+               MAX_LEN 65536 SEEDS ${ulog_oracle_dir})
+if(TARGET ulog_fuzz_reader)
   set_tests_properties(ulog_fuzz_reader PROPERTIES FIXTURES_REQUIRED ulog_oracle)
 endif()
