@@ -1,5 +1,6 @@
 // `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) in the
 // simulator over seeded start states 1 m from the target; success rate, hover error, time to reach.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -17,7 +18,8 @@ namespace nnfc::cli {
 namespace {
 
 struct EvalArgs {
-  std::string robot, task, policy;
+  std::string robot, task, policy, starts_csv, trace_csv;
+  int trace_start = 0;
   std::optional<double> rate;
   std::optional<int> substeps, starts;
   std::optional<std::uint64_t> seed;
@@ -68,9 +70,31 @@ int run_eval(const EvalArgs& a) {
   if (a.substeps) eo.substeps = *a.substeps;
   if (a.starts) eo.starts = *a.starts;
   if (a.seed) eo.seed = *a.seed;
+  if (!a.trace_csv.empty()) eo.trace_start = a.trace_start;
   const learn::BatchPolicy policy =
       ends_with(a.policy, ".tflite") ? tflite_policy(a.policy) : learn::dense_policy(learn::load_policy(a.policy));
   const auto r = learn::evaluate_position(robot, task, policy, eo);
+  if (!a.trace_csv.empty()) {
+    std::FILE* f = std::fopen(a.trace_csv.c_str(), "w");
+    if (!f) throw std::runtime_error(a.trace_csv + ": cannot write");
+    std::fprintf(f, "t,ex,ey,ez,r00,r01,r02,r10,r11,r12,vx,vy,vz,wx,wy,wz,a0,a1,a2,a3\n");
+    for (const auto& row : r.trace) {
+      for (std::size_t k = 0; k < row.size(); ++k) std::fprintf(f, k ? ",%.5g" : "%.5g", row[k]);
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  if (!a.starts_csv.empty()) {
+    std::FILE* f = std::fopen(a.starts_csv.c_str(), "w");
+    if (!f) throw std::runtime_error(a.starts_csv + ": cannot write");
+    std::fprintf(f, "start,tilt_deg,yaw_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
+    for (int i = 0; i < r.starts; ++i) {
+      const auto& s = r.per_start[static_cast<std::size_t>(i)];
+      std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.tilt_deg, s.yaw_deg, s.speed, s.closing_speed, s.max_tilt_deg,
+                   r.time_to_reach[static_cast<std::size_t>(i)], s.min_distance_after_reach_s, s.hover_error, s.crashed ? 1 : 0);
+    }
+    std::fclose(f);
+  }
   if (a.json) {
     std::string j = r.to_json();
     j.pop_back();
@@ -82,6 +106,14 @@ int run_eval(const EvalArgs& a) {
                 100 * r.success_rate, r.crashes);
     std::printf("  hover error over the last second: mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
     std::printf("  time to reach (successful starts): mean %.3f s, worst %.3f s\n", r.time_to_reach_mean, r.time_to_reach_max);
+    int over60 = 0;
+    float worst_tilt = 0;
+    for (const auto& s : r.per_start) {
+      over60 += s.max_tilt_deg > 60.f;
+      worst_tilt = std::max(worst_tilt, s.max_tilt_deg);
+    }
+    std::printf("  tilt: worst %.0f deg; %d starts beyond 60 deg (NN_MAX_TILT, where the firmware's neural mode fails over)\n",
+                worst_tilt, over60);
   }
   return 0;
 }
@@ -96,6 +128,9 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)");
   sub.add_option("--seed", a->seed, "seed of the start states");
   sub.add_flag("--json", a->json, "one JSON object");
+  sub.add_option("--trace-csv", a->trace_csv, "write the observations and actions of one start (--trace-start) per policy step");
+  sub.add_option("--trace-start", a->trace_start, "which start --trace-csv records (default 0)");
+  sub.add_option("--starts-csv", a->starts_csv, "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash)");
   return [a] { return run_eval(*a); };
 }};
 

@@ -1,5 +1,6 @@
 #include "learn/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -44,6 +45,8 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
   sim::Batch batch(robot, n, so, 1, 0);
   const double hover_n = sim::hover_thrust_per_motor(robot, so.gravity);
   const float hover_speed = static_cast<float>(std::sqrt(hover_n / sim::thrust_coefficient(robot.motors[0])));
+  EvalResult r;
+  r.per_start.resize(n);
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A1ull, static_cast<std::uint64_t>(i));
     auto s = sample_start(task, rng, hover_speed);
@@ -54,6 +57,13 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
     } while (dir.squaredNorm() > 1.f || dir.squaredNorm() < 1e-4f);
     s.position = dir.normalized() * static_cast<float>(opt.distance);
     batch.reset(i, s);
+    auto& ps = r.per_start[i];
+    const Eigen::Vector3f down = s.attitude * Eigen::Vector3f::UnitZ();
+    ps.tilt_deg = std::acos(std::clamp(down.z(), -1.f, 1.f)) * 57.29578f;
+    const Eigen::Vector3f fwd = s.attitude * Eigen::Vector3f::UnitX();
+    ps.yaw_deg = std::atan2(fwd.y(), fwd.x()) * 57.29578f;
+    ps.speed = s.velocity.norm();
+    ps.closing_speed = -s.velocity.dot(dir.normalized());
   }
   const int steps = static_cast<int>(std::lround(opt.duration_s * opt.rate_hz));
   const int last_second = static_cast<int>(std::lround(opt.rate_hz));
@@ -63,6 +73,8 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
   std::vector<int> last_outside(n, -1);
   std::vector<double> hover_sum(n, 0.0);
   std::vector<bool> crashed(n, false);
+  std::vector<double> min_after(n, 1e9);
+  const int reach_step = static_cast<int>(std::lround(opt.reach_s * opt.rate_hz)) - 1;
   const float target[3] = {0, 0, 0};
   using F = sim::Batch::Field;
   auto observe_all = [&] {
@@ -77,6 +89,13 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
   observe_all();
   for (int t = 0; t < steps; ++t) {
     policy(obs.data(), n, act.data());
+    if (opt.trace_start >= 0 && opt.trace_start < n) {
+      std::array<float, 20> row{};
+      row[0] = static_cast<float>(t / opt.rate_hz);
+      for (int k = 0; k < kObsSize; ++k) row[1 + k] = obs[static_cast<std::size_t>(opt.trace_start) * kObsSize + k];
+      for (int k = 0; k < kActSize; ++k) row[16 + k] = act[static_cast<std::size_t>(opt.trace_start) * kActSize + k];
+      r.trace.push_back(row);
+    }
     for (std::size_t k = 0; k < act.size(); ++k) thrust[k] = action_to_thrust(act[k], tmin, tmax);
     batch.set_thrusts(thrust);
     for (int s = 0; s < opt.substeps; ++s) batch.step();
@@ -87,9 +106,12 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
       if (!(d < task.crash_distance)) crashed[i] = true;
       if (!(d <= opt.tolerance)) last_outside[i] = t;
       if (t >= steps - last_second) hover_sum[i] += d;
+      if (t >= reach_step) min_after[i] = std::min(min_after[i], d);
+      const float cos_tilt = o[3] * o[7] - o[4] * o[6];
+      auto& mt = r.per_start[i].max_tilt_deg;
+      mt = std::max(mt, std::acos(std::clamp(cos_tilt, -1.f, 1.f)) * 57.29578f);
     }
   }
-  EvalResult r;
   r.starts = n;
   r.time_to_reach.resize(n);
   double reach_sum = 0;
@@ -100,6 +122,9 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
     const double hover = hover_sum[i] / last_second;
     r.hover_error_mean += hover / n;
     r.hover_error_max = std::max(r.hover_error_max, hover);
+    r.per_start[i].hover_error = hover;
+    r.per_start[i].min_distance_after_reach_s = min_after[i];
+    r.per_start[i].crashed = crashed[i];
     if (crashed[i]) ++r.crashes;
     if (!crashed[i] && reach >= 0 && reach <= opt.reach_s + 1e-9) {
       ++r.successes;

@@ -1,6 +1,7 @@
 // Flies a policy over seeded start states in the simulator (no noise, nominal parameters) and scores
 // it: reached the target (within tolerance, for good) by reach_s, hover error, time to reach.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,6 +26,7 @@ struct EvalOptions {
   double tolerance = 0.05;  // m
   double duration_s = 5.0;
   std::uint64_t seed = 1000;
+  int trace_start = -1;     // >= 0: record this start's trajectory in EvalResult::trace
 };
 EvalOptions eval_options(const TaskConfig& task);
 
@@ -36,6 +38,16 @@ struct EvalResult {
   double time_to_reach_mean = 0; // over successful starts (s)
   double time_to_reach_max = 0;
   std::vector<double> time_to_reach; // per start; negative: never settled within tolerance
+  // Per start: what it started from and how it ended (for finding which starts fail).
+  struct Start {
+    float tilt_deg = 0, yaw_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
+    double hover_error = 0, min_distance_after_reach_s = 0;
+    float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
+    bool crashed = false;
+  };
+  std::vector<Start> per_start;
+  // One row per policy step of EvalOptions::trace_start: time, the 15 observations, the 4 actions.
+  std::vector<std::array<float, 20>> trace;
   std::string to_json() const;
 };
 

@@ -26,6 +26,12 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   const float r22 = o[3 + 0] * o[3 + 4] - o[3 + 1] * o[3 + 3];
   const float one_minus_cos = 1.f - 0.5f * (o[3] + o[7] + r22 - 1.f);
   t.orientation = static_cast<float>(r.ori_weight * std::exp(-one_minus_cos / r.ori_scale));
+  // Tilt: cos = R22. Heading: body x projected on the horizontal plane (R00, R10); pointing straight up or
+  // down it has no heading, and counts as the worst.
+  const float h = std::sqrt(o[3] * o[3] + o[6] * o[6]);
+  const float cos_yaw = h > 1e-6f ? o[3] / h : -1.f;
+  t.orientation += static_cast<float>(r.tilt_weight * std::exp(-(1.f - r22) / r.tilt_scale) +
+                                      r.yaw_weight * std::exp(-(1.f - cos_yaw) / r.yaw_scale));
   // Penalties saturate (w (1 - exp(-x))): bounded below, so ending an episode early never pays.
   auto sat = [](double w, float x) { return static_cast<float>(w * (1.0 - std::exp(-static_cast<double>(x)))); };
   t.lin_vel = sat(r.lin_vel_weight, o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);
@@ -178,6 +184,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   sim_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const float crash2 = static_cast<float>(task_.crash_distance * task_.crash_distance);
+  const float cos_crash_tilt = task_.crash_tilt_deg >= 180 ? -2.f : static_cast<float>(std::cos(task_.crash_tilt_deg * 3.14159265358979 / 180));
   const int parts = pool_.size();
   std::vector<long> fin(parts, 0), cr(parts, 0), near(parts, 0);
   std::vector<double> fd(parts, 0.0);
@@ -198,7 +205,8 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
       RewardTerms t = reward_terms(task_.reward, o, cur_action_.data() + ai, prev_action_.data() + ai, dt_scale);
       float r = t.total();
       const float d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
-      const bool crash = !(d2 < crash2);  // also catches NaN
+      const float r22 = o[3] * o[7] - o[4] * o[6];  // cos(tilt)
+      const bool crash = !(d2 < crash2) || !(r22 >= cos_crash_tilt);  // also catches NaN
       ++steps_[i];
       const bool tout = !crash && steps_[i] >= max_steps_;
       if (crash) r -= static_cast<float>(task_.reward.crash_penalty);

@@ -91,6 +91,7 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("sim_substeps", c.sim_substeps, 1, 100);
   top.get("episode_s", c.episode_s, 0.1, 3600);
   top.get("crash_distance", c.crash_distance, 0.1, 1000);
+  top.get("crash_tilt_deg", c.crash_tilt_deg, 1, 180);
   {
     auto a = top.sub("action");
     a.get("thrust_min", c.thrust_min, 0, 1000);
@@ -135,6 +136,10 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("pos_near_scale", r.pos_near_scale, 1e-4, 1e3);
     s.get("ori_weight", r.ori_weight, 0, 1e3);
     s.get("ori_scale", r.ori_scale, 1e-4, 1e3);
+    s.get("tilt_weight", r.tilt_weight, 0, 1e3);
+    s.get("tilt_scale", r.tilt_scale, 1e-4, 1e3);
+    s.get("yaw_weight", r.yaw_weight, 0, 1e3);
+    s.get("yaw_scale", r.yaw_scale, 1e-4, 1e3);
     s.get("lin_vel_weight", r.lin_vel_weight, 0, 1e3);
     s.get("ang_vel_weight", r.ang_vel_weight, 0, 1e3);
     s.get("action_weight", r.action_weight, 0, 1e3);

@@ -20,6 +20,11 @@ struct RewardConfig {
   double pos_near_weight = 2.0, pos_near_scale = 0.1;
   // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
   double ori_weight = 0.5, ori_scale = 0.2;
+  // The same split in two, so yaw can count for less than staying upright (a large yaw error otherwise
+  // pays for flipping over, which is faster than yawing on a multirotor): tilt angle of the body z axis
+  // and the heading error of the body x axis, each w * exp(-(1 - cos(angle)) / scale).
+  double tilt_weight = 0.0, tilt_scale = 0.2;
+  double yaw_weight = 0.0, yaw_scale = 0.5;
   // Penalties w (1 - exp(-x)) (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are
   // rate-independent).
   double lin_vel_weight = 0.02;    // x = |v|^2
@@ -50,6 +55,7 @@ struct TaskConfig {
   double episode_s = 5;
   double thrust_min = 0, thrust_max = 8;  // action -1..1 -> newtons
   double crash_distance = 6.5;     // m from the target ends the episode as a failure
+  double crash_tilt_deg = 180;     // tilting further ends it as a failure too (180: never)
   InitRanges init;
   ObsNoise noise;
   Randomization randomization;

@@ -91,6 +91,51 @@ TEST(Reward, HandComputedTerms) {
   EXPECT_NEAR(reward_terms(r, o, a, ap, 100.f / 650.f).total(), t.total() * 100.0 / 650.0, 1e-6);
 }
 
+TEST(Reward, TiltAndYawTermsHandComputed) {
+  RewardConfig r;
+  r.ori_weight = 0;
+  r.tilt_weight = 0.5;
+  r.tilt_scale = 0.2;
+  r.yaw_weight = 0.25;
+  r.yaw_scale = 0.5;
+  const float a[4] = {0, 0, 0, 0};
+  // Level, yaw 0: both terms at their weights.
+  const float level[kObsSize] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, level, a, a, 1.f).orientation, 0.75, 1e-6);
+  // Level, yawed 180 deg: R = diag(-1, -1, 1); tilt full, heading 1 - cos = 2.
+  const float yaw180[kObsSize] = {0, 0, 0, -1, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, yaw180, a, a, 1.f).orientation, 0.5 + 0.25 * std::exp(-2.0 / 0.5), 1e-6);
+  // Rolled 60 deg about body x, yaw 0: R rows (1, 0, 0), (0, cos, -sin); tilt 1 - cos = 0.5, heading 0.
+  const float c = 0.5f, sn = std::sqrt(3.f) / 2;
+  const float roll60[kObsSize] = {0, 0, 0, 1, 0, 0, 0, c, -sn, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, roll60, a, a, 1.f).orientation, 0.5 * std::exp(-0.5 / 0.2) + 0.25, 1e-6);
+  // Pitched straight up (body x along world z): no heading, counted as the worst (1 - cos = 2).
+  const float nose_up[kObsSize] = {0, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, nose_up, a, a, 1.f).orientation, 0.5 * std::exp(-1.0 / 0.2) + 0.25 * std::exp(-2.0 / 0.5), 1e-6);
+}
+
+TEST(PositionEnv, TiltBeyondLimitIsACrash) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.init = InitRanges{0, 30, 0, 0, 0};
+  task.randomization = Randomization{0, 0, 0, 0, 1, 1, 0};
+  // Starts tilt up to ~42 deg: with the limit at 1 deg every one ends at once, at 90 none does.
+  for (double limit : {1.0, 90.0}) {
+    task.crash_tilt_deg = limit;
+    PositionEnv env(robot, task, 8, 3, 2);
+    std::vector<float> obs(8 * kObsSize), rew(8);
+    std::vector<std::uint8_t> done(8), tout(8);
+    const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+    std::vector<float> act(8 * kActSize, hover_a);
+    env.reset(3, obs.data());
+    env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_EQ(done[i] != 0, limit < 10) << "limit " << limit << " env " << i;
+      EXPECT_FALSE(tout[i]);
+    }
+  }
+}
+
 TEST(PositionEnv, CrashEndsEpisodeWithoutTimeout) {
   const auto robot = nnfc::sim::load_robot_config(robot_path());
   TaskConfig task;
@@ -153,5 +198,7 @@ TEST(TaskConfig, ErrorsNameFileAndKey) {
   }
   EXPECT_THROW(parse_task_config("ppo: {activation: swish}\n", "t.yaml"), TaskConfigError);
   EXPECT_THROW(parse_task_config("ppo: {horizon: abc}\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(parse_task_config("crash_tilt_deg: 0\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(parse_task_config("reward: {yaw_scale: 0}\n", "t.yaml"), TaskConfigError);
   EXPECT_THROW(load_task_config("/nonexistent/task.yaml"), TaskConfigError);
 }
