@@ -18,6 +18,8 @@ struct RewardConfig {
   // Position: w_far * exp(-d / scale_far) + w_near * exp(-d / scale_near), d = |position error| (m).
   double pos_far_weight = 1.0, pos_far_scale = 1.0;
   double pos_near_weight = 2.0, pos_near_scale = 0.1;
+  // Minus w * d: a slope that does not fade with distance, so approaching faster always pays.
+  double pos_linear_weight = 0.0;
   // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
   double ori_weight = 0.5, ori_scale = 0.2;
   // The same split in two, so yaw can count for less than staying upright (a large yaw error otherwise

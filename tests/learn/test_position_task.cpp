@@ -87,6 +87,10 @@ TEST(Reward, HandComputedTerms) {
   // Upside down (roll 180): R = diag(1,-1,-1), angle 180, 1 - cos = 2.
   const float o3[kObsSize] = {0, 0, 0, 1, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_NEAR(reward_terms(r, o3, a, a, 1.f).orientation, 0.5 * std::exp(-2.0 / 0.2), 1e-6);
+  // The linear term: minus w d (d = 0.5 m here).
+  RewardConfig rl = r;
+  rl.pos_linear_weight = 0.7;
+  EXPECT_NEAR(reward_terms(rl, o, a, ap, 1.f).position, t.position - 0.35, 1e-6);
   // Rate scaling: at 650 Hz every term is 100/650 of the 100 Hz value.
   EXPECT_NEAR(reward_terms(r, o, a, ap, 100.f / 650.f).total(), t.total() * 100.0 / 650.0, 1e-6);
 }
