@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "learn/gemm.h"
+
 namespace nnfc::learn {
 
 Mlp::Mlp(std::vector<int> sizes, Activation hidden, Activation output)
@@ -70,10 +72,13 @@ const Mat& Mlp::forward(const MatRef& X, Cache& cache) const {
   cache.a[0] = X;
   for (int l = 0; l < L; ++l) {
     Mat& y = cache.a[l + 1];
-    y.resize(sizes_[l + 1], X.cols());
-    y.noalias() = W(l) * cache.a[l];
-    y.colwise() += b(l);
-    apply_activation(act(l), y);
+    const int m = sizes_[l + 1], k = sizes_[l], n = static_cast<int>(X.cols());
+    y.resize(m, n);
+    // Bias and ReLU are fused into the kernel; other activations are a separate pass.
+    const bool relu = act(l) == Activation::Relu;
+    gemm::dense(params_.data() + w_off_[l], m, false, m, k, cache.a[l].data(), k, n, params_.data() + b_off_[l],
+                relu, y.data(), m);
+    if (!relu) apply_activation(act(l), y);
   }
   return cache.a[L];
 }
@@ -86,9 +91,9 @@ void Mlp::backward(Cache& cache, const MatRef& dY, float* grad, Mat* dX) const {
   *cur = dY;
   for (int l = L - 1; l >= 0; --l) {
     apply_derivative(act(l), cache.a[l + 1], *cur);
-    Eigen::Map<Mat> gW(grad + w_off_[l], sizes_[l + 1], sizes_[l]);
-    Eigen::Map<Vec> gb(grad + b_off_[l], sizes_[l + 1]);
-    gW.noalias() += (*cur) * cache.a[l].transpose();
+    const int m = sizes_[l + 1], k = sizes_[l], n = static_cast<int>(cur->cols());
+    Eigen::Map<Vec> gb(grad + b_off_[l], m);
+    gemm::accumulate_outer(cur->data(), m, cache.a[l].data(), k, m, k, n, grad + w_off_[l], m);
     // Column loop rather than rowwise().sum(): Eigen's reductions peel by the buffer's address, which
     // would make the summation order (and the result's last bits) depend on where malloc put it.
     {
@@ -99,8 +104,8 @@ void Mlp::backward(Cache& cache, const MatRef& dY, float* grad, Mat* dX) const {
         for (Eigen::Index r = 0; r < rows; ++r) g[r] += d[r];
     }
     if (l > 0 || dX) {
-      prev->resize(sizes_[l], cur->cols());
-      prev->noalias() = W(l).transpose() * (*cur);
+      prev->resize(k, n);
+      gemm::dense(params_.data() + w_off_[l], m, true, k, m, cur->data(), m, n, nullptr, false, prev->data(), k);
       std::swap(cur, prev);
     }
   }

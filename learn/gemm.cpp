@@ -1,0 +1,146 @@
+#include "learn/gemm.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "learn/gemm_kernel.h"
+
+namespace nnfc::learn::gemm {
+
+namespace {
+
+struct Variant {
+  int (*lanes)();
+  void (*dense)(const detail::DenseArgs&);
+  void (*outer)(const detail::OuterArgs&);
+};
+
+bool cpu_runs(Isa isa) {
+  switch (isa) {
+    case Isa::kGeneric: return true;
+#if defined(NNFC_LEARN_HAVE_AVX2)
+    case Isa::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#endif
+#if defined(NNFC_LEARN_HAVE_AVX512)
+    case Isa::kAvx512: return __builtin_cpu_supports("avx512f");
+#endif
+    default: return false;
+  }
+}
+
+Variant variant(Isa isa) {
+  switch (isa) {
+#if defined(NNFC_LEARN_HAVE_AVX512)
+    case Isa::kAvx512: return {&detail::avx512::lanes, &detail::avx512::dense, &detail::avx512::outer_accumulate};
+#endif
+#if defined(NNFC_LEARN_HAVE_AVX2)
+    case Isa::kAvx2: return {&detail::avx2::lanes, &detail::avx2::dense, &detail::avx2::outer_accumulate};
+#endif
+    default: return {&detail::generic::lanes, &detail::generic::dense, &detail::generic::outer_accumulate};
+  }
+}
+
+Isa pick_isa() {
+  const char* cap = std::getenv("NNFC_LEARN_GEMM");
+  Isa limit = Isa::kAvx512;
+  if (cap && *cap) {
+    if (std::strcmp(cap, "generic") == 0)
+      limit = Isa::kGeneric;
+    else if (std::strcmp(cap, "avx2") == 0)
+      limit = Isa::kAvx2;
+    else if (std::strcmp(cap, "avx512") != 0)
+      throw std::invalid_argument(std::string("NNFC_LEARN_GEMM: unknown value '") + cap +
+                                  "' (expected generic, avx2 or avx512)");
+  }
+  for (Isa isa : {Isa::kAvx512, Isa::kAvx2})
+    if (static_cast<int>(isa) <= static_cast<int>(limit) && cpu_runs(isa)) return isa;
+  return Isa::kGeneric;
+}
+
+const Variant& checked_variant(Isa isa) {
+  static const Variant table[3] = {variant(Isa::kGeneric), variant(Isa::kAvx2), variant(Isa::kAvx512)};
+  if (!cpu_runs(isa)) throw std::invalid_argument(std::string("gemm: ISA path not available: ") + isa_name(isa));
+  return table[static_cast<int>(isa)];
+}
+
+// Per-thread packing buffers (packed weights are tiny next to the batch, so repacking per call is cheap).
+thread_local std::vector<float> t_pack, t_bias, t_out;
+
+}  // namespace
+
+Isa selected_isa() {
+  static const Isa isa = pick_isa();
+  return isa;
+}
+
+std::vector<Isa> runnable_isas() {
+  std::vector<Isa> out;
+  for (Isa isa : {Isa::kGeneric, Isa::kAvx2, Isa::kAvx512})
+    if (cpu_runs(isa)) out.push_back(isa);
+  return out;
+}
+
+const char* isa_name(Isa isa) {
+  switch (isa) {
+    case Isa::kAvx512: return "avx512";
+    case Isa::kAvx2: return "avx2";
+    default: return "generic";
+  }
+}
+
+void dense(const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n, const float* bias,
+           bool relu, float* Y, int ldy) {
+  dense(selected_isa(), A, lda, trans_a, m, k, X, ldx, n, bias, relu, Y, ldy);
+}
+
+void dense(Isa isa, const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n,
+           const float* bias, bool relu, float* Y, int ldy) {
+  if (m <= 0 || k <= 0 || n < 0 || ldx < k || ldy < m || lda < (trans_a ? k : m))
+    throw std::invalid_argument("gemm::dense: bad shape or leading dimension");
+  if (n == 0) return;
+  const Variant& v = checked_variant(isa);
+  const int W = v.lanes();
+  const int mp = (m + W - 1) / W * W;
+  // Pack op(A) column-major with zero-padded rows so the kernel's weight loads are whole vectors.
+  t_pack.assign(static_cast<std::size_t>(mp) * k, 0.f);
+  for (int p = 0; p < k; ++p) {
+    float* dst = t_pack.data() + static_cast<std::size_t>(p) * mp;
+    if (trans_a)
+      for (int r = 0; r < m; ++r) dst[r] = A[static_cast<std::size_t>(r) * lda + p];
+    else
+      std::copy(A + static_cast<std::size_t>(p) * lda, A + static_cast<std::size_t>(p) * lda + m, dst);
+  }
+  const float* bp = nullptr;
+  if (bias) {
+    t_bias.assign(mp, 0.f);
+    std::copy(bias, bias + m, t_bias.begin());
+    bp = t_bias.data();
+  }
+  v.dense({t_pack.data(), mp, m, k, X, ldx, n, bp, relu, Y, ldy});
+}
+
+void accumulate_outer(const float* D, int ldd, const float* A, int lda, int m, int k, int n, float* G, int ldg) {
+  accumulate_outer(selected_isa(), D, ldd, A, lda, m, k, n, G, ldg);
+}
+
+void accumulate_outer(Isa isa, const float* D, int ldd, const float* A, int lda, int m, int k, int n, float* G,
+                      int ldg) {
+  if (m <= 0 || k <= 0 || n < 0 || ldd < m || lda < k || ldg < m)
+    throw std::invalid_argument("gemm::accumulate_outer: bad shape or leading dimension");
+  if (n == 0) return;
+  const Variant& v = checked_variant(isa);
+  if (m >= k) {
+    v.outer({D, ldd, A, lda, m, k, n, G, ldg});
+    return;
+  }
+  // Vectorize along the longer side: G^T (k x m) += A D^T into a scratch, then add it transposed.
+  t_out.assign(static_cast<std::size_t>(k) * m, 0.f);
+  v.outer({A, lda, D, ldd, k, m, n, t_out.data(), k});
+  for (int p = 0; p < k; ++p)
+    for (int r = 0; r < m; ++r) G[static_cast<std::size_t>(p) * ldg + r] += t_out[static_cast<std::size_t>(r) * k + p];
+}
+
+}  // namespace nnfc::learn::gemm
