@@ -1,4 +1,5 @@
 set(NNFC_LEARN_TEST_SOURCES test_mlp.cpp test_ppo.cpp test_checkpoint.cpp)
+list(APPEND NNFC_LEARN_TEST_SOURCES test_gemm.cpp)
 set(NNFC_LEARN_TEST_LIBS nnfc_learn)
 if(TARGET nnfc_sim)
   list(APPEND NNFC_LEARN_TEST_SOURCES test_position_task.cpp)
