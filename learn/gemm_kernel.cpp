@@ -28,8 +28,18 @@ inline void store(float* p, V v, Mask m) { _mm512_mask_storeu_ps(p, m, v); }
 inline V bcast(const float* p) { return _mm512_set1_ps(*p); }
 inline V fmadd(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
 inline V add(V a, V b) { return _mm512_add_ps(a, b); }
-// maskz form: GCC 12 warns (maybe-uninitialized) on the plain _mm512_max_ps.
+// maskz forms here and in hsum: GCC 12 warns (maybe-uninitialized) on the plain intrinsics.
 inline V relu(V a) { return _mm512_maskz_max_ps(Mask(0xFFFF), a, _mm512_setzero_ps()); }
+// r where g > 0 else 0: the ReLU derivative written in terms of the post-activation g.
+inline V gate(V r, V g) { return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(g, _mm512_setzero_ps(), _CMP_GT_OQ), r); }
+inline float hsum(V v) {
+  const __m512d d = _mm512_castps_pd(v);
+  const __m256 h = _mm256_add_ps(_mm256_castpd_ps(_mm512_maskz_extractf64x4_pd(0xFF, d, 0)),
+                                 _mm256_castpd_ps(_mm512_maskz_extractf64x4_pd(0xFF, d, 1)));
+  __m128 q = _mm_add_ps(_mm256_castps256_ps128(h), _mm256_extractf128_ps(h, 1));
+  q = _mm_add_ps(q, _mm_movehl_ps(q, q));
+  return _mm_cvtss_f32(_mm_add_ss(q, _mm_shuffle_ps(q, q, 1)));
+}
 constexpr int nr_for(int mv) { return mv >= 4 ? 6 : 8; }
 #elif NNFC_GEMM_ISA == 256
 constexpr int W = 8, MR = 2;
@@ -47,6 +57,12 @@ inline V bcast(const float* p) { return _mm256_broadcast_ss(p); }
 inline V fmadd(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
 inline V add(V a, V b) { return _mm256_add_ps(a, b); }
 inline V relu(V a) { return _mm256_max_ps(a, _mm256_setzero_ps()); }
+inline V gate(V r, V g) { return _mm256_and_ps(r, _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_GT_OQ)); }
+inline float hsum(V v) {
+  __m128 q = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+  q = _mm_add_ps(q, _mm_movehl_ps(q, q));
+  return _mm_cvtss_f32(_mm_add_ss(q, _mm_shuffle_ps(q, q, 1)));
+}
 constexpr int nr_for(int mv) { return mv >= 2 ? 6 : 8; }
 #elif defined(__SSE2__)
 constexpr int W = 4, MR = 2;
@@ -72,6 +88,11 @@ inline V bcast(const float* p) { return _mm_set1_ps(*p); }
 inline V fmadd(V a, V b, V c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
 inline V add(V a, V b) { return _mm_add_ps(a, b); }
 inline V relu(V a) { return _mm_max_ps(a, _mm_setzero_ps()); }
+inline V gate(V r, V g) { return _mm_and_ps(r, _mm_cmpgt_ps(g, _mm_setzero_ps())); }
+inline float hsum(V v) {
+  const __m128 q = _mm_add_ps(v, _mm_movehl_ps(v, v));
+  return _mm_cvtss_f32(_mm_add_ss(q, _mm_shuffle_ps(q, q, 1)));
+}
 constexpr int nr_for(int) { return 4; }
 #else
 constexpr int W = 4, MR = 2;
@@ -104,6 +125,11 @@ inline V relu(V a) {
   for (int i = 0; i < W; ++i) a.x[i] = a.x[i] > 0.f ? a.x[i] : 0.f;
   return a;
 }
+inline V gate(V r, V g) {
+  for (int i = 0; i < W; ++i) r.x[i] = g.x[i] > 0.f ? r.x[i] : 0.f;
+  return r;
+}
+inline float hsum(V v) { return (v.x[0] + v.x[2]) + (v.x[1] + v.x[3]); }
 constexpr int nr_for(int) { return 4; }
 #endif
 
@@ -136,8 +162,13 @@ void dense_tile(const DenseArgs& a, int r0v, int j0, Mask last) {
     float* y = a.Y + static_cast<idx>(j0 + c) * a.ldy + static_cast<idx>(r0v) * W;
 #pragma GCC unroll 8
     for (int v = 0; v < MV; ++v) {
-      const V r = a.relu ? relu(acc[v][c]) : acc[v][c];
-      if (PART && v == MV - 1)
+      V r = a.relu ? relu(acc[v][c]) : acc[v][c];
+      const bool part = PART && v == MV - 1;
+      if (a.gate) {
+        const float* g = a.gate + (y - a.Y) + v * W;
+        r = gate(r, part ? load(g, last) : load(g));
+      }
+      if (part)
         store(y + v * W, r, last);
       else
         store(y + v * W, r);
@@ -256,9 +287,89 @@ void for_row_blocks(int rows, Fn&& fn) {
 constexpr int kDenseColChunk = 48;  // columns of X kept in L1 while every row block passes over them
 constexpr int kOuterChunk = 64;     // batch columns of P and Q kept in L1 per pass
 
+// out[r] += sum_j D[r, j], rows vectorized (last vector under `last`).
+template <int MV, bool PART>
+void row_sums_block(const float* D, int ldd, int n, float* out, Mask last) {
+  V acc[MV];
+#pragma GCC unroll 8
+  for (int v = 0; v < MV; ++v) acc[v] = zero();
+  for (int j = 0; j < n; ++j) {
+    const float* d = D + static_cast<idx>(j) * ldd;
+#pragma GCC unroll 8
+    for (int v = 0; v < MV; ++v) acc[v] = add(acc[v], (PART && v == MV - 1) ? load(d + v * W, last) : load(d + v * W));
+  }
+#pragma GCC unroll 8
+  for (int v = 0; v < MV; ++v) {
+    if (PART && v == MV - 1)
+      store(out + v * W, add(load(out + v * W, last), acc[v]), last);
+    else
+      store(out + v * W, add(load(out + v * W), acc[v]));
+  }
+}
+
+template <bool PART>
+void row_sums_any(int mv, const float* D, int ldd, int n, float* out, Mask last) {
+  switch (mv) {
+    case 1: return row_sums_block<1, PART>(D, ldd, n, out, last);
+    case 2: return row_sums_block<2, PART>(D, ldd, n, out, last);
+#if NNFC_GEMM_ISA == 512
+    case 3: return row_sums_block<3, PART>(D, ldd, n, out, last);
+    case 4: return row_sums_block<4, PART>(D, ldd, n, out, last);
+#endif
+    default: return;
+  }
+}
+
 }  // namespace
 
 int lanes() { return W; }
+
+void dense_rowdot(const DenseArgs& a) {
+  const int nk = a.mp / W;
+  const Mask klast = make_mask(a.k - (nk - 1) * W);
+  for (int j = 0; j < a.n; ++j) {
+    const float* x = a.X + static_cast<idx>(j) * a.ldx;
+    float* y = a.Y + static_cast<idx>(j) * a.ldy;
+    for (int r = 0; r < a.m; ++r) {
+      const float* w = a.Ap + static_cast<idx>(r) * a.mp;
+      V s0 = zero(), s1 = zero();  // two chains over the k chunks, joined in a fixed order
+      int c = 0;
+      for (; c + 2 < nk; c += 2) {
+        s0 = fmadd(load(w + c * W), load(x + c * W), s0);
+        s1 = fmadd(load(w + (c + 1) * W), load(x + (c + 1) * W), s1);
+      }
+      for (; c < nk; ++c) s0 = fmadd(load(w + c * W), c + 1 == nk ? load(x + c * W, klast) : load(x + c * W), s0);
+      float v = hsum(add(s0, s1)) + (a.bias ? a.bias[r] : 0.f);
+      if (a.relu && !(v > 0.f)) v = 0.f;
+      if (a.gate && !(a.gate[(y - a.Y) + r] > 0.f)) v = 0.f;
+      y[r] = v;
+    }
+  }
+}
+
+void row_sums(const float* D, int ldd, int m, int n, float* out) {
+  if (ldd == m && W % m == 0) {
+    // Few rows, densely stored: sum whole vectors of the flat array (lane l holds row l % m), then fold.
+    const idx total = static_cast<idx>(m) * n, nv = total / W;
+    V acc[4] = {zero(), zero(), zero(), zero()};
+    idx i = 0;
+    for (; i + 4 <= nv; i += 4)
+#pragma GCC unroll 4
+      for (int u = 0; u < 4; ++u) acc[u] = add(acc[u], load(D + (i + u) * W));
+    for (; i < nv; ++i) acc[0] = add(acc[0], load(D + i * W));
+    float t[W];
+    store(t, add(add(acc[0], acc[1]), add(acc[2], acc[3])));
+    for (int l = 0; l < W; ++l) out[l % m] += t[l];
+    for (idx e = nv * W; e < total; ++e) out[e % m] += D[e];
+    return;
+  }
+  for_row_blocks(m, [&](int v0, int mv, bool part, Mask last) {
+    if (part)
+      row_sums_any<true>(mv, D + v0 * W, ldd, n, out + v0 * W, last);
+    else
+      row_sums_any<false>(mv, D + v0 * W, ldd, n, out + v0 * W, last);
+  });
+}
 
 void dense(const DenseArgs& a) {
   for (int j0 = 0; j0 < a.n; j0 += kDenseColChunk) {

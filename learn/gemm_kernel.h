@@ -5,8 +5,11 @@
 
 namespace nnfc::learn::gemm::detail {
 
-// Y(m x n, ldy) = act(Ap X + bias): Ap is the left factor packed column-major with its rows padded with
-// zeros to mp = a multiple of lanes(); bias (mp floats, zero padded) may be null; X is k x n (ldx).
+// dense:        Y(m x n, ldy) = act(Ap X + bias). Ap is the left factor packed column-major with its rows
+//               zero padded to mp (a multiple of lanes()); bias is null or mp floats, zero padded.
+// dense_rowdot: the same product for very few rows, one dot product per output: Ap is row-major m x mp
+//               (each row zero padded to mp, a multiple of lanes()); bias is null or m floats.
+// X is k x n (ldx). gate is null or laid out like Y: outputs where gate <= 0 become 0 (ReLU derivative).
 struct DenseArgs {
   const float* Ap;
   int mp, m, k;
@@ -16,8 +19,9 @@ struct DenseArgs {
   bool relu;
   float* Y;
   int ldy;
+  const float* gate;
 };
-// C(M x N, ldc) += P(M x n, ldp) Q(N x n, ldq)^T.
+// outer_accumulate: C(M x N, ldc) += P(M x n, ldp) Q(N x n, ldq)^T.
 struct OuterArgs {
   const float* P;
   int ldp;
@@ -26,12 +30,15 @@ struct OuterArgs {
   float* C;
   int ldc;
 };
+// row_sums: out[r] += sum_j D[r, j] (a bias gradient).
 
-#define NNFC_DECLARE_GEMM_VARIANT(ns)    \
-  namespace ns {                         \
-  int lanes();                           \
-  void dense(const DenseArgs& a);        \
-  void outer_accumulate(const OuterArgs& a); \
+#define NNFC_DECLARE_GEMM_VARIANT(ns)                               \
+  namespace ns {                                                    \
+  int lanes();                                                      \
+  void dense(const DenseArgs& a);                                   \
+  void dense_rowdot(const DenseArgs& a);                            \
+  void outer_accumulate(const OuterArgs& a);                        \
+  void row_sums(const float* D, int ldd, int m, int n, float* out); \
   }
 NNFC_DECLARE_GEMM_VARIANT(generic)
 NNFC_DECLARE_GEMM_VARIANT(avx2)

@@ -89,24 +89,22 @@ void Mlp::backward(Cache& cache, const MatRef& dY, float* grad, Mat* dX) const {
   Mat* cur = &cache.delta[0];
   Mat* prev = &cache.delta[1];
   *cur = dY;
+  apply_derivative(act(L - 1), cache.a[L], *cur);
   for (int l = L - 1; l >= 0; --l) {
-    apply_derivative(act(l), cache.a[l + 1], *cur);
+    // Here *cur = d loss / d (pre-activation of layer l).
     const int m = sizes_[l + 1], k = sizes_[l], n = static_cast<int>(cur->cols());
-    Eigen::Map<Vec> gb(grad + b_off_[l], m);
+    gemm::row_sums(cur->data(), m, m, n, grad + b_off_[l]);
     gemm::accumulate_outer(cur->data(), m, cache.a[l].data(), k, m, k, n, grad + w_off_[l], m);
-    // Column loop rather than rowwise().sum(): Eigen's reductions peel by the buffer's address, which
-    // would make the summation order (and the result's last bits) depend on where malloc put it.
-    {
-      const Eigen::Index rows = cur->rows();
-      float* g = gb.data();
-      const float* d = cur->data();
-      for (Eigen::Index c = 0; c < cur->cols(); ++c, d += rows)
-        for (Eigen::Index r = 0; r < rows; ++r) g[r] += d[r];
-    }
     if (l > 0 || dX) {
+      // d loss / d a[l] = W^T cur; below the input it also goes through layer l-1's activation, which for
+      // ReLU the kernel applies as it stores (gate = a[l]).
+      const bool below = l > 0;
+      const bool fuse_relu = below && act(l - 1) == Activation::Relu;
       prev->resize(k, n);
-      gemm::dense(params_.data() + w_off_[l], m, true, k, m, cur->data(), m, n, nullptr, false, prev->data(), k);
+      gemm::dense(params_.data() + w_off_[l], m, true, k, m, cur->data(), m, n, nullptr, false, prev->data(), k,
+                  fuse_relu ? cache.a[l].data() : nullptr);
       std::swap(cur, prev);
+      if (below && !fuse_relu) apply_derivative(act(l - 1), cache.a[l], *cur);
     }
   }
   if (dX) *dX = *cur;

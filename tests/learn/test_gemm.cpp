@@ -27,20 +27,21 @@ struct Shape {
 };
 // Rows/inner sizes around 1, 4, 8, 16 (vector widths) and the tile heights; batches around the tile widths
 // (6, 8) and the kernels' column chunks (48, 64).
-const Shape kShapes[] = {{1, 1, 1},  {1, 64, 37},  {3, 5, 7},    {4, 32, 65},  {5, 15, 130}, {7, 9, 48},
+const Shape kShapes[] = {{1, 1, 1},  {1, 64, 37}, {1, 17, 9}, {2, 100, 21},  {3, 5, 7},    {4, 32, 65},  {5, 15, 130}, {7, 9, 48},
                          {15, 17, 49}, {16, 16, 64}, {17, 3, 13}, {31, 33, 97}, {33, 64, 6}, {64, 15, 131},
                          {64, 64, 200}, {65, 7, 9},   {100, 40, 23}};
 
-void check_dense(gemm::Isa isa, const Shape& s, bool trans, bool with_bias, bool relu) {
+void check_dense(gemm::Isa isa, const Shape& s, bool trans, bool with_bias, bool relu, bool gated = false) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(s.m * 1000 + s.k * 10 + s.n));
   const int lda = (trans ? s.k : s.m) + 2, ldx = s.k + 1, ldy = s.m + 3;
   const int acols = trans ? s.m : s.k;
   const auto A = random_vec(static_cast<std::size_t>(lda) * acols, rng);
   const auto X = random_vec(static_cast<std::size_t>(ldx) * s.n, rng);
   const auto b = random_vec(s.m, rng);
+  const auto G = random_vec(static_cast<std::size_t>(ldy) * s.n, rng);  // about half <= 0
   std::vector<float> Y(static_cast<std::size_t>(ldy) * s.n, kSentinel);
   gemm::dense(isa, A.data(), lda, trans, s.m, s.k, X.data(), ldx, s.n, with_bias ? b.data() : nullptr, relu, Y.data(),
-              ldy);
+              ldy, gated ? G.data() : nullptr);
   for (int j = 0; j < s.n; ++j) {
     for (int r = 0; r < s.m; ++r) {
       double ref = with_bias ? b[r] : 0.0, scale = with_bias ? std::abs(b[r]) : 0.0;
@@ -51,6 +52,7 @@ void check_dense(gemm::Isa isa, const Shape& s, bool trans, bool with_bias, bool
         scale += std::abs(a * x);
       }
       if (relu) ref = ref > 0 ? ref : 0;
+      if (gated && !(G[static_cast<std::size_t>(j) * ldy + r] > 0.f)) ref = 0;
       ASSERT_NEAR(Y[static_cast<std::size_t>(j) * ldy + r], ref, 1e-6 * scale + 1e-7)
           << gemm::isa_name(isa) << " m=" << s.m << " k=" << s.k << " n=" << s.n << " r=" << r << " j=" << j;
     }
@@ -85,6 +87,24 @@ void check_outer(gemm::Isa isa, const Shape& s) {
   }
 }
 
+void check_row_sums(gemm::Isa isa, int m, int ldd, int n) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(m * 31 + ldd * 7 + n));
+  const auto D = random_vec(static_cast<std::size_t>(ldd) * n, rng);
+  auto out = random_vec(m + 1, rng);
+  out[m] = kSentinel;
+  const auto out0 = out;
+  gemm::row_sums(isa, D.data(), ldd, m, n, out.data());
+  for (int r = 0; r < m; ++r) {
+    double ref = out0[r], scale = std::abs(ref);
+    for (int j = 0; j < n; ++j) {
+      ref += D[static_cast<std::size_t>(j) * ldd + r];
+      scale += std::abs(D[static_cast<std::size_t>(j) * ldd + r]);
+    }
+    ASSERT_NEAR(out[r], ref, 1e-6 * scale + 1e-7) << gemm::isa_name(isa) << " m=" << m << " ldd=" << ldd << " n=" << n;
+  }
+  EXPECT_EQ(out[m], kSentinel) << gemm::isa_name(isa) << " wrote past the end";
+}
+
 }  // namespace
 
 TEST(Gemm, GenericPathAlwaysRunnableAndSelectedOneListed) {
@@ -103,12 +123,24 @@ TEST(Gemm, DenseMatchesReferenceOnOddShapes) {
       check_dense(isa, s, false, false, true);
       check_dense(isa, s, true, true, true);
       check_dense(isa, s, true, false, false);
+      check_dense(isa, s, true, false, false, true);
+      check_dense(isa, s, false, true, true, true);
     }
 }
 
 TEST(Gemm, OuterAccumulateMatchesReferenceOnOddShapes) {
   for (auto isa : gemm::runnable_isas())
     for (const auto& s : kShapes) check_outer(isa, s);
+}
+
+TEST(Gemm, RowSumsMatchReference) {
+  // Densely stored few rows (the flat path when the width is a multiple of m) and the row-vector path.
+  for (auto isa : gemm::runnable_isas())
+    for (int m : {1, 2, 3, 4, 5, 8, 16, 17, 33, 64})
+      for (int n : {1, 7, 67, 300}) {
+        check_row_sums(isa, m, m, n);
+        check_row_sums(isa, m, m + 3, n);
+      }
 }
 
 TEST(Gemm, ResultsDoNotDependOnBufferAddresses) {

@@ -60,6 +60,11 @@ TEST(Mlp, GradientsReluMatchFiniteDifferences) { check_gradients({5, 7, 6, 3}, A
 TEST(Mlp, GradientsTanhMatchFiniteDifferences) { check_gradients({4, 8, 2}, Activation::Tanh, Activation::Tanh, 5); }
 TEST(Mlp, GradientsEluMatchFiniteDifferences) { check_gradients({3, 6, 5, 4, 2}, Activation::Elu, Activation::None, 3); }
 TEST(Mlp, GradientsSingleLayer) { check_gradients({6, 2}, Activation::Relu, Activation::None, 3); }
+// Narrow outputs after wide layers (like the critic's value head) take the GEMM's dot-product path.
+TEST(Mlp, GradientsNarrowOutputAfterWideLayer) {
+  check_gradients({9, 40, 1}, Activation::Relu, Activation::None, 5);
+  check_gradients({6, 33, 2}, Activation::Tanh, Activation::None, 4);
+}
 
 TEST(Mlp, GradientAccumulatesOverBatchSplits) {
   // Backward over two halves of a batch sums to backward over the whole batch (the parallel split).
