@@ -32,6 +32,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   nnfc_learn_gemm_kernel(avx512 512 -mavx512f)
   set_source_files_properties(gemm.cpp PROPERTIES COMPILE_DEFINITIONS "NNFC_LEARN_HAVE_AVX2;NNFC_LEARN_HAVE_AVX512")
 endif()
-# No -march=native here: Eigen's internal GEMM buffers assume the allocator's alignment matches the
-# widest packet (64 bytes with AVX-512), which breaks when objects cross targets built for plain x86-64.
+# No -march=native for the rest: Eigen's internal GEMM buffers assume the allocator's alignment matches the
+# widest packet (64 bytes with AVX-512), which breaks when objects cross targets built for plain x86-64;
+# the wide-ISA code lives only in the Eigen-free gemm_kernel variants above.
 target_compile_options(nnfc_learn PRIVATE $<$<CONFIG:Release>:-O3>)
