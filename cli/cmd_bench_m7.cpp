@@ -31,6 +31,9 @@ namespace m7 = nnfc::bench::m7;
 
 constexpr uint64_t kBarInstructions = 5000;      // issue: X500 inference on the emulated M7
 constexpr uint64_t kBarStepInstructions = 7000;  // issue: whole neural control step
+constexpr uint64_t kBarNeuralRam = 2048;         // issue: neural module RAM (arena and state), at most
+constexpr uint64_t kBarNeuralFlash = 32768;      // issue: engine + module + weights, under
+constexpr uint64_t kH743Flash = 2097152, kH743Dtcm = 131072, kH743AxiSram = 524288;
 
 struct Run {
   std::vector<uint64_t> regions;               // m7count's region0..N
@@ -96,6 +99,8 @@ std::string part_of(const m7::InputSection& s) {
   if (s.name == ".bss.nnfc_topics") return "topics";
   if (s.output == ".stack") return "stack";
   if (f.find("/embedded/") != std::string::npos) return "weights";
+  // A model prepared at build time (nn/prepare): the file's bytes, and the plan's constant tables.
+  if (f.find("/prepared/") != std::string::npos) return s.name.find("kBytes") != std::string::npos ? "weights" : "model_plan";
   if (f.find("libnnfc_nn") != std::string::npos) return "engine";
   if (f.find("libnnfc_fw_neural_default_policy") != std::string::npos) return "weights";
   if (f.find("libnnfc_fw_neural_control") != std::string::npos) return "neural_module";
@@ -162,8 +167,8 @@ void print_sizes_json(const char* key, const Sizes& s, bool last) {
   for (const auto& [name, p] : s.parts)
     std::printf("      \"%s\": {\"flash\": %llu, \"ram\": %llu}%s\n", name.c_str(), (unsigned long long)p.flash,
                 (unsigned long long)p.ram, ++i < s.parts.size() ? "," : "");
-  std::printf("    },\n    \"neural_flash_engine_module_weights\": %llu,\n",
-              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights"}));
+  std::printf("    },\n    \"neural_flash_engine_module_weights_plan\": %llu,\n",
+              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights", "model_plan"}));
   std::printf("    \"total\": {\"flash\": %llu, \"ram\": %llu},\n", (unsigned long long)s.total.flash,
               (unsigned long long)s.total.ram);
   std::printf("    \"capacity\": {\"flash\": 2097152, \"dtcm\": 131072, \"axi_sram\": 524288}\n  }%s\n", last ? "" : ",");
@@ -174,8 +179,23 @@ void print_sizes_text(const char* title, const Sizes& s) {
   for (const auto& [name, p] : s.parts)
     std::printf("  %-20s %8llu %8llu\n", name.c_str(), (unsigned long long)p.flash, (unsigned long long)p.ram);
   std::printf("  %-20s %8llu %8llu\n", "total", (unsigned long long)s.total.flash, (unsigned long long)s.total.ram);
-  std::printf("  neural flash (engine + module + weights): %llu\n",
-              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights"}));
+  std::printf("  neural flash (engine + module + weights + prepared plan): %llu\n",
+              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights", "model_plan"}));
+}
+
+// The size bars: the neural module's RAM from the neural step image (its object, arena inside, is
+// the named section .bss.nnfc_neural_module), the neural flash and the fit from the whole flight image.
+struct SizeBars {
+  uint64_t neural_ram = 0, neural_flash = 0;
+  bool fits = false;
+};
+SizeBars size_bars(const Report& r) {
+  SizeBars b;
+  if (r.neural.parts.count("neural_module_state")) b.neural_ram = r.neural.parts.at("neural_module_state").ram;
+  b.neural_flash = flash_of(r.flight, {"engine", "neural_module", "weights", "model_plan"});
+  const uint64_t big = r.flight.parts.count("log_buffer") ? r.flight.parts.at("log_buffer").ram : 0;  // AXI SRAM
+  b.fits = r.flight.total.flash <= kH743Flash && r.flight.total.ram - big <= kH743Dtcm && big <= kH743AxiSram;
+  return b;
 }
 
 void print_json(const Report& r) {
@@ -189,9 +209,17 @@ void print_json(const Report& r) {
   std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
   std::printf("  \"x500_int8_inference_instructions\": %llu,\n", (unsigned long long)r.int8);
   std::printf("  \"x500_float_from_file_instructions\": %llu,\n", (unsigned long long)r.float_file);
-  std::printf("  \"bars\": {\"inference\": %llu, \"inference_met\": %s, \"step\": %llu, \"step_met\": %s},\n",
+  const SizeBars b = size_bars(r);
+  std::printf("  \"bars\": {\"inference\": %llu, \"inference_met\": %s, \"step\": %llu, \"step_met\": %s,\n",
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "true" : "false",
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "true" : "false");
+  std::printf("           \"neural_ram_bytes\": %llu, \"neural_ram_max\": %llu, \"neural_ram_met\": %s,\n",
+              (unsigned long long)b.neural_ram, (unsigned long long)kBarNeuralRam,
+              b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam ? "true" : "false");
+  std::printf("           \"neural_flash_bytes\": %llu, \"neural_flash_below\": %llu, \"neural_flash_met\": %s,\n",
+              (unsigned long long)b.neural_flash, (unsigned long long)kBarNeuralFlash,
+              b.neural_flash < kBarNeuralFlash ? "true" : "false");
+  std::printf("           \"flight_image_fits_stm32h743\": %s},\n", b.fits ? "true" : "false");
   std::printf("  \"issue_reference_instructions\": {\"tflm_invoke_O2\": 20986, \"plain_triple_loop_O2\": 16988},\n");
   for (const auto& [k, v] : r.values) std::printf("  \"%s\": %s,\n", k.c_str(), v.c_str());
   print_sizes_json("stm32h743_inference_image", r.inference, false);
@@ -212,6 +240,13 @@ void print_text(const Report& r) {
   std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (reference loop), %llu (M7 DSP kernel)\n",
               (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
               (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
+  const SizeBars b = size_bars(r);
+  std::printf("  neural module RAM (arena and state): %llu bytes; bar %llu: %s\n", (unsigned long long)b.neural_ram,
+              (unsigned long long)kBarNeuralRam, b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam ? "met" : "NOT met");
+  std::printf("  neural flash in the flight image (engine + module + weights + plan): %llu bytes; bar < %llu: %s\n",
+              (unsigned long long)b.neural_flash, (unsigned long long)kBarNeuralFlash,
+              b.neural_flash < kBarNeuralFlash ? "met" : "NOT met");
+  std::printf("  whole flight image fits the STM32H743: %s\n", b.fits ? "yes" : "NO");
   for (const auto& [k, v] : r.values) std::printf("  %s: %s\n", k.c_str(), v.c_str());
   print_sizes_text("STM32H743 inference image", r.inference);
   print_sizes_text("STM32H743 neural step image", r.neural);

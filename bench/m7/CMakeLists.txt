@@ -25,10 +25,13 @@ endif()
 
 # One whole neural control step (neural_control module, default policy), for QEMU and for the STM32H743
 # map (module and policy sizes).
+# The policy is the default one, prepared at build time as the flight image has it.
 if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
+  get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
   foreach(board IN ITEMS qemu stm32h743)
     nnfc_m7_executable(m7_neural_step_bench_${board} SOURCES neural_step_bench.cpp BOARD ${board}
-                       LIBS nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+                       LIBS nnfc_fw_neural_control)
+    nnfc_nn_prepared_model(m7_neural_step_bench_${board} ${policy_file} nnfc_prepared_policy)
   endforeach()
 endif()
 

@@ -1,15 +1,17 @@
 // Instructions of one whole neural control step on the emulated M7 (../shared/tools/m7count): the
 // vehicle_angular_velocity publish that triggers neural_control and the work queue running it
 // (inputs, checks, observation, inference, action mapping, actuator_motors + neural_control publish),
-// with the default policy compiled into the firmware. Regions: 0 = empty pair, 1..3 = steps.
+// with the default policy compiled into the firmware (prepared at build time). Regions: 0 = empty pair, 1..3 = steps.
 // The estimates it reads are published before each region (they are other modules' work).
 #include <stdint.h>
 
 #include "bench.h"
 #include "console.h"
 #include "core/context.h"
-#include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
+
+// The default policy, verified and planned at build time (nn/prepare), as the flight image runs it.
+extern const nnfc::nn::ModelBase nnfc_prepared_policy;
 
 namespace nc = nnfc::neural_control;
 namespace core = nnfc::core;
@@ -42,9 +44,8 @@ int main() {
   g_airframe.num_motors = 4;
   for (int i = 0; i < 4; ++i) g_airframe.motors[i].max_thrust = 20.f;
   g_airframe.mass = 1.656f;
-  const nc::PolicyBlob policy = nc::default_policy();
   nnfc::nn::Error err;
-  if (!g_neural.init() || policy.size == 0 || !g_neural.load_model(policy.data, policy.size, &err)) {
+  if (!g_neural.init() || !g_neural.use_model(nnfc_prepared_policy, &err)) {
     con::write("neural_step_bench: cannot load the default policy: ");
     con::write(err.message);
     con::write("\n");

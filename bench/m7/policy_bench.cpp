@@ -15,7 +15,7 @@ extern const unsigned int px4_x500_tflite_len;
 extern uint32_t _sstack[];
 // Named C symbols so that the size report finds them in the map file.
 alignas(16) uint8_t nnfc_policy_arena[384];  // Model::arena_bytes() of the X500 policy; init() checks
-nnfc::nn::Model nnfc_policy_model;
+nnfc::nn::SizedModel<12, 6> nnfc_policy_model;  // capacity for the PX4 X500 policy (12 tensors, 5 operators)
 nnfc::nn::Interpreter nnfc_policy_interpreter;
 }
 
@@ -71,7 +71,7 @@ int main() {
   while (low < sp && *low == kPaint) ++low;
   report("stack_bytes_invoke", static_cast<uint64_t>(reinterpret_cast<uintptr_t>(sp) - reinterpret_cast<uintptr_t>(low)));
   report("arena_bytes", nnfc_policy_model.arena_bytes());
-  report("model_object_bytes", sizeof(nnfc::nn::Model));
+  report("model_object_bytes", sizeof(nnfc_policy_model));
   report("interpreter_object_bytes", sizeof(nnfc::nn::Interpreter));
   report("model_file_bytes", px4_x500_tflite_len);
   const float* y = nnfc_policy_interpreter.output_f32(0);

@@ -12,7 +12,7 @@ namespace nnfc::nn {
 class Interpreter {
  public:
   // arena: at least model.arena_bytes() bytes, aligned to kArenaAlign (16). The Model must outlive this.
-  Status init(const Model& model, void* arena, size_t arena_size, Error* error = nullptr);
+  Status init(const ModelBase& model, void* arena, size_t arena_size, Error* error = nullptr);
   bool ok() const { return model_ != nullptr; }
 
   // Graph inputs/outputs in the arena. Typed accessors return nullptr if the tensor has another type.
@@ -30,7 +30,7 @@ class Interpreter {
   Status invoke();
 
  private:
-  const Model* model_ = nullptr;
+  const ModelBase* model_ = nullptr;
   uint8_t* arena_ = nullptr;
 };
 

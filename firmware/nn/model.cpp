@@ -77,56 +77,56 @@ int32_t TensorInfo::zero_point_at(uint32_t channel) const {
   return int32_t(v);
 }
 
-MetadataInfo Model::metadata(size_t i) const {
+MetadataInfo ModelBase::metadata(size_t i) const {
   MetadataInfo m;
-  if (!ok_ || i >= num_metadata_) return m;
-  // Verified by open(): re-reading cannot fail.
-  fb::Reader r(base_, uint32_t(size_), nullptr);
-  fb::Vec v{metadata_vec_, uint32_t(num_metadata_), true};
+  if (!s_.ok || i >= s_.num_metadata) return m;
+  // Verified by open() (or by the build-time preparation): re-reading cannot fail.
+  fb::Reader r(s_.base, uint32_t(s_.size), nullptr);
+  fb::Vec v{s_.metadata_vec, s_.num_metadata, true};
   fb::Table t;
   if (!r.elem_table(v, uint32_t(i), &t, "metadata")) return m;
   r.str(t, f::kMetadataName, &m.name, "metadata");
   uint32_t buf = 0;
   r.scalar<uint32_t>(t, f::kMetadataBuffer, 0, &buf, "metadata");
-  fb::Vec bv{buffers_vec_, num_buffers_, true};
+  fb::Vec bv{s_.buffers_vec, s_.num_buffers, true};
   fb::Table bt;
-  if (buf < num_buffers_ && r.elem_table(bv, buf, &bt, "buffer")) {
+  if (buf < s_.num_buffers && r.elem_table(bv, buf, &bt, "buffer")) {
     fb::Vec data;
     uint64_t off = 0, sz = 0;
     r.scalar<uint64_t>(bt, f::kBufferOffset, 0, &off, "buffer");
     r.scalar<uint64_t>(bt, f::kBufferSize, 0, &sz, "buffer");
-    if (off > 1 && off + sz <= size_) {
-      m.data = base_ + off;
+    if (off > 1 && off + sz <= s_.size) {
+      m.data = s_.base + off;
       m.size = uint32_t(sz);
     } else if (r.vec(bt, f::kBufferData, 1, &data, "buffer") && data.present) {
-      m.data = base_ + data.data;
+      m.data = s_.base + data.data;
       m.size = data.len;
     }
   }
   return m;
 }
 
-uint64_t Model::macs() const {
+uint64_t ModelBase::macs() const {
   uint64_t m = 0;
-  for (size_t i = 0; i < num_steps_; ++i) {
-    const auto& s = steps_[i];
+  for (size_t i = 0; i < s_.num_steps; ++i) {
+    const auto& s = s_.steps[i];
     if (s.kind == detail::StepKind::kFcF32 || s.kind == detail::StepKind::kFcI8)
       m += uint64_t(s.batches) * uint64_t(s.in_dim) * uint64_t(s.out_dim);
   }
   return m;
 }
 
-uint64_t Model::parameter_count() const {
+uint64_t ModelBase::parameter_count() const {
   uint64_t n = 0;
   bool counted[kMaxTensors] = {};
-  for (size_t i = 0; i < num_ops_; ++i) {
-    const auto& op = ops_[i];
+  for (size_t i = 0; i < s_.num_ops; ++i) {
+    const auto& op = s_.ops[i];
     if (op.op == BuiltinOp::kReshape) continue;  // its shape input is not a parameter
     for (int k = 0; k < op.num_inputs; ++k) {
       int t = op.inputs[k];
-      if (t >= 0 && tensors_[t].is_constant() && !counted[t]) {
+      if (t >= 0 && size_t(t) < kMaxTensors && s_.tensors[t].is_constant() && !counted[t]) {
         counted[t] = true;
-        n += tensors_[t].num_elements;
+        n += s_.tensors[t].num_elements;
       }
     }
   }
@@ -135,7 +135,7 @@ uint64_t Model::parameter_count() const {
 
 class Loader {
  public:
-  Loader(Model& m, const uint8_t* p, uint32_t n, Error* e) : m_(m), r_(p, n, e) {}
+  Loader(ModelBase& m, const uint8_t* p, uint32_t n, Error* e) : m_(m), r_(p, n, e) {}
 
   bool run() {
     const uint32_t n = r_.size();
@@ -152,17 +152,17 @@ class Loader {
     uint32_t root = fb::rd32(p);
     if (root >= n) return r_.fail(Status::kTruncated).s("root table offset ").u(root).s(" past end of file (").u(n).s(" bytes)"), false;
     if (!r_.table_at(root, &model, "Model")) return false;
-    if (!r_.scalar<uint32_t>(model, f::kModelVersion, 0, &m_.version_, "Model")) return false;
-    if (m_.version_ != 3)
-      return r_.fail(Status::kUnsupportedVersion).s("schema version ").u(m_.version_).s(", expected 3"), false;
-    if (!r_.str(model, f::kModelDescription, &m_.description_, "Model.description")) return false;
+    if (!r_.scalar<uint32_t>(model, f::kModelVersion, 0, &m_.s_.version, "Model")) return false;
+    if (m_.s_.version != 3)
+      return r_.fail(Status::kUnsupportedVersion).s("schema version ").u(m_.s_.version).s(", expected 3"), false;
+    if (!r_.str(model, f::kModelDescription, &m_.s_.description, "Model.description")) return false;
     if (!r_.vec(model, f::kModelOpcodes, 4, &opcodes_, "Model.operator_codes")) return false;
     if (!r_.vec(model, f::kModelBuffers, 4, &buffers_, "Model.buffers")) return false;
     fb::Vec v;
     if (!r_.vec(model, f::kModelMetadataBuffer, 4, &v, "Model.metadata_buffer")) return false;
     if (!r_.vec(model, f::kModelSignatureDefs, 4, &v, "Model.signature_defs")) return false;
-    m_.buffers_vec_ = buffers_.data;
-    m_.num_buffers_ = buffers_.len;
+    m_.s_.buffers_vec = buffers_.data;
+    m_.s_.num_buffers = buffers_.len;
     if (!check_buffers() || !check_opcodes() || !read_metadata(model)) return false;
 
     fb::Vec subgraphs;
@@ -252,8 +252,8 @@ class Loader {
       if (buf >= buffers_.len)
         return r_.fail(Status::kBadBuffer).s("metadata ").name(name).s(": buffer ").u(buf).s(" out of range (").u(buffers_.len).s(" buffers)"), false;
     }
-    m_.metadata_vec_ = md.data;
-    m_.num_metadata_ = md.len;
+    m_.s_.metadata_vec = md.data;
+    m_.s_.num_metadata = md.len;
     return true;
   }
 
@@ -287,9 +287,9 @@ class Loader {
   bool read_tensors(const fb::Table& sg) {
     fb::Vec tv;
     if (!r_.vec(sg, f::kSubgraphTensors, 4, &tv, "SubGraph.tensors")) return false;
-    if (tv.len > kMaxTensors)
-      return r_.fail(Status::kTooLarge).s("model has ").u(tv.len).s(" tensors, capacity is ").u(kMaxTensors), false;
-    m_.num_tensors_ = tv.len;
+    if (tv.len > m_.max_tensors_)
+      return r_.fail(Status::kTooLarge).s("model has ").u(tv.len).s(" tensors, this model object's capacity is ").u(m_.max_tensors_), false;
+    m_.s_.num_tensors = uint16_t(tv.len);
     for (uint32_t i = 0; i < tv.len; ++i) {
       TensorInfo& t = m_.tensors_[i];
       t = TensorInfo{};
@@ -315,10 +315,10 @@ class Loader {
       if (shape.len > kMaxRank) return tfail(Status::kTooLarge, i, t).s("rank ").u(shape.len).s(" above ").u(kMaxRank), false;
       t.rank = uint8_t(shape.len);
       uint64_t ne = 1;
+      t.dims = shape.len ? reinterpret_cast<const int32_t*>(r_.bytes() + shape.data) : nullptr;
       for (uint32_t d = 0; d < shape.len; ++d) {
         int32_t dim = r_.i32_at(shape, d);
         if (dim <= 0) return tfail(Status::kBadTensor, i, t).s("dimension ").u(d).s(" is ").i(dim).s(" (must be >= 1)"), false;
-        t.dims[d] = dim;
         ne *= uint64_t(dim);
         if (ne > kMaxElements) return tfail(Status::kTooLarge, i, t).s("more than ").u(kMaxElements).s(" elements"), false;
       }
@@ -359,6 +359,7 @@ class Loader {
     if (sc.len == 0) return true;  // min/max only: not quantized for our purposes
     if (zp.len != 0 && zp.len != sc.len)
       return tfail(Status::kBadTensor, i, t).u(sc.len).s(" scales but ").u(zp.len).s(" zero points"), false;
+    if (sc.len > 0xffff) return tfail(Status::kTooLarge, i, t).u(sc.len).s(" scales, above 65535"), false;
     if (sc.len > 1) {
       if (qdim < 0 || qdim >= t.rank || uint32_t(t.dims[qdim]) != sc.len)
         return tfail(Status::kBadTensor, i, t).u(sc.len).s(" scales do not match quantized dimension ").i(qdim), false;
@@ -375,8 +376,8 @@ class Loader {
       if (z < -(int64_t(1) << 31) || z >= (int64_t(1) << 31))
         return tfail(Status::kBadTensor, i, t).s("zero point out of range"), false;
     }
-    t.num_scales = sc.len;
-    t.quantized_dimension = qdim;
+    t.num_scales = uint16_t(sc.len);
+    t.quantized_dimension = sc.len > 1 ? uint8_t(qdim) : 0;
     t.scales_ = p + sc.data;
     t.zero_points_ = zp.len ? p + zp.data : nullptr;
     memcpy(&t.scale, t.scales_, 4);
@@ -392,11 +393,11 @@ class Loader {
       return r_.fail(Status::kBadGraph).s("graph has ").u(in.len).s(" inputs and ").u(out.len).s(" outputs (1 to ").u(kMaxIo).s(" each supported)"), false;
     for (int pass = 0; pass < 2; ++pass) {
       const fb::Vec& v = pass ? out : in;
-      int16_t* dst = pass ? m_.outputs_ : m_.inputs_;
+      int16_t* dst = pass ? m_.s_.outputs : m_.s_.inputs;
       for (uint32_t k = 0; k < v.len; ++k) {
         int32_t t = r_.i32_at(v, k);
-        if (t < 0 || uint32_t(t) >= m_.num_tensors_)
-          return r_.fail(Status::kBadGraph).s(pass ? "graph output " : "graph input ").u(k).s(" is tensor ").i(t).s(", out of range (").u(m_.num_tensors_).s(" tensors)"), false;
+        if (t < 0 || uint32_t(t) >= m_.s_.num_tensors)
+          return r_.fail(Status::kBadGraph).s(pass ? "graph output " : "graph input ").u(k).s(" is tensor ").i(t).s(", out of range (").u(m_.s_.num_tensors).s(" tensors)"), false;
         if (m_.tensors_[t].is_constant())
           return r_.fail(Status::kBadGraph).s(pass ? "graph output " : "graph input ").u(k).s(" is constant tensor ").i(t), false;
         if (pass == 0)
@@ -405,8 +406,8 @@ class Loader {
         dst[k] = int16_t(t);
       }
     }
-    m_.num_inputs_ = in.len;
-    m_.num_outputs_ = out.len;
+    m_.s_.num_inputs = uint8_t(in.len);
+    m_.s_.num_outputs = uint8_t(out.len);
     return true;
   }
 
@@ -419,8 +420,8 @@ class Loader {
   bool read_operators(const fb::Table& sg) {
     fb::Vec ov;
     if (!r_.vec(sg, f::kSubgraphOperators, 4, &ov, "SubGraph.operators")) return false;
-    if (ov.len > kMaxOperators)
-      return r_.fail(Status::kTooLarge).s("model has ").u(ov.len).s(" operators, capacity is ").u(kMaxOperators), false;
+    if (ov.len > m_.max_ops_)
+      return r_.fail(Status::kTooLarge).s("model has ").u(ov.len).s(" operators, this model object's capacity is ").u(m_.max_ops_), false;
     if (ov.len == 0) return r_.fail(Status::kBadGraph).s("model has no operators"), false;
     for (uint32_t k = 0; k < ov.len; ++k) {
       OperatorInfo& op = m_.ops_[k];
@@ -445,10 +446,10 @@ class Loader {
       const OpSpec* spec = find_spec(code);
       if (!spec) return r_.fail(Status::kUnsupportedOp).s("operator ").u(k).s(": unsupported op ").s(builtin_op_name(code)), false;
       op.op = spec->op;
-      op.version = version;
-      m_.num_ops_ = k + 1;
+      m_.s_.num_ops = uint16_t(k + 1);
       if (version < 1 || version > spec->max_version)
         return ofail(Status::kUnsupportedOp, k).s("version ").i(version).s(" not supported (1 to ").i(spec->max_version).s(")"), false;
+      op.version = uint8_t(version);
       if (ins.len > kMaxOpInputs || outs.len != 1)
         return ofail(Status::kBadGraph, k).u(ins.len).s(" inputs and ").u(outs.len).s(" outputs"), false;
       op.num_inputs = uint8_t(ins.len);
@@ -456,8 +457,8 @@ class Loader {
       for (uint32_t j = 0; j <= ins.len; ++j) {
         bool is_out = j == ins.len;
         int32_t t = is_out ? r_.i32_at(outs, 0) : r_.i32_at(ins, j);
-        if (t < -1 || t >= int32_t(m_.num_tensors_) || (is_out && t < 0))
-          return ofail(Status::kBadGraph, k).s(is_out ? "output " : "input ").u(is_out ? 0 : j).s(" is tensor ").i(t).s(", out of range (").u(m_.num_tensors_).s(" tensors)"), false;
+        if (t < -1 || t >= int32_t(m_.s_.num_tensors) || (is_out && t < 0))
+          return ofail(Status::kBadGraph, k).s(is_out ? "output " : "input ").u(is_out ? 0 : j).s(" is tensor ").i(t).s(", out of range (").u(m_.s_.num_tensors).s(" tensors)"), false;
         if (is_out) op.output = int16_t(t);
         else op.inputs[j] = int16_t(t);
       }
@@ -491,17 +492,17 @@ class Loader {
 
   bool check_order() {
     for (size_t t = 0; t < kMaxTensors; ++t) producer_[t] = -1;
-    for (uint32_t k = 0; k < m_.num_ops_; ++k) {
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k) {
       int t = m_.ops_[k].output;
       const TensorInfo& ti = m_.tensors_[t];
       if (ti.is_constant()) return ofail(Status::kBadGraph, k).s("writes constant tensor ").i(t), false;
-      for (size_t j = 0; j < m_.num_inputs_; ++j)
-        if (m_.inputs_[j] == t) return ofail(Status::kBadGraph, k).s("writes graph input tensor ").i(t), false;
+      for (size_t j = 0; j < m_.s_.num_inputs; ++j)
+        if (m_.s_.inputs[j] == t) return ofail(Status::kBadGraph, k).s("writes graph input tensor ").i(t), false;
       if (producer_[t] >= 0)
         return ofail(Status::kBadGraph, k).s("tensor ").i(t).s(" already written by operator ").i(producer_[t]), false;
       producer_[t] = int16_t(k);
     }
-    for (uint32_t k = 0; k < m_.num_ops_; ++k) {
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k) {
       const OperatorInfo& op = m_.ops_[k];
       for (int j = 0; j < op.num_inputs; ++j) {
         int t = op.inputs[j];
@@ -514,8 +515,8 @@ class Loader {
           return ofail(Status::kBadGraph, k).s("reads tensor ").i(t).s(" before operator ").i(producer_[t]).s(" writes it (cycle or invalid order)"), false;
       }
     }
-    for (size_t j = 0; j < m_.num_outputs_; ++j) {
-      int t = m_.outputs_[j];
+    for (size_t j = 0; j < m_.s_.num_outputs; ++j) {
+      int t = m_.s_.outputs[j];
       if (producer_[t] < 0 && !is_graph_input(t))
         return r_.fail(Status::kBadGraph).s("graph output ").u(j).s(" (tensor ").i(t).s(") is never written"), false;
     }
@@ -523,8 +524,8 @@ class Loader {
   }
 
   bool is_graph_input(int t) const {
-    for (size_t j = 0; j < m_.num_inputs_; ++j)
-      if (m_.inputs_[j] == t) return true;
+    for (size_t j = 0; j < m_.s_.num_inputs; ++j)
+      if (m_.s_.inputs[j] == t) return true;
     return false;
   }
 
@@ -577,7 +578,7 @@ class Loader {
   }
 
   bool build_steps() {
-    for (uint32_t k = 0; k < m_.num_ops_; ++k) {
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k) {
       const OperatorInfo& op = m_.ops_[k];
       detail::Step& s = m_.steps_[k];
       s = detail::Step{};
@@ -661,7 +662,7 @@ class Loader {
         }
       }
     }
-    m_.num_steps_ = m_.num_ops_;
+    m_.s_.num_steps = m_.s_.num_ops;
     return true;
   }
 
@@ -767,16 +768,16 @@ class Loader {
     int readers[kMaxTensors] = {};
     int16_t reader[kMaxTensors];
     for (size_t t = 0; t < kMaxTensors; ++t) reader[t] = -1;
-    for (uint32_t k = 0; k < m_.num_ops_; ++k)
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k)
       for (int j = 0; j < m_.ops_[k].num_inputs; ++j)
         if (m_.ops_[k].inputs[j] >= 0) {
           ++readers[m_.ops_[k].inputs[j]];
           reader[m_.ops_[k].inputs[j]] = int16_t(k);
         }
-    for (size_t j = 0; j < m_.num_outputs_; ++j) readers[m_.outputs_[j]] += 2;
+    for (size_t j = 0; j < m_.s_.num_outputs; ++j) readers[m_.s_.outputs[j]] += 2;
     size_t w = 0;
     bool drop[kMaxOperators] = {};
-    for (uint32_t k = 0; k < m_.num_ops_; ++k) {
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k) {
       detail::Step& s = m_.steps_[k];
       if (s.kind != detail::StepKind::kFcF32 || s.c >= 0 || s.lo != -INFINITY || s.hi != INFINITY) continue;
       if (readers[s.out] != 1) continue;
@@ -795,9 +796,13 @@ class Loader {
       s.op = add.op;
       drop[q] = true;
     }
-    for (uint32_t k = 0; k < m_.num_ops_; ++k)
+    for (uint32_t k = 0; k < m_.s_.num_ops; ++k)
       if (!drop[k]) m_.steps_[w++] = m_.steps_[k];
-    m_.num_steps_ = w;
+    m_.s_.num_steps = uint16_t(w);
+    for (size_t k = 0; k < w; ++k) {
+      m_.steps_[k].run = detail::step_run_fn(m_.steps_[k].kind);
+      m_.steps_[k].init = detail::step_init_fn(m_.steps_[k].kind);
+    }
     return true;
   }
 
@@ -807,16 +812,16 @@ class Loader {
     constexpr int kEnd = 1 << 30;
     int first[kMaxTensors], last[kMaxTensors];
     bool used[kMaxTensors] = {};
-    for (size_t t = 0; t < m_.num_tensors_; ++t) {
+    for (size_t t = 0; t < m_.s_.num_tensors; ++t) {
       first[t] = kEnd;
       last[t] = -1;
     }
-    for (size_t j = 0; j < m_.num_inputs_; ++j) {
-      int t = m_.inputs_[j];
+    for (size_t j = 0; j < m_.s_.num_inputs; ++j) {
+      int t = m_.s_.inputs[j];
       used[t] = true;
       first[t] = -1;
     }
-    for (size_t k = 0; k < m_.num_steps_; ++k) {
+    for (size_t k = 0; k < m_.s_.num_steps; ++k) {
       const detail::Step& s = m_.steps_[k];
       int16_t ins[3] = {s.a, s.b, s.c};
       for (int16_t t : ins)
@@ -828,11 +833,11 @@ class Loader {
       if (int(k) < first[s.out]) first[s.out] = int(k);
       if (int(k) > last[s.out]) last[s.out] = int(k);
     }
-    for (size_t j = 0; j < m_.num_outputs_; ++j) last[m_.outputs_[j]] = kEnd;
+    for (size_t j = 0; j < m_.s_.num_outputs; ++j) last[m_.s_.outputs[j]] = kEnd;
     int16_t order[kMaxTensors];
     size_t count = 0;
     uint64_t no_reuse = 0;
-    for (size_t t = 0; t < m_.num_tensors_; ++t) {
+    for (size_t t = 0; t < m_.s_.num_tensors; ++t) {
       m_.tensors_[t].arena_offset = -1;
       if (used[t] && !m_.tensors_[t].is_constant()) {
         order[count++] = int16_t(t);
@@ -867,9 +872,9 @@ class Loader {
       m_.tensors_[t].arena_offset = int32_t(best);
       if (best + size > total) total = best + size;
     }
-    m_.activation_bytes_ = size_t(total);
-    m_.activation_bytes_no_reuse_ = size_t(no_reuse);
-    for (size_t k = 0; k < m_.num_steps_; ++k) {
+    m_.s_.activation_bytes = uint32_t(total);
+    m_.s_.activation_bytes_no_reuse = uint32_t(no_reuse);
+    for (size_t k = 0; k < m_.s_.num_steps; ++k) {
       detail::Step& s = m_.steps_[k];
       if (s.kind == detail::StepKind::kLutI8 || s.kind == detail::StepKind::kBinaryI8) {
         s.persistent = uint32_t(total);
@@ -882,27 +887,30 @@ class Loader {
       if (total > kMaxArenaBytes)
         return r_.fail(Status::kTooLarge).s("arena would exceed ").u(kMaxArenaBytes).s(" bytes"), false;
     }
-    m_.arena_bytes_ = size_t(total);
+    m_.s_.arena_bytes = uint32_t(total);
     return true;
   }
 
-  Model& m_;
+  ModelBase& m_;
   fb::Reader r_;
   fb::Vec opcodes_, buffers_;
   int16_t producer_[kMaxTensors];
 };
 
-Status Model::open(const void* data, size_t size, Error* error) {
+Status ModelBase::open(const void* data, size_t size, Error* error) {
   Error local;
   Error* e = error ? error : &local;
   *e = Error{};
-  ok_ = false;
-  num_tensors_ = num_ops_ = num_inputs_ = num_outputs_ = num_metadata_ = num_steps_ = 0;
-  arena_bytes_ = activation_bytes_ = activation_bytes_no_reuse_ = 0;
-  metadata_vec_ = buffers_vec_ = num_buffers_ = 0;
-  description_ = "";
-  base_ = static_cast<const uint8_t*>(data);
-  size_ = size;
+  s_ = detail::ModelState{};
+  s_.base = static_cast<const uint8_t*>(data);
+  s_.size = size;
+  s_.tensors = tensors_;
+  s_.ops = ops_;
+  s_.steps = steps_;
+  if (!tensors_) {
+    Msg(e, Status::kBadArgument).s("model object has no tables (a prepared model cannot be reopened)");
+    return e->status;
+  }
   if (!data) {
     Msg(e, Status::kBadArgument).s("no model data (null pointer)");
     return e->status;
@@ -915,13 +923,14 @@ Status Model::open(const void* data, size_t size, Error* error) {
     Msg(e, Status::kBadArgument).s("model data must be at least 4-byte aligned in memory");
     return e->status;
   }
-  Loader loader(*this, base_, uint32_t(size), e);
+  Loader loader(*this, s_.base, uint32_t(size), e);
   if (!loader.run()) {
-    num_tensors_ = num_ops_ = num_steps_ = num_metadata_ = 0;
+    s_.num_tensors = s_.num_ops = s_.num_steps = 0;
+    s_.num_metadata = 0;
     if (e->status == Status::kOk) Msg(e, Status::kMalformed).s("invalid model");
     return e->status;
   }
-  ok_ = true;
+  s_.ok = true;
   *e = Error{};
   return Status::kOk;
 }

@@ -27,7 +27,7 @@ nnfc_m7_executable(m7_fc_int8_kernel_test SOURCES fc_int8_kernel_test.cpp ${PROJ
                    LIBS nnfc_nn QEMU_TEST TIMEOUT 120)
 
 # Host C++ compiler: references computed at build time by the same sources built for the build machine.
-find_program(NNFC_HOST_CXX NAMES c++ g++ clang++ REQUIRED DOC "Host C++ compiler for the M7 tests' references")
+# NNFC_HOST_CXX (the build machine's C++ compiler) comes from firmware/nn/prepare/nn_prepare.cmake.
 
 # nnfc_m7_host_sources(<out_var> <targets...>): the absolute .c/.cpp sources of firmware targets.
 function(nnfc_m7_host_sources out)
@@ -115,6 +115,7 @@ if(flight_ok)
   add_custom_command(OUTPUT ${expected}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/flight
     COMMAND ${NNFC_HOST_CXX} -std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR}/flight
+            -DNNFC_NEURAL_MAX_TENSORS=64 -DNNFC_NEURAL_MAX_OPERATORS=32  # the host opens the file at run time
             ${host_sources} -o ${gen_exe}
     COMMAND ${gen_exe} ${expected}
     DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.h
@@ -130,7 +131,10 @@ if(flight_ok)
     endif()
     nnfc_m7_executable(${name} BOARD ${board} ${extra}
       SOURCES flight/flight_replay_test.cpp flight/flight_firmware.cpp ${expected}
-      LIBS nnfc_fw_modules nnfc_fw_logger)
+      LIBS nnfc_fw_modules nnfc_fw_logger DEFINES NNFC_M7_PREPARED_POLICY)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight)
+    # The M7 runs the default policy as prepared at build time; the host reference opens the file.
+    get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
+    nnfc_nn_prepared_model(${name} ${policy_file} nnfc_prepared_policy)
   endforeach()
 endif()

@@ -1,6 +1,7 @@
 # Cortex-M7 board: startup, linker scripts (QEMU mps2-an500 to run, STM32H743 to size), semihosting
 # console, SysTick clock, newlib stubs. Built only by the m7 preset (cmake/arm-none-eabi.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/nnfc_m7.cmake)
+include(${PROJECT_SOURCE_DIR}/firmware/nn/prepare/nn_prepare.cmake)
 
 # An OBJECT library: the vector table and handlers are linked into every image, never dropped as
 # unreferenced archive members.

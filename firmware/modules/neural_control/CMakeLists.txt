@@ -4,7 +4,8 @@ add_library(nnfc_fw_neural_control STATIC neural_control.cpp neural_mode.cpp pol
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
 if(NOT NNFC_FIRMWARE_ONLY)
-  target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536)
+  target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536 NNFC_NEURAL_MAX_TENSORS=64
+                             NNFC_NEURAL_MAX_OPERATORS=32)
 endif()
 
 # Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped x500 policy (models/x500_ppo.tflite,
@@ -34,6 +35,8 @@ add_custom_command(
   VERBATIM)
 add_library(nnfc_fw_neural_default_policy STATIC ${_generated})
 target_include_directories(nnfc_fw_neural_default_policy PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
+# The file, for firmware images that prepare the same policy at build time (nn/prepare).
+set_property(TARGET nnfc_fw_neural_default_policy PROPERTY NNFC_POLICY_FILE "${_policy}")
 nnfc_firmware_target(nnfc_fw_neural_default_policy)
 
 target_link_libraries(nnfc_fw_modules PUBLIC nnfc_fw_neural_control nnfc_fw_neural_default_policy)

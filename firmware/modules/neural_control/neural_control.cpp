@@ -31,21 +31,43 @@ bool NeuralControl::init() {
   return trigger_on(t.vehicle_angular_velocity);
 }
 
+const nn::ModelBase& NeuralControl::no_model() {
+  static constexpr nn::ModelBase kNone{nn::detail::ModelState{}};
+  return kNone;
+}
+
 bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) {
   model_ok_ = false;
+  model_ = &no_model();
   nn::Error local;
   nn::Error* err = error ? error : &local;
-  if (model_.open(data, size, err) != nn::Status::kOk) return false;
+  nn::ModelBase* slot = slot_.get();
+  if (!slot) {
+    set_error(err, nn::Status::kTooLarge,
+              "this build opens no policy at run time (NNFC_NEURAL_MAX_TENSORS is 0): its policy is prepared at "
+              "build time");
+    return false;
+  }
+  if (slot->open(data, size, err) != nn::Status::kOk) return false;
+  return use_model(*slot, err);
+}
+
+bool NeuralControl::use_model(const nn::ModelBase& model, nn::Error* error) {
+  model_ok_ = false;
+  model_ = &no_model();
+  nn::Error local;
+  nn::Error* err = error ? error : &local;
   char detail[sizeof err->message];
-  if (check_policy_model(model_, &policy_, detail, sizeof detail)) {
+  if (check_policy_model(model, &policy_, detail, sizeof detail)) {
     set_error(err, nn::Status::kBadTensor, detail);
     return false;
   }
-  if (model_.arena_bytes() > kArenaBytes) {
+  if (model.arena_bytes() > kArenaBytes) {
     set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
     return false;
   }
-  if (interp_.init(model_, arena_, sizeof arena_, err) != nn::Status::kOk) return false;
+  if (interp_.init(model, arena_, sizeof arena_, err) != nn::Status::kOk) return false;
+  model_ = &model;
   model_ok_ = true;
   return true;
 }

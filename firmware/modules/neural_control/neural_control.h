@@ -16,11 +16,19 @@
 #include "modules/neural_control/policy_model.h"
 #include "nn/nn.h"
 
-// Arena for the policy's activations; set per build by CMake (PUBLIC define, so every user agrees on the
-// class layout): 64 KiB on the host (any policy SITL may load), 1 KiB on the microcontroller (the X500
-// policy needs 384 B).
+// Capacities, set per build by CMake (PUBLIC defines, so every user agrees on the class layout).
+// Arena for the policy's activations: 64 KiB on the host (any policy SITL may load), 512 B on the
+// microcontroller (the X500 policies need 384 B). Tables of a model opened at run time (load_model):
+// 64 tensors / 32 operators on the host; none on the microcontroller, whose policy is prepared at build
+// time (nn/prepared.h: its tables are constants in flash) and bound with use_model().
 #ifndef NNFC_NEURAL_ARENA_BYTES
-#define NNFC_NEURAL_ARENA_BYTES 1024
+#define NNFC_NEURAL_ARENA_BYTES 512
+#endif
+#ifndef NNFC_NEURAL_MAX_TENSORS
+#define NNFC_NEURAL_MAX_TENSORS 0
+#endif
+#ifndef NNFC_NEURAL_MAX_OPERATORS
+#define NNFC_NEURAL_MAX_OPERATORS 0
 #endif
 
 namespace nnfc::neural_control {
@@ -31,21 +39,39 @@ inline constexpr uint64_t kAttitudeTimeoutUs = 50000;
 inline constexpr uint64_t kAngularVelocityTimeoutUs = 10000;
 inline constexpr uint64_t kSetpointTimeoutUs = 500000;
 
+// Storage for a model opened at run time; none when the build's capacity is 0.
+template <size_t T, size_t O>
+struct ModelSlot {
+  nn::SizedModel<T, O> model;
+  nn::ModelBase* get() { return &model; }
+};
+template <>
+struct ModelSlot<0, 0> {
+  nn::ModelBase* get() { return nullptr; }
+};
+
 class NeuralControl final : public core::WorkItem {
  public:
   static constexpr size_t kArenaBytes = NNFC_NEURAL_ARENA_BYTES;
+  static constexpr size_t kMaxTensors = NNFC_NEURAL_MAX_TENSORS;
+  static constexpr size_t kMaxOperators = NNFC_NEURAL_MAX_OPERATORS;
 
-  explicit NeuralControl(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx), timing_(&ctx.clock) {}
+  explicit NeuralControl(core::Context& ctx)
+      : core::WorkItem(ctx.queue), ctx_(ctx), timing_(&ctx.clock), model_(&no_model()) {}
   // Adds the parameters, subscribes, triggers on vehicle_angular_velocity. False if the parameters clash.
   bool init();
-  // Opens and verifies a policy (read in place: `data` must stay valid, 16-byte aligned). On failure the
-  // module has no model (the neural mode refuses entry) and *error says why.
+  // Opens and verifies a policy (read in place: `data` must stay valid, 16-byte aligned) into the
+  // module's tables (kMaxTensors / kMaxOperators). On failure the module has no model (the neural mode
+  // refuses entry) and *error says why.
   bool load_model(const void* data, size_t size, nn::Error* error = nullptr);
+  // Binds a model verified elsewhere (a prepared constant, or one the caller opened); it must outlive
+  // the module. The same policy checks as load_model.
+  bool use_model(const nn::ModelBase& model, nn::Error* error = nullptr);
   bool model_ok() const { return model_ok_; }
   // nullptr when the mode may be entered as far as the module is concerned, else why not.
   const char* entry_check() const;
   const PolicyInfo& policy() const { return policy_; }
-  const nn::Model& model() const { return model_; }
+  const nn::ModelBase& model() const { return *model_; }
 
   // The neural mode's nav_state id (Commander::register_mode's result); the module acts while
   // vehicle_control_mode has it and is armed. -1: never.
@@ -65,12 +91,14 @@ class NeuralControl final : public core::WorkItem {
   void run() override;
 
  private:
+  static const nn::ModelBase& no_model();  // what model() returns before a model is bound
   void update_params();
   Fault step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel);
 
   core::Context& ctx_;
   const core::Clock* timing_;
-  nn::Model model_;
+  ModelSlot<kMaxTensors, kMaxOperators> slot_;
+  const nn::ModelBase* model_;
   nn::Interpreter interp_;
   alignas(16) uint8_t arena_[kArenaBytes];
   bool model_ok_ = false;

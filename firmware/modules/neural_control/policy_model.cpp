@@ -93,7 +93,7 @@ bool json_number(const char* json, size_t size, const char* key, float* out) {
   return false;
 }
 
-const char* check_policy_model(const nn::Model& model, PolicyInfo* info, char* detail, size_t detail_size) {
+const char* check_policy_model(const nn::ModelBase& model, PolicyInfo* info, char* detail, size_t detail_size) {
   Text t{detail, detail_size};
   t.put("");
   if (!model.ok()) {

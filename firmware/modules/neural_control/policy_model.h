@@ -20,7 +20,7 @@ struct PolicyInfo {
 
 // nullptr if `model` fits; else why not (static text, e.g. "input 0 has 12 elements, the policy needs 15").
 // Fills *info on success. `detail` (optional, >= 64 bytes) receives the message with numbers filled in.
-const char* check_policy_model(const nn::Model& model, PolicyInfo* info, char* detail = nullptr,
+const char* check_policy_model(const nn::ModelBase& model, PolicyInfo* info, char* detail = nullptr,
                                size_t detail_size = 0);
 
 // Number after "key": in a JSON text (first occurrence; key includes no quotes). False if absent or

@@ -12,6 +12,11 @@
 #include "modules/neural_control/neural_mode.h"
 #include "modules/setpoint_square/setpoint_square.h"
 
+#ifdef NNFC_M7_PREPARED_POLICY
+// The default policy verified and planned at build time (nn/prepare): no verifier in the image.
+extern const nnfc::nn::ModelBase nnfc_prepared_policy;
+#endif
+
 namespace nnfc::m7_flight {
 namespace {
 namespace core = nnfc::core;
@@ -141,10 +146,14 @@ bool init(const char** why) {
   if (!f.mc_control.init()) return *why = "mc_control: init failed (allocation)", false;
   if (!f.square.init()) return *why = "setpoint_square: init failed", false;
   if (!f.neural.init()) return *why = "neural_control: init failed", false;
-  const neural_control::PolicyBlob policy = neural_control::default_policy();
   static nn::Error err;
+#ifdef NNFC_M7_PREPARED_POLICY
+  if (!f.neural.use_model(nnfc_prepared_policy, &err)) return *why = err.message, false;
+#else
+  const neural_control::PolicyBlob policy = neural_control::default_policy();
   if (policy.size == 0) return *why = "no compiled-in policy", false;
   if (!f.neural.load_model(policy.data, policy.size, &err)) return *why = err.message, false;
+#endif
   f.neural_id = f.commander.register_mode(f.neural_mode);
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
