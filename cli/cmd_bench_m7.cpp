@@ -96,6 +96,7 @@ std::string part_of(const m7::InputSection& s) {
   if (s.name == ".bss.nnfc_neural_module") return "neural_module_state";
   if (s.name == ".bss.big.flight_log") return "log_buffer";
   if (f.find("flight_expected.cpp") != std::string::npos) return "replay_expected_data";
+  if (f.find("sitl_sequence") != std::string::npos) return "replay_input_data";  // the recorded SITL flight
   if (s.name == ".bss.nnfc_topics") return "topics";
   if (s.output == ".stack") return "stack";
   if (f.find("/embedded/") != std::string::npos) return "weights";

@@ -5,6 +5,24 @@ if(NOT NNFC_FIRMWARE_ONLY)
   # Host side: the map-file parser of `nnfc bench m7`.
   nnfc_gtest(m7_map_sizes_test SOURCES map_sizes_test.cpp)
   target_include_directories(m7_map_sizes_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/m7)
+  # The SITL flight recorder (replay/) and its tests: the committed recording must equal a fresh one,
+  # and replaying it into the same firmware on the host must give that flight's motor commands.
+  if(TARGET nnfc_sitl AND TARGET nnfc_neural_sitl AND TARGET nnfc_fw_logger)
+    add_library(m7_sitl_recorder STATIC replay/record_sitl_flight.cpp)
+    target_link_libraries(m7_sitl_recorder PUBLIC nnfc_sitl nnfc_neural_sitl nnfc_fw_neural_control)
+    target_include_directories(m7_sitl_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+    add_executable(m7_record_sitl_flight replay/record_main.cpp)
+    target_link_libraries(m7_record_sitl_flight PRIVATE m7_sitl_recorder)
+    target_compile_definitions(m7_record_sitl_flight PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    nnfc_gtest(m7_recording_test SOURCES replay/recording_test.cpp flight/flight_firmware.cpp
+               LIBS m7_sitl_recorder nnfc_fw_modules nnfc_fw_logger)
+    target_include_directories(m7_recording_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight)
+    # Byte-exact only where the committed file was made: GCC, Release (other compilers and flags may
+    # round the simulator's doubles differently; the replay test above holds everywhere).
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+      target_compile_definitions(m7_recording_test PRIVATE NNFC_RECORDING_BYTE_EXACT=1)
+    endif()
+  endif()
   return()
 endif()
 
@@ -97,9 +115,11 @@ if(TARGET nnfc_nn_portable)
 endif()
 
 # The whole flight firmware (all modules, the neural mode with the compiled-in policy, a ULog writer
-# into RAM) replaying a deterministic flight: every motor command published on the M7 must match the
-# host build's for the same inputs. The host reference is computed at build time by the same sources
-# compiled with the build machine's compiler (flight/flight_expected_gen.cpp).
+# into RAM) replaying the inputs of a recorded SITL flight (data/, made by replay/record_main.cpp): every
+# motor command published on the M7 must match the host build's for the same inputs. The host reference
+# is computed at build time by the same sources compiled with the build machine's compiler
+# (flight/flight_expected_gen.cpp).
+set(sitl_sequence ${CMAKE_CURRENT_SOURCE_DIR}/data/sitl_x500_neural_square.nnfcseq)
 set(flight_libs nnfc_fw_core nnfc_nn nnfc_fw_modules nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_fw_logger)
 set(flight_ok TRUE)
 foreach(t IN LISTS flight_libs)
@@ -115,10 +135,12 @@ if(flight_ok)
   add_custom_command(OUTPUT ${expected}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/flight
     COMMAND ${NNFC_HOST_CXX} -std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR}/flight
+            -I${CMAKE_CURRENT_SOURCE_DIR}/replay
             -DNNFC_NEURAL_MAX_TENSORS=64 -DNNFC_NEURAL_MAX_OPERATORS=32  # the host opens the file at run time
             ${host_sources} -o ${gen_exe}
-    COMMAND ${gen_exe} ${expected}
+    COMMAND ${gen_exe} ${sitl_sequence} ${expected}
     DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.h
+            ${CMAKE_CURRENT_SOURCE_DIR}/replay/sensor_sequence.h ${sitl_sequence}
             nnfc_fw_neural_default_policy  # target: its generated policy source exists first
             ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected.h
     COMMENT "Flight replay: host build of the firmware computes the expected motor commands" VERBATIM)
@@ -132,7 +154,8 @@ if(flight_ok)
     nnfc_m7_executable(${name} BOARD ${board} ${extra}
       SOURCES flight/flight_replay_test.cpp flight/flight_firmware.cpp ${expected}
       LIBS nnfc_fw_modules nnfc_fw_logger DEFINES NNFC_M7_PREPARED_POLICY)
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight ${CMAKE_CURRENT_SOURCE_DIR}/replay)
+    nnfc_m7_embed_file(${name} ${sitl_sequence} sitl_sequence)
     # The M7 runs the default policy as prepared at build time; the host reference opens the file.
     get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
     nnfc_nn_prepared_model(${name} ${policy_file} nnfc_prepared_policy)

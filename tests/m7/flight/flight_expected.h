@@ -10,7 +10,8 @@ struct ExpectedStep {
   int armed;
   float motors[4];
 };
-extern const ExpectedStep kExpected[kSteps];
+extern const ExpectedStep kExpected[];
+extern const unsigned kExpectedSteps;        // records of the sequence the host replayed
 extern const unsigned kExpectedNeuralSteps;
 
 }  // namespace nnfc::m7_flight

@@ -11,6 +11,7 @@
 #include "modules/neural_control/neural_control.h"
 #include "modules/neural_control/neural_mode.h"
 #include "modules/setpoint_square/setpoint_square.h"
+#include "sensor_sequence.h"
 
 #ifdef NNFC_M7_PREPARED_POLICY
 // The default policy verified and planned at build time (nn/prepare): no verifier in the image.
@@ -21,10 +22,6 @@ namespace nnfc::m7_flight {
 namespace {
 namespace core = nnfc::core;
 namespace msg = nnfc::msg;
-
-constexpr uint64_t kImuPeriodUs = 1538;   // 650 Hz (rounded like a real timer)
-constexpr uint32_t kPoseEvery = 6;        // external pose every 6th IMU sample (~108 Hz)
-constexpr float kPi = 3.14159265358979f;
 
 // X500 as configs/robots/x500.yaml gives it (PX4 quad-X order, body FRD).
 core::Airframe x500() {
@@ -81,49 +78,9 @@ Firmware g_firmware;
 Firmware* g_fw = nullptr;  // set once init() ran
 msg::vehicle_status_s g_status{};
 
-// The vehicle's motion in the scenario (NED, FRD): on the ground until 0.7 s, a smooth climb to 1 m
-// over 2 s, a slow drift in x afterwards; attitude a small roll/pitch/yaw oscillation.
-struct Truth {
-  float pos[3], vel[3], acc[3];
-  float euler[3], rates[3];
-};
+m7_replay::SequenceReader g_reader{nullptr, 0};
 
-Truth truth(double t) {
-  Truth s{};
-  const double t0 = 0.7, T = 2.0;
-  double z = 0, vz = 0, az = 0;
-  if (t > t0 + T) {
-    z = -1.0;
-  } else if (t > t0) {
-    const double u = (t - t0) / T;
-    z = -0.5 * (1 - cos(kPi * u));
-    vz = -0.5 * kPi / T * sin(kPi * u);
-    az = -0.5 * (kPi / T) * (kPi / T) * cos(kPi * u);
-  }
-  const double x = t > 3.0 ? 0.05 * (t - 3.0) : 0.0, vx = t > 3.0 ? 0.05 : 0.0;
-  s.pos[0] = float(x), s.pos[1] = 0.f, s.pos[2] = float(z);
-  s.vel[0] = float(vx), s.vel[1] = 0.f, s.vel[2] = float(vz);
-  s.acc[2] = float(az);
-  const double air = t > t0 ? 1.0 : 0.0;  // no wobble on the ground
-  const double w[3] = {2 * kPi * 1.3, 2 * kPi * 0.9, 2 * kPi * 0.4};
-  const double amp[3] = {0.02 * air, 0.015 * air, 0.01 * air};
-  for (int i = 0; i < 3; ++i) {
-    s.euler[i] = float(amp[i] * sin(w[i] * t));
-    s.rates[i] = float(amp[i] * w[i] * cos(w[i] * t));  // small angles: body rates ~ Euler rates
-  }
-  return s;
-}
-
-void quat_from_euler(const float e[3], float q[4]) {
-  const float cr = cosf(e[0] / 2), sr = sinf(e[0] / 2), cp = cosf(e[1] / 2), sp = sinf(e[1] / 2);
-  const float cy = cosf(e[2] / 2), sy = sinf(e[2] / 2);
-  q[0] = cr * cp * cy + sr * sp * sy;
-  q[1] = sr * cp * cy - cr * sp * sy;
-  q[2] = cr * sp * cy + sr * cp * sy;
-  q[3] = cr * cp * sy - sr * sp * cy;
-}
-
-void command(uint32_t cmd, float p1, float p2 = NAN, float p7 = NAN) {
+void command(uint32_t cmd, float p1, float p2, float p7) {
   msg::vehicle_command_s c{};
   c.timestamp = g_fw->clock.now_us();
   c.command = cmd;
@@ -136,7 +93,7 @@ void command(uint32_t cmd, float p1, float p2 = NAN, float p7 = NAN) {
 }
 }  // namespace
 
-bool init(const char** why) {
+bool init(const uint8_t* sequence, size_t size, const char** why) {
   *why = nullptr;
   if (g_fw) return true;
   g_fw = &g_firmware;
@@ -157,54 +114,61 @@ bool init(const char** why) {
   f.neural_id = f.commander.register_mode(f.neural_mode);
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
-
   if (!f.logger.init(kLogged)) return *why = f.logger.error(), false;
+
+  g_reader = m7_replay::SequenceReader(sequence, size);
+  if (!g_reader.ok()) return *why = g_reader.why(), false;
+  // The parameters the recorded flight set (after every module added its own, as SITL loads them).
+  for (uint16_t i = 0; i < g_reader.num_params(); ++i) {
+    static char name[m7_replay::kParamNameBytes + 1];
+    float value = 0;
+    g_reader.param(i, name, &value);
+    if (f.params.set(name, value) != core::ParamResult::Ok) return *why = "a recorded parameter was refused", false;
+  }
   return true;
 }
 
-StepResult step(uint32_t i) {
+uint32_t num_steps() { return g_reader.num_records(); }
+
+bool step(StepResult* r, const char** why) {
   Firmware& f = *g_fw;
-  const uint64_t now = 1000000u + uint64_t(i) * kImuPeriodUs;
-  const double t = double(i) * kImuPeriodUs * 1e-6;
+  m7_replay::Record rec;
+  if (!g_reader.next(&rec)) return *why = g_reader.ok() ? "no more records" : g_reader.why(), false;
+  const uint64_t now = rec.time_us;
   f.clock.set_us(now);
-  const Truth s = truth(t);
-  // IMU: specific force in body FRD (small angles: gravity along body z, minus the climb acceleration).
-  msg::sensor_accel_s a{};
-  a.timestamp = a.timestamp_sample = now;
-  a.x = -9.81f * s.euler[1], a.y = 9.81f * s.euler[0], a.z = -9.81f + s.acc[2];
-  f.topics.sensor_accel.publish(a);
-  msg::sensor_gyro_s g{};
-  g.timestamp = g.timestamp_sample = now;
-  g.x = s.rates[0], g.y = s.rates[1], g.z = s.rates[2];
-  f.topics.sensor_gyro.publish(g);
-  if (i % kPoseEvery == 0) {
+  if (rec.flags & m7_replay::kImu) {
+    msg::sensor_accel_s a{};
+    a.timestamp = now;
+    a.timestamp_sample = now - rec.imu_age_us;
+    a.x = rec.accel[0], a.y = rec.accel[1], a.z = rec.accel[2];
+    f.topics.sensor_accel.publish(a);
+    msg::sensor_gyro_s g{};
+    g.timestamp = now;
+    g.timestamp_sample = now - rec.imu_age_us;
+    g.x = rec.gyro[0], g.y = rec.gyro[1], g.z = rec.gyro[2];
+    f.topics.sensor_gyro.publish(g);
+  }
+  if (rec.flags & m7_replay::kOdometry) {
     msg::vehicle_odometry_s o{};
     o.timestamp = now;
-    o.timestamp_sample = now - 10000 < now ? now - 10000 : 0;  // 10 ms latency, as the X500 config
-    const Truth late = truth(t - 0.01);
-    for (int k = 0; k < 3; ++k) o.position[k] = late.pos[k], o.velocity[k] = late.vel[k];
-    quat_from_euler(late.euler, o.q);
+    o.timestamp_sample = now - rec.odometry_age_us;
+    for (int k = 0; k < 3; ++k) o.position[k] = rec.position[k], o.velocity[k] = rec.velocity[k];
+    for (int k = 0; k < 4; ++k) o.q[k] = rec.q[k];
     f.topics.vehicle_odometry.publish(o);
   }
-  f.queue.run_pending();
+  if (rec.flags & (m7_replay::kImu | m7_replay::kOdometry)) f.queue.run_pending();
+  if (rec.flags & m7_replay::kCommand) command(rec.command, rec.param1, rec.param2, rec.param7);
 
-  // The flight: arm at 0.5 s, take off to 1 m at 0.6 s, neural mode at 3.4 s, position mode at 4.5 s.
-  using C = msg::vehicle_command_s;
-  if (i == 325) command(C::kComponentArmDisarm, 1.f);
-  if (i == 390) command(C::kNavTakeoff, NAN, NAN, 1.f);
-  if (i == 2210) command(C::kDoSetMode, float(f.neural_id));
-  if (i == 2925) command(C::kDoSetMode, float(commander::Commander::kPositionMode));
-
-  StepResult r;
+  *r = StepResult{};
   msg::actuator_motors_s m;
   if (f.motors.update(m)) {
-    r.motors_published = true;
-    for (int k = 0; k < 4; ++k) r.motors[k] = m.control[k];
+    r->motors_published = true;
+    for (int k = 0; k < 4; ++k) r->motors[k] = m.control[k];
   }
   f.status.update(g_status);
-  r.nav_state = g_status.nav_state;
-  r.armed = g_status.arming_state == msg::vehicle_status_s::kArmingStateArmed;
-  return r;
+  r->nav_state = g_status.nav_state;
+  r->armed = g_status.arming_state == msg::vehicle_status_s::kArmingStateArmed;
+  return true;
 }
 
 int neural_mode_id() { return g_fw ? g_fw->neural_id : -1; }

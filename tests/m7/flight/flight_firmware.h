@@ -2,17 +2,15 @@
 // (estimator, commander, mc_control, setpoint_square, neural_control with its flight mode and the
 // compiled-in policy), the X500 airframe as constants, and the logger writing ULog to a RAM buffer.
 //
-// The replay scenario feeds it a deterministic sensor sequence (IMU at 650 Hz, external pose at
-// 100 Hz: a take-off to 1 m with small attitude oscillations and a slow drift) and the commands of a
-// flight (arm, take off, neural mode, position mode). The same source is compiled for the host (to
-// produce the expected motor commands) and for the M7 (to compare against them).
+// The replay feeds it a sensor sequence recorded from a SITL flight (../replay/sensor_sequence.h: the
+// X500's IMU at 650 Hz, the external pose at 100 Hz, and the flight's commands: arm, take off, neural
+// mode with the square mission, position mode), with the parameters that flight set. The same source
+// is compiled for the host (to produce the expected motor commands) and for the M7 (to compare).
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
 
 namespace nnfc::m7_flight {
-
-inline constexpr uint32_t kSteps = 3250;  // 5 s of IMU samples at 650 Hz
 
 struct StepResult {
   bool motors_published = false;
@@ -21,11 +19,13 @@ struct StepResult {
   bool armed = false;
 };
 
-// Builds the firmware (once). False with *why set when a module refuses to start.
-bool init(const char** why);
-// Runs scenario step i (0 <= i < kSteps) in order: the board's publishes for that sample time, any
-// command due, then the work queue.
-StepResult step(uint32_t i);
+// Builds the firmware (once) and opens the sequence (kept by pointer). False with *why set when a
+// module refuses to start, a recorded parameter is refused, or the sequence is malformed.
+bool init(const uint8_t* sequence, size_t size, const char** why);
+uint32_t num_steps();  // records in the sequence
+// Replays the next record: the board's publishes at its time (or its command), then the work queue.
+// False (with *why) when the record is malformed.
+bool step(StepResult* r, const char** why);
 // The flight modes' ids, the neural module's published steps, the log size, for the report.
 int neural_mode_id();
 uint32_t neural_steps();

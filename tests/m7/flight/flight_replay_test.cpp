@@ -1,16 +1,20 @@
-// The flight firmware on the emulated Cortex-M7 replaying the scenario of flight_firmware.h: at every
-// step it must publish motor commands exactly when the host build did, be in the same flight mode and
-// arming state, and its commands must agree with the host's within kTolerance; the logger's RAM log
-// must be a ULog that lost no message. Exits 0 or 1.
+// The flight firmware on the emulated Cortex-M7 replaying the SITL flight recorded in
+// tests/m7/data/sitl_x500_neural_square.nnfcseq (embedded into the image): at every record it must
+// publish motor commands exactly when the host build did, be in the same flight mode and arming state,
+// and its commands must agree with the host's within kTolerance; the logger's RAM log must be a ULog
+// that lost no message. Exits 0 or 1.
 //
 // Tolerance: both builds run the same float32 code, but GCC contracts a*b+c into fused multiply-adds
 // on the M7 (not on the x86-64 host), the M7 uses its own FULLY_CONNECTED kernel (bias first, fused),
 // and newlib's and glibc's sinf/cosf/atan2f may differ in the last ulp: rounding differences of ~1e-7
-// per operation. The replay is open loop (fixed inputs, no feedback through a simulator), so they do
-// not grow through the flight, only through the controllers' integrators and filters. Measured: the
-// worst difference over the whole flight is 1.2e-7 (one float ulp at 1.0). 1e-5 of the normalized
-// command leaves two orders of magnitude for other compilers and flags, and any real divergence (a
-// different branch, a lost message, a wrong kernel) shows as 1e-3 or more.
+// per operation. The replay is open loop (recorded inputs, no feedback through a simulator), so they
+// do not grow through the flight's dynamics, only through the firmware's own state (estimator,
+// integrators, filters). Measured on the recorded SITL flight: worst 1.04e-6 of the normalized command
+// (about 20 uN of a 20 N motor; 1.2e-7 on the earlier synthetic trajectory). 1e-5 leaves an order of
+// magnitude for other compilers and flags, while any real divergence (a different branch, a lost
+// message, a wrong kernel or plan) shows as 1e-3 or more. The M7 runs the policy as prepared at build
+// time (nn/prepare), the host opens the file at run time: the comparison also covers that the
+// prepared plan is the opened one.
 #include <math.h>
 
 #include "console.h"
@@ -21,6 +25,8 @@ namespace con = nnfc::m7::console;
 namespace fl = nnfc::m7_flight;
 
 extern "C" uint32_t _sstack[];
+extern "C" const unsigned char sitl_sequence[];
+extern "C" const unsigned int sitl_sequence_len;
 
 namespace {
 constexpr float kTolerance = 1e-5f;
@@ -38,7 +44,7 @@ int main() {
   uint32_t* const sp = stack_pointer() - 16;
   for (uint32_t* p = _sstack; p < sp; ++p) *p = kPaint;
   const char* why = nullptr;
-  if (!fl::init(&why)) {
+  if (!fl::init(sitl_sequence, sitl_sequence_len, &why)) {
     con::write("m7_flight_replay: ");
     con::write(why);
     con::write("\n");
@@ -47,8 +53,21 @@ int main() {
   uint32_t mismatches = 0, compared = 0, neural_compared = 0;
   float worst = 0;
   uint32_t worst_step = 0;
-  for (uint32_t i = 0; i < fl::kSteps; ++i) {
-    const fl::StepResult r = fl::step(i);
+  const uint32_t steps = fl::num_steps();
+  if (steps != fl::kExpectedSteps) {
+    con::write("m7_flight_replay: the sequence has a different record count than the host replayed\n");
+    return 1;
+  }
+  for (uint32_t i = 0; i < steps; ++i) {
+    fl::StepResult r;
+    if (!fl::step(&r, &why)) {
+      con::write("m7_flight_replay: record ");
+      con::write_int(i);
+      con::write(": ");
+      con::write(why);
+      con::write("\n");
+      return 1;
+    }
     const fl::ExpectedStep& e = fl::kExpected[i];
     bool ok = (r.motors_published ? 1 : 0) == e.motors_published && r.nav_state == e.nav_state &&
               (r.armed ? 1 : 0) == e.armed;
@@ -80,8 +99,8 @@ int main() {
   }
   const bool neural_ran = fl::neural_steps() == fl::kExpectedNeuralSteps && fl::neural_steps() > 0;
   con::write("m7_flight_replay: ");
-  con::write_int(fl::kSteps);
-  con::write(" steps, ");
+  con::write_int(steps);
+  con::write(" recorded SITL steps, ");
   con::write_int(compared);
   con::write(" motor commands compared (");
   con::write_int(neural_compared);
