@@ -31,3 +31,26 @@ if(NNFC_NN_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/tests/oracles/node_modules)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/nn_oracle_test.sh $<TARGET_FILE:nnfc> $<TARGET_FILE:nn_oracle_models>
                    ${NNFC_NN_NODE} ${PROJECT_SOURCE_DIR}/tests/oracles/tflite_run.js ${CMAKE_CURRENT_BINARY_DIR}/oracle_models)
 endif()
+
+# Per-object capacities and plans prepared at build time (firmware/nn/prepare): each model below is
+# prepared by nn_prepare and compiled in; the test compares it with Model::open of the same file.
+set(nn_prepared "")
+foreach(pair IN ITEMS "px4_x500_e2e_15088.tflite=prepared_px4_x500" "px4_fork_e2e_tanh_15248.tflite=prepared_px4_fork_tanh"
+                      "hello_world_int8.tflite=prepared_hello_int8" "hello_world_float.tflite=prepared_hello_float")
+  string(REPLACE "=" ";" pair "${pair}")
+  list(GET pair 0 file)
+  list(GET pair 1 symbol)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/prepared/${symbol}.cpp)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/prepared
+    COMMAND nn_prepare ${NN_TFLITE}/${file} ${out} ${symbol}
+    DEPENDS nn_prepare ${NN_TFLITE}/${file} VERBATIM)
+  list(APPEND nn_prepared ${out})
+endforeach()
+nnfc_gtest(nn_prepared_test SOURCES test_capacity_prepared.cpp ${nn_prepared} LIBS nnfc_nn)
+target_include_directories(nn_prepared_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# A model that does not verify fails the preparation (and so the firmware build) with the verifier's message.
+add_test(NAME nn_prepare_rejects_bad_model COMMAND nn_prepare ${NN_TFLITE}/policy_golden.json ${CMAKE_CURRENT_BINARY_DIR}/bad.cpp bad)
+set_tests_properties(nn_prepare_rejects_bad_model PROPERTIES WILL_FAIL TRUE)
+add_test(NAME nn_prepare_bad_model_message COMMAND nn_prepare ${NN_TFLITE}/policy_golden.json ${CMAKE_CURRENT_BINARY_DIR}/bad.cpp bad)
+set_tests_properties(nn_prepare_bad_model_message PROPERTIES PASS_REGULAR_EXPRESSION "policy_golden.json: file identifier")
