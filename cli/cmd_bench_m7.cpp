@@ -3,7 +3,7 @@
 // subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
 // one whole neural control step (module + default policy), the X500 policy quantized to int8 by
 // export/ (loaded by the M7 image at run time through semihosting), and flash/RAM per part from the STM32H743
-// images' map files (inference alone, neural step, the whole flight firmware).
+// images' map files (inference alone, neural step, the whole flight firmware), with the bars.
 #include <array>
 #include <cstdint>
 #include <random>

@@ -15,7 +15,7 @@ extern const unsigned int px4_x500_tflite_len;
 extern uint32_t _sstack[];
 // Named C symbols so that the size report finds them in the map file.
 alignas(16) uint8_t nnfc_policy_arena[384];  // Model::arena_bytes() of the X500 policy; init() checks
-nnfc::nn::SizedModel<12, 6> nnfc_policy_model;  // capacity for the PX4 X500 policy (12 tensors, 5 operators)
+nnfc::nn::SizedModel<12, 5> nnfc_policy_model;  // capacity for the PX4 X500 policy (12 tensors, 5 operators)
 nnfc::nn::Interpreter nnfc_policy_interpreter;
 }
 

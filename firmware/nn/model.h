@@ -7,7 +7,7 @@
 // derived class provides. Model has the default capacity (NNFC_NN_MAX_TENSORS / _OPERATORS: any model
 // the host may load); SizedModel<T, O> is sized for a known policy (a firmware build). A model above
 // the capacity is rejected (kTooLarge, the message names the limit). A ModelBase can also be a
-// constant built from a plan prepared at build time (nn/prepared.h): then its tables are in flash.
+// constant built from a plan prepared at build time (nn/prepare/): then its tables are in flash.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -134,7 +134,7 @@ struct MetadataInfo {
 
 class ModelBase {
  public:
-  // A model prepared at build time (nn/prepared.h): constant, nothing to verify at run time.
+  // A model prepared at build time (nn/prepare/): constant, nothing to verify at run time.
   constexpr explicit ModelBase(const detail::ModelState& prepared) : s_(prepared) {}
   ModelBase(const ModelBase&) = delete;             // the tables may belong to the derived object
   ModelBase& operator=(const ModelBase&) = delete;

@@ -1,5 +1,5 @@
 // The step functions a plan points at (Step::run, Step::init); steps.cpp. Named here so that a plan
-// prepared at build time (nn/prepared.h) can refer to exactly the ones it uses.
+// prepared at build time (nn/prepare/) can refer to exactly the ones it uses.
 #pragma once
 #include "nn/model.h"
 

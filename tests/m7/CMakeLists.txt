@@ -1,6 +1,6 @@
 # Firmware tests that run on the emulated Cortex-M7 (QEMU mps2-an500); built by the m7 preset only,
 # through firmware/boards/cortex_m7. The host build's tests/ glob also finds this folder: there it
-# builds the host test of the size parser only.
+# builds the host tests (the size parser; the SITL flight recording the M7 replay uses).
 if(NOT NNFC_FIRMWARE_ONLY)
   # Host side: the map-file parser of `nnfc bench m7`.
   nnfc_gtest(m7_map_sizes_test SOURCES map_sizes_test.cpp)

@@ -20,7 +20,7 @@
 // Arena for the policy's activations: 64 KiB on the host (any policy SITL may load), 512 B on the
 // microcontroller (the X500 policies need 384 B). Tables of a model opened at run time (load_model):
 // 64 tensors / 32 operators on the host; none on the microcontroller, whose policy is prepared at build
-// time (nn/prepared.h: its tables are constants in flash) and bound with use_model().
+// time (firmware/nn/prepare: its tables are constants in flash) and bound with use_model().
 #ifndef NNFC_NEURAL_ARENA_BYTES
 #define NNFC_NEURAL_ARENA_BYTES 512
 #endif

@@ -2,7 +2,7 @@
 // checks and messages; a bad model fails the build here) and writes the plan open() made as C++
 // constants: the file's bytes, the tensor/operator/step tables, and a `const nnfc::nn::ModelBase`
 // bound to them. The image then links no verifier, and only the step functions its plan names.
-// Host program, built from the engine's own sources by the build (nn/prepared.cmake).
+// Host program, built from the engine's own sources (prepare/nn_prepare.cmake; a target in host builds).
 // usage: nn_prepare MODEL.tflite OUT.cpp SYMBOL
 #include <math.h>
 #include <stdio.h>

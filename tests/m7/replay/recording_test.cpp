@@ -42,6 +42,27 @@ TEST(M7Recording, FlightReachesTheNeuralModeAndFitsTheSizeBudget) {
   EXPECT_EQ(n, r.motors.size());
 }
 
+TEST(M7Recording, CommittedFileIsACompleteSequence) {
+  const std::vector<uint8_t> committed = read_file(kCommitted);
+  rp::SequenceReader reader(committed.data(), committed.size());
+  ASSERT_TRUE(reader.ok()) << kCommitted << ": " << reader.why();
+  rp::Record rec;
+  uint32_t n = 0, commands = 0;
+  while (reader.next(&rec)) ++n, commands += (rec.flags & rp::kCommand) != 0;
+  EXPECT_TRUE(reader.at_clean_end()) << kCommitted << ": " << (reader.why() ? reader.why() : "trailing bytes");
+  EXPECT_GT(n, 2500u);
+  EXPECT_EQ(commands, 5u);  // arm, take-off, neural mode, mission start, position mode
+  // The parameters that differ from the defaults: configs/params/x500.yaml's and the mission's period.
+  bool period = false;
+  for (uint16_t i = 0; i < reader.num_params(); ++i) {
+    char name[rp::kParamNameBytes + 1];
+    float v = 0;
+    reader.param(i, name, &v);
+    period |= std::strcmp(name, "NN_TEST_TIME") == 0 && v == 0.7f;
+  }
+  EXPECT_TRUE(period) << "NN_TEST_TIME 0.7 not among the " << reader.num_params() << " recorded parameters";
+}
+
 TEST(M7Recording, TruncatedSequenceIsRejectedNotOverread) {
   const auto& r = fresh();
   for (size_t cut : {size_t(0), size_t(7), rp::kHeaderBytes - 1, r.bytes.size() / 2, r.bytes.size() - 1}) {
