@@ -21,7 +21,7 @@ function(nnfc_nn_prepared_model target model symbol)
       COMMENT "nn_prepare: host build of the model preparation tool" VERBATIM)
     add_custom_target(nnfc_nn_prepare_tool DEPENDS ${gen})
   endif()
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/prepared/${symbol}.cpp)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/prepared/${target}_${symbol}.cpp)  # one per image: no shared outputs
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/prepared
     COMMAND ${gen} ${model} ${out} ${symbol}
