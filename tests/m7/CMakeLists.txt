@@ -99,6 +99,14 @@ if(TARGET nnfc_nn)
   nnfc_m7_embed_file(m7_policy_test ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
 
+# The neural module's capacities on the microcontroller: load_model refuses (no tables), the prepared
+# default policy binds; the engine's per-object capacities accept and refuse the policy file.
+if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
+  nnfc_m7_executable(m7_neural_capacity_test SOURCES neural_capacity_test.cpp LIBS nnfc_fw_neural_control QEMU_TEST)
+  get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
+  nnfc_nn_prepared_model(m7_neural_capacity_test ${policy_file} nnfc_prepared_policy)
+endif()
+
 # The same with the portable float kernel.
 if(TARGET nnfc_nn)
   # TFLM's hello_world models, int8 (exact) and float, on the M7 engine.
