@@ -87,10 +87,10 @@ int run_eval(const EvalArgs& a) {
   if (!a.starts_csv.empty()) {
     std::FILE* f = std::fopen(a.starts_csv.c_str(), "w");
     if (!f) throw std::runtime_error(a.starts_csv + ": cannot write");
-    std::fprintf(f, "start,tilt_deg,yaw_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
+    std::fprintf(f, "start,tilt_deg,yaw_error_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
     for (int i = 0; i < r.starts; ++i) {
       const auto& s = r.per_start[static_cast<std::size_t>(i)];
-      std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.tilt_deg, s.yaw_deg, s.speed, s.closing_speed, s.max_tilt_deg,
+      std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.tilt_deg, s.yaw_error_deg, s.speed, s.closing_speed, s.max_tilt_deg,
                    r.time_to_reach[static_cast<std::size_t>(i)], s.min_distance_after_reach_s, s.hover_error, s.crashed ? 1 : 0);
     }
     std::fclose(f);
@@ -104,7 +104,7 @@ int run_eval(const EvalArgs& a) {
     std::printf("%s on %s at %g Hz: %d starts %g m from the target\n", a.policy.c_str(), robot.name.c_str(), eo.rate_hz, r.starts, eo.distance);
     std::printf("  success (within %g m by %g s and after): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s, r.successes, r.starts,
                 100 * r.success_rate, r.crashes);
-    std::printf("  hover error over the last second: mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
+    std::printf("  hover error over the last second (starts that did not crash): mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
     std::printf("  time to reach (successful starts): mean %.3f s, worst %.3f s\n", r.time_to_reach_mean, r.time_to_reach_max);
     int over60 = 0;
     float worst_tilt = 0;

@@ -61,7 +61,8 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
     const Eigen::Vector3f down = s.attitude * Eigen::Vector3f::UnitZ();
     ps.tilt_deg = std::acos(std::clamp(down.z(), -1.f, 1.f)) * 57.29578f;
     const Eigen::Vector3f fwd = s.attitude * Eigen::Vector3f::UnitX();
-    ps.yaw_deg = std::atan2(fwd.y(), fwd.x()) * 57.29578f;
+    // Heading error as the policy sees it: ENU yaw (0 = east, counter-clockwise) = 90 deg - NED heading.
+    ps.yaw_error_deg = std::remainder(90.f - std::atan2(fwd.y(), fwd.x()) * 57.29578f, 360.f);
     ps.speed = s.velocity.norm();
     ps.closing_speed = -s.velocity.dot(dir.normalized());
   }
@@ -120,8 +121,10 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
     const double reach = last_outside[i] >= steps - 1 ? -1.0 : (last_outside[i] + 2) / opt.rate_hz;
     r.time_to_reach[i] = crashed[i] ? -1.0 : reach;
     const double hover = hover_sum[i] / last_second;
-    r.hover_error_mean += hover / n;
-    r.hover_error_max = std::max(r.hover_error_max, hover);
+    if (!crashed[i]) {  // crashes are counted apart; their distances would swamp the mean
+      r.hover_error_mean += hover;
+      r.hover_error_max = std::max(r.hover_error_max, hover);
+    }
     r.per_start[i].hover_error = hover;
     r.per_start[i].min_distance_after_reach_s = min_after[i];
     r.per_start[i].crashed = crashed[i];
@@ -132,6 +135,7 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
       r.time_to_reach_max = std::max(r.time_to_reach_max, reach);
     }
   }
+  if (n > r.crashes) r.hover_error_mean /= n - r.crashes;
   r.success_rate = n ? static_cast<double>(r.successes) / n : 0;
   r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
   return r;

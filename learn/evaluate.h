@@ -33,14 +33,14 @@ EvalOptions eval_options(const TaskConfig& task);
 struct EvalResult {
   int starts = 0, successes = 0, crashes = 0;
   double success_rate = 0;
-  double hover_error_mean = 0;   // mean distance over the last second, averaged over starts (m)
-  double hover_error_max = 0;    // worst start's mean distance over the last second
+  double hover_error_mean = 0;   // mean distance over the last second, averaged over starts that did not crash (m)
+  double hover_error_max = 0;    // worst such start's mean distance over the last second
   double time_to_reach_mean = 0; // over successful starts (s)
   double time_to_reach_max = 0;
   std::vector<double> time_to_reach; // per start; negative: never settled within tolerance
   // Per start: what it started from and how it ended (for finding which starts fail).
   struct Start {
-    float tilt_deg = 0, yaw_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
+    float tilt_deg = 0, yaw_error_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;
