@@ -253,19 +253,6 @@ void Ppo::train(IterationStats& st) {
     Rng rng(cfg_.seed, 0x5EEDull + static_cast<std::uint64_t>(iteration_), static_cast<std::uint64_t>(epoch));
     for (int i = B - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(static_cast<std::uint64_t>(i) + 1)]);
     for (int mb = 0; mb < num_mb; ++mb) {
-      // Gather the minibatch into contiguous columns.
-      for (int c = 0; c < M; ++c) {
-        const int s = perm[static_cast<std::size_t>(mb) * M + c];
-        for (int k = 0; k < O_; ++k) X(k, c) = obs_[static_cast<std::size_t>(s) * O_ + k];
-        for (int j = 0; j < A_; ++j) {
-          Aa(j, c) = act_[static_cast<std::size_t>(s) * A_ + j];
-          MuOld(j, c) = mu_[static_cast<std::size_t>(s) * A_ + j];
-        }
-        lp_old[c] = logp_[s];
-        advm[c] = adv_[s];
-        retm[c] = ret_n[s];
-        valm[c] = val_n[s];
-      }
       std::vector<float> sigma(A_), inv_var(A_);
       float sum_ls = 0;
       for (int j = 0; j < A_; ++j) {
@@ -274,9 +261,28 @@ void Ppo::train(IterationStats& st) {
         sum_ls += log_std_[j];
       }
       const float invM = 1.f / M;
+      // KL(old || new) per dimension = log(sn/so) + (so^2 + dm^2) / (2 sn^2) - 1/2: all but dm^2 fixed here.
+      std::vector<float> kl_const(A_), inv_2var(A_);
+      for (int j = 0; j < A_; ++j) {
+        inv_2var[j] = 0.5f * inv_var[j];
+        kl_const[j] = std::log(sigma[j] / old_sigma[j]) + old_sigma[j] * old_sigma[j] * inv_2var[j] - 0.5f;
+      }
       pool_.run(parts, [&](int p) {
         int b0, e0;
         split_range(M, parts, p, b0, e0);
+        // Gather this part's columns of the minibatch (random reads; each part its own columns).
+        for (int c = b0; c < e0; ++c) {
+          const int s = perm[static_cast<std::size_t>(mb) * M + c];
+          for (int k = 0; k < O_; ++k) X(k, c) = obs_[static_cast<std::size_t>(s) * O_ + k];
+          for (int j = 0; j < A_; ++j) {
+            Aa(j, c) = act_[static_cast<std::size_t>(s) * A_ + j];
+            MuOld(j, c) = mu_[static_cast<std::size_t>(s) * A_ + j];
+          }
+          lp_old[c] = logp_[s];
+          advm[c] = adv_[s];
+          retm[c] = ret_n[s];
+          valm[c] = val_n[s];
+        }
         std::fill(ga[p].begin(), ga[p].end(), 0.f);
         std::fill(gc[p].begin(), gc[p].end(), 0.f);
         std::fill(gls[p].begin(), gls[p].end(), 0.0);
@@ -313,10 +319,8 @@ void Ppo::train(IterationStats& st) {
               if (m_ < -1.1f) gm += cfg_.bounds_coef * 2.f * (m_ + 1.1f) * invM;
               dmu(j, c) = gm;
               gls[p][j] += dlp * (d * d * inv_var[j] - 1.f);
-              // KL(old || new) for this sample and dimension.
-              const float so = old_sigma[j], sn = sigma[j];
               const float dm = MuOld(j, g) - mu(j, c);
-              sums[p].kl += std::log(sn / so) + (so * so + dm * dm) / (2.f * sn * sn) - 0.5f;
+              sums[p].kl += kl_const[j] + dm * dm * inv_2var[j];
             }
             // Clipped value loss on normalized values.
             const float vv = v(0, c), R = retm[g], vo = valm[g];
