@@ -89,7 +89,7 @@ int run_train(const TrainArgs& a) {
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
          "eval_success,eval_hover_error_m,eval_time_to_reach_s,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
-  std::vector<double> xs, rets, ev_x, ev_s, ev_h;
+  std::vector<double> xs, rets, ev_x, ev_s, ev_h, ev_min;  // ev_min: wall minutes of each eval
   double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
   double time_to_quality = -1;
   long steps_to_quality = -1;
@@ -116,6 +116,7 @@ int run_train(const TrainArgs& a) {
       ev_x.push_back(static_cast<double>(st.env_steps));
       ev_s.push_back(ev->success_rate);
       ev_h.push_back(ev->hover_error_mean);
+      ev_min.push_back(now / 60);
       if (time_to_quality < 0 && ev->success_rate >= 0.95) {
         time_to_quality = now;
         steps_to_quality = st.env_steps;
@@ -151,6 +152,18 @@ int run_train(const TrainArgs& a) {
   const learn::DenseNet policy = ppo.export_policy();
   const auto final_eval = learn::evaluate_position(robot, task, learn::dense_policy(policy), eo);
   write_policy_files(policy, task, out, a.name);
+  // The exported policy is what ships: when it meets the bar and no periodic eval did, the bar is met now.
+  const long final_steps = xs.empty() ? 0 : static_cast<long>(xs.back());
+  if (time_to_quality < 0 && final_eval.success_rate >= 0.95) {
+    time_to_quality = wall;
+    steps_to_quality = final_steps;
+  }
+  if (ev_x.empty() || static_cast<long>(ev_x.back()) != final_steps) {
+    ev_x.push_back(static_cast<double>(final_steps));
+    ev_s.push_back(final_eval.success_rate);
+    ev_h.push_back(final_eval.hover_error_mean);
+    ev_min.push_back(wall / 60);
+  }
 
   plot::Figure fig;
   fig.title = "nnfc train: " + robot.name;
@@ -164,6 +177,20 @@ int run_train(const TrainArgs& a) {
     fig.save_png((out / "curve.png").string());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "nnfc train: warning: curve.png: %s\n", e.what());
+  }
+
+  // Time to quality: the same evaluations against wall-clock time, with the bar.
+  plot::Figure ttq;
+  ttq.title = "nnfc train: " + robot.name + ", evaluation success against wall time";
+  ttq.xlabel = "wall time, min";
+  auto& q = ttq.add_axes("success rate (100 starts 1 m away, within 5 cm by 2 s and after)");
+  q.add_series("success", ev_min, ev_s);
+  if (!ev_min.empty()) q.add_series("95% bar", {0.0, ev_min.back()}, {0.95, 0.95});
+  q.ylim = std::make_pair(0.0, 1.0);
+  try {
+    ttq.save_png((out / "time_to_quality.png").string());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nnfc train: warning: time_to_quality.png: %s\n", e.what());
   }
 
   std::ofstream js(out / "summary.json");
@@ -181,7 +208,7 @@ int run_train(const TrainArgs& a) {
   else
     std::printf("quality bar (eval success >= 95%%) not reached\n");
   std::printf("final eval: %s\n", final_eval.to_json().c_str());
-  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, summary.json}\n", out.string().c_str(),
+  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, time_to_quality.png, summary.json}\n", out.string().c_str(),
               a.name.c_str(), a.name.c_str());
   return 0;
 }
