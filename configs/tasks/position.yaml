@@ -17,10 +17,10 @@ observation_noise:           # std devs (Aerial Gym's)
   velocity: 0.002
   rates: 0.001
 randomization:               # uniform multiplicative ranges [1-x, 1+x] per episode
-  mass: 0.1
+  mass: 0.2                  # x0.8..x1.2 (payload)
   inertia: 0.1
   thrust_coefficient: 0.1
-  motor_time_constant: 0.3   # the paper's sim-to-real gap
+  motor_time_constant: 0.8   # the paper's sim-to-real gap: x0.2..x1.8 (with 0.3 a x2 vehicle failed over in SITL)
   obs_noise_scale_min: 0.5
   obs_noise_scale_max: 2.0
   latency_max_substeps: 1    # 0..1 physics substeps (0-5 ms) before a new action acts
@@ -29,16 +29,24 @@ reward:
   pos_far_scale: 1.0
   pos_near_weight: 2.0
   pos_near_scale: 0.1
-  ori_weight: 0.5
+  # Orientation split into tilt and heading (reward.ori_* stays available, off here): heading counts for
+  # half of staying level, so a large yaw error never pays for flipping over.
+  ori_weight: 0.0
   ori_scale: 0.2
-  lin_vel_weight: 0.02        # penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2
-  ang_vel_weight: 0.05
-  action_weight: 0.05
-  action_rate_weight: 0.2
+  tilt_weight: 0.5
+  tilt_scale: 0.2
+  yaw_weight: 0.25             # 0.1 and 0.5 both learned slower (30% / 50% eval success at 92M steps)
+  yaw_scale: 0.5
+  # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
+  # 0.2 the policy settled too slowly for 5 cm by 2 s (76% eval success after 200M steps).
+  lin_vel_weight: 0.02
+  ang_vel_weight: 0.01
+  action_weight: 0.01
+  action_rate_weight: 0.01
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  max_env_steps: 200000000
+  max_env_steps: 100000000    # about 2.6 min on this 2-core machine
   max_minutes: 10
   checkpoint_every: 50
 ppo:
@@ -47,9 +55,9 @@ ppo:
   activation: relu
   horizon: 32
   mini_epochs: 3
-  minibatch_size: 32768
+  minibatch_size: 16384        # 8 minibatches x 3 epochs per 131k-step rollout
   gamma: 0.99
-  lambda: 0.95
+  lambda: 0.99                 # long credit assignment; 0.95 and 0.98 reached less (models/README.md)
   clip: 0.2
   clip_value: true
   critic_coef: 2.0
