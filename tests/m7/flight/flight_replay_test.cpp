@@ -9,17 +9,17 @@
 // and newlib's and glibc's sinf/cosf/atan2f may differ in the last ulp: rounding differences of ~1e-7
 // per operation. The replay is open loop (recorded inputs, no feedback through a simulator), so they
 // do not grow through the flight's dynamics, only through the firmware's own state (estimator,
-// integrators, filters). Measured on the recorded SITL flight: worst 1.04e-6 of the normalized command
-// (about 20 uN of a 20 N motor; 1.2e-7 on the earlier synthetic trajectory). 1e-5 leaves an order of
+// integrators, filters). Measured on the recorded SITL flight: worst 4.3e-7 of maximum thrust (about
+// 9 uN of a 20 N motor; the earlier recording's worst was 1.04e-6 of the command). 1e-5 leaves an order of
 // magnitude for other compilers and flags, while any real divergence (a different branch, a lost
 // message, a wrong kernel or plan) shows as 1e-3 or more.
 // Commands are compared as thrust, the square of the command (the x500's THR_MDL_FAC = 1: rotor speed
 // proportional to the command), in units of the motor's maximum thrust. Near idle the command is the
 // square root of the thrust, whose slope has no bound: a 1.5e-8 N difference in thrust showed as 2.7e-5
 // of command when the cascade brought a motor to idle, while above half thrust the two measures agree
-// within a factor of two. The M7 runs the policy as prepared at build
-// time (nn/prepare), the host opens the file at run time: the comparison also covers that the
-// prepared plan is the opened one.
+// within a factor of two.
+// The M7 runs the policy as prepared at build time (nn/prepare), the host opens the file at run time:
+// the comparison also covers that the prepared plan is the opened one.
 #include <math.h>
 
 #include "console.h"
