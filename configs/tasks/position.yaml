@@ -35,7 +35,7 @@ reward:
   ori_scale: 0.2
   tilt_weight: 0.5
   tilt_scale: 0.2
-  yaw_weight: 0.25             # 0.1 and 0.5 both learned slower (30% / 50% eval success at 92M steps)
+  yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
   yaw_scale: 0.5
   # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
   # 0.2 the policy settled too slowly for 5 cm by 2 s (76% eval success after 200M steps).

@@ -32,5 +32,8 @@ uint32_t neural_steps();
 size_t log_bytes();
 uint32_t log_dropped();          // messages the full log buffer refused
 const uint8_t* log_data();
+// Command c as a fraction of the motor's maximum thrust, through the firmware's own thrust curve and
+// THR_MDL_FAC (the value the recorded flight set).
+float thrust_fraction(float c);
 
 }  // namespace nnfc::m7_flight

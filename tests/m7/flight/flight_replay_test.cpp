@@ -13,8 +13,9 @@
 // 9 uN of a 20 N motor; the earlier recording's worst was 1.04e-6 of the command). 1e-5 leaves an order of
 // magnitude for other compilers and flags, while any real divergence (a different branch, a lost
 // message, a wrong kernel or plan) shows as 1e-3 or more.
-// Commands are compared as thrust, the square of the command (the x500's THR_MDL_FAC = 1: rotor speed
-// proportional to the command), in units of the motor's maximum thrust. Near idle the command is the
+// Commands are compared as thrust, in units of the motor's maximum thrust, through the firmware's own
+// thrust curve (fl::thrust_fraction; the x500's THR_MDL_FAC = 1 makes it the square of the command: rotor
+// speed proportional to the command). Near idle the command is then the
 // square root of the thrust, whose slope has no bound: a 1.5e-8 N difference in thrust showed as 2.7e-5
 // of command when the cascade brought a motor to idle, while above half thrust the two measures agree
 // within a factor of two.
@@ -81,7 +82,7 @@ int main() {
       if (int(r.nav_state) == fl::neural_mode_id()) ++neural_compared;
       for (int k = 0; k < 4; ++k) {
         const bool both_off = r.motors[k] != r.motors[k] && e.motors[k] != e.motors[k];  // NaN: motor off
-        const float d = both_off ? 0.f : fabsf(r.motors[k] * r.motors[k] - e.motors[k] * e.motors[k]);
+        const float d = both_off ? 0.f : fabsf(fl::thrust_fraction(r.motors[k]) - fl::thrust_fraction(e.motors[k]));
         if (!(d <= kTolerance)) ok = false;
         if (d > worst || d != d) worst = d, worst_step = i;
       }
