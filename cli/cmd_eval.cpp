@@ -1,6 +1,7 @@
 // `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) in the
 // simulator over seeded start states 1 m from the target; success rate, hover error, time to reach.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -24,6 +25,7 @@ struct EvalArgs {
   std::optional<int> substeps, starts;
   std::optional<std::uint64_t> seed;
   bool json = false;
+  bool ideal = false;
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -63,6 +65,7 @@ int run_eval(const EvalArgs& a) {
   const auto robot = sim::load_robot_config(a.robot);
   const auto task = learn::load_task_config(a.task);
   learn::EvalOptions eo = learn::eval_options(task);
+  eo.deployed = !a.ideal;
   if (a.rate) {
     eo.rate_hz = *a.rate;
     eo.substeps = 1;
@@ -98,14 +101,29 @@ int run_eval(const EvalArgs& a) {
   if (a.json) {
     std::string j = r.to_json();
     j.pop_back();
-    std::printf("%s, \"rate_hz\": %g, \"substeps\": %d, \"distance_m\": %g, \"reach_s\": %g, \"tolerance_m\": %g, \"seed\": %llu}\n",
-                j.c_str(), eo.rate_hz, eo.substeps, eo.distance, eo.reach_s, eo.tolerance, static_cast<unsigned long long>(eo.seed));
+    std::printf("%s, \"mode\": \"%s\", \"position_m\": %g, \"speed_mps\": %g, \"distance_m\": %g, \"reach_s\": %g, "
+                "\"tolerance_m\": %g, \"seed\": %llu, \"meets_quality_bar\": %s}\n",
+                j.c_str(), eo.deployed ? "deployed" : "ideal", eo.position, eo.speed, eo.distance, eo.reach_s, eo.tolerance,
+                static_cast<unsigned long long>(eo.seed), learn::meets_quality_bar(r, task) ? "true" : "false");
   } else {
-    std::printf("%s on %s at %g Hz: %d starts %g m from the target\n", a.policy.c_str(), robot.name.c_str(), eo.rate_hz, r.starts, eo.distance);
+    if (eo.deployed)
+      std::printf("%s on %s, as deployed (SITL sensors and estimator, policy at %.0f Hz): %d starts up to %g m per axis "
+                  "and %g m/s from the target\n",
+                  a.policy.c_str(), robot.name.c_str(), r.control_rate_hz, r.starts, eo.position, eo.speed);
+    else
+      std::printf("%s on %s, ideal (true state) at %g Hz: %d starts %g m from the target\n", a.policy.c_str(), robot.name.c_str(),
+                  eo.rate_hz, r.starts, eo.distance);
     std::printf("  success (within %g m by %g s and after): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s, r.successes, r.starts,
                 100 * r.success_rate, r.crashes);
     std::printf("  hover error over the last second (starts that did not crash): mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
     std::printf("  time to reach (successful starts): mean %.3f s, worst %.3f s\n", r.time_to_reach_mean, r.time_to_reach_max);
+    const auto& q = r.actuation;
+    auto f4 = [](double v) { return std::isfinite(v) ? std::to_string(v).substr(0, 6) : std::string("n/a"); };
+    std::printf("  motor commands (starts that did not crash): std over the last %g s %s (worst %s), mean |du| per step %s, "
+                "smoothness Sm %s\n",
+                eo.hold_s, f4(q.hold_std).c_str(), f4(q.hold_std_max).c_str(), f4(q.mean_abs_change).c_str(), f4(q.smoothness).c_str());
+    std::printf("  quality bar (success >= 95%%, hold std <= %g): %s\n", task.eval_hold_std_max,
+                learn::meets_quality_bar(r, task) ? "met" : "not met");
     int over60 = 0;
     float worst_tilt = 0;
     for (const auto& s : r.per_start) {
@@ -123,7 +141,8 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
   sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
   sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")->required();
-  sub.add_option("--rate", a->rate, "policy rate in Hz (default: the task's; physics then steps once per policy step)");
+  sub.add_flag("--ideal", a->ideal, "the policy on the true state at the task's rate, starts --distance away (the training view)");
+  sub.add_option("--rate", a->rate, "ideal eval: policy rate in Hz (default: the task's; physics then steps once per policy step)")->check(CLI::Range(1.0, 10000.0));
   sub.add_option("--substeps", a->substeps, "physics steps per policy step");
   sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)");
   sub.add_option("--seed", a->seed, "seed of the start states");

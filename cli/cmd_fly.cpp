@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "boards/sitl/controllers.h"
-#include "boards/sitl/param_file.h"
 #include "boards/sitl/square_flight.h"
 #include "command.h"
+#include "square_run.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::cli {
@@ -32,6 +32,7 @@ struct FlyArgs {
   float takeoff_alt = 1.f;
   // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
   double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
+  double noise_scale = 1, latency_ms = -1, wind_std = -1, thrust_sag = 0;
 };
 
 std::string json_array(const std::array<double, 5>& a) {
@@ -44,59 +45,46 @@ std::string json_array(const std::array<double, 5>& a) {
   return s + "]";
 }
 
-// Timings a learned controller reports on neural_control (us per control step); none for the cascade.
-struct ControllerTiming {
-  uint32_t seen = 0;
-  uint64_t steps = 0;
-  double inference_sum = 0, step_sum = 0;
-  int32_t inference_max = 0, step_max = 0;
-  double inference_mean() const { return steps ? inference_sum / double(steps) : 0; }
-  double step_mean() const { return steps ? step_sum / double(steps) : 0; }
-};
+// Figures that do not exist print as "n/a" (text) or null (JSON), never as 0.
+std::string fmt4(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4f", v);
+  return b;
+}
+std::string json_num(double v) { return std::isfinite(v) ? fmt4(v) : "null"; }
+std::string actuation_json(const metrics::ActuationQuality& q) {
+  return "{\"hold_std\": " + json_num(q.hold_std) + ", \"hold_std_max\": " + json_num(q.hold_std_max) +
+         ", \"mean_abs_change\": " + json_num(q.mean_abs_change) + ", \"smoothness\": " + json_num(q.smoothness) +
+         ", \"rate_hz\": " + json_num(q.rate_hz) + ", \"samples\": " + std::to_string(q.samples) + "}";
+}
 
 int run_fly(const FlyArgs& a) {
-  const sim::RobotConfig robot = sim::load_robot_config(a.robot);
-  const sitl::Controller* controller = sitl::find_controller(a.controller);
-  if (!controller) {
-    std::string known;
-    for (const auto& c : sitl::controller_registry()) known += " " + c.name;
-    throw std::runtime_error("--controller: unknown controller '" + a.controller + "' (known:" + known + ")");
-  }
-  sitl::SitlOptions so;
+  SquareRunSpec spec;
+  spec.robot = a.robot;
+  spec.controller = a.controller;
+  spec.policy = a.policy;
+  spec.params = a.params;
+  spec.mission = a.mission;
+  spec.param_overrides = a.param_overrides;
+  sitl::SitlOptions& so = spec.options;
   so.seed = a.seed;
   so.sensor_noise = !a.no_noise;
   so.vehicle_scales.motor_time_constant = a.motor_tau_scale;
   so.vehicle_scales.mass = a.mass_scale;
   so.vehicle_scales.thrust_coefficient = a.thrust_scale;
   so.vehicle_scales.inertia = Eigen::Vector3d::Constant(a.inertia_scale);
-  sitl::Sitl sitl(robot, so);
-
-  // The controller first: its module adds its own parameters, which the files and --param may then set.
-  sitl::ControllerOptions co;
-  co.policy = a.policy;
-  sitl::PreparedController prepared = controller->prepare(sitl, co);
-
-  std::string param_file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
-  if (param_file.empty())
-    std::fprintf(stderr, "nnfc fly: no configs/params/%s.yaml; flying on the default parameters\n", robot.name.c_str());
-  else
-    sitl::load_param_file(param_file, sitl.params());
-  if (!a.mission.empty() && std::filesystem::exists(a.mission)) sitl::load_param_file(a.mission, sitl.params());
-  for (const auto& p : a.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
+  so.noise_scale = a.noise_scale;
+  so.estimate_latency_ms = a.latency_ms;
+  so.wind_force_std = a.wind_std;
+  so.thrust_sag = a.thrust_sag;
+  SquareRun run = prepare_square_run(spec);
+  sitl::Sitl& sitl = *run.sitl;
+  const sim::RobotConfig& robot = run.robot;
+  const sitl::PreparedController& prepared = run.prepared;
+  const auto& timing = run.timing;
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.before_flight) addon.before_flight(sitl);
-
-  auto timing = std::make_shared<ControllerTiming>();
-  sitl.add_step_observer([timing, &topic = sitl.topics().neural_control](const sitl::Sitl&) {
-    if (topic.generation() == timing->seen) return;
-    timing->seen = topic.generation();
-    const msg::neural_control_s& m = topic.latest();
-    ++timing->steps;
-    timing->inference_sum += m.inference_time;
-    timing->step_sum += m.controller_time;
-    timing->inference_max = std::max(timing->inference_max, m.inference_time);
-    timing->step_max = std::max(timing->step_max, m.controller_time);
-  });
 
   sitl::SquareFlightOptions fo;
   fo.flight_mode = prepared.flight_mode;
@@ -117,12 +105,12 @@ int run_fly(const FlyArgs& a) {
         "\"failsafes\": %d, \"rmse_m\": %.4f, \"max_error_m\": %.4f, \"reach_time_s\": %s, \"overshoot_m\": %s, "
         "\"max_overshoot_m\": %.4f, \"hover_error_m\": %.4f, \"flight_time_s\": %.2f, \"wall_time_s\": %.3f, "
         "\"realtime_factor\": %.1f, \"neural_steps\": %llu, \"inference_us_mean\": %.3f, \"inference_us_max\": %d, "
-        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"csv\": \"%s\"}\n",
+        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"actuation\": %s, \"csv\": \"%s\"}\n",
         robot.name.c_str(), a.controller.c_str(), s.completed ? "true" : "false", s.failure.c_str(),
         s.crashed ? "true" : "false", s.failsafes, s.rmse, s.max_error, json_array(s.reach_time).c_str(),
         json_array(s.overshoot).c_str(), s.max_overshoot, s.hover_error, s.flight_time, s.wall_time,
         s.realtime_factor, static_cast<unsigned long long>(timing->steps), timing->inference_mean(),
-        timing->inference_max, timing->step_mean(), timing->step_max, a.csv.c_str());
+        timing->inference_max, timing->step_mean(), timing->step_max, actuation_json(s.actuation).c_str(), a.csv.c_str());
   } else {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
@@ -135,6 +123,10 @@ int run_fly(const FlyArgs& a) {
                   s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
                   s.overshoot[i]);
     std::printf("  hover error %.3f m RMS, failsafes %d\n", s.hover_error, s.failsafes);
+    const auto& q = s.actuation;
+    std::printf("  motor commands (%.0f Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
+                q.rate_hz, fmt4(q.hold_std).c_str(), fmt4(q.hold_std_max).c_str(), fmt4(q.mean_abs_change).c_str(),
+                fmt4(q.smoothness).c_str());
     if (timing->steps)
       std::printf("  neural steps %llu: inference %.2f us mean (max %d), whole step %.2f us mean (max %d), host CPU\n",
                   static_cast<unsigned long long>(timing->steps), timing->inference_mean(), timing->inference_max,
@@ -163,6 +155,10 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str();
   sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str();
   sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str();
+  sub.add_option("--noise-scale", a->noise_scale, "sensor and estimate noise x this")->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub.add_option("--latency-ms", a->latency_ms, "estimate latency, ms (default: the robot config's)")->check(CLI::Range(0.0, 1000.0));
+  sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));
+  sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")->capture_default_str()->check(CLI::Range(0.0, 0.9));
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.add_options) addon.add_options(sub);
   return [a]() { return run_fly(*a); };

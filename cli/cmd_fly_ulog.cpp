@@ -66,7 +66,11 @@ sitl::RegisterFlyAddon reg{{
       if (s.figure.empty()) return;
       const ulog::Log log = ulog::Log::read_file(s.ulog);
       make_parent(s.figure);
-      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}).save_png(s.figure);
+      const auto& q = flight.summary.actuation;
+      char note[160];
+      std::snprintf(note, sizeof note, "square: hold std %.4f, mean |du| %.4f, Sm %.4f (%.0f Hz)", q.hold_std,
+                    q.mean_abs_change, q.smoothness, q.rate_hz);
+      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save_png(s.figure);
       std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
     },
 }};

@@ -88,8 +88,8 @@ int run_train(const TrainArgs& a) {
 
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
-         "eval_success,eval_hover_error_m,eval_time_to_reach_s,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
-  std::vector<double> xs, rets, ev_x, ev_s, ev_h, ev_min;  // ev_min: wall minutes of each eval
+         "eval_success,eval_hover_error_m,eval_time_to_reach_s,eval_hold_std,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
+  std::vector<double> xs, rets, ev_x, ev_s, ev_h, ev_std, ev_min;  // ev_min: wall minutes of each eval
   double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
   double time_to_quality = -1;
   long steps_to_quality = -1;
@@ -116,8 +116,9 @@ int run_train(const TrainArgs& a) {
       ev_x.push_back(static_cast<double>(st.env_steps));
       ev_s.push_back(ev->success_rate);
       ev_h.push_back(ev->hover_error_mean);
+      ev_std.push_back(ev->actuation.hold_std);
       ev_min.push_back(now / 60);
-      if (time_to_quality < 0 && ev->success_rate >= 0.95) {
+      if (time_to_quality < 0 && learn::meets_quality_bar(*ev, task)) {
         time_to_quality = now;
         steps_to_quality = st.env_steps;
         ppo.save((out / "quality.ckpt").string());
@@ -126,11 +127,11 @@ int run_train(const TrainArgs& a) {
     xs.push_back(static_cast<double>(st.env_steps));
     rets.push_back(st.mean_return);
     char line[512];
-    std::snprintf(line, sizeof line, "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+    std::snprintf(line, sizeof line, "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
                   st.iteration, st.env_steps, now, st.mean_return, st.mean_length, stat(st, "success"), stat(st, "crash_rate"),
                   stat(st, "final_dist"), st.kl, st.lr, st.mean_std, ev ? std::to_string(ev->success_rate).c_str() : "",
                   ev ? std::to_string(ev->hover_error_mean).c_str() : "", ev ? std::to_string(ev->time_to_reach_mean).c_str() : "",
-                  st.t_sim, st.t_rollout_forward, st.t_train_forward, st.t_train_backward, st.t_other);
+                  ev ? std::to_string(ev->actuation.hold_std).c_str() : "", st.t_sim, st.t_rollout_forward, st.t_train_forward, st.t_train_backward, st.t_other);
     csv << line;
     csv.flush();
     if (st.iteration % task.checkpoint_every == 0) ppo.save((out / "checkpoint.ckpt").string());
@@ -140,9 +141,10 @@ int run_train(const TrainArgs& a) {
       const int width = 24, filled = static_cast<int>(frac * width);
       std::string bar(filled, '#');
       bar.resize(width, '.');
-      std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f  ",
+      std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f std %.3f  ",
                    bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
-                   st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate);
+                   st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate,
+                   last_eval.actuation.hold_std);
     }
     if (a.stop_at_quality && time_to_quality >= 0) break;
   }
@@ -154,7 +156,7 @@ int run_train(const TrainArgs& a) {
   write_policy_files(policy, task, out, a.name);
   // The exported policy is what ships: when it meets the bar and no periodic eval did, the bar is met now.
   const long final_steps = xs.empty() ? 0 : static_cast<long>(xs.back());
-  if (time_to_quality < 0 && final_eval.success_rate >= 0.95) {
+  if (time_to_quality < 0 && learn::meets_quality_bar(final_eval, task)) {
     time_to_quality = wall;
     steps_to_quality = final_steps;
   }
@@ -162,6 +164,7 @@ int run_train(const TrainArgs& a) {
     ev_x.push_back(static_cast<double>(final_steps));
     ev_s.push_back(final_eval.success_rate);
     ev_h.push_back(final_eval.hover_error_mean);
+    ev_std.push_back(final_eval.actuation.hold_std);
     ev_min.push_back(wall / 60);
   }
 
@@ -169,10 +172,12 @@ int run_train(const TrainArgs& a) {
   fig.title = "nnfc train: " + robot.name;
   fig.xlabel = "env steps";
   fig.add_axes("mean episode return").add_series("PPO", xs, rets);
-  auto& ax2 = fig.add_axes("evaluation success rate (1 m step, 5 cm by 2 s)");
+  auto& ax2 = fig.add_axes("deployed evaluation success rate (steps up to 2 m per axis, 5 cm by 2 s)");
   ax2.add_series("success", ev_x, ev_s);
   ax2.ylim = std::make_pair(0.0, 1.0);
   fig.add_axes("evaluation hover error, m (mean over the last second)").add_series("hover error", ev_x, ev_h);
+  fig.add_axes("evaluation motor-command std over the last 2 s (bar: " + std::to_string(task.eval_hold_std_max).substr(0, 5) + ")")
+      .add_series("hold std", ev_x, ev_std);
   try {
     fig.save_png((out / "curve.png").string());
   } catch (const std::exception& e) {
@@ -183,10 +188,13 @@ int run_train(const TrainArgs& a) {
   plot::Figure ttq;
   ttq.title = "nnfc train: " + robot.name + ", evaluation success against wall time";
   ttq.xlabel = "wall time, min";
-  auto& q = ttq.add_axes("success rate (100 starts 1 m away, within 5 cm by 2 s and after)");
+  auto& q = ttq.add_axes("deployed eval success rate (within 5 cm by 2 s and after)");
   q.add_series("success", ev_min, ev_s);
   if (!ev_min.empty()) q.add_series("95% bar", {0.0, ev_min.back()}, {0.95, 0.95});
   q.ylim = std::make_pair(0.0, 1.0);
+  auto& q2 = ttq.add_axes("motor-command std while holding");
+  q2.add_series("hold std", ev_min, ev_std);
+  if (!ev_min.empty()) q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max});
   try {
     ttq.save_png((out / "time_to_quality.png").string());
   } catch (const std::exception& e) {
@@ -204,9 +212,9 @@ int run_train(const TrainArgs& a) {
   std::printf("time: simulation %.1f s, rollout forward %.1f s, train forward %.1f s, train backward %.1f s, other %.1f s, eval %.1f s\n",
               tot_sim, tot_fwd, tot_tf, tot_tb, tot_other, tot_eval);
   if (time_to_quality >= 0)
-    std::printf("quality bar (eval success >= 95%%) first reached at %.1f s, %.1fM env steps\n", time_to_quality, steps_to_quality / 1e6);
+    std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) first reached at %.1f s, %.1fM env steps\n", task.eval_hold_std_max, time_to_quality, steps_to_quality / 1e6);
   else
-    std::printf("quality bar (eval success >= 95%%) not reached\n");
+    std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) not reached\n", task.eval_hold_std_max);
   std::printf("final eval: %s\n", final_eval.to_json().c_str());
   std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, time_to_quality.png, summary.json}\n", out.string().c_str(),
               a.name.c_str(), a.name.c_str());
@@ -224,7 +232,7 @@ RegisterCommand reg{"train", "Train a policy with PPO in the simulator (position
   sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)");
   sub.add_option("--seed", a->seed, "seed (overrides ppo.seed)");
   sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(CLI::PositiveNumber);
-  sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation reaches 95% success");
+  sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation meets the quality bar (95% success, smooth hold)");
   sub.add_flag("--quiet", a->quiet, "no progress bar");
   return [a] { return run_train(*a); };
 }};

@@ -12,7 +12,7 @@ target_link_libraries(nnfc_learn PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp)
 # The position task runs on the simulator (sim/ is configured before learn/).
 if(TARGET nnfc_sim)
   target_sources(nnfc_learn PRIVATE position_task.cpp evaluate.cpp)
-  target_link_libraries(nnfc_learn PUBLIC nnfc_sim)
+  target_link_libraries(nnfc_learn PUBLIC nnfc_sim nnfc_sitl nnfc_metrics)
   target_compile_definitions(nnfc_learn PUBLIC NNFC_LEARN_HAVE_SIM=1)
 endif()
 # The GEMM kernels, once per instruction set (learn/gemm_kernel.cpp sees raw pointers only, no Eigen);

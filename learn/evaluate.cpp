@@ -5,7 +5,11 @@
 #include <cstdio>
 #include <sstream>
 
+#include "boards/sitl/sitl.h"
 #include "learn/position_task.h"
+#include "learn/thread_pool.h"
+#include "modules/neural_control/action_mapping.h"
+#include "modules/neural_control/observation.h"
 #include "sim/batch.h"
 #include "sim/motor_model.h"
 
@@ -32,11 +36,220 @@ EvalOptions eval_options(const TaskConfig& task) {
   o.tolerance = task.eval_tolerance;
   o.duration_s = task.episode_s;
   o.seed = task.eval_seed;
+  o.position = task.eval_position;
+  o.speed = task.eval_speed;
   return o;
 }
 
+bool meets_quality_bar(const EvalResult& r, const TaskConfig& task) {
+  return r.success_rate >= 0.95 && r.actuation.hold_std <= task.eval_hold_std_max;
+}
+
+namespace {
+
+float tilt_deg_of(const Eigen::Quaternionf& q) {
+  const Eigen::Vector3f down = q * Eigen::Vector3f::UnitZ();
+  return std::acos(std::clamp(down.z(), -1.f, 1.f)) * 57.29578f;
+}
+// Heading error as the policy sees it: ENU yaw (0 = east, counter-clockwise) = 90 deg - NED heading.
+float yaw_error_deg_of(const Eigen::Quaternionf& q) {
+  const Eigen::Vector3f fwd = q * Eigen::Vector3f::UnitX();
+  return std::remainder(90.f - std::atan2(fwd.y(), fwd.x()) * 57.29578f, 360.f);
+}
+
+EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
+                          const EvalOptions& opt);
+
+// One start flown on the SITL board with only its estimator running: the vehicle, IMU and estimate
+// models and the estimator module are the ones `nnfc fly` flies with, and the policy sees what the
+// neural module would build from the estimator's topics, on every vehicle_angular_velocity publish.
+struct DeployedStart {
+  std::unique_ptr<sitl::Sitl> board;
+  core::Subscription<msg::vehicle_angular_velocity_s> av;
+  core::Subscription<msg::vehicle_attitude_s> att;
+  core::Subscription<msg::vehicle_local_position_s> lpos;
+  bool ready = false;       // an observation for this step is in obs
+  bool crashed = false;
+  double t0 = 0;
+  int last_outside = -1, controls = 0;  // control step index of the last sample outside the tolerance
+  double hover_sum = 0, min_after = 1e9;
+  int hover_n = 0;
+  metrics::CommandSeries commands;
+  std::vector<double> command_times;
+};
+
+EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
+                             const EvalOptions& opt) {
+  const int n = opt.starts;
+  const Eigen::Vector3f target(0.f, 0.f, -4.f);  // NED: 4 m up, so starts up to 2 m below stay clear of the ground
+  const float target_a[3] = {target.x(), target.y(), target.z()};
+  const double hover_n_per_motor = sim::hover_thrust_per_motor(robot, sim::kStandardGravity);
+  const float hover_speed = static_cast<float>(std::sqrt(hover_n_per_motor / sim::thrust_coefficient(robot.motors[0])));
+  const neural_control::ThrustSpec spec{static_cast<float>(task.thrust_min), static_cast<float>(task.thrust_max)};
+  const int M = static_cast<int>(robot.motors.size());
+  std::vector<float> max_thrust(M), thr_fac(M);
+  for (int j = 0; j < M; ++j) {
+    max_thrust[j] = static_cast<float>(robot.motors[j].max_thrust);
+    thr_fac[j] = static_cast<float>(robot.motors[j].thrust_curve_factor);
+  }
+  EvalResult r;
+  r.per_start.resize(n);
+  std::vector<DeployedStart> st(n);
+  for (int i = 0; i < n; ++i) {
+    Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
+    auto s = sample_start(task, rng, hover_speed);
+    for (int k = 0; k < 3; ++k) s.position[k] = target[k] + rng.uniform(-1.f, 1.f) * static_cast<float>(opt.position);
+    Eigen::Vector3f dir;
+    do {
+      dir = {rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f)};
+    } while (dir.squaredNorm() > 1.f || dir.squaredNorm() < 1e-4f);
+    s.velocity = dir.normalized() * rng.uniform(0.f, static_cast<float>(opt.speed));
+    sitl::SitlOptions so;
+    so.seed = opt.seed * 7919 + static_cast<std::uint64_t>(i);
+    so.disturbances = false;
+    so.estimator_only = true;
+    auto& d = st[i];
+    d.board = std::make_unique<sitl::Sitl>(robot, so);
+    d.board->vehicle().reset(s);
+    d.t0 = d.board->time();
+    auto& t = d.board->topics();
+    d.av.subscribe(t.vehicle_angular_velocity);
+    d.att.subscribe(t.vehicle_attitude);
+    d.lpos.subscribe(t.vehicle_local_position);
+    // Until the estimator has a full state the motors hold the start's hover thrust.
+    const float c = neural_control::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
+    for (int j = 0; j < M; ++j) d.board->vehicle().set_command(j, c);
+    auto& ps = r.per_start[i];
+    ps.tilt_deg = tilt_deg_of(s.attitude);
+    ps.yaw_error_deg = yaw_error_deg_of(s.attitude);
+    ps.speed = s.velocity.norm();
+    const Eigen::Vector3f to_target = (target - s.position).normalized();
+    ps.closing_speed = s.velocity.dot(to_target);
+  }
+  const double dt = st.empty() ? 1.0 : st[0].board->vehicle().dt();
+  const long physics_steps = std::lround(opt.duration_s / dt);
+  ThreadPool pool(opt.threads > 0 ? opt.threads : ThreadPool::default_threads());
+  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), act(static_cast<std::size_t>(n) * kActSize);
+  std::vector<int> ready_idx;
+  std::vector<float> obs_ready, act_ready;
+  double rate_hz = 0;
+  for (long k = 0; k < physics_steps; ++k) {
+    pool.for_range(n, [&](int, int b, int e) {
+      for (int i = b; i < e; ++i) {
+        auto& d = st[i];
+        d.board->step();
+        d.ready = false;
+        if (d.board->vehicle().crashed()) d.crashed = true;
+        msg::vehicle_angular_velocity_s av;
+        if (!d.av.update(av)) continue;
+        msg::vehicle_attitude_s att{};
+        msg::vehicle_local_position_s lp{};
+        d.att.copy(att);
+        d.lpos.copy(lp);
+        if (!att.timestamp || !lp.timestamp || !lp.xy_valid || !lp.z_valid) continue;
+        const float pos[3] = {lp.x, lp.y, lp.z}, vel[3] = {lp.vx, lp.vy, lp.vz};
+        neural_control::build_observation(att.q, pos, vel, av.xyz, target_a, obs.data() + static_cast<std::size_t>(i) * kObsSize);
+        d.ready = true;
+      }
+    });
+    ready_idx.clear();
+    for (int i = 0; i < n; ++i)
+      if (st[i].ready) ready_idx.push_back(i);
+    if (ready_idx.empty()) continue;
+    const int m = static_cast<int>(ready_idx.size());
+    obs_ready.resize(static_cast<std::size_t>(m) * kObsSize);
+    act_ready.resize(static_cast<std::size_t>(m) * kActSize);
+    for (int c = 0; c < m; ++c)
+      std::copy_n(obs.data() + static_cast<std::size_t>(ready_idx[c]) * kObsSize, kObsSize, obs_ready.data() + static_cast<std::size_t>(c) * kObsSize);
+    policy(obs_ready.data(), m, act_ready.data());
+    for (int c = 0; c < m; ++c) {
+      const int i = ready_idx[c];
+      auto& d = st[i];
+      const float* a = act_ready.data() + static_cast<std::size_t>(c) * kActSize;
+      std::vector<float> u(static_cast<std::size_t>(M));
+      for (int j = 0; j < M; ++j) {
+        u[j] = neural_control::thrust_to_command(neural_control::action_to_thrust(a[j], spec), max_thrust[j], thr_fac[j]);
+        d.board->vehicle().set_command(j, u[j]);
+      }
+      const double t = d.board->time() - d.t0;
+      if (i == opt.trace_start) {
+        std::array<float, 20> row{};
+        row[0] = static_cast<float>(t);
+        for (int q = 0; q < kObsSize; ++q) row[1 + q] = obs_ready[static_cast<std::size_t>(c) * kObsSize + q];
+        for (int q = 0; q < kActSize; ++q) row[16 + q] = a[q];
+        r.trace.push_back(row);
+      }
+      d.commands.push_back(std::move(u));
+      d.command_times.push_back(t);
+      // Scores from the true state at this control step.
+      const auto x = d.board->vehicle().state();
+      const double dist = (x.position - target).norm();
+      if (!(dist < task.crash_distance)) d.crashed = true;
+      if (!(dist <= opt.tolerance)) d.last_outside = d.controls;
+      if (t >= opt.duration_s - 1.0) d.hover_sum += dist, ++d.hover_n;
+      if (t >= opt.reach_s) d.min_after = std::min(d.min_after, dist);
+      auto& mt = r.per_start[i].max_tilt_deg;
+      mt = std::max(mt, tilt_deg_of(x.attitude));
+      ++d.controls;
+    }
+  }
+  r.starts = n;
+  r.time_to_reach.resize(n);
+  double reach_sum = 0;
+  std::vector<metrics::ActuationQuality> qs;
+  for (int i = 0; i < n; ++i) {
+    auto& d = st[i];
+    const auto& ct = d.command_times;
+    if (ct.size() > 1) rate_hz = static_cast<double>(ct.size() - 1) / (ct.back() - ct.front());
+    // Reached when the sample after the last one outside the tolerance was taken.
+    double reach = -1;
+    if (d.last_outside < 0 && !ct.empty()) reach = ct.front();
+    else if (d.last_outside + 1 < static_cast<int>(ct.size())) reach = ct[static_cast<std::size_t>(d.last_outside) + 1];
+    r.time_to_reach[i] = d.crashed ? -1.0 : reach;
+    const double hover = d.hover_n ? d.hover_sum / d.hover_n : 0;
+    auto& ps = r.per_start[i];
+    ps.hover_error = hover;
+    ps.min_distance_after_reach_s = d.min_after;
+    ps.crashed = d.crashed;
+    metrics::Window hold{ct.size(), ct.size()};
+    for (std::size_t q = 0; q < ct.size(); ++q)
+      if (ct[q] >= opt.duration_s - opt.hold_s) {
+        hold.first = q;
+        break;
+      }
+    ps.actuation = metrics::actuation_quality(d.commands, rate_hz, {hold});
+    if (d.crashed) {
+      ++r.crashes;
+      continue;
+    }
+    qs.push_back(ps.actuation);
+    r.hover_error_mean += hover;
+    r.hover_error_max = std::max(r.hover_error_max, hover);
+    if (reach >= 0 && reach <= opt.reach_s + 1e-9) {
+      ++r.successes;
+      reach_sum += reach;
+      r.time_to_reach_max = std::max(r.time_to_reach_max, reach);
+    }
+  }
+  if (n > r.crashes) r.hover_error_mean /= n - r.crashes;
+  r.success_rate = n ? static_cast<double>(r.successes) / n : 0;
+  r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
+  r.control_rate_hz = rate_hz;
+  r.actuation = metrics::average(qs);
+  return r;
+}
+
+}  // namespace
+
 EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
                              const EvalOptions& opt) {
+  return opt.deployed ? evaluate_deployed(robot, task, policy, opt) : evaluate_ideal(robot, task, policy, opt);
+}
+
+namespace {
+
+EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
+                          const EvalOptions& opt) {
   const int n = opt.starts;
   sim::SimOptions so;
   so.dt = 1.0 / (opt.rate_hz * opt.substeps);
@@ -75,6 +288,7 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
   std::vector<double> hover_sum(n, 0.0);
   std::vector<bool> crashed(n, false);
   std::vector<double> min_after(n, 1e9);
+  std::vector<metrics::CommandSeries> commands(n);
   const int reach_step = static_cast<int>(std::lround(opt.reach_s * opt.rate_hz)) - 1;
   const float target[3] = {0, 0, 0};
   using F = sim::Batch::Field;
@@ -98,6 +312,14 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
       r.trace.push_back(row);
     }
     for (std::size_t k = 0; k < act.size(); ++k) thrust[k] = action_to_thrust(act[k], tmin, tmax);
+    for (int i = 0; i < n; ++i) {
+      std::vector<float> u(kActSize);
+      for (int j = 0; j < kActSize; ++j)
+        u[j] = neural_control::thrust_to_command(thrust[static_cast<std::size_t>(i) * kActSize + j],
+                                                 static_cast<float>(robot.motors[j].max_thrust),
+                                                 static_cast<float>(robot.motors[j].thrust_curve_factor));
+      commands[i].push_back(std::move(u));
+    }
     batch.set_thrusts(thrust);
     for (int s = 0; s < opt.substeps; ++s) batch.step();
     observe_all();
@@ -128,6 +350,9 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
     r.per_start[i].hover_error = hover;
     r.per_start[i].min_distance_after_reach_s = min_after[i];
     r.per_start[i].crashed = crashed[i];
+    const std::size_t hold = static_cast<std::size_t>(std::lround(opt.hold_s * opt.rate_hz));
+    const std::size_t len = commands[i].size();
+    r.per_start[i].actuation = metrics::actuation_quality(commands[i], opt.rate_hz, {{len > hold ? len - hold : 0, len}});
     if (crashed[i]) ++r.crashes;
     if (!crashed[i] && reach >= 0 && reach <= opt.reach_s + 1e-9) {
       ++r.successes;
@@ -138,8 +363,15 @@ EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& ta
   if (n > r.crashes) r.hover_error_mean /= n - r.crashes;
   r.success_rate = n ? static_cast<double>(r.successes) / n : 0;
   r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
+  r.control_rate_hz = opt.rate_hz;
+  std::vector<metrics::ActuationQuality> qs;
+  for (int i = 0; i < n; ++i)
+    if (!crashed[i]) qs.push_back(r.per_start[i].actuation);
+  r.actuation = metrics::average(qs);
   return r;
 }
+
+}  // namespace
 
 std::string EvalResult::to_json() const {
   std::ostringstream s;
@@ -147,7 +379,17 @@ std::string EvalResult::to_json() const {
   s << "{\"starts\": " << starts << ", \"successes\": " << successes << ", \"success_rate\": " << success_rate
     << ", \"crashes\": " << crashes << ", \"hover_error_mean_m\": " << hover_error_mean
     << ", \"hover_error_max_m\": " << hover_error_max << ", \"time_to_reach_mean_s\": " << time_to_reach_mean
-    << ", \"time_to_reach_max_s\": " << time_to_reach_max << "}";
+    << ", \"time_to_reach_max_s\": " << time_to_reach_max << ", \"control_rate_hz\": " << control_rate_hz;
+  auto num = [&](const char* k, double v) {
+    s << ", \"" << k << "\": ";
+    if (std::isfinite(v)) s << v;
+    else s << "null";
+  };
+  num("hold_std", actuation.hold_std);
+  num("hold_std_max", actuation.hold_std_max);
+  num("mean_abs_change", actuation.mean_abs_change);
+  num("smoothness", actuation.smoothness);
+  s << "}";
   return s.str();
 }
 

@@ -1,5 +1,9 @@
-// Flies a policy over seeded start states in the simulator (no noise, nominal parameters) and scores
-// it: reached the target (within tolerance, for good) by reach_s, hover error, time to reach.
+// Flies a policy over seeded start states and scores it: reached the target (within tolerance, for good)
+// by reach_s, hover error, time to reach, and how smoothly it drives the motors.
+// Deployed (the default): each start is flown as the firmware flies it, on the SITL board's IMU, estimate
+// and estimator models (noise, biases, latency) with the policy run on every gyro sample; starts cover
+// the missions (task eval.position per axis, eval.speed, init tilt and heading). Ideal: the policy at
+// rate_hz on the true state, starts exactly `distance` away (the training task's view).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -9,6 +13,7 @@
 
 #include "learn/dense_net.h"
 #include "learn/task_config.h"
+#include "metrics/actuation.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::learn {
@@ -18,7 +23,12 @@ using BatchPolicy = std::function<void(const float* obs, int n, float* actions)>
 BatchPolicy dense_policy(const DenseNet& net);
 
 struct EvalOptions {
-  double rate_hz = 100;     // policy rate
+  bool deployed = true;     // SITL's sensors, estimator and control rate (else: ideal)
+  double position = 2.0;    // deployed: start position error up to this per axis, m
+  double speed = 1.0;       // deployed: start speed up to this, m/s
+  double hold_s = 2.0;      // actuation-quality hold window at the end of each start
+  int threads = 0;          // deployed: vehicles stepped in parallel (0: all cores); the policy runs batched
+  double rate_hz = 100;     // ideal: policy rate
   int substeps = 2;         // physics steps per policy step
   int starts = 100;
   double distance = 1.0;    // start this far from the target, random direction
@@ -38,12 +48,16 @@ struct EvalResult {
   double time_to_reach_mean = 0; // over successful starts (s)
   double time_to_reach_max = 0;
   std::vector<double> time_to_reach; // per start; negative: never settled within tolerance
+  double control_rate_hz = 0;
+  // Actuation quality averaged over starts that did not crash (hold window: the last hold_s seconds).
+  metrics::ActuationQuality actuation;
   // Per start: what it started from and how it ended (for finding which starts fail).
   struct Start {
     float tilt_deg = 0, yaw_error_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;
+    metrics::ActuationQuality actuation;
   };
   std::vector<Start> per_start;
   // One row per policy step of EvalOptions::trace_start: time, the 15 observations, the 4 actions.
@@ -53,5 +67,8 @@ struct EvalResult {
 
 EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
                              const EvalOptions& opt);
+
+// The quality bar of `nnfc train` and the shipped policies: success >= 95% and hold std <= the task's.
+bool meets_quality_bar(const EvalResult& r, const TaskConfig& task);
 
 }  // namespace nnfc::learn

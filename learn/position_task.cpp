@@ -90,6 +90,9 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   noise_scale_.assign(n_, 1.f);
   steps_.assign(n_, 0);
   latency_.assign(n_, 0);
+  obs_latency_.assign(n_, 0);
+  history_len_ = task.randomization.obs_latency_max_steps + 1;
+  history_.assign(static_cast<std::size_t>(n_) * history_len_ * 6, 0.f);
   episode_index_.assign(n_, 0);
   max_steps_ = static_cast<int>(std::lround(task.episode_s * task.policy_rate_hz));
 }
@@ -104,6 +107,10 @@ void PositionEnv::start_episode(int i) {
   batch_->set_scales(i, sim::sample_scales(ranges, seed_ ^ 0xD0A1ull, static_cast<std::uint64_t>(i) * 1000003ull + episode_index_[i]));
   noise_scale_[i] = rng.uniform(static_cast<float>(dr.obs_noise_scale_min), static_cast<float>(dr.obs_noise_scale_max));
   latency_[i] = static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.latency_max_substeps) + 1));
+  obs_latency_[i] = dr.obs_latency_min_steps +
+                    static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.obs_latency_max_steps - dr.obs_latency_min_steps) + 1));
+  // The estimate before the start: as if the vehicle had been where it starts all along.
+  for (int h = 0; h < history_len_; ++h) push_history(i);
   steps_[i] = 0;
   ++episode_index_[i];
   // Actions start at the hover thrust, so the first action-rate penalty is relative to hover.
@@ -116,11 +123,22 @@ void PositionEnv::start_episode(int i) {
   }
 }
 
+void PositionEnv::push_history(int i) {
+  using F = sim::Batch::Field;
+  float* h = history_.data() + static_cast<std::size_t>(i) * history_len_ * 6;
+  for (int k = history_len_ - 1; k > 0; --k)
+    for (int j = 0; j < 6; ++j) h[k * 6 + j] = h[(k - 1) * 6 + j];
+  const F f[6] = {F::kPx, F::kPy, F::kPz, F::kVx, F::kVy, F::kVz};
+  for (int j = 0; j < 6; ++j) h[j] = batch_->field(f[j])[i];
+}
+
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   using F = sim::Batch::Field;
   const float target[3] = {0, 0, 0};
-  const float p[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
-  const float v[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
+  // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
+  const float* h = history_.data() + (static_cast<std::size_t>(i) * history_len_ + obs_latency_[i]) * 6;
+  const float p[3] = {h[0], h[1], h[2]};
+  const float v[3] = {h[3], h[4], h[5]};
   float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i], batch_->field(F::kQz)[i]};
   const float w[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
@@ -223,6 +241,8 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
           if (d < task_.eval_tolerance) ++near[p];
         }
         start_episode(i);
+      } else {
+        push_history(i);
       }
       observe(i, obs, true);
     }

@@ -68,6 +68,11 @@ class PositionEnv : public VecEnv {
   std::vector<Rng> rng_;
   std::vector<float> prev_action_, cur_action_, noise_scale_, thrust_;
   std::vector<int> steps_, latency_;
+  // Past positions and velocities (world NED) per env, newest first: the observation's estimate latency.
+  int history_len_ = 1;
+  std::vector<float> history_;
+  std::vector<int> obs_latency_;
+  void push_history(int i);
   std::vector<std::uint64_t> episode_index_;
   int max_steps_;
   double sim_seconds_ = 0;

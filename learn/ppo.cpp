@@ -203,6 +203,63 @@ IterationStats Ppo::iterate() {
   return st;
 }
 
+void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std, const std::vector<float>& old_log_std,
+                    const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std, PpoLossSums& sums) {
+  const int A = static_cast<int>(log_std.size());
+  const int m = static_cast<int>(c.mu.cols());
+  std::vector<float> inv_var(A), kl_const(A), inv_2var(A);
+  float sum_ls = 0;
+  for (int j = 0; j < A; ++j) {
+    const float sigma = std::exp(log_std[j]), old_sigma = std::exp(old_log_std[j]);
+    inv_var[j] = 1.f / (sigma * sigma);
+    sum_ls += log_std[j];
+    // KL(old || new) per dimension = log(sn/so) + (so^2 + dm^2) / (2 sn^2) - 1/2: all but dm^2 fixed here.
+    inv_2var[j] = 0.5f * inv_var[j];
+    kl_const[j] = std::log(sigma / old_sigma) + old_sigma * old_sigma * inv_2var[j] - 0.5f;
+  }
+  const float invM = 1.f / static_cast<float>(M);
+  dmu.resize(A, m);
+  dv.resize(1, m);
+  for (int s = 0; s < m; ++s) {
+    float lp = -sum_ls - 0.5f * A * kLog2Pi;
+    for (int j = 0; j < A; ++j) {
+      const float d = c.actions(j, s) - c.mu(j, s);
+      lp -= 0.5f * d * d * inv_var[j];
+    }
+    const float ratio = std::exp(lp - c.logp_old[s]);
+    const float adv = c.adv[s];
+    const float rc = std::clamp(ratio, 1.f - cfg.clip, 1.f + cfg.clip);
+    const float s1 = -adv * ratio, s2 = -adv * rc;
+    sums.pg += std::max(s1, s2);
+    // d loss / d logp (mean over the minibatch); zero where the clipped term is the active one.
+    const float dlp = (s1 >= s2) ? -adv * ratio * invM : 0.f;
+    for (int j = 0; j < A; ++j) {
+      const float d = c.actions(j, s) - c.mu(j, s);
+      float gm = dlp * d * inv_var[j];  // d loss/d mu = dlp * dlogp/dmu, dlogp/dmu = d/var
+      const float mj = c.mu(j, s);
+      if (mj > 1.1f) gm += cfg.bounds_coef * 2.f * (mj - 1.1f) * invM;
+      if (mj < -1.1f) gm += cfg.bounds_coef * 2.f * (mj + 1.1f) * invM;
+      dmu(j, s) = gm;
+      dlog_std[j] += dlp * (d * d * inv_var[j] - 1.f);
+      const float dm = c.mu_old(j, s) - c.mu(j, s);
+      sums.kl += kl_const[j] + dm * dm * inv_2var[j];
+    }
+    // Clipped value loss on normalized values.
+    const float vv = c.v(0, s), R = c.ret[s], vo = c.v_old[s];
+    const float vcl = vo + std::clamp(vv - vo, -cfg.clip, cfg.clip);
+    const float l1 = (vv - R) * (vv - R), l2 = (vcl - R) * (vcl - R);
+    const float k = 0.5f * cfg.critic_coef * invM;
+    if (!cfg.clip_value || l1 >= l2) {
+      dv(0, s) = k * 2.f * (vv - R);
+      sums.vl += l1;
+    } else {
+      const bool inside = std::abs(vv - vo) < cfg.clip;
+      dv(0, s) = inside ? k * 2.f * (vcl - R) : 0.f;
+      sums.vl += l2;
+    }
+  }
+}
+
 void Ppo::train(IterationStats& st) {
   const int B = N_ * T_;
   // Value targets in normalized units.
@@ -253,20 +310,6 @@ void Ppo::train(IterationStats& st) {
     Rng rng(cfg_.seed, 0x5EEDull + static_cast<std::uint64_t>(iteration_), static_cast<std::uint64_t>(epoch));
     for (int i = B - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(static_cast<std::uint64_t>(i) + 1)]);
     for (int mb = 0; mb < num_mb; ++mb) {
-      std::vector<float> sigma(A_), inv_var(A_);
-      float sum_ls = 0;
-      for (int j = 0; j < A_; ++j) {
-        sigma[j] = std::exp(log_std_[j]);
-        inv_var[j] = 1.f / (sigma[j] * sigma[j]);
-        sum_ls += log_std_[j];
-      }
-      const float invM = 1.f / M;
-      // KL(old || new) per dimension = log(sn/so) + (so^2 + dm^2) / (2 sn^2) - 1/2: all but dm^2 fixed here.
-      std::vector<float> kl_const(A_), inv_2var(A_);
-      for (int j = 0; j < A_; ++j) {
-        inv_2var[j] = 0.5f * inv_var[j];
-        kl_const[j] = std::log(sigma[j] / old_sigma[j]) + old_sigma[j] * old_sigma[j] * inv_2var[j] - 0.5f;
-      }
       pool_.run(parts, [&](int p) {
         int b0, e0;
         split_range(M, parts, p, b0, e0);
@@ -297,45 +340,13 @@ void Ppo::train(IterationStats& st) {
           const Mat& v = critic_.forward(X.middleCols(b, m), caches_[2 * p + 1]);
           sums[p].t_fwd += seconds_since(t0);
           Mat dmu(A_, m), dv(1, m);
-          for (int c = 0; c < m; ++c) {
-            const int g = b + c;
-            float lp = -sum_ls - 0.5f * A_ * kLog2Pi;
-            for (int j = 0; j < A_; ++j) {
-              const float d = Aa(j, g) - mu(j, c);
-              lp -= 0.5f * d * d * inv_var[j];
-            }
-            const float ratio = std::exp(lp - lp_old[c + b]);
-            const float A = advm[g];
-            const float rc = std::clamp(ratio, 1.f - cfg_.clip, 1.f + cfg_.clip);
-            const float s1 = -A * ratio, s2 = -A * rc;
-            sums[p].pg += std::max(s1, s2);
-            // d loss / d logp (mean over the minibatch); zero where the clipped term is the active one.
-            const float dlp = (s1 >= s2) ? -A * ratio * invM : 0.f;
-            for (int j = 0; j < A_; ++j) {
-              const float d = Aa(j, g) - mu(j, c);
-              float gm = dlp * d * inv_var[j];  // d loss/d mu = dlp * dlogp/dmu, dlogp/dmu = d/var
-              const float m_ = mu(j, c);
-              if (m_ > 1.1f) gm += cfg_.bounds_coef * 2.f * (m_ - 1.1f) * invM;
-              if (m_ < -1.1f) gm += cfg_.bounds_coef * 2.f * (m_ + 1.1f) * invM;
-              dmu(j, c) = gm;
-              gls[p][j] += dlp * (d * d * inv_var[j] - 1.f);
-              const float dm = MuOld(j, g) - mu(j, c);
-              sums[p].kl += kl_const[j] + dm * dm * inv_2var[j];
-            }
-            // Clipped value loss on normalized values.
-            const float vv = v(0, c), R = retm[g], vo = valm[g];
-            const float vcl = vo + std::clamp(vv - vo, -cfg_.clip, cfg_.clip);
-            const float l1 = (vv - R) * (vv - R), l2 = (vcl - R) * (vcl - R);
-            const float k = 0.5f * cfg_.critic_coef * invM;
-            if (!cfg_.clip_value || l1 >= l2) {
-              dv(0, c) = k * 2.f * (vv - R);
-              sums[p].vl += l1;
-            } else {
-              const bool inside = std::abs(vv - vo) < cfg_.clip;
-              dv(0, c) = inside ? k * 2.f * (vcl - R) : 0.f;
-              sums[p].vl += l2;
-            }
-          }
+          const PpoChunk chunk{mu, v, Aa.middleCols(b, m), MuOld.middleCols(b, m), lp_old.data() + b, advm.data() + b,
+                               retm.data() + b, valm.data() + b};
+          PpoLossSums ls;
+          ppo_chunk_loss(cfg_, M, log_std_, old_log_std, chunk, dmu, dv, gls[p].data(), ls);
+          sums[p].pg += ls.pg;
+          sums[p].vl += ls.vl;
+          sums[p].kl += ls.kl;
           t0 = Clock::now();
           actor_.backward(caches_[2 * p], dmu, ga[p].data());
           critic_.backward(caches_[2 * p + 1], dv, gc[p].data());

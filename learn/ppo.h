@@ -58,6 +58,21 @@ struct IterationStats {
   double t_sim = 0, t_rollout_forward = 0, t_train_forward = 0, t_train_backward = 0, t_other = 0;
 };
 
+// The PPO objective over one chunk of a minibatch (columns are samples), separated from the training loop
+// so it can be checked on fixed numbers. For each sample: the clipped surrogate -min(r A, clip(r) A) with
+// r = exp(logp - logp_old) under the Gaussian N(mu, exp(log_std)^2), the soft action bound at |mu| = 1.1,
+// the (clipped) value loss on normalized values times 0.5 critic_coef, and KL(old || new). Gradients are
+// of the minibatch mean (each term / M): dmu (A x m) and dv (1 x m) are written, dlog_std (A) accumulated.
+struct PpoChunk {
+  Eigen::Ref<const Mat> mu, v, actions, mu_old;  // A x m, 1 x m, A x m, A x m
+  const float *logp_old, *adv, *ret, *v_old;     // m each (ret and v_old normalized)
+};
+struct PpoLossSums {
+  double pg = 0, vl = 0, kl = 0;  // sums over the chunk (not divided by M)
+};
+void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std, const std::vector<float>& old_log_std,
+                    const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std, PpoLossSums& sums);
+
 class Ppo {
  public:
   Ppo(VecEnv& env, const PpoConfig& cfg);

@@ -122,6 +122,10 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("obs_noise_scale_min", c.randomization.obs_noise_scale_min, 0, 100);
     s.get("obs_noise_scale_max", c.randomization.obs_noise_scale_max, 0, 100);
     s.get("latency_max_substeps", c.randomization.latency_max_substeps, 0, 100);
+    s.get("obs_latency_min_steps", c.randomization.obs_latency_min_steps, 0, 16);
+    s.get("obs_latency_max_steps", c.randomization.obs_latency_max_steps, 0, 16);
+    if (c.randomization.obs_latency_max_steps < c.randomization.obs_latency_min_steps)
+      ctx.fail("randomization.obs_latency_max_steps", "must be >= obs_latency_min_steps");
     if (c.randomization.obs_noise_scale_max < c.randomization.obs_noise_scale_min)
       ctx.fail("randomization.obs_noise_scale_max", "must be >= obs_noise_scale_min");
     if (c.randomization.latency_max_substeps > c.sim_substeps)
@@ -197,6 +201,9 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     auto s = top.sub("eval");
     s.get("starts", c.eval_starts, 1, 1e7);
     s.get("distance", c.eval_distance, 0, 100);
+    s.get("position", c.eval_position, 0, 100);
+    s.get("speed", c.eval_speed, 0, 100);
+    s.get("hold_std_max", c.eval_hold_std_max, 0, 1);
     s.get("reach_s", c.eval_reach_s, 0, 3600);
     s.get("tolerance", c.eval_tolerance, 1e-4, 100);
     s.get("seed", c.eval_seed, 0, 1.8e19);

@@ -44,6 +44,9 @@ struct Randomization {  // uniform multiplicative ranges [1 - x, 1 + x]
   double mass = 0.1, inertia = 0.1, thrust_coefficient = 0.1, motor_time_constant = 0.3;
   double obs_noise_scale_min = 0.5, obs_noise_scale_max = 2.0;
   int latency_max_substeps = 1;  // actions take effect after 0..max physics substeps
+  // Estimate latency as SITL has it (EstimateConfig::latency_ms): the position and velocity the policy
+  // sees are this many policy steps old, drawn per episode in [min, max].
+  int obs_latency_min_steps = 0, obs_latency_max_steps = 0;
 };
 
 struct InitRanges {
@@ -70,7 +73,11 @@ struct TaskConfig {
   PpoConfig ppo;
   // Evaluation (nnfc eval and the training run's periodic checks)
   int eval_starts = 100;
-  double eval_distance = 1.0;
+  double eval_distance = 1.0;      // ideal eval: starts exactly this far away
+  // Deployed eval (the default): starts cover the missions' steps. Position error uniform per axis up
+  // to eval_position, speed up to eval_speed in a random direction, tilt and heading as init.
+  double eval_position = 2.0, eval_speed = 1.0;
+  double eval_hold_std_max = 0.01;  // quality bar: mean motor-command std over the last 2 s
   double eval_reach_s = 2.0;
   double eval_tolerance = 0.05;
   std::uint64_t eval_seed = 1000;

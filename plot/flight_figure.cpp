@@ -52,7 +52,7 @@ std::vector<std::pair<double, double>> mode_intervals(const ulog::Log& log, cons
   return out;
 }
 
-Figure flight_figure(const std::vector<FlightLog>& flights) {
+Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& motor_note) {
   if (flights.empty()) throw std::invalid_argument("flight figure: no logs");
   Figure fig;
   fig.title = flights.size() == 1 ? "Flight: " + flights[0].label : "Flights: ";
@@ -65,7 +65,7 @@ Figure flight_figure(const std::vector<FlightLog>& flights) {
   fig.add_axes("y [m] (NED)");
   fig.add_axes("z [m] (NED, down)");
   fig.add_axes("velocity [m/s] (NED)");
-  fig.add_axes("motor commands [0..1]");
+  fig.add_axes(motor_note.empty() ? "motor commands [0..1]" : "motor commands [0..1]; " + motor_note);
   Axes* pos[3] = {&fig.axes[0], &fig.axes[1], &fig.axes[2]};  // taken after the last add_axes
   Axes& vel = fig.axes[3];
   Axes& mot = fig.axes[4];

@@ -20,6 +20,7 @@ struct FlightLog {
 std::vector<std::pair<double, double>> mode_intervals(const ulog::Log& log, const std::string& mode_name);
 
 // Throws std::runtime_error if a log lacks vehicle_local_position (the one topic the figure cannot do without).
-Figure flight_figure(const std::vector<FlightLog>& flights);
+// motor_note (e.g. the flight's actuation-quality figures) is appended to the motor panel's title.
+Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& motor_note = {});
 
 }  // namespace nnfc::plot

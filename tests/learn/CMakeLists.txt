@@ -1,4 +1,4 @@
-set(NNFC_LEARN_TEST_SOURCES test_mlp.cpp test_ppo.cpp test_checkpoint.cpp)
+set(NNFC_LEARN_TEST_SOURCES test_mlp.cpp test_ppo.cpp test_ppo_loss.cpp test_checkpoint.cpp)
 list(APPEND NNFC_LEARN_TEST_SOURCES test_gemm.cpp)
 set(NNFC_LEARN_TEST_LIBS nnfc_learn)
 if(TARGET nnfc_sim)

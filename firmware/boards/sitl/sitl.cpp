@@ -37,13 +37,25 @@ sim::SimOptions sim_options(const sim::RobotConfig& robot, const SitlOptions& o)
   s.seed = o.seed;
   return s;
 }
-sim::ImuAxisConfig quiet(sim::ImuAxisConfig c, bool noise) {
-  if (!noise) c.noise_std = c.bias_std = c.bias_walk_std = 0;
+sim::ImuAxisConfig imu_config(sim::ImuAxisConfig c, const SitlOptions& o) {
+  const double k = o.sensor_noise ? o.noise_scale : 0.0;
+  c.noise_std *= k, c.bias_std *= k, c.bias_walk_std *= k;
   return c;
 }
-sim::EstimateConfig quiet(sim::EstimateConfig c, bool noise) {
-  if (!noise) c.latency_ms = c.position_noise_std = c.velocity_noise_std = c.attitude_noise_std = 0;
+sim::EstimateConfig estimate_config(sim::EstimateConfig c, const SitlOptions& o) {
+  if (o.estimate_latency_ms >= 0) c.latency_ms = o.estimate_latency_ms;
+  const double k = o.sensor_noise ? o.noise_scale : 0.0;
+  if (!o.sensor_noise) c.latency_ms = 0;
+  c.position_noise_std *= k, c.velocity_noise_std *= k, c.attitude_noise_std *= k;
   return c;
+}
+// The vehicle as flown: the robot config with the options' wind in place of its disturbance.
+sim::RobotConfig flown_robot(sim::RobotConfig r, const SitlOptions& o) {
+  if (o.wind_force_std >= 0) {
+    r.disturbance.force_std = o.wind_force_std;
+    r.disturbance.correlation_time = o.wind_correlation_s;
+  }
+  return r;
 }
 }  // namespace
 
@@ -56,16 +68,18 @@ Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
       commander_(ctx_),
       mc_control_(ctx_),
       square_(ctx_),
-      vehicle_(robot, sim_options(robot, options)),
-      imu_(quiet(robot.gyro, options.sensor_noise), quiet(robot.accel, options.sensor_noise), options.seed, 1),
-      estimate_(quiet(robot.estimate, options.sensor_noise), options.seed, 2),
+      vehicle_(flown_robot(robot, options), sim_options(robot, options)),
+      imu_(imu_config(robot.gyro, options), imu_config(robot.accel, options), options.seed, 1),
+      estimate_(estimate_config(robot.estimate, options), options.seed, 2),
       applied_(robot.motors.size(), 0.f) {
   // Module order = run order within a step: estimator, commander, controller, mission.
   if (!estimator_.init()) throw std::runtime_error("estimator: init failed");
-  if (!commander_.init()) throw std::runtime_error("commander: init failed");
-  if (!mc_control_.init())
-    throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
-  if (!square_.init()) throw std::runtime_error("setpoint_square: init failed");
+  if (!options.estimator_only) {
+    if (!commander_.init()) throw std::runtime_error("commander: init failed");
+    if (!mc_control_.init())
+      throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
+    if (!square_.init()) throw std::runtime_error("setpoint_square: init failed");
+  }
   motors_sub_.subscribe(topics_.actuator_motors);
   vehicle_.set_scales(options.vehicle_scales);
   sim::Vehicle::State s = vehicle_.state();
@@ -82,6 +96,11 @@ void Sitl::step() {
       applied_[j] = std::isfinite(c) ? std::clamp(c, 0.f, 1.f) : 0.f;
       vehicle_.set_command(static_cast<int>(j), applied_[j]);
     }
+  }
+  if (options_.thrust_sag > 0) {
+    sim::ParamScales sc = options_.vehicle_scales;
+    sc.thrust_coefficient *= 1.0 - options_.thrust_sag * std::min(1.0, vehicle_.time() / options_.thrust_sag_s);
+    vehicle_.set_scales(sc);
   }
   vehicle_.step();
   ++steps_;

@@ -31,6 +31,16 @@ struct SitlOptions {
   bool disturbances = true;     // the robot config's random wrench
   sim::ParamScales vehicle_scales;  // the flown vehicle relative to the robot config (firmware unaware)
   sim::Integrator integrator = sim::Integrator::kRk4;
+  // Harsher conditions than the robot config's (the robustness suite's rows):
+  double noise_scale = 1;           // IMU and estimate noise and biases x this
+  double estimate_latency_ms = -1;  // < 0: the robot config's
+  double wind_force_std = -1;       // N per world axis, Gauss-Markov gusts; < 0: the robot config's disturbance
+  double wind_correlation_s = 1;    // s, with wind_force_std
+  double thrust_sag = 0;            // thrust falls linearly by this fraction over thrust_sag_s (battery sag)
+  double thrust_sag_s = 40;
+  // Only the estimator runs (no commander, cascade or mission): the caller drives the motors through
+  // vehicle().set_command(), as `nnfc eval` flies a policy on the board's sensors and estimator.
+  bool estimator_only = false;
 };
 
 // Plain-data robot description for the firmware.

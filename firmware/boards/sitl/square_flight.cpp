@@ -29,8 +29,22 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   double next_record = t0;
   int last_nav = -1;
   bool last_failsafe = false;
+  double square_t0 = -1;  // sim time of the mission start once it started
+  uint32_t motors_seen = sitl.topics().actuator_motors.generation();
+  const int motor_count = static_cast<int>(sitl.applied_commands().size());
   sitl.add_step_observer([&](const Sitl& s) {
     auto& t = sitl.topics();
+    if (t.actuator_motors.generation() != motors_seen) {
+      motors_seen = t.actuator_motors.generation();
+      const auto& ms = t.mission_status.latest();
+      if (square_t0 >= 0 && t.mission_status.published() && ms.running && !ms.finished) {
+        const auto& m = t.actuator_motors.latest();
+        std::vector<float> u(static_cast<size_t>(motor_count));
+        for (int j = 0; j < motor_count; ++j) u[static_cast<size_t>(j)] = std::isfinite(m.control[j]) ? m.control[j] : 0.f;
+        flight.commands.push_back(std::move(u));
+        flight.command_times.push_back(s.time() - square_t0);
+      }
+    }
     const auto& st = t.vehicle_status.latest();
     if (st.failsafe && (!last_failsafe || st.nav_state != last_nav)) ++sum.failsafes;
     last_failsafe = st.failsafe;
@@ -74,6 +88,7 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   sitl.run_for(opt.hover_before);
   a = sitl.set_mode(opt.flight_mode);
   if (!ok(a)) return fail("mode '" + opt.flight_mode + "' refused: " + a.reason);
+  square_t0 = sitl.time();
   a = sitl.command(vehicle_command_s::kMissionStart);
   if (!ok(a)) return fail(std::string("mission start refused: ") + a.reason);
   const size_t mission_first = flight.samples.size();
@@ -139,6 +154,22 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   sum.flight_time = sitl.time() - t0;
   sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   sum.realtime_factor = sum.wall_time > 0 ? sum.flight_time / sum.wall_time : 0;
+  // Actuation quality over the square, at the command rate.
+  {
+    const auto& ct = flight.command_times;
+    const double rate = ct.size() > 1 ? static_cast<double>(ct.size() - 1) / (ct.back() - ct.front()) : 0;
+    std::vector<metrics::Window> holds;
+    for (int seg = 0; seg < 6; ++seg) {
+      const double end = (seg + 1) * period, begin = end - opt.hold_window;
+      metrics::Window w{ct.size(), ct.size()};
+      for (size_t k = 0; k < ct.size(); ++k) {
+        if (ct[k] >= begin && w.first == ct.size()) w.first = k;
+        if (ct[k] < end) w.last = k + 1;
+      }
+      if (w.first < w.last) holds.push_back(w);
+    }
+    sum.actuation = metrics::actuation_quality(flight.commands, rate, holds);
+  }
   sum.completed = !sum.crashed && sitl.vehicle().on_ground();
   if (!sum.completed) sum.failure = sum.crashed ? "crashed" : "disarmed but not on the ground";
   return flight;

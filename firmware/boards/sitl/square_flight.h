@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "boards/sitl/sitl.h"
+#include "metrics/actuation.h"
 
 namespace nnfc::sitl {
 
@@ -16,6 +17,7 @@ struct SquareFlightOptions {
   float takeoff_altitude = 1.f;          // m
   double hover_before = 2.0;             // s in position mode after the takeoff, before the square
   double record_interval = 0.005;        // s between recorded samples
+  double hold_window = 2.0;              // s at the end of each segment scored as holding still
 };
 
 struct FlightSample {
@@ -42,12 +44,17 @@ struct SquareSummary {
   double flight_time = 0;       // s simulated
   double wall_time = 0;         // s
   double realtime_factor = 0;   // simulated / wall
+  // Motor commands over the square, at the rate they were issued (every actuator_motors publish); hold
+  // windows: the last 2 s of each of the 6 segments, when the vehicle should sit still at its setpoint.
+  metrics::ActuationQuality actuation;
 };
 
 struct SquareFlight {
   SquareSummary summary;
   std::vector<FlightSample> samples;
   std::vector<std::string> mode_names;  // by nav_state
+  metrics::CommandSeries commands;      // every actuator_motors publish during the square
+  std::vector<double> command_times;    // s from the square's start
 };
 
 SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& options);

@@ -1,0 +1,214 @@
+// `nnfc robustness`: the robustness suite. Flies each controller through the SITL square across harsher
+// conditions than its config (noise x3, 30 ms estimate latency, motors 2x slower and faster, mass, thrust,
+// inertia, wind gusts, battery sag) and seeds, and writes one table (Markdown and JSON) and one PNG.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "boards/sitl/square_flight.h"
+#include "command.h"
+#include "plot/figure.h"
+#include "square_run.h"
+
+namespace nnfc::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct Entry {
+  std::string label, robot, controller, policy;
+};
+
+struct Condition {
+  std::string name;
+  std::function<void(sitl::SitlOptions&)> apply;
+};
+
+const std::vector<Condition>& conditions() {
+  static const std::vector<Condition> c = {
+      {"nominal", [](sitl::SitlOptions&) {}},
+      {"sensor noise x3", [](sitl::SitlOptions& o) { o.noise_scale = 3; }},
+      {"estimate latency 30 ms", [](sitl::SitlOptions& o) { o.estimate_latency_ms = 30; }},
+      {"motors 2x slower", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 2; }},
+      {"motors 2x faster", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 0.5; }},
+      {"mass x0.8", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 0.8; }},
+      {"mass x1.2", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 1.2; }},
+      {"thrust x0.85", [](sitl::SitlOptions& o) { o.vehicle_scales.thrust_coefficient = 0.85; }},
+      {"inertia x1.3", [](sitl::SitlOptions& o) { o.vehicle_scales.inertia = Eigen::Vector3d::Constant(1.3); }},
+      {"wind gusts 2 N (1 s)", [](sitl::SitlOptions& o) { o.wind_force_std = 2, o.wind_correlation_s = 1; }},
+      {"battery sag -10%", [](sitl::SitlOptions& o) { o.thrust_sag = 0.1; }},
+  };
+  return c;
+}
+
+struct Cell {  // one entry in one condition, over the seeds
+  int flights = 0, failsafes = 0, crashes = 0, failed = 0;
+  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0;
+  std::string failure;
+};
+
+std::string num(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+std::string jnum(double v) { return std::isfinite(v) ? num(v, 5) : "null"; }
+
+std::vector<Entry> default_entries() {
+  const std::string src = NNFC_SOURCE_DIR;
+  std::vector<Entry> e = {
+      {"x500_ppo", src + "/configs/robots/x500.yaml", "neural", src + "/models/x500_ppo.tflite"},
+      {"lmf_ppo", src + "/configs/robots/lmf.yaml", "neural", src + "/models/lmf_ppo.tflite"},
+  };
+  const std::string px4 = src + "/../shared/testdata/tflite/px4_x500_e2e_15088.tflite";
+  if (fs::exists(px4)) e.push_back({"PX4 Aerial Gym (x500)", src + "/configs/robots/x500.yaml", "neural", px4});
+  e.push_back({"classical (x500)", src + "/configs/robots/x500.yaml", "classical", ""});
+  return e;
+}
+
+Entry parse_entry(const std::string& s) {
+  std::vector<std::string> f;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, ',');) f.push_back(part);
+  if (f.size() < 3 || f.size() > 4 || f[0].empty())
+    throw std::runtime_error("--entry '" + s + "': expected LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite]");
+  return {f[0], f[1], f[2], f.size() == 4 ? f[3] : ""};
+}
+
+struct Args {
+  std::vector<std::string> entries;
+  std::vector<std::uint64_t> seeds{1, 2, 3};
+  std::string out = "runs/robustness";
+  bool quiet = false;
+};
+
+int run(const Args& a) {
+  std::vector<Entry> entries;
+  for (const auto& s : a.entries) entries.push_back(parse_entry(s));
+  if (entries.empty()) entries = default_entries();
+  if (a.seeds.empty()) throw std::runtime_error("--seeds: at least one seed");
+  const auto& conds = conditions();
+  std::vector<std::vector<Cell>> cells(entries.size(), std::vector<Cell>(conds.size()));
+  const int total = static_cast<int>(entries.size() * conds.size() * a.seeds.size());
+  int done = 0;
+  for (size_t e = 0; e < entries.size(); ++e) {
+    for (size_t c = 0; c < conds.size(); ++c) {
+      Cell& cell = cells[e][c];
+      std::vector<double> stds;
+      for (std::uint64_t seed : a.seeds) {
+        SquareRunSpec spec;
+        spec.robot = entries[e].robot;
+        spec.controller = entries[e].controller;
+        spec.policy = entries[e].policy;
+        spec.quiet = true;
+        spec.options.seed = seed;
+        conds[c].apply(spec.options);
+        SquareRun run = prepare_square_run(spec);
+        sitl::SquareFlightOptions fo;
+        fo.flight_mode = run.prepared.flight_mode;
+        const sitl::SquareFlight flight = sitl::fly_square(*run.sitl, fo);
+        const auto& s = flight.summary;
+        ++cell.flights;
+        cell.failsafes += s.failsafes;
+        cell.crashes += s.crashed;
+        if (!s.completed) {
+          ++cell.failed;
+          if (cell.failure.empty()) cell.failure = s.failure;
+        }
+        cell.rmse += s.rmse;
+        cell.overshoot = std::max(cell.overshoot, s.max_overshoot);
+        cell.hover += s.hover_error;
+        cell.hold_std += s.actuation.hold_std;
+        cell.hold_std_worst = std::max(cell.hold_std_worst, s.actuation.hold_std_max);
+        cell.change += s.actuation.mean_abs_change;
+        cell.smooth += s.actuation.smoothness;
+        if (!a.quiet) {
+          ++done;
+          std::fprintf(stderr, "\r[%3d/%3d] %-24s %-24s seed %llu   ", done, total, entries[e].label.c_str(), conds[c].name.c_str(),
+                       static_cast<unsigned long long>(seed));
+        }
+      }
+      const double k = 1.0 / cell.flights;
+      cell.rmse *= k, cell.hover *= k, cell.hold_std *= k, cell.change *= k, cell.smooth *= k;
+    }
+  }
+  if (!a.quiet) std::fprintf(stderr, "\n");
+
+  fs::create_directories(a.out);
+  std::string seeds;
+  for (auto s : a.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
+  std::ofstream md(fs::path(a.out) / "robustness.md");
+  md << "Square mission in SITL, seeds " << seeds << " (mean over seeds; overshoot and worst hold std: the worst seed). "
+     << "Hold std: motor-command std over the last 2 s of each segment; |du|: mean change per control step; "
+     << "Sm: CAPS spectral smoothness.\n\n";
+  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::ofstream js(fs::path(a.out) / "robustness.json");
+  js << "{\"seeds\": [" << seeds << "], \"rows\": [";
+  bool first = true;
+  for (size_t c = 0; c < conds.size(); ++c)
+    for (size_t e = 0; e < entries.size(); ++e) {
+      const Cell& x = cells[e][c];
+      md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | " << num(x.overshoot, 3) << " | "
+         << num(x.hover, 3) << " | " << num(x.hold_std) << " | " << num(x.hold_std_worst) << " | " << num(x.change) << " | "
+         << num(x.smooth) << " | " << x.failsafes << " | " << x.crashes << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
+      js << (first ? "" : ", ") << "{\"condition\": \"" << conds[c].name << "\", \"controller\": \"" << entries[e].label
+         << "\", \"flights\": " << x.flights << ", \"rmse_m\": " << jnum(x.rmse) << ", \"max_overshoot_m\": " << jnum(x.overshoot)
+         << ", \"hover_error_m\": " << jnum(x.hover) << ", \"hold_std\": " << jnum(x.hold_std)
+         << ", \"hold_std_worst\": " << jnum(x.hold_std_worst) << ", \"mean_abs_change\": " << jnum(x.change)
+         << ", \"smoothness\": " << jnum(x.smooth) << ", \"failsafes\": " << x.failsafes << ", \"crashes\": " << x.crashes
+         << ", \"failed\": " << x.failed << "}";
+      first = false;
+    }
+  js << "]}\n";
+
+  plot::Figure fig;
+  fig.title = "nnfc robustness: the square in SITL across conditions (x: condition, see robustness.md)";
+  std::string legend;
+  for (size_t c = 0; c < conds.size(); ++c) legend += (c ? ", " : "") + std::to_string(c) + " " + conds[c].name;
+  fig.xlabel = legend;
+  auto metric = [&](const std::string& title, auto get) {
+    auto& ax = fig.add_axes(title);
+    for (size_t e = 0; e < entries.size(); ++e) {
+      std::vector<double> x, y;
+      for (size_t c = 0; c < conds.size(); ++c) {
+        x.push_back(static_cast<double>(c));
+        y.push_back(get(cells[e][c]));
+      }
+      ax.add_series(entries[e].label, x, y);
+    }
+  };
+  metric("square RMSE, m", [](const Cell& c) { return c.rmse; });
+  metric("max overshoot, m", [](const Cell& c) { return c.overshoot; });
+  metric("motor-command std while holding (mean over seeds)", [](const Cell& c) { return c.hold_std; });
+  metric("failsafes + crashes", [](const Cell& c) { return double(c.failsafes + c.crashes); });
+  fig.save_png((fs::path(a.out) / "robustness.png").string());
+
+  std::ifstream in(fs::path(a.out) / "robustness.md");
+  std::printf("%s", std::string(std::istreambuf_iterator<char>(in), {}).c_str());
+  std::fprintf(stderr, "nnfc robustness: wrote %s/robustness.{md,json,png}\n", a.out.c_str());
+  int bad = 0;
+  for (const auto& row : cells)
+    for (const auto& x : row) bad += x.failed;
+  return bad ? 2 : 0;
+}
+
+RegisterCommand reg{"robustness", "Fly controllers through the SITL square across harsher conditions; one table and one figure",
+                    [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<Args>();
+  sub.add_option("--entry", a->entries,
+                 "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite] (repeatable; default: the shipped policies, PX4's policy where "
+                 "../shared has it, the cascade)");
+  sub.add_option("--seeds", a->seeds, "sensor-noise seeds")->delimiter(',')->capture_default_str();
+  sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json, .png)")->capture_default_str();
+  sub.add_flag("--quiet", a->quiet, "no progress line");
+  return [a] { return run(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli
