@@ -59,6 +59,12 @@ std::string actuation_json(const metrics::ActuationQuality& q) {
          ", \"rate_hz\": " + json_num(q.rate_hz) + ", \"samples\": " + std::to_string(q.samples) + "}";
 }
 
+std::string heading_json(const std::vector<double>& h) {
+  std::string j = "[";
+  for (size_t i = 0; i < h.size(); ++i) j += (i ? ", " : "") + json_num(h[i]);
+  return j + "]";
+}
+
 int run_fly(const FlyArgs& a) {
   SquareRunSpec spec;
   spec.robot = a.robot;
@@ -105,12 +111,12 @@ int run_fly(const FlyArgs& a) {
         "\"failsafes\": %d, \"rmse_m\": %.4f, \"max_error_m\": %.4f, \"reach_time_s\": %s, \"overshoot_m\": %s, "
         "\"max_overshoot_m\": %.4f, \"hover_error_m\": %.4f, \"flight_time_s\": %.2f, \"wall_time_s\": %.3f, "
         "\"realtime_factor\": %.1f, \"neural_steps\": %llu, \"inference_us_mean\": %.3f, \"inference_us_max\": %d, "
-        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"actuation\": %s, \"csv\": \"%s\"}\n",
+        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"actuation\": %s, \"heading_error_deg\": %s, \"csv\": \"%s\"}\n",
         robot.name.c_str(), a.controller.c_str(), s.completed ? "true" : "false", s.failure.c_str(),
         s.crashed ? "true" : "false", s.failsafes, s.rmse, s.max_error, json_array(s.reach_time).c_str(),
         json_array(s.overshoot).c_str(), s.max_overshoot, s.hover_error, s.flight_time, s.wall_time,
         s.realtime_factor, static_cast<unsigned long long>(timing->steps), timing->inference_mean(),
-        timing->inference_max, timing->step_mean(), timing->step_max, actuation_json(s.actuation).c_str(), a.csv.c_str());
+        timing->inference_max, timing->step_mean(), timing->step_max, actuation_json(s.actuation).c_str(), heading_json(s.heading_error_deg).c_str(), a.csv.c_str());
   } else {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
@@ -118,11 +124,14 @@ int run_fly(const FlyArgs& a) {
     std::printf("  square: position RMSE %.3f m, max error %.3f m, max overshoot %.3f m\n", s.rmse, s.max_error,
                 s.max_overshoot);
     const char* names[5] = {"corner 1", "corner 2", "corner 3", "corner 4", "start"};
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < 5 && !s.figure_eight; ++i)
       std::printf("  %-8s reached within 10 cm after %s, overshoot %.3f m\n", names[i],
                   s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
                   s.overshoot[i]);
     std::printf("  hover error %.3f m RMS, failsafes %d\n", s.hover_error, s.failsafes);
+    std::string head;
+    for (double h : s.heading_error_deg) head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
+    std::printf("  heading error to the setpoint yaw over the last 2 s of each segment, deg:%s\n", head.c_str());
     const auto& q = s.actuation;
     std::printf("  motor commands (%.0f Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
                 q.rate_hz, fmt4(q.hold_std).c_str(), fmt4(q.hold_std_max).c_str(), fmt4(q.mean_abs_change).c_str(),

@@ -77,10 +77,13 @@ struct Board {
     l.xy_valid = l.z_valid = l.v_xy_valid = l.v_z_valid = true;
     topics.vehicle_local_position.publish(l);
   }
-  void publish_setpoint(float x, float y, float z) {
+  // Yaw defaults to east (NED heading pi/2): the policies' own heading, where the heading frame is the
+  // plain observation of CONVENTIONS.md.
+  void publish_setpoint(float x, float y, float z, float yaw = 1.5707963268f) {
     msg::trajectory_setpoint_s s{};
     s.timestamp = clock.now_us();
     s.position[0] = x, s.position[1] = y, s.position[2] = z;
+    s.yaw = yaw;
     for (int i = 0; i < 3; ++i) s.velocity[i] = s.acceleration[i] = NAN;
     topics.trajectory_setpoint.publish(s);
   }
@@ -207,6 +210,31 @@ TEST(NeuralModule, NetworkSeesTheObservation) {
   EXPECT_FLOAT_EQ(r.network_output[3], -0.3f);
 }
 
+TEST(NeuralModule, ObservationInTheSetpointHeadingFrame) {
+  // Facing north with the setpoint heading north and 1 m ahead: in the heading frame the policy sees
+  // itself level at ENU yaw 0 (R = I) with the error along its x, as if it faced east with the target east.
+  const int pick[4] = {0, 1, 3, 7};  // pos err x, y, R00, R11
+  auto b = flying(nt::picking_policy(pick));
+  b->step();
+  b->publish_setpoint(1.f, 0.f, -1.f, 0.f);
+  b->step();
+  msg::neural_control_s r;
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_NEAR(r.network_output[0], 1.f, 1e-6f);
+  EXPECT_NEAR(r.network_output[1], 0.f, 1e-6f);
+  EXPECT_NEAR(r.network_output[2], 1.f, 1e-6f);
+  EXPECT_NEAR(r.network_output[3], 1.f, 1e-6f);
+  // Heading south (yaw 180): the same vehicle now faces away from its setpoint heading, R00 = R11 = -1,
+  // and the target 1 m north is behind it.
+  b->publish_setpoint(1.f, 0.f, -1.f, 3.14159265f);
+  b->step();
+  ASSERT_TRUE(b->report.update(r));
+  EXPECT_NEAR(r.network_output[0], -1.f, 1e-5f);
+  EXPECT_NEAR(r.network_output[1], 0.f, 1e-5f);
+  EXPECT_NEAR(r.network_output[2], -1.f, 1e-5f);
+  EXPECT_NEAR(r.network_output[3], -1.f, 1e-5f);
+}
+
 TEST(NeuralModule, HoldsEntryPositionWithoutSetpoint) {
   const int pick[4] = {0, 1, 2, 0};
   auto b = std::make_unique<Board>();
@@ -219,8 +247,10 @@ TEST(NeuralModule, HoldsEntryPositionWithoutSetpoint) {
   b->step();
   msg::neural_control_s r;
   ASSERT_TRUE(b->report.update(r));
-  EXPECT_FLOAT_EQ(r.observation[0], 0.f);
-  EXPECT_FLOAT_EQ(r.observation[1], -0.5f);
+  // Without a setpoint the heading held is the entry heading (north): in that frame the 0.5 m north
+  // error lies along the policy's own x (ENU east).
+  EXPECT_NEAR(r.observation[0], -0.5f, 1e-6f);
+  EXPECT_NEAR(r.observation[1], 0.f, 1e-6f);
   EXPECT_NEAR(r.observation[2], 0.2f, 1e-6f);
   // A setpoint after entry is tracked; once setpoints stop (older than 0.5 s) the last one is held.
   b->publish_setpoint(2.f, 2.f, -3.f);
@@ -406,10 +436,13 @@ TEST(NeuralModule, Px4X500PolicyHoversFacingEast) {
   EXPECT_NEAR(mean, 1.656f * 9.80665f / 4.f, 0.2f);
 }
 
-TEST(NeuralModule, Px4X500PolicyTurnsNorthFacingVehicleEast) {
-  // The policy has no yaw input: facing north (ENU yaw +90 deg) it yaws right (clockwise seen from
-  // above) toward ENU yaw 0 with the counter-clockwise motors 1 and 2 (reaction torque +z FRD).
+TEST(NeuralModule, Px4X500PolicyTurnsNorthFacingVehicleToTheSetpointHeading) {
+  // The policy holds ENU yaw 0 in the setpoint's heading frame: facing north with the setpoint heading
+  // east, it yaws right (clockwise seen from above) with the counter-clockwise motors 1 and 2 (reaction
+  // torque +z FRD).
   auto b = flying(nt::read_file(nt::px4_x500_policy_path()));
+  b->step();
+  b->publish_setpoint(0.f, 0.f, -1.f, 1.5707963268f);
   b->step();
   msg::neural_control_s r;
   ASSERT_TRUE(b->report.update(r));

@@ -1,6 +1,7 @@
 #include "boards/sitl/square_flight.h"
 
 #include <chrono>
+#include <vector>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -93,9 +94,10 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   if (!ok(a)) return fail(std::string("mission start refused: ") + a.reason);
   const size_t mission_first = flight.samples.size();
   const double mission_t0 = sitl.time() - t0;
-  const float period = sitl.params().get(sitl.params().find("NN_TEST_TIME"));
+  setpoint_square::Mission timeline;
+  if (!setpoint_square::mission_from_params(sitl.params(), &timeline)) return fail("the board has no mission module");
   const auto& ms_topic = sitl.topics().mission_status;
-  if (!sitl.run_until([&] { return ms_topic.latest().finished; }, 6.0 * period + 10.0))
+  if (!sitl.run_until([&] { return ms_topic.latest().finished; }, timeline.duration() + 10.0))
     return fail("mission did not finish");
   const size_t mission_last = flight.samples.size();
   a = sitl.set_mode("position");
@@ -105,39 +107,49 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   if (!sitl.run_until([&] { return !cmdr.armed(); }, 30.0)) return fail("did not land and disarm within 30 s");
   sitl.run_for(0.2);
 
-  // Scores over the square: setpoint timeline recomputed from the mission's start (the published one is
-  // the same, at 10 Hz).
+  // Scores over the mission: setpoint timeline recomputed from the mission's start (the published one is
+  // the same, on its 10 Hz or 50 Hz grid).
   double se = 0;
   size_t n = 0;
   double hover_se = 0;
   size_t hover_n = 0;
   sum.reach_time.fill(-1);
   sum.overshoot.fill(0);
-  const float d = sitl.params().get(sitl.params().find("NN_TEST_DIST"));
-  const float alt = sitl.params().get(sitl.params().find("NN_TEST_ALT"));
-  const bool clockwise = sitl.params().get_int(sitl.params().find("NN_TEST_CLK")) != 0;
+  setpoint_square::Mission mission;
+  setpoint_square::mission_from_params(sitl.params(), &mission);
+  sum.figure_eight = mission.shape == setpoint_square::Mission::kFigureEight;
+  const double grid = mission.interval_us() * 1e-6;
+  std::vector<double> head_sum(static_cast<size_t>(mission.segments()), 0.0);
+  std::vector<int> head_n(head_sum.size(), 0);
   for (size_t i = mission_first; i < mission_last; ++i) {
     const auto& f = flight.samples[i];
     const double tm = f.t - mission_t0;
-    if (tm < 0 || tm >= 6.0 * period) continue;
-    // Setpoint at the 10 Hz tick at or before tm.
-    const double tick = std::floor(tm * 10.0 + 1e-9) / 10.0;
-    std::array<float, 3> sp;
-    int seg = 0;
-    setpoint_square::square_setpoint(float(tick), d, period, alt, clockwise, sp.data(), &seg);
+    if (tm < 0 || tm >= mission.duration()) continue;
+    const double tick = std::floor(tm / grid + 1e-9) * grid;
+    std::array<float, 3> sp, vff, aff;
+    const int seg = setpoint_square::mission_setpoint(mission, float(tick), sp.data(), vff.data(), aff.data());
     const double e = dist(f.position, sp);
     se += e * e;
     ++n;
     sum.max_error = std::max(sum.max_error, e);
-    const double ts = tm - seg * period;
+    const double seg_start = seg == 0 ? 0.0 : mission.segment_end(seg - 1);
+    const double ts = tm - seg_start;
     if (seg == 0 && ts >= 1.0) {
       hover_se += e * e;
       ++hover_n;
     }
-    if (seg >= 1) {
+    // Heading error over the last 2 s of each segment (NED yaw from the attitude).
+    if (tm >= mission.segment_end(seg) - opt.hold_window) {
+      const auto& q = f.attitude;
+      const double yaw = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+      head_sum[static_cast<size_t>(seg)] += std::abs(std::remainder(yaw - mission.yaw, 2 * M_PI)) * 180.0 / M_PI;
+      ++head_n[static_cast<size_t>(seg)];
+    }
+    if (!sum.figure_eight && seg >= 1) {
       if (sum.reach_time[seg - 1] < 0 && e < 0.1) sum.reach_time[seg - 1] = ts;
       std::array<float, 3> prev;
-      setpoint_square::square_setpoint(float((seg - 1) * period), d, period, alt, clockwise, prev.data(), nullptr);
+      setpoint_square::square_setpoint(float((seg - 1) * mission.period), mission.d, mission.period, mission.altitude,
+                                       mission.clockwise, prev.data(), nullptr);
       double dir[3], len = 0;
       for (int k = 0; k < 3; ++k) dir[k] = sp[k] - prev[k], len += dir[k] * dir[k];
       len = std::sqrt(len);
@@ -148,6 +160,7 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
       }
     }
   }
+  for (size_t k = 0; k < head_sum.size(); ++k) sum.heading_error_deg.push_back(head_n[k] ? head_sum[k] / head_n[k] : NAN);
   sum.rmse = n ? std::sqrt(se / n) : 0;
   sum.hover_error = hover_n ? std::sqrt(hover_se / hover_n) : 0;
   for (double o : sum.overshoot) sum.max_overshoot = std::max(sum.max_overshoot, o);
@@ -159,8 +172,9 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
     const auto& ct = flight.command_times;
     const double rate = ct.size() > 1 ? static_cast<double>(ct.size() - 1) / (ct.back() - ct.front()) : 0;
     std::vector<metrics::Window> holds;
-    for (int seg = 0; seg < 6; ++seg) {
-      const double end = (seg + 1) * period, begin = end - opt.hold_window;
+    for (int seg = 0; seg < mission.segments(); ++seg) {
+      if (mission.shape == setpoint_square::Mission::kFigureEight && seg == 1) continue;  // moving: not a hold
+      const double end = mission.segment_end(seg), begin = end - opt.hold_window;
       metrics::Window w{ct.size(), ct.size()};
       for (size_t k = 0; k < ct.size(); ++k) {
         if (ct[k] >= begin && w.first == ct.size()) w.first = k;

@@ -4,6 +4,7 @@
 // wait for the auto-disarm. Records the flight and scores it.
 #pragma once
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct SquareSummary {
   std::array<double, 5> overshoot{};   // m past each target along the direction of travel
   double max_overshoot = 0;
   double hover_error = 0;       // m RMS, first segment (hold at the start point), after its first second
+  bool figure_eight = false;    // the mission was the figure-eight (no corners: reach times and overshoot unused)
+  std::vector<double> heading_error_deg;  // per segment: mean |yaw - setpoint yaw| over its last 2 s
   double flight_time = 0;       // s simulated
   double wall_time = 0;         // s
   double realtime_factor = 0;   // simulated / wall

@@ -116,6 +116,9 @@ void NeuralControl::run() {
     msg::vehicle_local_position_s lpos{};
     lpos_sub_.copy(lpos);
     hold_[0] = lpos.x, hold_[1] = lpos.y, hold_[2] = lpos.z;
+    msg::vehicle_attitude_s att{};
+    att_sub_.copy(att);
+    hold_yaw_ = att.timestamp ? ned_heading(att.q) : 0.f;
   }
   if (fault_ != Fault::kNone) return;  // latched: the commander is taking over
   if (ctx_.params.generation() != param_generation_) update_params();
@@ -149,11 +152,14 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
     if (sp_ok && isfinite(traj.position[i])) hold_[i] = traj.position[i];
     sp[i] = hold_[i];
   }
+  if (sp_ok && isfinite(traj.yaw)) hold_yaw_ = traj.yaw;
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};
   const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};
   float* obs = report_.observation;
   build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
+  // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.
+  rotate_observation_heading(obs, enu_yaw_of_ned_heading(hold_yaw_));
   for (int i = 0; i < kObservationSize; ++i)
     if (!isfinite(obs[i])) return Fault::kNonFiniteInput;
   if (cos_tilt(att.q) < cos_max_tilt_) return Fault::kTiltLimit;

@@ -4,8 +4,9 @@
 // normalized motor commands and publish actuator_motors and neural_control. A failed check (Fault) is
 // latched until the mode is entered again: the module stops publishing motor commands and the neural
 // flight mode (neural_mode.h) makes the commander fall back to position mode on its next run.
-// Setpoint: the mission's trajectory_setpoint while recent (0.5 s); without one, the position where the
-// mode was entered; after setpoints stop, the last one.
+// Setpoint: the mission's trajectory_setpoint while recent (0.5 s); without one, the position and heading
+// where the mode was entered; after setpoints stop, the last one. The observation is expressed in the
+// setpoint heading's frame, so any policy (trained to hold ENU yaw 0) follows trajectory_setpoint.yaw.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -121,6 +122,7 @@ class NeuralControl final : public core::WorkItem {
   bool enter_pending_ = false;
   uint64_t entered_at_ = 0;
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
+  float hold_yaw_ = 0;         // rad, NED heading: at entry, then the last setpoint yaw used
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;
   msg::neural_control_s report_{};

@@ -8,6 +8,7 @@
 // row 0 of R_ENU is (R10, -R11, -R12) and row 1 is (R00, -R01, -R02) of R_NED; only those six entries of
 // R_NED are computed from the quaternion.
 #pragma once
+#include <math.h>
 
 namespace nnfc::neural_control {
 
@@ -36,6 +37,30 @@ inline void build_observation(const float q[4], const float pos[3], const float 
   obs[12] = rates[0];
   obs[13] = -rates[1];
   obs[14] = -rates[2];
+}
+
+// The observation in the setpoint's heading frame (CONVENTIONS.md, "Heading"): a policy trained to hold
+// ENU yaw 0 then holds ENU yaw psi. Position error and velocity rotate about the vertical by -psi, the
+// attitude rows by R_z(-psi) (rows 0 and 1 of R mix; row 2 is unchanged); body rates stay as they are.
+inline void rotate_observation_heading(float obs[kObservationSize], float psi_enu) {
+  const float c = cosf(psi_enu), s = sinf(psi_enu);
+  const int pairs[2][2] = {{0, 1}, {9, 10}};
+  for (int k = 0; k < 2; ++k) {
+    const float x = obs[pairs[k][0]], y = obs[pairs[k][1]];
+    obs[pairs[k][0]] = c * x + s * y;
+    obs[pairs[k][1]] = -s * x + c * y;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const float r0 = obs[3 + j], r1 = obs[6 + j];
+    obs[3 + j] = c * r0 + s * r1;
+    obs[6 + j] = -s * r0 + c * r1;
+  }
+}
+// A NED heading (0 north, clockwise) as the policy's ENU yaw (0 east, counter-clockwise).
+inline float enu_yaw_of_ned_heading(float heading_ned) { return 1.5707963268f - heading_ned; }
+// NED heading of a unit quaternion (body FRD -> world NED).
+inline float ned_heading(const float q[4]) {
+  return atan2f(2.f * (q[0] * q[3] + q[1] * q[2]), 1.f - 2.f * (q[2] * q[2] + q[3] * q[3]));
 }
 
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.

@@ -11,6 +11,12 @@ inline constexpr core::ParamDef kParams[] = {
     {"NN_TEST_TIME", ParamType::Float, 5.f, 0.1f, 60.f, "s", "time at each setpoint"},
     {"NN_TEST_CLK", ParamType::Int32, 1.f, 0.f, 1.f, "", "1: corners (d,d) (d,-d) (-d,-d) (-d,d); 0: reverse"},
     {"NN_TEST_ALT", ParamType::Float, 1.f, 0.f, 100.f, "m", "altitude of the square (z = -alt NED)"},
+    {"NN_TEST_YAW", ParamType::Float, 0.f, -180.f, 180.f, "deg", "heading of the mission's setpoints (NED, 0 north)"},
+    {"NN_TEST_SHAPE", ParamType::Int32, 0.f, 0.f, 1.f, "", "0: the square; 1: a figure-eight"},
+    {"NN_F8_X", ParamType::Float, 1.5f, 0.f, 10.f, "m", "figure-eight: x amplitude (x = X sin(wt))"},
+    {"NN_F8_Y", ParamType::Float, 0.75f, 0.f, 10.f, "m", "figure-eight: y amplitude (y = Y sin(2wt))"},
+    {"NN_F8_PERIOD", ParamType::Float, 6.7f, 1.f, 120.f, "s", "figure-eight: time of one loop"},
+    {"NN_F8_LOOPS", ParamType::Int32, 2.f, 1.f, 20.f, "", "figure-eight: loops flown"},
 };
 float param(const core::Params& p, const char* n) { return p.get(p.find(n)); }
 }  // namespace
@@ -27,6 +33,52 @@ void square_setpoint(float t, float d, float period, float alt, bool clockwise, 
     pos[1] = kCorners[k][1] * d;
   }
   if (segment_out) *segment_out = seg;
+}
+
+float Mission::segment_end(int seg) const {
+  if (shape == kFigureEight) return seg == 0 ? period : (seg == 1 ? period + f8_loops * f8_period : duration());
+  return (seg + 1) * period;
+}
+
+bool mission_from_params(const core::Params& p, Mission* m) {
+  const char* names[] = {"NN_TEST_DIST", "NN_TEST_TIME", "NN_TEST_ALT", "NN_TEST_CLK", "NN_TEST_YAW",
+                         "NN_TEST_SHAPE", "NN_F8_X", "NN_F8_Y", "NN_F8_PERIOD", "NN_F8_LOOPS"};
+  for (const char* n : names)
+    if (p.find(n) < 0) return false;
+  m->d = param(p, "NN_TEST_DIST");
+  m->period = param(p, "NN_TEST_TIME");
+  m->altitude = param(p, "NN_TEST_ALT");
+  m->clockwise = p.get_int(p.find("NN_TEST_CLK")) != 0;
+  m->yaw = param(p, "NN_TEST_YAW") * 0.01745329252f;
+  m->shape = p.get_int(p.find("NN_TEST_SHAPE"));
+  m->f8_x = param(p, "NN_F8_X");
+  m->f8_y = param(p, "NN_F8_Y");
+  m->f8_period = param(p, "NN_F8_PERIOD");
+  m->f8_loops = p.get_int(p.find("NN_F8_LOOPS"));
+  return true;
+}
+
+int mission_setpoint(const Mission& m, float t, float pos[3], float vel[3], float acc[3]) {
+  for (int i = 0; i < 3; ++i) vel[i] = acc[i] = NAN;
+  if (m.shape != Mission::kFigureEight) {
+    int seg = 0;
+    square_setpoint(t, m.d, m.period, m.altitude, m.clockwise, pos, &seg);
+    return seg;
+  }
+  pos[0] = pos[1] = 0.f;
+  pos[2] = -m.altitude;
+  for (int i = 0; i < 3; ++i) vel[i] = acc[i] = 0.f;
+  const float loops_end = m.period + m.f8_loops * m.f8_period;
+  if (t < m.period) return 0;
+  if (t >= loops_end) return 2;
+  const float w = 2.f * 3.14159265f / m.f8_period, tau = t - m.period;
+  pos[0] = m.f8_x * sinf(w * tau);
+  pos[1] = m.f8_y * sinf(2.f * w * tau);
+  vel[0] = m.f8_x * w * cosf(w * tau);
+  vel[1] = 2.f * m.f8_y * w * cosf(2.f * w * tau);
+  acc[0] = -m.f8_x * w * w * sinf(w * tau);
+  acc[1] = -4.f * m.f8_y * w * w * sinf(2.f * w * tau);
+  return 1;
 }
 
 void SetpointSquare::Inbox::on_publish() {
@@ -60,22 +112,21 @@ void SetpointSquare::run() {
     ctx_.topics.vehicle_command_ack.publish(a);
   }
   if (!running_) return;
-  const core::Params& p = ctx_.params;
-  const float period = param(p, "NN_TEST_TIME");
+  Mission mission;
+  mission_from_params(ctx_.params, &mission);  // init() added the parameters
+  const uint64_t interval = mission.interval_us();
   if (now >= next_publish_) {
-    // Fixed 10 Hz grid from the start (k * 100 ms), whatever the trigger's phase.
-    const uint64_t k = (now - start_) / kIntervalUs;
-    next_publish_ = start_ + (k + 1) * kIntervalUs;
-    const float t = (k * kIntervalUs) * 1e-6f;
+    // Fixed grid from the start (k * interval), whatever the trigger's phase.
+    const uint64_t k = (now - start_) / interval;
+    next_publish_ = start_ + (k + 1) * interval;
+    const float t = (k * interval) * 1e-6f;
     msg::trajectory_setpoint_s sp{};
-    int seg = 0;
-    square_setpoint(t, param(p, "NN_TEST_DIST"), period, param(p, "NN_TEST_ALT"), p.get_int(p.find("NN_TEST_CLK")) != 0,
-                    sp.position, &seg);
-    for (int i = 0; i < 3; ++i) sp.velocity[i] = sp.acceleration[i] = sp.jerk[i] = NAN;
-    sp.yaw = 0.f;
+    const int seg = mission_setpoint(mission, t, sp.position, sp.velocity, sp.acceleration);
+    for (int i = 0; i < 3; ++i) sp.jerk[i] = NAN;
+    sp.yaw = mission.yaw;
     sp.yawspeed = NAN;
     sp.timestamp = now;
-    if (t >= 6.f * period) finished_ = true;
+    if (t >= mission.duration()) finished_ = true;
     msg::vehicle_control_mode_s mode{};
     mode_sub_.copy(mode);
     if (mode.flag_external_setpoint) ctx_.topics.trajectory_setpoint.publish(sp);

@@ -4,6 +4,9 @@
 // MISSION_START (acknowledged); publishes only while the active mode takes external setpoints
 // (vehicle_control_mode.flag_external_setpoint), its timeline running on regardless. Reports progress in
 // mission_status.
+// NN_TEST_SHAPE = 1 flies a figure-eight instead (a Lissajous curve x = X sin(wt), y = Y sin(2wt) at the
+// square's altitude, NN_F8_LOOPS loops of NN_F8_PERIOD s, held at the start for T before and after), published
+// at 50 Hz with velocity and acceleration feed-forward. NN_TEST_YAW is the setpoint heading (deg, NED).
 #pragma once
 #include "core/context.h"
 
@@ -13,9 +16,28 @@ namespace nnfc::setpoint_square {
 // segment_out: 0 start hold, 1..4 corners, 5 final hold (also after 6T).
 void square_setpoint(float t, float d, float period, float altitude, bool clockwise, float pos[3], int* segment_out);
 
+// The mission as its parameters describe it.
+struct Mission {
+  enum Shape { kSquare = 0, kFigureEight = 1 };
+  int shape = kSquare;
+  float d = 0.7f, period = 5.f, altitude = 1.f;
+  bool clockwise = true;
+  float yaw = 0.f;  // rad, NED heading of every setpoint
+  float f8_x = 1.5f, f8_y = 0.75f, f8_period = 6.7f;
+  int f8_loops = 2;
+  float duration() const { return shape == kFigureEight ? 2.f * period + f8_loops * f8_period : 6.f * period; }
+  int segments() const { return shape == kFigureEight ? 3 : 6; }
+  float segment_end(int seg) const;  // s from the start
+  uint64_t interval_us() const { return shape == kFigureEight ? 20000 : 100000; }
+};
+// False if the store lacks the mission's parameters.
+bool mission_from_params(const core::Params& p, Mission* m);
+// Setpoint at t (s since the start): position NED; velocity and acceleration feed-forward (NaN for the
+// square). Returns the segment (square: 0 hold, 1..4 corners, 5 hold; figure-eight: 0 hold, 1 loops, 2 hold).
+int mission_setpoint(const Mission& m, float t, float pos[3], float vel[3], float acc[3]);
+
 class SetpointSquare final : public core::WorkItem {
  public:
-  static constexpr uint64_t kIntervalUs = 100000;  // 10 Hz
   explicit SetpointSquare(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx) {}
   bool init();
   void run() override;
