@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "boards/sitl/controllers.h"
 #include "boards/sitl/param_file.h"
 #include "boards/sitl/sitl.h"
 #include "command.h"
@@ -20,7 +22,17 @@ struct ParamsArgs {
 
 int run_params(const ParamsArgs& a) {
   const sim::RobotConfig robot = sim::load_robot_config(a.robot);
-  sitl::Sitl sitl(robot);  // a board with every module registered: the full parameter set
+  sitl::Sitl sitl(robot);  // the board's own modules
+  // Controllers add their modules (and so their parameters: the neural mode's NN_*) when prepared.
+  std::vector<sitl::PreparedController> prepared;
+  for (const auto& c : sitl::controller_registry()) {
+    try {
+      prepared.push_back(c.prepare(sitl, sitl::ControllerOptions{}));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "nnfc params: controller '%s' not prepared, its parameters are missing: %s\n",
+                   c.name.c_str(), e.what());
+    }
+  }
   std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
   if (!file.empty()) sitl::load_param_file(file, sitl.params());
   const core::Params& p = sitl.params();

@@ -1,8 +1,13 @@
-set(_neural_tests test_observation.cpp test_action_mapping.cpp test_policy_model.cpp test_neural_module.cpp)
+set(_neural_tests test_observation.cpp test_action_mapping.cpp test_policy_model.cpp test_neural_module.cpp
+    test_envelope.cpp)
 set(_neural_libs nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_fw_modules nnfc_export nnfc_sim Eigen3::Eigen)
 if(TARGET nnfc_sitl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_neural_sitl.cpp)
-  list(APPEND _neural_tests test_neural_sitl.cpp)
+  list(APPEND _neural_tests test_neural_sitl.cpp test_envelope_sitl.cpp)
   list(APPEND _neural_libs nnfc_neural_sitl nnfc_sitl)
 endif()
 nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs})
 target_include_directories(neural_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests that fly PX4's Aerial Gym policy from the shared test data: only where it exists.
+if(EXISTS ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
+  target_compile_definitions(neural_test PRIVATE NNFC_HAVE_PX4_POLICY=1)
+endif()

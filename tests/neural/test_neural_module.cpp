@@ -344,6 +344,53 @@ TEST(NeuralModule, InferenceOverBudgetAndTimings) {
   EXPECT_FALSE(b->motors_published()) << "one motor command from the good step only";
 }
 
+TEST(NeuralModule, BudgetJudgedOnModeledTimeWhenGiven) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  ASSERT_EQ(b->params.set("NN_INF_BUDGET_US", 400.f), core::ParamResult::Ok);
+  b->neural.set_modeled_inference_us(399);  // the board clock does not move: measured 0 us
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  b->neural.set_modeled_inference_us(401);
+  b->step();
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kInferenceOverBudget);
+}
+
+// The envelope through the module: the takeoff point given on entry sets the floor; a command that
+// takes the vehicle into it is never published.
+TEST(NeuralModule, EnvelopeFloorFromTheTakeoffPoint) {
+  for (bool with_home : {false, true}) {
+    auto b = flying(nt::constant_policy({-1, -1, -1, -1}));  // zero thrust, 0.8 m up: 0.33 m to stop
+    b->pos[2] = -0.8f;
+    ASSERT_EQ(b->params.set("NN_THR_TIME", 10.f), core::ParamResult::Ok);  // not the thrust band
+    b->neural.on_mode_enter(with_home ? 0.f : NAN);
+    nc::Fault f = nc::Fault::kNone;
+    for (int i = 0; i < 200 && f == nc::Fault::kNone; ++i) {
+      b->step();
+      f = b->neural.fault();
+    }
+    EXPECT_EQ(f, with_home ? nc::Fault::kPredictedGround : nc::Fault::kNone)
+        << with_home << " stop error " << b->neural.envelope().figures().stop_error << " thrust "
+        << b->neural.envelope().figures().thrust_ratio;
+  }
+}
+
+TEST(NeuralModule, EnvelopeStateChecksBeforeInference) {
+  auto b = flying(nt::constant_policy({0, 0, 0, 0}));
+  b->step();
+  ASSERT_TRUE(b->motors_published());
+  ASSERT_EQ(b->params.set("NN_MAX_TILT", 180.f), core::ParamResult::Ok);
+  b->rates[0] = 800.f * nnfc::core::kPi / 180.f;  // over the default NN_MAX_RATE (after the rate filter)
+  uint32_t steps = 0;
+  for (int i = 0; i < 100 && b->neural.fault() == nc::Fault::kNone; ++i) {
+    b->motors_published();
+    steps = b->neural.steps();
+    b->step();
+  }
+  EXPECT_EQ(b->neural.fault(), nc::Fault::kRateLimit);
+  EXPECT_FALSE(b->motors_published()) << "the step that found it published nothing";
+  EXPECT_EQ(b->neural.steps(), steps);
+}
+
 TEST(NeuralModule, FaultLatchedUntilModeEnteredAgain) {
   auto b = flying(nt::constant_policy({0, 0, 0, 0}));
   b->step();

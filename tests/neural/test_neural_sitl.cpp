@@ -264,21 +264,39 @@ TEST(NeuralSitl, FailsafeFrozenAttitude) {
   EXPECT_LT(w.fault_time - t_freeze, 0.05 + 0.011);
 }
 
-TEST(NeuralSitl, FailsafeSlowInference) {
+// In SITL the budget is judged on the target's modeled inference time (inference_cost.h), never on the
+// host's: a host that is 1.5 ms slow on every clock read (preemption, a loaded CI machine) changes
+// nothing, while a budget below the modeled time fails over.
+TEST(NeuralSitl, InferenceBudgetIgnoresHostTiming) {
+  Flight f;
+  f.take_off();
+  ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+  f.sim->run_for(0.5);
+  ASSERT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+  const uint32_t modeled = f.neural->module->modeled_inference_us();
+  ASSERT_GT(modeled, 0u);
+  ASSERT_LT(modeled, 1000u) << "the default policy fits the default budget on the target";
+  struct SlowClock final : nnfc::core::Clock {
+    mutable uint64_t t = 0;
+    uint64_t now_us() const override { return t += 1500; }
+  } slow;
+  f.neural->module->set_timing_clock(slow);
+  f.sim->run_for(1.0);
+  EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+  EXPECT_EQ(f.mode(), f.neural->mode_id);
+  EXPECT_GE(f.neural->module->last_report().inference_time, 1500) << "the report still shows the measured time";
+  f.neural->module->set_timing_clock(f.neural->cpu_clock);
+}
+
+TEST(NeuralSitl, FailsafeInferenceOverModeledBudget) {
   Flight f;
   f.take_off();
   ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
   f.sim->run_for(1.0);
   ASSERT_EQ(f.neural->module->fault(), nc::Fault::kNone);
-  // From now on every clock read is 1.5 ms after the previous one: each inference "takes" 1500 us,
-  // over the default NN_INF_BUDGET_US (1000).
-  struct SlowClock final : nnfc::core::Clock {
-    mutable uint64_t t = 0;
-    uint64_t now_us() const override { return t += 1500; }
-  } slow;
   FaultWatch w;
   w.attach(f);
-  f.neural->module->set_timing_clock(slow);
+  const uint32_t modeled = f.neural->module->modeled_inference_us();
+  ASSERT_EQ(f.sim->params().set("NN_INF_BUDGET_US", float(modeled - 1)), nnfc::core::ParamResult::Ok);
   expect_failsafe_recovery(f, w, nc::Fault::kInferenceOverBudget);
-  f.neural->module->set_timing_clock(f.neural->cpu_clock);
 }

@@ -1,6 +1,6 @@
 # neural_control: the neural controller module and its flight mode (freestanding; host and Cortex-M7),
 # and the default policy compiled in as a C array generated at build time (never committed).
-add_library(nnfc_fw_neural_control STATIC neural_control.cpp neural_mode.cpp policy_model.cpp)
+add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp neural_mode.cpp policy_model.cpp)
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
 if(NOT NNFC_FIRMWARE_ONLY)

@@ -84,14 +84,13 @@ void NeuralControl::update_params() {
   const core::Params& p = ctx_.params;
   param_generation_ = p.generation();
   auto v = [&](const char* name) { return p.get(p.find(name)); };
-  cos_max_tilt_ = cosf(v("NN_MAX_TILT") * (core::kPi / 180.f));
-  const float e = v("NN_MAX_POS_ERR");
-  max_pos_err_sq_ = e * e;
+  envelope_.configure(p, ctx_.airframe);
   inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
   thr_mdl_fac_ = v("THR_MDL_FAC");
 }
 
-void NeuralControl::on_mode_enter() {
+void NeuralControl::on_mode_enter(float home_z) {
+  home_z_ = home_z;
   fault_ = Fault::kNone;
   enter_pending_ = true;
 }
@@ -113,6 +112,9 @@ void NeuralControl::run() {
     enter_pending_ = false;
     fault_ = Fault::kNone;
     entered_at_ = now;
+    last_step_at_ = now;
+    if (ctx_.params.generation() != param_generation_) update_params();
+    envelope_.reset(home_z_);
     msg::vehicle_local_position_s lpos{};
     lpos_sub_.copy(lpos);
     hold_[0] = lpos.x, hold_[1] = lpos.y, hold_[2] = lpos.z;
@@ -156,8 +158,10 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
   for (int i = 0; i < kObservationSize; ++i)
     if (!isfinite(obs[i])) return Fault::kNonFiniteInput;
-  if (cos_tilt(att.q) < cos_max_tilt_) return Fault::kTiltLimit;
-  if (obs[0] * obs[0] + obs[1] * obs[1] + obs[2] * obs[2] > max_pos_err_sq_) return Fault::kPositionErrorLimit;
+  // The envelope (envelope.h): tilt, rates, speed now; the command's consequences after inference.
+  const float dt = static_cast<float>(now - last_step_at_) * 1e-6f;
+  last_step_at_ = now;
+  if (const Fault f = envelope_.check_state(att.q, vel, angvel.xyz, dt); f != Fault::kNone) return f;
 
   float* in = interp_.input_f32(0);
   memcpy(in, obs, sizeof(float) * kObservationSize);
@@ -172,15 +176,19 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
     finite = finite && isfinite(out[i]);
   }
   if (!finite) return Fault::kNonFiniteOutput;
-  if (t1 - t0 > inference_budget_us_) return Fault::kInferenceOverBudget;
+  const uint64_t judged_us = modeled_inference_us_ ? modeled_inference_us_ : t1 - t0;
+  if (judged_us > inference_budget_us_) return Fault::kInferenceOverBudget;
+
+  float thrust[kActionSize];
+  for (int i = 0; i < kActionSize; ++i) thrust[i] = action_to_thrust(out[i], policy_.thrust);
+  if (const Fault f = envelope_.check_command(att.q, pos, vel, sp, thrust, dt); f != Fault::kNone) return f;
 
   msg::actuator_motors_s m;
   m.timestamp = now;
   m.timestamp_sample = angvel.timestamp_sample;
   m.reversible_flags = 0;
   for (int i = 0; i < kActionSize; ++i)
-    m.control[i] = thrust_to_command(action_to_thrust(out[i], policy_.thrust), ctx_.airframe.motors[i].max_thrust,
-                                     thr_mdl_fac_);
+    m.control[i] = thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
   for (int i = kActionSize; i < msg::actuator_motors_s::kMaxMotors; ++i) m.control[i] = NAN;
   ctx_.topics.actuator_motors.publish(m);
   ++steps_;

@@ -8,9 +8,11 @@
 // mode was entered; after setpoints stop, the last one.
 #pragma once
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 
 #include "core/context.h"
+#include "modules/neural_control/envelope.h"
 #include "modules/neural_control/neural_fault.h"
 #include "modules/neural_control/observation.h"
 #include "modules/neural_control/policy_model.h"
@@ -80,13 +82,24 @@ class NeuralControl final : public core::WorkItem {
   // Clock that times inference and the whole step (default: the board clock). Boards with lockstep
   // time can pass a real one so the timings mean something.
   void set_timing_clock(const core::Clock& clock) { timing_ = &clock; }
+  // The inference time NN_INF_BUDGET_US is judged on: 0 (default) measures each invoke with the timing
+  // clock (the Cortex-M7 build: the real time on the target); > 0 is a fixed modeled time on the target
+  // (SITL: inference_cost.h), so that host timing noise never fires the failsafe. The reported
+  // inference_time stays the measured one.
+  void set_modeled_inference_us(uint32_t us) { modeled_inference_us_ = us; }
+  uint32_t modeled_inference_us() const { return modeled_inference_us_; }
   // Called by the mode on entry: clears a latched fault, takes the hold position on the next run.
-  void on_mode_enter();
+  // home_z: the takeoff point (NED z, m) the envelope's floor NN_MIN_HGT is measured from; NAN: none
+  // known (a board that drives the module without the commander's mode), no floor check.
+  void on_mode_enter(float home_z = NAN);
 
   Fault fault() const { return fault_; }
   bool active() const { return active_; }
   uint32_t steps() const { return steps_; }  // control steps that published motor commands
   const msg::neural_control_s& last_report() const { return report_; }
+  const Envelope& envelope() const { return envelope_; }
+  // The envelope's floor (NN_MIN_HGT, m above the takeoff point); the mode refuses entry below it.
+  float min_height() const { return envelope_.min_height(); }
 
   void run() override;
 
@@ -111,15 +124,17 @@ class NeuralControl final : public core::WorkItem {
   core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
 
   uint32_t param_generation_ = 0;
-  float cos_max_tilt_ = 0.5f;
-  float max_pos_err_sq_ = 6.25f;
+  Envelope envelope_;
   uint32_t inference_budget_us_ = 1000;
+  uint32_t modeled_inference_us_ = 0;
   float thr_mdl_fac_ = 0.f;
 
   int mode_id_ = -1;
   bool active_ = false;
   bool enter_pending_ = false;
   uint64_t entered_at_ = 0;
+  uint64_t last_step_at_ = 0;
+  float home_z_ = NAN;
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;

@@ -1,15 +1,38 @@
-// neural_control's parameters: the failsafe limits. THR_MDL_FAC is the vehicle's thrust curve, shared
-// with mc_control (same definition, so the store keeps one).
+// neural_control's parameters: the safety envelope's limits (envelope.h; the reasoning behind each
+// default is in README.md beside this file) and the inference budget. THR_MDL_FAC is the vehicle's
+// thrust curve, shared with mc_control (same definition, so the store keeps one).
 #pragma once
 #include "core/params.h"
 
 namespace nnfc::neural_control {
 
+using core::ParamType;
 inline constexpr core::ParamDef kParams[] = {
-    {"NN_MAX_TILT", core::ParamType::Float, 60.f, 1.f, 180.f, "deg", "failsafe when the tilt exceeds this"},
-    {"NN_MAX_POS_ERR", core::ParamType::Float, 2.5f, 0.1f, 100.f, "m", "failsafe when |setpoint - position| exceeds this"},
-    {"NN_INF_BUDGET_US", core::ParamType::Int32, 1000.f, 1.f, 100000.f, "us", "failsafe when one inference takes longer"},
-    {"THR_MDL_FAC", core::ParamType::Float, 0.f, 0.f, 1.f, "", "thrust curve: thrust = ((1-f) c + f c^2) max_thrust"},
+    {"NN_MAX_TILT", ParamType::Float, 65.f, 1.f, 180.f, "deg",
+     "failsafe when the predicted tilt (where the cascade stops the rotation) exceeds this"},
+    {"NN_ATT_REACT_T", ParamType::Float, 0.04f, 0.f, 1.f, "s",
+     "reaction time in the tilt prediction (motor lag, rate loop)"},
+    {"NN_ANG_BRAKE", ParamType::Float, 6000.f, 100.f, 100000.f, "deg/s^2",
+     "angular deceleration the cascade is counted on to stop a rotation"},
+    {"NN_LEVEL_RATE", ParamType::Float, 150.f, 10.f, 2000.f, "deg/s",
+     "rate the cascade is counted on to level the vehicle at (at most MC_ROLLRATE_MAX)"},
+    {"NN_MAX_RATE", ParamType::Float, 500.f, 10.f, 2000.f, "deg/s", "failsafe when the roll/pitch rate exceeds this"},
+    {"NN_MAX_YAW_RATE", ParamType::Float, 400.f, 10.f, 2000.f, "deg/s", "failsafe when the yaw rate exceeds this"},
+    {"NN_MAX_SPEED", ParamType::Float, 4.f, 0.1f, 50.f, "m/s", "failsafe when the speed exceeds this"},
+    {"NN_MAX_POS_ERR", ParamType::Float, 2.5f, 0.1f, 100.f, "m",
+     "failsafe when the predicted stop point is farther than this from the setpoint"},
+    {"NN_MIN_HGT", ParamType::Float, 0.5f, 0.f, 100.f, "m",
+     "failsafe when the predicted stop point is lower than this above the takeoff point"},
+    {"NN_REACT_T", ParamType::Float, 0.15f, 0.f, 1.f, "s",
+     "reaction time in the stop prediction (latency, motor lag, cascade)"},
+    {"NN_BRAKE_ACC", ParamType::Float, 5.f, 0.5f, 50.f, "m/s^2",
+     "deceleration the cascade is counted on to stop the vehicle"},
+    {"NN_THR_MIN", ParamType::Float, 0.3f, 0.f, 1.f, "", "failsafe when the thrust command stays below this x hover"},
+    {"NN_THR_MAX", ParamType::Float, 1.8f, 1.f, 10.f, "", "failsafe when the thrust command stays above this x hover"},
+    {"NN_THR_TIME", ParamType::Float, 0.3f, 0.f, 10.f, "s", "how long the thrust may stay outside NN_THR_MIN..MAX"},
+    {"NN_INF_BUDGET_US", ParamType::Int32, 1000.f, 1.f, 100000.f, "us",
+     "failsafe when one inference takes longer (SITL: modeled target time)"},
+    {"THR_MDL_FAC", ParamType::Float, 0.f, 0.f, 1.f, "", "thrust curve: thrust = ((1-f) c + f c^2) max_thrust"},
 };
 
 }  // namespace nnfc::neural_control

@@ -1,0 +1,104 @@
+// The safety envelope of the neural mode: checks, on every control step, that the position cascade could
+// still take over and recover if the policy were switched off now. A failed check is a Fault; the
+// neural mode then fails over to position mode (neural_mode.h). The checks judge what the vehicle is
+// doing (speed, rates, the thrust the policy commands and where that takes the vehicle), not only where
+// it already is. README.md beside this file gives the reasoning and the figures.
+//
+// Before inference (the state the vehicle is in):
+//   predicted tilt  the tilt where the cascade would stop the rotation, beyond NN_MAX_TILT: during
+//                   t_a = NN_ATT_REACT_T the tilt keeps growing at w with the angular acceleration u the
+//                   policy's commanded torque gives (its motor thrusts, the airframe's arms and inertia),
+//                   then the cascade brakes at alpha = NN_ANG_BRAKE:
+//                   theta + w t_a + u t_a^2 / 2 + w1 |w1| / (2 alpha), w1 = w + u t_a
+//   roll/pitch rate |(p, q)| > NN_MAX_RATE                 (a flip shows in rate long before in tilt)
+//   yaw rate        |r| > NN_MAX_YAW_RATE
+//   speed           |v| > NN_MAX_SPEED
+// After inference (the command the policy gives, before it reaches the motors):
+//   predicted stop  the point where the cascade would stop the vehicle if it took over now is more than
+//                   NN_MAX_POS_ERR from the setpoint, or lower than NN_MIN_HGT above the takeoff point
+//   thrust          the total thrust command (low-passed) stays outside [NN_THR_MIN, NN_THR_MAX] x hover
+//                   for longer than NN_THR_TIME
+//
+// The predicted stop: during the reaction time t_r (NN_REACT_T: one control step, the estimate's
+// latency, the motors' lag and the cascade's first response) the vehicle keeps the acceleration the
+// policy's command gives it, a = -T/m * body_z + g (T the low-passed total thrust command, m and the
+// thrust limits from the airframe); then the cascade brakes at a constant deceleration b:
+//   v1 = v + a t_r,  p1 = p + v t_r + a t_r^2 / 2,  p_stop = p1 + v1 |v1| / (2 b)   (per direction)
+// Horizontally the cascade first has to level the vehicle: from the predicted tilt theta_p at
+// w_l = NN_LEVEL_RATE, for t_l = theta_p / w_l, holding its height (T cos = m g), which adds
+// (g / w_l) (-ln cos theta_p) of speed in the tilt's direction (and half that times t_l of distance)
+// before the braking starts.
+// Braking is at a constant deceleration b = NN_BRAKE_ACC, capped by what the airframe can do: stopping a descent needs thrust above
+// weight, at most half of (T_max / (m g) - 1) g is counted on; stopping a climb relies on gravity (the
+// cascade keeps a minimum thrust), at most g / 2 is counted on.
+#pragma once
+#include <stdint.h>
+
+#include "core/airframe.h"
+#include "core/params.h"
+#include "modules/neural_control/neural_fault.h"
+
+namespace nnfc::neural_control {
+
+// Time constant of the low-pass on the total thrust command: about the motors' own lag, so the filtered
+// value is close to the thrust the vehicle produces, and a policy's step-to-step chatter averages out.
+inline constexpr float kThrustFilterTau = 0.03f;  // s
+// Time constant of the low-pass on the body rates the rate limits judge: a sustained rotation (a flip, a
+// divergence) passes within tens of milliseconds, while a policy's limit cycle at the control rate
+// (hundreds of deg/s for a few milliseconds, a fraction of a degree of attitude) does not count.
+inline constexpr float kRateFilterTau = 0.02f;  // s
+
+// The figures of the last checked step, for tests and tools (how close a flight came to each limit).
+struct EnvelopeFigures {
+  float cos_tilt = 1;       // now
+  float cos_tilt_pred = 1;  // predicted (where the cascade stops the rotation)
+  float rate_rp = 0;        // rad/s, low-passed (kRateFilterTau)
+  float rate_yaw = 0;       // rad/s, absolute, low-passed
+  float speed = 0;          // m/s
+  float stop_error = 0;     // m, |setpoint - predicted stop|
+  float stop_height = 0;    // m above the takeoff point, lowest point of the predicted stop (NAN: no takeoff point)
+  float thrust_ratio = 1;   // low-passed total thrust command / hover thrust
+};
+
+class Envelope {
+ public:
+  // Reads the NN_* limits and the airframe (mass, thrust) into precomputed form.
+  void configure(const core::Params& params, const core::Airframe& airframe);
+  // On mode entry: the thrust filter starts at hover (the cascade was flying), the thrust timer at 0.
+  // home_z: the takeoff point's z (NED, m); NAN: none known, no floor check.
+  void reset(float home_z);
+
+  // The state checks. q: (w, x, y, z) body FRD -> world NED; vel NED; rates body FRD; dt: s since the
+  // last step.
+  Fault check_state(const float q[4], const float vel[3], const float rates[3], float dt);
+  // The command checks. thrust: the policy's thrust per motor this step (N, motors in the airframe's
+  // order, 4 of them); dt as above.
+  Fault check_command(const float q[4], const float pos[3], const float vel[3], const float setpoint[3],
+                      const float thrust[4], float dt);
+
+  const EnvelopeFigures& figures() const { return fig_; }
+  float min_height() const { return min_height_; }
+  float hover_thrust() const { return hover_n_; }
+
+ private:
+  // Limits (precomputed from the parameters).
+  float cos_max_tilt_ = 0.5f;
+  float att_react_t_ = 0, inv_2ang_brake_ = 0, inv_level_rate_ = 0;
+  float max_rate_sq_ = 0, max_yaw_rate_ = 0, max_speed_sq_ = 0, max_stop_err_sq_ = 0;
+  float min_height_ = 0, react_t_ = 0;
+  float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, inv_2brake_down_ = 0;  // 1 / (2 b)
+  float thr_lo_n_ = 0, thr_hi_n_ = 0, thr_time_ = 0;                  // N, N, s
+  float inv_mass_ = 0, hover_n_ = 0;
+  float arm_x_[4] = {}, arm_y_[4] = {};  // m, motor positions (body FRD)
+  float inv_ixx_ = 0, inv_iyy_ = 0;
+  // State.
+  float home_z_ = 0;
+  bool has_home_ = false;
+  float thrust_f_ = 0;       // N, low-passed total thrust command
+  float rates_f_[3] = {0, 0, 0};  // rad/s, low-passed body rates
+  float torque_f_[2] = {0, 0};    // N m, low-passed roll and pitch torque of the command
+  float outside_time_ = 0;   // s the filtered thrust has been outside the band
+  EnvelopeFigures fig_;
+};
+
+}  // namespace nnfc::neural_control
