@@ -35,6 +35,11 @@ if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
   endforeach()
 endif()
 
+# The neural mode's safety envelope alone (its checks per control step).
+if(TARGET nnfc_fw_neural_control)
+  nnfc_m7_executable(m7_envelope_bench SOURCES envelope_bench.cpp LIBS nnfc_fw_neural_control)
+endif()
+
 # Any .tflite read at run time from the host (semihosting): `nnfc bench m7` measures the models it
 # makes (int8 X500) with it.
 if(TARGET nnfc_nn)

@@ -44,6 +44,10 @@ int main() {
   g_airframe.num_motors = 4;
   for (int i = 0; i < 4; ++i) g_airframe.motors[i].max_thrust = 20.f;
   g_airframe.mass = 1.656f;
+  const float arms[4][2] = {{0.174f, 0.174f}, {-0.174f, -0.174f}, {0.174f, -0.174f}, {-0.174f, 0.174f}};
+  for (int i = 0; i < 4; ++i) g_airframe.motors[i].position[0] = arms[i][0], g_airframe.motors[i].position[1] = arms[i][1];
+  g_airframe.inertia[0] = g_airframe.inertia[1] = 0.0139f;
+  g_airframe.inertia[2] = 0.0246f;
   nnfc::nn::Error err;
   if (!g_neural.init() || !g_neural.use_model(nnfc_prepared_policy, &err)) {
     con::write("neural_step_bench: cannot load the default policy: ");
@@ -52,6 +56,7 @@ int main() {
     return 1;
   }
   g_neural.set_mode_id(kModeId);
+  g_neural.on_mode_enter(0.f);  // the takeoff point, 1 m below: the envelope's floor check runs too
   g_clock.set_us(1000000);
   msg::vehicle_control_mode_s mode{};
   mode.timestamp = g_clock.now_us();

@@ -81,7 +81,7 @@ TEST(Envelope, HoverAtTheSetpointIsInside) {
   EXPECT_EQ(r.state(), nc::Fault::kNone);
   EXPECT_EQ(r.settle(r.hover(), 2.f), nc::Fault::kNone);
   EXPECT_NEAR(r.env.figures().thrust_ratio, 1.f, 1e-3f);
-  EXPECT_NEAR(r.env.figures().stop_error, 0.f, 1e-3f);
+  EXPECT_NEAR(std::sqrt(r.env.figures().stop_error_sq), 0.f, 1e-3f);
   EXPECT_NEAR(r.env.figures().stop_height, 1.f, 1e-3f);
 }
 
@@ -294,7 +294,7 @@ TEST(Envelope, TiltedThrustMovesThePredictedStop) {
     const float tilt = deg(tilt_deg);
     r.q[0] = std::cos(tilt / 2), r.q[1] = std::sin(tilt / 2);  // roll right: thrust pushes east
     const nc::Fault f = r.command(r.hover());
-    EXPECT_NEAR(r.env.figures().stop_error, predicted(tilt), 2e-3f) << tilt_deg;
+    EXPECT_NEAR(std::sqrt(r.env.figures().stop_error_sq), predicted(tilt), 2e-3f) << tilt_deg;
     EXPECT_EQ(f, tilt_deg < 20 ? nc::Fault::kNone : nc::Fault::kPositionErrorLimit) << tilt_deg;
   }
 }

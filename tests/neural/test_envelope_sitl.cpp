@@ -299,10 +299,10 @@ sitl::SquareSummary fly_square_with(const std::string& robot_file, const std::st
     const double cos_worst = std::min(f.cos_tilt, f.cos_tilt_pred);
     const double tilt_deg = std::acos(std::clamp(cos_worst, -1.0, 1.0)) * 180.0 / M_PI;
     u->tilt = std::max(u->tilt, tilt_deg / param("NN_MAX_TILT"));
-    u->rate = std::max(u->rate, f.rate_rp * 180.0 / M_PI / param("NN_MAX_RATE"));
+    u->rate = std::max(u->rate, std::sqrt(f.rate_rp_sq) * 180.0 / M_PI / param("NN_MAX_RATE"));
     u->yaw_rate = std::max(u->yaw_rate, f.rate_yaw * 180.0 / M_PI / param("NN_MAX_YAW_RATE"));
-    u->speed = std::max(u->speed, f.speed / param("NN_MAX_SPEED"));
-    u->stop_error = std::max(u->stop_error, f.stop_error / param("NN_MAX_POS_ERR"));
+    u->speed = std::max(u->speed, std::sqrt(f.speed_sq) / param("NN_MAX_SPEED"));
+    u->stop_error = std::max(u->stop_error, std::sqrt(f.stop_error_sq) / param("NN_MAX_POS_ERR"));
     if (std::isfinite(f.stop_height)) u->height = std::max(u->height, param("NN_MIN_HGT") / std::max(f.stop_height, 1e-3f));
     u->thrust_hi = std::max(u->thrust_hi, f.thrust_ratio / param("NN_THR_MAX"));
     u->thrust_lo = std::max(u->thrust_lo, param("NN_THR_MIN") / std::max(f.thrust_ratio, 1e-3f));

@@ -369,7 +369,7 @@ TEST(NeuralModule, EnvelopeFloorFromTheTakeoffPoint) {
       f = b->neural.fault();
     }
     EXPECT_EQ(f, with_home ? nc::Fault::kPredictedGround : nc::Fault::kNone)
-        << with_home << " stop error " << b->neural.envelope().figures().stop_error << " thrust "
+        << with_home << " stop error^2 " << b->neural.envelope().figures().stop_error_sq << " thrust "
         << b->neural.envelope().figures().thrust_ratio;
   }
 }

@@ -3,6 +3,9 @@
 add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp neural_mode.cpp policy_model.cpp)
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
+# The envelope's square roots never see a negative argument: no errno path (a compare and a branch per
+# call on the Cortex-M7, against its 300-instruction budget).
+set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(NOT NNFC_FIRMWARE_ONLY)
   target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536 NNFC_NEURAL_MAX_TENSORS=64
                              NNFC_NEURAL_MAX_OPERATORS=32)

@@ -65,13 +65,14 @@ void Envelope::reset(float home_z) {
 
 Fault Envelope::check_state(const float q[4], const float vel[3], const float rates[3], float dt) {
   fig_.cos_tilt = 1.f - 2.f * (q[1] * q[1] + q[2] * q[2]);  // R22: body z against world z
-  const float beta = dt / (kRateFilterTau + dt);
+  // Forward-Euler step of the low-pass (dt is a control step, far below the time constant; capped at 1).
+  const float beta = fminf(dt * (1.f / kRateFilterTau), 1.f);
   for (int i = 0; i < 3; ++i) rates_f_[i] += beta * (rates[i] - rates_f_[i]);
   const float rp_sq = rates_f_[0] * rates_f_[0] + rates_f_[1] * rates_f_[1];
   const float speed_sq = vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2];
-  fig_.rate_rp = sqrtf(rp_sq);
+  fig_.rate_rp_sq = rp_sq;
   fig_.rate_yaw = fabsf(rates_f_[2]);
-  fig_.speed = sqrtf(speed_sq);
+  fig_.speed_sq = speed_sq;
 
   // Predicted tilt. With R = R(q) (body -> world), cos(tilt) = R22 and d/dt R22 = R20 w_y - R21 w_x, so
   // the tilt grows at (R21 w_x - R20 w_y) / sin(tilt); near level, where that is undefined, at |(w_x, w_y)|.
@@ -84,8 +85,9 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   const float u_x = torque_f_[0] * inv_ixx_, u_y = torque_f_[1] * inv_iyy_;
   float grow, grow_acc;
   if (s > 0.05f) {
-    grow = (r21 * rates_f_[0] - r20 * rates_f_[1]) / s;
-    grow_acc = (r21 * u_x - r20 * u_y) / s;
+    const float inv_s = 1.f / s;
+    grow = (r21 * rates_f_[0] - r20 * rates_f_[1]) * inv_s;
+    grow_acc = (r21 * u_x - r20 * u_y) * inv_s;
   } else {
     grow = sqrtf(rp_sq);
     grow_acc = grow > 1e-3f ? (rates_f_[0] * u_x + rates_f_[1] * u_y) / grow : sqrtf(u_x * u_x + u_y * u_y);
@@ -96,10 +98,9 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   if (grow > 0 && grow1 < 0) {
     d = -grow * grow / (2.f * grow_acc);  // the command already turns it within t_a
   } else {
-    d = grow * ta + 0.5f * grow_acc * ta * ta + (grow1 > 0 ? grow1 * grow1 * inv_2ang_brake_ : 0.f);
-    if (d < 0) d = 0;
+    d = fmaxf(grow * ta + 0.5f * grow_acc * ta * ta + fmaxf(grow1, 0.f) * grow1 * inv_2ang_brake_, 0.f);
   }
-  d = d > 1.5f ? 1.5f : (d < -1.5f ? -1.5f : d);
+  d = fminf(d, 1.5f);  // d >= 0 here
   // cos(tilt + d) = cos cos d - sin sin d, with the Taylor series of cos d and sin d to d^5 (within 0.5%
   // up to 1.5 rad; a larger d fails anyway).
   const float d2 = d * d;
@@ -115,13 +116,12 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
 
 Fault Envelope::check_command(const float q[4], const float pos[3], const float vel[3], const float sp[3],
                               const float thrust[4], float dt) {
-  // Thrust and torque the vehicle gets: the command through a first-order lag (exact discretization not
-  // needed: dt is a control step, far below the time constant). Roll torque -sum y_i T_i, pitch sum x_i T_i
+  // Thrust and torque the vehicle gets: the command through a first-order lag (forward Euler, as above). Roll torque -sum y_i T_i, pitch sum x_i T_i
   // (FRD, thrust along -z).
   const float thrust_total = thrust[0] + thrust[1] + thrust[2] + thrust[3];
   const float tau_x = -(arm_y_[0] * thrust[0] + arm_y_[1] * thrust[1] + arm_y_[2] * thrust[2] + arm_y_[3] * thrust[3]);
   const float tau_y = arm_x_[0] * thrust[0] + arm_x_[1] * thrust[1] + arm_x_[2] * thrust[2] + arm_x_[3] * thrust[3];
-  const float alpha = dt / (kThrustFilterTau + dt);
+  const float alpha = fminf(dt * (1.f / kThrustFilterTau), 1.f);
   thrust_f_ += alpha * (thrust_total - thrust_f_);
   torque_f_[0] += alpha * (tau_x - torque_f_[0]);
   torque_f_[1] += alpha * (tau_y - torque_f_[1]);
@@ -143,18 +143,18 @@ Fault Envelope::check_command(const float q[4], const float pos[3], const float 
   // Levelling (horizontal): from the predicted tilt, in the direction the thrust leans (-body z).
   {
     const float cp = fig_.cos_tilt_pred > 0.05f ? fig_.cos_tilt_pred : 0.05f;
-    const float sp_sq = 1.f - cp * cp;
-    // t_l = theta_p / w_l with theta_p ~ asin via sin: theta ~ s (1 + s^2 / 6 + 3 s^4 / 40) is short of
-    // acos for large tilts; (1 - c) series for -ln(c) to the 4th power (-3% at 70 deg).
-    const float sn = sqrtf(sp_sq);
-    const float theta = cp > 0.7071f ? sn * (1.f + sp_sq * (1.f / 6.f + sp_sq * 0.075f)) : 1.5708f - cp * (1.f + cp * cp * (1.f / 6.f));
-    const float t_l = theta * inv_level_rate_;
+    // theta_p = acos(c) ~ sqrt(2 (1 - c)) (1 + (1 - c) / 12) (within 1% to 90 deg); -ln(c) by its series
+    // in (1 - c) to the 4th power (-3% at 70 deg).
     const float e1 = 1.f - cp;
+    const float theta = sqrtf(2.f * e1) * (1.f + e1 * (1.f / 12.f));
+    const float t_l = theta * inv_level_rate_;
     const float mlog = e1 * (1.f + e1 * (0.5f + e1 * (1.f / 3.f + e1 * 0.25f)));
     const float dv = core::kGravity * inv_level_rate_ * mlog;
+    // Direction the thrust leans: the horizontal part of -body z, |.| = sin(tilt now).
     const float hx = -bz[0], hy = -bz[1];
-    const float hn = sqrtf(hx * hx + hy * hy);
-    const float kx = hn > 1e-3f ? hx / hn : 0.f, ky = hn > 1e-3f ? hy / hn : 0.f;
+    const float hn_sq = hx * hx + hy * hy;
+    const float inv_hn = hn_sq > 1e-6f ? 1.f / sqrtf(hn_sq) : 0.f;
+    const float kx = hx * inv_hn, ky = hy * inv_hn;
     stop[0] += (v1[0] + 0.5f * dv * kx) * t_l;
     stop[1] += (v1[1] + 0.5f * dv * ky) * t_l;
     v1[0] += dv * kx;
@@ -167,7 +167,7 @@ Fault Envelope::check_command(const float q[4], const float pos[3], const float 
   stop[2] += v1[2] * fabsf(v1[2]) * (v1[2] > 0 ? inv_2brake_up_ : inv_2brake_down_);
   const float e[3] = {sp[0] - stop[0], sp[1] - stop[1], sp[2] - stop[2]};
   const float err_sq = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-  fig_.stop_error = sqrtf(err_sq);
+  fig_.stop_error_sq = err_sq;
 
   if (has_home_) {
     // Lowest point: now, the stop point, or (descending, but the command already reverses it) the turn

@@ -52,10 +52,11 @@ inline constexpr float kRateFilterTau = 0.02f;  // s
 struct EnvelopeFigures {
   float cos_tilt = 1;       // now
   float cos_tilt_pred = 1;  // predicted (where the cascade stops the rotation)
-  float rate_rp = 0;        // rad/s, low-passed (kRateFilterTau)
+  // Squares where the checks compare squares (no square root on the target for a figure).
+  float rate_rp_sq = 0;     // (rad/s)^2, low-passed (kRateFilterTau)
   float rate_yaw = 0;       // rad/s, absolute, low-passed
-  float speed = 0;          // m/s
-  float stop_error = 0;     // m, |setpoint - predicted stop|
+  float speed_sq = 0;       // (m/s)^2
+  float stop_error_sq = 0;  // m^2, |setpoint - predicted stop|^2
   float stop_height = 0;    // m above the takeoff point, lowest point of the predicted stop (NAN: no takeoff point)
   float thrust_ratio = 1;   // low-passed total thrust command / hover thrust
 };
