@@ -1,7 +1,7 @@
 # Every cli/cmd_*.cpp registers one subcommand (see command.h); they are compiled straight into the
 # executable so their static registrars are never dropped by the linker.
 file(GLOB NNFC_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(nnfc main.cpp square_run.cpp ${NNFC_CLI_COMMANDS})
+add_executable(nnfc main.cpp square_run.cpp tflite_policy.cpp ${NNFC_CLI_COMMANDS})
 set_target_properties(nnfc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})  # build/<preset>/nnfc
 target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)

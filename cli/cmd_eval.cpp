@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "command.h"
+#include "tflite_policy.h"
 #include "learn/checkpoint.h"
 #include "learn/evaluate.h"
 #include "learn/position_task.h"
@@ -19,7 +20,7 @@ namespace nnfc::cli {
 namespace {
 
 struct EvalArgs {
-  std::string robot, task, policy, starts_csv, trace_csv;
+  std::string robot, task, policy, starts_csv, trace_csv, observations_csv;
   int trace_start = 0;
   std::optional<double> rate;
   std::optional<int> substeps, starts;
@@ -30,35 +31,6 @@ struct EvalArgs {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// The .tflite run by the flight controller's engine, one sample at a time, actions clipped as
-// neural_control does.
-learn::BatchPolicy tflite_policy(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  auto bytes = std::make_shared<std::vector<unsigned char>>(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  auto model = std::make_shared<nn::Model>();
-  nn::Error err;
-  if (model->open(bytes->data(), bytes->size(), &err) != nn::Status::kOk) throw std::runtime_error(path + ": " + err.message);
-  if (model->input(0).num_elements != learn::kObsSize || model->output(0).num_elements != learn::kActSize)
-    throw std::runtime_error(path + ": expected 15 inputs and 4 outputs");
-  auto arena = std::make_shared<std::vector<std::uint8_t>>(model->arena_bytes() + 16);
-  auto interp = std::make_shared<nn::Interpreter>();
-  void* aligned = arena->data() + ((16 - reinterpret_cast<std::uintptr_t>(arena->data()) % 16) % 16);
-  if (interp->init(*model, aligned, model->arena_bytes(), &err) != nn::Status::kOk) throw std::runtime_error(path + ": " + err.message);
-  return [bytes, model, arena, interp](const float* obs, int n, float* act) {
-    for (int i = 0; i < n; ++i) {
-      float* in = interp->input_f32(0);
-      for (int k = 0; k < learn::kObsSize; ++k) in[k] = obs[static_cast<std::size_t>(i) * learn::kObsSize + k];
-      interp->invoke();
-      const float* out = interp->output_f32(0);
-      for (int j = 0; j < learn::kActSize; ++j) {
-        const float a = out[j];
-        act[static_cast<std::size_t>(i) * learn::kActSize + j] = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
-      }
-    }
-  };
 }
 
 int run_eval(const EvalArgs& a) {
@@ -75,8 +47,19 @@ int run_eval(const EvalArgs& a) {
   if (a.seed) eo.seed = *a.seed;
   if (!a.trace_csv.empty()) eo.trace_start = a.trace_start;
   const learn::BatchPolicy policy =
-      ends_with(a.policy, ".tflite") ? tflite_policy(a.policy) : learn::dense_policy(learn::load_policy(a.policy));
+      ends_with(a.policy, ".tflite") ? tflite_batch_policy(a.policy) : learn::dense_policy(learn::load_policy(a.policy));
+  eo.observations_every = a.observations_csv.empty() ? 0 : 10;
   const auto r = learn::evaluate_position(robot, task, policy, eo);
+  if (!a.observations_csv.empty()) {
+    std::FILE* f = std::fopen(a.observations_csv.c_str(), "w");
+    if (!f) throw std::runtime_error(a.observations_csv + ": cannot write");
+    std::fprintf(f, "# observations the policy saw (every 10th control step of every start): nnfc export --calibration\n");
+    for (const auto& o : r.observations) {
+      for (std::size_t k = 0; k < o.size(); ++k) std::fprintf(f, k ? ",%.7g" : "%.7g", o[k]);
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
   if (!a.trace_csv.empty()) {
     std::FILE* f = std::fopen(a.trace_csv.c_str(), "w");
     if (!f) throw std::runtime_error(a.trace_csv + ": cannot write");
@@ -149,6 +132,8 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_flag("--json", a->json, "one JSON object");
   sub.add_option("--trace-csv", a->trace_csv, "write the observations and actions of one start (--trace-start) per policy step");
   sub.add_option("--trace-start", a->trace_start, "which start --trace-csv records (default 0)");
+  sub.add_option("--observations-csv", a->observations_csv,
+                 "write the observations the policy saw (every 10th control step): a calibration set for export --int8");
   sub.add_option("--starts-csv", a->starts_csv, "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash)");
   return [a] { return run_eval(*a); };
 }};

@@ -18,6 +18,10 @@
 #include "export/tflite_writer.h"
 #include "export/weights_file.h"
 #include "learn/checkpoint.h"
+#include "learn/evaluate.h"
+#include "learn/position_task.h"
+#include "sim/robot_config.h"
+#include "tflite_policy.h"
 
 namespace nnfc::cli {
 namespace {
@@ -27,7 +31,14 @@ using namespace nnfc::exporter;
 struct ExportArgs {
   std::string weights, out, calibration, c_array, name, policy, description = "nnfc export";
   bool int8 = false, int8_io = false, per_tensor = false;
+  std::string robot, task;  // with --int8: the deployed eval of the float and the int8 model, side by side
 };
+
+void print_eval(const char* label, const learn::EvalResult& r) {
+  std::printf("  %-6s success %5.1f%%, crashes %d, hover error %.4f m, time to reach %.3f s, hold std %.4f, mean |du| %.4f\n", label,
+              100 * r.success_rate, r.crashes, r.hover_error_mean, r.time_to_reach_mean, r.actuation.hold_std,
+              r.actuation.mean_abs_change);
+}
 
 Network load_network(const std::string& path) {
   const std::vector<uint8_t> bytes = read_file(path);
@@ -102,6 +113,22 @@ int run_export(const ExportArgs& a) {
   }
   write_file(a.out, model);
   std::printf("wrote %s (%zu bytes)\n", a.out.c_str(), model.size());
+  if (a.int8 && !a.robot.empty()) {
+    const auto robot = sim::load_robot_config(a.robot);
+    const auto task = learn::load_task_config(a.task);
+    const learn::EvalOptions eo = learn::eval_options(task);
+    const learn::BatchPolicy float_policy = [&net](const float* obs, int n, float* act) {
+      for (int i = 0; i < n; ++i) {
+        const std::vector<float> x(obs + static_cast<size_t>(i) * learn::kObsSize, obs + static_cast<size_t>(i + 1) * learn::kObsSize);
+        const auto y = evaluate(net, x);
+        for (int j = 0; j < learn::kActSize; ++j)
+          act[static_cast<size_t>(i) * learn::kActSize + j] = std::clamp(static_cast<float>(y[j]), -1.f, 1.f);
+      }
+    };
+    std::printf("deployed eval (%s, %s, %d starts):\n", robot.name.c_str(), a.task.c_str(), eo.starts);
+    print_eval("float", learn::evaluate_position(robot, task, float_policy, eo));
+    print_eval("int8", learn::evaluate_position(robot, task, tflite_batch_policy(a.out), eo));
+  }
   if (!a.c_array.empty()) {
     const std::filesystem::path c(a.c_array);
     const std::filesystem::path h = std::filesystem::path(c).replace_extension(".h");
@@ -128,11 +155,15 @@ RegisterCommand reg{
           ->check(CLI::ExistingFile);
       sub.add_flag("--int8-io", a->int8_io, "int8 graph input/output (default: float in, float out)")->needs(int8);
       sub.add_flag("--per-tensor", a->per_tensor, "one weight scale per layer instead of per output channel")->needs(int8);
+      sub.add_option("--robot", a->robot, "with --int8: evaluate the float and the int8 model on this robot (needs --task)")
+          ->needs(int8);
+      sub.add_option("--task", a->task, "task config of that evaluation")->needs(int8);
       sub.add_option("--c-array", a->c_array, "also write the model as C source (and a .h beside it)");
       sub.add_option("--name", a->name, "C array symbol (default: from the --out file name, as xxd -i)");
       sub.add_option("--policy", a->policy, "policy spec to embed: 'x500' or a JSON file (overrides the weights file's)");
       sub.add_option("--description", a->description, "Model.description");
       return [a]() {
+        if (a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");
         if (a->int8 && a->calibration.empty()) throw std::invalid_argument("--int8 needs --calibration FILE");
         if (!a->int8 && !a->calibration.empty()) throw std::invalid_argument("--calibration is only used with --int8");
         return run_export(*a);

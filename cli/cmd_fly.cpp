@@ -121,7 +121,7 @@ int run_fly(const FlyArgs& a) {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
     if (!s.completed) std::printf("  FAILED: %s\n", s.failure.c_str());
-    std::printf("  square: position RMSE %.3f m, max error %.3f m, max overshoot %.3f m\n", s.rmse, s.max_error,
+    std::printf("  %s: position RMSE %.3f m, max error %.3f m, max overshoot %.3f m\n", s.figure_eight ? "figure-eight" : "square", s.rmse, s.max_error,
                 s.max_overshoot);
     const char* names[5] = {"corner 1", "corner 2", "corner 3", "corner 4", "start"};
     for (int i = 0; i < 5 && !s.figure_eight; ++i)

@@ -179,6 +179,11 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         for (int q = 0; q < kActSize; ++q) row[16 + q] = a[q];
         r.trace.push_back(row);
       }
+      if (opt.observations_every > 0 && d.controls % opt.observations_every == 0) {
+        std::array<float, 15> o;
+        std::copy_n(obs_ready.data() + static_cast<std::size_t>(c) * kObsSize, kObsSize, o.begin());
+        r.observations.push_back(o);
+      }
       d.commands.push_back(std::move(u));
       d.command_times.push_back(t);
       // Scores from the true state at this control step.

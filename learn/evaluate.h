@@ -37,6 +37,7 @@ struct EvalOptions {
   double duration_s = 5.0;
   std::uint64_t seed = 1000;
   int trace_start = -1;     // >= 0: record this start's trajectory in EvalResult::trace
+  int observations_every = 0;  // deployed: > 0 keeps every Nth observation of every start (calibration sets)
 };
 EvalOptions eval_options(const TaskConfig& task);
 
@@ -62,6 +63,7 @@ struct EvalResult {
   std::vector<Start> per_start;
   // One row per policy step of EvalOptions::trace_start: time, the 15 observations, the 4 actions.
   std::vector<std::array<float, 20>> trace;
+  std::vector<std::array<float, 15>> observations;  // EvalOptions::observations_every
   std::string to_json() const;
 };
 

@@ -122,3 +122,33 @@ TEST(SetpointSquare, SilentUnlessTheModeTakesExternalSetpoints) {
 
 }  // namespace
 }  // namespace nnfc
+
+namespace {
+// The figure-eight: continuous at the segment boundaries, its feed-forward the derivative of its
+// position, and its top speed the configured amplitudes allow (w sqrt(X^2 + 4 Y^2) at the crossing).
+TEST(FigureEight, ContinuousWithConsistentFeedForwardAndTopSpeed) {
+  nnfc::setpoint_square::Mission m;
+  m.shape = nnfc::setpoint_square::Mission::kFigureEight;
+  EXPECT_EQ(m.segments(), 3);
+  EXPECT_FLOAT_EQ(m.duration(), 2 * m.period + m.f8_loops * m.f8_period);
+  float p[3], v[3], a[3], q[3], vq[3], aq[3];
+  double top = 0;
+  const float h = 1e-3f;
+  for (float t = 0; t < m.duration(); t += 0.01f) {
+    const int seg = nnfc::setpoint_square::mission_setpoint(m, t, p, v, a);
+    nnfc::setpoint_square::mission_setpoint(m, t + h, q, vq, aq);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(q[i], p[i], 0.01f) << "jump at t=" << t;
+      if (seg == 1 && t + h < m.segment_end(1)) {
+        EXPECT_NEAR((q[i] - p[i]) / h, v[i], 0.02f) << "t=" << t;
+      }
+    }
+    EXPECT_FLOAT_EQ(p[2], -m.altitude);
+    top = std::max(top, std::hypot(double(v[0]), double(v[1])));
+  }
+  const double w = 2 * M_PI / m.f8_period;
+  EXPECT_NEAR(top, w * std::sqrt(m.f8_x * m.f8_x + 4 * m.f8_y * m.f8_y), 0.01);
+  EXPECT_LE(top, 2.05);  // the mission's "up to 2 m/s"
+  EXPECT_GE(top, 1.9);
+}
+}  // namespace

@@ -1,0 +1,1 @@
+nnfc_gtest(metrics_test SOURCES test_actuation.cpp LIBS nnfc_metrics)

@@ -1,0 +1,84 @@
+// Actuation-quality figures against values worked out by hand from their definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "metrics/actuation.h"
+
+namespace nnfc::metrics {
+namespace {
+
+CommandSeries sine(int n, double fs, double amp, double f, double offset, int motors = 4) {
+  CommandSeries u(static_cast<size_t>(n), std::vector<float>(static_cast<size_t>(motors)));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < motors; ++j) u[k][j] = static_cast<float>(offset + amp * std::sin(2 * M_PI * f * k / fs));
+  return u;
+}
+
+TEST(Actuation, SpectralSmoothnessOfASineIsAmplitudeTimesFrequencyOverRate) {
+  // A whole number of periods: one DFT bin of magnitude A n / 2 at f, so Sm = 2/(n fs) * (A n / 2) f = A f / fs.
+  const double fs = 650, f = 13, amp = 0.2;
+  const int n = 1300;  // 2 s: 26 periods
+  auto flat = [](const CommandSeries& u) {
+    std::vector<float> x;
+    for (const auto& r : u) x.push_back(r[0]);
+    return x;
+  };
+  const auto u = flat(sine(n, fs, amp, f, 0.5, 1));
+  EXPECT_NEAR(spectral_smoothness(u.data(), u.size(), 1, fs), amp * f / fs, 1e-6);
+  // n not a power of two (20 periods of 50 samples), as a 650 Hz window usually is not.
+  const auto v = flat(sine(1000, fs, amp, f, 0.5, 1));
+  EXPECT_NEAR(spectral_smoothness(v.data(), v.size(), 1, fs), amp * f / fs, 1e-6);
+  // Twice the frequency, twice the figure; strided access reads one motor of interleaved commands.
+  std::vector<float> inter;
+  for (const auto& r : sine(1000, fs, amp, 2 * f, 0.5, 2)) inter.insert(inter.end(), r.begin(), r.end());
+  EXPECT_NEAR(spectral_smoothness(inter.data() + 1, 1000, 2, fs), 2 * amp * f / fs, 1e-6);
+  // A constant has no content above DC.
+  std::vector<float> c(500, 0.4f);
+  EXPECT_NEAR(spectral_smoothness(c.data(), c.size(), 1, fs), 0.0, 1e-9);
+}
+
+TEST(Actuation, HoldStdChangeAndSmoothnessOfKnownSeries) {
+  const double fs = 650;
+  // Hold window: a sine of amplitude 0.1 has std 0.1 / sqrt(2); the span is the whole series.
+  const auto u = sine(1300, fs, 0.1, 5, 0.5);
+  const auto q = actuation_quality(u, fs, {{650, 1300}});
+  EXPECT_NEAR(q.hold_std, 0.1 / std::sqrt(2.0), 1e-4);
+  EXPECT_NEAR(q.hold_std_max, q.hold_std, 1e-12);
+  EXPECT_EQ(q.hold_windows, 1u);
+  // Mean |du| of a sine sampled finely: 4 A f / fs per step on average (total variation 4A per period).
+  EXPECT_NEAR(q.mean_abs_change, 4 * 0.1 * 5 / fs, 1e-5);
+  EXPECT_NEAR(q.smoothness, 0.1 * 5 / fs, 1e-6);
+  EXPECT_EQ(q.samples, 1300u);
+}
+
+TEST(Actuation, HoldStdIsPerMotorNotAcrossMotors) {
+  // Motors at different constant levels (a steady torque) do not count as unsteady.
+  CommandSeries u(100, {0.3f, 0.5f, 0.4f, 0.6f});
+  const auto q = actuation_quality(u, 100, {{0, 100}});
+  EXPECT_NEAR(q.hold_std, 0.0, 1e-9);
+  EXPECT_NEAR(q.mean_abs_change, 0.0, 1e-9);
+  // A step on one motor: std of a 50/50 two-level series is half the step, averaged over 4 motors.
+  for (int k = 50; k < 100; ++k) u[k][0] = 0.5f;
+  const auto s = actuation_quality(u, 100, {{0, 100}});
+  EXPECT_NEAR(s.hold_std, 0.1 / 4, 1e-6);
+  EXPECT_NEAR(s.mean_abs_change, 0.2 / 99 / 4, 1e-7);
+}
+
+TEST(Actuation, MissingFiguresAreNaNNotZero) {
+  const auto q = actuation_quality({}, 650, {});
+  EXPECT_TRUE(std::isnan(q.hold_std));
+  EXPECT_TRUE(std::isnan(q.smoothness));
+  const auto r = actuation_quality(sine(100, 650, 0.1, 5, 0.5), 650, {});
+  EXPECT_TRUE(std::isnan(r.hold_std)) << "no hold window";
+  EXPECT_FALSE(std::isnan(r.smoothness));
+  // Averages skip NaN and keep the worst hold.
+  ActuationQuality a = r, b = r;
+  a.hold_std = 0.01, a.hold_std_max = 0.02;
+  const auto avg = average({a, b});
+  EXPECT_DOUBLE_EQ(avg.hold_std, 0.01);
+  EXPECT_DOUBLE_EQ(avg.hold_std_max, 0.02);
+}
+
+}  // namespace
+}  // namespace nnfc::metrics
