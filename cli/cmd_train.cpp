@@ -30,7 +30,7 @@ struct TrainArgs {
   std::optional<long> steps;
   std::optional<int> envs;
   std::optional<std::uint64_t> seed;
-  int eval_every = 10;
+  int eval_every = 20;  // the deployed eval takes about a second of the two cores
   bool stop_at_quality = false;
   bool quiet = false;
 };

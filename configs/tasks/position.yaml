@@ -6,16 +6,16 @@ episode_s: 5
 crash_distance: 6.5          # m from the target
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
-  position: 1.0              # m per axis
+  position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
   roll_pitch_deg: 30
   yaw_deg: 180
-  velocity: 0.5              # m/s per axis
+  velocity: 1.0              # m/s per axis
   rates: 0.2                 # rad/s per axis
 observation_noise:           # std devs (Aerial Gym's)
   position: 0.001
   euler: 0.0030442           # pi / 1032
-  velocity: 0.002
-  rates: 0.001
+  velocity: 0.005            # SITL's estimate (Aerial Gym: 0.002)
+  rates: 0.003               # SITL's gyro after its 40 Hz low-pass (Aerial Gym: 0.001)
 randomization:               # uniform multiplicative ranges [1-x, 1+x] per episode
   mass: 0.2                  # x0.8..x1.2 (payload)
   inertia: 0.1
@@ -24,6 +24,10 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   obs_noise_scale_min: 0.5
   obs_noise_scale_max: 2.0
   latency_max_substeps: 1    # 0..1 physics substeps (0-5 ms) before a new action acts
+  # Estimate latency as deployed: position and velocity 1-N policy steps old (SITL: 10 ms, the robustness
+  # suite 30 ms). Without it the policy limit-cycles on SITL's 10 ms (hold std 0.13 -> 0.008 with it).
+  obs_latency_min_steps: 1
+  obs_latency_max_steps: 4
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 1.0
@@ -42,12 +46,12 @@ reward:
   lin_vel_weight: 0.02
   ang_vel_weight: 0.01
   action_weight: 0.01
-  action_rate_weight: 0.01
+  action_rate_weight: 0.015
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  max_env_steps: 100000000    # about 2.6 min on this 2-core machine
-  max_minutes: 10
+  max_env_steps: 80740352    # 616 iterations (the shipped x500_ppo); about 3 min on a quiet 2-core machine
+  max_minutes: 30
   checkpoint_every: 50
 ppo:
   actor_hidden: [64, 32]     # deployed shape 15-64-32-4

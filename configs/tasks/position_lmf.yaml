@@ -1,0 +1,85 @@
+# Aerial Gym's PX4 position-setpoint task (CONVENTIONS.md), trained by `nnfc train`: the shipped lmf_ppo's
+# variant of position.yaml (sharper yaw term 0.2, lighter velocity penalty 0.01, far scale 2 m, latency to 5 steps).
+task: position
+policy_rate_hz: 100          # policy (and action hold) rate
+sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
+episode_s: 5
+crash_distance: 6.5          # m from the target
+action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
+init:                        # uniform ranges of the random starts (target at the origin)
+  position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
+  roll_pitch_deg: 30
+  yaw_deg: 180
+  velocity: 1.0              # m/s per axis
+  rates: 0.2                 # rad/s per axis
+observation_noise:           # std devs (Aerial Gym's)
+  position: 0.001
+  euler: 0.0030442           # pi / 1032
+  velocity: 0.005            # SITL's estimate (Aerial Gym: 0.002)
+  rates: 0.003               # SITL's gyro after its 40 Hz low-pass (Aerial Gym: 0.001)
+randomization:               # uniform multiplicative ranges [1-x, 1+x] per episode
+  mass: 0.2                  # x0.8..x1.2 (payload)
+  inertia: 0.1
+  thrust_coefficient: 0.1
+  motor_time_constant: 0.8   # the paper's sim-to-real gap: x0.2..x1.8 (with 0.3 a x2 vehicle failed over in SITL)
+  obs_noise_scale_min: 0.5
+  obs_noise_scale_max: 2.0
+  latency_max_substeps: 1    # 0..1 physics substeps (0-5 ms) before a new action acts
+  # Estimate latency as deployed: position and velocity 1-N policy steps old (SITL: 10 ms, the robustness
+  # suite 30 ms). Without it the policy limit-cycles on SITL's 10 ms (hold std 0.13 -> 0.008 with it).
+  obs_latency_min_steps: 1
+  obs_latency_max_steps: 5
+reward:
+  pos_far_weight: 1.0
+  pos_far_scale: 2.0
+  pos_near_weight: 2.0
+  pos_near_scale: 0.1
+  # Orientation split into tilt and heading (reward.ori_* stays available, off here): heading counts for
+  # half of staying level, so a large yaw error never pays for flipping over.
+  ori_weight: 0.0
+  ori_scale: 0.2
+  tilt_weight: 0.5
+  tilt_scale: 0.2
+  yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
+  yaw_scale: 0.2
+  # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
+  # 0.2 the policy settled too slowly for 5 cm by 2 s (76% eval success after 200M steps).
+  lin_vel_weight: 0.01
+  ang_vel_weight: 0.01
+  action_weight: 0.01
+  action_rate_weight: 0.015
+  crash_penalty: 10.0
+train:
+  num_envs: 4096
+  max_env_steps: 72220672    # 551 iterations (the shipped lmf_ppo); about 3 min on a quiet 2-core machine
+  max_minutes: 30
+  checkpoint_every: 50
+ppo:
+  actor_hidden: [64, 32]     # deployed shape 15-64-32-4
+  critic_hidden: [64, 64]
+  activation: relu
+  horizon: 32
+  mini_epochs: 3
+  minibatch_size: 16384        # 8 minibatches x 3 epochs per 131k-step rollout
+  gamma: 0.99
+  lambda: 0.99                 # long credit assignment; 0.95 and 0.98 reached less (models/README.md)
+  clip: 0.2
+  clip_value: true
+  critic_coef: 2.0
+  entropy_coef: 0.0
+  bounds_coef: 0.0001
+  lr: 0.0003
+  kl_adaptive: true
+  kl_threshold: 0.016
+  lr_min: 0.00001
+  lr_max: 0.001
+  max_grad_norm: 1.0
+  init_log_std: -0.5
+  learn_log_std: true
+  seed: 1
+eval:
+  starts: 100
+  distance: 1.0
+  reach_s: 2.0
+  tolerance: 0.05
+  seed: 1000
