@@ -10,10 +10,13 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   auto v = [&](const char* name) { return p.get(p.find(name)); };
   constexpr float kDeg = core::kPi / 180.f;
   const float g = core::kGravity;
-  cos_max_tilt_ = cosf(v("NN_MAX_TILT") * kDeg);
+  max_tilt_ = v("NN_MAX_TILT") * kDeg;
+  cos_max_tilt_ = cosf(max_tilt_);
   att_react_t_ = v("NN_ATT_REACT_T");
+  half_att_react_t2_ = 0.5f * att_react_t_ * att_react_t_;
   inv_2ang_brake_ = 0.5f / (v("NN_ANG_BRAKE") * kDeg);
   inv_level_rate_ = 1.f / (v("NN_LEVEL_RATE") * kDeg);
+  g_inv_level_rate_ = g * inv_level_rate_;
   const float rate = v("NN_MAX_RATE") * kDeg;
   max_rate_sq_ = rate * rate;
   max_yaw_rate_ = v("NN_MAX_YAW_RATE") * kDeg;
@@ -23,20 +26,24 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   max_stop_err_sq_ = err * err;
   min_height_ = v("NN_MIN_HGT");
   react_t_ = v("NN_REACT_T");
+  half_react_t2_ = 0.5f * react_t_ * react_t_;
 
   // Airframe: hover thrust and the largest total thrust (the policy's motors push along -body z, as the
   // policy interface has it).
   const float mass = airframe.mass > 0 ? airframe.mass : 1.f;
-  inv_mass_ = 1.f / mass;
   hover_n_ = mass * g;
+  two_inv_mass_ = 2.f / mass;
+  inv_mass_ = 1.f / mass;
   float t_max = 0;
   for (int i = 0; i < airframe.num_motors; ++i) t_max += airframe.motors[i].max_thrust;
+  // Angular acceleration per newton of each motor: roll -y_i / Ixx, pitch x_i / Iyy (FRD, thrust along -z).
+  const float inv_ixx = airframe.inertia[0] > 0 ? 1.f / airframe.inertia[0] : 0.f;
+  const float inv_iyy = airframe.inertia[1] > 0 ? 1.f / airframe.inertia[1] : 0.f;
   for (int i = 0; i < 4; ++i) {
-    arm_x_[i] = i < airframe.num_motors ? airframe.motors[i].position[0] : 0.f;
-    arm_y_[i] = i < airframe.num_motors ? airframe.motors[i].position[1] : 0.f;
+    const bool has = i < airframe.num_motors;
+    roll_acc_[i] = has ? -airframe.motors[i].position[1] * inv_ixx : 0.f;
+    pitch_acc_[i] = has ? airframe.motors[i].position[0] * inv_iyy : 0.f;
   }
-  inv_ixx_ = airframe.inertia[0] > 0 ? 1.f / airframe.inertia[0] : 0.f;
-  inv_iyy_ = airframe.inertia[1] > 0 ? 1.f / airframe.inertia[1] : 0.f;
   // Braking the cascade is counted on: NN_BRAKE_ACC, but never more than half of what the airframe can
   // do. Stopping a descent takes thrust above weight (T_max / m - g); stopping a climb only gravity,
   // since the cascade keeps a minimum collective thrust (MPC_THR_MIN).
@@ -46,147 +53,159 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   const float brake_down = fminf(brake, 0.5f * g);
   inv_2brake_xy_ = 0.5f / brake;
   inv_2brake_up_ = 0.5f / brake_up;
-  inv_2brake_down_ = 0.5f / brake_down;
+  neg_inv_2brake_down_ = -0.5f / brake_down;
 
-  thr_lo_n_ = v("NN_THR_MIN") * hover_n_;
-  thr_hi_n_ = v("NN_THR_MAX") * hover_n_;
+  const float thr_lo = v("NN_THR_MIN") * hover_n_, thr_hi = v("NN_THR_MAX") * hover_n_;
+  thr_mid_n_ = 0.5f * (thr_lo + thr_hi);
+  thr_half_n_ = 0.5f * (thr_hi - thr_lo);
   thr_time_ = v("NN_THR_TIME");
+  floor_z_ = has_home_ ? home_z_ - min_height_ : INFINITY;
 }
 
 void Envelope::reset(float home_z) {
   has_home_ = isfinite(home_z);
   home_z_ = has_home_ ? home_z : 0.f;
+  floor_z_ = has_home_ ? home_z_ - min_height_ : INFINITY;
+  low_z_ = home_z_;
   thrust_f_ = hover_n_;
   outside_time_ = 0;
   rates_f_[0] = rates_f_[1] = rates_f_[2] = 0;
-  torque_f_[0] = torque_f_[1] = 0;
-  fig_ = EnvelopeFigures{};
+  ang_acc_f_[0] = ang_acc_f_[1] = 0;
+  two_inv_sin_tilt_ = 0;
+  cos_tilt_ = 1;
+  tilt_pred_ = 0;
+  speed_sq_ = stop_error_sq_ = 0;
+}
+
+EnvelopeFigures Envelope::figures() const {
+  EnvelopeFigures f;
+  f.cos_tilt = cos_tilt_;
+  f.cos_tilt_pred = cosf(tilt_pred_);
+  f.rate_rp_sq = rates_f_[0] * rates_f_[0] + rates_f_[1] * rates_f_[1];
+  f.rate_yaw = fabsf(rates_f_[2]);
+  f.speed_sq = speed_sq_;
+  f.stop_error_sq = stop_error_sq_;
+  f.stop_height = has_home_ ? home_z_ - low_z_ : NAN;
+  f.thrust_ratio = thrust_f_ / hover_n_;
+  return f;
 }
 
 Fault Envelope::check_state(const float q[4], const float vel[3], const float rates[3], float dt) {
-  fig_.cos_tilt = 1.f - 2.f * (q[1] * q[1] + q[2] * q[2]);  // R22: body z against world z
+  // Inputs into registers first (the filters' stores could alias them).
+  const float w = q[0], x = q[1], y = q[2], z = q[3];
+  const float vx = vel[0], vy = vel[1], vz = vel[2];
+  const float wx_in = rates[0], wy_in = rates[1], wz_in = rates[2];
+
+  // The attitude: cos(tilt) = R22, and the third row of R (world z in body), halved: (R20, R21) / 2.
+  const float n = x * x + y * y;  // sin^2(tilt / 2)
+  const float c = 1.f - 2.f * n;
+  const float h20 = x * z - w * y, h21 = y * z + w * x;
+  const float s_half = sqrtf(h20 * h20 + h21 * h21);  // sin(tilt) / 2
+  const float inv_s_half = 1.f / fmaxf(s_half, 5e-4f);
+  // The tilt itself: 2 asin(sqrt(n)) by its series to n^3 (within 0.3% to 90 deg; beyond, low).
+  const float tilt = sqrtf(n) * (2.f + n * (1.f / 3.f + n * (3.f / 20.f + n * (5.f / 56.f))));
+  cos_tilt_ = c;
+  two_inv_sin_tilt_ = inv_s_half;
+
   // Forward-Euler step of the low-pass (dt is a control step, far below the time constant; capped at 1).
   const float beta = fminf(dt * (1.f / kRateFilterTau), 1.f);
-  for (int i = 0; i < 3; ++i) rates_f_[i] += beta * (rates[i] - rates_f_[i]);
-  const float rp_sq = rates_f_[0] * rates_f_[0] + rates_f_[1] * rates_f_[1];
-  const float speed_sq = vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2];
-  fig_.rate_rp_sq = rp_sq;
-  fig_.rate_yaw = fabsf(rates_f_[2]);
-  fig_.speed_sq = speed_sq;
+  const float p = rates_f_[0] += beta * (wx_in - rates_f_[0]);
+  const float qr = rates_f_[1] += beta * (wy_in - rates_f_[1]);
+  const float r = rates_f_[2] += beta * (wz_in - rates_f_[2]);
+  const float rp_sq = p * p + qr * qr;
+  const float speed_sq = vx * vx + vy * vy + vz * vz;
+  speed_sq_ = speed_sq;
 
-  // Predicted tilt. With R = R(q) (body -> world), cos(tilt) = R22 and d/dt R22 = R20 w_y - R21 w_x, so
-  // the tilt grows at (R21 w_x - R20 w_y) / sin(tilt); near level, where that is undefined, at |(w_x, w_y)|.
-  const float w = q[0], x = q[1], y = q[2], z = q[3];
-  const float r20 = 2.f * (x * z - w * y), r21 = 2.f * (y * z + w * x);
-  const float c = fig_.cos_tilt;
-  const float s_sq = r20 * r20 + r21 * r21;  // sin^2(tilt)
-  const float s = sqrtf(s_sq);
-  // The commanded angular acceleration (torque / inertia), projected the same way.
-  const float u_x = torque_f_[0] * inv_ixx_, u_y = torque_f_[1] * inv_iyy_;
+  // Predicted tilt. d/dt cos(tilt) = d/dt R22 = R20 w_y - R21 w_x, so the tilt grows at
+  // (R21 w_x - R20 w_y) / sin(tilt), the commanded angular acceleration u likewise; near level (below
+  // 2.9 deg), where that is undefined, at |(w_x, w_y)| and |u| (the most either can be).
+  const float u_x = ang_acc_f_[0], u_y = ang_acc_f_[1];
   float grow, grow_acc;
-  if (s > 0.05f) {
-    const float inv_s = 1.f / s;
-    grow = (r21 * rates_f_[0] - r20 * rates_f_[1]) * inv_s;
-    grow_acc = (r21 * u_x - r20 * u_y) * inv_s;
+  if (s_half > 0.025f) {
+    grow = (h21 * p - h20 * qr) * inv_s_half;
+    grow_acc = (h21 * u_x - h20 * u_y) * inv_s_half;
   } else {
     grow = sqrtf(rp_sq);
-    grow_acc = grow > 1e-3f ? (rates_f_[0] * u_x + rates_f_[1] * u_y) / grow : sqrtf(u_x * u_x + u_y * u_y);
+    grow_acc = sqrtf(u_x * u_x + u_y * u_y);
   }
-  const float ta = att_react_t_;
-  const float grow1 = grow + grow_acc * ta;
+  const float grow1 = grow + grow_acc * att_react_t_;
   float d;  // rad of tilt still to come at most
   if (grow > 0 && grow1 < 0) {
     d = -grow * grow / (2.f * grow_acc);  // the command already turns it within t_a
   } else {
-    d = fmaxf(grow * ta + 0.5f * grow_acc * ta * ta + fmaxf(grow1, 0.f) * grow1 * inv_2ang_brake_, 0.f);
+    d = fmaxf(grow * att_react_t_ + grow_acc * half_att_react_t2_ + fmaxf(grow1, 0.f) * grow1 * inv_2ang_brake_, 0.f);
   }
-  d = fminf(d, 1.5f);  // d >= 0 here
-  // cos(tilt + d) = cos cos d - sin sin d, with the Taylor series of cos d and sin d to d^5 (within 0.5%
-  // up to 1.5 rad; a larger d fails anyway).
-  const float d2 = d * d;
-  const float cd = 1.f - 0.5f * d2 * (1.f - d2 * (1.f / 12.f));
-  const float sd = d * (1.f - d2 * (1.f / 6.f) * (1.f - d2 * (1.f / 20.f)));
-  fig_.cos_tilt_pred = c * cd - s * sd;
-  if (fig_.cos_tilt < cos_max_tilt_ || fig_.cos_tilt_pred < cos_max_tilt_) return Fault::kTiltLimit;
+  const float tilt_pred = tilt + d;
+  tilt_pred_ = tilt_pred;
+  if (c < cos_max_tilt_ || tilt_pred > max_tilt_) return Fault::kTiltLimit;
   if (rp_sq > max_rate_sq_) return Fault::kRateLimit;
-  if (fig_.rate_yaw > max_yaw_rate_) return Fault::kYawRateLimit;
+  if (fabsf(r) > max_yaw_rate_) return Fault::kYawRateLimit;
   if (speed_sq > max_speed_sq_) return Fault::kSpeedLimit;
   return Fault::kNone;
 }
 
 Fault Envelope::check_command(const float q[4], const float pos[3], const float vel[3], const float sp[3],
                               const float thrust[4], float dt) {
-  // Thrust and torque the vehicle gets: the command through a first-order lag (forward Euler, as above). Roll torque -sum y_i T_i, pitch sum x_i T_i
-  // (FRD, thrust along -z).
-  const float thrust_total = thrust[0] + thrust[1] + thrust[2] + thrust[3];
-  const float tau_x = -(arm_y_[0] * thrust[0] + arm_y_[1] * thrust[1] + arm_y_[2] * thrust[2] + arm_y_[3] * thrust[3]);
-  const float tau_y = arm_x_[0] * thrust[0] + arm_x_[1] * thrust[1] + arm_x_[2] * thrust[2] + arm_x_[3] * thrust[3];
-  const float alpha = fminf(dt * (1.f / kThrustFilterTau), 1.f);
-  thrust_f_ += alpha * (thrust_total - thrust_f_);
-  torque_f_[0] += alpha * (tau_x - torque_f_[0]);
-  torque_f_[1] += alpha * (tau_y - torque_f_[1]);
-  fig_.thrust_ratio = thrust_f_ / hover_n_;
-
-  // Acceleration that thrust gives (NED): -T/m along body z (third column of R) plus gravity.
+  // Inputs into registers first (the filters' stores could alias them).
+  const float t0 = thrust[0], t1 = thrust[1], t2 = thrust[2], t3 = thrust[3];
   const float w = q[0], x = q[1], y = q[2], z = q[3];
-  const float bz[3] = {2.f * (x * z + w * y), 2.f * (y * z - w * x), 1.f - 2.f * (x * x + y * y)};
-  const float k = thrust_f_ * inv_mass_;
-  const float acc[3] = {-k * bz[0], -k * bz[1], core::kGravity - k * bz[2]};
+  const float px = pos[0], py = pos[1], pz = pos[2], vx = vel[0], vy = vel[1], vz = vel[2];
+  const float spx = sp[0], spy = sp[1], spz = sp[2];
 
-  // Where the vehicle is after the reaction time, how fast, and where the cascade stops it.
-  const float t = react_t_, half_t2 = 0.5f * react_t_ * react_t_;
-  float v1[3], stop[3];
-  for (int i = 0; i < 3; ++i) {
-    v1[i] = vel[i] + acc[i] * t;
-    stop[i] = pos[i] + vel[i] * t + acc[i] * half_t2;
-  }
-  // Levelling (horizontal): from the predicted tilt, in the direction the thrust leans (-body z).
-  {
-    const float cp = fig_.cos_tilt_pred > 0.05f ? fig_.cos_tilt_pred : 0.05f;
-    // theta_p = acos(c) ~ sqrt(2 (1 - c)) (1 + (1 - c) / 12) (within 1% to 90 deg); -ln(c) by its series
-    // in (1 - c) to the 4th power (-3% at 70 deg).
-    const float e1 = 1.f - cp;
-    const float theta = sqrtf(2.f * e1) * (1.f + e1 * (1.f / 12.f));
-    const float t_l = theta * inv_level_rate_;
-    const float mlog = e1 * (1.f + e1 * (0.5f + e1 * (1.f / 3.f + e1 * 0.25f)));
-    const float dv = core::kGravity * inv_level_rate_ * mlog;
-    // Direction the thrust leans: the horizontal part of -body z, |.| = sin(tilt now).
-    const float hx = -bz[0], hy = -bz[1];
-    const float hn_sq = hx * hx + hy * hy;
-    const float inv_hn = hn_sq > 1e-6f ? 1.f / sqrtf(hn_sq) : 0.f;
-    const float kx = hx * inv_hn, ky = hy * inv_hn;
-    stop[0] += (v1[0] + 0.5f * dv * kx) * t_l;
-    stop[1] += (v1[1] + 0.5f * dv * ky) * t_l;
-    v1[0] += dv * kx;
-    v1[1] += dv * ky;
-  }
-  const float vxy = sqrtf(v1[0] * v1[0] + v1[1] * v1[1]) * inv_2brake_xy_;
-  stop[0] += v1[0] * vxy;
-  stop[1] += v1[1] * vxy;
+  // Thrust and angular acceleration the vehicle gets: the command through a first-order lag (forward
+  // Euler, as above).
+  const float alpha = fminf(dt * (1.f / kThrustFilterTau), 1.f);
+  const float thrust_f = thrust_f_ += alpha * ((t0 + t1 + t2 + t3) - thrust_f_);
+  const float u_x = roll_acc_[0] * t0 + roll_acc_[1] * t1 + roll_acc_[2] * t2 + roll_acc_[3] * t3;
+  const float u_y = pitch_acc_[0] * t0 + pitch_acc_[1] * t1 + pitch_acc_[2] * t2 + pitch_acc_[3] * t3;
+  ang_acc_f_[0] += alpha * (u_x - ang_acc_f_[0]);
+  ang_acc_f_[1] += alpha * (u_y - ang_acc_f_[1]);
+
+  // Body z in world (third column of R), the horizontal part halved: (R02, R12) / 2, |.| = sin(tilt) / 2.
+  const float h02 = x * z + w * y, h12 = y * z - w * x;
+  const float c = 1.f - 2.f * (x * x + y * y);
+
+  // Levelling from check_state's predicted tilt theta_p: t_l = theta_p / w_l, and (g / w_l) (-ln cos
+  // theta_p) of speed in the direction the thrust leans, -(R02, R12) / sin(tilt). -ln cos theta =
+  // theta^2 (1/2 - theta^2 / 20) / (1 - 4 theta^2 / 15) (Pade of its series; -0.9% at 65 deg), theta_p
+  // capped at 89 deg.
+  const float tilt_pred = tilt_pred_, tl = tilt_pred * inv_level_rate_;
+  const float u = fminf(tilt_pred * tilt_pred, 2.41f);
+  const float mlog = u * (0.5f - u * (1.f / 20.f)) / (1.f - u * (4.f / 15.f));
+  const float lv = g_inv_level_rate_ * mlog * two_inv_sin_tilt_;  // the levelling speed per unit of -(R02, R12) / 2
+
+  // During the reaction time t the vehicle keeps the thrust's acceleration (NED), -T/m along body z
+  // plus gravity; then it levels; then the cascade brakes it. Horizontally everything goes along
+  // (R02, R12): with k = 2 T / m, acceleration -k h; levelling speed -lv h.
+  const float t = react_t_, ht2 = half_react_t2_;
+  const float k = thrust_f * two_inv_mass_;
+  const float half_lv = 0.5f * lv, a_t = k * t + half_lv, a_ht2 = k * ht2;
+  const float v1x = vx - h02 * a_t, v1y = vy - h12 * a_t;  // halfway through the levelling
+  float sx = px + vx * t - h02 * a_ht2 + v1x * tl;
+  float sy = py + vy * t - h12 * a_ht2 + v1y * tl;
+  const float v2x = v1x - h02 * half_lv, v2y = v1y - h12 * half_lv;
+  const float acc_z = core::kGravity - 0.5f * k * c;
+  const float v2z = vz + acc_z * t;
+  float sz = pz + vz * t + acc_z * ht2;
+  const float vxy = sqrtf(v2x * v2x + v2y * v2y) * inv_2brake_xy_;
+  sx += v2x * vxy;
+  sy += v2y * vxy;
   // Vertical (NED: +z down): a descent is stopped by thrust, a climb by gravity.
-  stop[2] += v1[2] * fabsf(v1[2]) * (v1[2] > 0 ? inv_2brake_up_ : inv_2brake_down_);
-  const float e[3] = {sp[0] - stop[0], sp[1] - stop[1], sp[2] - stop[2]};
-  const float err_sq = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-  fig_.stop_error_sq = err_sq;
+  sz += v2z * v2z * (v2z > 0 ? inv_2brake_up_ : neg_inv_2brake_down_);
+  const float ex = spx - sx, ey = spy - sy, ez = spz - sz;
+  const float err_sq = ex * ex + ey * ey + ez * ez;
+  stop_error_sq_ = err_sq;
 
-  if (has_home_) {
-    // Lowest point: now, the stop point, or (descending, but the command already reverses it) the turn
-    // during the reaction time.
-    float z_low = fmaxf(pos[2], stop[2]);
-    if (vel[2] > 0 && v1[2] < 0) z_low = fmaxf(z_low, pos[2] - vel[2] * vel[2] * 0.5f / acc[2]);
-    fig_.stop_height = home_z_ - z_low;
-  } else {
-    fig_.stop_height = NAN;
-  }
-
-  if (has_home_ && fig_.stop_height < min_height_) return Fault::kPredictedGround;
+  // Lowest point: now, the stop point, or (descending, but the command already reverses it) the turn
+  // during the reaction time. Without a takeoff point the floor is at +infinity (no check).
+  float z_low = fmaxf(pz, sz);
+  if (vz > 0 && v2z < 0) z_low = fmaxf(z_low, pz - vz * vz * 0.5f / acc_z);
+  low_z_ = z_low;
+  if (z_low > floor_z_) return Fault::kPredictedGround;
   if (err_sq > max_stop_err_sq_) return Fault::kPositionErrorLimit;
-  if (thrust_f_ < thr_lo_n_ || thrust_f_ > thr_hi_n_) {
-    outside_time_ += dt;
-    if (outside_time_ > thr_time_) return Fault::kThrustEnvelope;
-  } else {
-    outside_time_ = 0;
-  }
+  const bool outside = fabsf(thrust_f - thr_mid_n_) > thr_half_n_;  // outside [NN_THR_MIN, NN_THR_MAX] x hover
+  outside_time_ = outside ? outside_time_ + dt : 0.f;
+  if (outside_time_ > thr_time_) return Fault::kThrustEnvelope;
   return Fault::kNone;
 }
 

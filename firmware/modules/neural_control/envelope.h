@@ -32,6 +32,7 @@
 // weight, at most half of (T_max / (m g) - 1) g is counted on; stopping a climb relies on gravity (the
 // cascade keeps a minimum thrust), at most g / 2 is counted on.
 #pragma once
+#include <math.h>
 #include <stdint.h>
 
 #include "core/airframe.h"
@@ -63,43 +64,51 @@ struct EnvelopeFigures {
 
 class Envelope {
  public:
-  // Reads the NN_* limits and the airframe (mass, thrust) into precomputed form.
+  // Reads the NN_* limits and the airframe (mass, thrust, arms, inertia) into precomputed form: squares,
+  // reciprocals and products of limits, so that the checks multiply and compare.
   void configure(const core::Params& params, const core::Airframe& airframe);
   // On mode entry: the thrust filter starts at hover (the cascade was flying), the thrust timer at 0.
   // home_z: the takeoff point's z (NED, m); NAN: none known, no floor check.
   void reset(float home_z);
 
-  // The state checks. q: (w, x, y, z) body FRD -> world NED; vel NED; rates body FRD; dt: s since the
-  // last step.
+  // The state checks. q: (w, x, y, z) body FRD -> world NED, unit; vel NED; rates body FRD; dt: s since
+  // the last step. On success it also prepares the levelling that check_command adds (it depends on
+  // the state only).
   Fault check_state(const float q[4], const float vel[3], const float rates[3], float dt);
-  // The command checks. thrust: the policy's thrust per motor this step (N, motors in the airframe's
-  // order, 4 of them); dt as above.
+  // The command checks, after check_state of the same step. thrust: the policy's thrust per motor this
+  // step (N, motors in the airframe's order, 4 of them); dt as above.
   Fault check_command(const float q[4], const float pos[3], const float vel[3], const float setpoint[3],
                       const float thrust[4], float dt);
 
-  const EnvelopeFigures& figures() const { return fig_; }
+  // Made up from the state the checks keep (the hot path stores no figure it already has).
+  EnvelopeFigures figures() const;
   float min_height() const { return min_height_; }
   float hover_thrust() const { return hover_n_; }
 
  private:
   // Limits (precomputed from the parameters).
-  float cos_max_tilt_ = 0.5f;
-  float att_react_t_ = 0, inv_2ang_brake_ = 0, inv_level_rate_ = 0;
+  float max_tilt_ = 1.f, cos_max_tilt_ = 0.5f;  // rad
+  float att_react_t_ = 0, half_att_react_t2_ = 0, inv_2ang_brake_ = 0;  // s, s^2 / 2, 1 / (2 alpha)
+  float inv_level_rate_ = 0, g_inv_level_rate_ = 0;                      // 1 / w_l, g / w_l
   float max_rate_sq_ = 0, max_yaw_rate_ = 0, max_speed_sq_ = 0, max_stop_err_sq_ = 0;
-  float min_height_ = 0, react_t_ = 0;
-  float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, inv_2brake_down_ = 0;  // 1 / (2 b)
-  float thr_lo_n_ = 0, thr_hi_n_ = 0, thr_time_ = 0;                  // N, N, s
-  float inv_mass_ = 0, hover_n_ = 0;
-  float arm_x_[4] = {}, arm_y_[4] = {};  // m, motor positions (body FRD)
-  float inv_ixx_ = 0, inv_iyy_ = 0;
+  float min_height_ = 0, react_t_ = 0, half_react_t2_ = 0;
+  float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, neg_inv_2brake_down_ = 0;  // 1 / (2 b); descent negated
+  float thr_mid_n_ = 0, thr_half_n_ = 0, thr_time_ = 0;  // the band's middle and half width (N), s
+  float inv_mass_ = 0, two_inv_mass_ = 0, hover_n_ = 0;
+  float roll_acc_[4] = {}, pitch_acc_[4] = {};  // rad/s^2 per N of each motor: -y_i / Ixx, x_i / Iyy
   // State.
   float home_z_ = 0;
+  float floor_z_ = INFINITY;  // NED z of the floor: home_z - NN_MIN_HGT; +infinity without a takeoff point
   bool has_home_ = false;
-  float thrust_f_ = 0;       // N, low-passed total thrust command
-  float rates_f_[3] = {0, 0, 0};  // rad/s, low-passed body rates
-  float torque_f_[2] = {0, 0};    // N m, low-passed roll and pitch torque of the command
-  float outside_time_ = 0;   // s the filtered thrust has been outside the band
-  EnvelopeFigures fig_;
+  float thrust_f_ = 0;             // N, low-passed total thrust command
+  float rates_f_[3] = {0, 0, 0};   // rad/s, low-passed body rates
+  float ang_acc_f_[2] = {0, 0};    // rad/s^2, low-passed roll and pitch acceleration of the command
+  float outside_time_ = 0;         // s the filtered thrust has been outside the band
+  // From check_state for check_command's levelling: 2 / sin(tilt now) (capped near level).
+  float two_inv_sin_tilt_ = 0;
+  // Figures the checks do not keep otherwise.
+  float cos_tilt_ = 1, tilt_pred_ = 0, speed_sq_ = 0, stop_error_sq_ = 0;  // tilt_pred_: rad
+  float low_z_ = 0;  // NED z of the lowest predicted point
 };
 
 }  // namespace nnfc::neural_control
