@@ -61,9 +61,9 @@ struct Rig {
   // The same thrust on every motor (no torque), or per motor.
   nc::Fault command(float total) {
     const float t[4] = {total / 4, total / 4, total / 4, total / 4};
-    return env.check_command(q, pos, vel, sp, t, kDt);
+    return env.check_command(pos, vel, sp, t, kDt);
   }
-  nc::Fault command(const float t[4]) { return env.check_command(q, pos, vel, sp, t, kDt); }
+  nc::Fault command(const float t[4]) { return env.check_command(pos, vel, sp, t, kDt); }
   // Holds `thrust` long enough for the thrust filter to settle (as a steady command would), checking.
   nc::Fault settle(float thrust, float seconds = 0.25f) {
     nc::Fault f = nc::Fault::kNone;
@@ -277,13 +277,17 @@ TEST(Envelope, PredictedStopAgainstTheSetpoint) {
 
 // Tilted at hover thrust, the thrust's horizontal part accelerates the vehicle during the reaction time:
 // a = g sin(tilt) sideways, g (1 - cos(tilt)) down; displacement a t^2 / 2 + (a t)^2 / (2 b) each way.
+// Sideways the cascade first levels from the tilt (not rotating: the predicted tilt is the tilt now) at
+// w_l, for t_l = tilt / w_l, gaining (g / w_l) (-ln cos(tilt)) of speed: (v1 + dv / 2) t_l more, and
+// the braking starts from v1 + dv.
 TEST(Envelope, TiltedThrustMovesThePredictedStop) {
-  const float t = 0.15f, b = 5.f;
+  const float t = 0.15f, b = 5.f, w_l = deg(150);
   auto predicted = [&](float tilt) {
     const float ah = kG * std::sin(tilt), av = kG * (1.f - std::cos(tilt));
-    const float dh = 0.5f * ah * t * t + (ah * t) * (ah * t) / (2 * b);
-    const float dv = 0.5f * av * t * t + (av * t) * (av * t) / (2 * b);
-    return std::sqrt(dh * dh + dv * dv);
+    const float t_l = tilt / w_l, dv = kG / w_l * -std::log(std::cos(tilt)), v1 = ah * t;
+    const float dh = 0.5f * ah * t * t + (v1 + 0.5f * dv) * t_l + (v1 + dv) * (v1 + dv) / (2 * b);
+    const float dz = 0.5f * av * t * t + (av * t) * (av * t) / (2 * b);
+    return std::sqrt(dh * dh + dz * dz);
   };
   const float limit = 0.1f;
   ASSERT_LT(predicted(deg(10)), limit);
@@ -293,6 +297,7 @@ TEST(Envelope, TiltedThrustMovesThePredictedStop) {
     r.set("NN_MAX_POS_ERR", limit);
     const float tilt = deg(tilt_deg);
     r.q[0] = std::cos(tilt / 2), r.q[1] = std::sin(tilt / 2);  // roll right: thrust pushes east
+    ASSERT_EQ(r.env.check_state(r.q, r.vel, r.rates, kDt), nc::Fault::kNone);  // the attitude, no rotation
     const nc::Fault f = r.command(r.hover());
     EXPECT_NEAR(std::sqrt(r.env.figures().stop_error_sq), predicted(tilt), 2e-3f) << tilt_deg;
     EXPECT_EQ(f, tilt_deg < 20 ? nc::Fault::kNone : nc::Fault::kPositionErrorLimit) << tilt_deg;

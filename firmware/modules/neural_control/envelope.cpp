@@ -6,12 +6,25 @@
 
 namespace nnfc::neural_control {
 
+namespace {
+// The tilt from n = sin^2(tilt / 2) = x^2 + y^2 of the quaternion, 2 asin(sqrt(n)), by its series
+// sqrt(n) (2 + n / 3 + 3 n^2 / 20 + ...) with the last term raised so that it is exact at 90 deg
+// (n = 1/2: c = 4 (pi / sqrt(2) - 2 - 1/6) = 0.219): up to 90 deg it is high by at most 0.15% (the
+// prediction errs early), beyond 90 deg low (146 deg at 180).
+constexpr float kTiltSeriesN2 = 4.f * (3.1415926536f / 1.4142135624f - 2.f - 1.f / 6.f);
+inline float tilt_series(float n) { return sqrtf(n) * (2.f + n * (1.f / 3.f + n * kTiltSeriesN2)); }
+}  // namespace
+
 void Envelope::configure(const core::Params& p, const core::Airframe& airframe) {
   auto v = [&](const char* name) { return p.get(p.find(name)); };
   constexpr float kDeg = core::kPi / 180.f;
   const float g = core::kGravity;
-  max_tilt_ = v("NN_MAX_TILT") * kDeg;
-  cos_max_tilt_ = cosf(max_tilt_);
+  // One threshold for the tilt now and the predicted one, on the series of check_state: up to 90 deg the
+  // limit itself (the series is high there, so the tilt now passes it first), beyond that the series'
+  // value at the limit (the series is monotonic in n and low there: the same n, or an earlier fault).
+  const float max_tilt = v("NN_MAX_TILT") * kDeg;
+  const float n_max = sinf(0.5f * max_tilt) * sinf(0.5f * max_tilt);
+  max_tilt_ = fminf(max_tilt, tilt_series(n_max));
   att_react_t_ = v("NN_ATT_REACT_T");
   half_att_react_t2_ = 0.5f * att_react_t_ * att_react_t_;
   inv_2ang_brake_ = 0.5f / (v("NN_ANG_BRAKE") * kDeg);
@@ -26,7 +39,8 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   max_stop_err_sq_ = err * err;
   min_height_ = v("NN_MIN_HGT");
   react_t_ = v("NN_REACT_T");
-  half_react_t2_ = 0.5f * react_t_ * react_t_;
+  half_react_t_ = 0.5f * react_t_;
+  half_react_t2_ = half_react_t_ * react_t_;
 
   // Airframe: hover thrust and the largest total thrust (the policy's motors push along -body z, as the
   // policy interface has it).
@@ -72,6 +86,7 @@ void Envelope::reset(float home_z) {
   rates_f_[0] = rates_f_[1] = rates_f_[2] = 0;
   ang_acc_f_[0] = ang_acc_f_[1] = 0;
   two_inv_sin_tilt_ = 0;
+  lean_[0] = lean_[1] = 0;
   cos_tilt_ = 1;
   tilt_pred_ = 0;
   speed_sq_ = stop_error_sq_ = 0;
@@ -96,15 +111,18 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   const float vx = vel[0], vy = vel[1], vz = vel[2];
   const float wx_in = rates[0], wy_in = rates[1], wz_in = rates[2];
 
-  // The attitude: cos(tilt) = R22, and the third row of R (world z in body), halved: (R20, R21) / 2.
+  // The attitude: cos(tilt) = R22; the third row of R (world z in body) and column (body z in world), the
+  // horizontal parts halved (the factor 2 folds into the constants), share four products.
   const float n = x * x + y * y;  // sin^2(tilt / 2)
   const float c = 1.f - 2.f * n;
-  const float h20 = x * z - w * y, h21 = y * z + w * x;
+  const float xz = x * z, wy = w * y, yz = y * z, wx = w * x;
+  const float h20 = xz - wy, h21 = yz + wx;  // (R20, R21) / 2
   const float s_half = sqrtf(h20 * h20 + h21 * h21);  // sin(tilt) / 2
   const float inv_s_half = 1.f / fmaxf(s_half, 5e-4f);
-  // The tilt itself: 2 asin(sqrt(n)) by its series to n^3 (within 0.3% to 90 deg; beyond, low).
-  const float tilt = sqrtf(n) * (2.f + n * (1.f / 3.f + n * (3.f / 20.f + n * (5.f / 56.f))));
+  const float tilt = tilt_series(n);
   cos_tilt_ = c;
+  lean_[0] = xz + wy;  // (R02, R12) / 2, for check_command
+  lean_[1] = yz - wx;
   two_inv_sin_tilt_ = inv_s_half;
 
   // Forward-Euler step of the low-pass (dt is a control step, far below the time constant; capped at 1).
@@ -137,18 +155,17 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   }
   const float tilt_pred = tilt + d;
   tilt_pred_ = tilt_pred;
-  if (c < cos_max_tilt_ || tilt_pred > max_tilt_) return Fault::kTiltLimit;
+  if (tilt_pred > max_tilt_) return Fault::kTiltLimit;  // d >= 0: the tilt now too
   if (rp_sq > max_rate_sq_) return Fault::kRateLimit;
   if (fabsf(r) > max_yaw_rate_) return Fault::kYawRateLimit;
   if (speed_sq > max_speed_sq_) return Fault::kSpeedLimit;
   return Fault::kNone;
 }
 
-Fault Envelope::check_command(const float q[4], const float pos[3], const float vel[3], const float sp[3],
-                              const float thrust[4], float dt) {
+Fault Envelope::check_command(const float pos[3], const float vel[3], const float sp[3], const float thrust[4],
+                              float dt) {
   // Inputs into registers first (the filters' stores could alias them).
   const float t0 = thrust[0], t1 = thrust[1], t2 = thrust[2], t3 = thrust[3];
-  const float w = q[0], x = q[1], y = q[2], z = q[3];
   const float px = pos[0], py = pos[1], pz = pos[2], vx = vel[0], vy = vel[1], vz = vel[2];
   const float spx = sp[0], spy = sp[1], spz = sp[2];
 
@@ -161,9 +178,8 @@ Fault Envelope::check_command(const float q[4], const float pos[3], const float 
   ang_acc_f_[0] += alpha * (u_x - ang_acc_f_[0]);
   ang_acc_f_[1] += alpha * (u_y - ang_acc_f_[1]);
 
-  // Body z in world (third column of R), the horizontal part halved: (R02, R12) / 2, |.| = sin(tilt) / 2.
-  const float h02 = x * z + w * y, h12 = y * z - w * x;
-  const float c = 1.f - 2.f * (x * x + y * y);
+  // The attitude check_state was given: body z in world (third column of R), the horizontal part halved.
+  const float h02 = lean_[0], h12 = lean_[1], c = cos_tilt_;
 
   // Levelling from check_state's predicted tilt theta_p: t_l = theta_p / w_l, and (g / w_l) (-ln cos
   // theta_p) of speed in the direction the thrust leans, -(R02, R12) / sin(tilt). -ln cos theta =
@@ -171,15 +187,16 @@ Fault Envelope::check_command(const float q[4], const float pos[3], const float 
   // capped at 89 deg.
   const float tilt_pred = tilt_pred_, tl = tilt_pred * inv_level_rate_;
   const float u = fminf(tilt_pred * tilt_pred, 2.41f);
-  const float mlog = u * (0.5f - u * (1.f / 20.f)) / (1.f - u * (4.f / 15.f));
-  const float lv = g_inv_level_rate_ * mlog * two_inv_sin_tilt_;  // the levelling speed per unit of -(R02, R12) / 2
+  const float half_mlog = u * (0.25f - u * (1.f / 40.f)) / (1.f - u * (4.f / 15.f));
+  // Half the levelling speed per unit of -(R02, R12) / 2.
+  const float half_lv = g_inv_level_rate_ * half_mlog * two_inv_sin_tilt_;
 
   // During the reaction time t the vehicle keeps the thrust's acceleration (NED), -T/m along body z
   // plus gravity; then it levels; then the cascade brakes it. Horizontally everything goes along
   // (R02, R12): with k = 2 T / m, acceleration -k h; levelling speed -lv h.
   const float t = react_t_, ht2 = half_react_t2_;
   const float k = thrust_f * two_inv_mass_;
-  const float half_lv = 0.5f * lv, a_t = k * t + half_lv, a_ht2 = k * ht2;
+  const float a_t = k * t + half_lv, a_ht2 = k * ht2;
   const float v1x = vx - h02 * a_t, v1y = vy - h12 * a_t;  // halfway through the levelling
   float sx = px + vx * t - h02 * a_ht2 + v1x * tl;
   float sy = py + vy * t - h12 * a_ht2 + v1y * tl;
@@ -196,16 +213,20 @@ Fault Envelope::check_command(const float q[4], const float pos[3], const float 
   const float err_sq = ex * ex + ey * ey + ez * ez;
   stop_error_sq_ = err_sq;
 
-  // Lowest point: now, the stop point, or (descending, but the command already reverses it) the turn
-  // during the reaction time. Without a takeoff point the floor is at +infinity (no check).
-  float z_low = fmaxf(pz, sz);
-  if (vz > 0 && v2z < 0) z_low = fmaxf(z_low, pz - vz * vz * 0.5f / acc_z);
+  // Lowest point: the stop point, or the turn during the reaction time when descending and the command
+  // already reverses it; that turn is at most v t_r / 2 below (v t* / 2, turning at t* < t_r), which is
+  // also never below the point after t_r when it does not turn. Without a takeoff point the floor is at
+  // +infinity (no check).
+  const float z_low = fmaxf(sz, pz + fmaxf(vz, 0.f) * half_react_t_);
   low_z_ = z_low;
   if (z_low > floor_z_) return Fault::kPredictedGround;
   if (err_sq > max_stop_err_sq_) return Fault::kPositionErrorLimit;
-  const bool outside = fabsf(thrust_f - thr_mid_n_) > thr_half_n_;  // outside [NN_THR_MIN, NN_THR_MAX] x hover
-  outside_time_ = outside ? outside_time_ + dt : 0.f;
-  if (outside_time_ > thr_time_) return Fault::kThrustEnvelope;
+  if (fabsf(thrust_f - thr_mid_n_) > thr_half_n_) {  // outside [NN_THR_MIN, NN_THR_MAX] x hover
+    outside_time_ += dt;
+    if (outside_time_ > thr_time_) return Fault::kThrustEnvelope;
+  } else {
+    outside_time_ = 0;
+  }
   return Fault::kNone;
 }
 

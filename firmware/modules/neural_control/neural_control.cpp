@@ -187,7 +187,7 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
 
   float thrust[kActionSize];
   for (int i = 0; i < kActionSize; ++i) thrust[i] = action_to_thrust(out[i], policy_.thrust);
-  if (const Fault f = envelope_.check_command(att.q, pos, vel, sp, thrust, dt); f != Fault::kNone) return f;
+  if (const Fault f = envelope_.check_command(pos, vel, sp, thrust, dt); f != Fault::kNone) return f;
 
   msg::actuator_motors_s m;
   m.timestamp = now;
