@@ -29,7 +29,8 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   half_att_react_t2_ = 0.5f * att_react_t_ * att_react_t_;
   inv_2ang_brake_ = 0.5f / (v("NN_ANG_BRAKE") * kDeg);
   inv_level_rate_ = 1.f / (v("NN_LEVEL_RATE") * kDeg);
-  g_inv_level_rate_ = g * inv_level_rate_;
+  level_a_ = 0.5f * g * inv_level_rate_ * 0.5f;     // (g / w_l) / 2 times the Pade's 1/2 and 1/20
+  level_b_ = 0.5f * g * inv_level_rate_ * (1.f / 20.f);
   const float rate = v("NN_MAX_RATE") * kDeg;
   max_rate_sq_ = rate * rate;
   max_yaw_rate_ = v("NN_MAX_YAW_RATE") * kDeg;
@@ -187,9 +188,8 @@ Fault Envelope::check_command(const float pos[3], const float vel[3], const floa
   // capped at 89 deg.
   const float tilt_pred = tilt_pred_, tl = tilt_pred * inv_level_rate_;
   const float u = fminf(tilt_pred * tilt_pred, 2.41f);
-  const float half_mlog = u * (0.25f - u * (1.f / 40.f)) / (1.f - u * (4.f / 15.f));
-  // Half the levelling speed per unit of -(R02, R12) / 2.
-  const float half_lv = g_inv_level_rate_ * half_mlog * two_inv_sin_tilt_;
+  // Half the levelling speed per unit of -(R02, R12) / 2 (g / (2 w_l) folded into the numerator).
+  const float half_lv = u * (level_a_ - u * level_b_) / (1.f - u * (4.f / 15.f)) * two_inv_sin_tilt_;
 
   // During the reaction time t the vehicle keeps the thrust's acceleration (NED), -T/m along body z
   // plus gravity; then it levels; then the cascade brakes it. Horizontally everything goes along

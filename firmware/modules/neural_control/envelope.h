@@ -26,11 +26,20 @@
 //   v1 = v + a t_r,  p1 = p + v t_r + a t_r^2 / 2,  p_stop = p1 + v1 |v1| / (2 b)   (per direction)
 // Horizontally the cascade first has to level the vehicle: from the predicted tilt theta_p at
 // w_l = NN_LEVEL_RATE, for t_l = theta_p / w_l, holding its height (T cos = m g), which adds
-// (g / w_l) (-ln cos theta_p) of speed in the tilt's direction (and half that times t_l of distance)
-// before the braking starts.
-// Braking is at a constant deceleration b = NN_BRAKE_ACC, capped by what the airframe can do: stopping a descent needs thrust above
-// weight, at most half of (T_max / (m g) - 1) g is counted on; stopping a climb relies on gravity (the
-// cascade keeps a minimum thrust), at most g / 2 is counted on.
+// dv = (g / w_l) (-ln cos theta_p) of speed in the tilt's direction, (v1 + dv / 2) t_l of distance,
+// before the braking starts (from v1 + dv).
+// Braking is at a constant deceleration b = NN_BRAKE_ACC, capped by what the airframe can do: stopping a
+// descent needs thrust above weight, at most half of (T_max / (m g) - 1) g is counted on; stopping a climb
+// relies on gravity (the cascade keeps a minimum thrust), at most g / 2 is counted on.
+// The lowest point is the stop point, or, descending when the command turns the descent within t_r, the
+// turn: at most v_z t_r / 2 below the position now.
+//
+// Cost (the checks run on every gyro sample; README.md has the figures): every limit is precomputed in
+// configure() as the quantity compared (squares, reciprocals, products); speeds and rates are compared
+// squared; the only square roots are |sin(tilt)|, sqrt(n) for the tilt and the horizontal braking speed,
+// the only divisions 1 / sin(tilt) and the levelling's Pade. The tilt comes from the quaternion as
+// 2 asin(sqrt(x^2 + y^2)) by a series (no acos/atan); the predicted tilt is compared as an angle, so no
+// cos/sin of the prediction. check_state derives the attitude once and keeps what check_command needs.
 #pragma once
 #include <math.h>
 #include <stdint.h>
@@ -90,7 +99,7 @@ class Envelope {
   // Limits (precomputed from the parameters).
   float max_tilt_ = 1.f;  // rad, on check_state's series of the tilt (envelope.cpp)
   float att_react_t_ = 0, half_att_react_t2_ = 0, inv_2ang_brake_ = 0;  // s, s^2 / 2, 1 / (2 alpha)
-  float inv_level_rate_ = 0, g_inv_level_rate_ = 0;                      // 1 / w_l, g / w_l
+  float inv_level_rate_ = 0, level_a_ = 0, level_b_ = 0;  // 1 / w_l; g / (2 w_l) x 1/2, x 1/20
   float max_rate_sq_ = 0, max_yaw_rate_ = 0, max_speed_sq_ = 0, max_stop_err_sq_ = 0;
   float min_height_ = 0, react_t_ = 0, half_react_t_ = 0, half_react_t2_ = 0;  // m, s, s, s^2
   float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, neg_inv_2brake_down_ = 0;  // 1 / (2 b); descent negated
