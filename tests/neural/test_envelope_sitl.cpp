@@ -331,17 +331,15 @@ void expect_no_false_alarm(const std::string& label, const std::string& robot_fi
 
 }  // namespace
 
-// Disabled: today's shipped x500_ppo and lmf_ppo fly the square's corners at 45-55 deg of tilt and over
-// 2 m/s, states from which the cascade would need more than NN_MAX_POS_ERR to stop if the policy failed
-// there (the random networks show the same states end 1.6 m from the setpoint). They fail over in 3 and
-// 6 of the 7 rows (README.md beside the module). Enable once the smoother policies of issue 11 ship; run
-// them with --gtest_also_run_disabled_tests.
-TEST(EnvelopeSitl, DISABLED_ShippedX500PolicyNoFalseAlarm) {
+// The shipped policies (issue 11's smooth ones, trained with estimate latency) fly every vehicle row with
+// no failsafe. The earlier aggressive ones flew the corners at 45-55 deg and over 2 m/s, from where the
+// cascade could not have stopped within NN_MAX_POS_ERR, and failed over here.
+TEST(EnvelopeSitl, ShippedX500PolicyNoFalseAlarm) {
   expect_no_false_alarm("x500_ppo", "configs/robots/x500.yaml", "configs/params/x500.yaml",
                         source("models/x500_ppo.tflite"));
 }
 
-TEST(EnvelopeSitl, DISABLED_ShippedLmfPolicyNoFalseAlarm) {
+TEST(EnvelopeSitl, ShippedLmfPolicyNoFalseAlarm) {
   expect_no_false_alarm("lmf_ppo", "configs/robots/lmf.yaml", "configs/params/lmf.yaml", source("models/lmf_ppo.tflite"));
 }
 
