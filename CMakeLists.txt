@@ -21,8 +21,7 @@ add_compile_options(-Wall -Wextra -Werror)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(nnfc_firmware)   # nnfc_firmware_library(): the freestanding flags for firmware targets
 
-# Test data from other projects lives outside the tree (../shared/testdata), never copied in.
-get_filename_component(NNFC_TESTDATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" ABSOLUTE)
+include(nnfc_testdata)   # NNFC_TESTDATA (../shared/testdata), NNFC_HAVE_TESTDATA, nnfc_skip_without_testdata()
 
 add_subdirectory(firmware)
 if(NOT NNFC_FIRMWARE_ONLY)
@@ -45,3 +44,4 @@ else()
   enable_testing()
   add_subdirectory(firmware/boards/cortex_m7)
 endif()
+nnfc_write_skipped_tests()

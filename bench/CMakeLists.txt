@@ -1,10 +1,15 @@
 # bench: targets are defined as the folder's code lands.
-# nn: engine vs plain loop on the PX4 X500 policy (host ns per inference)
+# nn: engine vs plain loop on the X500 policy (models/x500_ppo.tflite; host ns per inference)
 add_executable(nn_bench nn_bench.cpp)
 target_link_libraries(nn_bench PRIVATE nnfc_nn benchmark::benchmark)
 target_include_directories(nn_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(nn_bench PRIVATE NNFC_TESTDATA="${NNFC_TESTDATA}")
+target_compile_definitions(nn_bench PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # learn: MLP forward/backward and position-task env step throughput (items/s = samples or policy steps)
 add_executable(learn_bench learn_bench.cpp)
 target_link_libraries(learn_bench PRIVATE nnfc_learn benchmark::benchmark)
 target_compile_definitions(learn_bench PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# m7: the instruction counter for Cortex-M7 images on QEMU (nnfc bench m7) and a command-line front end
+add_library(nnfc_m7_insn_count STATIC m7/insn_count.cpp)
+target_include_directories(nnfc_m7_insn_count PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/m7)
+add_executable(m7_insn_count m7/insn_count_main.cpp)
+target_link_libraries(m7_insn_count PRIVATE nnfc_m7_insn_count)

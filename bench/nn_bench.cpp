@@ -20,7 +20,7 @@ struct Fixture {
   alignas(16) uint8_t arena[4096];
   std::vector<float> inputs;  // 64 observations of 15 floats
   Fixture() {
-    const std::string path = std::string(NNFC_TESTDATA) + "/tflite/px4_x500_e2e_15088.tflite";
+    const std::string path = std::string(NNFC_SOURCE_DIR) + "/models/x500_ppo.tflite";  // nnfc's X500 policy
     std::ifstream f(path, std::ios::binary);
     std::vector<char> bytes((std::istreambuf_iterator<char>(f)), {});
     storage.assign(bytes.size() + 16, 0);

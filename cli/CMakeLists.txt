@@ -7,9 +7,14 @@ target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries
 # (nnfc_neural_sitl) carry static registrars, linked in whole.
-foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot)
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_m7_insn_count)
   if(TARGET ${lib})
     target_link_libraries(nnfc PRIVATE ${lib})
   endif()
 endforeach()
 target_compile_definitions(nnfc PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# `cmake --install build/release --prefix P`: P/bin/nnfc, and the files its defaults name (configs/, models/)
+# in P/share/nnfc, where cli/data_files.h looks first (relative to the executable).
+install(TARGETS nnfc RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs ${PROJECT_SOURCE_DIR}/models DESTINATION share/nnfc)

@@ -1,6 +1,6 @@
 // `nnfc bench m7 [--json]`: the Cortex-M7 figures from the m7 preset's build (build/m7): instructions
-// per X500 policy inference on the emulated M7 (../shared/tools/m7count; the empty bench pair
-// subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
+// per X500 policy inference on the emulated M7 (counted by bench/m7/insn_count.h from QEMU's execution
+// log; the empty bench pair subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
 // one whole neural control step (module + default policy), the X500 policy quantized to int8 by
 // export/ (loaded by the M7 image at run time through semihosting), and flash/RAM per part from the STM32H743
 // images' map files (inference alone, neural step, the whole flight firmware), with the issue's bars.
@@ -18,6 +18,7 @@
 
 #include <unistd.h>
 
+#include "../bench/m7/insn_count.h"
 #include "../bench/m7/map_sizes.h"
 #include "command.h"
 #include "export/quantize.h"
@@ -36,7 +37,7 @@ constexpr uint64_t kBarNeuralFlash = 32768;      // issue: engine + module + wei
 constexpr uint64_t kH743Flash = 2097152, kH743Dtcm = 131072, kH743AxiSram = 524288;
 
 struct Run {
-  std::vector<uint64_t> regions;               // m7count's region0..N
+  std::vector<uint64_t> regions;               // the counter's region0..N (bench_begin .. bench_end passes)
   std::map<std::string, std::string> values;   // the firmware's "bench: key=value" lines
 };
 
@@ -46,28 +47,21 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-Run run_m7count(const std::string& m7count, const fs::path& elf, const std::string& qemu_args = "") {
+// Runs the image under QEMU; `count`: with the instruction counter (slow: every instruction is logged),
+// else plain (for the firmware's own "bench:" lines only).
+Run run_m7(const m7::CountOptions& base, const fs::path& elf, const std::string& qemu_args = "", bool count = true) {
   if (!fs::exists(elf))
     throw std::runtime_error(elf.string() + " not found: build the Cortex-M7 images first "
                              "(cmake --preset m7 && cmake --build --preset m7)");
-  const std::string cmd = shell_quote(m7count) + " " + shell_quote(elf.string()) +
-                          (qemu_args.empty() ? "" : " -- " + qemu_args) + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run " + m7count);
-  std::string out;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
-  const int status = pclose(p);
-  if (status != 0) throw std::runtime_error(m7count + " " + elf.string() + " failed (status " +
-                                            std::to_string(status) + "):\n" + out);
+  m7::CountOptions o = base;
+  o.extra_args = qemu_args;
+  const m7::CountResult c = count ? m7::count_instructions(elf.string(), o) : m7::run_image(elf.string(), o);
+  const std::string& out = c.console;
+  if (c.exit_status != 0)
+    throw std::runtime_error(elf.string() + " failed under " + o.qemu + " (status " + std::to_string(c.exit_status) +
+                             (c.exit_status == 124 ? ": timed out" : "") + "):\n" + out);
   Run r;
-  // QEMU's semihosting text and m7count's line may share a line: search for the tokens anywhere.
-  const size_t at = out.find("insncount:");
-  if (at == std::string::npos) throw std::runtime_error(elf.string() + ": no insncount line in m7count output:\n" + out);
-  std::istringstream counts(out.substr(at, out.find('\n', at) - at));
-  for (std::string tok; counts >> tok;)
-    if (tok.rfind("region", 0) == 0 && tok.find('=') != std::string::npos)
-      r.regions.push_back(std::stoull(tok.substr(tok.find('=') + 1)));
+  r.regions = c.regions;
   for (size_t pos = 0; (pos = out.find("bench: ", pos)) != std::string::npos;) {
     const size_t end = out.find('\n', pos);
     const std::string kv = out.substr(pos + 7, end - pos - 7);
@@ -200,7 +194,7 @@ SizeBars size_bars(const Report& r) {
 }
 
 void print_json(const Report& r) {
-  std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted by m7count\",\n");
+  std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted from QEMU's execution log\",\n");
   std::printf("  \"x500_inference_instructions\": {\"m7_kernel\": %llu, \"portable_kernel\": %llu, \"speedup\": %.2f},\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
   std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu, "
@@ -230,7 +224,7 @@ void print_json(const Report& r) {
 }
 
 void print_text(const Report& r) {
-  std::printf("Cortex-M7 (QEMU mps2-an500, m7count instructions)\n");
+  std::printf("Cortex-M7 (QEMU mps2-an500, executed instructions)\n");
   std::printf("  X500 policy inference: %llu (M7 kernel), %llu (portable kernel), %.2fx; bar %llu: %s\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7),
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "met" : "NOT met");
@@ -254,20 +248,21 @@ void print_text(const Report& r) {
   print_sizes_text("STM32H743 whole flight image (with the replay test's expected data)", r.flight);
 }
 
-RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
+RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
   auto json = std::make_shared<bool>(false);
   auto build = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/build/m7");
-  auto m7count = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/../shared/tools/m7count/m7count");
+  auto qemu = std::make_shared<m7::CountOptions>();
   sub.add_flag("--json", *json, "Print JSON");
   sub.add_option("--build-dir", *build, "The m7 preset's build directory")->capture_default_str();
-  sub.add_option("--m7count", *m7count, "The m7count script")->capture_default_str();
+  sub.add_option("--qemu", qemu->qemu, "QEMU for Arm (Debian's qemu-system-arm)")->capture_default_str();
+  sub.add_option("--nm", qemu->nm, "nm for the images' symbols (binutils-arm-none-eabi)")->capture_default_str();
   return [=]() {
-    if (!fs::exists(*m7count)) throw std::runtime_error(*m7count + ": m7count not found (--m7count)");
+    const m7::CountOptions& q = *qemu;
     const fs::path dir = fs::path(*build) / "bench" / "m7";
     Report r;
-    const Run fast = run_m7count(*m7count, dir / "m7_policy_bench_m7.elf");
-    const Run port = run_m7count(*m7count, dir / "m7_policy_bench_portable.elf");
-    const Run layers = run_m7count(*m7count, dir / "m7_fc_layers_bench.elf");
+    const Run fast = run_m7(q, dir / "m7_policy_bench_m7.elf");
+    const Run port = run_m7(q, dir / "m7_policy_bench_portable.elf");
+    const Run layers = run_m7(q, dir / "m7_fc_layers_bench.elf");
     r.m7 = per_pass(fast, dir / "m7_policy_bench_m7.elf");
     r.portable = per_pass(port, dir / "m7_policy_bench_portable.elf");
     if (layers.regions.size() < 5) throw std::runtime_error("m7_fc_layers_bench: expected 5 regions");
@@ -277,22 +272,22 @@ RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU, m7count) 
     r.layers_i8_m7 = layers.regions[4] - layers.regions[0];
     r.values = fast.values;
     r.values.erase("last_output");
-    const Run step = run_m7count(*m7count, dir / "m7_neural_step_bench_qemu.elf");
+    const Run step = run_m7(q, dir / "m7_neural_step_bench_qemu.elf");
     r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
     for (const auto& [k, v] : step.values) r.values[k] = v;
-    // The X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
-    const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / ".." / "shared" / "testdata" / "tflite" / "px4_x500_e2e_15088.tflite";
+    // nnfc's X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
+    const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / "models" / "x500_ppo.tflite";
     const fs::path int8_file = fs::temp_directory_path() / ("nnfc_bench_m7_x500_int8_" + std::to_string(getpid()) + ".tflite");
     write_int8_x500(x500, int8_file);
     const fs::path file_elf = dir / "m7_model_file_bench.elf";
-    const Run int8_run = run_m7count(*m7count, file_elf, "-append " + shell_quote(int8_file.string()));
+    const Run int8_run = run_m7(q, file_elf, "-append " + shell_quote(int8_file.string()));
     fs::remove(int8_file);
     r.int8 = per_pass(int8_run, file_elf);
     r.values["x500_int8_file_bytes"] = int8_run.values.count("file_model_bytes") ? int8_run.values.at("file_model_bytes") : "0";
     r.values["x500_int8_arena_bytes"] = int8_run.values.count("file_model_arena_bytes") ? int8_run.values.at("file_model_arena_bytes") : "0";
-    r.float_file = per_pass(run_m7count(*m7count, file_elf, "-append " + shell_quote(x500.string())), file_elf);
-    // The whole flight firmware's deepest stack use (painted stack, the replay test's flight).
-    const Run flight = run_m7count(*m7count, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf");
+    r.float_file = per_pass(run_m7(q, file_elf, "-append " + shell_quote(x500.string())), file_elf);
+    // The whole flight firmware's deepest stack use (painted stack, the replay test's flight): no counting.
+    const Run flight = run_m7(q, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf", "", false);
     for (const auto& [k, v] : flight.values) r.values[k] = v;
     r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
     r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");

@@ -16,13 +16,14 @@
 
 #include "../bench/nn_plain_loop.h"
 #include "command.h"
+#include "data_files.h"
 #include "nn/nn.h"
 
 namespace nnfc::cli {
 namespace {
 
 struct Options {
-  std::string model = std::string(NNFC_SOURCE_DIR) + "/../shared/testdata/tflite/px4_x500_e2e_15088.tflite";
+  std::string model = data_file("models/x500_ppo.tflite");
   double seconds = 0.3;
   bool json = false;
 };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.h"
+#include "data_files.h"
 #include "sim/batch.h"
 #include "sim/motor_model.h"
 
@@ -14,7 +15,7 @@ namespace nnfc::cli {
 namespace {
 
 struct Options {
-  std::string robot = std::string(NNFC_SOURCE_DIR) + "/configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   int vehicles = 4096;
   double seconds = 1.0;
   std::string integrator = "rk4";

@@ -13,17 +13,18 @@
 #include "boards/sitl/param_file.h"
 #include "boards/sitl/square_flight.h"
 #include "command.h"
+#include "data_files.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::cli {
 namespace {
 
 struct FlyArgs {
-  std::string robot = "configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   std::string controller = sitl::find_controller("neural") ? "neural" : "classical";  // the main job: neural
   std::string policy;
   std::string params;   // "" = configs/params/<robot>.yaml
-  std::string mission = "configs/missions/square.yaml";
+  std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;
   std::string csv = "runs/fly.csv";
   bool json = false;
@@ -77,11 +78,9 @@ int run_fly(const FlyArgs& a) {
   sitl::PreparedController prepared = controller->prepare(sitl, co);
 
   std::string param_file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
-  if (param_file.empty())
-    std::fprintf(stderr, "nnfc fly: no configs/params/%s.yaml; flying on the default parameters\n", robot.name.c_str());
-  else
-    sitl::load_param_file(param_file, sitl.params());
-  if (!a.mission.empty() && std::filesystem::exists(a.mission)) sitl::load_param_file(a.mission, sitl.params());
+  // The robot file gave the vehicle's parameters (Sitl); the parameter file may only tune.
+  if (!param_file.empty()) sitl::load_param_file(param_file, sitl.params(), &robot);
+  if (!a.mission.empty() && std::filesystem::exists(a.mission)) sitl::load_param_file(a.mission, sitl.params(), &robot);
   for (const auto& p : a.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.before_flight) addon.before_flight(sitl);

@@ -7,13 +7,14 @@
 #include "boards/sitl/param_file.h"
 #include "boards/sitl/sitl.h"
 #include "command.h"
+#include "data_files.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::cli {
 namespace {
 
 struct ParamsArgs {
-  std::string robot = "configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   std::string params;
   bool json = false;
 };
@@ -22,7 +23,7 @@ int run_params(const ParamsArgs& a) {
   const sim::RobotConfig robot = sim::load_robot_config(a.robot);
   sitl::Sitl sitl(robot);  // a board with every module registered: the full parameter set
   std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
-  if (!file.empty()) sitl::load_param_file(file, sitl.params());
+  if (!file.empty()) sitl::load_param_file(file, sitl.params(), &robot);
   const core::Params& p = sitl.params();
   if (a.json) std::printf("[\n");
   for (int i = 0; i < p.count(); ++i) {
@@ -39,7 +40,8 @@ int run_params(const ParamsArgs& a) {
     }
   }
   if (a.json) std::printf("]\n");
-  else std::printf("(%d parameters; * = set by %s)\n", p.count(), file.empty() ? "nothing" : file.c_str());
+  else std::printf("(%d parameters; * = not the default: set by the robot file %s%s%s)\n", p.count(), a.robot.c_str(),
+                   file.empty() ? "" : " or by ", file.c_str());
   return 0;
 }
 

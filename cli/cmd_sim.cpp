@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.h"
+#include "data_files.h"
 #include "sim/motor_model.h"
 #include "sim/vehicle.h"
 
@@ -16,7 +17,7 @@ namespace nnfc::cli {
 namespace {
 
 struct SimDemoOptions {
-  std::string robot = "configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   std::string csv;
   double duration = 3.0;
   double dt = 0.002;

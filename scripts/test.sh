@@ -14,3 +14,10 @@ for preset in release asan m7; do
   echo "=== $preset: tests"
   ctest --preset "$preset" -j "$jobs" --timeout 600
 done
+# Without ../shared/testdata (PX4's and TFLM's files) the tests that need it are not registered: name them.
+skipped=""
+for preset in release asan m7; do
+  f=build/$preset/skipped_tests.txt
+  if [[ -s $f ]]; then skipped+="${skipped:+; }$preset: $(cat "$f")"; fi
+done
+if [[ -n $skipped ]]; then echo "Not registered (no ../shared/testdata beside the clone): $skipped"; fi

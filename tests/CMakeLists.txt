@@ -1,11 +1,31 @@
 # One GoogleTest executable per folder under test (tests/<folder>/), plus Node oracle tests (tests/oracles/).
 include(GoogleTest)
+# nnfc_gtest(<name> SOURCES ... [LIBS ...] [TESTDATA_SOURCES ...] [TESTDATA_TESTS <gtest pattern>...])
+# TESTDATA_SOURCES (whole files) and TESTDATA_TESTS (e.g. Suite.Name, Suite.Prefix*) need
+# ../shared/testdata: without it those files are not compiled and those tests not registered (listed in
+# <build>/skipped_tests.txt instead; see cmake/nnfc_testdata.cmake).
 function(nnfc_gtest name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;TESTDATA_SOURCES;TESTDATA_TESTS" ${ARGN})
+  set(sources ${T_SOURCES})
+  set(filter "")
+  if(NNFC_HAVE_TESTDATA)
+    list(APPEND sources ${T_TESTDATA_SOURCES})
+  else()
+    foreach(s IN LISTS T_TESTDATA_SOURCES)
+      nnfc_skip_without_testdata("${name}(${s})")
+    endforeach()
+    if(T_TESTDATA_TESTS)
+      list(JOIN T_TESTDATA_TESTS ":" patterns)
+      set(filter TEST_FILTER "-${patterns}")
+      foreach(t IN LISTS T_TESTDATA_TESTS)
+        nnfc_skip_without_testdata("${name}(${t})")
+      endforeach()
+    endif()
+  endif()
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE NNFC_TESTDATA="${NNFC_TESTDATA}" NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "NNFC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${filter} PROPERTIES ENVIRONMENT "NNFC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 # A libFuzzer target run for a bounded time as a CTest test (asan preset only: clang, NNFC_FUZZ=ON).
 # The first corpus directory is the writable working corpus in the build tree; SEEDS are read-only seeds.

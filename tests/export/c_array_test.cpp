@@ -6,13 +6,13 @@
 
 #include "export/c_array.h"
 #include "export/tflite_reader.h"
-#include "generated_model_c_array.h"  // built from hello_world_float.tflite by export_c_array_gen
+#include "generated_model_c_array.h"  // built from models/x500_ppo.tflite by export_c_array_gen
 #include "oracle.h"
 
 namespace nnfc {
 namespace {
 
-const std::string kTestdata = std::string(NNFC_TESTDATA) + "/tflite/";
+const std::string kOwnPolicy = std::string(NNFC_SOURCE_DIR) + "/models/x500_ppo.tflite";  // nnfc's own
 
 // What xxd prints, with our declarations in place of its two declaration lines.
 std::string xxd_i(const std::string& dir, const std::string& file) {
@@ -33,7 +33,7 @@ TEST(CArray, IdentifierIsXxds) {
 TEST(CArray, BodyAndLengthEqualXxdByteForByte) {
   test::TempDir d;
   std::mt19937 rng(7);
-  std::vector<std::vector<uint8_t>> files = {exporter::read_file(kTestdata + "hello_world_float.tflite")};
+  std::vector<std::vector<uint8_t>> files = {exporter::read_file(kOwnPolicy)};
   for (size_t n : {1, 11, 12, 13, 24, 25, 1000}) {
     std::vector<uint8_t> v(n);
     for (auto& b : v) b = static_cast<uint8_t>(rng());
@@ -62,10 +62,10 @@ TEST(CArray, BodyAndLengthEqualXxdByteForByte) {
 }
 
 TEST(CArray, CompiledArrayHoldsTheFileAlignedTo16) {
-  const auto file = exporter::read_file(kTestdata + "hello_world_float.tflite");
-  ASSERT_EQ(hello_world_float_tflite_len, file.size());
-  EXPECT_EQ(reinterpret_cast<uintptr_t>(hello_world_float_tflite) % 16, 0u);
-  EXPECT_TRUE(std::equal(file.begin(), file.end(), hello_world_float_tflite));
+  const auto file = exporter::read_file(kOwnPolicy);
+  ASSERT_EQ(x500_ppo_tflite_len, file.size());
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(x500_ppo_tflite) % 16, 0u);
+  EXPECT_TRUE(std::equal(file.begin(), file.end(), x500_ppo_tflite));
 }
 
 TEST(CArray, RejectsANameThatIsNotAnIdentifier) {

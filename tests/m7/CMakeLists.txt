@@ -73,7 +73,11 @@ function(nnfc_m7_host_sources out)
 endfunction()
 file(GLOB_RECURSE firmware_headers ${PROJECT_SOURCE_DIR}/firmware/*.h)
 
-if(TARGET nnfc_nn)
+# PX4's policies and TFLM's models (../shared/testdata): only where the data is.
+if(NOT NNFC_HAVE_TESTDATA)
+  nnfc_skip_without_testdata(m7.m7_policy_test m7.m7_policy_test_portable m7.m7_hello_world_test)
+endif()
+if(TARGET nnfc_nn AND NNFC_HAVE_TESTDATA)
   # The host engine's outputs on 100 random observations per policy.
   nnfc_m7_host_sources(nn_host_sources nnfc_nn)
   set(policy_gen ${CMAKE_CURRENT_BINARY_DIR}/policy/policy_expected_gen)
@@ -108,14 +112,14 @@ if(TARGET nnfc_fw_neural_control AND TARGET nnfc_fw_neural_default_policy)
 endif()
 
 # The same with the portable float kernel.
-if(TARGET nnfc_nn)
+if(TARGET nnfc_nn AND NNFC_HAVE_TESTDATA)
   # TFLM's hello_world models, int8 (exact) and float, on the M7 engine.
   nnfc_m7_executable(m7_hello_world_test SOURCES hello_world_test.cpp LIBS nnfc_nn QEMU_TEST)
   nnfc_m7_embed_file(m7_hello_world_test ${NNFC_TESTDATA}/tflite/hello_world_int8.tflite hello_int8_tflite)
   nnfc_m7_embed_file(m7_hello_world_test ${NNFC_TESTDATA}/tflite/hello_world_float.tflite hello_float_tflite)
 endif()
 
-if(TARGET nnfc_nn_portable)
+if(TARGET nnfc_nn_portable AND NNFC_HAVE_TESTDATA)
   nnfc_m7_executable(m7_policy_test_portable SOURCES policy_test.cpp ${policy_expected} LIBS nnfc_nn_portable QEMU_TEST)
   target_include_directories(m7_policy_test_portable PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden ${CMAKE_CURRENT_SOURCE_DIR})
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)

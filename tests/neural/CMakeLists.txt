@@ -4,5 +4,7 @@ if(TARGET nnfc_sitl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_neural_sitl.cpp)
   list(APPEND _neural_tests test_neural_sitl.cpp)
   list(APPEND _neural_libs nnfc_neural_sitl nnfc_sitl)
 endif()
-nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs})
+nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs}
+           TESTDATA_TESTS NeuralPolicyModel.Px4X500PolicyFitsWithDefaultSpec NeuralPolicyModel.WrongShapesRefusedWithNumbers
+                          NeuralPolicyModel.QuantizedIoRefused NeuralModule.Px4X500Policy* NeuralSitl.AerialGymX500PolicyFliesTheSquare)
 target_include_directories(neural_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

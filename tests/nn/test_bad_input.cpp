@@ -80,7 +80,7 @@ TEST(NnBadInput, TenThousandMutationsNeverCrash) {
 }
 
 TEST(NnBadInput, WrongFileIdentifier) {
-  Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
+  Bytes bytes = read_file(repo_model("x500_ppo.tflite"));
   std::memcpy(&bytes.v[4], "TFL2", 4);
   Model m;
   Error e;
@@ -93,7 +93,7 @@ TEST(NnBadInput, NullAndMisalignedData) {
   Model m;
   Error e;
   EXPECT_EQ(m.open(nullptr, 100, &e), Status::kBadArgument);
-  Bytes bytes = read_file(testdata("tflite/px4_x500_e2e_15088.tflite"));
+  Bytes bytes = read_file(repo_model("x500_ppo.tflite"));
   std::vector<uint8_t> shifted(bytes.size() + 1);
   std::memcpy(shifted.data() + 1, bytes.data(), bytes.size());
   EXPECT_EQ(m.open(shifted.data() + 1, bytes.size(), &e), Status::kBadArgument);

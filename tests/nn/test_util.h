@@ -13,6 +13,8 @@
 namespace nnfc::nn::test {
 
 inline std::string testdata(const std::string& rel) { return std::string(NNFC_TESTDATA) + "/" + rel; }
+// nnfc's own shipped models (models/), there in every clone.
+inline std::string repo_model(const std::string& name) { return std::string(NNFC_SOURCE_DIR) + "/models/" + name; }
 
 // Model bytes in 16-byte aligned storage (as in flash), without the trailing allocation slack that
 // would hide out-of-bounds reads from ASan: the vector's data is exactly `size` bytes.

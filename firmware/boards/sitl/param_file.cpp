@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -20,7 +21,29 @@ void set_param_or_throw(core::Params& params, const std::string& name, float val
   throw std::runtime_error(os.str());
 }
 
-std::vector<std::pair<std::string, float>> load_param_file(const std::string& path, core::Params& params) {
+std::vector<VehicleParam> vehicle_params(const sim::RobotConfig& robot) {
+  std::vector<VehicleParam> v;
+  if (!robot.motors.empty()) {
+    const double f = robot.motors.front().thrust_curve_factor;
+    for (const auto& m : robot.motors)
+      if (m.thrust_curve_factor != f)
+        throw std::runtime_error(robot.source + ": motors: thrust_curve_factor differs between motors; the firmware "
+                                 "has one THR_MDL_FAC");
+    v.push_back({"THR_MDL_FAC", static_cast<float>(f), "motor_model.thrust_curve_factor"});
+  }
+  if (robot.gyro.rate_hz > 0)
+    v.push_back({"IMU_GYRO_RATEMAX", static_cast<float>(std::lround(robot.gyro.rate_hz)), "gyro.rate_hz"});
+  return v;
+}
+
+void apply_vehicle_params(const sim::RobotConfig& robot, core::Params& params) {
+  for (const auto& p : vehicle_params(robot))
+    if (params.find(p.name.c_str()) >= 0) set_param_or_throw(params, p.name, p.value, robot.source + ": " + p.robot_key);
+}
+
+std::vector<std::pair<std::string, float>> load_param_file(const std::string& path, core::Params& params,
+                                                           const sim::RobotConfig* robot) {
+  const std::vector<VehicleParam> vehicle = robot ? vehicle_params(*robot) : std::vector<VehicleParam>{};
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -38,6 +61,13 @@ std::vector<std::pair<std::string, float>> load_param_file(const std::string& pa
     } catch (const YAML::Exception&) {
       throw std::runtime_error(path + ": " + name + ": not a number");
     }
+    for (const auto& p : vehicle)
+      if (p.name == name && std::fabs(v - p.value) > 1e-6f * std::max(1.f, std::fabs(p.value))) {
+        std::ostringstream os;
+        os << path << ": " << name << " = " << v << " contradicts the robot file " << robot->source << " ("
+           << p.robot_key << " gives " << p.value << "); vehicle parameters come from the robot file";
+        throw std::runtime_error(os.str());
+      }
     set_param_or_throw(params, name, v, path);
     applied.emplace_back(name, v);
   }

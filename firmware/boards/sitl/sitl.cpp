@@ -1,5 +1,7 @@
 #include "boards/sitl/sitl.h"
 
+#include "boards/sitl/param_file.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
@@ -66,6 +68,8 @@ Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
   if (!mc_control_.init())
     throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
   if (!square_.init()) throw std::runtime_error("setpoint_square: init failed");
+  // The vehicle's own parameters (thrust curve, gyro rate) from the robot file; parameter files tune.
+  apply_vehicle_params(robot, params_);
   motors_sub_.subscribe(topics_.actuator_motors);
   vehicle_.set_scales(options.vehicle_scales);
   sim::Vehicle::State s = vehicle_.state();
