@@ -1,4 +1,5 @@
-# Instruction-count benchmarks for the emulated Cortex-M7 (../shared/tools/m7count); m7 preset only.
+# Instruction-count benchmarks for the emulated Cortex-M7 (counted by bench/m7/insn_count.h on the host,
+# `nnfc bench m7`); m7 preset only.
 if(NOT NNFC_FIRMWARE_ONLY)
   return()
 endif()
@@ -7,8 +8,8 @@ endif()
 nnfc_m7_executable(m7_fc_layers_bench SOURCES fc_layers_bench.cpp ${PROJECT_SOURCE_DIR}/firmware/nn/kernels_m7_int8.cpp
                    LIBS nnfc_nn)
 
-# One X500 policy inference through the nn engine: M7 kernel, portable kernel, and the M7 kernel
-# linked for the STM32H743 memory map (sizes from its map file; not run).
+# One X500 policy inference (nnfc's, models/x500_ppo.tflite) through the nn engine: M7 kernel, portable
+# kernel, and the M7 kernel linked for the STM32H743 memory map (sizes from its map file; not run).
 if(TARGET nnfc_nn AND TARGET nnfc_nn_portable)
   foreach(variant IN ITEMS m7 portable h743)
     set(lib nnfc_nn)
@@ -19,7 +20,7 @@ if(TARGET nnfc_nn AND TARGET nnfc_nn_portable)
       set(board stm32h743)
     endif()
     nnfc_m7_executable(m7_policy_bench_${variant} SOURCES policy_bench.cpp LIBS ${lib} BOARD ${board})
-    nnfc_m7_embed_file(m7_policy_bench_${variant} ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite px4_x500_tflite)
+    nnfc_m7_embed_file(m7_policy_bench_${variant} ${PROJECT_SOURCE_DIR}/models/x500_ppo.tflite x500_tflite)
   endforeach()
 endif()
 

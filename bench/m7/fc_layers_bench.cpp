@@ -1,4 +1,4 @@
-// Instruction counts (../shared/tools/m7count) of the X500 policy's layer shapes, 15-64-32-4 with
+// Instruction counts (bench/m7/insn_count.h) of the X500 policy's layer shapes, 15-64-32-4 with
 // ReLU, ReLU, none, with random weights: the M7 kernel against a plain triple loop compiled by GCC.
 // Regions: 0 empty pair, 1 M7 kernel (three layers), 2 plain loop (three layers); the same shapes in
 // int8 (random weights, per-channel scales): 3 TFLite's reference loop, 4 the M7 int8 kernel.

@@ -1,4 +1,4 @@
-// Instructions of one whole neural control step on the emulated M7 (../shared/tools/m7count): the
+// Instructions of one whole neural control step on the emulated M7 (bench/m7/insn_count.h): the
 // vehicle_angular_velocity publish that triggers neural_control and the work queue running it
 // (inputs, checks, observation, inference, action mapping, actuator_motors + neural_control publish),
 // with the default policy compiled into the firmware (prepared at build time). Regions: 0 = empty pair, 1..3 = steps.

@@ -1,5 +1,5 @@
-// Instruction counts of one X500 policy inference (nn::Interpreter::invoke) on the emulated M7, for
-// ../shared/tools/m7count. Regions: 0 = empty begin/end pair (subtract it), 1..3 = invoke() on the
+// Instruction counts of one X500 policy inference (nn::Interpreter::invoke; nnfc's policy,
+// models/x500_ppo.tflite) on the emulated M7, for bench/m7/insn_count.h. Regions: 0 = empty begin/end pair (subtract it), 1..3 = invoke() on the
 // policy_golden.json inputs zeros, all 0.1, ramp. Also prints, as "bench: key=value" lines, the
 // arena size, the engine objects' sizes and the stack depth of invoke() (painted stack).
 // The same source built for the STM32H743 memory map gives the size figures (map file).
@@ -10,12 +10,13 @@
 #include "nn/nn.h"
 
 extern "C" {
-extern const unsigned char px4_x500_tflite[];
-extern const unsigned int px4_x500_tflite_len;
+extern const unsigned char x500_tflite[];
+extern const unsigned int x500_tflite_len;
 extern uint32_t _sstack[];
 // Named C symbols so that the size report finds them in the map file.
 alignas(16) uint8_t nnfc_policy_arena[384];  // Model::arena_bytes() of the X500 policy; init() checks
-nnfc::nn::SizedModel<12, 5> nnfc_policy_model;  // capacity for the PX4 X500 policy (12 tensors, 5 operators)
+// Capacity for either X500 policy: PX4's (12 tensors, 5 operators) and nnfc's (10 tensors, 3 operators).
+nnfc::nn::SizedModel<12, 5> nnfc_policy_model;
 nnfc::nn::Interpreter nnfc_policy_interpreter;
 }
 
@@ -46,7 +47,7 @@ __attribute__((noinline)) uint32_t* stack_pointer() {
 
 int main() {
   nnfc::nn::Error err;
-  if (nnfc_policy_model.open(px4_x500_tflite, px4_x500_tflite_len, &err) != nnfc::nn::Status::kOk ||
+  if (nnfc_policy_model.open(x500_tflite, x500_tflite_len, &err) != nnfc::nn::Status::kOk ||
       nnfc_policy_interpreter.init(nnfc_policy_model, nnfc_policy_arena, sizeof nnfc_policy_arena, &err) !=
           nnfc::nn::Status::kOk) {
     con::write("policy_bench: ");
@@ -73,7 +74,7 @@ int main() {
   report("arena_bytes", nnfc_policy_model.arena_bytes());
   report("model_object_bytes", sizeof(nnfc_policy_model));
   report("interpreter_object_bytes", sizeof(nnfc::nn::Interpreter));
-  report("model_file_bytes", px4_x500_tflite_len);
+  report("model_file_bytes", x500_tflite_len);
   const float* y = nnfc_policy_interpreter.output_f32(0);
   con::write("bench: last_output=");
   for (int k = 0; k < 4; ++k) {
