@@ -105,6 +105,8 @@ Figure flight_figure(const std::vector<FlightLog>& flights) {
         bool used = false;
         for (double x : c) used |= std::isfinite(x) && x != 0;
         if (!used) continue;
+        for (double& x : c)
+          if (std::isnan(x)) x = 0;  // NaN is PX4's "disarmed": the motor is off
         mot.add_series(tag + "m" + std::to_string(m + 1), rel_times(log, *am), std::move(c),
                        palette(static_cast<size_t>(m) + 4 * fi), dashed).width = 1.5;
       }

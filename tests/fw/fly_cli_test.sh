@@ -36,7 +36,7 @@ grep -q "bad.yaml: THR_MDL_FAC = 0.5 contradicts the robot file robot.yaml" out_
 mkdir elsewhere
 cd elsewhere
 "$tmp/prefix/bin/nnfc" params >params.txt 2>&1 || fail "installed nnfc params: $(cat params.txt)"
-grep -q "$tmp/prefix/bin/../share/nnfc/configs/robots/x500.yaml" params.txt || fail "installed defaults: $(tail -1 params.txt)"
+grep -q "$tmp/prefix/share/nnfc/configs/robots/x500.yaml" params.txt || fail "installed defaults: $(tail -1 params.txt)"
 "$tmp/prefix/bin/nnfc" fly --controller classical --csv d.csv >out_d.txt 2>&1 || fail "installed nnfc fly: $(cat out_d.txt)"
 cmp d.csv ../c.csv || fail "the installed default flight differs from the robot file alone's"
 echo "fly_cli_test: ok"

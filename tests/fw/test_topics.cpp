@@ -192,10 +192,22 @@ TEST(MessageFormats, EveryTopicStartsWithTimestampAndHasUniqueName) {
     EXPECT_STREQ(f.fields[0].name, "timestamp") << f.name;
     EXPECT_EQ(f.fields[0].type, core::FieldType::UInt64) << f.name;
     EXPECT_EQ(f.fields[0].offset, 0) << f.name;
-    EXPECT_EQ(topic.size(), f.struct_size);
+    // The bytes the topic copies against its field table (offsets and sizes, not struct_size): the last
+    // field ends inside them, at most trailing padding after it.
+    const core::Field& last = f.fields[f.field_count - 1];
+    const size_t end = last.offset + last.size();
+    EXPECT_GE(topic.size(), end) << f.name;
+    EXPECT_LT(topic.size() - end, 8u) << f.name;
     EXPECT_EQ(t.find(f.name), &topic);
   });
   EXPECT_EQ(n, 18);
+  // Each topic's table lists every member of the struct the topic stores (a forgotten member of 4 bytes
+  // or more leaves a gap no padding explains), and the topic stores exactly that struct.
+#define NNFC_X(member, type)                                                                   \
+  EXPECT_TRUE(core::covers_all_members(t.member.format(), alignof(msg::type))) << #member;      \
+  EXPECT_EQ(t.member.size(), sizeof(msg::type)) << #member;
+  NNFC_TOPICS(NNFC_X)
+#undef NNFC_X
   EXPECT_EQ(t.find("no_such_topic"), nullptr);
 }
 

@@ -135,7 +135,18 @@ TEST(Figure, SeriesAndBandsLandWhereTheDataSays) {
   const AxesFrame& f = frames[0];
   EXPECT_EQ(img.width, 800);
   EXPECT_GT(img.height, 300);
-  EXPECT_EQ(f.plot.right - f.plot.left, 800 - f.plot.left - (800 - f.plot.right));
+  // The plotting area lies inside the image, leaves room for the tick labels on the left, takes most of
+  // the width, has the requested height, and shows the requested limits.
+  EXPECT_GT(f.plot.left, 20);
+  EXPECT_LT(f.plot.right, img.width);
+  EXPECT_GT(f.plot.right - f.plot.left, img.width / 2);
+  EXPECT_EQ(f.plot.bottom - f.plot.top, 300);
+  EXPECT_GE(f.plot.top, 0);
+  EXPECT_LE(f.plot.bottom, img.height);
+  EXPECT_EQ(f.x0, 0.0);
+  EXPECT_EQ(f.x1, 10.0);
+  EXPECT_EQ(f.y0, 0.0);
+  EXPECT_EQ(f.y1, 10.0);
   // On the line: the series colour, at several points along it.
   for (double v : {1.0, 3.0, 5.5, 9.0}) EXPECT_EQ(img.at(px(f.px(v)), px(f.py(v))), kRed) << v;
   // Inside the band and away from the line: the band colour; outside both: not.

@@ -71,8 +71,14 @@ bool Logger::init(const LoggedTopic* topics, int count) {
   }
   status_sub_.subscribe(ctx_.topics.vehicle_status);
   ack_sub_.subscribe(ctx_.topics.vehicle_command_ack);
-  trigger_on(ctx_.topics.vehicle_angular_velocity);
-  trigger_on(ctx_.topics.actuator_motors);
+  // The control loop's outputs, and the answer to every command: a board may send two commands between
+  // two control steps (the square flight arms and takes off, or switches mode and starts the mission, in
+  // one SITL step), and each changes vehicle_status, vehicle_control_mode and the setpoint.
+  if (!trigger_on(ctx_.topics.vehicle_angular_velocity) || !trigger_on(ctx_.topics.actuator_motors) ||
+      !trigger_on(ctx_.topics.vehicle_command_ack) || !trigger_on(ctx_.topics.vehicle_status)) {
+    error_ = "logger: no trigger slot left";
+    return false;
+  }
   started_ = true;
   return true;
 }

@@ -5,7 +5,9 @@
 // reason, arming, refused commands), and a sync message every second.
 //
 // It runs when the fastest control-loop topics are published (vehicle_angular_velocity, actuator_motors)
-// and polls the others, so it sees every step's outputs; a topic published twice between two runs loses
+// and when the commander answers a command or changes its status (vehicle_command_ack, vehicle_status:
+// two commands between two control steps publish the commander's outputs and the setpoint twice), and
+// polls the others, so it sees every publication; a topic published twice between two runs would lose
 // the earlier value (counted in lost()).
 #pragma once
 #include <stdint.h>

@@ -100,8 +100,9 @@ void McControl::run() {
     reset_controllers();
     was_active_ = false;
     last_rate_sample_ = angvel.timestamp_sample;
-    // Disarmed: the motors are off (NaN) as long as the classical stack owns them.
-    if (!mode.flag_armed && mode.flag_control_allocation_enabled) publish_motors_off(now, angvel.timestamp_sample);
+    // Disarmed: the motors are off (NaN), whichever module commanded them in flight (after a disarm in a
+    // mode whose motors another module owned, nothing else would replace its last command).
+    if (!mode.flag_armed) publish_motors_off(now, angvel.timestamp_sample);
     return;
   }
   if (!was_active_) {
