@@ -5,6 +5,8 @@ if(NOT NNFC_FIRMWARE_ONLY)
   # Host side: the map-file parser of `nnfc bench m7`.
   nnfc_gtest(m7_map_sizes_test SOURCES map_sizes_test.cpp)
   target_include_directories(m7_map_sizes_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/m7)
+  # Host side: the instruction counter of `nnfc bench m7` on execution logs.
+  nnfc_gtest(m7_insn_count_test SOURCES insn_count_test.cpp LIBS nnfc_m7_insn_count)
   # The SITL flight recorder (replay/) and its tests: the committed recording must equal a fresh one,
   # and replaying it into the same firmware on the host must give that flight's motor commands.
   if(TARGET nnfc_sitl AND TARGET nnfc_neural_sitl AND TARGET nnfc_fw_logger)
