@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,12 @@ RegisterBench reg{"ulog", "ULog writer, logger module, reader and flight figure 
   sub.add_option("--log", o->log, "ULog file for the reader measurement")->check(CLI::ExistingFile);
   sub.add_flag("--json", o->json, "Print JSON");
   return [o]() {
+    // PX4's sample log where ../shared/testdata is beside the tree; else nnfc fly's own log.
+    if (!std::filesystem::exists(o->log)) {
+      if (!std::filesystem::exists("runs/fly.ulg"))
+        throw std::runtime_error(o->log + " not found: pass --log FILE.ulg (nnfc fly writes runs/fly.ulg)");
+      o->log = "runs/fly.ulg";
+    }
     static uint8_t buf[1 << 20];
     // Writer: one vehicle_angular_velocity per call, into a RAM buffer that is reset when full.
     logger::BufferSink sink(buf, sizeof buf);
