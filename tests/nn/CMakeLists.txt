@@ -37,15 +37,15 @@ set_tests_properties(nn_prepare_bad_model_message PROPERTIES PASS_REGULAR_EXPRES
 if(NOT NNFC_HAVE_TESTDATA)
   nnfc_skip_without_testdata(nn_cli_infer_int8 nn_cli_infer_x500_json nn_cli_inspect_x500 nn_prepared_test)
 else()
-add_test(NAME nn_cli_infer_int8 COMMAND nnfc infer ${NN_TFLITE}/hello_world_int8.tflite --input -96)
-set_tests_properties(nn_cli_infer_int8 PROPERTIES PASS_REGULAR_EXPRESSION "^89\n$")
-add_test(NAME nn_cli_infer_x500_json COMMAND nnfc infer ${NN_TFLITE}/px4_x500_e2e_15088.tflite --json
-         --input 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4)
-set_tests_properties(nn_cli_infer_x500_json PROPERTIES
-  PASS_REGULAR_EXPRESSION "^\\{\"outputs\": \\[\\[0\\.56576[0-9]*, -1\\.02538[0-9]*, 0\\.44990[0-9]*, -3\\.88212[0-9]*\\]\\]\\}\n$")
-add_test(NAME nn_cli_inspect_x500 COMMAND nnfc inspect ${NN_TFLITE}/px4_x500_e2e_15088.tflite)
-set_tests_properties(nn_cli_inspect_x500 PROPERTIES
-  PASS_REGULAR_EXPRESSION "MACs per inference: 3136\nparameters: 3236\n.*min_runtime_version")
+  add_test(NAME nn_cli_infer_int8 COMMAND nnfc infer ${NN_TFLITE}/hello_world_int8.tflite --input -96)
+  set_tests_properties(nn_cli_infer_int8 PROPERTIES PASS_REGULAR_EXPRESSION "^89\n$")
+  add_test(NAME nn_cli_infer_x500_json COMMAND nnfc infer ${NN_TFLITE}/px4_x500_e2e_15088.tflite --json
+           --input 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4)
+  set_tests_properties(nn_cli_infer_x500_json PROPERTIES
+    PASS_REGULAR_EXPRESSION "^\\{\"outputs\": \\[\\[0\\.56576[0-9]*, -1\\.02538[0-9]*, 0\\.44990[0-9]*, -3\\.88212[0-9]*\\]\\]\\}\n$")
+  add_test(NAME nn_cli_inspect_x500 COMMAND nnfc inspect ${NN_TFLITE}/px4_x500_e2e_15088.tflite)
+  set_tests_properties(nn_cli_inspect_x500 PROPERTIES
+    PASS_REGULAR_EXPRESSION "MACs per inference: 3136\nparameters: 3236\n.*min_runtime_version")
 endif()
 
 # int8 binary ops and tables against the real TFLite interpreter (Node, tests/oracles).
@@ -61,18 +61,18 @@ endif()
 # prepared by nn_prepare and compiled in; the test compares it with Model::open of the same file.
 set(nn_prepared "")
 if(NNFC_HAVE_TESTDATA)
-foreach(pair IN ITEMS "px4_x500_e2e_15088.tflite=prepared_px4_x500" "px4_fork_e2e_tanh_15248.tflite=prepared_px4_fork_tanh"
-                      "hello_world_int8.tflite=prepared_hello_int8" "hello_world_float.tflite=prepared_hello_float")
-  string(REPLACE "=" ";" pair "${pair}")
-  list(GET pair 0 file)
-  list(GET pair 1 symbol)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/prepared/${symbol}.cpp)
-  add_custom_command(OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/prepared
-    COMMAND nn_prepare ${NN_TFLITE}/${file} ${out} ${symbol}
-    DEPENDS nn_prepare ${NN_TFLITE}/${file} VERBATIM)
-  list(APPEND nn_prepared ${out})
-endforeach()
-nnfc_gtest(nn_prepared_test SOURCES test_capacity_prepared.cpp ${nn_prepared} LIBS nnfc_nn)
-target_include_directories(nn_prepared_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(pair IN ITEMS "px4_x500_e2e_15088.tflite=prepared_px4_x500" "px4_fork_e2e_tanh_15248.tflite=prepared_px4_fork_tanh"
+                        "hello_world_int8.tflite=prepared_hello_int8" "hello_world_float.tflite=prepared_hello_float")
+    string(REPLACE "=" ";" pair "${pair}")
+    list(GET pair 0 file)
+    list(GET pair 1 symbol)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/prepared/${symbol}.cpp)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/prepared
+      COMMAND nn_prepare ${NN_TFLITE}/${file} ${out} ${symbol}
+      DEPENDS nn_prepare ${NN_TFLITE}/${file} VERBATIM)
+    list(APPEND nn_prepared ${out})
+  endforeach()
+  nnfc_gtest(nn_prepared_test SOURCES test_capacity_prepared.cpp ${nn_prepared} LIBS nnfc_nn)
+  target_include_directories(nn_prepared_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
