@@ -12,6 +12,7 @@
 #include "boards/sitl/controllers.h"
 #include "boards/sitl/square_flight.h"
 #include "command.h"
+#include "data_files.h"
 #include "square_run.h"
 #include "sim/robot_config.h"
 
@@ -19,11 +20,11 @@ namespace nnfc::cli {
 namespace {
 
 struct FlyArgs {
-  std::string robot = "configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   std::string controller = sitl::find_controller("neural") ? "neural" : "classical";  // the main job: neural
   std::string policy;
   std::string params;   // "" = configs/params/<robot>.yaml
-  std::string mission = "configs/missions/square.yaml";
+  std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;
   std::string csv = "runs/fly.csv";
   bool json = false;

@@ -12,6 +12,7 @@
 
 #include "boards/sitl/square_flight.h"
 #include "command.h"
+#include "data_files.h"
 #include "plot/figure.h"
 #include "square_run.h"
 
@@ -60,14 +61,15 @@ std::string num(double v, int prec = 4) {
 std::string jnum(double v) { return std::isfinite(v) ? num(v, 5) : "null"; }
 
 std::vector<Entry> default_entries() {
-  const std::string src = NNFC_SOURCE_DIR;
+  const std::string x500 = data_file("configs/robots/x500.yaml");
   std::vector<Entry> e = {
-      {"x500_ppo", src + "/configs/robots/x500.yaml", "neural", src + "/models/x500_ppo.tflite"},
-      {"lmf_ppo", src + "/configs/robots/lmf.yaml", "neural", src + "/models/lmf_ppo.tflite"},
+      {"x500_ppo", x500, "neural", data_file("models/x500_ppo.tflite")},
+      {"lmf_ppo", data_file("configs/robots/lmf.yaml"), "neural", data_file("models/lmf_ppo.tflite")},
   };
-  const std::string px4 = src + "/../shared/testdata/tflite/px4_x500_e2e_15088.tflite";
-  if (fs::exists(px4)) e.push_back({"PX4 Aerial Gym (x500)", src + "/configs/robots/x500.yaml", "neural", px4});
-  e.push_back({"classical (x500)", src + "/configs/robots/x500.yaml", "classical", ""});
+  // PX4's policy where the test data sits beside the source tree (a developer's checkout).
+  const std::string px4 = std::string(NNFC_SOURCE_DIR) + "/../shared/testdata/tflite/px4_x500_e2e_15088.tflite";
+  if (fs::exists(px4)) e.push_back({"PX4 Aerial Gym (x500)", x500, "neural", px4});
+  e.push_back({"classical (x500)", x500, "classical", ""});
   return e;
 }
 
@@ -105,7 +107,6 @@ int run(const Args& a) {
         spec.robot = entries[e].robot;
         spec.controller = entries[e].controller;
         spec.policy = entries[e].policy;
-        spec.quiet = true;
         spec.options.seed = seed;
         conds[c].apply(spec.options);
         SquareRun run = prepare_square_run(spec);

@@ -27,13 +27,9 @@ SquareRun prepare_square_run(const SquareRunSpec& spec) {
   run.prepared = controller->prepare(sitl, co);
 
   const std::string param_file = spec.params.empty() ? sitl::default_param_file(spec.robot, run.robot.name) : spec.params;
-  if (param_file.empty()) {
-    if (!spec.quiet)
-      std::fprintf(stderr, "nnfc fly: no configs/params/%s.yaml; flying on the default parameters\n", run.robot.name.c_str());
-  } else {
-    sitl::load_param_file(param_file, sitl.params());
-  }
-  if (!spec.mission.empty() && std::filesystem::exists(spec.mission)) sitl::load_param_file(spec.mission, sitl.params());
+  // The robot file gave the vehicle's parameters (Sitl); the parameter file may only tune.
+  if (!param_file.empty()) sitl::load_param_file(param_file, sitl.params(), &run.robot);
+  if (!spec.mission.empty() && std::filesystem::exists(spec.mission)) sitl::load_param_file(spec.mission, sitl.params(), &run.robot);
   for (const auto& p : spec.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
 
   run.timing = std::make_shared<ControllerTiming>();

@@ -9,19 +9,19 @@
 
 #include "boards/sitl/controllers.h"
 #include "boards/sitl/sitl.h"
+#include "data_files.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::cli {
 
 struct SquareRunSpec {
-  std::string robot = "configs/robots/x500.yaml";
+  std::string robot = data_file("configs/robots/x500.yaml");
   std::string controller = "classical";
   std::string policy;    // "" = the controller's default
   std::string params;    // "" = configs/params/<robot>.yaml
-  std::string mission = "configs/missions/square.yaml";
+  std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;  // NAME=VALUE
   sitl::SitlOptions options;
-  bool quiet = false;    // no note on stderr when the robot has no parameter file
 };
 
 // Timings a learned controller reports on neural_control (us per control step); none for the cascade.

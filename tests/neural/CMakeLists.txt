@@ -5,7 +5,9 @@ if(TARGET nnfc_sitl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_neural_sitl.cpp)
   list(APPEND _neural_tests test_neural_sitl.cpp test_envelope_sitl.cpp)
   list(APPEND _neural_libs nnfc_neural_sitl nnfc_sitl)
 endif()
-nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs})
+nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs}
+           TESTDATA_TESTS NeuralPolicyModel.Px4X500PolicyFitsWithDefaultSpec NeuralPolicyModel.WrongShapesRefusedWithNumbers
+                          NeuralPolicyModel.QuantizedIoRefused NeuralModule.Px4X500Policy* NeuralSitl.AerialGymX500PolicyFliesTheSquare)
 target_include_directories(neural_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Tests that fly PX4's Aerial Gym policy from the shared test data: only where it exists.
 if(EXISTS ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
