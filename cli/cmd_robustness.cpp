@@ -25,29 +25,29 @@ struct Entry {
 };
 
 struct Condition {
-  std::string name;
+  std::string name, short_name;  // short_name: the figure's x axis
   std::function<void(sitl::SitlOptions&)> apply;
 };
 
 const std::vector<Condition>& conditions() {
   static const std::vector<Condition> c = {
-      {"nominal", [](sitl::SitlOptions&) {}},
-      {"sensor noise x3", [](sitl::SitlOptions& o) { o.noise_scale = 3; }},
-      {"estimate latency 30 ms", [](sitl::SitlOptions& o) { o.estimate_latency_ms = 30; }},
-      {"motors 2x slower", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 2; }},
-      {"motors 2x faster", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 0.5; }},
-      {"mass x0.8", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 0.8; }},
-      {"mass x1.2", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 1.2; }},
-      {"thrust x0.85", [](sitl::SitlOptions& o) { o.vehicle_scales.thrust_coefficient = 0.85; }},
-      {"inertia x1.3", [](sitl::SitlOptions& o) { o.vehicle_scales.inertia = Eigen::Vector3d::Constant(1.3); }},
-      {"wind gusts 2 N (1 s)", [](sitl::SitlOptions& o) { o.wind_force_std = 2, o.wind_correlation_s = 1; }},
-      {"battery sag -10%", [](sitl::SitlOptions& o) { o.thrust_sag = 0.1; }},
+      {"nominal", "nominal", [](sitl::SitlOptions&) {}},
+      {"sensor noise x3", "noise x3", [](sitl::SitlOptions& o) { o.noise_scale = 3; }},
+      {"estimate latency 30 ms", "30 ms", [](sitl::SitlOptions& o) { o.estimate_latency_ms = 30; }},
+      {"motors 2x slower", "motors /2", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 2; }},
+      {"motors 2x faster", "motors x2", [](sitl::SitlOptions& o) { o.vehicle_scales.motor_time_constant = 0.5; }},
+      {"mass x0.8", "m x0.8", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 0.8; }},
+      {"mass x1.2", "m x1.2", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 1.2; }},
+      {"thrust x0.85", "T x0.85", [](sitl::SitlOptions& o) { o.vehicle_scales.thrust_coefficient = 0.85; }},
+      {"inertia x1.3", "J x1.3", [](sitl::SitlOptions& o) { o.vehicle_scales.inertia = Eigen::Vector3d::Constant(1.3); }},
+      {"wind gusts 2 N (1 s)", "wind", [](sitl::SitlOptions& o) { o.wind_force_std = 2, o.wind_correlation_s = 1; }},
+      {"battery sag -10%", "sag", [](sitl::SitlOptions& o) { o.thrust_sag = 0.1; }},
   };
   return c;
 }
 
 struct Cell {  // one entry in one condition, over the seeds
-  int flights = 0, failsafes = 0, crashes = 0, failed = 0;
+  int flights = 0, scored = 0, failsafes = 0, crashes = 0, failed = 0;
   double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0;
   std::string failure;
 };
@@ -120,7 +120,9 @@ int run(const Args& a) {
         if (!s.completed) {
           ++cell.failed;
           if (cell.failure.empty()) cell.failure = s.failure;
+          if (s.failure.rfind("takeoff", 0) == 0 || s.failure.rfind("arming", 0) == 0) continue;  // no square to score
         }
+        ++cell.scored;
         cell.rmse += s.rmse;
         cell.overshoot = std::max(cell.overshoot, s.max_overshoot);
         cell.hover += s.hover_error;
@@ -134,7 +136,8 @@ int run(const Args& a) {
                        static_cast<unsigned long long>(seed));
         }
       }
-      const double k = 1.0 / cell.flights;
+      const double k = cell.scored ? 1.0 / cell.scored : NAN;
+      if (!cell.scored) cell.overshoot = cell.hold_std_worst = NAN;
       cell.rmse *= k, cell.hover *= k, cell.hold_std *= k, cell.change *= k, cell.smooth *= k;
     }
   }
@@ -144,7 +147,8 @@ int run(const Args& a) {
   std::string seeds;
   for (auto s : a.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
   std::ofstream md(fs::path(a.out) / "robustness.md");
-  md << "Square mission in SITL, seeds " << seeds << " (mean over seeds; overshoot and worst hold std: the worst seed). "
+  md << "Square mission in SITL, seeds " << seeds << " (mean over seeds; overshoot and worst hold std: the worst seed; "
+     << "failsafes and crashes: summed over seeds). "
      << "Hold std: motor-command std over the last 2 s of each segment; |du|: mean change per control step; "
      << "Sm: CAPS spectral smoothness.\n\n";
   md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes |\n";
@@ -169,9 +173,9 @@ int run(const Args& a) {
   js << "]}\n";
 
   plot::Figure fig;
-  fig.title = "nnfc robustness: the square in SITL across conditions (x: condition, see robustness.md)";
+  fig.title = "nnfc robustness: the SITL square per condition (robustness.md)";
   std::string legend;
-  for (size_t c = 0; c < conds.size(); ++c) legend += (c ? ", " : "") + std::to_string(c) + " " + conds[c].name;
+  for (size_t c = 0; c < conds.size(); ++c) legend += (c ? ", " : "") + std::to_string(c) + " " + conds[c].short_name;
   fig.xlabel = legend;
   auto metric = [&](const std::string& title, auto get) {
     auto& ax = fig.add_axes(title);
