@@ -106,9 +106,12 @@ struct Board {
   }
 };
 
+// The heading frame jumps to each setpoint's yaw (NN_YAW_SLEW 0), so a test sees the observation of
+// the setpoint it publishes; HeldHeadingSlewsTowardTheSetpointYaw checks the slew.
 std::unique_ptr<Board> flying(nt::AlignedBlob policy) {
   auto b = std::make_unique<Board>();
   b->load(std::move(policy));
+  EXPECT_EQ(b->params.set("NN_YAW_SLEW", 0.f), core::ParamResult::Ok);
   b->set_mode(kModeId);
   return b;
 }
@@ -235,10 +238,34 @@ TEST(NeuralModule, ObservationInTheSetpointHeadingFrame) {
   EXPECT_NEAR(r.network_output[3], -1.f, 1e-5f);
 }
 
+TEST(NeuralModule, HeldHeadingSlewsTowardTheSetpointYaw) {
+  // Facing north, setpoint heading south: the frame turns at NN_YAW_SLEW (90 deg/s by default), so the
+  // policy never sees more heading error than the slew allows, and arrives after 2 s.
+  const int pick[4] = {3, 4, 6, 7};  // R00, R01, R10, R11 of the heading frame
+  auto b = flying(nt::picking_policy(pick));
+  ASSERT_EQ(b->params.set("NN_YAW_SLEW", 90.f), core::ParamResult::Ok);
+  b->step();  // enter facing north
+  const uint64_t dt_us = 1538;
+  double held = 0;  // heading of the frame, deg, from R00 and R10 (cos and -sin of the frame's yaw offset)
+  for (int i = 0; i < 1400; ++i) {  // 2.15 s
+    b->publish_setpoint(0.f, 0.f, -1.f, 3.14159265f);
+    b->step(true, true, dt_us);
+    msg::neural_control_s r;
+    ASSERT_TRUE(b->report.update(r));
+    // The vehicle faces north; in a frame held at heading h it appears at ENU yaw h (NED north = ENU 90).
+    const double seen = std::atan2(r.network_output[2], r.network_output[0]) * 180.0 / M_PI;
+    const double expect = std::min(90.0 * (i + 1) * dt_us * 1e-6, 180.0);
+    held = std::abs(seen);
+    EXPECT_NEAR(held, expect, 0.5) << "step " << i;
+  }
+  EXPECT_NEAR(held, 180.0, 0.5);
+}
+
 TEST(NeuralModule, HoldsEntryPositionWithoutSetpoint) {
   const int pick[4] = {0, 1, 2, 0};
   auto b = std::make_unique<Board>();
   b->load(nt::picking_policy(pick));
+  ASSERT_EQ(b->params.set("NN_YAW_SLEW", 0.f), core::ParamResult::Ok);
   b->publish_setpoint(9.f, 9.f, -9.f);  // before the mode: not ours to fly to
   b->pos[0] = 1, b->pos[1] = 2, b->pos[2] = -3;
   b->set_mode(kModeId);

@@ -87,6 +87,7 @@ void NeuralControl::update_params() {
   envelope_.configure(p, ctx_.airframe);
   inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
   thr_mdl_fac_ = v("THR_MDL_FAC");
+  yaw_slew_ = v("NN_YAW_SLEW") * (core::kPi / 180.f);
 }
 
 void NeuralControl::on_mode_enter(float home_z) {
@@ -154,7 +155,19 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
     if (sp_ok && isfinite(traj.position[i])) hold_[i] = traj.position[i];
     sp[i] = hold_[i];
   }
-  if (sp_ok && isfinite(traj.yaw)) hold_yaw_ = traj.yaw;
+  const float dt = static_cast<float>(now - last_step_at_) * 1e-6f;
+  last_step_at_ = now;
+  if (sp_ok && isfinite(traj.yaw)) {
+    // The held heading moves toward the setpoint's at most NN_YAW_SLEW: handed a 180 deg heading error at
+    // once, a policy turns as fast as it can (lmf_ppo: past NN_MAX_YAW_RATE, a failsafe).
+    float d = traj.yaw - hold_yaw_;
+    if (d > core::kPi || d < -core::kPi) d -= 2.f * core::kPi * floorf(d * (0.5f / core::kPi) + 0.5f);
+    const float m = yaw_slew_ * dt;
+    if (yaw_slew_ > 0.f) d = d > m ? m : (d < -m ? -m : d);
+    hold_yaw_ += d;
+    if (hold_yaw_ > core::kPi) hold_yaw_ -= 2.f * core::kPi;
+    if (hold_yaw_ < -core::kPi) hold_yaw_ += 2.f * core::kPi;
+  }
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};
   const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};
@@ -165,8 +178,6 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   for (int i = 0; i < kObservationSize; ++i)
     if (!isfinite(obs[i])) return Fault::kNonFiniteInput;
   // The envelope (envelope.h): tilt, rates, speed now; the command's consequences after inference.
-  const float dt = static_cast<float>(now - last_step_at_) * 1e-6f;
-  last_step_at_ = now;
   if (const Fault f = envelope_.check_state(att.q, vel, angvel.xyz, dt); f != Fault::kNone) return f;
 
   float* in = interp_.input_f32(0);

@@ -137,7 +137,8 @@ class NeuralControl final : public core::WorkItem {
   uint64_t last_step_at_ = 0;
   float home_z_ = NAN;
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
-  float hold_yaw_ = 0;         // rad, NED heading: at entry, then the last setpoint yaw used
+  float hold_yaw_ = 0;         // rad, NED heading: at entry, then toward the setpoint yaw (NN_YAW_SLEW)
+  float yaw_slew_ = 0;         // rad/s
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;
   msg::neural_control_s report_{};

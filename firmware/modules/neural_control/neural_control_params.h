@@ -32,6 +32,8 @@ inline constexpr core::ParamDef kParams[] = {
     {"NN_THR_TIME", ParamType::Float, 0.3f, 0.f, 10.f, "s", "how long the thrust may stay outside NN_THR_MIN..MAX"},
     {"NN_INF_BUDGET_US", ParamType::Int32, 1000.f, 1.f, 100000.f, "us",
      "failsafe when one inference takes longer (SITL: modeled target time)"},
+    {"NN_YAW_SLEW", ParamType::Float, 90.f, 0.f, 3600.f, "deg/s",
+     "the heading the policy holds follows the setpoint yaw at most this fast (0: at once)"},
     {"THR_MDL_FAC", ParamType::Float, 0.f, 0.f, 1.f, "", "thrust curve: thrust = ((1-f) c + f c^2) max_thrust"},
 };
 
