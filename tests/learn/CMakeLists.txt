@@ -2,7 +2,7 @@ set(NNFC_LEARN_TEST_SOURCES test_mlp.cpp test_ppo.cpp test_ppo_loss.cpp test_che
 list(APPEND NNFC_LEARN_TEST_SOURCES test_gemm.cpp)
 set(NNFC_LEARN_TEST_LIBS nnfc_learn)
 if(TARGET nnfc_sim)
-  list(APPEND NNFC_LEARN_TEST_SOURCES test_position_task.cpp)
+  list(APPEND NNFC_LEARN_TEST_SOURCES test_position_task.cpp test_deployed_eval.cpp)
 endif()
 if(TARGET nnfc_export AND TARGET nnfc_nn)
   list(APPEND NNFC_LEARN_TEST_SOURCES test_export_match.cpp)
