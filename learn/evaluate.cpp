@@ -60,6 +60,15 @@ float yaw_error_deg_of(const Eigen::Quaternionf& q) {
 EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
                           const EvalOptions& opt);
 
+// Means over the starts once every start is scored (hover error over the ones that did not crash).
+void finish_totals(EvalResult& r, double reach_sum, double rate_hz, const std::vector<metrics::ActuationQuality>& qs) {
+  if (r.starts > r.crashes) r.hover_error_mean /= r.starts - r.crashes;
+  r.success_rate = r.starts ? static_cast<double>(r.successes) / r.starts : 0;
+  r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
+  r.control_rate_hz = rate_hz;
+  r.actuation = metrics::average(qs);
+}
+
 // One start flown on the SITL board with only its estimator running: the vehicle, IMU and estimate
 // models and the estimator module are the ones `nnfc fly` flies with, and the policy sees what the
 // neural module would build from the estimator's topics, on every vehicle_angular_velocity publish.
@@ -236,11 +245,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       r.time_to_reach_max = std::max(r.time_to_reach_max, reach);
     }
   }
-  if (n > r.crashes) r.hover_error_mean /= n - r.crashes;
-  r.success_rate = n ? static_cast<double>(r.successes) / n : 0;
-  r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
-  r.control_rate_hz = rate_hz;
-  r.actuation = metrics::average(qs);
+  finish_totals(r, reach_sum, rate_hz, qs);
   return r;
 }
 
@@ -365,14 +370,10 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
       r.time_to_reach_max = std::max(r.time_to_reach_max, reach);
     }
   }
-  if (n > r.crashes) r.hover_error_mean /= n - r.crashes;
-  r.success_rate = n ? static_cast<double>(r.successes) / n : 0;
-  r.time_to_reach_mean = r.successes ? reach_sum / r.successes : 0;
-  r.control_rate_hz = opt.rate_hz;
   std::vector<metrics::ActuationQuality> qs;
   for (int i = 0; i < n; ++i)
     if (!crashed[i]) qs.push_back(r.per_start[i].actuation);
-  r.actuation = metrics::average(qs);
+  finish_totals(r, reach_sum, opt.rate_hz, qs);
   return r;
 }
 
