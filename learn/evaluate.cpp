@@ -281,11 +281,8 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
     s.position = dir.normalized() * static_cast<float>(opt.distance);
     batch.reset(i, s);
     auto& ps = r.per_start[i];
-    const Eigen::Vector3f down = s.attitude * Eigen::Vector3f::UnitZ();
-    ps.tilt_deg = std::acos(std::clamp(down.z(), -1.f, 1.f)) * 57.29578f;
-    const Eigen::Vector3f fwd = s.attitude * Eigen::Vector3f::UnitX();
-    // Heading error as the policy sees it: ENU yaw (0 = east, counter-clockwise) = 90 deg - NED heading.
-    ps.yaw_error_deg = std::remainder(90.f - std::atan2(fwd.y(), fwd.x()) * 57.29578f, 360.f);
+    ps.tilt_deg = tilt_deg_of(s.attitude);
+    ps.yaw_error_deg = yaw_error_deg_of(s.attitude);
     ps.speed = s.velocity.norm();
     ps.closing_speed = -s.velocity.dot(dir.normalized());
   }
