@@ -5,6 +5,8 @@ add_executable(nnfc main.cpp square_run.cpp tflite_policy.cpp ${NNFC_CLI_COMMAND
 set_target_properties(nnfc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})  # build/<preset>/nnfc
 target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
+# CLI11 is header-only and the heaviest include of every command file (~6 s of parsing each): parse it once.
+target_precompile_headers(nnfc PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<CLI/CLI.hpp$<ANGLE-R>>)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries
 # (nnfc_neural_sitl) carry static registrars, linked in whole.
 foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_m7_insn_count)

@@ -31,6 +31,8 @@ using namespace nnfc::exporter;
 struct ExportArgs {
   std::string weights, out, calibration, c_array, name, policy, description = "nnfc export";
   bool int8 = false, int8_io = false, per_tensor = false;
+  std::string int8_scheme = "hybrid";
+  double activation_quantile = -1;  // < 0: the scheme's
   std::string robot, task;  // with --int8: the deployed eval of the float and the int8 model, side by side
 };
 
@@ -98,16 +100,34 @@ int run_export(const ExportArgs& a) {
   std::printf("network: %s%s\n", layer_sizes(net).c_str(), net.policy ? " (with policy spec)" : "");
   if (a.int8) {
     const auto calib = load_calibration(a.calibration, net.input_size());
-    const QuantizedNetwork q = quantize(net, calib, {.per_channel = !a.per_tensor});
+    QuantizeOptions qo = a.int8_scheme == "tflite" ? QuantizeOptions{} : QuantizeOptions::flight_quality();
+    if (a.int8_scheme == "per-input") {
+      qo.float_layers = 0;
+      qo.per_input_range = true;
+    }
+    qo.per_channel = !a.per_tensor;
+    if (a.activation_quantile > 0) qo.activation_range_quantile = a.activation_quantile;
+    const QuantizedNetwork q = quantize(net, calib, qo);
     model = write_tflite(q, wo);
     double worst = 0;
     for (const auto& x : calib) {
       const auto yf = evaluate(net, x);
       const auto yq = evaluate_quantized(q, x);
-      for (size_t i = 0; i < yf.size(); ++i) worst = std::max(worst, std::fabs(yf[i] - yq[i]));
+      for (size_t i = 0; i < yf.size(); ++i) {
+        // What flies: the consumer clamps each action to the spec's range.
+        double f = yf[i], g = yq[i];
+        if (net.policy && net.policy->action.size() == yf.size()) {
+          f = std::clamp(f, net.policy->action[i].min, net.policy->action[i].max);
+          g = std::clamp(g, net.policy->action[i].min, net.policy->action[i].max);
+        }
+        worst = std::max(worst, std::fabs(f - g));
+      }
     }
-    std::printf("int8 (%s weights, %s I/O): worst |int8 - float| on the %zu calibration samples: %.6g\n",
-                a.per_tensor ? "per-tensor" : "per-channel", a.int8_io ? "int8" : "float", calib.size(), worst);
+    std::printf("int8 (%s: %zu float layer(s), %s input range, activation ranges from the %g quantile, %s weights, "
+                "%s I/O): worst |int8 - float| on the %zu calibration samples: %.6g\n",
+                a.int8_scheme.c_str(), q.float_layers.size(), q.input_prescale.empty() ? "one" : "per-input",
+                qo.activation_range_quantile, a.per_tensor ? "per-tensor" : "per-channel", a.int8_io ? "int8" : "float",
+                calib.size(), worst);
   } else {
     model = write_tflite(net, wo);
   }
@@ -155,7 +175,17 @@ RegisterCommand reg{
           ->check(CLI::ExistingFile);
       sub.add_flag("--int8-io", a->int8_io, "int8 graph input/output (default: float in, float out)")->needs(int8);
       sub.add_flag("--per-tensor", a->per_tensor, "one weight scale per layer instead of per output channel")->needs(int8);
-      sub.add_option("--robot", a->robot, "with --int8: evaluate the float and the int8 model on this robot (needs --task)")
+      sub.add_option("--int8-scheme", a->int8_scheme,
+                     "hybrid (default): first layer float32, the rest int8; per-input: every layer int8, each input "
+                     "quantized over its own range (a float MUL before QUANTIZE); tflite: TFLite converter's scheme "
+                     "(one input range, min/max ranges)")
+          ->check(CLI::IsMember({"hybrid", "per-input", "tflite"}))
+          ->needs(int8);
+      sub.add_option("--activation-quantile", a->activation_quantile,
+                     "ranges of the int8 activations from the (1-q, q) quantiles of the calibration values "
+                     "(hybrid, per-input: 0.999; 1 = min/max)")
+          ->check(CLI::Range(0.5, 1.0))
+          ->needs(int8);      sub.add_option("--robot", a->robot, "with --int8: evaluate the float and the int8 model on this robot (needs --task)")
           ->needs(int8);
       sub.add_option("--task", a->task, "task config of that evaluation")->needs(int8);
       sub.add_option("--c-array", a->c_array, "also write the model as C source (and a .h beside it)");
@@ -166,6 +196,9 @@ RegisterCommand reg{
         if (a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");
         if (a->int8 && a->calibration.empty()) throw std::invalid_argument("--int8 needs --calibration FILE");
         if (!a->int8 && !a->calibration.empty()) throw std::invalid_argument("--calibration is only used with --int8");
+        if (a->int8_io && a->int8_scheme != "tflite")
+          throw std::invalid_argument("--int8-io needs --int8-scheme tflite (an int8 graph input has one range and no "
+                                      "float first layer)");
         return run_export(*a);
       };
     }};

@@ -101,11 +101,37 @@ int8_t quantize_value(float x, QParams q) {
 
 float dequantize_value(int8_t q, QParams p) { return static_cast<float>(q - p.zero_point) * p.scale; }
 
-QuantizedNetwork quantize(const Network& net_in, std::span<const std::vector<float>> calibration,
-                          const QuantizeOptions& options) {
-  const Network net = fold_normalization(net_in);  // validates
+// Per input, the factor that maps the largest |x| over the calibration set to 1. (Clipping inputs to a
+// quantile was tried: clipped rates and attitudes crash far starts.)
+std::vector<float> input_prescale(std::span<const std::vector<float>> calibration, size_t n_in) {
+  std::vector<float> prescale(n_in);
+  for (size_t i = 0; i < n_in; ++i) {
+    float r = 0;
+    for (const auto& x : calibration) r = std::max(r, std::fabs(x[i]));
+    prescale[i] = r > 1e-6f ? 1.0f / r : 1.0f;  // an input that is always 0 keeps its value
+  }
+  return prescale;
+}
+
+// The range of a tensor's values: min/max, or the (1 - q, q) quantiles when q < 1.
+Range value_range(std::vector<float>& v, double q) {
+  Range r;
+  if (q >= 1) {
+    for (float e : v) r.add(e);
+    return r;
+  }
+  auto at = [&v](double p) {
+    const size_t k = std::min(v.size() - 1, static_cast<size_t>(p * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return double(v[k]);
+  };
+  r.add(at(1 - q));
+  r.add(at(q));
+  return r;
+}
+
+void check_calibration(std::span<const std::vector<float>> calibration, size_t n_in) {
   if (calibration.empty()) throw std::invalid_argument("quantize: the calibration set is empty");
-  const size_t n_in = static_cast<size_t>(net.input_size());
   for (size_t s = 0; s < calibration.size(); ++s) {
     if (calibration[s].size() != n_in)
       throw std::invalid_argument("calibration sample " + std::to_string(s) + ": " + std::to_string(calibration[s].size()) +
@@ -113,29 +139,70 @@ QuantizedNetwork quantize(const Network& net_in, std::span<const std::vector<flo
     for (float v : calibration[s])
       if (!std::isfinite(v)) throw std::invalid_argument("calibration sample " + std::to_string(s) + ": value not finite");
   }
+}
+
+// All layers of a folded network to int8. `input_is_activation`: the input is a float layer's output
+// (hybrid models), so its range follows activation_range_quantile, not the per-input scheme.
+QuantizedNetwork quantize_folded(Network net, std::span<const std::vector<float>> calibration,
+                                 const QuantizeOptions& options, bool input_is_activation) {
+  const size_t n_in = static_cast<size_t>(net.input_size());
+  const bool per_input = options.per_input_range && !input_is_activation;
+  QuantizedNetwork q;
+  if (per_input) {
+    // Fold the factor out of the first layer: W x = (W diag(1/p)) (p x).
+    q.input_prescale = input_prescale(calibration, n_in);
+    DenseLayer& first = net.layers.front();
+    for (int r = 0; r < first.out; ++r)
+      for (int c = 0; c < first.in; ++c)
+        first.weights[r * first.in + c] =
+            static_cast<float>(double(first.weights[r * first.in + c]) / double(q.input_prescale[c]));
+  }
 
   // Ranges of the input and of every FULLY_CONNECTED output (after its fused activation), in float math
-  // on the folded network, as TFLite's calibrator sees them.
-  Range in_range;
-  std::vector<Range> fc_range(net.layers.size());
+  // on the folded network, as TFLite's calibrator sees them. Rare large values (far starts, crashes in the
+  // calibration set) would otherwise set the step for all of them: activation_range_quantile.
+  std::vector<float> in_values;
+  std::vector<std::vector<float>> fc_values(net.layers.size());
   for (const auto& x : calibration) {
     std::vector<double> v(x.begin(), x.end());
-    for (double e : v) in_range.add(e);
+    if (per_input)
+      for (size_t i = 0; i < v.size(); ++i) v[i] = std::clamp(v[i] * q.input_prescale[i], -1.0, 1.0);
+    else
+      in_values.insert(in_values.end(), x.begin(), x.end());
     for (size_t l = 0; l < net.layers.size(); ++l) {
       const DenseLayer& d = net.layers[l];
       std::vector<double> y(d.out);
       for (int r = 0; r < d.out; ++r) {
         double acc = d.bias[r];
         for (int c = 0; c < d.in; ++c) acc += double(d.weights[r * d.in + c]) * v[c];
-        const double fc = fused(d.act) ? activate(d.act, acc) : acc;
-        fc_range[l].add(fc);
+        fc_values[l].push_back(static_cast<float>(fused(d.act) ? activate(d.act, acc) : acc));
         y[r] = activate(d.act, acc);
       }
       v = std::move(y);
     }
   }
+  Range in_range;
+  if (per_input) {  // every input scaled onto [-1, 1]
+    in_range.add(-1);
+    in_range.add(1);
+  } else {
+    in_range = value_range(in_values, input_is_activation ? options.activation_range_quantile : 1.0);
+  }
+  std::vector<Range> fc_range(net.layers.size());
+  for (size_t l = 0; l < net.layers.size(); ++l) fc_range[l] = value_range(fc_values[l], options.activation_range_quantile);
+  if (options.clip_output_to_action_range && net.policy &&
+      net.policy->action.size() == static_cast<size_t>(net.output_size()) && fused(net.layers.back().act)) {
+    Range action;  // the union of the channels' ranges: the output tensor has one scale
+    for (const Channel& c : net.policy->action) {
+      action.add(c.min);
+      action.add(c.max);
+    }
+    Range& out = fc_range.back();
+    out.min = std::max(out.min, action.min);
+    out.max = std::min(out.max, action.max);
+    if (out.min > out.max) out = action;  // calibration never reached the range: keep the declared one
+  }
 
-  QuantizedNetwork q;
   q.policy = net.policy;
   q.input = asymmetric_params(in_range);
   QParams prev = q.input;
@@ -173,10 +240,37 @@ QuantizedNetwork quantize(const Network& net_in, std::span<const std::vector<flo
   return q;
 }
 
+QuantizedNetwork quantize(const Network& net_in, std::span<const std::vector<float>> calibration,
+                          const QuantizeOptions& options) {
+  const Network net = fold_normalization(net_in);  // validates
+  if (!(options.activation_range_quantile > 0.5 && options.activation_range_quantile <= 1))
+    throw std::invalid_argument("quantize: activation_range_quantile " +
+                                std::to_string(options.activation_range_quantile) + " is not in (0.5, 1]");
+  if (options.float_layers < 0 || options.float_layers >= static_cast<int>(net.layers.size()))
+    throw std::invalid_argument("quantize: float_layers " + std::to_string(options.float_layers) + " of a " +
+                                std::to_string(net.layers.size()) + "-layer network (at least one layer must be int8)");
+  check_calibration(calibration, static_cast<size_t>(net.input_size()));
+  if (options.float_layers == 0) return quantize_folded(net, calibration, options, false);
+
+  // Hybrid: the first layers stay float; the rest is calibrated on what they output.
+  Network head, tail = net;
+  head.layers.assign(net.layers.begin(), net.layers.begin() + options.float_layers);
+  tail.layers.erase(tail.layers.begin(), tail.layers.begin() + options.float_layers);
+  std::vector<std::vector<float>> hidden;
+  hidden.reserve(calibration.size());
+  for (const auto& x : calibration) {
+    const std::vector<double> h = evaluate(head, x);
+    hidden.emplace_back(h.begin(), h.end());
+  }
+  QuantizedNetwork q = quantize_folded(tail, hidden, options, true);
+  q.float_layers = head.layers;
+  return q;
+}
+
 std::vector<int8_t> evaluate_int8(const QuantizedNetwork& q, std::span<const int8_t> x) {
-  if (x.size() != static_cast<size_t>(q.input_size()))
-    throw std::invalid_argument("evaluate_int8: " + std::to_string(x.size()) + " inputs given, the network takes " +
-                                std::to_string(q.input_size()));
+  if (x.size() != static_cast<size_t>(q.int8_input_size()))
+    throw std::invalid_argument("evaluate_int8: " + std::to_string(x.size()) + " inputs given, the int8 layers take " +
+                                std::to_string(q.int8_input_size()));
   std::vector<int8_t> v(x.begin(), x.end());
   QParams in = q.input;
   for (const QuantizedLayer& l : q.layers) {
@@ -212,9 +306,25 @@ std::vector<int8_t> evaluate_int8(const QuantizedNetwork& q, std::span<const int
   return v;
 }
 
-std::vector<float> evaluate_quantized(const QuantizedNetwork& q, std::span<const float> x) {
+std::vector<float> evaluate_quantized(const QuantizedNetwork& q, std::span<const float> x_in) {
+  std::vector<float> x(x_in.begin(), x_in.end());
+  if (!q.float_layers.empty()) {  // float32, as the engine runs them
+    for (const DenseLayer& d : q.float_layers) {
+      if (x.size() != static_cast<size_t>(d.in))
+        throw std::invalid_argument("evaluate_quantized: " + std::to_string(x.size()) + " inputs given, the float layer takes " +
+                                    std::to_string(d.in));
+      std::vector<float> y(d.out);
+      for (int r = 0; r < d.out; ++r) {
+        float acc = d.bias[r];
+        for (int c = 0; c < d.in; ++c) acc += d.weights[r * d.in + c] * x[c];
+        y[r] = static_cast<float>(activate(d.act, acc));
+      }
+      x = std::move(y);
+    }
+  }
   std::vector<int8_t> xi(x.size());
-  for (size_t i = 0; i < x.size(); ++i) xi[i] = quantize_value(x[i], q.input);
+  for (size_t i = 0; i < x.size(); ++i)
+    xi[i] = quantize_value(q.input_prescale.empty() ? x[i] : x[i] * q.input_prescale[i], q.input);
   const std::vector<int8_t> yi = evaluate_int8(q, xi);
   std::vector<float> y(yi.size());
   for (size_t i = 0; i < yi.size(); ++i) y[i] = dequantize_value(yi[i], q.output());

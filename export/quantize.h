@@ -10,6 +10,12 @@
 //  - bias: int32, scale = input_scale * weight_scale[channel], zero point 0;
 //  - TANH output: scale 1/128, zero point 0; LOGISTIC output: scale 1/256, zero point -128 (fixed by TFLite);
 //  - relu/relu6 are fused into FULLY_CONNECTED as a clamp of the int8 output.
+//
+// Per-input ranges (per_input_range): TFLite gives a tensor one scale, so one int8 input would quantize a
+// rotation-matrix entry (|x| <= 1) and a 3 m position error with the same step. Instead the graph first
+// multiplies the float input by a constant per-input factor (a float MUL, before QUANTIZE) that maps each
+// input's own calibration range onto [-1, 1]; the factor is folded out of the first layer's weights, so the
+// network computes the same function, with each input quantized in 1/127 of its own calibration range.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -39,29 +45,52 @@ struct QuantizedLayer {
 };
 
 struct QuantizedNetwork {
-  QParams input;
+  std::vector<DenseLayer> float_layers;  // hybrid models: these run first, in float32
+  std::vector<float> input_prescale;     // per-input factor applied in float before QUANTIZE; empty: none
+  QParams input;                         // of the first int8 layer's input
   std::vector<QuantizedLayer> layers;
   std::optional<PolicySpec> policy;
-  int input_size() const { return layers.empty() ? 0 : layers.front().in; }
+  int int8_input_size() const { return layers.empty() ? 0 : layers.front().in; }
+  int input_size() const { return !float_layers.empty() ? float_layers.front().in : int8_input_size(); }
   int output_size() const { return layers.empty() ? 0 : layers.back().out; }
   QParams output() const { return layers.back().output(); }
 };
 
+// The defaults are TFLite's converter's scheme; `nnfc export --int8` asks for flight_quality().
 struct QuantizeOptions {
   bool per_channel = true;
+  bool per_input_range = false;      // the MUL before QUANTIZE (above); false: one range for every input
+  // The policy's consumer clamps each action to the spec's [min, max] (the firmware and eval do), so a
+  // wider calibrated output range only spends int8 steps on values that are clamped away.
+  bool clip_output_to_action_range = false;
+  // Each FULLY_CONNECTED output's range: from the (1 - q, q) quantiles of its values over the calibration
+  // set instead of min/max (1: min/max, as TFLite's converter does).
+  double activation_range_quantile = 1;
+  // The first float_layers layers stay float32 (a hybrid model: float FULLY_CONNECTED, then QUANTIZE). The
+  // first layer sees the raw observation, whose inputs span very different ranges; int8 there costs most.
+  int float_layers = 0;
+
+  // What the shipped policies need to hover as smoothly as in float (models/README.md, "int8").
+  static QuantizeOptions flight_quality() {
+    QuantizeOptions o;
+    o.activation_range_quantile = 0.999;
+    o.clip_output_to_action_range = true;
+    o.float_layers = 1;
+    return o;
+  }
 };
 
 // `calibration`: representative raw inputs (before input normalization), each input_size() long.
-// Throws std::invalid_argument on an empty set, a wrong length or a non-finite value.
+// Throws std::invalid_argument on an empty set, a wrong length, a non-finite value or a bad option.
 QuantizedNetwork quantize(const Network& net, std::span<const std::vector<float>> calibration,
                           const QuantizeOptions& options = {});
 
 int8_t quantize_value(float x, QParams q);   // round(x / scale) + zero_point, clamped
 float dequantize_value(int8_t q, QParams p);  // (q - zero_point) * scale
 
-// The int8 network on int8 input, as TFLite's reference integer kernels compute it.
+// The int8 layers on int8 input (int8_input_size() values), as TFLite's reference integer kernels compute it.
 std::vector<int8_t> evaluate_int8(const QuantizedNetwork& q, std::span<const int8_t> x);
-// Float in, float out: QUANTIZE, the int8 network, DEQUANTIZE.
+// Float in, float out: the per-input factor, QUANTIZE, the int8 network, DEQUANTIZE.
 std::vector<float> evaluate_quantized(const QuantizedNetwork& q, std::span<const float> x);
 
 // TFLite's fixed-point helpers (exposed for tests).

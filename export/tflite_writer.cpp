@@ -143,16 +143,10 @@ flatbuffers::Offset<void> fc_options(GraphBuilder& g, Activation a) {
 
 std::string layer_name(size_t l, const char* what) { return "layer" + std::to_string(l) + "/" + what; }
 
-}  // namespace
-
-std::vector<uint8_t> write_tflite(const Network& net_in, const WriteOptions& options) {
-  const Network net = fold_normalization(net_in);  // validates
-  if (options.int8_io) throw std::invalid_argument("write_tflite: int8_io needs a quantized network");
-  GraphBuilder g;
-  const int input = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_FLOAT32);
-  int cur = input;
-  for (size_t l = 0; l < net.layers.size(); ++l) {
-    const DenseLayer& d = net.layers[l];
+// Float FULLY_CONNECTED layers (tanh/logistic as their own ops) from tensor `cur`; returns the last output.
+int add_float_layers(GraphBuilder& g, const std::vector<DenseLayer>& layers, int cur) {
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const DenseLayer& d = layers[l];
     const int w = g.add_constant(layer_name(l, "weights"), {d.out, d.in}, fb::TensorType_FLOAT32, d.weights);
     const int b = g.add_constant(layer_name(l, "bias"), {d.out}, fb::TensorType_FLOAT32, d.bias);
     const int y = g.add_tensor(layer_name(l, "fc"), {1, d.out}, fb::TensorType_FLOAT32);
@@ -165,6 +159,17 @@ std::vector<uint8_t> write_tflite(const Network& net_in, const WriteOptions& opt
       cur = a;
     }
   }
+  return cur;
+}
+
+}  // namespace
+
+std::vector<uint8_t> write_tflite(const Network& net_in, const WriteOptions& options) {
+  const Network net = fold_normalization(net_in);  // validates
+  if (options.int8_io) throw std::invalid_argument("write_tflite: int8_io needs a quantized network");
+  GraphBuilder g;
+  const int input = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_FLOAT32);
+  const int cur = add_float_layers(g, net.layers, input);
   return g.finish(input, cur, options.description, net.policy);
 }
 
@@ -175,16 +180,34 @@ std::vector<uint8_t> write_tflite(const QuantizedNetwork& net, const WriteOption
   auto act_quant = [](QParams p) { return Quant{{p.scale}, {p.zero_point}, 0}; };
   const Quant in_q = act_quant(net.input);
   int graph_input, cur;
+  if (!net.input_prescale.empty() && net.input_prescale.size() != size_t(net.int8_input_size()))
+    throw std::invalid_argument("write_tflite: input_prescale has " + std::to_string(net.input_prescale.size()) +
+                                " values, the int8 layers take " + std::to_string(net.int8_input_size()));
+  if (!net.float_layers.empty() && !net.input_prescale.empty())
+    throw std::invalid_argument("write_tflite: a hybrid model's int8 part takes a hidden layer, not per-input ranges");
   if (options.int8_io) {
+    if (!net.float_layers.empty())
+      throw std::invalid_argument("write_tflite: a hybrid model (float first layers) has float input; no int8 I/O");
+    if (!net.input_prescale.empty())
+      throw std::invalid_argument("write_tflite: int8 graph input cannot carry per-input ranges (quantize with one input range)");
     graph_input = cur = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_INT8, 0, &in_q);
   } else {
     graph_input = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_FLOAT32);
-    cur = g.add_tensor("input/int8", {1, net.input_size()}, fb::TensorType_INT8, 0, &in_q);
-    g.add_op(fb::BuiltinOperator_QUANTIZE, 1, {graph_input}, {cur});
+    int scaled = add_float_layers(g, net.float_layers, graph_input);
+    if (!net.input_prescale.empty()) {  // each input onto its own range, before the one QUANTIZE
+      const int p = g.add_constant("input/range_factor", {1, net.input_size()}, fb::TensorType_FLOAT32, net.input_prescale);
+      scaled = g.add_tensor("input/scaled", {1, net.input_size()}, fb::TensorType_FLOAT32);
+      g.add_op(fb::BuiltinOperator_MUL, 1, {graph_input, p}, {scaled}, fb::BuiltinOptions_MulOptions,
+               fb::CreateMulOptions(g.fbb(), fb::ActivationFunctionType_NONE).Union());
+    }
+    cur = g.add_tensor(net.float_layers.empty() ? "input/int8" : "hidden/int8", {1, net.int8_input_size()},
+                       fb::TensorType_INT8, 0, &in_q);
+    g.add_op(fb::BuiltinOperator_QUANTIZE, 1, {scaled}, {cur});
   }
   QParams prev = net.input;
   for (size_t l = 0; l < net.layers.size(); ++l) {
     const QuantizedLayer& d = net.layers[l];
+    const size_t index = net.float_layers.size() + l;  // names follow the whole network's layer numbers
     if (d.weights.size() != size_t(d.in) * size_t(d.out) || d.bias.size() != size_t(d.out) ||
         (d.weight_scales.size() != 1 && d.weight_scales.size() != size_t(d.out)))
       throw std::invalid_argument("write_tflite: quantized layer " + std::to_string(l) + " has inconsistent sizes");
@@ -195,16 +218,16 @@ std::vector<uint8_t> write_tflite(const QuantizedNetwork& net, const WriteOption
       bq.scale.push_back(static_cast<float>(double(prev.scale) * double(s)));
       bq.zero_point.push_back(0);
     }
-    const int w = g.add_constant(layer_name(l, "weights"), {d.out, d.in}, fb::TensorType_INT8, d.weights, &wq);
-    const int b = g.add_constant(layer_name(l, "bias"), {d.out}, fb::TensorType_INT32, d.bias, &bq);
+    const int w = g.add_constant(layer_name(index, "weights"), {d.out, d.in}, fb::TensorType_INT8, d.weights, &wq);
+    const int b = g.add_constant(layer_name(index, "bias"), {d.out}, fb::TensorType_INT32, d.bias, &bq);
     const Quant yq = act_quant(d.fc_output);
-    const int y = g.add_tensor(layer_name(l, "fc"), {1, d.out}, fb::TensorType_INT8, 0, &yq);
+    const int y = g.add_tensor(layer_name(index, "fc"), {1, d.out}, fb::TensorType_INT8, 0, &yq);
     g.add_op(fb::BuiltinOperator_FULLY_CONNECTED, 4, {cur, w, b}, {y}, fb::BuiltinOptions_FullyConnectedOptions,
              fc_options(g, d.act));
     cur = y;
     if (d.act_output) {
       const Quant aq = act_quant(*d.act_output);
-      const int a = g.add_tensor(layer_name(l, activation_name(d.act)), {1, d.out}, fb::TensorType_INT8, 0, &aq);
+      const int a = g.add_tensor(layer_name(index, activation_name(d.act)), {1, d.out}, fb::TensorType_INT8, 0, &aq);
       g.add_op(d.act == Activation::Tanh ? fb::BuiltinOperator_TANH : fb::BuiltinOperator_LOGISTIC, 2, {cur}, {a});
       cur = a;
     }

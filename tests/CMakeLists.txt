@@ -24,6 +24,12 @@ function(nnfc_gtest name)
   endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main Threads::Threads)
+  # Compile time is most of the test command's 20 minutes; GoogleTest's header is parsed by every test
+  # file: with several files a precompiled copy saves ~15% of each.
+  list(LENGTH sources n_sources)
+  if(n_sources GREATER_EQUAL 3)
+    target_precompile_headers(${name} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<gtest/gtest.h$<ANGLE-R>>)
+  endif()
   target_compile_definitions(${name} PRIVATE NNFC_TESTDATA="${NNFC_TESTDATA}" NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${filter} PROPERTIES ENVIRONMENT "NNFC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

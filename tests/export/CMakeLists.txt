@@ -46,3 +46,7 @@ if(NNFC_HAVE_TESTDATA)
 else()
   nnfc_skip_without_testdata(export_cli)
 endif()
+
+# The int8 export of the shipped policies flies (eval -> export --int8 -> fly), as a user would run it.
+add_test(NAME export_int8_flight
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/int8_flight_test.sh $<TARGET_FILE:nnfc> ${PROJECT_SOURCE_DIR})

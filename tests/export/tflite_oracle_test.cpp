@@ -275,5 +275,62 @@ TEST(ExportOracle, Int8NetworksAgreeWithIntegerReference) {
   }
 }
 
+// The flight schemes of `nnfc export --int8` (quantize.h): per-input ranges (a float MUL before
+// QUANTIZE) and the hybrid (first layer float32). Inputs span ranges 30x apart, as an observation's
+// rotation entries, position error and rates do. Each model runs in the engines as export/ computes it, and each
+// scheme must beat TFLite's one-range scheme against the float network: what they exist for.
+TEST(ExportOracle, Int8FlightSchemesAgreeWithReferenceAndBeatOneInputRange) {
+  unsigned seed = 500;
+  for (const Case& c : cases()) {
+    if (c.layers.size() < 2 || c.in < 3) continue;  // the hybrid needs a layer after the float one
+    const exporter::Network net = make(c, seed++);
+    auto spread = [&c](std::vector<std::vector<float>> xs) {
+      for (auto& x : xs)
+        for (int i = 0; i < c.in; ++i) x[i] *= std::pow(3.0f, float(i % 4) - 1.0f) / 3.0f;  // 0.11 ... 3
+      return xs;
+    };
+    const auto calibration = spread(test::random_inputs(c.in, 2000, seed++));
+    const auto inputs = spread(test::random_inputs(c.in, 300, seed++, -0.9f, 0.9f));
+
+    auto error_vs_float = [&](const exporter::QuantizedNetwork& q) {
+      double sum = 0;
+      for (const auto& x : inputs) {
+        const auto want = exporter::evaluate(net, x);
+        const auto got = exporter::evaluate_quantized(q, x);
+        for (size_t i = 0; i < want.size(); ++i) sum += std::fabs(got[i] - want[i]);
+      }
+      return sum;
+    };
+    const double one_range = error_vs_float(exporter::quantize(net, calibration));
+
+    exporter::QuantizeOptions per_input;
+    per_input.per_input_range = true;
+    for (const exporter::QuantizeOptions& opts : {per_input, exporter::QuantizeOptions::flight_quality()}) {
+      const exporter::QuantizedNetwork q = exporter::quantize(net, calibration, opts);
+      const char* scheme = opts.float_layers ? "hybrid" : "per-input";
+      EXPECT_EQ(q.float_layers.size(), size_t(opts.float_layers)) << c.name;
+      EXPECT_EQ(q.input_prescale.empty(), !opts.per_input_range) << c.name;
+      const auto runs = run_engines(exporter::write_tflite(q), test::to_double(inputs));
+      const float lsb = q.output().scale;
+      double worst_lsb = 0;
+      std::string worst_engine;
+      for (const EngineRun& e : runs)
+        for (size_t s = 0; s < inputs.size(); ++s) {
+          const auto want = exporter::evaluate_quantized(q, inputs[s]);
+          for (size_t i = 0; i < want.size(); ++i)
+            if (std::fabs(e.out[s][i] - want[i]) / lsb > worst_lsb) {
+              worst_lsb = std::fabs(e.out[s][i] - want[i]) / lsb;
+              worst_engine = e.name;
+            }
+        }
+      const double err = error_vs_float(q);
+      std::printf("  %-28s %-9s worst %.0f LSB between engines and reference; |int8 - float| %.3g of one range's\n",
+                  c.name, scheme, worst_lsb, err / one_range);
+      EXPECT_LE(worst_lsb, 4.0001) << c.name << " " << scheme << " in " << worst_engine;
+      EXPECT_LT(err, one_range) << c.name << " " << scheme;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace nnfc
