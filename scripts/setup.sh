@@ -24,6 +24,8 @@ if ((${#missing[@]})); then
   apt-get update -q
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-if [[ -f tests/oracles/package-lock.json && ! -d tests/oracles/node_modules ]]; then
+# Again when the lockfile is newer than the install (a package was added since, e.g. node-mavlink).
+if [[ -f tests/oracles/package-lock.json && ( ! -d tests/oracles/node_modules ||
+      tests/oracles/package-lock.json -nt tests/oracles/node_modules/.package-lock.json ) ]]; then
   (cd tests/oracles && npm ci --no-audit --no-fund)
 fi

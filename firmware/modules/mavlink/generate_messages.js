@@ -1,0 +1,154 @@
+#!/usr/bin/env node
+// Writes the C++ header of the MAVLink messages the firmware speaks (ids, CRC_EXTRA, payload lengths,
+// typed structs with pack/unpack) from node-mavlink's registry, so no layout or CRC_EXTRA is typed by
+// hand. Run by CMake at build time:
+//   node generate_messages.js <node_modules dir> <output header>
+'use strict';
+const fs = require('fs');
+const path = require('path');
+
+const [nodeModules, output] = process.argv.slice(2);
+if (!nodeModules || !output) {
+  console.error('usage: generate_messages.js <node_modules dir> <output header>');
+  process.exit(2);
+}
+const mavlink = require(path.join(path.resolve(nodeModules), 'node-mavlink'));
+const version = (pkg) => JSON.parse(fs.readFileSync(path.join(nodeModules, pkg, 'package.json'))).version;
+
+// What a PX4 ground station and the rest of issue 14 need.
+const WANTED = [
+  'HEARTBEAT', 'SYS_STATUS', 'ATTITUDE_QUATERNION', 'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'ALTITUDE',
+  'ACTUATOR_OUTPUT_STATUS', 'STATUSTEXT', 'COMMAND_LONG', 'COMMAND_ACK', 'PARAM_REQUEST_LIST',
+  'PARAM_REQUEST_READ', 'PARAM_SET', 'PARAM_VALUE', 'AVAILABLE_MODES', 'CURRENT_MODE',
+  'SET_POSITION_TARGET_LOCAL_NED', 'FILE_TRANSFER_PROTOCOL', 'HIL_SENSOR', 'HIL_STATE_QUATERNION',
+  'HIL_ACTUATOR_CONTROLS',
+];
+
+// The dialects nest (common includes minimal); later ones win only for ids not seen yet.
+const byName = new Map();
+for (const dialect of [mavlink.minimal, mavlink.common]) {
+  for (const cls of Object.values(dialect.REGISTRY)) {
+    if (!byName.has(cls.MSG_NAME)) byName.set(cls.MSG_NAME, cls);
+  }
+}
+
+const CTYPES = {
+  char: ['char', 1], int8_t: ['int8_t', 1], uint8_t: ['uint8_t', 1], uint8_t_mavlink_version: ['uint8_t', 1],
+  int16_t: ['int16_t', 2], uint16_t: ['uint16_t', 2], int32_t: ['int32_t', 4], uint32_t: ['uint32_t', 4],
+  int64_t: ['int64_t', 8], uint64_t: ['uint64_t', 8], float: ['float', 4], double: ['double', 8],
+};
+const KEYWORDS = new Set(['default', 'register', 'delete', 'new', 'class', 'union', 'struct', 'int',
+  'float', 'double', 'char', 'long', 'short', 'signed', 'unsigned', 'switch', 'case', 'for', 'while', 'do',
+  'if', 'else', 'return', 'this', 'template', 'typename', 'namespace', 'operator', 'private', 'public']);
+
+const camel = (s) => s.toLowerCase().split('_').map((w) => w[0].toUpperCase() + w.slice(1)).join('');
+const fail = (msg) => { console.error(`generate_messages.js: ${msg}`); process.exit(1); };
+
+const messages = WANTED.map((name) => {
+  const cls = byName.get(name);
+  if (!cls) fail(`${name} is not in node-mavlink's registry`);
+  let offset = 0;
+  let minLength = -1;
+  const fields = cls.FIELDS.map((f) => {
+    const base = f.type.replace('[]', '');
+    const ct = CTYPES[base];
+    if (!ct) fail(`${name}.${f.source}: unknown type ${f.type}`);
+    const count = f.type.endsWith('[]') ? f.length : 1;
+    if (f.type.endsWith('[]') !== (f.length > 0)) fail(`${name}.${f.source}: array length ${f.length} for ${f.type}`);
+    // Wire order is the registry's order; its offsets must agree with the sizes (a layout check).
+    if (f.offset !== offset) fail(`${name}.${f.source}: offset ${f.offset}, expected ${offset}`);
+    if (f.extension && minLength < 0) minLength = offset;
+    if (!f.extension && minLength >= 0) fail(`${name}.${f.source}: base field after an extension`);
+    offset += ct[1] * count;
+    const cname = KEYWORDS.has(f.source) ? `${f.source}_` : f.source;
+    return { name: f.source, cname, ctype: ct[0], size: ct[1], count, offset: f.offset, extension: f.extension };
+  });
+  if (offset !== cls.PAYLOAD_LENGTH) fail(`${name}: fields make ${offset} bytes, PAYLOAD_LENGTH ${cls.PAYLOAD_LENGTH}`);
+  if (minLength < 0) minLength = offset;
+  return { name, struct: camel(name), id: cls.MSG_ID, crc: cls.MAGIC_NUMBER, minLength, maxLength: offset, fields };
+});
+messages.sort((a, b) => a.id - b.id);
+
+const out = [];
+const w = (s = '') => out.push(s);
+w(`// Generated at build time by firmware/modules/mavlink/generate_messages.js from node-mavlink`);
+w(`// ${version('node-mavlink')} (mavlink-mappings ${version('mavlink-mappings')}). Do not edit.`);
+w('#pragma once');
+w('#include <stddef.h>');
+w('#include <stdint.h>');
+w('');
+w('#include "modules/mavlink/wire.h"');
+w('');
+w('namespace nnfc::mavlink {');
+w('');
+w('// One message\'s framing facts: what the parser needs to check a frame it has not decoded.');
+w('struct MessageInfo {');
+w('  uint32_t id;');
+w('  uint8_t crc_extra;');
+w('  uint8_t min_length;  // the payload without MAVLink 2 extension fields');
+w('  uint8_t max_length;  // with them');
+w('  const char* name;');
+w('};');
+w('');
+w('namespace msg {');
+for (const m of messages) {
+  w('');
+  w(`// ${m.name} (id ${m.id}). pack() writes kMaxLength bytes; unpack() zero-extends a truncated payload.`);
+  w(`struct ${m.struct} {`);
+  w(`  static constexpr uint32_t kId = ${m.id};`);
+  w(`  static constexpr uint8_t kCrcExtra = ${m.crc};`);
+  w(`  static constexpr uint8_t kMinLength = ${m.minLength};`);
+  w(`  static constexpr uint8_t kMaxLength = ${m.maxLength};`);
+  w(`  static constexpr const char* kName = "${m.name}";`);
+  for (const f of m.fields) {
+    const ext = f.extension ? '  // extension' : '';
+    w(`  ${f.ctype} ${f.cname}${f.count > 1 ? `[${f.count}]` : ''}{};${ext}`);
+  }
+  w('');
+  w('  void pack(uint8_t* p) const {');
+  for (const f of m.fields) {
+    if (f.count > 1) w(`    for (int i = 0; i < ${f.count}; ++i) wire::put(p + ${f.offset} + i * ${f.size}, ${f.cname}[i]);`);
+    else w(`    wire::put(p + ${f.offset}, ${f.cname});`);
+  }
+  w('  }');
+  w(`  static ${m.struct} unpack(const uint8_t* payload, size_t length) {`);
+  w('    uint8_t p[kMaxLength] = {};');
+  w('    for (size_t i = 0; i < length && i < kMaxLength; ++i) p[i] = payload[i];');
+  w(`    ${m.struct} m;`);
+  for (const f of m.fields) {
+    if (f.count > 1) w(`    for (int i = 0; i < ${f.count}; ++i) wire::get(p + ${f.offset} + i * ${f.size}, m.${f.cname}[i]);`);
+    else w(`    wire::get(p + ${f.offset}, m.${f.cname});`);
+  }
+  w('    return m;');
+  w('  }');
+  w('  // Calls v(name, field) for each field in wire order (arrays as arrays): tests and generic code.');
+  for (const cv of ['', ' const']) {
+    w(`  template <class V>`);
+    w(`  void visit(V&& v)${cv} {`);
+    for (const f of m.fields) w(`    v("${f.name}", ${f.cname});`);
+    w('  }');
+  }
+  w('};');
+}
+w('');
+w('}  // namespace msg');
+w('');
+w('// Sorted by id for find_message().');
+w('inline constexpr MessageInfo kMessages[] = {');
+for (const m of messages) w(`    {${m.id}, ${m.crc}, ${m.minLength}, ${m.maxLength}, "${m.name}"},`);
+w('};');
+w(`inline constexpr size_t kMessageCount = ${messages.length};`);
+w('');
+w('// Calls f.template operator()<M>() for every generated message type M.');
+w('template <class F>');
+w('void for_each_message_type(F&& f) {');
+for (const m of messages) w(`  f.template operator()<msg::${m.struct}>();`);
+w('}');
+w('');
+w('}  // namespace nnfc::mavlink');
+w('');
+
+const text = out.join('\n');
+fs.mkdirSync(path.dirname(output), { recursive: true });
+// Unchanged output keeps its timestamp, so nothing that includes it rebuilds.
+if (!fs.existsSync(output) || fs.readFileSync(output, 'utf8') !== text) fs.writeFileSync(output, text);

@@ -1,0 +1,30 @@
+# The MAVLink 2 codec (firmware/modules/mavlink): GoogleTest suites, the node-mavlink cross-check in
+# both directions (tests/oracles/mavlink_oracle.js), and a libFuzzer target over the parser.
+if(NOT TARGET nnfc_fw_mavlink)
+  return()  # not built without Node and node-mavlink (see firmware/modules/mavlink/CMakeLists.txt)
+endif()
+nnfc_gtest(mavlink_tests SOURCES test_crc.cpp test_messages.cpp test_parser.cpp LIBS nnfc_fw_mavlink)
+
+# Oracle: node-mavlink serializes known values that our parser must decode (and re-encode byte for
+# byte); our encoder writes frames that node-mavlink's parser must accept with the same values.
+add_executable(mavlink_oracle mavlink_oracle.cpp)
+target_link_libraries(mavlink_oracle PRIVATE nnfc_fw_mavlink)
+find_program(NNFC_NODE_EXE node)
+set(mavlink_oracle_dir ${CMAKE_CURRENT_BINARY_DIR}/oracle)
+file(MAKE_DIRECTORY ${mavlink_oracle_dir})
+set(mavlink_oracle_js ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_oracle.js)
+add_test(NAME mavlink_oracle_node_write COMMAND ${NNFC_NODE_EXE} ${mavlink_oracle_js} write ${mavlink_oracle_dir})
+add_test(NAME mavlink_oracle_nnfc_write COMMAND mavlink_oracle write ${mavlink_oracle_dir})
+set_tests_properties(mavlink_oracle_node_write PROPERTIES FIXTURES_SETUP mavlink_oracle_node)
+set_tests_properties(mavlink_oracle_nnfc_write PROPERTIES FIXTURES_SETUP mavlink_oracle_nnfc)
+add_test(NAME mavlink_oracle_nnfc_reads_node COMMAND mavlink_oracle read ${mavlink_oracle_dir})
+set_tests_properties(mavlink_oracle_nnfc_reads_node PROPERTIES FIXTURES_REQUIRED mavlink_oracle_node)
+add_test(NAME mavlink_oracle_node_reads_nnfc COMMAND ${NNFC_NODE_EXE} ${mavlink_oracle_js} check ${mavlink_oracle_dir})
+set_tests_properties(mavlink_oracle_node_reads_nnfc PROPERTIES FIXTURES_REQUIRED mavlink_oracle_nnfc)
+
+# libFuzzer over the parser, seeded with node-mavlink's frames.
+nnfc_fuzz_test(mavlink_fuzz_parser SOURCES fuzz_mavlink.cpp LIBS nnfc_fw_mavlink SECONDS 20 RSS_MB 2048 TIMEOUT 10
+               MAX_LEN 4096 SEEDS ${mavlink_oracle_dir})
+if(TARGET mavlink_fuzz_parser)
+  set_tests_properties(mavlink_fuzz_parser PROPERTIES FIXTURES_REQUIRED mavlink_oracle_node)
+endif()
