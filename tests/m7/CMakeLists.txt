@@ -175,3 +175,9 @@ if(flight_ok)
     nnfc_nn_prepared_model(${name} ${policy_file} nnfc_prepared_policy)
   endforeach()
 endif()
+
+# The MAVLink codec on the M7 (tests/mavlink/): round trips, resync, loss counting; links no heap.
+if(TARGET nnfc_fw_mavlink)
+  nnfc_m7_executable(m7_mavlink_test SOURCES ${PROJECT_SOURCE_DIR}/tests/mavlink/m7_mavlink_test.cpp
+                     LIBS nnfc_fw_mavlink QEMU_TEST)
+endif()
