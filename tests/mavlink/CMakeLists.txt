@@ -22,8 +22,11 @@ set_tests_properties(mavlink_oracle_nnfc_reads_node PROPERTIES FIXTURES_REQUIRED
 add_test(NAME mavlink_oracle_node_reads_nnfc COMMAND ${NNFC_NODE_EXE} ${mavlink_oracle_js} check ${mavlink_oracle_dir})
 set_tests_properties(mavlink_oracle_node_reads_nnfc PROPERTIES FIXTURES_REQUIRED mavlink_oracle_nnfc)
 
-# libFuzzer over the parser, seeded with node-mavlink's frames.
-nnfc_fuzz_test(mavlink_fuzz_parser SOURCES fuzz_mavlink.cpp LIBS nnfc_fw_mavlink SECONDS 20 RSS_MB 2048 TIMEOUT 10
+# libFuzzer over the parser, seeded with node-mavlink's frames. The codec's sources are compiled into
+# the target (not linked from the library) so that libFuzzer's coverage instruments them.
+set(mavlink_src ${PROJECT_SOURCE_DIR}/firmware/modules/mavlink)
+nnfc_fuzz_test(mavlink_fuzz_parser SOURCES fuzz_mavlink.cpp ${mavlink_src}/parser.cpp ${mavlink_src}/frame.cpp
+               LIBS nnfc_fw_mavlink SECONDS 20 RSS_MB 2048 TIMEOUT 10
                MAX_LEN 4096 SEEDS ${mavlink_oracle_dir})
 if(TARGET mavlink_fuzz_parser)
   set_tests_properties(mavlink_fuzz_parser PROPERTIES FIXTURES_REQUIRED mavlink_oracle_node)
