@@ -3,7 +3,7 @@ project(nnfc LANGUAGES C CXX ASM)
 
 # Two worlds share this project (see ARCHITECTURE.md):
 #  - firmware/: freestanding C++17, built for the host (SITL, tests) and for the Cortex-M7;
-#  - host side: sim/, learn/, export/, cli/, tests/, bench/ (modern C++, Eigen, STL, threads).
+#  - host side: sim/, sitl/, learn/, export/, cli/, tests/, bench/ (modern C++, Eigen, STL, threads).
 # NNFC_FIRMWARE_ONLY is set by the Cortex-M7 toolchain: only firmware/ is built then.
 option(NNFC_FIRMWARE_ONLY "Build only firmware/ (cross builds)" OFF)
 option(NNFC_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -34,6 +34,7 @@ if(NOT NNFC_FIRMWARE_ONLY)
   find_package(Threads REQUIRED)
   add_subdirectory(metrics)
   add_subdirectory(sim)
+  add_subdirectory(sitl)       # the firmware against sim/ (learn/ and tests/ use it)
   add_subdirectory(export)
   add_subdirectory(learn)
   add_subdirectory(ulog)
@@ -43,6 +44,13 @@ if(NOT NNFC_FIRMWARE_ONLY)
   add_subdirectory(cli)        # last: links whatever libraries the folders above define
 else()
   enable_testing()
+  # The Cortex-M7 board and its image helpers (nnfc_m7_executable(), nnfc_nn_prepared_model()), then what
+  # runs on it: the firmware tests under QEMU and the instruction-count benchmarks. They use the board;
+  # the board pulls in neither.
+  include(firmware/boards/cortex_m7/cmake/nnfc_m7.cmake)
+  include(firmware/nn/prepare/nn_prepare.cmake)
   add_subdirectory(firmware/boards/cortex_m7)
+  add_subdirectory(tests/m7)
+  add_subdirectory(bench/m7)
 endif()
 nnfc_write_skipped_tests()

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/controllers.h"
-#include "boards/sitl/square_flight.h"
 #include "command.h"
 #include "data_files.h"
-#include "square_run.h"
 #include "sim/robot_config.h"
+#include "sitl/controllers.h"
+#include "sitl/square_flight.h"
+#include "square_run.h"
 
 namespace nnfc::cli {
 namespace {

@@ -7,11 +7,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "boards/sitl/controllers.h"
-#include "boards/sitl/sitl.h"
-#include "boards/sitl/square_flight.h"
 #include "modules/logger/logger.h"
 #include "plot/flight_figure.h"
+#include "sitl/controllers.h"
+#include "sitl/sitl.h"
+#include "sitl/square_flight.h"
 #include "ulog/file_sink.h"
 #include "ulog/ulog_reader.h"
 

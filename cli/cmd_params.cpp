@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/controllers.h"
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
 #include "command.h"
 #include "data_files.h"
 #include "sim/robot_config.h"
+#include "sitl/controllers.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::cli {
 namespace {

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "boards/sitl/square_flight.h"
 #include "command.h"
 #include "data_files.h"
 #include "plot/figure.h"
+#include "sitl/square_flight.h"
 #include "square_run.h"
 
 namespace nnfc::cli {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "boards/sitl/param_file.h"
+#include "sitl/param_file.h"
 
 namespace nnfc::cli {
 

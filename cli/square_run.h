@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/controllers.h"
-#include "boards/sitl/sitl.h"
 #include "data_files.h"
 #include "sim/robot_config.h"
+#include "sitl/controllers.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::cli {
 

@@ -5,13 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
-#include "boards/sitl/sitl.h"
 #include "learn/position_task.h"
 #include "learn/thread_pool.h"
 #include "modules/neural_control/action_mapping.h"
 #include "modules/neural_control/observation.h"
 #include "sim/batch.h"
 #include "sim/motor_model.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::learn {
 

@@ -7,9 +7,9 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "boards/sitl/sitl.h"
 #include "modules/mc_control/control_allocation.h"
 #include "sim/robot_config.h"
+#include "sitl/sitl.h"
 
 namespace nnfc {
 namespace {

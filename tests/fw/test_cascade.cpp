@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
 #include "core/math.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
 
 namespace nnfc {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "boards/sitl/sitl.h"
 #include "core/context.h"
 #include "modules/mc_control/mc_control.h"
+#include "sitl/sitl.h"
 
 namespace nnfc {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/square_flight.h"
+#include "sitl/param_file.h"
+#include "sitl/square_flight.h"
 
 namespace nnfc {
 namespace {

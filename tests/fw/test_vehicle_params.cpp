@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
 
 namespace nnfc {
 namespace {

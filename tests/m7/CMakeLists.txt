@@ -1,5 +1,5 @@
-# Firmware tests that run on the emulated Cortex-M7 (QEMU mps2-an500); built by the m7 preset only,
-# through firmware/boards/cortex_m7. The host build's tests/ glob also finds this folder: there it
+# Firmware tests that run on the emulated Cortex-M7 (QEMU mps2-an500); built by the m7 preset only
+# (the top-level CMakeLists.txt adds this folder after firmware/boards/cortex_m7). The host build's tests/ glob also finds this folder: there it
 # builds the host tests (the size parser; the SITL flight recording the M7 replay uses).
 if(NOT NNFC_FIRMWARE_ONLY)
   # Host side: the map-file parser of `nnfc bench m7`.

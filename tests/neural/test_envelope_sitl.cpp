@@ -24,14 +24,14 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
-#include "boards/sitl/square_flight.h"
 #include "export/tflite_reader.h"
 #include "export/tflite_writer.h"
-#include "modules/neural_control/sitl/neural_controller.h"
 #include "policies.h"
 #include "sim/robot_config.h"
+#include "sitl/neural_controller.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
+#include "sitl/square_flight.h"
 
 namespace nc = nnfc::neural_control;
 namespace nt = nnfc::neural_test;

@@ -9,12 +9,12 @@
 #include <memory>
 #include <string>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
-#include "boards/sitl/square_flight.h"
-#include "modules/neural_control/sitl/neural_controller.h"
 #include "policies.h"
 #include "sim/robot_config.h"
+#include "sitl/neural_controller.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
+#include "sitl/square_flight.h"
 
 namespace nc = nnfc::neural_control;
 namespace nt = nnfc::neural_test;

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/square_flight.h"
 #include "modules/logger/logger.h"
+#include "sitl/param_file.h"
+#include "sitl/square_flight.h"
 #include "ulog/ulog_reader.h"
 
 namespace nnfc {

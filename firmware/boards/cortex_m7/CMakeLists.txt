@@ -1,7 +1,7 @@
 # Cortex-M7 board: startup, linker scripts (QEMU mps2-an500 to run, STM32H743 to size), semihosting
-# console, SysTick clock, newlib stubs. Built only by the m7 preset (cmake/arm-none-eabi.cmake).
-include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/nnfc_m7.cmake)
-include(${PROJECT_SOURCE_DIR}/firmware/nn/prepare/nn_prepare.cmake)
+# console, SysTick clock, newlib stubs. Built only by the m7 preset (cmake/arm-none-eabi.cmake), whose
+# top-level CMakeLists.txt includes cmake/nnfc_m7.cmake (the image helpers) before this folder and adds
+# tests/m7 and bench/m7 after it.
 
 # An OBJECT library: the vector table and handlers are linked into every image, never dropped as
 # unreferenced archive members.
@@ -22,7 +22,3 @@ if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_portable)
   target_compile_definitions(nnfc_nn_portable PUBLIC NNFC_NN_KERNELS_M7=0)
   nnfc_firmware_target(nnfc_nn_portable)
 endif()
-
-# Firmware images that run under QEMU (CTest) and the instruction-count benchmarks.
-add_subdirectory(${PROJECT_SOURCE_DIR}/tests/m7 ${CMAKE_BINARY_DIR}/tests/m7)
-add_subdirectory(${PROJECT_SOURCE_DIR}/bench/m7 ${CMAKE_BINARY_DIR}/bench/m7)

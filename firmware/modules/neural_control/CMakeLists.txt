@@ -43,10 +43,3 @@ set_property(TARGET nnfc_fw_neural_default_policy PROPERTY NNFC_POLICY_FILE "${_
 nnfc_firmware_target(nnfc_fw_neural_default_policy)
 
 target_link_libraries(nnfc_fw_modules PUBLIC nnfc_fw_neural_control nnfc_fw_neural_default_policy)
-
-# Host-only: the SITL glue (adds the module and mode to a Sitl, registers `nnfc fly --controller neural`).
-# An OBJECT library so that its static registrar is linked into whatever uses it.
-if(NOT NNFC_FIRMWARE_ONLY)
-  add_library(nnfc_neural_sitl OBJECT sitl/neural_controller.cpp)
-  target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy)
-endif()

@@ -5,11 +5,11 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/sitl.h"
-#include "modules/neural_control/sitl/neural_controller.h"
 #include "sensor_sequence.h"
 #include "sim/robot_config.h"
+#include "sitl/neural_controller.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::m7_replay {
 namespace {

@@ -1,4 +1,4 @@
-# Functions for Cortex-M7 images (included by firmware/boards/cortex_m7/CMakeLists.txt).
+# Functions for Cortex-M7 images (included by the top-level CMakeLists.txt in the m7 build).
 #
 # nnfc_m7_executable(<name> SOURCES ... [LIBS ...] [BOARD qemu|stm32h743] [STACK_SIZE bytes]
 #                    [QEMU_TEST] [EXPECT_STATUS n] [TIMEOUT s] [NO_LINK_CHECK])

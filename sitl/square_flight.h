@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/sitl.h"
 #include "metrics/actuation.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::sitl {
 

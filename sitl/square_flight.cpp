@@ -1,4 +1,4 @@
-#include "boards/sitl/square_flight.h"
+#include "sitl/square_flight.h"
 
 #include <chrono>
 #include <vector>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/sitl.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::sitl {
 

@@ -1,4 +1,4 @@
-#include "boards/sitl/param_file.h"
+#include "sitl/param_file.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,6 +1,6 @@
-#include "boards/sitl/sitl.h"
+#include "sitl/sitl.h"
 
-#include "boards/sitl/param_file.h"
+#include "sitl/param_file.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -64,27 +64,23 @@ sim::RobotConfig flown_robot(sim::RobotConfig r, const SitlOptions& o) {
 Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
     : robot_(robot),
       options_(options),
-      airframe_(airframe_from_robot(robot)),
-      ctx_{topics_, params_, clock_, queue_, airframe_},
-      estimator_(ctx_),
-      commander_(ctx_),
-      mc_control_(ctx_),
-      square_(ctx_),
+      board_(airframe_from_robot(robot)),
       vehicle_(flown_robot(robot, options), sim_options(robot, options)),
       imu_(imu_config(robot.gyro, options), imu_config(robot.accel, options), options.seed, 1),
       estimate_(estimate_config(robot.estimate, options), options.seed, 2),
       applied_(robot.motors.size(), 0.f) {
   // Module order = run order within a step: estimator, commander, controller, mission.
-  if (!estimator_.init()) throw std::runtime_error("estimator: init failed");
-  if (!options.estimator_only) {
-    if (!commander_.init()) throw std::runtime_error("commander: init failed");
-    if (!mc_control_.init())
+  switch (board_.init(options.estimator_only)) {
+    case boards::SitlBoard::InitError::kNone: break;
+    case boards::SitlBoard::InitError::kEstimator: throw std::runtime_error("estimator: init failed");
+    case boards::SitlBoard::InitError::kCommander: throw std::runtime_error("commander: init failed");
+    case boards::SitlBoard::InitError::kMcControl:
       throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
-    if (!square_.init()) throw std::runtime_error("setpoint_square: init failed");
+    case boards::SitlBoard::InitError::kSetpointSquare: throw std::runtime_error("setpoint_square: init failed");
   }
   // The vehicle's own parameters (thrust curve, gyro rate) from the robot file; parameter files tune.
-  apply_vehicle_params(robot, params_);
-  motors_sub_.subscribe(topics_.actuator_motors);
+  apply_vehicle_params(robot, board_.params);
+  motors_sub_.subscribe(board_.topics.actuator_motors);
   vehicle_.set_scales(options.vehicle_scales);
   sim::Vehicle::State s = vehicle_.state();
   vehicle_.reset(s);
@@ -109,8 +105,8 @@ void Sitl::step() {
   vehicle_.step();
   ++steps_;
   const double t = vehicle_.time();
-  clock_.set_us(static_cast<uint64_t>(std::llround(t * 1e6)));
-  const uint64_t now = clock_.now_us();
+  board_.clock.set_us(static_cast<uint64_t>(std::llround(t * 1e6)));
+  const uint64_t now = board_.clock.now_us();
   const auto s = vehicle_.state();
   const Eigen::Vector3d omega = s.angular_velocity.cast<double>();
   const Eigen::Vector3d f_body = vehicle_.specific_force_body().cast<double>();
@@ -121,12 +117,12 @@ void Sitl::step() {
     a.timestamp = now;
     a.timestamp_sample = ts;
     a.x = float(smp.accel.x()), a.y = float(smp.accel.y()), a.z = float(smp.accel.z());
-    topics_.sensor_accel.publish(a);
+    board_.topics.sensor_accel.publish(a);
     msg::sensor_gyro_s g{};
     g.timestamp = now;
     g.timestamp_sample = ts;
     g.x = float(smp.gyro.x()), g.y = float(smp.gyro.y()), g.z = float(smp.gyro.z());
-    topics_.sensor_gyro.publish(g);
+    board_.topics.sensor_gyro.publish(g);
   }
   const Eigen::Quaterniond q = s.attitude.cast<double>();
   if (estimate_.update(t, s.position.cast<double>(), s.velocity.cast<double>(), q)) {
@@ -139,9 +135,9 @@ void Sitl::step() {
       o.velocity[i] = float(e.velocity[i]);
     }
     o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()), o.q[3] = float(e.attitude.z());
-    topics_.vehicle_odometry.publish(o);
+    board_.topics.vehicle_odometry.publish(o);
   }
-  queue_.run_pending();
+  board_.queue.run_pending();
   for (auto& f : observers_) f(*this);
 }
 
@@ -168,11 +164,11 @@ msg::vehicle_command_ack_s Sitl::command(uint32_t command, float p1, float p2, f
   c.param3 = c.param4 = c.param5 = c.param6 = NAN;
   c.param7 = p7;
   c.source = 0;
-  const uint32_t before = topics_.vehicle_command_ack.generation();
-  topics_.vehicle_command.publish(c);
-  queue_.run_pending();
-  msg::vehicle_command_ack_s a = topics_.vehicle_command_ack.latest();
-  if (topics_.vehicle_command_ack.generation() == before || a.command != command) {
+  const uint32_t before = board_.topics.vehicle_command_ack.generation();
+  board_.topics.vehicle_command.publish(c);
+  board_.queue.run_pending();
+  msg::vehicle_command_ack_s a = board_.topics.vehicle_command_ack.latest();
+  if (board_.topics.vehicle_command_ack.generation() == before || a.command != command) {
     a = msg::vehicle_command_ack_s{};
     a.command = command;
     a.result = msg::vehicle_command_ack_s::kUnsupported;
@@ -182,7 +178,7 @@ msg::vehicle_command_ack_s Sitl::command(uint32_t command, float p1, float p2, f
 }
 
 msg::vehicle_command_ack_s Sitl::set_mode(const std::string& name) {
-  int id = commander_.mode_id(name.c_str());
+  int id = board_.commander.mode_id(name.c_str());
   if (id < 0) {
     msg::vehicle_command_ack_s a{};
     a.command = msg::vehicle_command_s::kDoSetMode;

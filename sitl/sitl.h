@@ -1,5 +1,5 @@
-// SITL board: the firmware (estimator, commander, mc_control, setpoint_square, plus any module a caller
-// adds through context()) against the simulator in lockstep. Each step: the simulator advances one dt
+// SITL: the firmware on the SITL board (firmware/boards/sitl: estimator, commander, mc_control,
+// setpoint_square, plus any module a caller adds through context()) against the simulator in lockstep. Each step: the simulator advances one dt
 // with the motor commands last published on actuator_motors; the clock jumps to the simulator's time;
 // the IMU and estimate models publish sensor_gyro/sensor_accel/vehicle_odometry when they have a new
 // sample (at their own rates); the work queue runs the modules those publishes triggered.
@@ -13,11 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/context.h"
-#include "modules/commander/commander.h"
-#include "modules/estimator/estimator.h"
-#include "modules/mc_control/mc_control.h"
-#include "modules/setpoint_square/setpoint_square.h"
+#include "boards/sitl/sitl_board.h"
 #include "sim/robot_config.h"
 #include "sim/sensors.h"
 #include "sim/vehicle.h"
@@ -52,12 +48,12 @@ class Sitl {
   explicit Sitl(const sim::RobotConfig& robot, const SitlOptions& options = {});
   ~Sitl();
 
-  core::Context& context() { return ctx_; }
-  msg::Topics& topics() { return topics_; }
-  core::Params& params() { return params_; }
-  commander::Commander& commander() { return commander_; }
-  const mc_control::McControl& mc_control() const { return mc_control_; }
-  const core::Airframe& airframe() const { return airframe_; }
+  core::Context& context() { return board_.ctx; }
+  msg::Topics& topics() { return board_.topics; }
+  core::Params& params() { return board_.params; }
+  commander::Commander& commander() { return board_.commander; }
+  const mc_control::McControl& mc_control() const { return board_.mc_control; }
+  const core::Airframe& airframe() const { return board_.airframe; }
   const sim::RobotConfig& robot() const { return robot_; }
   sim::Vehicle& vehicle() { return vehicle_; }
   const sim::Vehicle& vehicle() const { return vehicle_; }
@@ -67,7 +63,7 @@ class Sitl {
   // Steps until pred() holds (true) or `timeout` seconds pass (false).
   bool run_until(const std::function<bool()>& pred, double timeout);
   double time() const { return vehicle_.time(); }
-  uint64_t now_us() const { return clock_.now_us(); }
+  uint64_t now_us() const { return board_.clock.now_us(); }
   uint64_t steps() const { return steps_; }
 
   // Publishes a vehicle_command, runs the queue, returns its acknowledgement (result kDenied with a
@@ -83,16 +79,7 @@ class Sitl {
  private:
   sim::RobotConfig robot_;
   SitlOptions options_;
-  core::Airframe airframe_;
-  msg::Topics topics_;
-  core::Params params_;
-  core::ManualClock clock_;
-  core::WorkQueue queue_;
-  core::Context ctx_;
-  estimator::Estimator estimator_;
-  commander::Commander commander_;
-  mc_control::McControl mc_control_;
-  setpoint_square::SetpointSquare square_;
+  boards::SitlBoard board_;
   sim::Vehicle vehicle_;
   sim::ImuModel imu_;
   sim::EstimateModel estimate_;

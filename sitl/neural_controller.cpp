@@ -1,4 +1,4 @@
-#include "modules/neural_control/sitl/neural_controller.h"
+#include "sitl/neural_controller.h"
 
 #include <time.h>
 

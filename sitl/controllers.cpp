@@ -1,4 +1,4 @@
-#include "boards/sitl/controllers.h"
+#include "sitl/controllers.h"
 
 namespace nnfc::sitl {
 

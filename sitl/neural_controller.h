@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/controllers.h"
-#include "boards/sitl/sitl.h"
 #include "modules/neural_control/neural_control.h"
 #include "modules/neural_control/neural_mode.h"
+#include "sitl/controllers.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::neural_control {
 
