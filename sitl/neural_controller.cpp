@@ -45,8 +45,7 @@ std::shared_ptr<NeuralSitl> add_neural_controller(sitl::Sitl& sitl, const std::s
   if (!r->module->load_model(r->policy_data, r->policy_size, &err))
     throw std::runtime_error(r->policy_source + ": not a usable policy: " + err.message);
   if (const char* why = r->module->entry_check()) throw std::runtime_error(r->policy_source + ": " + why);
-  r->mode = std::make_unique<NeuralMode>(*r->module);
-  r->mode_id = sitl.commander().register_mode(*r->mode);
+  r->mode_id = sitl.commander().register_external_mode("neural");
   if (r->mode_id < 0) throw std::runtime_error("neural: the commander refused the mode (registry full or name taken)");
   r->module->set_mode_id(r->mode_id);
   r->module->set_timing_clock(r->cpu_clock);

@@ -1,5 +1,5 @@
-// Host-only glue (SITL, tests, `nnfc fly --controller neural`): adds the neural module and its flight
-// mode to a Sitl, loads and verifies the policy (--policy FILE, or the compiled-in default), times
+// Host-only glue (SITL, tests, `nnfc fly --controller neural`): adds the neural module to a Sitl and
+// registers its flight mode with the commander by name ("neural"), loads and verifies the policy (--policy FILE, or the compiled-in default), times
 // inference with the thread's CPU clock for the report (lockstep time does not move during a step), and
 // has NN_INF_BUDGET_US judged on the modeled time on the target (inference_cost.h), so that no SITL
 // flight depends on host timing.
@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "modules/neural_control/neural_control.h"
-#include "modules/neural_control/neural_mode.h"
 #include "sitl/controllers.h"
 #include "sitl/sitl.h"
 
@@ -27,7 +26,6 @@ struct NeuralSitl {
   std::string policy_source;
   ThreadCpuClock cpu_clock;
   std::unique_ptr<NeuralControl> module;
-  std::unique_ptr<NeuralMode> mode;
   int mode_id = -1;
 };
 

@@ -56,8 +56,10 @@ int main() {
     return 1;
   }
   g_neural.set_mode_id(kModeId);
-  g_neural.on_mode_enter(0.f);  // the takeoff point, 1 m below: the envelope's floor check runs too
   g_clock.set_us(1000000);
+  msg::home_position_s home{};  // the takeoff point, 1 m below: the envelope's floor check runs too
+  home.timestamp = g_clock.now_us();
+  g_topics.home_position.publish(home);
   msg::vehicle_control_mode_s mode{};
   mode.timestamp = g_clock.now_us();
   mode.nav_state = kModeId;

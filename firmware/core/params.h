@@ -63,22 +63,4 @@ class Params {
   uint32_t generation_ = 1;
 };
 
-// A module's handle on one parameter, resolved by name once at init.
-class ParamRef {
- public:
-  ParamRef() = default;
-  bool bind(const Params& p, const char* name) {
-    params_ = &p;
-    index_ = p.find(name);
-    return index_ >= 0;
-  }
-  float get() const { return params_->get(index_); }
-  int32_t get_int() const { return params_->get_int(index_); }
-  bool valid() const { return params_ && index_ >= 0; }
-
- private:
-  const Params* params_ = nullptr;
-  int index_ = -1;
-};
-
 }  // namespace nnfc::core

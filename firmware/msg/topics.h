@@ -6,7 +6,9 @@
 
 #include "core/topic.h"
 #include "msg/actuator_motors.h"
+#include "msg/home_position.h"
 #include "msg/mission_status.h"
+#include "msg/mode_status.h"
 #include "msg/neural_control.h"
 #include "msg/sensor_accel.h"
 #include "msg/sensor_gyro.h"
@@ -43,7 +45,9 @@
   X(vehicle_command, vehicle_command_s)                       \
   X(vehicle_command_ack, vehicle_command_ack_s)               \
   X(neural_control, neural_control_s)                         \
-  X(mission_status, mission_status_s)
+  X(mission_status, mission_status_s)                         \
+  X(home_position, home_position_s)                           \
+  X(mode_status, mode_status_s)
 
 namespace nnfc::msg {
 

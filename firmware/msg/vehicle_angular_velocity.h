@@ -7,6 +7,9 @@
 
 namespace nnfc::msg {
 struct vehicle_angular_velocity_s {
+  // Older than this (us), a consumer treats the angular velocity as missing: the commander's checks and the
+  // neural module's inputs use this one limit (PX4's later checks, CONVENTIONS.md).
+  static constexpr uint64_t kStaleAfterUs = 10000;
   uint64_t timestamp;
   uint64_t timestamp_sample;
   float xyz[3];             // rad/s, body FRD

@@ -6,6 +6,9 @@
 
 namespace nnfc::msg {
 struct vehicle_attitude_s {
+  // Older than this (us), a consumer treats the attitude as missing: the commander's checks and the
+  // neural module's inputs use this one limit (PX4's later checks, CONVENTIONS.md).
+  static constexpr uint64_t kStaleAfterUs = 50000;
   uint64_t timestamp;
   uint64_t timestamp_sample;
   float q[4];

@@ -6,6 +6,9 @@
 
 namespace nnfc::msg {
 struct vehicle_local_position_s {
+  // Older than this (us), a consumer treats the position as missing: the commander's checks and the
+  // neural module's inputs use this one limit (PX4's later checks, CONVENTIONS.md).
+  static constexpr uint64_t kStaleAfterUs = 100000;
   uint64_t timestamp;
   uint64_t timestamp_sample;
   float x, y, z;     // m, NED

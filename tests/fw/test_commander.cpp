@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/context.h"
@@ -200,6 +201,56 @@ TEST(Commander, RegisteredModeSwitchingRefusalAndFailsafe) {
   EXPECT_TRUE(st.failsafe);
   EXPECT_STREQ(st.failsafe_reason, "network output not finite");
   EXPECT_TRUE(b.topics.vehicle_control_mode.latest().flag_control_allocation_enabled);
+}
+
+// A mode another module flies, registered by name: the commander knows it only from mode_status (no
+// call into the module) and publishes the takeoff point on home_position at arming.
+TEST(Commander, ExternalModeTalksThroughModeStatus) {
+  Board b;
+  const int id = b.cmdr.register_external_mode("neural");
+  ASSERT_EQ(id, 4);
+  EXPECT_EQ(b.cmdr.register_external_mode("neural"), -1);
+  EXPECT_EQ(b.cmdr.register_external_mode("a_name_over_15_chars"), -1);
+  auto status = [&](bool ready, bool fault, const char* reason, float min_height = 0.5f) {
+    msg::mode_status_s s{};
+    s.timestamp = b.clock.now_us();
+    s.nav_state = static_cast<uint8_t>(id);
+    s.ready = ready, s.fault = fault, s.min_height = min_height;
+    snprintf(s.reason, sizeof s.reason, "%s", reason);
+    b.topics.mode_status.publish(s);
+  };
+  b.run(0.1);
+  ASSERT_EQ(b.command(vehicle_command_s::kComponentArmDisarm, 1).result, kOk);
+  ASSERT_TRUE(b.topics.home_position.published());
+  EXPECT_EQ(b.topics.home_position.latest().z, 0.f);
+  b.command(vehicle_command_s::kNavTakeoff, 0, 0, 1.f);
+  b.z = -1;
+  b.run(1.0);
+  ASSERT_EQ(b.mode(), "position");
+  auto a = b.command(vehicle_command_s::kDoSetMode, float(id));
+  EXPECT_EQ(a.result, kDenied);
+  EXPECT_STREQ(a.reason, "the mode's module has not reported");
+  status(false, false, "no verified policy model loaded");
+  a = b.command(vehicle_command_s::kDoSetMode, float(id));
+  EXPECT_STREQ(a.reason, "no verified policy model loaded");
+  status(true, false, "", 1.5f);  // 1 m up, under the module's floor
+  a = b.command(vehicle_command_s::kDoSetMode, float(id));
+  EXPECT_STREQ(a.reason, "below the mode's minimum height above the takeoff point");
+  status(true, false, "");
+  ASSERT_EQ(b.command(vehicle_command_s::kDoSetMode, float(id)).result, kOk);
+  b.run(0.01);
+  EXPECT_EQ(b.mode(), "neural");
+  EXPECT_FALSE(b.topics.vehicle_control_mode.latest().flag_control_allocation_enabled);
+  // The module reports a fault: position mode at the next run, with the module's reason.
+  status(true, true, "neural: attitude stale");
+  b.run(0.002);
+  EXPECT_EQ(b.mode(), "position");
+  EXPECT_STREQ(b.topics.vehicle_status.latest().failsafe_reason, "neural: attitude stale");
+  // Entered again, that (earlier) fault is not a new one.
+  b.run(0.01);
+  ASSERT_EQ(b.command(vehicle_command_s::kDoSetMode, float(id)).result, kOk);
+  b.run(0.05);
+  EXPECT_EQ(b.mode(), "neural");
 }
 
 TEST(Commander, OffboardFailsSafeWhenSetpointsStop) {

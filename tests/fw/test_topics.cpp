@@ -200,7 +200,7 @@ TEST(MessageFormats, EveryTopicStartsWithTimestampAndHasUniqueName) {
     EXPECT_LT(topic.size() - end, 8u) << f.name;
     EXPECT_EQ(t.find(f.name), &topic);
   });
-  EXPECT_EQ(n, 18);
+  EXPECT_EQ(n, 20);
   // Each topic's table lists every member of the struct the topic stores (a forgotten member of 4 bytes
   // or more leaves a gap no padding explains), and the topic stores exactly that struct.
 #define NNFC_X(member, type)                                                                   \

@@ -419,7 +419,11 @@ TEST(NeuralModule, EnvelopeFloorFromTheTakeoffPoint) {
     auto b = flying(nt::constant_policy({-1, -1, -1, -1}));  // zero thrust, 0.8 m up: 0.33 m to stop
     b->pos[2] = -0.8f;
     ASSERT_EQ(b->params.set("NN_THR_TIME", 10.f), core::ParamResult::Ok);  // not the thrust band
-    b->neural.on_mode_enter(with_home ? 0.f : NAN);
+    if (with_home) {  // the takeoff point, as the commander publishes it at arming; read on entry
+      msg::home_position_s h{};
+      h.timestamp = b->clock.now_us();
+      b->topics.home_position.publish(h);
+    }
     nc::Fault f = nc::Fault::kNone;
     for (int i = 0; i < 200 && f == nc::Fault::kNone; ++i) {
       b->step();
@@ -463,13 +467,50 @@ TEST(NeuralModule, FaultLatchedUntilModeEnteredAgain) {
   b->step();
   EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
   EXPECT_TRUE(b->motors_published());
-  // The mode's on_enter clears it too, when the switch away and back happens between two steps.
+  // A switch away and back between two steps clears it too: the module sees the switch away as
+  // vehicle_control_mode is published.
   b->step(false, true, 60000);
   EXPECT_NE(b->neural.fault(), nc::Fault::kNone);
-  b->neural.on_mode_enter();
+  b->set_mode(0);
+  b->set_mode(kModeId);
+  b->motors_published();
+  b->step();
   EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
+  EXPECT_TRUE(b->motors_published());
+}
+
+// What the commander learns about the mode, only from mode_status: readiness with the reason, the
+// floor NN_MIN_HGT, each fault as it latches (with the time, so that an old one is told from a new one),
+// and the fault cleared once the mode is flown again.
+TEST(NeuralModule, ReportsReadinessAndFaultsOnModeStatus) {
+  auto b = std::make_unique<Board>();  // set_mode_id() reported: no model yet
+  core::Subscription<msg::mode_status_s> status{b->topics.mode_status};
+  msg::mode_status_s s;
+  ASSERT_TRUE(status.copy(s));
+  EXPECT_EQ(s.nav_state, kModeId);
+  EXPECT_FALSE(s.ready);
+  EXPECT_STREQ(s.reason, "no verified policy model loaded");
+  b->load(nt::constant_policy({0, 0, 0, 0}));
+  ASSERT_TRUE(status.update(s));
+  EXPECT_TRUE(s.ready);
+  EXPECT_FALSE(s.fault);
+  EXPECT_STREQ(s.reason, "");
+  EXPECT_FLOAT_EQ(s.min_height, 0.5f);
+  b->set_mode(kModeId);
   b->step();
   EXPECT_TRUE(b->motors_published());
+  b->step(false, true, 60000);
+  ASSERT_TRUE(status.update(s));
+  EXPECT_TRUE(s.fault);
+  EXPECT_STREQ(s.reason, "neural: attitude stale");
+  EXPECT_EQ(s.timestamp, b->clock.now_us());
+  b->set_mode(0);
+  b->step();
+  b->set_mode(kModeId);
+  b->step();
+  ASSERT_TRUE(status.update(s));
+  EXPECT_FALSE(s.fault);
+  EXPECT_TRUE(s.ready);
 }
 
 TEST(NeuralModule, RefusesModelsAndAirframesThatDoNotFit) {

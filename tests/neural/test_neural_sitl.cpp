@@ -174,20 +174,15 @@ TEST(NeuralSitl, EntryRefusedWithoutVerifiedModelOrOnTheGround) {
 
 TEST(NeuralSitl, CommanderRefusesModeWithoutVerifiedModel) {
   Flight f;
-  // A second module and mode whose model never verified: the commander must refuse the switch.
+  // A second module and mode whose model never verified: the commander must refuse the switch, with
+  // the reason the module gave on mode_status.
   nc::NeuralControl unloaded(f.sim->context());
   ASSERT_TRUE(unloaded.init());
   nt::AlignedBlob bad = nt::shaped_policy(15, 6);
   EXPECT_FALSE(unloaded.load_model(bad.data, bad.size));
-  struct Named final : nnfc::commander::FlightMode {
-    nc::NeuralMode inner;
-    explicit Named(nc::NeuralControl& m) : inner(m) {}
-    const char* name() const override { return "nn_unverified"; }
-    nnfc::commander::ModeFlags flags() const override { return inner.flags(); }
-    const char* entry_check(const nnfc::commander::ModeInputs& in) const override { return inner.entry_check(in); }
-  } mode(unloaded);
-  const int id = f.sim->commander().register_mode(mode);
+  const int id = f.sim->commander().register_external_mode("nn_unverified");
   ASSERT_GE(id, 0);
+  EXPECT_EQ(f.sim->commander().register_external_mode("nn_unverified"), -1) << "one name once";
   unloaded.set_mode_id(id);
   f.take_off();
   msg::vehicle_command_ack_s a = f.sim->set_mode("nn_unverified");

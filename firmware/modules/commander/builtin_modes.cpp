@@ -5,7 +5,6 @@
 namespace nnfc::commander {
 
 namespace {
-float param(const ModeInputs& in, const char* name) { return in.params->get(in.params->find(name)); }
 void fill_nan(msg::trajectory_setpoint_s& s) {
   for (int i = 0; i < 3; ++i) s.position[i] = s.velocity[i] = s.acceleration[i] = s.jerk[i] = NAN;
   s.yaw = s.yawspeed = NAN;
@@ -40,7 +39,7 @@ void TakeoffMode::on_enter(const ModeInputs& in) {
 }
 
 void TakeoffMode::update(const ModeInputs& in, ModeOutput& out) {
-  const float speed = param(in, "MPC_TKO_SPEED");
+  const float speed = settings_.takeoff_speed;
   const float t = (in.now - in.entered_at) * 1e-6f;
   // Setpoint ramps from the start height to the target (NED: up is -z).
   float dir = z_target_ < z_start_ ? -1.f : 1.f;
@@ -69,17 +68,17 @@ void LandMode::on_enter(const ModeInputs& in) {
   }
 }
 
-void LandMode::update(const ModeInputs& in, ModeOutput& out) {
+void LandMode::update(const ModeInputs&, ModeOutput& out) {
   fill_nan(out.setpoint);
   out.setpoint.position[0] = xy_[0];
   out.setpoint.position[1] = xy_[1];
-  out.setpoint.velocity[2] = param(in, "MPC_LAND_SPEED");
+  out.setpoint.velocity[2] = settings_.land_speed;
   out.setpoint.yaw = yaw_;
   out.publish_setpoint = true;
 }
 
 void OffboardMode::update(const ModeInputs& in, ModeOutput& out) {
-  const float loss_t = param(in, "COM_OF_LOSS_T");
+  const float loss_t = settings_.offboard_loss_t;
   const uint64_t last = in.setpoint ? in.setpoint->timestamp : 0;
   const uint64_t since = last > in.entered_at ? last : in.entered_at;  // wait loss_t for the first one
   if (in.now > since && (in.now - since) * 1e-6f > loss_t) out.failsafe_reason = "offboard setpoints lost";

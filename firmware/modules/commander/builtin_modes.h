@@ -1,6 +1,7 @@
 // The commander's own flight modes: position (hold), takeoff, land, offboard (track a mission's setpoints
 // with the classical cascade). Registered by Commander::init() in this order (ids 0..3).
 #pragma once
+#include "modules/commander/commander_params.h"
 #include "modules/commander/flight_mode.h"
 
 namespace nnfc::commander {
@@ -23,12 +24,14 @@ class PositionMode final : public FlightMode {
 // hands over to position mode.
 class TakeoffMode final : public FlightMode {
  public:
+  explicit TakeoffMode(const Settings& settings) : settings_(settings) {}
   const char* name() const override { return "takeoff"; }
   ModeFlags flags() const override { ModeFlags f; f.allow_arming = true; return f; }
   void on_enter(const ModeInputs& in) override;
   void update(const ModeInputs& in, ModeOutput& out) override;
 
  private:
+  const Settings& settings_;
   float xy_[2] = {0, 0}, z_start_ = 0, z_target_ = 0, yaw_ = 0;
 };
 
@@ -36,12 +39,14 @@ class TakeoffMode final : public FlightMode {
 // land detector ends it (disarm after COM_DISARM_LAND).
 class LandMode final : public FlightMode {
  public:
+  explicit LandMode(const Settings& settings) : settings_(settings) {}
   const char* name() const override { return "land"; }
   ModeFlags flags() const override { return ModeFlags{}; }
   void on_enter(const ModeInputs& in) override;
   void update(const ModeInputs& in, ModeOutput& out) override;
 
  private:
+  const Settings& settings_;
   float xy_[2] = {0, 0}, yaw_ = 0;
 };
 
@@ -49,9 +54,13 @@ class LandMode final : public FlightMode {
 // where it was entered until the first one comes; failsafe when they stop for COM_OF_LOSS_T.
 class OffboardMode final : public FlightMode {
  public:
+  explicit OffboardMode(const Settings& settings) : settings_(settings) {}
   const char* name() const override { return "offboard"; }
   ModeFlags flags() const override { ModeFlags f; f.external_setpoint = true; return f; }
   void update(const ModeInputs& in, ModeOutput& out) override;
+
+ private:
+  const Settings& settings_;
 };
 
 }  // namespace nnfc::commander

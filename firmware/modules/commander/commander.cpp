@@ -30,10 +30,36 @@ void Commander::CommandInbox::on_publish() {
   owner->schedule();
 }
 
-Commander::Commander(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx) { inbox_.owner = this; }
+void Commander::StatusInbox::on_publish() {
+  const msg::mode_status_s& s = owner->ctx_.topics.mode_status.latest();
+  for (int i = 0; i < owner->external_count_; ++i)
+    if (owner->external_id_[i] == s.nav_state) owner->external_[i].set_status(s);
+}
+
+Commander::Commander(core::Context& ctx) : core::WorkItem(ctx.queue), ctx_(ctx) {
+  inbox_.owner = this;
+  status_inbox_.owner = this;
+}
+
+void Commander::update_params() {
+  const core::Params& p = ctx_.params;
+  param_generation_ = p.generation();
+  const auto v = [&](int i) { return p.get(param_index_[i]); };
+  // kParams order.
+  settings_.disarm_land = v(0);
+  settings_.disarm_preflight = v(1);
+  settings_.offboard_loss_t = v(2);
+  settings_.takeoff_altitude = v(3);
+  settings_.takeoff_speed = v(4);
+  settings_.land_speed = v(5);
+}
 
 bool Commander::init() {
   if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
+  static_assert(sizeof kParams / sizeof kParams[0] == 6, "update_params() reads kParams by position");
+  // Names resolved once; values read again only when the store changes.
+  for (size_t i = 0; i < sizeof kParams / sizeof kParams[0]; ++i) param_index_[i] = ctx_.params.find(kParams[i].name);
+  update_params();
   if (register_mode(position_mode_) != kPositionMode || register_mode(takeoff_mode_) != kTakeoffMode ||
       register_mode(land_mode_) != kLandMode || register_mode(offboard_mode_) != kOffboardMode)
     return false;
@@ -46,13 +72,24 @@ bool Commander::init() {
   float total = 0;
   for (int j = 0; j < ctx_.airframe.num_motors; ++j) total += ctx_.airframe.motors[j].max_thrust * -ctx_.airframe.motors[j].axis[2];
   if (total > 0) hover_thrust_ = ctx_.airframe.mass * core::kGravity / total;
-  return t.vehicle_command.register_callback(inbox_) && trigger_on(t.vehicle_angular_velocity);
+  return t.vehicle_command.register_callback(inbox_) && t.mode_status.register_callback(status_inbox_) &&
+         trigger_on(t.vehicle_angular_velocity);
 }
 
 int Commander::register_mode(FlightMode& mode) {
   if (mode_count_ >= kMaxModes || mode_id(mode.name()) >= 0 || strlen(mode.name()) > 15) return -1;
   modes_[mode_count_] = &mode;
   return mode_count_++;
+}
+
+int Commander::register_external_mode(const char* name, const ModeFlags& flags) {
+  if (external_count_ >= kMaxExternalModes || mode_id(name) >= 0) return -1;
+  ExternalMode& m = external_[external_count_];
+  if (!m.init(name, flags)) return -1;
+  const int id = register_mode(m);
+  if (id < 0) return -1;
+  external_id_[external_count_++] = id;
+  return id;
 }
 
 int Commander::mode_id(const char* name) const {
@@ -73,9 +110,11 @@ void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
   in.local_position = &lpos_;
   in.attitude = &att_;
   in.angular_velocity = &angvel_;
-  in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= kLocalPositionTimeout && lpos_.xy_valid && lpos_.z_valid;
-  in.attitude_fresh = att_.timestamp && now - att_.timestamp <= kAttitudeTimeout;
-  in.angular_velocity_fresh = angvel_.timestamp && now - angvel_.timestamp <= kAngularVelocityTimeout;
+  in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
+                            lpos_.xy_valid && lpos_.z_valid;
+  in.attitude_fresh = att_.timestamp && now - att_.timestamp <= msg::vehicle_attitude_s::kStaleAfterUs;
+  in.angular_velocity_fresh =
+      angvel_.timestamp && now - angvel_.timestamp <= msg::vehicle_angular_velocity_s::kStaleAfterUs;
   in.setpoint = &traj_;
   in.setpoint_recent = traj_.timestamp && now - traj_.timestamp < 200000;
   for (int i = 0; i < 3; ++i) in.home[i] = home_[i];
@@ -150,6 +189,12 @@ void Commander::handle(const vehicle_command_s& cmd) {
         landed_ = true;
         took_off_ = false;
         home_[0] = lpos_.x, home_[1] = lpos_.y, home_[2] = lpos_.z;
+        {
+          msg::home_position_s h{};
+          h.timestamp = now;
+          h.x = home_[0], h.y = home_[1], h.z = home_[2];
+          ctx_.topics.home_position.publish(h);
+        }
         failsafe_ = false;
         failsafe_reason_[0] = '\0';
         switch_mode(current_, false, nullptr);
@@ -169,7 +214,7 @@ void Commander::handle(const vehicle_command_s& cmd) {
     }
     case vehicle_command_s::kNavTakeoff: {
       if (!armed_) return ack(cmd, vehicle_command_ack_s::kDenied, "not armed");
-      float alt = isfinite(cmd.param7) && cmd.param7 > 0 ? cmd.param7 : ctx_.params.get(ctx_.params.find("MIS_TAKEOFF_ALT"));
+      float alt = isfinite(cmd.param7) && cmd.param7 > 0 ? cmd.param7 : settings_.takeoff_altitude;
       takeoff_alt_ = alt;
       const char* why = switch_mode(kTakeoffMode, false, nullptr);
       return ack(cmd, why ? vehicle_command_ack_s::kDenied : vehicle_command_ack_s::kAccepted, why);
@@ -255,6 +300,7 @@ void Commander::publish_status(uint64_t now) {
 
 void Commander::run() {
   const uint64_t now = ctx_.clock.now_us();
+  if (ctx_.params.generation() != param_generation_) update_params();
   while (inbox_.count > 0) {
     msg::vehicle_command_s cmd = inbox_.ring[inbox_.head];
     inbox_.head = (inbox_.head + 1) % CommandInbox::kSize;
@@ -280,8 +326,8 @@ void Commander::run() {
       ctx_.topics.trajectory_setpoint.publish(out.setpoint);
     }
     // Auto-disarm: landed in land mode, or never took off.
-    const float disarm_land = ctx_.params.get(ctx_.params.find("COM_DISARM_LAND"));
-    const float disarm_preflight = ctx_.params.get(ctx_.params.find("COM_DISARM_PRFLT"));
+    const float disarm_land = settings_.disarm_land;
+    const float disarm_preflight = settings_.disarm_preflight;
     if (landed_ && took_off_ && disarm_land > 0 && (now - landed_since_) * 1e-6f > disarm_land) disarm(now);
     if (landed_ && !took_off_ && disarm_preflight > 0 && current_ != kTakeoffMode &&
         (now - armed_time_) * 1e-6f > disarm_preflight)

@@ -5,9 +5,14 @@
 //
 // Adding a flight mode: implement FlightMode and call register_mode() before the flight; its id is the
 // registry index (nav_state) and DO_SET_MODE takes it in param1. Nothing else in the commander changes.
+// A mode that another module flies (the neural mode) is registered by name with register_external_mode():
+// that module and the commander then talk only through topics (mode_status in, vehicle_control_mode and
+// home_position out; external_mode.h).
 #pragma once
 #include "core/context.h"
 #include "modules/commander/builtin_modes.h"
+#include "modules/commander/commander_params.h"
+#include "modules/commander/external_mode.h"
 #include "modules/commander/flight_mode.h"
 
 namespace nnfc::commander {
@@ -15,9 +20,8 @@ namespace nnfc::commander {
 class Commander final : public core::WorkItem {
  public:
   static constexpr int kMaxModes = 12;
+  static constexpr int kMaxExternalModes = 4;
   static constexpr int kPositionMode = 0, kTakeoffMode = 1, kLandMode = 2, kOffboardMode = 3;
-  // Staleness limits for pre-arm checks (PX4's later checks, CONVENTIONS.md).
-  static constexpr uint64_t kLocalPositionTimeout = 100000, kAttitudeTimeout = 50000, kAngularVelocityTimeout = 10000;
 
   explicit Commander(core::Context& ctx);
   bool init();
@@ -25,6 +29,10 @@ class Commander final : public core::WorkItem {
 
   // Returns the new mode's id, or -1 (registry full, or a mode of that name exists).
   int register_mode(FlightMode& mode);
+  // A mode flown by another module, known to the commander by its name and, once registered, its id: the
+  // module publishes mode_status with that id (readiness, height floor, faults) and acts while
+  // vehicle_control_mode carries it. The id, or -1 (registry full, name taken or longer than 15).
+  int register_external_mode(const char* name, const ModeFlags& flags = ModeFlags::flown_by_module());
   int mode_id(const char* name) const;
   int mode_count() const { return mode_count_; }
   const FlightMode& mode(int id) const { return *modes_[id]; }
@@ -41,6 +49,11 @@ class Commander final : public core::WorkItem {
     uint32_t dropped = 0;
     void on_publish() override;
   };
+  // Hands every mode_status to the external mode it names (several modules may publish in one step).
+  struct StatusInbox final : core::PublishCallback {
+    Commander* owner = nullptr;
+    void on_publish() override;
+  };
 
   void handle(const msg::vehicle_command_s& cmd);
   void ack(const msg::vehicle_command_s& cmd, uint8_t result, const char* reason);
@@ -51,13 +64,21 @@ class Commander final : public core::WorkItem {
   void update_land_detector(uint64_t now);
   void disarm(uint64_t now);
   void publish_status(uint64_t now);
+  void update_params();
 
   core::Context& ctx_;
   CommandInbox inbox_;
+  StatusInbox status_inbox_;
+  Settings settings_;  // the parameters, read when they change
+  int param_index_[sizeof kParams / sizeof kParams[0]] = {};
+  uint32_t param_generation_ = 0;
   PositionMode position_mode_;
-  TakeoffMode takeoff_mode_;
-  LandMode land_mode_;
-  OffboardMode offboard_mode_;
+  TakeoffMode takeoff_mode_{settings_};
+  LandMode land_mode_{settings_};
+  OffboardMode offboard_mode_{settings_};
+  ExternalMode external_[kMaxExternalModes];
+  int external_id_[kMaxExternalModes] = {};
+  int external_count_ = 0;
   FlightMode* modes_[kMaxModes] = {};
   int mode_count_ = 0;
   int current_ = kPositionMode;

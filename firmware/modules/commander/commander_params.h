@@ -1,3 +1,4 @@
+// The commander's parameters (PX4's names) and their values as its modes read them.
 #pragma once
 #include "core/params.h"
 
@@ -10,5 +11,16 @@ inline constexpr core::ParamDef kParams[] = {
     {"MIS_TAKEOFF_ALT", ParamType::Float, 2.5f, 0.2f, 100.f, "m", "takeoff altitude when the command gives none"},
     {"MPC_TKO_SPEED", ParamType::Float, 1.5f, 0.1f, 5.f, "m/s", "takeoff climb rate"},
     {"MPC_LAND_SPEED", ParamType::Float, 0.7f, 0.1f, 3.f, "m/s", "landing descent rate"},
+};
+
+// The values of kParams as the commander and its modes use them: read from the store when it changed
+// (Commander::update_params), never looked up by name on a run.
+struct Settings {
+  float disarm_land = 0;        // COM_DISARM_LAND, s
+  float disarm_preflight = 0;   // COM_DISARM_PRFLT, s
+  float offboard_loss_t = 0;    // COM_OF_LOSS_T, s
+  float takeoff_altitude = 0;   // MIS_TAKEOFF_ALT, m
+  float takeoff_speed = 0;      // MPC_TKO_SPEED, m/s
+  float land_speed = 0;         // MPC_LAND_SPEED, m/s
 };
 }  // namespace nnfc::commander

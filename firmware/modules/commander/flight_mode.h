@@ -24,6 +24,18 @@ struct ModeFlags {
   bool external_setpoint = false;  // setpoints come from a mission module; the mode publishes none
   bool allow_arming = false;       // may be the mode the vehicle is armed in
   bool needs_position = true;      // refuse entry without a fresh local position
+
+  // A mode whose module drives the motors itself (the neural mode): no classical loop, a mission's
+  // setpoints, entered only in flight.
+  static constexpr ModeFlags flown_by_module() {
+    ModeFlags f;
+    f.control_position = f.control_velocity = f.control_attitude = f.control_rates = false;
+    f.control_allocation = false;
+    f.external_setpoint = true;
+    f.allow_arming = false;
+    f.needs_position = true;
+    return f;
+  }
 };
 
 // What a mode sees; built by the commander on each run.
@@ -41,7 +53,7 @@ struct ModeInputs {
   bool setpoint_recent = false;
   float home[3] = {0, 0, 0};    // NED position at arming
   float takeoff_altitude = 0;   // m above home, from the last takeoff command
-  const core::Params* params = nullptr;
+  const core::Params* params = nullptr;  // for modes with parameters of their own
 };
 
 struct ModeOutput {

@@ -1,6 +1,7 @@
-# neural_control: the neural controller module and its flight mode (freestanding; host and Cortex-M7),
+# neural_control: the neural controller module (freestanding; host and Cortex-M7; its flight mode is an
+# external mode of the commander, fed by the module's mode_status),
 # and the default policy compiled in as a C array generated at build time (never committed).
-add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp neural_mode.cpp policy_model.cpp)
+add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp policy_model.cpp)
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
 # The envelope's square roots never see a negative argument: no errno path (a compare and a branch per

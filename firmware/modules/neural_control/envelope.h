@@ -1,6 +1,6 @@
 // The safety envelope of the neural mode: checks, on every control step, that the position cascade could
 // still take over and recover if the policy were switched off now. A failed check is a Fault; the
-// neural mode then fails over to position mode (neural_mode.h). The checks judge what the vehicle is
+// commander then fails the neural mode over to position mode (mode_status). The checks judge what the vehicle is
 // doing (speed, rates, the thrust the policy commands and where that takes the vehicle), not only where
 // it already is. README.md beside this file gives the reasoning and the figures.
 //

@@ -28,7 +28,28 @@ bool NeuralControl::init() {
   traj_sub_.subscribe(t.trajectory_setpoint);
   mode_sub_.subscribe(t.vehicle_control_mode);
   update_params();
-  return trigger_on(t.vehicle_angular_velocity);
+  return t.vehicle_control_mode.register_callback(mode_watch_) && trigger_on(t.vehicle_angular_velocity);
+}
+
+void NeuralControl::ModeWatch::on_publish() {
+  const msg::vehicle_control_mode_s& m = owner->ctx_.topics.vehicle_control_mode.latest();
+  if (!(m.flag_armed && m.nav_state == owner->mode_id_)) owner->mode_left_ = true;
+}
+
+void NeuralControl::publish_status() {
+  if (mode_id_ < 0) return;  // no mode to report on yet
+  msg::mode_status_s s{};
+  s.timestamp = ctx_.clock.now_us();
+  s.nav_state = static_cast<uint8_t>(mode_id_);
+  const char* why = entry_check();
+  s.ready = why == nullptr;
+  s.fault = fault_ != Fault::kNone;
+  s.min_height = envelope_.min_height();
+  const char* reason = s.fault ? fault_reason(fault_) : why ? why : "";
+  size_t i = 0;
+  for (; reason[i] && i + 1 < sizeof s.reason; ++i) s.reason[i] = reason[i];
+  s.reason[i] = '\0';
+  ctx_.topics.mode_status.publish(s);
 }
 
 const nn::ModelBase& NeuralControl::no_model() {
@@ -48,7 +69,10 @@ bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) 
               "build time");
     return false;
   }
-  if (slot->open(data, size, err) != nn::Status::kOk) return false;
+  if (slot->open(data, size, err) != nn::Status::kOk) {
+    publish_status();
+    return false;
+  }
   return use_model(*slot, err);
 }
 
@@ -60,16 +84,14 @@ bool NeuralControl::use_model(const nn::ModelBase& model, nn::Error* error) {
   char detail[sizeof err->message];
   if (check_policy_model(model, &policy_, detail, sizeof detail)) {
     set_error(err, nn::Status::kBadTensor, detail);
-    return false;
-  }
-  if (model.arena_bytes() > kArenaBytes) {
+  } else if (model.arena_bytes() > kArenaBytes) {
     set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
-    return false;
+  } else if (interp_.init(model, arena_, sizeof arena_, err) == nn::Status::kOk) {
+    model_ = &model;
+    model_ok_ = true;
   }
-  if (interp_.init(model, arena_, sizeof arena_, err) != nn::Status::kOk) return false;
-  model_ = &model;
-  model_ok_ = true;
-  return true;
+  publish_status();  // ready or not: the commander's entry check follows
+  return model_ok_;
 }
 
 const char* NeuralControl::entry_check() const {
@@ -88,12 +110,7 @@ void NeuralControl::update_params() {
   inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
   thr_mdl_fac_ = v("THR_MDL_FAC");
   yaw_slew_ = v("NN_YAW_SLEW") * (core::kPi / 180.f);
-}
-
-void NeuralControl::on_mode_enter(float home_z) {
-  home_z_ = home_z;
-  fault_ = Fault::kNone;
-  enter_pending_ = true;
+  publish_status();  // NN_MIN_HGT may have changed
 }
 
 void NeuralControl::run() {
@@ -108,10 +125,13 @@ void NeuralControl::run() {
     return;
   }
   const uint64_t now = ctx_.clock.now_us();
-  if (!active_ || enter_pending_) {
+  if (!active_ || mode_left_) {
+    // Entering: the fault from an earlier visit is cleared, the floor is measured from the takeoff point.
     active_ = true;
-    enter_pending_ = false;
+    mode_left_ = false;
     fault_ = Fault::kNone;
+    const auto& home = ctx_.topics.home_position;
+    home_z_ = home.published() ? home.latest().z : NAN;
     entered_at_ = now;
     last_step_at_ = now;
     if (ctx_.params.generation() != param_generation_) update_params();
@@ -122,6 +142,7 @@ void NeuralControl::run() {
     msg::vehicle_attitude_s att{};
     att_sub_.copy(att);
     hold_yaw_ = att.timestamp ? ned_heading(att.q) : 0.f;
+    publish_status();  // no fault any more
   }
   if (fault_ != Fault::kNone) return;  // latched: the commander is taking over
   if (ctx_.params.generation() != param_generation_) update_params();
@@ -130,6 +151,7 @@ void NeuralControl::run() {
   report_.timestamp = now;
   report_.controller_time = static_cast<int32_t>(timing_->now_us() - t_start);
   ctx_.topics.neural_control.publish(report_);
+  if (fault_ != Fault::kNone) publish_status();  // the commander fails over at its next run
 }
 
 Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel) {
@@ -141,11 +163,12 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   lpos_sub_.copy(lpos);
   att_sub_.copy(att);
   traj_sub_.copy(traj);
-  if (!lpos.timestamp || now - lpos.timestamp > kPositionTimeoutUs || !lpos.xy_valid || !lpos.z_valid ||
+  if (!lpos.timestamp || now - lpos.timestamp > msg::vehicle_local_position_s::kStaleAfterUs || !lpos.xy_valid || !lpos.z_valid ||
       !lpos.v_xy_valid || !lpos.v_z_valid)
     return Fault::kStalePosition;
-  if (!att.timestamp || now - att.timestamp > kAttitudeTimeoutUs) return Fault::kStaleAttitude;
-  if (!angvel.timestamp || now - angvel.timestamp > kAngularVelocityTimeoutUs) return Fault::kStaleAngularVelocity;
+  if (!att.timestamp || now - att.timestamp > msg::vehicle_attitude_s::kStaleAfterUs) return Fault::kStaleAttitude;
+  if (!angvel.timestamp || now - angvel.timestamp > msg::vehicle_angular_velocity_s::kStaleAfterUs)
+    return Fault::kStaleAngularVelocity;
 
   // The mission's setpoint if one came since entry and is recent (per axis: finite components); else the
   // hold point: where the mode was entered, or the last setpoint once setpoints stop coming.

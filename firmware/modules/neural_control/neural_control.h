@@ -2,8 +2,12 @@
 // neural flight mode is active, build the 15 observations from the latest vehicle_attitude,
 // vehicle_local_position and trajectory_setpoint, check them, run the policy, map its 4 actions to
 // normalized motor commands and publish actuator_motors and neural_control. A failed check (Fault) is
-// latched until the mode is entered again: the module stops publishing motor commands and the neural
-// flight mode (neural_mode.h) makes the commander fall back to position mode on its next run.
+// latched until the mode is entered again: the module stops publishing motor commands and reports the
+// fault on mode_status, on which the commander falls back to position mode at its next run.
+// The module and the commander talk only through topics: the board registers the mode by name
+// (Commander::register_external_mode) and hands the id to set_mode_id(); the module then publishes the
+// mode's readiness, height floor and faults (mode_status), acts while vehicle_control_mode carries the
+// id, and takes the envelope's floor from home_position when it enters the mode.
 // Setpoint: the mission's trajectory_setpoint while recent (0.5 s); without one, the position and heading
 // where the mode was entered; after setpoints stop, the last one. The observation is expressed in the
 // setpoint heading's frame, so any policy (trained to hold ENU yaw 0) follows trajectory_setpoint.yaw.
@@ -36,10 +40,8 @@
 
 namespace nnfc::neural_control {
 
-// Input staleness limits (PX4's later checks, CONVENTIONS.md), and how long a setpoint stays usable.
-inline constexpr uint64_t kPositionTimeoutUs = 100000;
-inline constexpr uint64_t kAttitudeTimeoutUs = 50000;
-inline constexpr uint64_t kAngularVelocityTimeoutUs = 10000;
+// How long a setpoint stays usable. (The estimates' staleness limits are the topics' own kStaleAfterUs,
+// the same the commander checks.)
 inline constexpr uint64_t kSetpointTimeoutUs = 500000;
 
 // Storage for a model opened at run time; none when the build's capacity is 0.
@@ -60,7 +62,9 @@ class NeuralControl final : public core::WorkItem {
   static constexpr size_t kMaxOperators = NNFC_NEURAL_MAX_OPERATORS;
 
   explicit NeuralControl(core::Context& ctx)
-      : core::WorkItem(ctx.queue), ctx_(ctx), timing_(&ctx.clock), model_(&no_model()) {}
+      : core::WorkItem(ctx.queue), ctx_(ctx), timing_(&ctx.clock), model_(&no_model()) {
+    mode_watch_.owner = this;
+  }
   // Adds the parameters, subscribes, triggers on vehicle_angular_velocity. False if the parameters clash.
   bool init();
   // Opens and verifies a policy (read in place: `data` must stay valid, 16-byte aligned) into the
@@ -71,14 +75,18 @@ class NeuralControl final : public core::WorkItem {
   // the module. The same policy checks as load_model.
   bool use_model(const nn::ModelBase& model, nn::Error* error = nullptr);
   bool model_ok() const { return model_ok_; }
-  // nullptr when the mode may be entered as far as the module is concerned, else why not.
+  // nullptr when the mode may be entered as far as the module is concerned, else why not (what
+  // mode_status.ready and .reason say).
   const char* entry_check() const;
   const PolicyInfo& policy() const { return policy_; }
   const nn::ModelBase& model() const { return *model_; }
 
-  // The neural mode's nav_state id (Commander::register_mode's result); the module acts while
-  // vehicle_control_mode has it and is armed. -1: never.
-  void set_mode_id(int id) { mode_id_ = id; }
+  // The neural mode's nav_state id (Commander::register_external_mode's result); the module acts while
+  // vehicle_control_mode has it and is armed, and publishes the mode's mode_status under it. -1: never.
+  void set_mode_id(int id) {
+    mode_id_ = id;
+    publish_status();
+  }
   int mode_id() const { return mode_id_; }
   // Clock that times inference and the whole step (default: the board clock). Boards with lockstep
   // time can pass a real one so the timings mean something.
@@ -89,10 +97,6 @@ class NeuralControl final : public core::WorkItem {
   // inference_time stays the measured one.
   void set_modeled_inference_us(uint32_t us) { modeled_inference_us_ = us; }
   uint32_t modeled_inference_us() const { return modeled_inference_us_; }
-  // Called by the mode on entry: clears a latched fault, takes the hold position on the next run.
-  // home_z: the takeoff point (NED z, m) the envelope's floor NN_MIN_HGT is measured from; NAN: none
-  // known (a board that drives the module without the commander's mode), no floor check.
-  void on_mode_enter(float home_z = NAN);
 
   Fault fault() const { return fault_; }
   bool active() const { return active_; }
@@ -105,8 +109,17 @@ class NeuralControl final : public core::WorkItem {
   void run() override;
 
  private:
+  // Notes every switch away from the mode, so that an entry is seen even when the switch away and back
+  // both happen between two runs.
+  struct ModeWatch final : core::PublishCallback {
+    NeuralControl* owner = nullptr;
+    void on_publish() override;
+  };
+
   static const nn::ModelBase& no_model();  // what model() returns before a model is bound
   void update_params();
+  // mode_status for the commander: readiness (entry_check), the floor NN_MIN_HGT, the latched fault.
+  void publish_status();
   Fault step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel);
 
   core::Context& ctx_;
@@ -123,6 +136,7 @@ class NeuralControl final : public core::WorkItem {
   core::Subscription<msg::vehicle_local_position_s> lpos_sub_;
   core::Subscription<msg::trajectory_setpoint_s> traj_sub_;
   core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
+  ModeWatch mode_watch_;
 
   uint32_t param_generation_ = 0;
   Envelope envelope_;
@@ -132,10 +146,10 @@ class NeuralControl final : public core::WorkItem {
 
   int mode_id_ = -1;
   bool active_ = false;
-  bool enter_pending_ = false;
+  bool mode_left_ = false;  // the control mode left the neural mode since the last run (ModeWatch)
   uint64_t entered_at_ = 0;
   uint64_t last_step_at_ = 0;
-  float home_z_ = NAN;
+  float home_z_ = NAN;  // NED z of home_position at entry; NAN without one (no floor check)
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
   float hold_yaw_ = 0;         // rad, NED heading: at entry, then toward the setpoint yaw (NN_YAW_SLEW)
   float yaw_slew_ = 0;         // rad/s

@@ -1,5 +1,5 @@
-// Why the neural module stopped flying: each fault makes the neural flight mode fail over to position
-// mode (the commander logs the reason in vehicle_status.failsafe_reason).
+// Why the neural module stopped flying: each fault goes on mode_status with its reason, and the
+// commander fails over to position mode (logging the reason in vehicle_status.failsafe_reason).
 #pragma once
 #include <stdint.h>
 

@@ -10,7 +10,6 @@
 #include "modules/mc_control/mc_control.h"
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
-#include "modules/neural_control/neural_mode.h"
 #include "modules/setpoint_square/setpoint_square.h"
 #include "sensor_sequence.h"
 
@@ -68,7 +67,6 @@ struct Firmware {
   mc_control::McControl mc_control{ctx};
   setpoint_square::SetpointSquare square{ctx};
   neural_control::NeuralControl neural{ctx};
-  neural_control::NeuralMode neural_mode{neural};
   logger::Logger logger{ctx, g_sink, "cortex_m7"};
   core::Subscription<msg::actuator_motors_s> motors{topics.actuator_motors};
   core::Subscription<msg::vehicle_status_s> status{topics.vehicle_status};
@@ -112,7 +110,7 @@ bool init(const uint8_t* sequence, size_t size, const char** why) {
   if (policy.size == 0) return *why = "no compiled-in policy", false;
   if (!f.neural.load_model(policy.data, policy.size, &err)) return *why = err.message, false;
 #endif
-  f.neural_id = f.commander.register_mode(f.neural_mode);
+  f.neural_id = f.commander.register_external_mode("neural");
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
   if (!f.logger.init(kLogged)) return *why = f.logger.error(), false;

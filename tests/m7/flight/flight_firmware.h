@@ -1,6 +1,7 @@
 // The whole flight firmware of the Cortex-M7 image, board-agnostic: the same modules SITL runs
-// (estimator, commander, mc_control, setpoint_square, neural_control with its flight mode and the
-// compiled-in policy), the X500 airframe as constants, and the logger writing ULog to a RAM buffer.
+// (estimator, commander, mc_control, setpoint_square, neural_control with the compiled-in policy and
+// its flight mode registered with the commander by name), the X500 airframe as constants, and the
+// logger writing ULog to a RAM buffer.
 //
 // The replay feeds it a sensor sequence recorded from a SITL flight (../replay/sensor_sequence.h: the
 // X500's IMU at 650 Hz, the external pose at 100 Hz, and the flight's commands: arm, take off, neural
