@@ -49,6 +49,7 @@ else()
   # the board pulls in neither.
   include(firmware/boards/cortex_m7/cmake/nnfc_m7.cmake)
   include(firmware/nn/prepare/nn_prepare.cmake)
+  include(firmware/boards/cortex_m7/flight/flight.cmake)  # the flight firmware: target nnfc_m7_flight
   add_subdirectory(firmware/boards/cortex_m7)
   add_subdirectory(tests/m7)
   add_subdirectory(bench/m7)

@@ -102,7 +102,9 @@ std::string part_of(const m7::InputSection& s) {
   if (f.find("libnnfc_fw_core") != std::string::npos || f.find("libnnfc_fw_msg") != std::string::npos) return "core";
   if (f.find("libnnfc_fw_modules") != std::string::npos) return "flight_modules";
   if (f.find("libnnfc_fw_logger") != std::string::npos) return "logger";
-  if (f.find("flight_firmware.cpp") != std::string::npos) return "flight_board_glue";
+  // The board's flight firmware (firmware/boards/cortex_m7/flight) and the replay's feeding of it.
+  if (f.find("flight_firmware.cpp") != std::string::npos || f.find("flight_replay.cpp") != std::string::npos)
+    return "flight_board_glue";
   if (f.find("nnfc_m7_board") != std::string::npos) return "board";
   if (f.find("/arm-none-eabi/") != std::string::npos) return "libc_libgcc";
   return "main";

@@ -16,8 +16,10 @@ if(NOT NNFC_FIRMWARE_ONLY)
     add_executable(m7_record_sitl_flight replay/record_main.cpp)
     target_link_libraries(m7_record_sitl_flight PRIVATE m7_sitl_recorder)
     target_compile_definitions(m7_record_sitl_flight PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    nnfc_gtest(m7_recording_test SOURCES replay/recording_test.cpp flight/flight_firmware.cpp
-               LIBS m7_sitl_recorder nnfc_fw_modules nnfc_fw_logger)
+    # The Cortex-M7 board's flight firmware built for the host (nnfc_m7_flight), fed by the replay.
+    include(${PROJECT_SOURCE_DIR}/firmware/boards/cortex_m7/flight/flight.cmake)
+    nnfc_gtest(m7_recording_test SOURCES replay/recording_test.cpp flight/flight_replay.cpp
+               LIBS m7_sitl_recorder nnfc_m7_flight)
     target_include_directories(m7_recording_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight)
     # Byte-exact only where the committed file was made: GCC, Release (other compilers and flags may
     # round the simulator's doubles differently; the replay test above holds everywhere).
@@ -128,10 +130,11 @@ if(TARGET nnfc_nn_portable AND NNFC_HAVE_TESTDATA)
   nnfc_m7_embed_file(m7_policy_test_portable ${NNFC_TESTDATA}/tflite/px4_fork_e2e_tanh_15248.tflite px4_fork_tanh_tflite)
 endif()
 
-# The whole flight firmware (all modules, the neural mode with the compiled-in policy, a ULog writer
-# into RAM) replaying the inputs of a recorded SITL flight (data/, made by replay/record_main.cpp): every
-# motor command published on the M7 must match the host build's for the same inputs. The host reference
-# is computed at build time by the same sources compiled with the build machine's compiler
+# The board's flight firmware (firmware/boards/cortex_m7/flight: all modules, the neural mode with the
+# compiled-in policy, a ULog writer into RAM, the airframe from the robot config; target nnfc_m7_flight)
+# fed the inputs of a recorded SITL flight (data/, made by replay/record_main.cpp) by flight/flight_replay:
+# every motor command published on the M7 must match the host build's for the same inputs. The host
+# reference is computed at build time by the same sources compiled with the build machine's compiler
 # (flight/flight_expected_gen.cpp).
 set(sitl_sequence ${CMAKE_CURRENT_SOURCE_DIR}/data/sitl_x500_neural_square.nnfcseq)
 set(flight_libs nnfc_fw_core nnfc_nn nnfc_fw_modules nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_fw_logger)
@@ -143,17 +146,20 @@ foreach(t IN LISTS flight_libs)
 endforeach()
 if(flight_ok)
   nnfc_m7_host_sources(host_sources ${flight_libs})
-  list(APPEND host_sources ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.cpp ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected_gen.cpp)
+  list(APPEND host_sources ${NNFC_M7_FLIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_replay.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected_gen.cpp)
+  list(TRANSFORM NNFC_M7_FLIGHT_INCLUDE_DIRS PREPEND -I OUTPUT_VARIABLE flight_includes)
   set(gen_exe ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected_gen)
   set(expected ${CMAKE_CURRENT_BINARY_DIR}/flight/flight_expected.cpp)
   add_custom_command(OUTPUT ${expected}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/flight
     COMMAND ${NNFC_HOST_CXX} -std=c++17 -O2 -I${PROJECT_SOURCE_DIR}/firmware -I${CMAKE_CURRENT_SOURCE_DIR}/flight
-            -I${CMAKE_CURRENT_SOURCE_DIR}/replay
+            -I${CMAKE_CURRENT_SOURCE_DIR}/replay ${flight_includes}
             -DNNFC_NEURAL_MAX_TENSORS=64 -DNNFC_NEURAL_MAX_OPERATORS=32  # the host opens the file at run time
             ${host_sources} -o ${gen_exe}
     COMMAND ${gen_exe} ${sitl_sequence} ${expected}
-    DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_firmware.h
+    DEPENDS ${host_sources} ${firmware_headers} ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_replay.h
+            ${NNFC_M7_FLIGHT_GENERATED}/robot_airframe.h
             ${CMAKE_CURRENT_SOURCE_DIR}/replay/sensor_sequence.h ${sitl_sequence}
             nnfc_fw_neural_default_policy  # target: its generated policy source exists first
             ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_expected.h
@@ -166,8 +172,8 @@ if(flight_ok)
       set(extra "")
     endif()
     nnfc_m7_executable(${name} BOARD ${board} ${extra}
-      SOURCES flight/flight_replay_test.cpp flight/flight_firmware.cpp ${expected}
-      LIBS nnfc_fw_modules nnfc_fw_logger DEFINES NNFC_M7_PREPARED_POLICY)
+      SOURCES flight/flight_replay_test.cpp flight/flight_replay.cpp ${expected}
+      LIBS nnfc_m7_flight DEFINES NNFC_M7_PREPARED_POLICY)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight ${CMAKE_CURRENT_SOURCE_DIR}/replay)
     nnfc_m7_embed_file(${name} ${sitl_sequence} sitl_sequence)
     # The M7 runs the default policy as prepared at build time; the host reference opens the file.

@@ -1,7 +1,7 @@
 # Cortex-M7 board: startup, linker scripts (QEMU mps2-an500 to run, STM32H743 to size), semihosting
 # console, SysTick clock, newlib stubs. Built only by the m7 preset (cmake/arm-none-eabi.cmake), whose
-# top-level CMakeLists.txt includes cmake/nnfc_m7.cmake (the image helpers) before this folder and adds
-# tests/m7 and bench/m7 after it.
+# top-level CMakeLists.txt includes cmake/nnfc_m7.cmake (the image helpers) and flight/flight.cmake (the
+# flight firmware, target nnfc_m7_flight) before this folder and adds tests/m7 and bench/m7 after it.
 
 # An OBJECT library: the vector table and handlers are linked into every image, never dropped as
 # unreferenced archive members.

@@ -1,6 +1,6 @@
 // What the host build of the flight firmware published at each replay step (generated at build time).
 #pragma once
-#include "flight_firmware.h"
+#include "flight_replay.h"
 
 namespace nnfc::m7_flight {
 

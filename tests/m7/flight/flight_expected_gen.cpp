@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "flight_firmware.h"
+#include "flight_replay.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

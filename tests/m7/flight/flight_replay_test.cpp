@@ -25,7 +25,7 @@
 
 #include "console.h"
 #include "flight_expected.h"
-#include "flight_firmware.h"
+#include "flight_replay.h"
 
 namespace con = nnfc::m7::console;
 namespace fl = nnfc::m7_flight;

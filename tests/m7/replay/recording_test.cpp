@@ -9,7 +9,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "flight_firmware.h"
+#include "flight_replay.h"
 #include "record_sitl_flight.h"
 #include "sensor_sequence.h"
 

@@ -11,7 +11,7 @@
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
 #include "modules/setpoint_square/setpoint_square.h"
-#include "sensor_sequence.h"
+#include "robot_airframe.h"  // generated from the robot config (cmake/airframe_header.cmake)
 
 #ifdef NNFC_M7_PREPARED_POLICY
 // The default policy verified and planned at build time (nn/prepare): no verifier in the image.
@@ -22,25 +22,6 @@ namespace nnfc::m7_flight {
 namespace {
 namespace core = nnfc::core;
 namespace msg = nnfc::msg;
-
-// X500 as configs/robots/x500.yaml gives it (PX4 quad-X order, body FRD).
-core::Airframe x500() {
-  core::Airframe a;
-  a.num_motors = 4;
-  const float p = 0.174f;
-  const float pos[4][2] = {{p, p}, {-p, -p}, {p, -p}, {-p, p}};
-  const float dir[4] = {1, 1, -1, -1};
-  for (int i = 0; i < 4; ++i) {
-    auto& m = a.motors[i];
-    m.position[0] = pos[i][0], m.position[1] = pos[i][1], m.position[2] = 0;
-    m.axis[0] = 0, m.axis[1] = 0, m.axis[2] = -1;
-    m.km = dir[i] * 0.025f;
-    m.max_thrust = 20.f;
-  }
-  a.mass = 1.656f;
-  a.inertia[0] = 0.0139f, a.inertia[1] = 0.0139f, a.inertia[2] = 0.0246f;
-  return a;
-}
 
 // The log: ULog in a RAM buffer (large; in the AXI SRAM on the STM32H743). The fast topics at 100 Hz,
 // the rest at their own rates, so that the 5 s flight fits.
@@ -60,7 +41,7 @@ struct Firmware {
   core::Params params;
   core::ManualClock clock;
   core::WorkQueue queue;
-  core::Airframe airframe = x500();
+  core::Airframe airframe = robot_airframe();
   core::Context ctx{topics, params, clock, queue, airframe};
   estimator::Estimator estimator{ctx};
   commander::Commander commander{ctx};
@@ -76,23 +57,9 @@ struct Firmware {
 Firmware g_firmware;
 Firmware* g_fw = nullptr;  // set once init() ran
 msg::vehicle_status_s g_status{};
-
-m7_replay::SequenceReader g_reader{nullptr, 0};
-
-void command(uint32_t cmd, float p1, float p2, float p7) {
-  msg::vehicle_command_s c{};
-  c.timestamp = g_fw->clock.now_us();
-  c.command = cmd;
-  c.param1 = p1;
-  c.param2 = p2;
-  c.param3 = c.param4 = c.param5 = c.param6 = NAN;
-  c.param7 = p7;
-  g_fw->topics.vehicle_command.publish(c);
-  g_fw->queue.run_pending();
-}
 }  // namespace
 
-bool init(const uint8_t* sequence, size_t size, const char** why) {
+bool init(const char** why) {
   *why = nullptr;
   if (g_fw) return true;
   g_fw = &g_firmware;
@@ -114,51 +81,56 @@ bool init(const uint8_t* sequence, size_t size, const char** why) {
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
   if (!f.logger.init(kLogged)) return *why = f.logger.error(), false;
-
-  g_reader = m7_replay::SequenceReader(sequence, size);
-  if (!g_reader.ok()) return *why = g_reader.why(), false;
-  // The parameters the recorded flight set (after every module added its own, as SITL loads them).
-  for (uint16_t i = 0; i < g_reader.num_params(); ++i) {
-    static char name[m7_replay::kParamNameBytes + 1];
-    float value = 0;
-    g_reader.param(i, name, &value);
-    if (f.params.set(name, value) != core::ParamResult::Ok) return *why = "a recorded parameter was refused", false;
-  }
   return true;
 }
 
-uint32_t num_steps() { return g_reader.num_records(); }
+bool set_param(const char* name, float value) { return g_fw->params.set(name, value) == core::ParamResult::Ok; }
 
-bool step(StepResult* r, const char** why) {
+void set_time(uint64_t now_us) { g_fw->clock.set_us(now_us); }
+
+void publish_imu(uint32_t age_us, const float accel[3], const float gyro[3]) {
   Firmware& f = *g_fw;
-  m7_replay::Record rec;
-  if (!g_reader.next(&rec)) return *why = g_reader.ok() ? "no more records" : g_reader.why(), false;
-  const uint64_t now = rec.time_us;
-  f.clock.set_us(now);
-  if (rec.flags & m7_replay::kImu) {
-    msg::sensor_accel_s a{};
-    a.timestamp = now;
-    a.timestamp_sample = now - rec.imu_age_us;
-    a.x = rec.accel[0], a.y = rec.accel[1], a.z = rec.accel[2];
-    f.topics.sensor_accel.publish(a);
-    msg::sensor_gyro_s g{};
-    g.timestamp = now;
-    g.timestamp_sample = now - rec.imu_age_us;
-    g.x = rec.gyro[0], g.y = rec.gyro[1], g.z = rec.gyro[2];
-    f.topics.sensor_gyro.publish(g);
-  }
-  if (rec.flags & m7_replay::kOdometry) {
-    msg::vehicle_odometry_s o{};
-    o.timestamp = now;
-    o.timestamp_sample = now - rec.odometry_age_us;
-    for (int k = 0; k < 3; ++k) o.position[k] = rec.position[k], o.velocity[k] = rec.velocity[k];
-    for (int k = 0; k < 4; ++k) o.q[k] = rec.q[k];
-    f.topics.vehicle_odometry.publish(o);
-  }
-  if (rec.flags & (m7_replay::kImu | m7_replay::kOdometry)) f.queue.run_pending();
-  if (rec.flags & m7_replay::kCommand) command(rec.command, rec.param1, rec.param2, rec.param7);
+  const uint64_t now = f.clock.now_us();
+  msg::sensor_accel_s a{};
+  a.timestamp = now;
+  a.timestamp_sample = now - age_us;
+  a.x = accel[0], a.y = accel[1], a.z = accel[2];
+  f.topics.sensor_accel.publish(a);
+  msg::sensor_gyro_s g{};
+  g.timestamp = now;
+  g.timestamp_sample = now - age_us;
+  g.x = gyro[0], g.y = gyro[1], g.z = gyro[2];
+  f.topics.sensor_gyro.publish(g);
+}
 
-  *r = StepResult{};
+void publish_odometry(uint32_t age_us, const float position[3], const float velocity[3], const float q[4]) {
+  Firmware& f = *g_fw;
+  const uint64_t now = f.clock.now_us();
+  msg::vehicle_odometry_s o{};
+  o.timestamp = now;
+  o.timestamp_sample = now - age_us;
+  for (int k = 0; k < 3; ++k) o.position[k] = position[k], o.velocity[k] = velocity[k];
+  for (int k = 0; k < 4; ++k) o.q[k] = q[k];
+  f.topics.vehicle_odometry.publish(o);
+}
+
+void run_pending() { g_fw->queue.run_pending(); }
+
+void command(uint32_t cmd, float p1, float p2, float p7) {
+  msg::vehicle_command_s c{};
+  c.timestamp = g_fw->clock.now_us();
+  c.command = cmd;
+  c.param1 = p1;
+  c.param2 = p2;
+  c.param3 = c.param4 = c.param5 = c.param6 = NAN;
+  c.param7 = p7;
+  g_fw->topics.vehicle_command.publish(c);
+  g_fw->queue.run_pending();
+}
+
+void read_outputs(Outputs* r) {
+  Firmware& f = *g_fw;
+  *r = Outputs{};
   msg::actuator_motors_s m;
   if (f.motors.update(m)) {
     r->motors_published = true;
@@ -167,7 +139,6 @@ bool step(StepResult* r, const char** why) {
   f.status.update(g_status);
   r->nav_state = g_status.nav_state;
   r->armed = g_status.arming_state == msg::vehicle_status_s::kArmingStateArmed;
-  return true;
 }
 
 int neural_mode_id() { return g_fw ? g_fw->neural_id : -1; }

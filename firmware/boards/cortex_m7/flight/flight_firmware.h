@@ -1,0 +1,48 @@
+// The Cortex-M7 flight firmware, board-agnostic: the modules SITL runs (estimator, commander,
+// mc_control, setpoint_square, neural_control with the compiled-in policy and its flight mode registered
+// with the commander by name), the airframe generated at build time from the robot config
+// (cmake/airframe_header.cmake: configs/robots/x500.yaml), and the logger writing ULog to a RAM buffer.
+// Whatever drives the image (the replay test: a recorded SITL flight, tests/m7/flight) sets the time,
+// publishes the sensor samples and commands through the functions below, and reads the outputs.
+// The same source builds for the host (the replay's expected motor commands) and for the M7.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+namespace nnfc::m7_flight {
+
+struct Outputs {
+  bool motors_published = false;  // actuator_motors published since the last read_outputs()
+  float motors[4] = {0, 0, 0, 0};
+  uint8_t nav_state = 0;
+  bool armed = false;
+};
+
+// Builds the firmware (once): starts the modules, binds the policy, registers the neural mode, starts
+// the logger. False with *why set when one refuses.
+bool init(const char** why);
+// A parameter set by name (as a ground station would), after init(). False if the store refused it.
+bool set_param(const char* name, float value);
+// The board's clock (microseconds).
+void set_time(uint64_t now_us);
+// The IMU's sample (sensor_accel and sensor_gyro) and the external pose (vehicle_odometry), taken
+// age_us before now; then run_pending() runs the modules they triggered.
+void publish_imu(uint32_t age_us, const float accel[3], const float gyro[3]);
+void publish_odometry(uint32_t age_us, const float position[3], const float velocity[3], const float q[4]);
+void run_pending();
+// A vehicle_command (NaN for the unused parameters 3..6), handled at once.
+void command(uint32_t cmd, float p1, float p2, float p7);
+// Motor commands published since the last call, and the current mode and arming state.
+void read_outputs(Outputs* out);
+
+// For the report: the neural mode's id, the neural module's published steps, the log.
+int neural_mode_id();
+uint32_t neural_steps();
+size_t log_bytes();
+uint32_t log_dropped();  // messages the full log buffer refused
+const uint8_t* log_data();
+// Command c as a fraction of the motor's maximum thrust, through the firmware's own thrust curve and
+// THR_MDL_FAC.
+float thrust_fraction(float c);
+
+}  // namespace nnfc::m7_flight
