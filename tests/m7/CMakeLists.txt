@@ -132,7 +132,8 @@ endif()
 
 # The board's flight firmware (firmware/boards/cortex_m7/flight: all modules, the neural mode with the
 # compiled-in policy, a ULog writer into RAM, the airframe from the robot config; target nnfc_m7_flight)
-# fed the inputs of a recorded SITL flight (data/, made by replay/record_main.cpp) by flight/flight_replay:
+# fed the inputs of a recorded SITL flight (data/, made by replay/record_main.cpp) by flight/flight_replay,
+# the input source (flight_replay_test.cpp) the board's main runs:
 # every motor command published on the M7 must match the host build's for the same inputs. The host
 # reference is computed at build time by the same sources compiled with the build machine's compiler
 # (flight/flight_expected_gen.cpp).
@@ -173,7 +174,7 @@ if(flight_ok)
     endif()
     nnfc_m7_executable(${name} BOARD ${board} ${extra}
       SOURCES flight/flight_replay_test.cpp flight/flight_replay.cpp ${expected}
-      LIBS nnfc_m7_flight DEFINES NNFC_M7_PREPARED_POLICY)
+      LIBS nnfc_m7_flight_image DEFINES NNFC_M7_PREPARED_POLICY)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/flight ${CMAKE_CURRENT_SOURCE_DIR}/replay)
     nnfc_m7_embed_file(${name} ${sitl_sequence} sitl_sequence)
     # The M7 runs the default policy as prepared at build time; the host reference opens the file.
