@@ -49,7 +49,8 @@ class Commander final : public core::WorkItem {
     uint32_t dropped = 0;
     void on_publish() override;
   };
-  // Hands every mode_status to the external mode it names (several modules may publish in one step).
+  // Hands every mode_status to the external mode whose id it carries (several modules may publish in
+  // one step; the topic keeps only the latest).
   struct StatusInbox final : core::PublishCallback {
     Commander* owner = nullptr;
     void on_publish() override;
