@@ -1,4 +1,4 @@
-// `nnfc export WEIGHTS --out model.tflite [--int8 --calibration FILE] [--c-array model.c]`
+// `nnfc export WEIGHTS --out model.tflite [--int8 --calibration FILE] [--c-array model.c] [--px4 DIR --robot R]`
 // WEIGHTS: an nnfc weights file (YAML, export/weights_file.h), a training checkpoint (learn/), or a
 // float32 .tflite whose dense network is read back (e.g. to quantize a policy converted elsewhere).
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include "command.h"
 #include "export/c_array.h"
 #include "export/from_learn.h"
+#include "export/px4_export.h"
 #include "export/quantize.h"
 #include "export/tflite_reader.h"
 #include "export/tflite_writer.h"
@@ -34,6 +35,7 @@ struct ExportArgs {
   std::string int8_scheme = "hybrid";
   double activation_quantile = -1;  // < 0: the scheme's
   std::string robot, task;  // with --int8: the deployed eval of the float and the int8 model, side by side
+  std::string px4;          // PX4 mc_nn_control drop-in (C array + action-mapping parameters) for --robot
 };
 
 void print_eval(const char* label, const learn::EvalResult& r) {
@@ -131,8 +133,25 @@ int run_export(const ExportArgs& a) {
   } else {
     model = write_tflite(net, wo);
   }
-  write_file(a.out, model);
-  std::printf("wrote %s (%zu bytes)\n", a.out.c_str(), model.size());
+  if (!a.px4.empty()) {  // everything checked before anything is written
+    if (!net.policy) throw std::invalid_argument(a.weights + ": no policy spec (its thrust mapping); give --policy");
+    const auto robot = sim::load_robot_config(a.robot);
+    const sim::MotorConfig& mc = robot.motors.front();
+    const Px4Motor motor{mc.max_thrust, mc.max_rotor_speed * 60 / (2 * M_PI), mc.thrust_curve_factor,
+                         robot.mass * 9.80665 / static_cast<double>(robot.motors.size())};
+    const Px4ActionMapping p = fit_px4_action_mapping(*net.policy, motor);
+    write_px4_export(a.px4, model, p, robot.name + " policy from " + std::filesystem::path(a.weights).filename().string());
+    std::printf("wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
+                "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d; thrust within %.3f N of nnfc's mapping (%.1f%% of the %.1f N range), "
+                "%+.3f N at hover\n",
+                a.px4.c_str(), p.thrust_coef, p.min_rpm, p.max_rpm, p.worst_error_n,
+                100 * p.worst_error_n / (net.policy->thrust_max_n - net.policy->thrust_min_n),
+                net.policy->thrust_max_n - net.policy->thrust_min_n, p.hover_error_n);
+  }
+  if (!a.out.empty()) {
+    write_file(a.out, model);
+    std::printf("wrote %s (%zu bytes)\n", a.out.c_str(), model.size());
+  }
   if (a.int8 && !a.robot.empty()) {
     const auto robot = sim::load_robot_config(a.robot);
     const auto task = learn::load_task_config(a.task);
@@ -152,7 +171,9 @@ int run_export(const ExportArgs& a) {
   if (!a.c_array.empty()) {
     const std::filesystem::path c(a.c_array);
     const std::filesystem::path h = std::filesystem::path(c).replace_extension(".h");
-    const std::string name = a.name.empty() ? c_identifier(std::filesystem::path(a.out).filename().string()) : a.name;
+    const std::string stem = a.out.empty() ? c.filename().replace_extension(".tflite").string()
+                                           : std::filesystem::path(a.out).filename().string();
+    const std::string name = a.name.empty() ? c_identifier(stem) : a.name;
     const CArray arr = to_c_array(model, name, h.filename().string());
     write_file(c.string(), arr.source);
     write_file(h.string(), arr.header);
@@ -168,7 +189,7 @@ RegisterCommand reg{
       sub.add_option("weights", a->weights, "nnfc weights file (YAML), training checkpoint, or float32 .tflite")
           ->required()
           ->check(CLI::ExistingFile);
-      sub.add_option("--out,-o", a->out, "output .tflite")->required();
+      sub.add_option("--out,-o", a->out, "output .tflite");
       auto* int8 = sub.add_flag("--int8", a->int8, "post-training int8 quantization (needs --calibration)");
       sub.add_option("--calibration", a->calibration,
                      "representative inputs: one sample per line, comma-separated (# comments)")
@@ -185,15 +206,26 @@ RegisterCommand reg{
                      "ranges of the int8 activations from the (1-q, q) quantiles of the calibration values "
                      "(hybrid, per-input: 0.999; 1 = min/max)")
           ->check(CLI::Range(0.5, 1.0))
-          ->needs(int8);      sub.add_option("--robot", a->robot, "with --int8: evaluate the float and the int8 model on this robot (needs --task)")
-          ->needs(int8);
+          ->needs(int8);      sub.add_option("--robot", a->robot,
+                     "with --int8: evaluate the float and the int8 model on this robot (needs --task); with --px4: "
+                     "the vehicle whose motors the action-mapping parameters are fitted to");
       sub.add_option("--task", a->task, "task config of that evaluation")->needs(int8);
       sub.add_option("--c-array", a->c_array, "also write the model as C source (and a .h beside it)");
+      sub.add_option("--px4", a->px4,
+                     "write PX4 mc_nn_control's control_net.cpp/.hpp and a parameter file reproducing nnfc's thrust "
+                     "mapping on --robot into this folder (float models: the module registers FULLY_CONNECTED, "
+                     "RELU, ADD)")
+          ->excludes(int8);
       sub.add_option("--name", a->name, "C array symbol (default: from the --out file name, as xxd -i)");
       sub.add_option("--policy", a->policy, "policy spec to embed: 'x500' or a JSON file (overrides the weights file's)");
       sub.add_option("--description", a->description, "Model.description");
       return [a]() {
-        if (a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");
+        if (a->out.empty() && a->px4.empty()) throw std::invalid_argument("--out (or --px4 DIR) is required");
+        if (!a->px4.empty() && a->robot.empty()) throw std::invalid_argument("--px4 needs --robot (the vehicle's motors)");
+        if (a->int8 && a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");
+        if (!a->int8 && !a->task.empty()) throw std::invalid_argument("--task is only used with --int8");
+        if (!a->int8 && a->px4.empty() && !a->robot.empty())
+          throw std::invalid_argument("--robot is only used with --int8 (with --task) or --px4");
         if (a->int8 && a->calibration.empty()) throw std::invalid_argument("--int8 needs --calibration FILE");
         if (!a->int8 && !a->calibration.empty()) throw std::invalid_argument("--calibration is only used with --int8");
         if (a->int8_io && a->int8_scheme != "tflite")

@@ -15,6 +15,7 @@ add_library(nnfc_export STATIC
   json_text.cpp
   network.cpp
   policy_spec.cpp
+  px4_export.cpp
   quantize.cpp
   tflite_reader.cpp
   tflite_writer.cpp

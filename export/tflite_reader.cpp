@@ -131,6 +131,30 @@ std::optional<PolicySpec> read_policy_spec(std::span<const uint8_t> file, const 
   return parse_policy_spec(*text, where + ": metadata " + kPolicyMetadataName);
 }
 
+GraphSummary summarize_graph(std::span<const uint8_t> file, const std::string& where) {
+  const fb::Model* m = verified_model(file, where);
+  if (!m->subgraphs() || m->subgraphs()->size() == 0) bad(where, "the model has no subgraph");
+  Graph g{m, m->subgraphs()->Get(0), where};
+  GraphSummary s;
+  const auto* codes = m->operator_codes();
+  if (const auto* ops = g.sg->operators())
+    for (uint32_t i = 0; i < ops->size(); ++i) {
+      if (!codes || ops->Get(i)->opcode_index() >= codes->size())
+        bad(where, "operator " + std::to_string(i) + ": opcode index out of range");
+      s.ops.push_back(effective_op(codes->Get(ops->Get(i)->opcode_index())));
+    }
+  auto io = [&g](const flatbuffers::Vector<int32_t>* list, size_t* count, int32_t* type, std::vector<int32_t>* shape) {
+    *count = list ? list->size() : 0;
+    if (*count == 0) return;
+    const fb::Tensor* t = g.tensor(list->Get(0));
+    *type = t->type();
+    if (t->shape()) shape->assign(t->shape()->begin(), t->shape()->end());
+  };
+  io(g.sg->inputs(), &s.inputs, &s.input_type, &s.input_shape);
+  io(g.sg->outputs(), &s.outputs, &s.output_type, &s.output_shape);
+  return s;
+}
+
 Network network_from_tflite(std::span<const uint8_t> file, const std::string& where) {
   const fb::Model* m = verified_model(file, where);
   if (!m->subgraphs() || m->subgraphs()->size() != 1) bad(where, "expected exactly one subgraph");

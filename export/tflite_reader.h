@@ -32,6 +32,16 @@ std::optional<std::string> read_metadata_text(std::span<const uint8_t> file, con
 
 Network network_from_tflite(std::span<const uint8_t> file, const std::string& where = "model");
 
+// The graph's interface and the operators it uses (first subgraph), for checks against what another
+// runtime registers.
+struct GraphSummary {
+  std::vector<int32_t> ops;  // builtin operator code of each operator, in order
+  int32_t input_type = -1, output_type = -1;  // TFLite TensorType codes (0: float32, 9: int8)
+  std::vector<int32_t> input_shape, output_shape;
+  size_t inputs = 0, outputs = 0;
+};
+GraphSummary summarize_graph(std::span<const uint8_t> file, const std::string& where = "model");
+
 std::vector<uint8_t> read_file(const std::string& path);  // throws std::runtime_error naming the path
 void write_file(const std::string& path, std::span<const uint8_t> data);
 void write_file(const std::string& path, const std::string& text);
