@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "command.h"
+#include "data_files.h"
 #include "tflite_policy.h"
 #include "learn/checkpoint.h"
 #include "learn/evaluate.h"
@@ -20,7 +21,9 @@ namespace nnfc::cli {
 namespace {
 
 struct EvalArgs {
-  std::string robot, task, policy, starts_csv, trace_csv, observations_csv;
+  // The shipped x500 and its task by default, as `nnfc fly` flies the x500 (README: `nnfc eval --policy F`).
+  std::string robot = data_file("configs/robots/x500.yaml"), task = data_file("configs/tasks/position.yaml");
+  std::string policy, starts_csv, trace_csv, observations_csv;
   int trace_start = 0;
   std::optional<double> rate;
   std::optional<int> substeps, starts;
@@ -121,8 +124,8 @@ int run_eval(const EvalArgs& a) {
 
 RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded starts: success rate, hover error, time to reach", [](CLI::App& sub) -> RunFn {
   auto a = std::make_shared<EvalArgs>();
-  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
-  sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
+  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
+  sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->capture_default_str();
   sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")->required();
   sub.add_flag("--ideal", a->ideal, "the policy on the true state at the task's rate, starts --distance away (the training view)");
   sub.add_option("--rate", a->rate, "ideal eval: policy rate in Hz (default: the task's; physics then steps once per policy step)")->check(CLI::Range(1.0, 10000.0));

@@ -160,11 +160,11 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   sub.add_flag("--json", a->json, "print the summary as JSON");
   sub.add_option("--seed", a->seed, "sensor noise / disturbance seed")->capture_default_str();
   sub.add_flag("--no-noise", a->no_noise, "ideal sensors (no noise, bias or latency)");
-  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str();
-  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str();
-  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str();
-  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str();
-  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str();
+  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str()->check(CLI::PositiveNumber);
   sub.add_option("--noise-scale", a->noise_scale, "sensor and estimate noise x this")->capture_default_str()->check(CLI::NonNegativeNumber);
   sub.add_option("--latency-ms", a->latency_ms, "estimate latency, ms (default: the robot config's)")->check(CLI::Range(0.0, 1000.0));
   sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));

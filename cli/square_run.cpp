@@ -1,5 +1,7 @@
 #include "square_run.h"
 
+#include "sim/config_file.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -29,7 +31,10 @@ SquareRun prepare_square_run(const SquareRunSpec& spec) {
   const std::string param_file = spec.params.empty() ? sitl::default_param_file(spec.robot, run.robot.name) : spec.params;
   // The robot file gave the vehicle's parameters (Sitl); the parameter file may only tune.
   if (!param_file.empty()) sitl::load_param_file(param_file, sitl.params(), &run.robot);
-  if (!spec.mission.empty() && std::filesystem::exists(spec.mission)) sitl::load_param_file(spec.mission, sitl.params(), &run.robot);
+  if (!spec.mission.empty()) {  // a mission named but missing or empty is an error, never silently the default
+    sim::read_config_file(spec.mission, "mission");
+    sitl::load_param_file(spec.mission, sitl.params(), &run.robot);
+  }
   for (const auto& p : spec.param_overrides) sitl::apply_param_override(p, sitl.params(), "--param");
 
   run.timing = std::make_shared<ControllerTiming>();

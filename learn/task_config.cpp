@@ -1,5 +1,7 @@
 #include "learn/task_config.h"
 
+#include "sim/config_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -212,11 +214,13 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
 }
 
 TaskConfig load_task_config(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw TaskConfigError(path + ": cannot open task config");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_task_config(ss.str(), path);
+  std::string text;
+  try {
+    text = sim::read_config_file(path, "task config");
+  } catch (const std::runtime_error& e) {
+    throw TaskConfigError(e.what());
+  }
+  return parse_task_config(text, path);
 }
 
 }  // namespace nnfc::learn

@@ -1,6 +1,8 @@
 // Strict YAML loading of robot configs: every key required, unknown keys rejected, physics checked.
 #include "sim/robot_config.h"
 
+#include "sim/config_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -252,11 +254,13 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
 }
 
 RobotConfig load_robot_config(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ConfigError(path, "(file)", "cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_robot_config(ss.str(), path);
+  std::string text;
+  try {
+    text = read_config_file(path, "robot config");
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "(file)", std::string(e.what()).substr(path.size() + 2));
+  }
+  return parse_robot_config(text, path);
 }
 
 }  // namespace nnfc::sim

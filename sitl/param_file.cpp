@@ -1,5 +1,7 @@
 #include "sitl/param_file.h"
 
+#include "sim/config_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -45,8 +47,9 @@ std::vector<std::pair<std::string, float>> load_param_file(const std::string& pa
                                                            const sim::RobotConfig* robot) {
   const std::vector<VehicleParam> vehicle = robot ? vehicle_params(*robot) : std::vector<VehicleParam>{};
   YAML::Node root;
+  const std::string text = sim::read_config_file(path, "parameter", /*allow_empty=*/true);  // tuning may be empty
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": cannot read parameter file: " + e.what());
   }
