@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "boards/sitl/sitl.h"
+#include "core/thrust_curve.h"
 #include "learn/position_task.h"
 #include "learn/thread_pool.h"
 #include "modules/neural_control/action_mapping.h"
@@ -126,7 +127,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     d.att.subscribe(t.vehicle_attitude);
     d.lpos.subscribe(t.vehicle_local_position);
     // Until the estimator has a full state the motors hold the start's hover thrust.
-    const float c = neural_control::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
+    const float c = core::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
     for (int j = 0; j < M; ++j) d.board->vehicle().set_command(j, c);
     auto& ps = r.per_start[i];
     ps.tilt_deg = tilt_deg_of(s.attitude);
@@ -177,7 +178,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       const float* a = act_ready.data() + static_cast<std::size_t>(c) * kActSize;
       std::vector<float> u(static_cast<std::size_t>(M));
       for (int j = 0; j < M; ++j) {
-        u[j] = neural_control::thrust_to_command(neural_control::action_to_thrust(a[j], spec), max_thrust[j], thr_fac[j]);
+        u[j] = core::thrust_to_command(neural_control::action_to_thrust(a[j], spec), max_thrust[j], thr_fac[j]);
         d.board->vehicle().set_command(j, u[j]);
       }
       const double t = d.board->time() - d.t0;
@@ -318,11 +319,11 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
       for (int k = 0; k < kActSize; ++k) row[16 + k] = act[static_cast<std::size_t>(opt.trace_start) * kActSize + k];
       r.trace.push_back(row);
     }
-    for (std::size_t k = 0; k < act.size(); ++k) thrust[k] = action_to_thrust(act[k], tmin, tmax);
+    for (std::size_t k = 0; k < act.size(); ++k) thrust[k] = core::action_to_thrust(act[k], tmin, tmax);
     for (int i = 0; i < n; ++i) {
       std::vector<float> u(kActSize);
       for (int j = 0; j < kActSize; ++j)
-        u[j] = neural_control::thrust_to_command(thrust[static_cast<std::size_t>(i) * kActSize + j],
+        u[j] = core::thrust_to_command(thrust[static_cast<std::size_t>(i) * kActSize + j],
                                                  static_cast<float>(robot.motors[j].max_thrust),
                                                  static_cast<float>(robot.motors[j].thrust_curve_factor));
       commands[i].push_back(std::move(u));

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "firmware/core/thrust_curve.h"
 #include "firmware/modules/neural_control/observation.h"
 #include "sim/motor_model.h"
 
@@ -191,7 +192,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   for (int s = 0; s < S; ++s) {
     for (int i = 0; i < n_; ++i) {
       const float* a = (s < latency_[i] ? prev_action_.data() : cur_action_.data()) + static_cast<std::size_t>(i) * kActSize;
-      for (int j = 0; j < kActSize; ++j) thrust_[static_cast<std::size_t>(i) * kActSize + j] = action_to_thrust(a[j], tmin, tmax);
+      for (int j = 0; j < kActSize; ++j) thrust_[static_cast<std::size_t>(i) * kActSize + j] = core::action_to_thrust(a[j], tmin, tmax);
     }
     batch_->set_thrusts(thrust_);
     pool_.run(pool_.size(), [&](int p) {

@@ -24,12 +24,6 @@ inline constexpr int kActSize = 4;
 void make_observation(const float target_ned[3], const float pos_ned[3], const float vel_ned[3], const float q_wxyz[4],
                       const float rates_frd[3], float obs[kObsSize]);
 
-// Per-motor thrust (N) for actions clipped to [-1, 1].
-inline float action_to_thrust(float a, float tmin, float tmax) {
-  a = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
-  return (a + 1.f) * 0.5f * (tmax - tmin) + tmin;
-}
-
 struct RewardTerms {
   float position = 0, orientation = 0, lin_vel = 0, ang_vel = 0, action = 0, action_rate = 0;
   float total() const { return position + orientation - lin_vel - ang_vel - action - action_rate; }

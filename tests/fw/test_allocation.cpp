@@ -99,16 +99,6 @@ TEST_P(Allocation, RollKeptAtFullThrustByGivingUpCollective) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, Allocation, ::testing::Values("x500", "hexa", "lmf", "crazyflie"));
 
-TEST(Allocation, ThrustCurveInversion) {
-  for (float f : {0.f, 0.3f, 0.5f, 1.f})
-    for (float c = 0.f; c <= 1.f; c += 0.05f) {
-      float u = (1 - f) * c + f * c * c;
-      EXPECT_NEAR(mc_control::thrust_fraction_to_command(u, f), c, 2e-5f) << f << " " << c;
-    }
-  EXPECT_EQ(mc_control::thrust_fraction_to_command(1.5f, 0.5f), 1.f);
-  EXPECT_EQ(mc_control::thrust_fraction_to_command(-0.5f, 0.5f), 0.f);
-}
-
 TEST(Allocation, RejectsGeometryWithoutYawAuthority) {
   core::Airframe a;
   a.num_motors = 4;

@@ -55,15 +55,6 @@ TEST(Observation, HandComputedCase) {
   for (int i = 0; i < kObsSize; ++i) EXPECT_NEAR(o[i], expect[i], 1e-6f) << i;
 }
 
-TEST(Action, MapsToNewtonsAndClips) {
-  EXPECT_FLOAT_EQ(action_to_thrust(-1.f, 0.f, 8.f), 0.f);
-  EXPECT_FLOAT_EQ(action_to_thrust(0.f, 0.f, 8.f), 4.f);
-  EXPECT_FLOAT_EQ(action_to_thrust(1.f, 0.f, 8.f), 8.f);
-  EXPECT_FLOAT_EQ(action_to_thrust(3.f, 0.f, 8.f), 8.f);
-  EXPECT_FLOAT_EQ(action_to_thrust(-7.f, 1.f, 9.f), 1.f);
-  EXPECT_FLOAT_EQ(action_to_thrust(0.5f, 1.f, 9.f), 7.f);
-}
-
 TEST(Reward, HandComputedTerms) {
   RewardConfig r;  // defaults: far 1 / 1 m, near 2 / 0.1 m, ori 0.5 / 0.2, v 0.02, w 0.05, a 0.05, da 0.2
   // Level with yaw 0 in ENU (R = I): rows (1,0,0), (0,1,0).

@@ -2,22 +2,11 @@
 
 #include <math.h>
 
+#include "core/thrust_curve.h"
+
 namespace nnfc::mc_control {
 
 using core::Vec3;
-
-float thrust_fraction_to_command(float u, float f) {
-  u = core::clamp(u, 0.f, 1.f);
-  if (f < 1e-6f || u <= 0.f) return u;
-  const float b = 1.f - f;
-  // Root of f c^2 + b c - u = 0, in the form without cancellation for small f.
-  return core::clamp(2.f * u / (b + sqrtf(b * b + 4.f * f * u)), 0.f, 1.f);
-}
-
-float command_to_thrust_fraction(float c, float f) {
-  c = core::clamp(c, 0.f, 1.f);
-  return (1.f - f) * c + f * c * c;
-}
 
 namespace {
 // In-place inverse of a 4x4 matrix by Gauss-Jordan with partial pivoting; false when singular.
@@ -131,7 +120,7 @@ AllocationResult ControlAllocation::allocate(const Vec3& torque, float thrust, f
   for (int j = 0; j < n_; ++j) {
     u[j] = core::clamp(u[j], 0.f, max_[j]);
     r.thrust[j] = u[j];
-    r.command[j] = thrust_fraction_to_command(u[j] / max_[j], fac);
+    r.command[j] = core::thrust_fraction_to_command(u[j] / max_[j], fac);
     tau.x += b_[0][j] * u[j];
     tau.y += b_[1][j] * u[j];
     tau.z += b_[2][j] * u[j];

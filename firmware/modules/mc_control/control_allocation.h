@@ -2,7 +2,8 @@
 // through the pseudo-inverse of the airframe's effectiveness matrix, with saturation handled so that
 // roll and pitch come before yaw: (1) roll, pitch and thrust are mixed and shifted along the thrust
 // direction to fit the motor limits, roll and pitch reduced only if that is not enough; (2) yaw is added
-// and reduced until it fits. Then thrusts -> normalized commands through the thrust curve (THR_MDL_FAC).
+// and reduced until it fits. Then thrusts -> normalized commands through the thrust curve (THR_MDL_FAC,
+// core/thrust_curve.h).
 #pragma once
 #include "core/airframe.h"
 #include "core/math.h"
@@ -42,9 +43,5 @@ class ControlAllocation {
   float max_[core::Airframe::kMaxMotors] = {};
   float max_total_ = 0;
 };
-
-// Thrust curve inversion: the command giving fraction u of max thrust for THR_MDL_FAC f (clamped [0, 1]).
-float thrust_fraction_to_command(float u, float f);
-float command_to_thrust_fraction(float c, float f);
 
 }  // namespace nnfc::mc_control

@@ -205,7 +205,7 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   m.timestamp_sample = angvel.timestamp_sample;
   m.reversible_flags = 0;
   for (int i = 0; i < kActionSize; ++i)
-    m.control[i] = thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
+    m.control[i] = core::thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
   for (int i = kActionSize; i < msg::actuator_motors_s::kMaxMotors; ++i) m.control[i] = NAN;
   ctx_.topics.actuator_motors.publish(m);
   ++steps_;

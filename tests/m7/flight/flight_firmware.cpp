@@ -3,10 +3,10 @@
 #include <math.h>
 
 #include "core/context.h"
+#include "core/thrust_curve.h"
 #include "modules/commander/commander.h"
 #include "modules/estimator/estimator.h"
 #include "modules/logger/logger.h"
-#include "modules/mc_control/control_allocation.h"
 #include "modules/mc_control/mc_control.h"
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
@@ -179,7 +179,7 @@ uint32_t log_dropped() { return g_fw ? g_fw->logger.dropped() : 0; }
 const uint8_t* log_data() { return g_sink.data(); }
 float thrust_fraction(float c) {
   const int fac = g_fw ? g_fw->params.find("THR_MDL_FAC") : -1;
-  return mc_control::command_to_thrust_fraction(c, fac >= 0 ? g_fw->params.get(fac) : 1.f);
+  return core::command_to_thrust_fraction(c, fac >= 0 ? g_fw->params.get(fac) : 1.f);
 }
 
 }  // namespace nnfc::m7_flight
