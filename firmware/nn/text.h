@@ -1,8 +1,9 @@
-// A tiny message builder for Error::message (no printf on the firmware side). Internal to nn/.
+// Error::message built with core::TextBuilder (no printf on the firmware side). Internal to nn/.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/text_builder.h"
 #include "nn/status.h"
 
 namespace nnfc::nn {
@@ -16,9 +17,8 @@ class Msg {
   Msg& i(int64_t v);
 
  private:
-  void put(char c);
   Error* e_;
-  size_t len_ = 0;
+  core::TextBuilder t_;
 };
 
 }  // namespace nnfc::nn

@@ -1,6 +1,6 @@
 # Flight stack tests: middleware and math (core), modules in isolation (allocation, commander, square
 # timeline), and closed loop against the simulator (cascade stages, whole square flights).
-nnfc_gtest(test_fw_core SOURCES test_topics.cpp test_params.cpp test_math.cpp test_thrust_curve.cpp LIBS nnfc_fw_core)
+nnfc_gtest(test_fw_core SOURCES test_topics.cpp test_params.cpp test_math.cpp test_thrust_curve.cpp test_text_builder.cpp LIBS nnfc_fw_core)
 nnfc_gtest(test_fw_modules SOURCES test_allocation.cpp test_commander.cpp test_setpoint_square.cpp test_vehicle_params.cpp
                                   test_disarmed_motors.cpp
            LIBS nnfc_fw_modules nnfc_sitl)

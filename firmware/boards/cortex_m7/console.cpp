@@ -1,57 +1,24 @@
 #include "console.h"
 
+#include "core/text_builder.h"
 #include "semihosting.h"
 
 namespace nnfc::m7::console {
-namespace {
-// Appends to a bounded buffer, always keeping room for the terminating NUL.
-struct Out {
-  char* buf;
-  size_t size;
-  size_t n = 0;
-  void put(char c) {
-    if (n + 1 < size) buf[n++] = c;
-  }
-  void puts(const char* s) {
-    while (*s) put(*s++);
-  }
-  size_t finish() {
-    if (size) buf[n < size ? n : size - 1] = '\0';
-    return n;
-  }
-};
-
-void put_uint(Out& out, uint64_t v, int min_digits = 1) {
-  char tmp[21];
-  int k = 0;
-  do {
-    tmp[k++] = static_cast<char>('0' + v % 10);
-    v /= 10;
-  } while (v || k < min_digits);
-  while (k) out.put(tmp[--k]);
-}
-}  // namespace
-
 void write(const char* text) { semihost_write0(text); }
 
 size_t format_int(char* buf, size_t size, int64_t value) {
-  Out out{buf, size};
-  uint64_t mag = static_cast<uint64_t>(value);
-  if (value < 0) {
-    out.put('-');
-    mag = ~mag + 1;  // two's complement magnitude, also right for INT64_MIN
-  }
-  put_uint(out, mag);
-  return out.finish();
+  core::TextBuilder out(buf, size);
+  out.put_int(value);
+  return out.length();
 }
 
 size_t format_float(char* buf, size_t size, float value, int digits) {
-  Out out{buf, size};
+  core::TextBuilder out(buf, size);
   if (digits < 1) digits = 1;
   if (digits > 9) digits = 9;
   if (value != value) {
-    out.puts("nan");
-    return out.finish();
+    out.put("nan");
+    return out.length();
   }
   double v = value;
   if (v < 0 || (v == 0 && 1.0f / value < 0)) {
@@ -59,8 +26,8 @@ size_t format_float(char* buf, size_t size, float value, int digits) {
     v = -v;
   }
   if (v > 3.5e38) {
-    out.puts("inf");
-    return out.finish();
+    out.put("inf");
+    return out.length();
   }
   // Scale into [1, 10) in double precision (exact enough for 9 digits of a float), then round.
   int exp10 = 0;
@@ -87,8 +54,8 @@ size_t format_float(char* buf, size_t size, float value, int digits) {
   }
   out.put('e');
   out.put(exp10 < 0 ? '-' : '+');
-  put_uint(out, static_cast<uint64_t>(exp10 < 0 ? -exp10 : exp10), 2);
-  return out.finish();
+  out.put_uint(static_cast<uint64_t>(exp10 < 0 ? -exp10 : exp10), 2);
+  return out.length();
 }
 
 void write_int(int64_t value) {
@@ -99,9 +66,7 @@ void write_int(int64_t value) {
 
 void write_uint(uint64_t value) {
   char buf[24];
-  Out out{buf, sizeof buf};
-  put_uint(out, value);
-  out.finish();
+  core::TextBuilder(buf, sizeof buf).put_uint(value);
   write(buf);
 }
 

@@ -2,31 +2,9 @@
 
 #include <string.h>
 
-namespace nnfc::logger {
+#include "core/text_builder.h"
 
-namespace {
-// Bounded string building without printf (no float printf, no heap on the board).
-struct Text {
-  char buf[160];
-  size_t n = 0;
-  Text& add(const char* s, size_t max = 1000) {
-    for (size_t i = 0; s[i] != '\0' && i < max && n + 1 < sizeof(buf); ++i) buf[n++] = s[i];
-    buf[n] = '\0';
-    return *this;
-  }
-  Text& add_uint(uint32_t v) {
-    char d[10];
-    int k = 0;
-    do {
-      d[k++] = static_cast<char>('0' + v % 10);
-      v /= 10;
-    } while (v != 0);
-    while (k > 0 && n + 1 < sizeof(buf)) buf[n++] = d[--k];
-    buf[n] = '\0';
-    return *this;
-  }
-};
-}  // namespace
+namespace nnfc::logger {
 
 Logger::Logger(core::Context& ctx, ByteSink& sink, const char* board_name)
     : WorkItem(ctx.queue), ctx_(ctx), writer_(sink), board_(board_name) {}
@@ -97,10 +75,11 @@ void Logger::commander_strings(uint64_t now) {
   msg::vehicle_status_s s;
   if (status_sub_.update(s)) {
     if (!have_status_ || s.nav_state != status_.nav_state) {
-      Text t;
-      t.add("[commander] mode: ").add(s.nav_state_name, sizeof(s.nav_state_name));
-      if (s.failsafe) t.add(" (failsafe: ").add(s.failsafe_reason, sizeof(s.failsafe_reason)).add(")");
-      writer_.logged_string(s.failsafe ? LogLevel::Warning : LogLevel::Info, now, t.buf);
+      char text[160];
+      core::TextBuilder t(text, sizeof text);
+      t.put("[commander] mode: ").put(s.nav_state_name, sizeof(s.nav_state_name));
+      if (s.failsafe) t.put(" (failsafe: ").put(s.failsafe_reason, sizeof(s.failsafe_reason)).put(")");
+      writer_.logged_string(s.failsafe ? LogLevel::Warning : LogLevel::Info, now, text);
     }
     if (have_status_ && s.arming_state != status_.arming_state) {
       writer_.logged_string(LogLevel::Info, now,
@@ -111,9 +90,10 @@ void Logger::commander_strings(uint64_t now) {
   }
   msg::vehicle_command_ack_s a;
   if (ack_sub_.update(a) && a.result != msg::vehicle_command_ack_s::kAccepted) {
-    Text t;
-    t.add("[commander] command ").add_uint(a.command).add(" refused: ").add(a.reason, sizeof(a.reason));
-    writer_.logged_string(LogLevel::Warning, now, t.buf);
+    char text[160];
+    core::TextBuilder t(text, sizeof text);
+    t.put("[commander] command ").put_uint(a.command).put(" refused: ").put(a.reason, sizeof(a.reason));
+    writer_.logged_string(LogLevel::Warning, now, text);
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <string.h>
 
+#include "core/text_builder.h"
+
 namespace nnfc::logger {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "ULog is little endian; structs are logged as they are");
@@ -11,16 +13,6 @@ constexpr uint8_t kMagic[8] = {'U', 'L', 'o', 'g', 0x01, 0x12, 0x35, 0x01};  // 
 constexpr uint8_t kSyncMagic[8] = {0x2F, 0x73, 0x13, 0x20, 0x25, 0x0C, 0xBB, 0x12};
 constexpr size_t kHeaderLen = 3;  // uint16 msg_size + uint8 msg_type
 
-size_t decimal(uint32_t v, char* out) {  // out: at least 10 chars; returns length
-  char tmp[10];
-  size_t n = 0;
-  do {
-    tmp[n++] = static_cast<char>('0' + v % 10);
-    v /= 10;
-  } while (v != 0);
-  for (size_t i = 0; i < n; ++i) out[i] = tmp[n - 1 - i];
-  return n;
-}
 }  // namespace
 
 bool BufferSink::write(const uint8_t* data, size_t size) {
@@ -58,14 +50,20 @@ void UlogWriter::put_u64(uint64_t v) {
 
 void UlogWriter::put_str(const char* s) { put(s, strlen(s)); }
 
+void UlogWriter::put_decimal(uint32_t v) {
+  char digits[11];
+  core::TextBuilder t(digits, sizeof digits);
+  t.put_uint(v);
+  put(digits, t.length());
+}
+
 void UlogWriter::put_key(const char* type, uint32_t array_len, const char* name) {
   const size_t len_pos = len_;
   put_u8(0);
   put_str(type);
   if (array_len != 0) {
-    char digits[10];
     put_u8('[');
-    put(digits, decimal(array_len, digits));
+    put_decimal(array_len);
     put_u8(']');
   }
   put_u8(' ');
@@ -134,20 +132,19 @@ WriteStatus UlogWriter::format(const MessageFormat& f) {
   put_u8(':');
   uint32_t cursor = 0;
   uint32_t pad_index = 0;
-  char digits[10];
   for (uint16_t i = 0; i < f.field_count; ++i) {
     const Field& fd = f.fields[i];
     if (fd.offset > cursor) {  // a hole the compiler left for alignment
       put_str("uint8_t[");
-      put(digits, decimal(fd.offset - cursor, digits));
+      put_decimal(fd.offset - cursor);
       put_str("] _padding");
-      put(digits, decimal(pad_index++, digits));
+      put_decimal(pad_index++);
       put_u8(';');
     }
     put_str(ulog_type_name(fd.type));
     if (fd.count > 1) {
       put_u8('[');
-      put(digits, decimal(fd.count, digits));
+      put_decimal(fd.count);
       put_u8(']');
     }
     put_u8(' ');

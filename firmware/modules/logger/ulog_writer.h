@@ -96,6 +96,7 @@ class UlogWriter {
   void put_u16(uint16_t v);
   void put_u64(uint64_t v);
   void put_str(const char* s);
+  void put_decimal(uint32_t v);  // as text, e.g. the 4 of "float[4]"
   void put_key(const char* type, uint32_t array_len, const char* name);  // "type[len] name" with its length byte
   WriteStatus finish(uint64_t timestamp_us = 0, bool is_data = false);
   WriteStatus key_value(uint8_t msg_type, const char* type, uint32_t array_len, const char* name, const void* value,

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/math.h"
+#include "core/text_builder.h"
 #include "modules/neural_control/action_mapping.h"
 #include "modules/neural_control/neural_control_params.h"
 
@@ -13,9 +14,7 @@ namespace {
 void set_error(nn::Error* e, nn::Status s, const char* text) {
   if (!e) return;
   e->status = s;
-  size_t i = 0;
-  for (; text[i] && i + 1 < sizeof e->message; ++i) e->message[i] = text[i];
-  e->message[i] = '\0';
+  core::TextBuilder(e->message, sizeof e->message).put(text);
 }
 }  // namespace
 

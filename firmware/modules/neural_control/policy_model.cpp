@@ -3,50 +3,28 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/text_builder.h"
 #include "modules/neural_control/observation.h"
 
 namespace nnfc::neural_control {
 
 namespace {
 
-// Small writer for the detail message (no snprintf: newlib's pulls in malloc on the target).
-struct Text {
-  char* p;
-  size_t n;
-  size_t len = 0;
-  void put(const char* s) {
-    while (p && *s && len + 1 < n) p[len++] = *s++;
-    if (p && n) p[len] = '\0';
-  }
-  void put(long v) {
-    char buf[24];
-    int i = 0;
-    bool neg = v < 0;
-    unsigned long u = neg ? 0ul - static_cast<unsigned long>(v) : static_cast<unsigned long>(v);
-    do { buf[i++] = static_cast<char>('0' + u % 10); u /= 10; } while (u);
-    if (neg) buf[i++] = '-';
-    char out[24];
-    for (int k = 0; k < i; ++k) out[k] = buf[i - 1 - k];
-    out[i] = '\0';
-    put(out);
-  }
-};
-
-const char* fail(Text& t, const char* what, size_t index, const char* problem, long value, long want) {
+const char* fail(core::TextBuilder& t, const char* what, size_t index, const char* problem, long value, long want) {
   t.put(what);
   t.put(" ");
-  t.put(static_cast<long>(index));
+  t.put_uint(index);
   t.put(": ");
   t.put(problem);
   t.put(" ");
-  t.put(value);
+  t.put_int(value);
   t.put(", the policy needs ");
-  t.put(want);
+  t.put_int(want);
   return problem;
 }
 
 // A tensor fits when it is float32 with `want` elements and every dimension but the last is 1.
-const char* check_tensor(Text& t, const char* what, const nn::TensorInfo& ti, long want) {
+const char* check_tensor(core::TextBuilder& t, const char* what, const nn::TensorInfo& ti, long want) {
   if (ti.type != nn::TensorType::kFloat32) {
     t.put(what);
     t.put(" is not float32 (quantized policies need float input and output)");
@@ -94,17 +72,16 @@ bool json_number(const char* json, size_t size, const char* key, float* out) {
 }
 
 const char* check_policy_model(const nn::ModelBase& model, PolicyInfo* info, char* detail, size_t detail_size) {
-  Text t{detail, detail_size};
-  t.put("");
+  core::TextBuilder t{detail, detail_size};
   if (!model.ok()) {
     t.put("model not opened");
     return "model not opened";
   }
   if (model.num_inputs() != 1 || model.num_outputs() != 1) {
     t.put("model has ");
-    t.put(static_cast<long>(model.num_inputs()));
+    t.put_uint(model.num_inputs());
     t.put(" inputs and ");
-    t.put(static_cast<long>(model.num_outputs()));
+    t.put_uint(model.num_outputs());
     t.put(" outputs, the policy needs 1 and 1");
     return "model needs exactly one input and one output";
   }
