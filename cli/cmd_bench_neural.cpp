@@ -6,8 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -15,6 +13,7 @@
 
 #include "command.h"
 #include "core/context.h"
+#include "export/tflite_file.h"
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
 
@@ -46,7 +45,7 @@ struct Options {
 };
 
 int run(const Options& o) {
-  std::vector<uint8_t> storage;
+  exporter::AlignedFile file;
   const uint8_t* data = nullptr;
   size_t size = 0;
   std::string source;
@@ -54,13 +53,8 @@ int run(const Options& o) {
     const nc::PolicyBlob p = nc::default_policy();
     data = p.data, size = p.size, source = std::string("compiled-in ") + p.source;
   } else {
-    std::ifstream f(o.policy, std::ios::binary);
-    if (!f) throw std::runtime_error(o.policy + ": cannot open policy file");
-    std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    storage.resize(bytes.size() + 16);
-    uint8_t* aligned = storage.data() + (16 - reinterpret_cast<uintptr_t>(storage.data()) % 16) % 16;
-    std::copy(bytes.begin(), bytes.end(), aligned);
-    data = aligned, size = bytes.size(), source = o.policy;
+    file = exporter::read_tflite(o.policy);
+    data = file.data(), size = file.size(), source = o.policy;
   }
   auto b = std::make_unique<Board>();
   b->airframe.num_motors = 4;

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -17,6 +15,7 @@
 #include "../bench/nn_plain_loop.h"
 #include "command.h"
 #include "data_files.h"
+#include "export/tflite_file.h"
 #include "nn/nn.h"
 
 namespace nnfc::cli {
@@ -70,15 +69,9 @@ RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X
   sub.add_option("--seconds", o->seconds, "Time per measurement")->check(CLI::PositiveNumber);
   sub.add_flag("--json", o->json, "Print JSON");
   return [o]() {
-    std::ifstream in(o->model, std::ios::binary);
-    if (!in) throw std::runtime_error(o->model + ": cannot open file");
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-    std::vector<uint8_t> storage(bytes.size() + 16);
-    uint8_t* p = storage.data() + (16 - reinterpret_cast<uintptr_t>(storage.data()) % 16) % 16;
-    std::copy(bytes.begin(), bytes.end(), p);
-    auto model = std::make_unique<nn::Model>();
+    const exporter::TfliteModel file = exporter::open_tflite(o->model);
+    const nn::Model* model = file.model.get();
     nn::Error err;
-    if (model->open(p, bytes.size(), &err) != nn::Status::kOk) throw std::runtime_error(o->model + ": " + err.message);
     std::vector<uint8_t> arena_storage(model->arena_bytes() + 16);
     uint8_t* arena = arena_storage.data() + (16 - reinterpret_cast<uintptr_t>(arena_storage.data()) % 16) % 16;
     nn::Interpreter interp;

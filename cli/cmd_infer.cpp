@@ -4,40 +4,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "command.h"
+#include "export/tflite_file.h"
 #include "nn/nn.h"
 
 namespace nnfc::cli {
 namespace {
-
-// The file's bytes in 16-byte aligned storage, as the engine wants them (flash on the target).
-struct ModelFile {
-  std::vector<uint8_t> storage;
-  const uint8_t* data = nullptr;
-  size_t size = 0;
-};
-
-void load(const std::string& path, ModelFile& f, nn::Model& model) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-  f.storage.assign(bytes.size() + nn::kArenaAlign, 0);
-  uint8_t* p = f.storage.data();
-  p += (nn::kArenaAlign - reinterpret_cast<uintptr_t>(p) % nn::kArenaAlign) % nn::kArenaAlign;
-  std::copy(bytes.begin(), bytes.end(), p);
-  f.data = p;
-  f.size = bytes.size();
-  nn::Error err;
-  if (model.open(f.data, f.size, &err) != nn::Status::kOk)
-    throw std::runtime_error(path + ": " + err.message + " [" + nn::status_name(err.status) + "]");
-}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -73,9 +50,8 @@ RegisterCommand reg{"infer", "Run a .tflite model once on given input values and
                                       "(decimals for float32, integers for int8)")->required();
   sub.add_flag("--json", o->json, "Print {\"outputs\": [[...]]}");
   return [o]() {
-    ModelFile f;
-    nn::Model model;
-    load(o->file, f, model);
+    const exporter::TfliteModel file = exporter::open_tflite(o->file);
+    const nn::Model& model = *file.model;
     if (model.num_inputs() != 1)
       throw std::runtime_error(o->file + ": model has " + std::to_string(model.num_inputs()) + " inputs; infer takes one");
     const nn::TensorInfo& in = model.input(0);

@@ -1,14 +1,13 @@
 // `nnfc inspect FILE.tflite`: what the verified model holds: operators, tensors (shape, type,
 // quantization), the execution plan, arena size, MACs, parameter count and metadata.
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "command.h"
+#include "export/tflite_file.h"
 #include "nn/nn.h"
 
 namespace nnfc::cli {
@@ -82,20 +81,10 @@ RegisterCommand reg{"inspect", "Show a .tflite model: operators, tensors, quanti
   auto o = std::make_shared<Options>();
   sub.add_option("file", o->file, "Model (.tflite)")->required();
   return [o]() {
-    std::ifstream in(o->file, std::ios::binary);
-    if (!in) throw std::runtime_error(o->file + ": cannot open file");
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
-    std::vector<uint8_t> storage(bytes.size() + nn::kArenaAlign);
-    uint8_t* p = storage.data();
-    p += (nn::kArenaAlign - reinterpret_cast<uintptr_t>(p) % nn::kArenaAlign) % nn::kArenaAlign;
-    std::copy(bytes.begin(), bytes.end(), p);
-    auto model = std::make_unique<nn::Model>();
-    nn::Error err;
-    if (model->open(p, bytes.size(), &err) != nn::Status::kOk)
-      throw std::runtime_error(o->file + ": " + err.message + " [" + nn::status_name(err.status) + "]");
-    const nn::Model& m = *model;
+    const exporter::TfliteModel file = exporter::open_tflite(o->file);
+    const nn::Model& m = *file.model;
     std::string s;
-    s += o->file + ": TFLite schema " + std::to_string(m.schema_version()) + ", " + std::to_string(bytes.size()) +
+    s += o->file + ": TFLite schema " + std::to_string(m.schema_version()) + ", " + std::to_string(file.file.size()) +
          " bytes, verified\n";
     if (*m.description()) s += "description: " + std::string(m.description()) + "\n";
     auto io = [&](const char* what, size_t n, auto get) {

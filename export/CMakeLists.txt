@@ -16,9 +16,10 @@ add_library(nnfc_export STATIC
   network.cpp
   policy_spec.cpp
   quantize.cpp
+  tflite_file.cpp
   tflite_reader.cpp
   tflite_writer.cpp
   weights_file.cpp
   ${NNFC_EXPORT_GENERATED})
 target_include_directories(nnfc_export PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(nnfc_export PRIVATE yaml-cpp)
+target_link_libraries(nnfc_export PUBLIC nnfc_nn PRIVATE yaml-cpp)

@@ -33,6 +33,7 @@ std::optional<std::string> read_metadata_text(std::span<const uint8_t> file, con
 Network network_from_tflite(std::span<const uint8_t> file, const std::string& where = "model");
 
 std::vector<uint8_t> read_file(const std::string& path);  // throws std::runtime_error naming the path
+// (a .tflite for the nn engine: read_tflite() in export/tflite_file.h, aligned)
 void write_file(const std::string& path, std::span<const uint8_t> data);
 void write_file(const std::string& path, const std::string& text);
 

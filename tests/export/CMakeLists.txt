@@ -24,7 +24,7 @@ add_custom_command(
 set_source_files_properties(${GEN_DIR}/generated_model_c_array.c PROPERTIES LANGUAGE C)
 
 nnfc_gtest(export_tests
-  SOURCES tflite_oracle_test.cpp c_array_test.cpp weights_and_metadata_test.cpp oracle.cpp
+  SOURCES tflite_oracle_test.cpp c_array_test.cpp weights_and_metadata_test.cpp tflite_file_test.cpp oracle.cpp
           ${GEN_DIR}/generated_model_c_array.c
   TESTDATA_SOURCES x500_int8_test.cpp
   TESTDATA_TESTS TfliteOracle.HelloWorld* TfliteOracle.Px4* Metadata.ReadsTheConverterWrittenEntriesOfThePx4Policy

@@ -48,5 +48,5 @@ target_link_libraries(nnfc_fw_modules PUBLIC nnfc_fw_neural_control nnfc_fw_neur
 # An OBJECT library so that its static registrar is linked into whatever uses it.
 if(NOT NNFC_FIRMWARE_ONLY)
   add_library(nnfc_neural_sitl OBJECT sitl/neural_controller.cpp)
-  target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+  target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_export)
 endif()

@@ -2,9 +2,6 @@
 
 #include <time.h>
 
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 #include "modules/neural_control/default_policy.h"
@@ -27,16 +24,9 @@ std::shared_ptr<NeuralSitl> add_neural_controller(sitl::Sitl& sitl, const std::s
     r->policy_size = p.size;
     r->policy_source = std::string("compiled-in ") + p.source;
   } else {
-    std::ifstream f(policy_file, std::ios::binary);
-    if (!f) throw std::runtime_error(policy_file + ": cannot open policy file");
-    std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (bytes.empty()) throw std::runtime_error(policy_file + ": empty policy file");
-    r->storage.resize(bytes.size() + 16);
-    uint8_t* base = r->storage.data();
-    uint8_t* aligned = base + (16 - reinterpret_cast<uintptr_t>(base) % 16) % 16;
-    std::memcpy(aligned, bytes.data(), bytes.size());
-    r->policy_data = aligned;
-    r->policy_size = bytes.size();
+    r->file = exporter::read_tflite(policy_file);
+    r->policy_data = r->file.data();
+    r->policy_size = r->file.size();
     r->policy_source = policy_file;
   }
   r->module = std::make_unique<NeuralControl>(sitl.context());

@@ -10,6 +10,7 @@
 
 #include "boards/sitl/controllers.h"
 #include "boards/sitl/sitl.h"
+#include "export/tflite_file.h"
 #include "modules/neural_control/neural_control.h"
 #include "modules/neural_control/neural_mode.h"
 
@@ -21,7 +22,7 @@ struct ThreadCpuClock final : core::Clock {
 };
 
 struct NeuralSitl {
-  std::vector<uint8_t> storage;  // the policy file, 16-byte aligned inside
+  exporter::AlignedFile file;  // the policy file (--policy), 16-byte aligned
   const uint8_t* policy_data = nullptr;
   size_t policy_size = 0;
   std::string policy_source;
