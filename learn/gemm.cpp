@@ -1,8 +1,6 @@
 #include "learn/gemm.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -20,14 +18,15 @@ struct Variant {
   void (*row_sums)(const float*, int, int, int, float*);
 };
 
-bool cpu_runs(Isa isa) {
+// This build has the variant and this CPU runs it.
+bool runnable(Isa isa) {
   switch (isa) {
     case Isa::kGeneric: return true;
 #if defined(NNFC_LEARN_HAVE_AVX2)
-    case Isa::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case Isa::kAvx2: return sim::cpu_runs(isa);
 #endif
 #if defined(NNFC_LEARN_HAVE_AVX512)
-    case Isa::kAvx512: return __builtin_cpu_supports("avx512f");
+    case Isa::kAvx512: return sim::cpu_runs(isa);
 #endif
     default: return false;
   }
@@ -49,25 +48,18 @@ Variant variant(Isa isa) {
 }
 
 Isa pick_isa() {
-  const char* cap = std::getenv("NNFC_LEARN_GEMM");
-  Isa limit = Isa::kAvx512;
-  if (cap && *cap) {
-    if (std::strcmp(cap, "generic") == 0)
-      limit = Isa::kGeneric;
-    else if (std::strcmp(cap, "avx2") == 0)
-      limit = Isa::kAvx2;
-    else if (std::strcmp(cap, "avx512") != 0)
-      throw std::invalid_argument(std::string("NNFC_LEARN_GEMM: unknown value '") + cap +
-                                  "' (expected generic, avx2 or avx512)");
-  }
-  for (Isa isa : {Isa::kAvx512, Isa::kAvx2})
-    if (static_cast<int>(isa) <= static_cast<int>(limit) && cpu_runs(isa)) return isa;
-  return Isa::kGeneric;
+#if defined(NNFC_LEARN_HAVE_AVX512)
+  return sim::pick_isa("NNFC_LEARN_GEMM", Isa::kAvx512);
+#elif defined(NNFC_LEARN_HAVE_AVX2)
+  return sim::pick_isa("NNFC_LEARN_GEMM", Isa::kAvx2);
+#else
+  return sim::pick_isa("NNFC_LEARN_GEMM", Isa::kGeneric);
+#endif
 }
 
 const Variant& checked_variant(Isa isa) {
   static const Variant table[3] = {variant(Isa::kGeneric), variant(Isa::kAvx2), variant(Isa::kAvx512)};
-  if (!cpu_runs(isa)) throw std::invalid_argument(std::string("gemm: ISA path not available: ") + isa_name(isa));
+  if (!runnable(isa)) throw std::invalid_argument(std::string("gemm: ISA path not available: ") + isa_name(isa));
   return table[static_cast<int>(isa)];
 }
 
@@ -84,16 +76,8 @@ Isa selected_isa() {
 std::vector<Isa> runnable_isas() {
   std::vector<Isa> out;
   for (Isa isa : {Isa::kGeneric, Isa::kAvx2, Isa::kAvx512})
-    if (cpu_runs(isa)) out.push_back(isa);
+    if (runnable(isa)) out.push_back(isa);
   return out;
-}
-
-const char* isa_name(Isa isa) {
-  switch (isa) {
-    case Isa::kAvx512: return "avx512";
-    case Isa::kAvx2: return "avx2";
-    default: return "generic";
-  }
 }
 
 void dense(const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n, const float* bias,

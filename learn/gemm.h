@@ -1,18 +1,21 @@
 // Float GEMMs for the MLP's tall-skinny shapes (layer sizes up to a few hundred, batches of thousands),
 // column-major, with kernels for SSE2 / AVX2+FMA / AVX-512 picked at run time (the widest the CPU has;
-// NNFC_LEARN_GEMM=generic|avx2|avx512 caps it). Same ISA path and shapes -> bitwise same results; paths
-// differ in the last bits (FMA or not). Thread-safe: call from several threads at once.
+// NNFC_LEARN_GEMM=generic|avx2|avx512 caps it, any other value is an error naming it). Same ISA path and
+// shapes -> bitwise same results; paths differ in the last bits (FMA or not). Thread-safe: call from
+// several threads at once.
 #pragma once
 #include <vector>
 
+#include "sim/cpu_dispatch.h"
+
 namespace nnfc::learn::gemm {
 
-enum class Isa { kGeneric, kAvx2, kAvx512 };
+using Isa = sim::Isa;  // the host's one CPU-feature dispatcher (sim/cpu_dispatch.h)
+using sim::isa_name;
 
 // The path used when none is named; and every path this build has and this CPU runs (for tests).
 Isa selected_isa();
 std::vector<Isa> runnable_isas();
-const char* isa_name(Isa isa);
 
 // Y(m x n, ldy) = act(op(A) X + bias), act = ReLU if relu else identity. op(A) is m x k: A itself
 // (column-major, lda >= m) or, with trans_a, the transpose of a k x m column-major A (lda >= k).

@@ -1,26 +1,20 @@
 #include "sim/detail/kernel_dispatch.h"
 
-#include <cstdlib>
-#include <cstring>
+#include "sim/cpu_dispatch.h"
 
 namespace nnfc::sim::detail {
 
 namespace {
-enum class Isa { kGeneric, kAvx2, kAvx512 };
-// NNFC_SIM_KERNEL=generic|avx2 caps the choice (tests compare the variants bitwise).
+// The widest step kernel this build has and this CPU runs; NNFC_SIM_KERNEL=generic|avx2|avx512 caps it
+// (tests compare the variants bitwise). Read on every call: tests change the variable between batches.
 Isa best_isa() {
-  const char* cap = std::getenv("NNFC_SIM_KERNEL");
-  const bool allow512 = !cap || std::strcmp(cap, "avx512") == 0;
-  const bool allow2 = allow512 || std::strcmp(cap, "avx2") == 0;
-  (void)allow2;
 #if defined(NNFC_SIM_HAVE_AVX512)
-  if (allow512 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq"))
-    return Isa::kAvx512;
+  return pick_isa("NNFC_SIM_KERNEL", Isa::kAvx512);
+#elif defined(NNFC_SIM_HAVE_AVX2)
+  return pick_isa("NNFC_SIM_KERNEL", Isa::kAvx2);
+#else
+  return pick_isa("NNFC_SIM_KERNEL", Isa::kGeneric);
 #endif
-#if defined(NNFC_SIM_HAVE_AVX2)
-  if (allow2 && __builtin_cpu_supports("avx2")) return Isa::kAvx2;
-#endif
-  return Isa::kGeneric;
 }
 }  // namespace
 
@@ -42,12 +36,6 @@ StepBlockFn<double> select_kernel<double>() {  // double is for tests and refere
   return &generic::step_block_any<double>;
 }
 
-const char* kernel_name() {
-  switch (best_isa()) {
-    case Isa::kAvx512: return "avx512";
-    case Isa::kAvx2: return "avx2";
-    default: return "generic";
-  }
-}
+const char* kernel_name() { return isa_name(best_isa()); }
 
 }  // namespace nnfc::sim::detail
