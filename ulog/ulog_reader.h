@@ -146,6 +146,8 @@ class Log {
   bool truncated() const { return truncated_; }  // the file ended inside a message (a log cut off)
 
  private:
+  class Parser;  // parse()'s pieces (ulog_reader.cpp)
+
   std::string source_;
   uint8_t version_ = 0;
   uint64_t start_us_ = 0;
