@@ -260,142 +260,181 @@ void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_s
   }
 }
 
-void Ppo::train(IterationStats& st) {
+namespace {
+
+// Advantages to zero mean and unit standard deviation over the batch (double accumulation).
+void normalize_advantages(std::vector<float>& adv) {
+  const int B = static_cast<int>(adv.size());
+  double m = 0, v = 0;
+  for (float a : adv) m += a;
+  m /= B;
+  for (float a : adv) v += (a - m) * (a - m);
+  const float inv = static_cast<float>(1.0 / (std::sqrt(v / B) + 1e-8));
+  for (float& a : adv) a = static_cast<float>((a - m) * inv);
+}
+
+// The sample order of one epoch: a Fisher-Yates shuffle seeded by (seed, iteration, epoch).
+void shuffle_samples(std::vector<int>& perm, std::uint64_t seed, long iteration, int epoch) {
+  const int B = static_cast<int>(perm.size());
+  for (int i = 0; i < B; ++i) perm[i] = i;
+  Rng rng(seed, 0x5EEDull + static_cast<std::uint64_t>(iteration), static_cast<std::uint64_t>(epoch));
+  for (int i = B - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+}
+
+// Scales all gradients by one factor so that their joint norm is at most max_norm (log_std's gradient
+// counts only when log_std is learned).
+void clip_gradient_norm(double max_norm, bool with_log_std, std::vector<float>& g_actor, std::vector<float>& g_critic,
+                        std::vector<float>& g_ls) {
+  double n2 = 0;
+  for (float g : g_actor) n2 += static_cast<double>(g) * g;
+  for (float g : g_critic) n2 += static_cast<double>(g) * g;
+  if (with_log_std)
+    for (float g : g_ls) n2 += static_cast<double>(g) * g;
+  const double norm = std::sqrt(n2);
+  if (norm > max_norm) {
+    const float k = static_cast<float>(max_norm / (norm + 1e-6));
+    for (float& g : g_actor) g *= k;
+    for (float& g : g_critic) g *= k;
+    for (float& g : g_ls) g *= k;
+  }
+}
+
+}  // namespace
+
+// train()'s scratch: the targets, one minibatch's gathered columns, each thread part's gradients and
+// sums, and their fixed-order reduction.
+struct Ppo::Minibatch {
+  struct PartSums {
+    double pg = 0, vl = 0, kl = 0;
+    double t_fwd = 0, t_bwd = 0;
+  };
+  Minibatch(int B, int O, int A, int M, int parts, std::size_t actor_params, std::size_t critic_params)
+      : M(M), ret_n(B), val_n(B), X(O, M), Aa(A, M), MuOld(A, M), lp_old(M), advm(M), retm(M), valm(M),
+        ga(parts, std::vector<float>(actor_params)), gc(parts, std::vector<float>(critic_params)),
+        gls(parts, std::vector<double>(A)), sums(parts), g_actor(actor_params), g_critic(critic_params), g_ls(A) {}
+  int M;
+  std::vector<float> ret_n, val_n;  // value targets and old values, normalized, per sample
+  Mat X, Aa, MuOld;                 // this minibatch's observations, actions, old means (columns)
+  std::vector<float> lp_old, advm, retm, valm;
+  std::vector<std::vector<float>> ga, gc;  // per part
+  std::vector<std::vector<double>> gls;
+  std::vector<PartSums> sums;
+  std::vector<float> g_actor, g_critic, g_ls;  // reduced
+};
+
+void Ppo::value_targets(std::vector<float>& ret_n, std::vector<float>& val_n) {
   const int B = N_ * T_;
-  // Value targets in normalized units.
   float vmean = 0, vstd = 1;
   if (cfg_.normalize_value) {
     value_stats_.update(ret_.data(), B);
     vmean = value_stats_.mean(0);
     vstd = value_stats_.stddev(0);
   }
-  std::vector<float> ret_n(B), val_n(B);
   for (int s = 0; s < B; ++s) {
     ret_n[s] = (ret_[s] - vmean) / vstd;
     val_n[s] = (val_[s] - vmean) / vstd;
   }
-  if (cfg_.normalize_advantage) {
-    double m = 0, v = 0;
-    for (float a : adv_) m += a;
-    m /= B;
-    for (float a : adv_) v += (a - m) * (a - m);
-    const float inv = static_cast<float>(1.0 / (std::sqrt(v / B) + 1e-8));
-    for (float& a : adv_) a = static_cast<float>((a - m) * inv);
+}
+
+void Ppo::part_gradients(int p, int parts, const std::vector<int>& perm, int mb, const std::vector<float>& old_log_std,
+                         Minibatch& b) {
+  const int M = b.M;
+  int b0, e0;
+  split_range(M, parts, p, b0, e0);
+  // Gather this part's columns of the minibatch (random reads; each part its own columns).
+  for (int c = b0; c < e0; ++c) {
+    const int s = perm[static_cast<std::size_t>(mb) * M + c];
+    for (int k = 0; k < O_; ++k) b.X(k, c) = obs_[static_cast<std::size_t>(s) * O_ + k];
+    for (int j = 0; j < A_; ++j) {
+      b.Aa(j, c) = act_[static_cast<std::size_t>(s) * A_ + j];
+      b.MuOld(j, c) = mu_[static_cast<std::size_t>(s) * A_ + j];
+    }
+    b.lp_old[c] = logp_[s];
+    b.advm[c] = adv_[s];
+    b.retm[c] = b.ret_n[s];
+    b.valm[c] = b.val_n[s];
   }
+  std::fill(b.ga[p].begin(), b.ga[p].end(), 0.f);
+  std::fill(b.gc[p].begin(), b.gc[p].end(), 0.f);
+  std::fill(b.gls[p].begin(), b.gls[p].end(), 0.0);
+  b.sums[p] = Minibatch::PartSums{};
+  // Cache-sized column chunks (activations stay in L2); gradients accumulate across chunks.
+  constexpr int kChunk = 512;
+  for (int c0 = b0; c0 < e0; c0 += kChunk) {
+    const int e = std::min(c0 + kChunk, e0);
+    const int m = e - c0;
+    auto t0 = Clock::now();
+    const Mat& mu = actor_.forward(b.X.middleCols(c0, m), caches_[2 * p]);
+    const Mat& v = critic_.forward(b.X.middleCols(c0, m), caches_[2 * p + 1]);
+    b.sums[p].t_fwd += seconds_since(t0);
+    Mat dmu(A_, m), dv(1, m);
+    const PpoChunk chunk{mu, v, b.Aa.middleCols(c0, m), b.MuOld.middleCols(c0, m), b.lp_old.data() + c0, b.advm.data() + c0,
+                         b.retm.data() + c0, b.valm.data() + c0};
+    PpoLossSums ls;
+    ppo_chunk_loss(cfg_, M, log_std_, old_log_std, chunk, dmu, dv, b.gls[p].data(), ls);
+    b.sums[p].pg += ls.pg;
+    b.sums[p].vl += ls.vl;
+    b.sums[p].kl += ls.kl;
+    t0 = Clock::now();
+    actor_.backward(caches_[2 * p], dmu, b.ga[p].data());
+    critic_.backward(caches_[2 * p + 1], dv, b.gc[p].data());
+    b.sums[p].t_bwd += seconds_since(t0);
+  }
+}
 
-  const std::vector<float> old_log_std = log_std_;
-  std::vector<float> old_sigma(A_);
-  for (int j = 0; j < A_; ++j) old_sigma[j] = std::exp(old_log_std[j]);
+PpoLossSums Ppo::reduce_parts(Minibatch& b, IterationStats& st) const {
+  std::fill(b.g_actor.begin(), b.g_actor.end(), 0.f);
+  std::fill(b.g_critic.begin(), b.g_critic.end(), 0.f);
+  PpoLossSums total;
+  std::vector<double> gl(A_, 0.0);
+  for (std::size_t p = 0; p < b.sums.size(); ++p) {
+    for (std::size_t i = 0; i < b.g_actor.size(); ++i) b.g_actor[i] += b.ga[p][i];
+    for (std::size_t i = 0; i < b.g_critic.size(); ++i) b.g_critic[i] += b.gc[p][i];
+    for (int j = 0; j < A_; ++j) gl[j] += b.gls[p][j];
+    total.pg += b.sums[p].pg;
+    total.vl += b.sums[p].vl;
+    total.kl += b.sums[p].kl;
+    if (p == 0) {
+      st.t_train_forward += b.sums[p].t_fwd;
+      st.t_train_backward += b.sums[p].t_bwd;
+    }
+  }
+  for (int j = 0; j < A_; ++j) b.g_ls[j] = static_cast<float>(gl[j]) - cfg_.entropy_coef;
+  return total;
+}
 
+void Ppo::apply_gradients(Minibatch& b, double kl) {
+  if (cfg_.max_grad_norm > 0) clip_gradient_norm(cfg_.max_grad_norm, cfg_.learn_log_std, b.g_actor, b.g_critic, b.g_ls);
+  actor_opt_.step(actor_.params(), b.g_actor, lr_);
+  critic_opt_.step(critic_.params(), b.g_critic, lr_);
+  if (cfg_.learn_log_std) log_std_opt_.step(log_std_, b.g_ls, lr_);
+  if (cfg_.kl_adaptive) {
+    if (kl > 2.0 * cfg_.kl_threshold) lr_ = std::max(cfg_.lr_min, lr_ / 1.5f);
+    else if (kl < 0.5 * cfg_.kl_threshold) lr_ = std::min(cfg_.lr_max, lr_ * 1.5f);
+  }
+}
+
+void Ppo::train(IterationStats& st) {
+  const int B = N_ * T_;
   const int M = std::min(cfg_.minibatch_size, B);
   const int num_mb = std::max(1, B / M);
   const int parts = pool_.size();
-  std::vector<std::vector<float>> ga(parts, std::vector<float>(actor_.num_params()));
-  std::vector<std::vector<float>> gc(parts, std::vector<float>(critic_.num_params()));
-  std::vector<std::vector<double>> gls(parts, std::vector<double>(A_));
-  struct PartSums {
-    double pg = 0, vl = 0, kl = 0;
-    double t_fwd = 0, t_bwd = 0;
-  };
-  std::vector<PartSums> sums(parts);
+  Minibatch b(B, O_, A_, M, parts, actor_.num_params(), critic_.num_params());
+  value_targets(b.ret_n, b.val_n);
+  if (cfg_.normalize_advantage) normalize_advantages(adv_);
+  const std::vector<float> old_log_std = log_std_;
   std::vector<int> perm(B);
-  Mat X(O_, M), Aa(A_, M), MuOld(A_, M);
-  std::vector<float> lp_old(M), advm(M), retm(M), valm(M);
-  std::vector<float> g_actor(actor_.num_params()), g_critic(critic_.num_params()), g_ls(A_);
   double pg_tot = 0, vl_tot = 0, kl_tot = 0;
   int steps = 0;
-
   for (int epoch = 0; epoch < cfg_.mini_epochs; ++epoch) {
-    for (int i = 0; i < B; ++i) perm[i] = i;
-    Rng rng(cfg_.seed, 0x5EEDull + static_cast<std::uint64_t>(iteration_), static_cast<std::uint64_t>(epoch));
-    for (int i = B - 1; i > 0; --i) std::swap(perm[i], perm[rng.below(static_cast<std::uint64_t>(i) + 1)]);
+    shuffle_samples(perm, cfg_.seed, iteration_, epoch);
     for (int mb = 0; mb < num_mb; ++mb) {
-      pool_.run(parts, [&](int p) {
-        int b0, e0;
-        split_range(M, parts, p, b0, e0);
-        // Gather this part's columns of the minibatch (random reads; each part its own columns).
-        for (int c = b0; c < e0; ++c) {
-          const int s = perm[static_cast<std::size_t>(mb) * M + c];
-          for (int k = 0; k < O_; ++k) X(k, c) = obs_[static_cast<std::size_t>(s) * O_ + k];
-          for (int j = 0; j < A_; ++j) {
-            Aa(j, c) = act_[static_cast<std::size_t>(s) * A_ + j];
-            MuOld(j, c) = mu_[static_cast<std::size_t>(s) * A_ + j];
-          }
-          lp_old[c] = logp_[s];
-          advm[c] = adv_[s];
-          retm[c] = ret_n[s];
-          valm[c] = val_n[s];
-        }
-        std::fill(ga[p].begin(), ga[p].end(), 0.f);
-        std::fill(gc[p].begin(), gc[p].end(), 0.f);
-        std::fill(gls[p].begin(), gls[p].end(), 0.0);
-        sums[p] = PartSums{};
-        // Cache-sized column chunks (activations stay in L2); gradients accumulate across chunks.
-        constexpr int kChunk = 512;
-        for (int b = b0; b < e0; b += kChunk) {
-          const int e = std::min(b + kChunk, e0);
-          const int m = e - b;
-          auto t0 = Clock::now();
-          const Mat& mu = actor_.forward(X.middleCols(b, m), caches_[2 * p]);
-          const Mat& v = critic_.forward(X.middleCols(b, m), caches_[2 * p + 1]);
-          sums[p].t_fwd += seconds_since(t0);
-          Mat dmu(A_, m), dv(1, m);
-          const PpoChunk chunk{mu, v, Aa.middleCols(b, m), MuOld.middleCols(b, m), lp_old.data() + b, advm.data() + b,
-                               retm.data() + b, valm.data() + b};
-          PpoLossSums ls;
-          ppo_chunk_loss(cfg_, M, log_std_, old_log_std, chunk, dmu, dv, gls[p].data(), ls);
-          sums[p].pg += ls.pg;
-          sums[p].vl += ls.vl;
-          sums[p].kl += ls.kl;
-          t0 = Clock::now();
-          actor_.backward(caches_[2 * p], dmu, ga[p].data());
-          critic_.backward(caches_[2 * p + 1], dv, gc[p].data());
-          sums[p].t_bwd += seconds_since(t0);
-        }
-      });
-      // Fixed-order reduction.
-      std::fill(g_actor.begin(), g_actor.end(), 0.f);
-      std::fill(g_critic.begin(), g_critic.end(), 0.f);
-      double pg = 0, vl = 0, kl = 0;
-      std::vector<double> gl(A_, 0.0);
-      for (int p = 0; p < parts; ++p) {
-        for (std::size_t i = 0; i < g_actor.size(); ++i) g_actor[i] += ga[p][i];
-        for (std::size_t i = 0; i < g_critic.size(); ++i) g_critic[i] += gc[p][i];
-        for (int j = 0; j < A_; ++j) gl[j] += gls[p][j];
-        pg += sums[p].pg;
-        vl += sums[p].vl;
-        kl += sums[p].kl;
-        if (p == 0) {
-          st.t_train_forward += sums[p].t_fwd;
-          st.t_train_backward += sums[p].t_bwd;
-        }
-      }
-      for (int j = 0; j < A_; ++j) g_ls[j] = static_cast<float>(gl[j]) - cfg_.entropy_coef;
-      // Joint gradient-norm clipping over all parameters.
-      if (cfg_.max_grad_norm > 0) {
-        double n2 = 0;
-        for (float g : g_actor) n2 += static_cast<double>(g) * g;
-        for (float g : g_critic) n2 += static_cast<double>(g) * g;
-        if (cfg_.learn_log_std)
-          for (float g : g_ls) n2 += static_cast<double>(g) * g;
-        const double norm = std::sqrt(n2);
-        if (norm > cfg_.max_grad_norm) {
-          const float k = static_cast<float>(cfg_.max_grad_norm / (norm + 1e-6));
-          for (float& g : g_actor) g *= k;
-          for (float& g : g_critic) g *= k;
-          for (float& g : g_ls) g *= k;
-        }
-      }
-      actor_opt_.step(actor_.params(), g_actor, lr_);
-      critic_opt_.step(critic_.params(), g_critic, lr_);
-      if (cfg_.learn_log_std) log_std_opt_.step(log_std_, g_ls, lr_);
-      kl /= M;
-      if (cfg_.kl_adaptive) {
-        if (kl > 2.0 * cfg_.kl_threshold) lr_ = std::max(cfg_.lr_min, lr_ / 1.5f);
-        else if (kl < 0.5 * cfg_.kl_threshold) lr_ = std::min(cfg_.lr_max, lr_ * 1.5f);
-      }
-      pg_tot += pg / M;
-      vl_tot += vl / M;
+      pool_.run(parts, [&](int p) { part_gradients(p, parts, perm, mb, old_log_std, b); });
+      const PpoLossSums s = reduce_parts(b, st);  // fixed order
+      const double kl = s.kl / M;
+      apply_gradients(b, kl);
+      pg_tot += s.pg / M;
+      vl_tot += s.vl / M;
       kl_tot += kl;
       ++steps;
     }

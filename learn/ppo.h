@@ -95,6 +95,13 @@ class Ppo {
  private:
   void normalize_obs(const float* raw, float* out, int n) const;
   void train(IterationStats& st);
+  // train()'s pieces (ppo.cpp).
+  struct Minibatch;
+  void value_targets(std::vector<float>& ret_n, std::vector<float>& val_n);  // normalized
+  void part_gradients(int part, int parts, const std::vector<int>& perm, int mb, const std::vector<float>& old_log_std,
+                      Minibatch& b);  // one thread's share of a minibatch: forward, loss, backward
+  PpoLossSums reduce_parts(Minibatch& b, IterationStats& st) const;  // fixed order
+  void apply_gradients(Minibatch& b, double kl);  // clip, optimizer steps, KL-adaptive learning rate
 
   VecEnv& env_;
   PpoConfig cfg_;
