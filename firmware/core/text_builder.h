@@ -1,7 +1,8 @@
 // Bounded text building for the firmware side, without printf (newlib's pulls in malloc and float
 // formatting on the target): appends to a caller's buffer, keeps it NUL-terminated after every append,
 // and drops whatever does not fit (the text is cut, never overrun). Header-only, so nn/ uses it without
-// linking core.
+// linking core. The appends are kept out of line ([[gnu::noinline]]: one copy per image, not one per
+// call site) because on the Cortex-M7 these messages are start-up code, where size counts, not speed.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -15,24 +16,24 @@ class TextBuilder {
     if (buf_) buf_[0] = '\0';
   }
 
-  TextBuilder& put(char c) {
+  [[gnu::noinline]] TextBuilder& put(char c) {
     if (len_ + 1 < size_) {
       buf_[len_++] = c;
       buf_[len_] = '\0';
     }
     return *this;
   }
-  TextBuilder& put(const char* s) {
+  [[gnu::noinline]] TextBuilder& put(const char* s) {
     while (*s) put(*s++);
     return *this;
   }
   // At most max_chars characters of s (for fixed-size fields that need not be NUL-terminated).
-  TextBuilder& put(const char* s, size_t max_chars) {
+  [[gnu::noinline]] TextBuilder& put(const char* s, size_t max_chars) {
     for (size_t i = 0; i < max_chars && s[i]; ++i) put(s[i]);
     return *this;
   }
   // Decimal, at least min_digits digits (zero-padded).
-  TextBuilder& put_uint(uint64_t v, int min_digits = 1) {
+  [[gnu::noinline]] TextBuilder& put_uint(uint64_t v, int min_digits = 1) {
     char tmp[20];  // 2^64 - 1 has 20 digits
     int k = 0;
     do {

@@ -2,8 +2,8 @@
 
 namespace nnfc::nn {
 
-Msg::Msg(Error* e, Status s) : e_(e), t_(e ? e->message : nullptr, e ? sizeof(e->message) : 0) {
-  if (e_) e_->status = s;
+Msg::Msg(Error* e, Status s) : t_(e ? e->message : nullptr, e ? sizeof(e->message) : 0) {
+  if (e) e->status = s;
 }
 
 Msg& Msg::s(const char* text) {

@@ -17,7 +17,6 @@ class Msg {
   Msg& i(int64_t v);
 
  private:
-  Error* e_;
   core::TextBuilder t_;
 };
 
