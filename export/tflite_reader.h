@@ -43,6 +43,7 @@ struct GraphSummary {
 GraphSummary summarize_graph(std::span<const uint8_t> file, const std::string& where = "model");
 
 std::vector<uint8_t> read_file(const std::string& path);  // throws std::runtime_error naming the path
+// (a .tflite for the nn engine: read_tflite() in export/tflite_file.h, aligned)
 void write_file(const std::string& path, std::span<const uint8_t> data);
 void write_file(const std::string& path, const std::string& text);
 

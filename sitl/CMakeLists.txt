@@ -9,4 +9,4 @@ target_link_libraries(nnfc_sitl PUBLIC nnfc_fw_sitl_board nnfc_fw_modules nnfc_f
 # The neural controller in SITL (adds the module and its mode, registers `nnfc fly --controller neural`).
 # An OBJECT library so that its static registrar is linked into whatever uses it.
 add_library(nnfc_neural_sitl OBJECT neural_controller.cpp)
-target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy)
+target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_export)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "export/tflite_file.h"
 #include "modules/neural_control/neural_control.h"
 #include "sitl/controllers.h"
 #include "sitl/sitl.h"
@@ -20,7 +21,7 @@ struct ThreadCpuClock final : core::Clock {
 };
 
 struct NeuralSitl {
-  std::vector<uint8_t> storage;  // the policy file, 16-byte aligned inside
+  exporter::AlignedFile file;  // the policy file (--policy), 16-byte aligned
   const uint8_t* policy_data = nullptr;
   size_t policy_size = 0;
   std::string policy_source;

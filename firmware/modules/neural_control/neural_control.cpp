@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/math.h"
+#include "core/text_builder.h"
 #include "modules/neural_control/action_mapping.h"
 #include "modules/neural_control/neural_control_params.h"
 
@@ -13,9 +14,7 @@ namespace {
 void set_error(nn::Error* e, nn::Status s, const char* text) {
   if (!e) return;
   e->status = s;
-  size_t i = 0;
-  for (; text[i] && i + 1 < sizeof e->message; ++i) e->message[i] = text[i];
-  e->message[i] = '\0';
+  core::TextBuilder(e->message, sizeof e->message).put(text);
 }
 }  // namespace
 
@@ -228,7 +227,7 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   m.timestamp_sample = angvel.timestamp_sample;
   m.reversible_flags = 0;
   for (int i = 0; i < kActionSize; ++i)
-    m.control[i] = thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
+    m.control[i] = core::thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
   for (int i = kActionSize; i < msg::actuator_motors_s::kMaxMotors; ++i) m.control[i] = NAN;
   ctx_.topics.actuator_motors.publish(m);
   ++steps_;
