@@ -38,6 +38,7 @@ if(NOT NNFC_FIRMWARE_ONLY)
   add_subdirectory(learn)
   add_subdirectory(ulog)
   add_subdirectory(plot)
+  add_subdirectory(sysid)       # system identification from flight logs (issue 15)
   add_subdirectory(tests)
   add_subdirectory(bench)
   add_subdirectory(cli)        # last: links whatever libraries the folders above define

@@ -9,7 +9,7 @@ target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
 target_precompile_headers(nnfc PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<CLI/CLI.hpp$<ANGLE-R>>)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries
 # (nnfc_neural_sitl) carry static registrars, linked in whole.
-foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_m7_insn_count)
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_sysid nnfc_m7_insn_count)
   if(TARGET ${lib})
     target_link_libraries(nnfc PRIVATE ${lib})
   endif()

@@ -49,7 +49,7 @@ sitl::RegisterFlyAddon reg{{
       s.sink = std::make_unique<ulog::FileSink>(s.ulog);
       // Constructed after the board's modules, so it runs after them in each step and logs their outputs.
       s.logger = std::make_unique<logger::Logger>(sitl.context(), *s.sink, "sitl");
-      if (!s.logger->init()) throw std::runtime_error(s.ulog + ": " + s.logger->error());
+      if (!s.logger->init(logger::kSitlTopics)) throw std::runtime_error(s.ulog + ": " + s.logger->error());
     },
     [](sitl::Sitl&, const sitl::SquareFlight& flight) {
       FlyLog& s = state();
