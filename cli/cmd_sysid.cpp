@@ -33,6 +33,7 @@ struct SysidArgs {
   int bootstrap = 200;
   double cutoff_hz = 0;
   double window_s = 0.5;
+  double trim_s = 0.5, min_segment_s = 1.0, min_airborne_s = 2.0;
   uint64_t seed = 1;
 };
 
@@ -57,12 +58,15 @@ int run_sysid(const SysidArgs& a) {
   sysid::FlightDataOptions fo;
   fo.motors = static_cast<int>(base.motors.size());
   fo.channels = channels;
+  fo.trim_s = a.trim_s;
+  fo.min_segment_s = a.min_segment_s;
   const sysid::FlightData data = sysid::load_flight(log, a.log, fo);
   sysid::SysidOptions so;
   so.mass = a.mass;
   so.bootstrap = a.bootstrap;
   so.cutoff_hz = a.cutoff_hz;
   so.seed = a.seed;
+  so.min_airborne_s = a.min_airborne_s;
   const std::clock_t c0 = std::clock();
   const sysid::SysidResult r = sysid::identify(data, base, so);
   const double cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -129,6 +133,9 @@ RegisterCommand reg{"sysid", "Identify a vehicle from a flight log (.ulg) and wr
   sub.add_option("--cutoff-hz", a->cutoff_hz, "low-pass of the fits (default: min(30 Hz, 0.15 x the gyro rate))")->check(CLI::Range(0.0, 1000.0));
   sub.add_option("--window-s", a->window_s, "replay: reset the simulator to the log this often, s")->capture_default_str()->check(CLI::Range(0.01, 100.0));
   sub.add_option("--seed", a->seed, "bootstrap seed")->capture_default_str();
+  sub.add_option("--trim-s", a->trim_s, "dropped at each end of an airborne stretch (take-off, landing), s")->capture_default_str()->check(CLI::Range(0.0, 60.0));
+  sub.add_option("--min-segment-s", a->min_segment_s, "shorter airborne stretches are not used, s")->capture_default_str()->check(CLI::Range(0.05, 3600.0));
+  sub.add_option("--min-airborne-s", a->min_airborne_s, "less airborne time in all is refused, s")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
   return [a]() { return run_sysid(*a); };
 }};
 

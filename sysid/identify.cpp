@@ -382,9 +382,9 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   if (!(o.mass > 0) || !std::isfinite(o.mass)) throw std::invalid_argument("--mass must be > 0 kg (got " + fmt("%g", o.mass) + ")");
   if (base.motors.size() != d.command.size()) throw std::invalid_argument(d.source + ": the log's motor count differs from the base robot's");
   if (!d.has_accel) throw std::runtime_error(d.source + ": no accelerometer data (sensor_accel or sensor_combined): thrust cannot be identified");
-  if (d.airborne_s < 2.0)
+  if (d.airborne_s < o.min_airborne_s)
     throw std::runtime_error(d.source + ": nothing to identify: " + fmt("%.1f", d.airborne_s) +
-                             " s airborne with the motors on (at least 2 s needed; was the vehicle armed and flying?)");
+                             fmt(" s airborne with the motors on (at least %.1f s needed; was the vehicle armed and flying?)", o.min_airborne_s));
   SysidResult res;
   res.sources = d.sources;
   res.airborne_s = d.airborne_s;
@@ -457,7 +457,7 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   for (size_t k = 0; k < d.size(); ++k)
     if (d.use[k])
       for (const auto& c : d.command) cmin = std::min(cmin, c[k]), cmax = std::max(cmax, c[k]);
-  const bool curve_ok = std::isfinite(curve_sp.std) && curve_sp.std < 0.1;
+  const bool curve_ok = std::isfinite(curve_sp.std) && curve_sp.std < 0.1 && pb.blocks() >= 8;
 
   // The linear parameters at the chosen motor model, and their bootstrap (motor model refitted per replicate).
   const Phi chosen{tau_ok ? best.tau_up : phi0.tau_up, tau_ok ? best.tau_down : phi0.tau_down, curve_ok ? curve_fit : phi0.curve};
@@ -480,7 +480,10 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     return spread(v);
   };
 
+  // A bootstrap over a handful of blocks says nothing about the spread.
+  const std::string few_blocks = pb.blocks() < 8 ? fmt("only %.0f blocks of 0.5 s in the air: too few for an uncertainty", pb.blocks()) : "";
   auto add = [&](std::string key, std::string unit, double fitted, Spread s, double base_v, double max_rel, std::string why_not) {
+    if (why_not.empty()) why_not = few_blocks;
     Estimate e;
     e.key = std::move(key), e.unit = std::move(unit), e.fitted = fitted, e.base = base_v;
     const bool ok = std::isfinite(fitted) && fitted > 0 && std::isfinite(s.std) && s.std <= max_rel * std::abs(fitted);
@@ -488,7 +491,7 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     e.value = e.identified ? fitted : base_v;
     e.std = e.identified ? s.std : 0;
     if (!e.identified) {
-      if (!why_not.empty()) e.note = why_not;
+      if (!why_not.empty()) e.note = why_not + (why_not == few_blocks && std::isfinite(fitted) ? fmt(" (fit %.4g)", fitted) : "");
       else if (!std::isfinite(fitted)) e.note = "no fit (the regressor never varied)";
       else if (!(fitted > 0)) e.note = "the fit is not physical (" + fmt("%.4g", fitted) + ")";
       else e.note = fmt("too uncertain: fit %.4g", fitted) + fmt(" +- %.0f%% (1 sigma)", 100 * s.std / std::abs(fitted));
@@ -502,11 +505,11 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   {
     Estimate e;
     e.key = "motor_model.thrust_curve_factor", e.unit = "", e.fitted = curve_fit, e.base = bm.thrust_curve_factor;
-    e.identified = curve_ok;
+    e.identified = curve_ok && few_blocks.empty();
     e.value = curve_ok ? curve_fit : bm.thrust_curve_factor;
     e.std = curve_ok ? curve_sp.std : 0;
     if (curve_ok && (curve_fit <= 0.0 || curve_fit >= 1.0)) e.note = "at the bound of [0, 1] in every bootstrap replicate";
-    if (!curve_ok)
+    if (!e.identified)
       e.note = fmt("the commands spanned only %.2f..%.2f in the air", cmin, cmax) +
                fmt(" (fit %.2f +- %.2f): base value kept, max thrust is at the base curve", curve_fit, curve_sp.std);
     res.estimates.push_back(e);
@@ -552,7 +555,9 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   const double dfit[3] = {p0.cx, p0.cy, p0.cz};
   double Params::*df[3] = {&Params::cx, &Params::cy, &Params::cz};
   for (int i = 0; i < 3; ++i) {
-    if (!add(dk[i], "N/(m/s)", dfit[i], sp(df[i]), base.drag_linear[i], 0.5, no_vel) && no_vel.empty())
+    // Drag is a small force: below 0.3 m/s it hides under the accelerometer's bias.
+    const std::string why = !no_vel.empty() ? no_vel : vmax[i] < 0.3 ? fmt("body speed only up to %.2f m/s (0.3 needed)", vmax[i]) : "";
+    if (!add(dk[i], "N/(m/s)", dfit[i], sp(df[i]), base.drag_linear[i], 0.5, why) && why.empty())
       res.estimates.back().note += fmt(" (body speed up to %.2f m/s)", vmax[i]);
   }
 

@@ -16,6 +16,7 @@ struct SysidOptions {
   double cutoff_hz = 0;   // zero-phase low-pass on both sides of each fit; 0: min(30 Hz, 0.15 x grid rate)
   double block_s = 0.5;   // bootstrap block length (the residuals are correlated over the filter's span)
   int bootstrap = 200;    // replicates
+  double min_airborne_s = 2.0;  // less is refused as nothing to identify
   uint64_t seed = 1;
 };
 
