@@ -1,7 +1,10 @@
 #include "flight_figure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "ulog/px4_signals.h"
 
 namespace nnfc::plot {
 
@@ -81,7 +84,19 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
       for (Axes* ax : {pos[0], pos[1], pos[2], &vel, &mot}) ax->add_band(t0, t1, kTints[fi % 4], many ? 0.6 : 1.0);
 
     std::vector<double> t, v;
+    // PX4 logs without a horizontal fix (no GPS, no vision) hold x = y = 0 with xy_valid false: say so
+    // rather than draw a flat line.
+    const ulog::Topic& lp = log.topic("vehicle_local_position");
+    bool xy_valid = true;
+    if (lp.has("xy_valid")) {
+      xy_valid = false;
+      for (double x : lp.series("xy_valid")) xy_valid |= x != 0;
+    }
     for (int k = 0; k < 3; ++k) {
+      if (k < 2 && !xy_valid) {
+        pos[k]->title += k == 0 ? " -- not valid in " + flights[fi].label + " (xy_valid false: no horizontal fix)" : " -- not valid";
+        continue;
+      }
       if (series_of(log, "vehicle_local_position", axis_names[k], t, v))
         pos[k]->add_series(many ? flights[fi].label : axis_names[k], t, v, palette(fi), dashed);
       if (series_of(log, "trajectory_setpoint", "position[" + std::to_string(k) + "]", t, v))
@@ -97,6 +112,24 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
         vel.add_series(tag + vnames[k], t, v, palette(static_cast<size_t>(k) + 3 * fi), dashed);
     // Motors: as many as ever commanded above zero (PX4's actuator_motors has 8 or 12 slots).
     const ulog::Topic* am = log.find("actuator_motors");
+    const ulog::Topic* ao = log.find("actuator_outputs");
+    if ((am == nullptr || am->empty()) && ao != nullptr && !ao->empty()) {
+      // PX4's PWM outputs, normalized by the log's PWM range: every channel the log drives at all.
+      std::vector<int> driven;
+      for (int c = 0; c < 16 && ao->has("output[" + std::to_string(c) + "]"); ++c) {
+        bool any = false;
+        for (double x : ao->series("output[" + std::to_string(c) + "]")) any |= std::isfinite(x) && x != 0;
+        if (any) driven.push_back(c);
+      }
+      if (!driven.empty()) {
+        const auto mc = ulog::motor_commands(log, static_cast<int>(driven.size()), driven);
+        std::vector<double> tt = rel_times(log, *ao);
+        for (size_t j = 0; j < driven.size(); ++j)
+          mot.add_series(tag + "out" + std::to_string(driven[j] + 1), tt, mc->command[j],
+                         palette(j + 4 * fi), dashed).width = 1.5;
+        if (fi == 0) mot.title += " -- " + mc->from + "; below min: off";
+      }
+    }
     if (am != nullptr && !am->empty()) {
       for (int m = 0; m < 12; ++m) {
         const std::string path = "control[" + std::to_string(m) + "]";
@@ -112,7 +145,57 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
       }
     }
   }
+  add_attitude_panels(fig, flights);
   return fig;
+}
+
+void add_attitude_panels(Figure& fig, const std::vector<FlightLog>& flights) {
+  Axes att, rates;
+  att.title = "attitude [deg]: roll, pitch, yaw (vehicle_attitude)";
+  rates.title = "body rates [rad/s]";
+  const bool many = flights.size() > 1;
+  for (size_t fi = 0; fi < flights.size(); ++fi) {
+    const ulog::Log& log = *flights[fi].log;
+    const std::string tag = many ? flights[fi].label + " " : "";
+    const bool dashed = fi % 2 == 1;
+    if (const ulog::Topic* va = log.find("vehicle_attitude"); va != nullptr && !va->empty() && va->has("q[3]")) {
+      const auto w = va->series("q[0]"), x = va->series("q[1]"), y = va->series("q[2]"), z = va->series("q[3]");
+      std::vector<double> roll(w.size()), pitch(w.size()), yaw(w.size());
+      constexpr double deg = 180.0 / 3.14159265358979323846;
+      for (size_t i = 0; i < w.size(); ++i) {  // ZYX Euler angles of body FRD -> world NED
+        roll[i] = std::atan2(2 * (w[i] * x[i] + y[i] * z[i]), 1 - 2 * (x[i] * x[i] + y[i] * y[i])) * deg;
+        pitch[i] = std::asin(std::clamp(2 * (w[i] * y[i] - z[i] * x[i]), -1.0, 1.0)) * deg;
+        yaw[i] = std::atan2(2 * (w[i] * z[i] + x[i] * y[i]), 1 - 2 * (y[i] * y[i] + z[i] * z[i])) * deg;
+      }
+      const auto t = rel_times(log, *va);
+      att.add_series(tag + "roll", t, roll, palette(3 * fi), dashed);
+      att.add_series(tag + "pitch", t, pitch, palette(3 * fi + 1), dashed);
+      att.add_series(tag + "yaw", t, yaw, palette(3 * fi + 2), dashed);
+    }
+    // Rates: the controllers' (vehicle_angular_velocity), else what older PX4 logs hold.
+    struct Source {
+      const char* topic;
+      const char* f[3];
+    };
+    const Source sources[] = {{"vehicle_angular_velocity", {"xyz[0]", "xyz[1]", "xyz[2]"}},
+                              {"vehicle_attitude", {"rollspeed", "pitchspeed", "yawspeed"}},
+                              {"sensor_combined", {"gyro_rad[0]", "gyro_rad[1]", "gyro_rad[2]"}}};
+    for (const auto& src : sources) {
+      const ulog::Topic* tp = log.find(src.topic);
+      if (tp == nullptr || tp->empty() || !tp->has(src.f[0])) continue;
+      const auto t = rel_times(log, *tp);
+      const char* names[3] = {"p", "q", "r"};
+      for (int k = 0; k < 3; ++k) rates.add_series(tag + names[k], t, tp->series(src.f[k]), palette(3 * fi + static_cast<size_t>(k)), dashed).width = 1.5;
+      if (fi == 0) rates.title += std::string(" (") + src.topic + ")";
+      break;
+    }
+  }
+  const auto& bands = fig.axes.empty() ? std::vector<Band>{} : fig.axes.front().bands;
+  for (Axes* a : {&att, &rates}) {
+    if (a->series.empty()) continue;
+    a->bands = bands;
+    fig.axes.push_back(std::move(*a));
+  }
 }
 
 }  // namespace nnfc::plot

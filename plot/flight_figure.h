@@ -22,5 +22,8 @@ std::vector<std::pair<double, double>> mode_intervals(const ulog::Log& log, cons
 // Throws std::runtime_error if a log lacks vehicle_local_position (the one topic the figure cannot do without).
 // motor_note (e.g. the flight's actuation-quality figures) is appended to the motor panel's title.
 Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& motor_note = {});
+// Appended by flight_figure() where the logs hold them: roll/pitch/yaw from vehicle_attitude and the body
+// rates (vehicle_angular_velocity, else PX4's older vehicle_attitude rates or sensor_combined's gyro).
+void add_attitude_panels(Figure& fig, const std::vector<FlightLog>& flights);
 
 }  // namespace nnfc::plot

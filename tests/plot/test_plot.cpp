@@ -233,7 +233,7 @@ TEST(FlightFigure, ShadesTheNeuralSegmentOfALog) {
   EXPECT_TRUE(mode_intervals(log, "offboard").empty());
 
   Figure fig = flight_figure({{"a", &log}});
-  ASSERT_EQ(fig.axes.size(), 5u);
+  ASSERT_EQ(fig.axes.size(), 7u);  // x, y, z, velocity, motors, attitude, rates
   EXPECT_EQ(fig.axes[0].series.size(), 2u);  // x and its setpoint
   EXPECT_EQ(fig.axes[3].series.size(), 3u);  // vx vy vz
   EXPECT_EQ(fig.axes[4].series.size(), 4u);  // four motors used of eight slots
