@@ -115,7 +115,7 @@ using BlockStats = std::vector<std::array<Stat, kChannels>>;  // [block][channel
 
 class Problem {
  public:
-  Problem(const FlightData& d, const sim::RobotConfig& base, const SysidOptions& o) : d_(d), base_(base), mass_(o.mass) {
+  Problem(const FlightData& d, const sim::RobotConfig& base, const SysidOptions& o) : d_(d), mass_(o.mass) {
     n_ = d.size();
     fs_ = 1.0 / d.dt;
     fc_ = o.cutoff_hz > 0 ? o.cutoff_hz : std::min(30.0, 0.15 * fs_);
@@ -257,7 +257,6 @@ class Problem {
 
  private:
   const FlightData& d_;
-  const sim::RobotConfig& base_;
   double mass_;
   size_t n_ = 0;
   double fs_ = 0, fc_ = 0;
@@ -465,12 +464,10 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   const Params p0 = params_from(pb, st, ones, chosen, base, true);
   std::vector<Params> boot;
   for (size_t r = 0; r < weights.size(); ++r) {
-    Phi ph = chosen;
-    if (tau_ok) ph.tau_up = boot_phi[r].tau_up, ph.tau_down = boot_phi[r].tau_down;
-    // Replicates reuse the nearest evaluated motor model's statistics only for the time constants;
-    // the linear fits are redone on the chosen model (the time constants barely move them).
+    // Each replicate's time constants come from its own grid minimum; its linear fits are redone on the
+    // chosen motor model (the time constants' spread, ~1%, barely moves them).
     Params p = params_from(pb, st, weights[r], chosen, base, true);
-    p.tau_up = ph.tau_up, p.tau_down = ph.tau_down;
+    if (tau_ok) p.tau_up = boot_phi[r].tau_up, p.tau_down = boot_phi[r].tau_down;
     if (curve_ok) p.curve = boot_curve[r];
     boot.push_back(p);
   }
