@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "boards/sitl/param_file.h"
-#include "boards/sitl/square_flight.h"
+#include "sitl/param_file.h"
+#include "sitl/square_flight.h"
 #include "modules/logger/logger.h"
 #include "sim/robot_config.h"
 #include "sysid/flight_data.h"
