@@ -39,8 +39,9 @@ sitl::RegisterFlyAddon reg{{
     "ulog",
     [](CLI::App& sub) {
       sub.add_option("--ulog", state().ulog, "ULog of the flight (\"\" for none)")->capture_default_str();
-      sub.add_option("--figure", state().figure, "PNG figure of the flight, from its ULog (\"\" for none)")
-          ->capture_default_str();
+      sub.add_option("--figure", state().figure, "figure of the flight, from its ULog: .png, .svg or .pdf (\"\" for none)")
+          ->capture_default_str()
+          ->check(CLI::Validator([](std::string& p) { return p.empty() ? std::string() : plot::figure_format_error(p); }, "FIGURE"));
     },
     [](sitl::Sitl& sitl) {
       FlyLog& s = state();
@@ -70,7 +71,7 @@ sitl::RegisterFlyAddon reg{{
       char note[160];
       std::snprintf(note, sizeof note, "square: hold std %.4f, mean |du| %.4f, Sm %.4f (%.0f Hz)", q.hold_std,
                     q.mean_abs_change, q.smoothness, q.rate_hz);
-      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save_png(s.figure);
+      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save(s.figure);
       std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
     },
 }};

@@ -1,4 +1,4 @@
-// `nnfc plot A.ulg [B.ulg ...] [--out fig.png]`: the flight figure of one log, or several overlaid
+// `nnfc plot A.ulg [B.ulg ...] [--out fig.png|.svg|.pdf]`: the flight figure of one log, or several overlaid
 // (x, y, z against setpoints, velocities, motor commands; neural-mode intervals shaded).
 #include <cstdio>
 #include <filesystem>
@@ -18,12 +18,14 @@ struct PlotOptions {
   int width = 1400;
 };
 
-RegisterCommand reg{"plot", "Figure of one or more flight logs (.ulg) overlaid, as PNG", [](CLI::App& sub) -> RunFn {
+RegisterCommand reg{"plot", "Figure of one or more flight logs (.ulg) overlaid, as PNG, SVG or PDF", [](CLI::App& sub) -> RunFn {
   auto o = std::make_shared<PlotOptions>();
   sub.add_option("logs", o->logs, "ULog files (one figure, flights overlaid)")->required()->check(CLI::ExistingFile);
-  sub.add_option("--out,-o", o->out, "PNG file to write")->capture_default_str();
+  sub.add_option("--out,-o", o->out, "figure to write: .png, .svg or .pdf")
+      ->capture_default_str()
+      ->check(CLI::Validator([](std::string& p) { return plot::figure_format_error(p); }, "FIGURE"));
   sub.add_option("--labels", o->labels, "legend label per log (default: file names)")->delimiter(',');
-  sub.add_option("--width", o->width, "image width in pixels")->capture_default_str()->check(CLI::Range(400, 8000));
+  sub.add_option("--width", o->width, "figure width in pixels (points in SVG and PDF)")->capture_default_str()->check(CLI::Range(400, 8000));
   return [o]() {
     if (!o->labels.empty() && o->labels.size() != o->logs.size())
       throw std::runtime_error("--labels: " + std::to_string(o->labels.size()) + " labels for " +
@@ -36,7 +38,7 @@ RegisterCommand reg{"plot", "Figure of one or more flight logs (.ulg) overlaid, 
       flights.push_back({o->labels.empty() ? std::filesystem::path(o->logs[i]).stem().string() : o->labels[i], &logs[i]});
     plot::Figure fig = plot::flight_figure(flights);
     fig.width = o->width;
-    fig.save_png(o->out);
+    fig.save(o->out);
     std::printf("wrote %s\n", o->out.c_str());
     return 0;
   };

@@ -87,6 +87,7 @@ struct Args {
   std::vector<std::uint64_t> seeds{1, 2, 3};
   std::string out = "runs/robustness";
   bool quiet = false;
+  std::string figure_format = "png";  // of robustness.*
 };
 
 int run(const Args& a) {
@@ -174,29 +175,29 @@ int run(const Args& a) {
 
   plot::Figure fig;
   fig.title = "nnfc robustness: the SITL square per condition (robustness.md)";
-  std::string legend;
-  for (size_t c = 0; c < conds.size(); ++c) legend += (c ? ", " : "") + std::to_string(c) + " " + conds[c].short_name;
-  fig.xlabel = legend;
-  auto metric = [&](const std::string& title, auto get) {
-    auto& ax = fig.add_axes(title);
+  fig.xlabel = "condition";
+  for (size_t c = 0; c < conds.size(); ++c) fig.xticks.push_back({static_cast<double>(c), conds[c].short_name});
+  fig.xlim = std::make_pair(-0.4, static_cast<double>(conds.size()) - 0.6);
+  auto metric = [&](const std::string& title, const std::string& ylabel, auto get) {
+    auto& ax = fig.add_axes(title, ylabel);
     for (size_t e = 0; e < entries.size(); ++e) {
       std::vector<double> x, y;
       for (size_t c = 0; c < conds.size(); ++c) {
         x.push_back(static_cast<double>(c));
         y.push_back(get(cells[e][c]));
       }
-      ax.add_series(entries[e].label, x, y);
+      ax.add_series(entries[e].label, x, y).markers = true;
     }
   };
-  metric("square RMSE, m", [](const Cell& c) { return c.rmse; });
-  metric("max overshoot, m", [](const Cell& c) { return c.overshoot; });
-  metric("motor-command std while holding (mean over seeds)", [](const Cell& c) { return c.hold_std; });
-  metric("failsafes + crashes", [](const Cell& c) { return double(c.failsafes + c.crashes); });
-  fig.save_png((fs::path(a.out) / "robustness.png").string());
+  metric("square RMSE", "RMSE [m]", [](const Cell& c) { return c.rmse; });
+  metric("max overshoot", "overshoot [m]", [](const Cell& c) { return c.overshoot; });
+  metric("motor-command std while holding (mean over seeds)", "std [0..1]", [](const Cell& c) { return c.hold_std; });
+  metric("failsafes + crashes", "count", [](const Cell& c) { return double(c.failsafes + c.crashes); });
+  fig.save((fs::path(a.out) / ("robustness." + a.figure_format)).string());
 
   std::ifstream in(fs::path(a.out) / "robustness.md");
   std::printf("%s", std::string(std::istreambuf_iterator<char>(in), {}).c_str());
-  std::fprintf(stderr, "nnfc robustness: wrote %s/robustness.{md,json,png}\n", a.out.c_str());
+  std::fprintf(stderr, "nnfc robustness: wrote %s/robustness.{md,json,%s}\n", a.out.c_str(), a.figure_format.c_str());
   int bad = 0;
   for (const auto& row : cells)
     for (const auto& x : row) bad += x.failed;
@@ -210,7 +211,10 @@ RegisterCommand reg{"robustness", "Fly controllers through the SITL square acros
                  "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite] (repeatable; default: the shipped policies, PX4's policy where "
                  "../shared has it, the cascade)");
   sub.add_option("--seeds", a->seeds, "sensor-noise seeds")->delimiter(',')->capture_default_str();
-  sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json, .png)")->capture_default_str();
+  sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json and the figure)")->capture_default_str();
+  sub.add_option("--figure-format", a->figure_format, "format of the figure robustness.*")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   sub.add_flag("--quiet", a->quiet, "no progress line");
   return [a] { return run(*a); };
 }};

@@ -13,6 +13,7 @@
 
 #include "command.h"
 #include "data_files.h"
+#include "plot/figure.h"
 #include "sim/robot_config.h"
 #include "sysid/flight_data.h"
 #include "sysid/identify.h"
@@ -28,7 +29,7 @@ struct SysidArgs {
   double mass = 0;
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string out;
-  std::string figure;  // "" : beside --out, .png
+  std::string figure;  // "" : beside --out, .png; else .png, .svg or .pdf
   std::vector<int> channels;
   int bootstrap = 200;
   double cutoff_hz = 0;
@@ -114,7 +115,7 @@ int run_sysid(const SysidArgs& a) {
   make_parent(fig_path);
   sysid::replay_figure("sysid " + std::filesystem::path(a.log).filename().string() + ": logged vs simulated on the logged motor commands",
                        rid, rb, 10.0)
-      .save_png(fig_path);
+      .save(fig_path);
   std::printf("wrote %s and %s\n", a.out.c_str(), fig_path.c_str());
   return 0;
 }
@@ -126,7 +127,8 @@ RegisterCommand reg{"sysid", "Identify a vehicle from a flight log (.ulg) and wr
   sub.add_option("--robot", a->robot, "base robot config: geometry, sensors, and the values kept where the log says nothing")
       ->capture_default_str();
   sub.add_option("--out,-o", a->out, "robot config to write (.yaml)")->required();
-  sub.add_option("--figure", a->figure, "PNG of logged vs simulated responses (default: --out with .png)");
+  sub.add_option("--figure", a->figure, "logged vs simulated responses: .png, .svg or .pdf (default: --out with .png)")
+      ->check(CLI::Validator([](std::string& p) { return p.empty() ? std::string() : plot::figure_format_error(p); }, "FIGURE"));
   sub.add_option("--motor-channels", a->channels, "output channels of the motors, from 1, in the robot's motor order "
                                                   "(default 1..N; e.g. 5,6,7,8 for a VTOL's lift motors)")->delimiter(',');
   sub.add_option("--bootstrap", a->bootstrap, "bootstrap replicates for the uncertainties")->capture_default_str()->check(CLI::Range(0, 10000));

@@ -33,6 +33,7 @@ struct TrainArgs {
   int eval_every = 20;  // the deployed eval takes about a second of the two cores
   bool stop_at_quality = false;
   bool quiet = false;
+  std::string figure_format = "png";  // of curve.* and time_to_quality.*
 };
 
 std::string hms(double s) {
@@ -171,34 +172,37 @@ int run_train(const TrainArgs& a) {
   plot::Figure fig;
   fig.title = "nnfc train: " + robot.name;
   fig.xlabel = "env steps";
-  fig.add_axes("mean episode return").add_series("PPO", xs, rets);
-  auto& ax2 = fig.add_axes("deployed evaluation success rate (steps up to 2 m per axis, 5 cm by 2 s)");
-  ax2.add_series("success", ev_x, ev_s);
-  ax2.ylim = std::make_pair(0.0, 1.0);
-  fig.add_axes("evaluation hover error, m (mean over the last second)").add_series("hover error", ev_x, ev_h);
-  fig.add_axes("evaluation motor-command std over the last 2 s (bar: " + std::to_string(task.eval_hold_std_max).substr(0, 5) + ")")
-      .add_series("hold std", ev_x, ev_std);
+  const std::string curve = "curve." + a.figure_format, ttq_name = "time_to_quality." + a.figure_format;
+  fig.add_axes("mean episode return", "return").add_series("PPO", xs, rets);
+  auto& ax2 = fig.add_axes("deployed evaluation success rate (steps up to 2 m per axis, 5 cm by 2 s)", "success rate");
+  ax2.add_series("success", ev_x, ev_s).markers = true;
+  ax2.ylim = std::make_pair(0.0, 1.05);
+  fig.add_axes("evaluation hover error (mean over the last second)", "error [m]")
+      .add_series("hover error", ev_x, ev_h).markers = true;
+  auto& ax4 = fig.add_axes("evaluation motor-command std over the last 2 s", "std [0..1]");
+  ax4.add_series("hold std", ev_x, ev_std).markers = true;
+  if (!ev_x.empty()) ax4.add_series("bar", {0.0, ev_x.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90}, true);
   try {
-    fig.save_png((out / "curve.png").string());
+    fig.save((out / curve).string());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "nnfc train: warning: curve.png: %s\n", e.what());
+    std::fprintf(stderr, "nnfc train: warning: %s: %s\n", curve.c_str(), e.what());
   }
 
   // Time to quality: the same evaluations against wall-clock time, with the bar.
   plot::Figure ttq;
   ttq.title = "nnfc train: " + robot.name + ", evaluation success against wall time";
-  ttq.xlabel = "wall time, min";
-  auto& q = ttq.add_axes("deployed eval success rate (within 5 cm by 2 s and after)");
-  q.add_series("success", ev_min, ev_s);
-  if (!ev_min.empty()) q.add_series("95% bar", {0.0, ev_min.back()}, {0.95, 0.95});
-  q.ylim = std::make_pair(0.0, 1.0);
-  auto& q2 = ttq.add_axes("motor-command std while holding");
-  q2.add_series("hold std", ev_min, ev_std);
-  if (!ev_min.empty()) q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max});
+  ttq.xlabel = "wall time [min]";
+  auto& q = ttq.add_axes("deployed eval success rate (within 5 cm by 2 s and after)", "success rate");
+  q.add_series("success", ev_min, ev_s).markers = true;
+  if (!ev_min.empty()) q.add_series("95% bar", {0.0, ev_min.back()}, {0.95, 0.95}, plot::Color{90, 90, 90}, true);
+  q.ylim = std::make_pair(0.0, 1.05);
+  auto& q2 = ttq.add_axes("motor-command std while holding", "std [0..1]");
+  q2.add_series("hold std", ev_min, ev_std).markers = true;
+  if (!ev_min.empty()) q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90}, true);
   try {
-    ttq.save_png((out / "time_to_quality.png").string());
+    ttq.save((out / ttq_name).string());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "nnfc train: warning: time_to_quality.png: %s\n", e.what());
+    std::fprintf(stderr, "nnfc train: warning: %s: %s\n", ttq_name.c_str(), e.what());
   }
 
   std::ofstream js(out / "summary.json");
@@ -216,8 +220,8 @@ int run_train(const TrainArgs& a) {
   else
     std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) not reached\n", task.eval_hold_std_max);
   std::printf("final eval: %s\n", final_eval.to_json().c_str());
-  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, time_to_quality.png, summary.json}\n", out.string().c_str(),
-              a.name.c_str(), a.name.c_str());
+  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, %s, %s, summary.json}\n", out.string().c_str(),
+              a.name.c_str(), a.name.c_str(), curve.c_str(), ttq_name.c_str());
   return 0;
 }
 
@@ -234,6 +238,9 @@ RegisterCommand reg{"train", "Train a policy with PPO in the simulator (position
   sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(CLI::PositiveNumber);
   sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation meets the quality bar (95% success, smooth hold)");
   sub.add_flag("--quiet", a->quiet, "no progress bar");
+  sub.add_option("--figure-format", a->figure_format, "format of curve.* and time_to_quality.*")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   return [a] { return run_train(*a); };
 }};
 

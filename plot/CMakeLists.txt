@@ -1,6 +1,7 @@
-# plot: PNG figures (learning curves, flights): line plots, stacked axes, tick labels in a built-in font,
-# legends, shaded x intervals. libpng only.
-find_package(PNG REQUIRED)
-add_library(nnfc_plot STATIC image.cpp canvas.cpp font.cpp figure.cpp flight_figure.cpp)
+# plot: figures (learning curves, flights, robustness, sysid fits) drawn with Cairo: line plots, stacked
+# axes, nice ticks, legends, shaded x intervals; PNG, SVG or PDF by the file's extension.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(nnfc_plot STATIC figure.cpp ticks.cpp flight_figure.cpp)
 target_include_directories(nnfc_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(nnfc_plot PUBLIC PNG::PNG nnfc_ulog)
+target_link_libraries(nnfc_plot PUBLIC PkgConfig::CAIRO nnfc_ulog)

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs everything nnfc needs on a fresh Debian 12 machine (run as root): Debian packages, and the
 # pinned npm packages of the oracle tests. Safe to run again.
+# Figures: Cairo draws PNG, SVG and PDF; its text comes from fontconfig, which needs a font installed
+# (DejaVu Sans; a minimal Debian 12 has none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake ninja-build git pkg-config
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libyaml-cpp-dev
-  libflatbuffers-dev flatbuffers-compiler libpng-dev
+  libflatbuffers-dev flatbuffers-compiler
+  libcairo2-dev fonts-dejavu-core
   clang libclang-rt-14-dev
   gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev qemu-system-arm
   xxd
