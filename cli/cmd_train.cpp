@@ -176,7 +176,7 @@ int run_train(const TrainArgs& a) {
   fig.add_axes("mean episode return", "return").add_series("PPO", xs, rets);
   auto& ax2 = fig.add_axes("deployed evaluation success rate (steps up to 2 m per axis, 5 cm by 2 s)", "success rate");
   ax2.add_series("success", ev_x, ev_s).markers = true;
-  ax2.ylim = std::make_pair(0.0, 1.05);
+  ax2.ylim = std::make_pair(-0.04, 1.04);
   fig.add_axes("evaluation hover error (mean over the last second)", "error [m]")
       .add_series("hover error", ev_x, ev_h).markers = true;
   auto& ax4 = fig.add_axes("evaluation motor-command std over the last 2 s", "std [0..1]");
@@ -195,7 +195,7 @@ int run_train(const TrainArgs& a) {
   auto& q = ttq.add_axes("deployed eval success rate (within 5 cm by 2 s and after)", "success rate");
   q.add_series("success", ev_min, ev_s).markers = true;
   if (!ev_min.empty()) q.add_series("95% bar", {0.0, ev_min.back()}, {0.95, 0.95}, plot::Color{90, 90, 90}, true);
-  q.ylim = std::make_pair(0.0, 1.05);
+  q.ylim = std::make_pair(-0.04, 1.04);
   auto& q2 = ttq.add_axes("motor-command std while holding", "std [0..1]");
   q2.add_series("hold std", ev_min, ev_std).markers = true;
   if (!ev_min.empty()) q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90}, true);

@@ -394,7 +394,15 @@ std::vector<AxesFrame> Figure::layout() const {
     std::tie(x0, x1) = *xlim;
   } else if (xlo <= xhi) {
     x0 = xlo, x1 = xhi;
-    if (x1 - x0 < 1e-12) std::tie(x0, x1) = padded_range(xlo, xhi);
+    if (x1 - x0 < 1e-12) {
+      std::tie(x0, x1) = padded_range(xlo, xhi);
+    } else {
+      // Room for whole markers at the ends.
+      bool markers = false;
+      for (const auto& ax : axes)
+        for (const auto& s : ax.series) markers |= s.markers;
+      if (markers) x0 -= 0.015 * (xhi - xlo), x1 += 0.015 * (xhi - xlo);
+    }
   } else {
     x0 = 0, x1 = 1;
   }
