@@ -4,7 +4,7 @@ file(GLOB NNFC_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.
 add_executable(nnfc main.cpp square_run.cpp tflite_policy.cpp ${NNFC_CLI_COMMANDS})
 set_target_properties(nnfc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})  # build/<preset>/nnfc
 target_include_directories(nnfc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
+target_link_libraries(nnfc PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 # CLI11 is header-only and the heaviest include of every command file (~6 s of parsing each): parse it once.
 target_precompile_headers(nnfc PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<CLI/CLI.hpp$<ANGLE-R>>)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries

@@ -21,6 +21,7 @@
 #include "../bench/m7/insn_count.h"
 #include "../bench/m7/map_sizes.h"
 #include "command.h"
+#include "json_out.h"
 #include "export/quantize.h"
 #include "export/tflite_reader.h"
 #include "export/tflite_writer.h"
@@ -158,17 +159,14 @@ struct Report {
   Sizes inference, neural, flight;
 };
 
-void print_sizes_json(const char* key, const Sizes& s, bool last) {
-  std::printf("  \"%s\": {\n    \"map\": \"%s\",\n    \"parts\": {\n", key, s.map.string().c_str());
-  size_t i = 0;
-  for (const auto& [name, p] : s.parts)
-    std::printf("      \"%s\": {\"flash\": %llu, \"ram\": %llu}%s\n", name.c_str(), (unsigned long long)p.flash,
-                (unsigned long long)p.ram, ++i < s.parts.size() ? "," : "");
-  std::printf("    },\n    \"neural_flash_engine_module_weights_plan\": %llu,\n",
-              (unsigned long long)flash_of(s, {"engine", "neural_module", "weights", "model_plan"}));
-  std::printf("    \"total\": {\"flash\": %llu, \"ram\": %llu},\n", (unsigned long long)s.total.flash,
-              (unsigned long long)s.total.ram);
-  std::printf("    \"capacity\": {\"flash\": 2097152, \"dtcm\": 131072, \"axi_sram\": 524288}\n  }%s\n", last ? "" : ",");
+Json sizes_json(const Sizes& s) {
+  Json parts = Json::object();
+  for (const auto& [name, p] : s.parts) parts[name] = {{"flash", p.flash}, {"ram", p.ram}};
+  return {{"map", s.map.string()},
+          {"parts", parts},
+          {"neural_flash_engine_module_weights_plan", flash_of(s, {"engine", "neural_module", "weights", "model_plan"})},
+          {"total", {{"flash", s.total.flash}, {"ram", s.total.ram}}},
+          {"capacity", {{"flash", 2097152}, {"dtcm", 131072}, {"axi_sram", 524288}}}};
 }
 
 void print_sizes_text(const char* title, const Sizes& s) {
@@ -196,33 +194,32 @@ SizeBars size_bars(const Report& r) {
 }
 
 void print_json(const Report& r) {
-  std::printf("{\n  \"device\": \"QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted from QEMU's execution log\",\n");
-  std::printf("  \"x500_inference_instructions\": {\"m7_kernel\": %llu, \"portable_kernel\": %llu, \"speedup\": %.2f},\n",
-              (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7));
-  std::printf("  \"x500_layers_only_instructions\": {\"m7_kernel\": %llu, \"plain_loop\": %llu, "
-              "\"int8_reference_loop\": %llu, \"int8_m7_kernel\": %llu},\n",
-              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
-              (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
-  std::printf("  \"neural_step_instructions\": %llu,\n", (unsigned long long)r.step);
-  std::printf("  \"x500_int8_inference_instructions\": %llu,\n", (unsigned long long)r.int8);
-  std::printf("  \"x500_float_from_file_instructions\": %llu,\n", (unsigned long long)r.float_file);
   const SizeBars b = size_bars(r);
-  std::printf("  \"bars\": {\"inference\": %llu, \"inference_met\": %s, \"step\": %llu, \"step_met\": %s,\n",
-              (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "true" : "false",
-              (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "true" : "false");
-  std::printf("           \"neural_ram_bytes\": %llu, \"neural_ram_max\": %llu, \"neural_ram_met\": %s,\n",
-              (unsigned long long)b.neural_ram, (unsigned long long)kBarNeuralRam,
-              b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam ? "true" : "false");
-  std::printf("           \"neural_flash_bytes\": %llu, \"neural_flash_below\": %llu, \"neural_flash_met\": %s,\n",
-              (unsigned long long)b.neural_flash, (unsigned long long)kBarNeuralFlash,
-              b.neural_flash < kBarNeuralFlash ? "true" : "false");
-  std::printf("           \"flight_image_fits_stm32h743\": %s},\n", b.fits ? "true" : "false");
-  std::printf("  \"issue_reference_instructions\": {\"tflm_invoke_O2\": 20986, \"plain_triple_loop_O2\": 16988},\n");
-  for (const auto& [k, v] : r.values) std::printf("  \"%s\": %s,\n", k.c_str(), v.c_str());
-  print_sizes_json("stm32h743_inference_image", r.inference, false);
-  print_sizes_json("stm32h743_neural_step_image", r.neural, false);
-  print_sizes_json("stm32h743_flight_image", r.flight, true);
-  std::printf("}\n");
+  Json j;
+  j["device"] = "QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted from QEMU's execution log";
+  j["x500_inference_instructions"] = {{"m7_kernel", r.m7}, {"portable_kernel", r.portable},
+                                      {"speedup", r.m7 ? json_num(double(r.portable) / double(r.m7), 2) : Json()}};
+  j["x500_layers_only_instructions"] = {{"m7_kernel", r.layers_m7}, {"plain_loop", r.layers_plain},
+                                        {"int8_reference_loop", r.layers_i8_portable}, {"int8_m7_kernel", r.layers_i8_m7}};
+  j["neural_step_instructions"] = r.step;
+  j["x500_int8_inference_instructions"] = r.int8;
+  j["x500_float_from_file_instructions"] = r.float_file;
+  j["bars"] = {{"inference", kBarInstructions}, {"inference_met", r.m7 <= kBarInstructions},
+               {"step", kBarStepInstructions}, {"step_met", r.step <= kBarStepInstructions},
+               {"neural_ram_bytes", b.neural_ram}, {"neural_ram_max", kBarNeuralRam},
+               {"neural_ram_met", b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam},
+               {"neural_flash_bytes", b.neural_flash}, {"neural_flash_below", kBarNeuralFlash},
+               {"neural_flash_met", b.neural_flash < kBarNeuralFlash}, {"flight_image_fits_stm32h743", b.fits}};
+  j["issue_reference_instructions"] = {{"tflm_invoke_O2", 20986}, {"plain_triple_loop_O2", 16988}};
+  // The images' own key=value reports: numbers where they are numbers, else their text.
+  for (const auto& [k, v] : r.values) {
+    Json parsed = Json::parse(v, nullptr, false);
+    j[k] = parsed.is_discarded() ? Json(v) : parsed;
+  }
+  j["stm32h743_inference_image"] = sizes_json(r.inference);
+  j["stm32h743_neural_step_image"] = sizes_json(r.neural);
+  j["stm32h743_flight_image"] = sizes_json(r.flight);
+  std::printf("%s\n", j.dump(2).c_str());
 }
 
 void print_text(const Report& r) {

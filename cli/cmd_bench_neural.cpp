@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command.h"
+#include "json_out.h"
 #include "core/context.h"
 #include "export/tflite_file.h"
 #include "modules/neural_control/default_policy.h"
@@ -120,9 +121,8 @@ int run(const Options& o) {
   const double infer_ns = (thread_cpu_ns() - t0) / double(o.steps);
   const double module_ns = step_ns - inputs_ns;
   if (o.json) {
-    std::printf("{\"policy\": \"%s\", \"steps\": %ld, \"step_ns\": %.1f, \"module_step_ns\": %.1f, \"inference_ns\": %.1f, "
-                "\"step_over_inference\": %.3f}\n",
-                source.c_str(), o.steps, step_ns, module_ns, infer_ns, module_ns / infer_ns);
+    print_json({{"policy", source}, {"steps", o.steps}, {"step_ns", json_num(step_ns, 1)}, {"module_step_ns", json_num(module_ns, 1)},
+                {"inference_ns", json_num(infer_ns, 1)}, {"step_over_inference", json_num(module_ns / infer_ns, 3)}});
   } else {
     std::printf("nnfc bench neural: %s, %ld steps (thread CPU time)\n", source.c_str(), o.steps);
     std::printf("  whole step (estimate publishes + gyro publish + neural_control): %8.1f ns\n", step_ns);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.h"
+#include "json_out.h"
 #include "export/tflite_file.h"
 #include "nn/nn.h"
 
@@ -86,26 +87,32 @@ RegisterCommand reg{"infer", "Run a .tflite model once on given input values and
       }
     }
     interp.invoke();
-    std::string text = o->json ? "{\"outputs\": [" : "";
+    std::string text;
+    Json outputs = Json::array();
     for (size_t k = 0; k < model.num_outputs(); ++k) {
       const nn::TensorInfo& out = model.output(k);
       std::string line;
+      Json values = Json::array();
       for (uint32_t i = 0; i < out.num_elements; ++i) {
-        if (i) line += o->json ? ", " : ",";
+        if (i) line += ",";
         if (out.type == nn::TensorType::kFloat32) {
           const float v = interp.output_f32(k)[i];
-          line += (o->json && !std::isfinite(v)) ? "null" : format_float(v);
+          line += format_float(v);
+          // The text's shortest float32 form, read back as a number (null when not finite).
+          values.push_back(std::isfinite(v) ? Json(std::strtod(format_float(v).c_str(), nullptr)) : Json());
         } else if (out.type == nn::TensorType::kInt8) {
           line += std::to_string(int(interp.output_i8(k)[i]));
+          values.push_back(int(interp.output_i8(k)[i]));
         } else {
           const int32_t* p = static_cast<const int32_t*>(interp.output(k));
           line += std::to_string(p[i]);
+          values.push_back(p[i]);
         }
       }
-      if (o->json) text += (k ? ", [" : "[") + line + "]";
-      else text += line + "\n";
+      outputs.push_back(std::move(values));
+      text += line + "\n";
     }
-    if (o->json) text += "]}\n";
+    if (o->json) text = Json{{"outputs", outputs}}.dump() + "\n";
     std::fputs(text.c_str(), stdout);
     return 0;
   };

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.h"
+#include "json_out.h"
 #include "data_files.h"
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
@@ -37,21 +38,20 @@ int run_params(const ParamsArgs& a) {
   std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
   if (!file.empty()) sitl::load_param_file(file, sitl.params(), &robot);
   const core::Params& p = sitl.params();
-  if (a.json) std::printf("[\n");
+  Json list = Json::array();
   for (int i = 0; i < p.count(); ++i) {
     const auto& d = p.def(i);
     const bool is_int = d.type == core::ParamType::Int32;
     if (a.json) {
-      std::printf("  {\"name\": \"%s\", \"type\": \"%s\", \"value\": %g, \"default\": %g, \"min\": %g, \"max\": %g, "
-                  "\"unit\": \"%s\", \"description\": \"%s\"}%s\n",
-                  d.name, is_int ? "int32" : "float", p.get(i), d.def, d.min, d.max, d.unit, d.description,
-                  i + 1 < p.count() ? "," : "");
+      auto value = [is_int](double v) { return is_int ? Json(static_cast<long long>(std::llround(v))) : json_num(v); };
+      list.push_back({{"name", d.name}, {"type", is_int ? "int32" : "float"}, {"value", value(p.get(i))}, {"default", value(d.def)},
+                      {"min", value(d.min)}, {"max", value(d.max)}, {"unit", d.unit}, {"description", d.description}});
     } else {
       std::printf("%-17s %-5s %10g%s [%g .. %g] %-8s %s\n", d.name, is_int ? "int32" : "float", p.get(i),
                   p.is_default(i) ? " " : "*", d.min, d.max, d.unit, d.description);
     }
   }
-  if (a.json) std::printf("]\n");
+  if (a.json) std::printf("%s\n", list.dump(2).c_str());
   else std::printf("(%d parameters; * = not the default: set by the robot file %s%s%s)\n", p.count(), a.robot.c_str(),
                    file.empty() ? "" : " or by ", file.c_str());
   return 0;

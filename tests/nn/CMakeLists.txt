@@ -42,7 +42,7 @@ else()
   add_test(NAME nn_cli_infer_x500_json COMMAND nnfc infer ${NN_TFLITE}/px4_x500_e2e_15088.tflite --json
            --input 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4)
   set_tests_properties(nn_cli_infer_x500_json PROPERTIES
-    PASS_REGULAR_EXPRESSION "^\\{\"outputs\": \\[\\[0\\.56576[0-9]*, -1\\.02538[0-9]*, 0\\.44990[0-9]*, -3\\.88212[0-9]*\\]\\]\\}\n$")
+    PASS_REGULAR_EXPRESSION "^\\{\"outputs\": ?\\[\\[0\\.56576[0-9]*, ?-1\\.02538[0-9]*, ?0\\.44990[0-9]*, ?-3\\.88212[0-9]*\\]\\]\\}\n$")
   add_test(NAME nn_cli_inspect_x500 COMMAND nnfc inspect ${NN_TFLITE}/px4_x500_e2e_15088.tflite)
   set_tests_properties(nn_cli_inspect_x500 PROPERTIES
     PASS_REGULAR_EXPRESSION "MACs per inference: 3136\nparameters: 3236\n.*min_runtime_version")
