@@ -14,6 +14,7 @@
 
 #include "../bench/nn_plain_loop.h"
 #include "command.h"
+#include "json_out.h"
 #include "data_files.h"
 #include "export/tflite_file.h"
 #include "nn/nn.h"
@@ -66,7 +67,7 @@ RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X
                   [](CLI::App& sub) -> RunFn {
   auto o = std::make_shared<Options>();
   sub.add_option("--model", o->model, "Float MLP model (.tflite)");
-  sub.add_option("--seconds", o->seconds, "Time per measurement")->check(CLI::PositiveNumber);
+  sub.add_option("--time-s", o->seconds, "Time per measurement")->check(positive_number());
   sub.add_flag("--json", o->json, "Print JSON");
   return [o]() {
     const exporter::TfliteModel file = exporter::open_tflite(o->model);
@@ -103,12 +104,12 @@ RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X
     (void)sink;
     const std::string name = o->model.substr(o->model.find_last_of('/') + 1);
     if (o->json) {
-      std::printf("{\"bench\": \"nn\", \"model\": \"%s\", \"host_ns_per_inference\": %.1f, "
-                  "\"plain_loop_ns_per_inference\": %.1f, \"ratio_engine_over_plain\": %.3f, "
-                  "\"host_wall_ns_per_inference\": %.1f, \"plain_loop_wall_ns_per_inference\": %.1f, "
-                  "\"macs\": %llu, \"arena_bytes\": %zu, \"max_abs_output_diff\": %.3g}\n",
-                  name.c_str(), engine.cpu_ns, plain.cpu_ns, engine.cpu_ns / plain.cpu_ns, engine.wall_ns, plain.wall_ns,
-                  (unsigned long long)model->macs(), model->arena_bytes(), max_diff);
+      print_json({{"bench", "nn"}, {"model", name}, {"host_ns_per_inference", json_num(engine.cpu_ns, 1)},
+                  {"plain_loop_ns_per_inference", json_num(plain.cpu_ns, 1)},
+                  {"ratio_engine_over_plain", json_num(engine.cpu_ns / plain.cpu_ns, 3)},
+                  {"host_wall_ns_per_inference", json_num(engine.wall_ns, 1)},
+                  {"plain_loop_wall_ns_per_inference", json_num(plain.wall_ns, 1)}, {"macs", model->macs()},
+                  {"arena_bytes", model->arena_bytes()}, {"max_abs_output_diff", json_num(max_diff)}});
     } else {
       std::printf("%s: nn engine %.1f ns/inference, plain loop %.1f ns/inference (thread CPU time; ratio %.2f); "
                   "wall clock %.1f vs %.1f ns; %llu MACs, arena %zu B, max |diff| %.3g\n",

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.h"
+#include "json_out.h"
 #include "data_files.h"
 #include "sim/batch.h"
 #include "sim/motor_model.h"
@@ -57,7 +58,7 @@ RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 R
   auto o = std::make_shared<Options>();
   sub.add_option("--robot", o->robot, "Robot config YAML");
   sub.add_option("--vehicles", o->vehicles, "Vehicles in the batch")->check(CLI::Range(1, 1 << 22));
-  sub.add_option("--seconds", o->seconds, "Minimum time per measurement")->check(CLI::PositiveNumber);
+  sub.add_option("--time-s", o->seconds, "Minimum time per measurement")->check(positive_number());
   sub.add_option("--integrator", o->integrator, "rk4 or euler")->check(CLI::IsMember({"rk4", "euler"}));
   sub.add_option("--threads", o->threads, "Thread counts to measure")->check(CLI::Range(1, 256));
   sub.add_flag("--json", o->json, "Print JSON");
@@ -84,12 +85,11 @@ RegisterBench reg{"sim", "Batched simulator throughput (vehicle-steps/s), x500 R
       rows.push_back({t, measure(b, o->seconds)});
     }
     if (o->json) {
-      std::printf("{\"bench\": \"sim\", \"robot\": \"%s\", \"integrator\": \"%s\", \"dt\": %g, \"vehicles\": %d, \"kernel\": \"%s\", \"float\": \"float32\", \"results\": [",
-                  robot.name.c_str(), o->integrator.c_str(), so.dt, o->vehicles, sim::step_kernel_name());
-      for (size_t k = 0; k < rows.size(); ++k)
-        std::printf("%s{\"threads\": %d, \"vehicle_steps_per_s\": %.0f, \"cpu_share\": %.3f}", k ? ", " : "", rows[k].threads,
-                    rows[k].m.rate, rows[k].m.cpu_share);
-      std::printf("]}\n");
+      Json results = Json::array();
+      for (const Row& r : rows)
+        results.push_back({{"threads", r.threads}, {"vehicle_steps_per_s", json_num(r.m.rate, 0)}, {"cpu_share", json_num(r.m.cpu_share, 3)}});
+      print_json({{"bench", "sim"}, {"robot", robot.name}, {"integrator", o->integrator}, {"dt", so.dt}, {"vehicles", o->vehicles},
+                  {"kernel", sim::step_kernel_name()}, {"float", "float32"}, {"results", results}});
     } else {
       std::printf("sim bench: %s, %s, %d vehicles, kernel %s\n", robot.name.c_str(), o->integrator.c_str(), o->vehicles, sim::step_kernel_name());
       for (const Row& r : rows)

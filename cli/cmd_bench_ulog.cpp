@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command.h"
+#include "json_out.h"
 #include "core/context.h"
 #include "modules/logger/logger.h"
 #include "plot/flight_figure.h"
@@ -45,7 +46,7 @@ struct Options {
 
 RegisterBench reg{"ulog", "ULog writer, logger module, reader and flight figure timings", [](CLI::App& sub) -> RunFn {
   auto o = std::make_shared<Options>();
-  sub.add_option("--seconds", o->seconds, "Minimum time per measurement")->check(CLI::PositiveNumber);
+  sub.add_option("--time-s", o->seconds, "Minimum time per measurement")->check(positive_number());
   sub.add_option("--log", o->log, "ULog file for the reader measurement")->check(CLI::ExistingFile);
   sub.add_flag("--json", o->json, "Print JSON");
   return [o]() {
@@ -136,12 +137,11 @@ RegisterBench reg{"ulog", "ULog writer, logger module, reader and flight figure 
     const double fig_s = std::chrono::duration<double>(clk::now() - t0).count();
 
     if (o->json) {
-      std::printf("{\"writer_data_ns\": %.1f, \"memcpy_same_bytes_ns\": %.1f, \"writer_over_memcpy\": %.2f, "
-                  "\"message_bytes\": %zu, \"step_with_logger_ns\": %.1f, \"step_without_logger_ns\": %.1f, "
-                  "\"reader_mb_per_s\": %.1f, "
-                  "\"figure_ms\": %.1f, \"figure_pixels\": %d}\n",
-                  writer_ns, memcpy_ns, writer_ns / memcpy_ns, msg_bytes, step_ns, bare_step_ns, mb / read_s, fig_s * 1e3,
-                  img.width * img.height);
+      print_json({{"writer_data_ns", json_num(writer_ns, 1)}, {"memcpy_same_bytes_ns", json_num(memcpy_ns, 1)},
+                  {"writer_over_memcpy", json_num(writer_ns / memcpy_ns, 2)}, {"message_bytes", msg_bytes},
+                  {"step_with_logger_ns", json_num(step_ns, 1)}, {"step_without_logger_ns", json_num(bare_step_ns, 1)},
+                  {"reader_mb_per_s", json_num(mb / read_s, 1)}, {"figure_ms", json_num(fig_s * 1e3, 1)},
+                  {"figure_pixels", img.width * img.height}});
     } else {
       std::printf("writer data(): %.1f ns per %zu-byte message (memcpy of the same bytes: %.1f ns, ratio %.2f)\n",
                   writer_ns, msg_bytes, memcpy_ns, writer_ns / memcpy_ns);

@@ -7,9 +7,11 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "command.h"
 #include "data_files.h"
+#include "json_out.h"
 #include "tflite_policy.h"
 #include "learn/checkpoint.h"
 #include "learn/evaluate.h"
@@ -85,12 +87,16 @@ int run_eval(const EvalArgs& a) {
     std::fclose(f);
   }
   if (a.json) {
-    std::string j = r.to_json();
-    j.pop_back();
-    std::printf("%s, \"mode\": \"%s\", \"position_m\": %g, \"speed_mps\": %g, \"distance_m\": %g, \"reach_s\": %g, "
-                "\"tolerance_m\": %g, \"seed\": %llu, \"meets_quality_bar\": %s}\n",
-                j.c_str(), eo.deployed ? "deployed" : "ideal", eo.position, eo.speed, eo.distance, eo.reach_s, eo.tolerance,
-                static_cast<unsigned long long>(eo.seed), learn::meets_quality_bar(r, task) ? "true" : "false");
+    Json j = eval_json(r);
+    j["mode"] = eo.deployed ? "deployed" : "ideal";
+    j["position_m"] = eo.position;
+    j["speed_mps"] = eo.speed;
+    j["distance_m"] = eo.distance;
+    j["reach_s"] = eo.reach_s;
+    j["tolerance_m"] = eo.tolerance;
+    j["seed"] = eo.seed;
+    j["meets_quality_bar"] = learn::meets_quality_bar(r, task);
+    print_json(j);
   } else {
     if (eo.deployed)
       std::printf("%s on %s, as deployed (SITL sensors and estimator, policy at %.0f Hz): %d starts up to %g m per axis "
@@ -101,8 +107,12 @@ int run_eval(const EvalArgs& a) {
                   eo.rate_hz, r.starts, eo.distance);
     std::printf("  success (within %g m by %g s and after): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s, r.successes, r.starts,
                 100 * r.success_rate, r.crashes);
-    std::printf("  hover error over the last second (starts that did not crash): mean %.4f m, worst %.4f m\n", r.hover_error_mean, r.hover_error_max);
-    std::printf("  time to reach (successful starts): mean %.3f s, worst %.3f s\n", r.time_to_reach_mean, r.time_to_reach_max);
+    const bool any_alive = r.crashes < r.starts, any_success = r.successes > 0;
+    const double NA = std::nan("");
+    std::printf("  hover error over the last second (starts that did not crash): mean %s m, worst %s m\n",
+                text_num(any_alive ? r.hover_error_mean : NA, 4).c_str(), text_num(any_alive ? r.hover_error_max : NA, 4).c_str());
+    std::printf("  time to reach (successful starts): mean %s s, worst %s s\n", text_num(any_success ? r.time_to_reach_mean : NA, 3).c_str(),
+                text_num(any_success ? r.time_to_reach_max : NA, 3).c_str());
     const auto& q = r.actuation;
     auto f4 = [](double v) { return std::isfinite(v) ? std::to_string(v).substr(0, 6) : std::string("n/a"); };
     std::printf("  motor commands (starts that did not crash): std over the last %g s %s (worst %s), mean |du| per step %s, "
@@ -129,16 +139,22 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")->required();
   sub.add_flag("--ideal", a->ideal, "the policy on the true state at the task's rate, starts --distance away (the training view)");
   sub.add_option("--rate", a->rate, "ideal eval: policy rate in Hz (default: the task's; physics then steps once per policy step)")->check(CLI::Range(1.0, 10000.0));
-  sub.add_option("--substeps", a->substeps, "physics steps per policy step");
-  sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)");
+  sub.add_option("--substeps", a->substeps, "physics steps per policy step")->check(CLI::Range(1, 1000));
+  sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)")->check(CLI::Range(1, 1000000));
   sub.add_option("--seed", a->seed, "seed of the start states");
   sub.add_flag("--json", a->json, "one JSON object");
   sub.add_option("--trace-csv", a->trace_csv, "write the observations and actions of one start (--trace-start) per policy step");
-  sub.add_option("--trace-start", a->trace_start, "which start --trace-csv records (default 0)");
+  sub.add_option("--trace-start", a->trace_start, "which start --trace-csv records (default 0)")->check(CLI::NonNegativeNumber);
   sub.add_option("--observations-csv", a->observations_csv,
                  "write the observations the policy saw (every 10th control step): a calibration set for export --int8");
   sub.add_option("--starts-csv", a->starts_csv, "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash)");
-  return [a] { return run_eval(*a); };
+  return [a] {
+    if (a->rate && !a->ideal) throw std::invalid_argument("--rate: only with --ideal (the deployed eval runs at the firmware's rate)");
+    if (a->substeps && !a->ideal) throw std::invalid_argument("--substeps: only with --ideal");
+    if (a->starts && a->trace_start >= *a->starts)
+      throw std::invalid_argument("--trace-start " + std::to_string(a->trace_start) + ": only " + std::to_string(*a->starts) + " starts");
+    return run_eval(*a);
+  };
 }};
 
 }  // namespace

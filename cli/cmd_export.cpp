@@ -2,15 +2,18 @@
 // WEIGHTS: an nnfc weights file (YAML, export/weights_file.h), a training checkpoint (learn/), or a
 // float32 .tflite whose dense network is read back (e.g. to quantize a policy converted elsewhere).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "command.h"
+#include "json_out.h"
 #include "export/c_array.h"
 #include "export/from_learn.h"
 #include "export/px4_export.h"
@@ -30,7 +33,7 @@ namespace {
 using namespace nnfc::exporter;
 
 struct ExportArgs {
-  std::string weights, out, calibration, c_array, name, policy, description = "nnfc export";
+  std::string weights, out, calibration, c_array, name, policy_spec, description = "nnfc export";
   bool int8 = false, int8_io = false, per_tensor = false;
   std::string int8_scheme = "hybrid";
   double activation_quantile = -1;  // < 0: the scheme's
@@ -39,9 +42,12 @@ struct ExportArgs {
 };
 
 void print_eval(const char* label, const learn::EvalResult& r) {
-  std::printf("  %-6s success %5.1f%%, crashes %d, hover error %.4f m, time to reach %.3f s, hold std %.4f, mean |du| %.4f\n", label,
-              100 * r.success_rate, r.crashes, r.hover_error_mean, r.time_to_reach_mean, r.actuation.hold_std,
-              r.actuation.mean_abs_change);
+  const bool alive = r.crashes < r.starts, reached = r.successes > 0;
+  const double NA = std::nan("");
+  std::printf("  %-6s success %5.1f%%, crashes %d, hover error %s m, time to reach %s s, hold std %s, mean |du| %s\n", label,
+              100 * r.success_rate, r.crashes, text_num(alive ? r.hover_error_mean : NA, 4).c_str(),
+              text_num(reached ? r.time_to_reach_mean : NA, 3).c_str(), text_num(r.actuation.hold_std, 4).c_str(),
+              text_num(r.actuation.mean_abs_change, 4).c_str());
 }
 
 Network load_network(const std::string& path) {
@@ -85,16 +91,45 @@ std::string layer_sizes(const Network& net) {
   return s;
 }
 
+// An output file's folder must exist and the file must not be a folder: checked before anything is written.
+void check_output_file(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  if (fs::is_directory(path)) throw std::invalid_argument(option + " " + path + ": is a folder, not a file");
+  const fs::path dir = fs::path(path).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir)) throw std::invalid_argument(option + " " + path + ": no folder " + dir.string());
+}
+
+bool is_c_identifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
 int run_export(const ExportArgs& a) {
+  // Everything is read and checked first; only then is anything written.
   Network net = load_network(a.weights);
-  if (!a.policy.empty()) {
-    if (a.policy == "x500") net.policy = x500_policy_spec();
+  if (!a.policy_spec.empty()) {
+    if (a.policy_spec == "x500") net.policy = x500_policy_spec();
     else {
-      const auto text = read_file(a.policy);
-      net.policy = parse_policy_spec(std::string(text.begin(), text.end()), a.policy);
+      const auto text = read_file(a.policy_spec);
+      net.policy = parse_policy_spec(std::string(text.begin(), text.end()), a.policy_spec);
     }
   }
   validate(net);
+  std::optional<sim::RobotConfig> robot;
+  std::optional<learn::TaskConfig> task;
+  if (!a.robot.empty()) robot = sim::load_robot_config(a.robot);
+  if (!a.task.empty()) task = learn::load_task_config(a.task);
+  if (!a.px4.empty()) {
+    if (!net.policy) throw std::invalid_argument(a.weights + ": no policy spec (its thrust mapping); give --policy-spec");
+    if (std::filesystem::exists(a.px4) && !std::filesystem::is_directory(a.px4))
+      throw std::invalid_argument("--px4 " + a.px4 + ": not a folder");
+  }
+  check_output_file("--out", a.out);
+  check_output_file("--c-array", a.c_array);
+  if (!a.name.empty() && !is_c_identifier(a.name)) throw std::invalid_argument("--name '" + a.name + "': not a C identifier");
+  if (!a.out.empty() && !a.c_array.empty() && std::filesystem::absolute(a.out) == std::filesystem::absolute(a.c_array))
+    throw std::invalid_argument("--out and --c-array name the same file " + a.out);
   WriteOptions wo;
   wo.description = a.description;
   wo.int8_io = a.int8_io;
@@ -134,13 +169,11 @@ int run_export(const ExportArgs& a) {
     model = write_tflite(net, wo);
   }
   if (!a.px4.empty()) {  // everything checked before anything is written
-    if (!net.policy) throw std::invalid_argument(a.weights + ": no policy spec (its thrust mapping); give --policy");
-    const auto robot = sim::load_robot_config(a.robot);
-    const sim::MotorConfig& mc = robot.motors.front();
+    const sim::MotorConfig& mc = robot->motors.front();
     const Px4Motor motor{mc.max_thrust, mc.max_rotor_speed * 60 / (2 * M_PI), mc.thrust_curve_factor,
-                         robot.mass * 9.80665 / static_cast<double>(robot.motors.size())};
+                         robot->mass * 9.80665 / static_cast<double>(robot->motors.size())};
     const Px4ActionMapping p = fit_px4_action_mapping(*net.policy, motor);
-    write_px4_export(a.px4, model, p, robot.name + " policy from " + std::filesystem::path(a.weights).filename().string());
+    write_px4_export(a.px4, model, p, robot->name + " policy from " + std::filesystem::path(a.weights).filename().string());
     std::printf("wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
                 "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d; thrust within %.3f N of nnfc's mapping (%.1f%% of the %.1f N range), "
                 "%+.3f N at hover\n",
@@ -152,10 +185,8 @@ int run_export(const ExportArgs& a) {
     write_file(a.out, model);
     std::printf("wrote %s (%zu bytes)\n", a.out.c_str(), model.size());
   }
-  if (a.int8 && !a.robot.empty()) {
-    const auto robot = sim::load_robot_config(a.robot);
-    const auto task = learn::load_task_config(a.task);
-    const learn::EvalOptions eo = learn::eval_options(task);
+  if (a.int8 && robot && task) {
+    const learn::EvalOptions eo = learn::eval_options(*task);
     const learn::BatchPolicy float_policy = [&net](const float* obs, int n, float* act) {
       for (int i = 0; i < n; ++i) {
         const std::vector<float> x(obs + static_cast<size_t>(i) * learn::kObsSize, obs + static_cast<size_t>(i + 1) * learn::kObsSize);
@@ -164,9 +195,9 @@ int run_export(const ExportArgs& a) {
           act[static_cast<size_t>(i) * learn::kActSize + j] = std::clamp(static_cast<float>(y[j]), -1.f, 1.f);
       }
     };
-    std::printf("deployed eval (%s, %s, %d starts):\n", robot.name.c_str(), a.task.c_str(), eo.starts);
-    print_eval("float", learn::evaluate_position(robot, task, float_policy, eo));
-    print_eval("int8", learn::evaluate_position(robot, task, tflite_batch_policy(a.out), eo));
+    std::printf("deployed eval (%s, %s, %d starts):\n", robot->name.c_str(), a.task.c_str(), eo.starts);
+    print_eval("float", learn::evaluate_position(*robot, *task, float_policy, eo));
+    print_eval("int8", learn::evaluate_position(*robot, *task, tflite_batch_policy(a.out), eo));
   }
   if (!a.c_array.empty()) {
     const std::filesystem::path c(a.c_array);
@@ -206,7 +237,8 @@ RegisterCommand reg{
                      "ranges of the int8 activations from the (1-q, q) quantiles of the calibration values "
                      "(hybrid, per-input: 0.999; 1 = min/max)")
           ->check(CLI::Range(0.5, 1.0))
-          ->needs(int8);      sub.add_option("--robot", a->robot,
+          ->needs(int8);
+      sub.add_option("--robot", a->robot,
                      "with --int8: evaluate the float and the int8 model on this robot (needs --task); with --px4: "
                      "the vehicle whose motors the action-mapping parameters are fitted to");
       sub.add_option("--task", a->task, "task config of that evaluation")->needs(int8);
@@ -217,9 +249,15 @@ RegisterCommand reg{
                      "RELU, ADD)")
           ->excludes(int8);
       sub.add_option("--name", a->name, "C array symbol (default: from the --out file name, as xxd -i)");
-      sub.add_option("--policy", a->policy, "policy spec to embed: 'x500' or a JSON file (overrides the weights file's)");
+      sub.add_option("--policy-spec", a->policy_spec,
+                     "policy spec to embed: 'x500' or a JSON file (overrides the weights file's); not a .tflite: "
+                     "--policy is one elsewhere");
       sub.add_option("--description", a->description, "Model.description");
-      return [a]() {
+      // --policy is a .tflite everywhere else: here it was the spec; say so rather than "not expected".
+      auto old_policy = std::make_shared<std::string>();
+      CLI::Option* old = sub.add_option("--policy", *old_policy)->group("");
+      return [a, old, old_policy]() {
+        if (old->count()) throw std::invalid_argument("--policy: export embeds a policy spec with --policy-spec ('x500' or a JSON file)");
         if (a->out.empty() && a->px4.empty()) throw std::invalid_argument("--out (or --px4 DIR) is required");
         if (!a->px4.empty() && a->robot.empty()) throw std::invalid_argument("--px4 needs --robot (the vehicle's motors)");
         if (a->int8 && a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");

@@ -14,6 +14,7 @@
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
 #include "sitl/square_flight.h"
+#include "json_out.h"
 #include "square_run.h"
 
 namespace nnfc::cli {
@@ -26,45 +27,19 @@ struct FlyArgs {
   std::string params;   // "" = configs/params/<robot>.yaml
   std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;
-  std::string csv = "runs/fly.csv";
+  std::string out = "runs/fly";  // -o: BASE.csv here, BASE.ulg and BASE.png (cmd_fly_ulog.cpp)
+  std::string csv;               // --csv: BASE.csv unless given
   bool json = false;
   uint64_t seed = 1;
   bool no_noise = false;
   float takeoff_alt = 1.f;
   // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
   double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
-  double noise_scale = 1, latency_ms = -1, wind_std = -1, thrust_sag = 0;
+  double noise_scale = 1, latency_s = -1, wind_std = -1, thrust_sag = 0;
 };
 
-std::string json_array(const std::array<double, 5>& a) {
-  std::string s = "[";
-  for (size_t i = 0; i < a.size(); ++i) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%s%.4f", i ? ", " : "", a[i]);
-    s += b;
-  }
-  return s + "]";
-}
-
-// Figures that do not exist print as "n/a" (text) or null (JSON), never as 0.
-std::string fmt4(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4f", v);
-  return b;
-}
-std::string json_num(double v) { return std::isfinite(v) ? fmt4(v) : "null"; }
-std::string actuation_json(const metrics::ActuationQuality& q) {
-  return "{\"hold_std\": " + json_num(q.hold_std) + ", \"hold_std_max\": " + json_num(q.hold_std_max) +
-         ", \"mean_abs_change\": " + json_num(q.mean_abs_change) + ", \"smoothness\": " + json_num(q.smoothness) +
-         ", \"rate_hz\": " + json_num(q.rate_hz) + ", \"samples\": " + std::to_string(q.samples) + "}";
-}
-
-std::string heading_json(const std::vector<double>& h) {
-  std::string j = "[";
-  for (size_t i = 0; i < h.size(); ++i) j += (i ? ", " : "") + json_num(h[i]);
-  return j + "]";
-}
+// A figure that does not exist prints "n/a" (text) or null (JSON), never 0.
+std::string fmt4(double v) { return text_num(v, 4); }
 
 int run_fly(const FlyArgs& a) {
   SquareRunSpec spec;
@@ -82,7 +57,7 @@ int run_fly(const FlyArgs& a) {
   so.vehicle_scales.thrust_coefficient = a.thrust_scale;
   so.vehicle_scales.inertia = Eigen::Vector3d::Constant(a.inertia_scale);
   so.noise_scale = a.noise_scale;
-  so.estimate_latency_ms = a.latency_ms;
+  so.estimate_latency_ms = a.latency_s < 0 ? -1 : a.latency_s * 1000;  // --latency-s
   so.wind_force_std = a.wind_std;
   so.thrust_sag = a.thrust_sag;
   SquareRun run = prepare_square_run(spec);
@@ -106,37 +81,59 @@ int run_fly(const FlyArgs& a) {
     sitl::write_flight_csv(flight, a.csv);
   }
   const auto& s = flight.summary;
+  // Figures of a flight that never reached the end of its mission do not exist (null, "n/a").
+  const double NA = std::nan("");
+  auto scored = [&s, NA](double v) { return s.scored ? v : NA; };
+  const bool neural = timing->steps > 0;
   if (a.json) {
-    std::printf(
-        "{\"robot\": \"%s\", \"controller\": \"%s\", \"completed\": %s, \"failure\": \"%s\", \"crashed\": %s, "
-        "\"failsafes\": %d, \"rmse_m\": %.4f, \"max_error_m\": %.4f, \"reach_time_s\": %s, \"overshoot_m\": %s, "
-        "\"max_overshoot_m\": %.4f, \"hover_error_m\": %.4f, \"flight_time_s\": %.2f, \"wall_time_s\": %.3f, "
-        "\"realtime_factor\": %.1f, \"neural_steps\": %llu, \"inference_us_mean\": %.3f, \"inference_us_max\": %d, "
-        "\"step_us_mean\": %.3f, \"step_us_max\": %d, \"actuation\": %s, \"heading_error_deg\": %s, \"csv\": \"%s\"}\n",
-        robot.name.c_str(), a.controller.c_str(), s.completed ? "true" : "false", s.failure.c_str(),
-        s.crashed ? "true" : "false", s.failsafes, s.rmse, s.max_error, json_array(s.reach_time).c_str(),
-        json_array(s.overshoot).c_str(), s.max_overshoot, s.hover_error, s.flight_time, s.wall_time,
-        s.realtime_factor, static_cast<unsigned long long>(timing->steps), timing->inference_mean(),
-        timing->inference_max, timing->step_mean(), timing->step_max, actuation_json(s.actuation).c_str(), heading_json(s.heading_error_deg).c_str(), a.csv.c_str());
+    Json reach = Json::array(), overshoot = Json::array(), heading = Json::array();
+    for (double r : s.reach_time) reach.push_back(json_num(s.scored && r >= 0 ? r : NA, 4));
+    for (double o : s.overshoot) overshoot.push_back(json_num(scored(o), 4));
+    for (double h : s.heading_error_deg) heading.push_back(json_num(h, 4));
+    Json j;
+    j["robot"] = robot.name;
+    j["controller"] = a.controller;
+    j["completed"] = s.completed;
+    j["failure"] = s.failure;
+    j["crashed"] = s.crashed;
+    j["failsafes"] = s.failsafes;
+    j["rmse_m"] = json_num(scored(s.rmse), 4);
+    j["max_error_m"] = json_num(scored(s.max_error), 4);
+    j["reach_time_s"] = reach;
+    j["overshoot_m"] = overshoot;
+    j["max_overshoot_m"] = json_num(scored(s.max_overshoot), 4);
+    j["hover_error_m"] = json_num(scored(s.hover_error), 4);
+    j["flight_time_s"] = json_num(s.flight_time, 2);
+    j["wall_time_s"] = json_num(s.wall_time, 3);
+    j["realtime_factor"] = json_num(s.realtime_factor, 1);
+    j["neural_steps"] = timing->steps;
+    j["inference_us_mean"] = neural ? json_num(timing->inference_mean(), 3) : Json();
+    j["inference_us_max"] = neural ? Json(timing->inference_max) : Json();
+    j["step_us_mean"] = neural ? json_num(timing->step_mean(), 3) : Json();
+    j["step_us_max"] = neural ? Json(timing->step_max) : Json();
+    j["actuation"] = s.scored ? actuation_json(s.actuation, 4) : actuation_json(metrics::ActuationQuality{NA, NA, NA, NA, NA, 0, 0}, 4);
+    j["heading_error_deg"] = heading;
+    j["csv"] = a.csv;
+    print_json(j);
   } else {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
     if (!s.completed) std::printf("  FAILED: %s\n", s.failure.c_str());
-    std::printf("  %s: position RMSE %.3f m, max error %.3f m, max overshoot %.3f m\n", s.figure_eight ? "figure-eight" : "square", s.rmse, s.max_error,
-                s.max_overshoot);
+    std::printf("  %s: position RMSE %s m, max error %s m, max overshoot %s m\n", s.figure_eight ? "figure-eight" : "square",
+                text_num(scored(s.rmse), 3).c_str(), text_num(scored(s.max_error), 3).c_str(), text_num(scored(s.max_overshoot), 3).c_str());
     const char* names[5] = {"corner 1", "corner 2", "corner 3", "corner 4", "start"};
     for (int i = 0; i < 5 && !s.figure_eight; ++i)
-      std::printf("  %-8s reached within 10 cm after %s, overshoot %.3f m\n", names[i],
-                  s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
-                  s.overshoot[i]);
-    std::printf("  hover error %.3f m RMS, failsafes %d\n", s.hover_error, s.failsafes);
+      std::printf("  %-8s reached within 10 cm after %s, overshoot %s m\n", names[i],
+                  !s.scored ? "n/a" : s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
+                  text_num(scored(s.overshoot[i]), 3).c_str());
+    std::printf("  hover error %s m RMS, failsafes %d\n", text_num(scored(s.hover_error), 3).c_str(), s.failsafes);
     std::string head;
     for (double h : s.heading_error_deg) head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
     std::printf("  heading error to the setpoint yaw over the last 2 s of each segment, deg:%s\n", head.c_str());
     const auto& q = s.actuation;
-    std::printf("  motor commands (%.0f Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
-                q.rate_hz, fmt4(q.hold_std).c_str(), fmt4(q.hold_std_max).c_str(), fmt4(q.mean_abs_change).c_str(),
-                fmt4(q.smoothness).c_str());
+    std::printf("  motor commands (%s Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
+                text_num(scored(q.rate_hz), 0).c_str(), fmt4(scored(q.hold_std)).c_str(), fmt4(scored(q.hold_std_max)).c_str(),
+                fmt4(scored(q.mean_abs_change)).c_str(), fmt4(scored(q.smoothness)).c_str());
     if (timing->steps)
       std::printf("  neural steps %llu: inference %.2f us mean (max %d), whole step %.2f us mean (max %d), host CPU\n",
                   static_cast<unsigned long long>(timing->steps), timing->inference_mean(), timing->inference_max,
@@ -144,7 +141,19 @@ int run_fly(const FlyArgs& a) {
     std::printf("  %.1f s flown in %.2f s wall (%.0fx real time)%s%s\n", s.flight_time, s.wall_time, s.realtime_factor,
                 a.csv.empty() ? "" : ", CSV ", a.csv.c_str());
   }
-  return s.completed ? 0 : 2;
+  // Exit status: 0 the controller flew the mission; 2 the flight failed (arming or takeoff refused or not
+  // reached, the mission not finished, a crash, no landing); 3 it landed but a failsafe took over from the
+  // controller under test (e.g. an untrained policy tilting past NN_MAX_TILT). Errors in the input: 1.
+  if (!s.completed) {
+    std::fprintf(stderr, "nnfc fly: the flight failed: %s\n", s.failure.c_str());
+    return 2;
+  }
+  if (s.failsafes > 0) {
+    std::fprintf(stderr, "nnfc fly: %d failsafe(s): controller '%s' did not fly the mission itself\n", s.failsafes,
+                 a.controller.c_str());
+    return 3;
+  }
+  return 0;
 }
 
 RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, square, land) and score it",
@@ -156,22 +165,27 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   sub.add_option("--params", a->params, "firmware parameter file (default configs/params/<robot>.yaml)");
   sub.add_option("--mission", a->mission, "mission parameter file")->capture_default_str();
   sub.add_option("--param", a->param_overrides, "override a parameter: NAME=VALUE (repeatable)");
-  sub.add_option("--csv", a->csv, "CSV of the flight (\"\" for none)")->capture_default_str();
+  sub.add_option("-o,--out", a->out, "base of the output files: BASE.csv, BASE.ulg, BASE.png (each one overridden by "
+                 "--csv, --ulog, --figure; \"\" for none)")->capture_default_str();
+  CLI::Option* csv = sub.add_option("--csv", a->csv, "CSV of the flight (default BASE.csv; \"\" for none)");
   sub.add_flag("--json", a->json, "print the summary as JSON");
   sub.add_option("--seed", a->seed, "sensor noise / disturbance seed")->capture_default_str();
   sub.add_flag("--no-noise", a->no_noise, "ideal sensors (no noise, bias or latency)");
-  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str()->check(CLI::PositiveNumber);
-  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str()->check(CLI::PositiveNumber);
-  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str()->check(CLI::PositiveNumber);
-  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str()->check(CLI::PositiveNumber);
-  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str()->check(positive_number());
+  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str()->check(positive_number());
+  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str()->check(positive_number());
+  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str()->check(positive_number());
+  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str()->check(positive_number());
   sub.add_option("--noise-scale", a->noise_scale, "sensor and estimate noise x this")->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub.add_option("--latency-ms", a->latency_ms, "estimate latency, ms (default: the robot config's)")->check(CLI::Range(0.0, 1000.0));
+  sub.add_option("--latency-s", a->latency_s, "estimate latency, s (default: the robot config's)")->check(CLI::Range(0.0, 1.0));
   sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));
   sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")->capture_default_str()->check(CLI::Range(0.0, 0.9));
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.add_options) addon.add_options(sub);
-  return [a]() { return run_fly(*a); };
+  return [a, csv]() {
+    if (!csv->count()) a->csv = a->out.empty() ? "" : a->out + ".csv";
+    return run_fly(*a);
+  };
 }};
 
 }  // namespace

@@ -1,5 +1,6 @@
 // `nnfc fly` writes the flight's ULog (the logger module on the SITL board) and the paper-like figure
 // made from that log: --ulog FILE, --figure FILE ("" for none). An add-on of the fly command.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -19,8 +20,8 @@ namespace nnfc::cli {
 namespace {
 
 struct FlyLog {
-  std::string ulog = "runs/fly.ulg";
-  std::string figure = "runs/fly.png";
+  std::string ulog, figure;  // "": none; by default fly's -o BASE: BASE.ulg, BASE.png
+  CLI::Option *ulog_option = nullptr, *figure_option = nullptr, *out_option = nullptr;
   std::unique_ptr<ulog::FileSink> sink;
   std::unique_ptr<logger::Logger> logger;
 };
@@ -38,12 +39,16 @@ void make_parent(const std::string& path) {
 sitl::RegisterFlyAddon reg{{
     "ulog",
     [](CLI::App& sub) {
-      sub.add_option("--ulog", state().ulog, "ULog of the flight (\"\" for none)")->capture_default_str();
-      sub.add_option("--figure", state().figure, "PNG figure of the flight, from its ULog (\"\" for none)")
-          ->capture_default_str();
+      FlyLog& s = state();
+      s.ulog_option = sub.add_option("--ulog", s.ulog, "ULog of the flight (default BASE.ulg; \"\" for none)");
+      s.figure_option = sub.add_option("--figure", s.figure, "PNG figure of the flight, from its ULog (default BASE.png; \"\" for none)");
+      s.out_option = sub.get_option_no_throw("--out");
     },
     [](sitl::Sitl& sitl) {
       FlyLog& s = state();
+      const std::string base = s.out_option ? s.out_option->as<std::string>() : std::string("runs/fly");
+      if (!s.ulog_option->count()) s.ulog = base.empty() ? "" : base + ".ulg";
+      if (!s.figure_option->count()) s.figure = base.empty() || s.ulog.empty() ? "" : base + ".png";
       if (s.ulog.empty()) return;
       make_parent(s.ulog);
       s.sink = std::make_unique<ulog::FileSink>(s.ulog);
@@ -67,9 +72,14 @@ sitl::RegisterFlyAddon reg{{
       const ulog::Log log = ulog::Log::read_file(s.ulog);
       make_parent(s.figure);
       const auto& q = flight.summary.actuation;
-      char note[160];
-      std::snprintf(note, sizeof note, "square: hold std %.4f, mean |du| %.4f, Sm %.4f (%.0f Hz)", q.hold_std,
-                    q.mean_abs_change, q.smoothness, q.rate_hz);
+      auto f = [](double v, int d) {
+        if (!std::isfinite(v)) return std::string("n/a");
+        char b[32];
+        std::snprintf(b, sizeof b, "%.*f", d, v);
+        return std::string(b);
+      };
+      const std::string note = !flight.summary.scored ? "not scored: " + flight.summary.failure : "square: hold std " + f(q.hold_std, 4) + ", mean |du| " + f(q.mean_abs_change, 4) + ", Sm " +
+                               f(q.smoothness, 4) + " (" + f(q.rate_hz, 0) + " Hz)";
       plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save_png(s.figure);
       std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
     },

@@ -10,7 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "command.h"
+#include "json_out.h"
 #include "data_files.h"
 #include "plot/figure.h"
 #include "sitl/square_flight.h"
@@ -58,7 +61,6 @@ std::string num(double v, int prec = 4) {
   std::snprintf(b, sizeof b, "%.*f", prec, v);
   return b;
 }
-std::string jnum(double v) { return std::isfinite(v) ? num(v, 5) : "null"; }
 
 std::vector<Entry> default_entries() {
   const std::string x500 = data_file("configs/robots/x500.yaml");
@@ -97,6 +99,7 @@ int run(const Args& a) {
   const auto& conds = conditions();
   std::vector<std::vector<Cell>> cells(entries.size(), std::vector<Cell>(conds.size()));
   const int total = static_cast<int>(entries.size() * conds.size() * a.seeds.size());
+  const bool tty = isatty(fileno(stderr));
   int done = 0;
   for (size_t e = 0; e < entries.size(); ++e) {
     for (size_t c = 0; c < conds.size(); ++c) {
@@ -115,6 +118,15 @@ int run(const Args& a) {
         const sitl::SquareFlight flight = sitl::fly_square(*run.sitl, fo);
         const auto& s = flight.summary;
         ++cell.flights;
+        if (!a.quiet) {
+          ++done;
+          if (tty)  // redrawn in place
+            std::fprintf(stderr, "\r[%3d/%3d] %-24s %-24s seed %llu   ", done, total, entries[e].label.c_str(), conds[c].name.c_str(),
+                         static_cast<unsigned long long>(seed));
+          else if (done * 10 / total != (done - 1) * 10 / total)  // a log: a line per 10%
+            std::fprintf(stderr, "nnfc robustness: %3d%% (%d/%d flights) %s, %s\n", done * 100 / total, done, total,
+                         entries[e].label.c_str(), conds[c].name.c_str());
+        }
         cell.failsafes += s.failsafes;
         cell.crashes += s.crashed;
         if (!s.completed) {
@@ -130,18 +142,13 @@ int run(const Args& a) {
         cell.hold_std_worst = std::max(cell.hold_std_worst, s.actuation.hold_std_max);
         cell.change += s.actuation.mean_abs_change;
         cell.smooth += s.actuation.smoothness;
-        if (!a.quiet) {
-          ++done;
-          std::fprintf(stderr, "\r[%3d/%3d] %-24s %-24s seed %llu   ", done, total, entries[e].label.c_str(), conds[c].name.c_str(),
-                       static_cast<unsigned long long>(seed));
-        }
       }
       const double k = cell.scored ? 1.0 / cell.scored : NAN;
       if (!cell.scored) cell.overshoot = cell.hold_std_worst = NAN;
       cell.rmse *= k, cell.hover *= k, cell.hold_std *= k, cell.change *= k, cell.smooth *= k;
     }
   }
-  if (!a.quiet) std::fprintf(stderr, "\n");
+  if (!a.quiet && tty) std::fprintf(stderr, "\n");
 
   fs::create_directories(a.out);
   std::string seeds;
@@ -153,24 +160,26 @@ int run(const Args& a) {
      << "Sm: CAPS spectral smoothness.\n\n";
   md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::ofstream js(fs::path(a.out) / "robustness.json");
-  js << "{\"seeds\": [" << seeds << "], \"rows\": [";
-  bool first = true;
+  Json rows = Json::array();
   for (size_t c = 0; c < conds.size(); ++c)
     for (size_t e = 0; e < entries.size(); ++e) {
       const Cell& x = cells[e][c];
       md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | " << num(x.overshoot, 3) << " | "
          << num(x.hover, 3) << " | " << num(x.hold_std) << " | " << num(x.hold_std_worst) << " | " << num(x.change) << " | "
          << num(x.smooth) << " | " << x.failsafes << " | " << x.crashes << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
-      js << (first ? "" : ", ") << "{\"condition\": \"" << conds[c].name << "\", \"controller\": \"" << entries[e].label
-         << "\", \"flights\": " << x.flights << ", \"rmse_m\": " << jnum(x.rmse) << ", \"max_overshoot_m\": " << jnum(x.overshoot)
-         << ", \"hover_error_m\": " << jnum(x.hover) << ", \"hold_std\": " << jnum(x.hold_std)
-         << ", \"hold_std_worst\": " << jnum(x.hold_std_worst) << ", \"mean_abs_change\": " << jnum(x.change)
-         << ", \"smoothness\": " << jnum(x.smooth) << ", \"failsafes\": " << x.failsafes << ", \"crashes\": " << x.crashes
-         << ", \"failed\": " << x.failed << "}";
-      first = false;
+      rows.push_back({{"condition", conds[c].name}, {"controller", entries[e].label}, {"flights", x.flights},
+                      {"rmse_m", json_num(x.rmse, 5)}, {"max_overshoot_m", json_num(x.overshoot, 5)},
+                      {"hover_error_m", json_num(x.hover, 5)}, {"hold_std", json_num(x.hold_std, 5)},
+                      {"hold_std_worst", json_num(x.hold_std_worst, 5)}, {"mean_abs_change", json_num(x.change, 5)},
+                      {"smoothness", json_num(x.smooth, 5)}, {"failsafes", x.failsafes}, {"crashes", x.crashes},
+                      {"failed", x.failed}});
     }
-  js << "]}\n";
+  {
+    std::ofstream js(fs::path(a.out) / "robustness.json");
+    js << Json{{"seeds", a.seeds}, {"rows", rows}}.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
+    if (!js) throw std::runtime_error((fs::path(a.out) / "robustness.json").string() + ": cannot write");
+  }
+
 
   plot::Figure fig;
   fig.title = "nnfc robustness: the SITL square per condition (robustness.md)";

@@ -1,4 +1,4 @@
-// `nnfc sim --robot FILE [--csv FILE]`: open-loop demo of the simulator. The vehicle starts hovering
+// `nnfc sim --robot FILE [-o FILE.csv]`: open-loop demo of the simulator. The vehicle starts hovering
 // at 1 m with every motor at hover thrust; at --step-time the collective command steps by --step, and
 // the trajectory summary shows the climb that follows (no controller: it keeps climbing).
 #include <cmath>
@@ -26,13 +26,13 @@ struct SimDemoOptions {
   std::string integrator = "rk4";
 };
 
-RegisterCommand reg{"sim", "Open-loop simulator demo: hover thrust, then a thrust step (trajectory summary, --csv)", [](CLI::App& sub) -> RunFn {
+RegisterCommand reg{"sim", "Open-loop simulator demo: hover thrust, then a thrust step (trajectory summary, -o CSV)", [](CLI::App& sub) -> RunFn {
   auto o = std::make_shared<SimDemoOptions>();
   sub.add_option("--robot", o->robot, "Robot config YAML")->capture_default_str();
-  sub.add_option("--csv", o->csv, "Write the whole trajectory (every step) to this CSV file");
-  sub.add_option("--duration", o->duration, "Seconds to simulate")->check(CLI::Range(0.01, 600.0))->capture_default_str();
-  sub.add_option("--dt", o->dt, "Physics step, s")->check(CLI::Range(1e-5, 0.1))->capture_default_str();
-  sub.add_option("--step-time", o->step_time, "When the command step happens, s")->capture_default_str();
+  sub.add_option("-o,--out", o->csv, "Write the whole trajectory (every step) to this CSV file");
+  sub.add_option("--duration-s", o->duration, "time to simulate, s")->check(CLI::Range(0.01, 600.0))->capture_default_str();
+  sub.add_option("--dt-s", o->dt, "Physics step, s")->check(CLI::Range(1e-5, 0.1))->capture_default_str();
+  sub.add_option("--step-time-s", o->step_time, "When the command step happens, s")->capture_default_str();
   sub.add_option("--step", o->step, "Size of the step in normalized command")->check(CLI::Range(-1.0, 1.0))->capture_default_str();
   sub.add_option("--integrator", o->integrator, "rk4 or euler")->check(CLI::IsMember({"rk4", "euler"}))->capture_default_str();
   return [o]() {

@@ -6,8 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <stdexcept>
+#include <unistd.h>
 
 #include "command.h"
+#include "json_out.h"
 #include "export/c_array.h"
 #include "export/from_learn.h"
 #include "export/tflite_writer.h"
@@ -74,13 +77,14 @@ void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& tas
 int run_train(const TrainArgs& a) {
   const auto robot = sim::load_robot_config(a.robot);
   auto task = learn::load_task_config(a.task);
-  if (a.minutes) task.max_minutes = *a.minutes;
+  if (a.minutes) task.max_minutes = *a.minutes / 60.0;  // --max-time-s
   if (a.steps) task.max_env_steps = *a.steps;
   if (a.envs) task.num_envs = *a.envs;
   if (a.seed) task.ppo.seed = *a.seed;
   const fs::path out(a.out);
   fs::create_directories(out);
 
+  const bool tty = isatty(fileno(stderr));
   const auto t0 = Clock::now();
   learn::PositionEnv env(robot, task, task.num_envs, task.ppo.seed, task.ppo.threads);
   learn::Ppo ppo(env, task.ppo);
@@ -138,17 +142,23 @@ int run_train(const TrainArgs& a) {
     if (!a.quiet) {
       const double frac = std::min(1.0, std::max(now / max_s, static_cast<double>(st.env_steps) / task.max_env_steps));
       const double eta = frac > 0 ? now / frac - now : 0;
-      const int width = 24, filled = static_cast<int>(frac * width);
-      std::string bar(filled, '#');
-      bar.resize(width, '.');
-      std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f std %.3f  ",
-                   bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
-                   st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate,
-                   last_eval.actuation.hold_std);
+      if (tty) {  // a bar redrawn in place
+        const int width = 24, filled = static_cast<int>(frac * width);
+        std::string bar(filled, '#');
+        bar.resize(width, '.');
+        std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f std %.3f  ",
+                     bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
+                     st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate,
+                     last_eval.actuation.hold_std);
+      } else if (ev) {  // a log (CI, a file): one line per evaluation
+        std::fprintf(stderr, "nnfc train: %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f eval success %.2f hold std %s\n", frac * 100,
+                     hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6, st.mean_return, ev->success_rate,
+                     text_num(ev->actuation.hold_std, 3).c_str());
+      }
     }
     if (a.stop_at_quality && time_to_quality >= 0) break;
   }
-  if (!a.quiet) std::fprintf(stderr, "\n");
+  if (!a.quiet && tty) std::fprintf(stderr, "\n");
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   ppo.save((out / "checkpoint.ckpt").string());
   const learn::DenseNet policy = ppo.export_policy();
@@ -201,12 +211,22 @@ int run_train(const TrainArgs& a) {
     std::fprintf(stderr, "nnfc train: warning: time_to_quality.png: %s\n", e.what());
   }
 
-  std::ofstream js(out / "summary.json");
-  js << "{\"robot\": \"" << robot.name << "\", \"iterations\": " << ppo.iteration() << ", \"env_steps\": " << (xs.empty() ? 0 : (long)xs.back())
-     << ", \"wall_s\": " << wall << ", \"time_to_quality_s\": " << time_to_quality << ", \"steps_to_quality\": " << steps_to_quality
-     << ", \"time_s\": {\"simulation\": " << tot_sim << ", \"rollout_forward\": " << tot_fwd << ", \"train_forward\": " << tot_tf
-     << ", \"train_backward\": " << tot_tb << ", \"other\": " << tot_other << ", \"eval\": " << tot_eval << "}"
-     << ", \"final_eval\": " << final_eval.to_json() << "}\n";
+  {
+    Json js;
+    js["robot"] = robot.name;
+    js["iterations"] = ppo.iteration();
+    js["env_steps"] = final_steps;
+    js["wall_s"] = wall;
+    // Never reached: null (not -1).
+    js["time_to_quality_s"] = time_to_quality >= 0 ? Json(time_to_quality) : Json();
+    js["steps_to_quality"] = steps_to_quality >= 0 ? Json(steps_to_quality) : Json();
+    js["time_s"] = Json{{"simulation", tot_sim}, {"rollout_forward", tot_fwd}, {"train_forward", tot_tf},
+                        {"train_backward", tot_tb}, {"other", tot_other}, {"eval", tot_eval}};
+    js["final_eval"] = eval_json(final_eval);
+    std::ofstream f(out / "summary.json");
+    f << js.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
+    if (!f) throw std::runtime_error((out / "summary.json").string() + ": cannot write");
+  }
   std::printf("trained %ld iterations, %.1fM env steps in %s (%.0f steps/s)\n", ppo.iteration(), (xs.empty() ? 0 : xs.back()) / 1e6,
               hms(wall).c_str(), (xs.empty() ? 0 : xs.back()) / wall);
   std::printf("time: simulation %.1f s, rollout forward %.1f s, train forward %.1f s, train backward %.1f s, other %.1f s, eval %.1f s\n",
@@ -215,7 +235,7 @@ int run_train(const TrainArgs& a) {
     std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) first reached at %.1f s, %.1fM env steps\n", task.eval_hold_std_max, time_to_quality, steps_to_quality / 1e6);
   else
     std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) not reached\n", task.eval_hold_std_max);
-  std::printf("final eval: %s\n", final_eval.to_json().c_str());
+  std::printf("final eval: %s\n", eval_json(final_eval).dump().c_str());
   std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, curve.png, time_to_quality.png, summary.json}\n", out.string().c_str(),
               a.name.c_str(), a.name.c_str());
   return 0;
@@ -225,16 +245,24 @@ RegisterCommand reg{"train", "Train a policy with PPO in the simulator (position
   auto a = std::make_shared<TrainArgs>();
   sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
   sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
-  sub.add_option("--out", a->out, "output folder")->required();
-  sub.add_option("--name", a->name, "base name of the exported policy files");
-  sub.add_option("--minutes", a->minutes, "wall-clock limit (overrides train.max_minutes)");
-  sub.add_option("--steps", a->steps, "env-step limit (overrides train.max_env_steps)");
-  sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)");
+  sub.add_option("-o,--out", a->out, "output folder")->required();
+  sub.add_option("--name", a->name, "base name of the exported policy files (a plain file name: written into --out)");
+  sub.add_option("--max-time-s", a->minutes, "wall-clock limit, s (overrides train.max_minutes)")->check(positive_number());
+  sub.add_option("--steps", a->steps, "env-step limit (overrides train.max_env_steps)")->check(positive_number());
+  sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)")->check(CLI::Range(1, 65536));
   sub.add_option("--seed", a->seed, "seed (overrides ppo.seed)");
-  sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(CLI::PositiveNumber);
+  sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(positive_number());
   sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation meets the quality bar (95% success, smooth hold)");
-  sub.add_flag("--quiet", a->quiet, "no progress bar");
-  return [a] { return run_train(*a); };
+  sub.add_flag("--quiet", a->quiet, "no progress (a bar on a terminal, otherwise a line per evaluation)");
+  return [a] {
+    // --name is a base name inside --out: no folder, no "..", nothing that would land outside it.
+    const fs::path n(a->name);
+    if (a->name.empty() || a->name == "." || a->name == ".." || n.has_parent_path() || n.is_absolute() ||
+        a->name.find_first_of("/\\") != std::string::npos)
+      throw std::invalid_argument("--name '" + a->name + "': a plain file name (no folders), written into --out");
+    if (fs::exists(a->out) && !fs::is_directory(a->out)) throw std::invalid_argument("--out " + a->out + ": not a folder");
+    return run_train(*a);
+  };
 }};
 
 }  // namespace

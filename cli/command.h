@@ -2,6 +2,8 @@
 // itself here at static-initialization time, so adding a command touches no other file.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -11,6 +13,18 @@ namespace nnfc::cli {
 // setup() adds the subcommand's options to `sub` and returns the function that runs it (exit status).
 using RunFn = std::function<int()>;
 using SetupFn = std::function<RunFn(CLI::App& sub)>;
+
+// A number > 0 (CLI::PositiveNumber's message prints the largest double as the range's end).
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != 0 || !(v > 0) || !std::isfinite(v)) return "must be a number > 0, not '" + text + "'";
+        return {};
+      },
+      "> 0", "POSITIVE");
+}
 
 struct Command {
   std::string name;

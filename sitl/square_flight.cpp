@@ -75,6 +75,8 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   auto fail = [&](const std::string& why) {
     sum.failure = why;
     sum.flight_time = sitl.time() - t0;
+    sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    sum.realtime_factor = sum.wall_time > 0 ? sum.flight_time / sum.wall_time : 0;
     return flight;
   };
   // Let the estimator see a few estimates before arming.
@@ -107,6 +109,7 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   if (!sitl.run_until([&] { return !cmdr.armed(); }, 30.0)) return fail("did not land and disarm within 30 s");
   sitl.run_for(0.2);
 
+  sum.scored = true;
   // Scores over the mission: setpoint timeline recomputed from the mission's start (the published one is
   // the same, on its 10 Hz or 50 Hz grid).
   double se = 0;

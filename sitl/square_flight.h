@@ -34,6 +34,7 @@ struct FlightSample {
 struct SquareSummary {
   bool completed = false;       // every step happened and the vehicle disarmed on the ground
   std::string failure;          // what went wrong otherwise
+  bool scored = false;          // the mission ran to its end and was scored (else the figures below do not exist)
   bool crashed = false;
   int failsafes = 0;            // failsafe switches seen
   double rmse = 0;              // m, 3D position error against the mission's setpoint, over the square (6T)

@@ -9,7 +9,7 @@ trap 'rm -rf "$tmp"' EXIT
 run() { "$node" "$src/tests/oracles/tflite_run.js" "$@" 2>/dev/null; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$nnfc" export "$data/tflite/px4_x500_e2e_15088.tflite" --out "$tmp/x500.tflite" --policy x500 --c-array "$tmp/x500.c"
+"$nnfc" export "$data/tflite/px4_x500_e2e_15088.tflite" --out "$tmp/x500.tflite" --policy-spec x500 --c-array "$tmp/x500.c"
 ramp=0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4
 out=$(run "$tmp/x500.tflite" --input $ramp)
 # policy_golden.json, ramp_0.1i: 0.5657656788825989, -1.0253891944885254, 0.44990718364715576, -3.882127285003662
