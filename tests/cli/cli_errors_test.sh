@@ -1,0 +1,67 @@
+#!/bin/sh
+# Bad input to `nnfc`, as issue 13 lists it: every error names the option or file at fault, exits 1 (not
+# a crash, not a hang, not success) and writes no file; the top-level help lists every command.
+# usage: cli_errors_test.sh NNFC SOURCE_DIR
+set -eu
+nnfc=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+robot=$src/configs/robots/x500.yaml task=$src/configs/tasks/position.yaml policy=$src/models/x500_ppo.tflite
+
+# expect_error NAME PATTERN -- ARGS...: exit status 1 and PATTERN (grep -E) in the output.
+expect_error() {
+  name=$1 pattern=$2
+  shift 3
+  set +e
+  timeout 60 "$nnfc" "$@" >"$name.out" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" = 1 ] || fail "$name: nnfc $*: exit status $rc, want 1: $(cat "$name.out")"
+  grep -Eq -- "$pattern" "$name.out" || fail "$name: nnfc $*: no '$pattern' in: $(cat "$name.out")"
+}
+
+expect_error train_steps0 "--steps" -- train --robot "$robot" --task "$task" -o out --steps 0
+expect_error train_minutes0 "--max-time-s" -- train --robot "$robot" --task "$task" -o out --max-time-s 0
+mkdir -p a/b
+expect_error train_name_up "--name" -- train --robot "$robot" --task "$task" -o a/b/out --name ../../x --steps 1
+expect_error train_name_dir "--name" -- train --robot "$robot" --task "$task" -o a/b/out --name sub/x --steps 1
+[ ! -e x.tflite ] && [ ! -e a/x.tflite ] && [ ! -e a/b/out ] || fail "train --name wrote: $(find . -newer train_steps0.out)"
+
+expect_error eval_rate0 "--rate" -- eval --policy "$policy" --ideal --rate 0
+expect_error eval_rate_huge "--rate" -- eval --policy "$policy" --ideal --rate 1e9
+expect_error eval_rate_deployed "--rate" -- eval --policy "$policy" --rate 50
+expect_error eval_starts0 "--starts" -- eval --policy "$policy" --starts 0
+expect_error eval_task_dir "$src/configs" -- eval --policy "$policy" --task "$src/configs"
+
+expect_error fly_alt "--takeoff-alt" -- fly --takeoff-alt -1
+expect_error fly_mass "--mass-scale" -- fly --mass-scale 0
+expect_error fly_latency "--latency-s" -- fly --latency-s -1
+
+# export: every option is checked before any file is written.
+expect_error export_cdir "--c-array" -- export "$policy" -o m.tflite --c-array nodir/m.c
+expect_error export_robot "missing.yaml" -- export "$policy" -o m.tflite --px4 px4 --robot missing.yaml
+printf '0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n' >cal.csv
+expect_error export_task "missing_task.yaml" -- export "$policy" -o m.tflite --int8 --calibration cal.csv --robot "$robot" --task missing_task.yaml
+expect_error export_name "--name" -- export "$policy" -o m.tflite --c-array m.c --name 9bad
+expect_error export_out_dir "--out" -- export "$policy" -o a
+expect_error export_policy_renamed "--policy" -- export "$policy" -o m.tflite --policy x500
+[ ! -e m.tflite ] && [ ! -e m.c ] && [ ! -e px4 ] || fail "export wrote before its checks: $(ls)"
+
+# The top-level help: every command the cli/ folder registers, with its description.
+set +e
+"$nnfc" --help >help.txt 2>&1
+rc=$?
+"$nnfc" >none.txt 2>&1
+rc_none=$?
+set -e
+[ "$rc" = 0 ] || fail "nnfc --help: exit status $rc"
+[ "$rc_none" = 1 ] || fail "nnfc without a command: exit status $rc_none"
+for f in "$src"/cli/cmd_*.cpp; do
+  name=$(sed -n 's/^RegisterCommand reg *{ *"\([a-z0-9_-]*\)".*/\1/p' "$f")
+  [ -z "$name" ] && continue
+  grep -Eq "^ +$name +[A-Z]" help.txt || fail "nnfc --help does not list '$name' with its description: $(cat help.txt)"
+  grep -Eq "^ +$name " none.txt || fail "nnfc without a command does not list '$name'"
+done
+echo "cli_errors_test: ok"

@@ -1,0 +1,64 @@
+#!/bin/sh
+# Exit status of `nnfc fly`: 0 a flown mission, 2 a failed flight (here a takeoff that never reaches its
+# altitude), non-zero with the reason for a garbage policy; the figures of a flight that was never scored
+# are null in JSON and "n/a" in text, never 0.000. `nnfc train` off a terminal logs lines, not a bar.
+# usage: cli_flight_status_test.sh NNFC SOURCE_DIR
+set -eu
+nnfc=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+run() {  # run NAME ARGS...: NAME.out (stdout), NAME.err, NAME.rc
+  name=$1
+  shift
+  set +e
+  timeout 120 "$nnfc" "$@" >"$name.out" 2>"$name.err"
+  echo $? >"$name.rc"
+  set -e
+}
+
+# A takeoff to 200 m is not reached within 20 s: a failed flight.
+run alt fly --controller classical --takeoff-alt 200 --csv "" --json
+[ "$(cat alt.rc)" = 2 ] || fail "failed takeoff: exit status $(cat alt.rc): $(cat alt.err)"
+grep -q "takeoff did not reach" alt.err || fail "failed takeoff: no reason on stderr: $(cat alt.err)"
+grep -Eq '"rmse_m": ?null' alt.out || fail "failed takeoff: rmse_m is not null: $(cat alt.out)"
+grep -Eq '"hold_std": ?null' alt.out || fail "failed takeoff: hold_std is not null: $(cat alt.out)"
+grep -Eq '"reach_time_s": ?\[null, ?null' alt.out || fail "failed takeoff: reach times are not null: $(cat alt.out)"
+grep -Eq '"completed": ?false' alt.out || fail "failed takeoff: completed: $(cat alt.out)"
+run alt_text fly --controller classical --takeoff-alt 200 --csv ""
+[ "$(cat alt_text.rc)" = 2 ] || fail "failed takeoff (text): exit status $(cat alt_text.rc)"
+grep -q "FAILED: takeoff" alt_text.out || fail "failed takeoff (text): $(cat alt_text.out)"
+grep -q "position RMSE n/a m" alt_text.out || fail "failed takeoff (text): RMSE is not n/a: $(cat alt_text.out)"
+if grep -q "0\.000" alt_text.out; then fail "failed takeoff (text): a figure printed as 0.000: $(cat alt_text.out)"; fi
+
+# A garbage policy (constant roll and pitch command, no feedback): never a success.
+cat >garbage.yaml <<'YAML'
+format: nnfc-weights
+version: 1
+layers:
+  - in: 15
+    out: 4
+    activation: none
+    weights: [[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0], [0,0,0,0,0,0,0,0,0,0,0,0,0,0,0],
+              [0,0,0,0,0,0,0,0,0,0,0,0,0,0,0], [0,0,0,0,0,0,0,0,0,0,0,0,0,0,0]]
+    bias: [1, 1, -1, -1]
+YAML
+"$nnfc" export garbage.yaml --policy-spec x500 -o garbage.tflite >export.txt 2>&1 || fail "export garbage: $(cat export.txt)"
+run garbage fly --policy garbage.tflite --csv ""
+rc=$(cat garbage.rc)
+[ "$rc" = 2 ] || [ "$rc" = 3 ] || fail "garbage policy: exit status $rc: $(cat garbage.out) $(cat garbage.err)"
+grep -Eq "failed|failsafe" garbage.err || fail "garbage policy: no reason on stderr: $(cat garbage.err)"
+
+# The shipped cascade flies: 0, and its JSON parses as numbers.
+run ok fly --controller classical --csv "" --json
+[ "$(cat ok.rc)" = 0 ] || fail "classical: exit status $(cat ok.rc): $(cat ok.err)"
+grep -Eq '"rmse_m": ?0\.[0-9]' ok.out || fail "classical: rmse_m: $(cat ok.out)"
+
+# train off a terminal: no carriage-return bar, a line per evaluation.
+run train train --robot "$src/configs/robots/x500.yaml" --task "$src/configs/tasks/position.yaml" -o train --steps 1 --eval-every 1
+[ "$(cat train.rc)" = 0 ] || fail "train --steps 1: exit status $(cat train.rc): $(cat train.err)"
+if tr '\r' '@' <train.err | grep -q @; then fail "train drew its progress bar into a file: $(cat train.err)"; fi
+grep -q "^nnfc train: .*eval success" train.err || fail "train: no progress line: $(cat train.err)"
+grep -Eq '"final_eval": ?\{"starts"' train/summary.json || fail "train: summary.json: $(cat train/summary.json)"
+echo "cli_flight_status_test: ok"
