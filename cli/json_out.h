@@ -17,6 +17,7 @@ using Json = nlohmann::ordered_json;  // keys in the order the command writes th
 inline Json json_num(double v, int decimals = -1) {
   if (!std::isfinite(v)) return nullptr;
   if (decimals < 0) return v;
+  if (decimals == 0 && std::fabs(v) < 9e18) return static_cast<long long>(std::llround(v));  // printf's %.0f: an integer
   const double p = std::pow(10.0, decimals);
   const double r = std::round(v * p) / p;
   return std::isfinite(r) ? Json(r) : Json(v);
