@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -149,6 +150,8 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
                  "write the observations the policy saw (every 10th control step): a calibration set for export --int8");
   sub.add_option("--starts-csv", a->starts_csv, "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash)");
   return [a] {
+    if (std::filesystem::is_directory(a->policy)) throw std::invalid_argument("--policy " + a->policy + ": is a folder, not a .tflite or checkpoint");
+    if (!std::filesystem::exists(a->policy)) throw std::invalid_argument("--policy " + a->policy + ": no such file");
     if (a->rate && !a->ideal) throw std::invalid_argument("--rate: only with --ideal (the deployed eval runs at the firmware's rate)");
     if (a->substeps && !a->ideal) throw std::invalid_argument("--substeps: only with --ideal");
     if (a->starts && a->trace_start >= *a->starts)
