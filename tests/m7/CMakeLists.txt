@@ -188,3 +188,8 @@ if(TARGET nnfc_fw_mavlink)
   nnfc_m7_executable(m7_mavlink_test SOURCES ${PROJECT_SOURCE_DIR}/tests/mavlink/m7_mavlink_test.cpp
                      LIBS nnfc_fw_mavlink QEMU_TEST)
 endif()
+# The link module on the M7 (tests/mavlink/m7_link_test.cpp): heartbeat, a refusal, a parameter list; links no heap.
+if(TARGET nnfc_fw_mavlink_link)
+  nnfc_m7_executable(m7_link_test SOURCES ${PROJECT_SOURCE_DIR}/tests/mavlink/m7_link_test.cpp
+                     LIBS nnfc_fw_mavlink_link QEMU_TEST)
+endif()

@@ -24,3 +24,9 @@ add_library(nnfc_fw_mavlink STATIC frame.cpp parser.cpp ${gen_header})
 add_dependencies(nnfc_fw_mavlink nnfc_fw_mavlink_messages)
 target_include_directories(nnfc_fw_mavlink PUBLIC ${PROJECT_SOURCE_DIR}/firmware ${gen_dir})
 nnfc_firmware_target(nnfc_fw_mavlink)
+
+# nnfc_fw_mavlink_link: the link module (telemetry, commands, parameters, setpoints) over a byte stream
+# the board provides (link.h). Freestanding; built for the host and the Cortex-M7.
+add_library(nnfc_fw_mavlink_link STATIC link.cpp)
+target_link_libraries(nnfc_fw_mavlink_link PUBLIC nnfc_fw_mavlink nnfc_fw_core)
+nnfc_firmware_target(nnfc_fw_mavlink_link)

@@ -1,0 +1,538 @@
+#include "modules/mavlink/link.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/text_builder.h"
+
+namespace nnfc::mavlink {
+
+namespace {
+// MAVLink enum values (common.xml).
+constexpr uint8_t kMavTypeQuadrotor = 2;
+constexpr uint8_t kMavAutopilotPx4 = 12;
+constexpr uint8_t kModeFlagCustom = 1, kModeFlagAuto = 4, kModeFlagGuided = 8, kModeFlagStabilize = 16,
+                  kModeFlagManualInput = 64, kModeFlagSafetyArmed = 128;
+constexpr uint8_t kStateStandby = 3, kStateActive = 4, kStateCritical = 5;
+constexpr uint8_t kResultAccepted = 0, kResultDenied = 2, kResultUnsupported = 3;
+constexpr uint8_t kSeverityCritical = 2, kSeverityWarning = 4, kSeverityNotice = 5, kSeverityInfo = 6;
+constexpr uint8_t kParamTypeInt32 = 6, kParamTypeReal32 = 9;
+constexpr uint8_t kFrameLocalNed = 1;
+constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdArmDisarm = 400;
+constexpr uint16_t kIgnorePos = 0x7, kIgnoreVel = 0x38, kIgnoreAcc = 0x1C0, kIgnoreYaw = 0x400,
+                   kIgnoreYawRate = 0x800;
+constexpr uint32_t kSensorGyro = 0x1, kSensorAccel = 0x2, kSensorAttitude = 0x400, kSensorXyControl = 0x2000,
+                   kSensorMotorOutputs = 0x8000;
+constexpr double kEarthRadius = 6371000.0;  // m, spherical (small offsets from the fixed home)
+constexpr double kPi = 3.14159265358979323846;
+
+void copy_str(char* dst, size_t n, const char* src) {
+  size_t i = 0;
+  for (; src && src[i] && i + 1 < n; ++i) dst[i] = src[i];
+  dst[i] = '\0';
+}
+float nan_f() { return __builtin_nanf(""); }
+bool targets(uint8_t sys, uint8_t comp, const LinkConfig& c) {
+  return (sys == 0 || sys == c.sysid) && (comp == 0 || comp == c.compid);
+}
+}  // namespace
+
+template <class T, int N>
+void Link::Inbox<T, N>::on_publish() {
+  if (count == N) {
+    ++owner->stats_.inbox_dropped;
+    return;
+  }
+  ring[(head + count) % N] = topic->latest();
+  ++count;
+  owner->schedule();
+}
+
+template <class T, int N>
+bool Link::Inbox<T, N>::pop(T& out) {
+  if (count == 0) return false;
+  out = ring[head];
+  head = (head + 1) % N;
+  --count;
+  return true;
+}
+
+Link::Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config)
+    : core::WorkItem(ctx.queue), ctx_(ctx), stream_(stream), config_(config), sender_(config.sysid, config.compid) {
+  acks_.owner = this;
+  mode_statuses_.owner = this;
+}
+
+bool Link::init() {
+  auto& t = ctx_.topics;
+  acks_.topic = &t.vehicle_command_ack;
+  mode_statuses_.topic = &t.mode_status;
+  status_sub_.subscribe(t.vehicle_status);
+  att_sub_.subscribe(t.vehicle_attitude);
+  angvel_sub_.subscribe(t.vehicle_angular_velocity);
+  lpos_sub_.subscribe(t.vehicle_local_position);
+  motors_sub_.subscribe(t.actuator_motors);
+  home_sub_.subscribe(t.home_position);
+  return t.vehicle_command_ack.register_callback(acks_) && t.mode_status.register_callback(mode_statuses_) &&
+         trigger_on(t.vehicle_angular_velocity);
+}
+
+bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
+  if (mode_count_ >= kMaxModes || custom_mode == 0) return false;
+  ModeEntry& m = modes_[mode_count_++];
+  m.nav_state = nav_state;
+  m.custom_mode = custom_mode;
+  copy_str(m.name, sizeof m.name, name);
+  return true;
+}
+
+const Link::ModeEntry* Link::mode_by_nav_state(uint8_t nav_state) const {
+  for (int i = 0; i < mode_count_; ++i)
+    if (modes_[i].nav_state == nav_state) return &modes_[i];
+  return nullptr;
+}
+
+const Link::ModeEntry* Link::mode_by_custom(uint32_t custom_mode) const {
+  for (int i = 0; i < mode_count_; ++i)
+    if (modes_[i].custom_mode == custom_mode) return &modes_[i];
+  return nullptr;
+}
+
+uint32_t Link::current_custom_mode() const {
+  const ModeEntry* m = mode_by_nav_state(status_.nav_state);
+  return m ? m->custom_mode : 0;
+}
+
+template <class M>
+void Link::send(const M& m) {
+  uint8_t buf[kMaxFrameLength];
+  const size_t n = sender_.send(m, buf, sizeof buf);
+  if (n == 0) return;
+  ++stats_.frames_out;
+  if (stream_.write(buf, n) != n) ++stats_.write_short;
+}
+
+void Link::run() {
+  const uint64_t now = ctx_.clock.now_us();
+  status_sub_.copy(status_);
+  receive();
+  drain_inboxes();
+  send_telemetry(now);
+  for (int i = 0; i < config_.params_per_run && param_next_ >= 0; ++i) {
+    send_param(param_next_);
+    if (++param_next_ >= ctx_.params.count()) param_next_ = -1;
+  }
+}
+
+void Link::receive() {
+  uint8_t buf[kMaxFrameLength];
+  for (int reads = 0; reads < 32; ++reads) {
+    const size_t n = stream_.read(buf, sizeof buf);
+    if (n == 0) break;
+    parser_.push(buf, n, [this](const Frame& f) { handle(f); });
+  }
+}
+
+void Link::handle(const Frame& f) {
+  ++stats_.frames_in;
+  if (f.sysid == config_.sysid && f.compid == config_.compid) return;  // our own echo
+  switch (f.msgid) {
+    case msg::CommandLong::kId: {
+      const auto c = f.as<msg::CommandLong>();
+      if (targets(c.target_system, c.target_component, config_)) handle_command(f, c);
+      break;
+    }
+    case msg::ParamRequestList::kId: {
+      const auto r = f.as<msg::ParamRequestList>();
+      if (targets(r.target_system, r.target_component, config_)) param_next_ = ctx_.params.count() > 0 ? 0 : -1;
+      break;
+    }
+    case msg::ParamRequestRead::kId: {
+      const auto r = f.as<msg::ParamRequestRead>();
+      if (targets(r.target_system, r.target_component, config_)) handle_param_read(f, r);
+      break;
+    }
+    case msg::ParamSet::kId: {
+      const auto s = f.as<msg::ParamSet>();
+      if (targets(s.target_system, s.target_component, config_)) handle_param_set(s);
+      break;
+    }
+    case msg::SetPositionTargetLocalNed::kId: {
+      const auto s = f.as<msg::SetPositionTargetLocalNed>();
+      if (targets(s.target_system, s.target_component, config_)) handle_setpoint(s);
+      break;
+    }
+    default:
+      break;  // heartbeats of the ground station and everything else: nothing to do
+  }
+}
+
+void Link::send_ack(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compid) {
+  msg::CommandAck a;
+  a.command = command;
+  a.result = result;
+  a.target_system = sysid;
+  a.target_component = compid;
+  send(a);
+  ++stats_.acks_out;
+}
+
+void Link::refuse(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compid, const char* why) {
+  send_ack(command, result, sysid, compid);
+  send_statustext(result == kResultUnsupported ? kSeverityInfo : kSeverityWarning, why);
+}
+
+void Link::send_statustext(uint8_t severity, const char* text) {
+  const size_t len = strlen(text);
+  constexpr size_t kChunk = sizeof(msg::Statustext{}.text);
+  msg::Statustext s;
+  s.severity = severity;
+  if (len > kChunk) {
+    if (++statustext_id_ == 0) statustext_id_ = 1;
+    s.id = statustext_id_;
+  }
+  for (size_t off = 0, seq = 0; off < len || off == 0; off += kChunk, ++seq) {
+    memset(s.text, 0, sizeof s.text);
+    const size_t n = len - off < kChunk ? len - off : kChunk;
+    memcpy(s.text, text + off, n);
+    s.chunk_seq = static_cast<uint8_t>(seq);
+    send(s);
+    ++stats_.statustexts_out;
+    if (len == 0) break;
+  }
+}
+
+void Link::publish_command(uint16_t command, const float p[7], uint8_t sysid, uint8_t compid) {
+  if (pending_count_ == static_cast<int>(sizeof pending_ / sizeof pending_[0])) {
+    // Too many unanswered: forget the oldest (its answer, if it ever comes, goes to the broadcast target).
+    memmove(&pending_[0], &pending_[1], sizeof pending_ - sizeof pending_[0]);
+    --pending_count_;
+  }
+  pending_[pending_count_++] = Pending{command, sysid, compid};
+  ::nnfc::msg::vehicle_command_s v{};
+  v.timestamp = ctx_.clock.now_us();
+  v.command = command;
+  v.param1 = p[0], v.param2 = p[1], v.param3 = p[2], v.param4 = p[3], v.param5 = p[4], v.param6 = p[5],
+  v.param7 = p[6];
+  v.source = kCommandSource;
+  ctx_.topics.vehicle_command.publish(v);
+}
+
+void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
+  ++stats_.commands_in;
+  float p[7] = {c.param1, c.param2, c.param3, c.param4, c.param5, c.param6, c.param7};
+  char why[64];
+  switch (c.command) {
+    case kCmdArmDisarm:
+    case kCmdNavLand:
+      return publish_command(c.command, p, f.sysid, f.compid);
+    case kCmdNavTakeoff: {
+      // MAVLink's param7 is the altitude AMSL; the commander takes metres above the arming point.
+      // Not above the fixed home (or NaN): the commander's MIS_TAKEOFF_ALT.
+      const float rel = isfinite(c.param7) ? c.param7 - config_.home_alt_amsl : nan_f();
+      p[6] = rel > 0 ? rel : nan_f();
+      return publish_command(c.command, p, f.sysid, f.compid);
+    }
+    case kCmdDoSetMode: {
+      // param1: MAV_MODE_FLAG bits (custom mode enabled), param2: PX4 main mode, param3: sub mode.
+      if (!(isfinite(c.param1) && c.param1 >= 0 && c.param1 < 256) ||
+          !(static_cast<int>(c.param1) & kModeFlagCustom))
+        return refuse(c.command, kResultUnsupported, f.sysid, f.compid, "DO_SET_MODE: only custom (PX4) modes");
+      if (!(c.param2 >= 0 && c.param2 < 256 && c.param3 >= 0 && c.param3 < 256)) {
+        return refuse(c.command, kResultDenied, f.sysid, f.compid, "DO_SET_MODE: mode numbers out of range");
+      }
+      const uint32_t custom =
+          px4::custom_mode(static_cast<uint8_t>(c.param2), static_cast<uint8_t>(c.param3));
+      const ModeEntry* m = mode_by_custom(custom);
+      if (!m) {
+        core::TextBuilder(why, sizeof why).put("DO_SET_MODE: no mode ").put_int(static_cast<int>(c.param2))
+            .put(".").put_int(static_cast<int>(c.param3));
+        return refuse(c.command, kResultDenied, f.sysid, f.compid, why);
+      }
+      float q[7] = {static_cast<float>(m->nav_state), 0, 0, 0, 0, 0, 0};
+      return publish_command(c.command, q, f.sysid, f.compid);
+    }
+    case kRequestMessage: {
+      const uint32_t id = isfinite(c.param1) && c.param1 >= 0 ? static_cast<uint32_t>(c.param1) : 0xFFFFFFFFu;
+      if (id == msg::AvailableModes::kId) {
+        const int index = isfinite(c.param2) ? static_cast<int>(c.param2) : 0;
+        if (index < 0 || index > mode_count_)
+          return refuse(c.command, kResultDenied, f.sysid, f.compid, "AVAILABLE_MODES: no mode of that index");
+        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+        return send_available_modes(index);
+      }
+      if (id == msg::CurrentMode::kId) {
+        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+        return send_current_mode();
+      }
+      if (id == msg::Heartbeat::kId) {
+        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+        return send_heartbeat();
+      }
+      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id)
+          .put(" not sent by this vehicle");
+      return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
+    }
+    default:
+      core::TextBuilder(why, sizeof why).put("command ").put_int(static_cast<int>(c.command)).put(" unsupported");
+      return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
+  }
+}
+
+void Link::handle_setpoint(const msg::SetPositionTargetLocalNed& s) {
+  const uint32_t custom = current_custom_mode();
+  const bool offboard = px4::main_mode(custom) == px4::kMainOffboard;
+  const bool external = px4::main_mode(custom) == px4::kMainAuto && px4::sub_mode(custom) >= px4::kAutoExternal1;
+  const bool has_pos = (s.type_mask & kIgnorePos) == 0;
+  // External modes (the neural mode) fly to a position; offboard also takes velocity-only setpoints.
+  if (!(offboard || external) || s.coordinate_frame != kFrameLocalNed || (external && !has_pos)) {
+    ++stats_.setpoints_ignored;
+    return;
+  }
+  const float nan = nan_f();
+  ::nnfc::msg::trajectory_setpoint_s t{};
+  t.timestamp = ctx_.clock.now_us();
+  const float pos[3] = {s.x, s.y, s.z}, vel[3] = {s.vx, s.vy, s.vz}, acc[3] = {s.afx, s.afy, s.afz};
+  for (int i = 0; i < 3; ++i) {
+    t.position[i] = (s.type_mask & (1u << i)) ? nan : pos[i];
+    t.velocity[i] = (s.type_mask & (8u << i)) ? nan : vel[i];
+    t.acceleration[i] = (s.type_mask & (64u << i)) ? nan : acc[i];
+    t.jerk[i] = nan;
+  }
+  (void)kIgnoreVel;
+  (void)kIgnoreAcc;
+  const float held_yaw = ctx_.topics.trajectory_setpoint.latest().yaw;
+  t.yaw = (s.type_mask & kIgnoreYaw) ? (isfinite(held_yaw) ? held_yaw : lpos_.heading) : s.yaw;
+  t.yawspeed = (s.type_mask & kIgnoreYawRate) ? nan : s.yaw_rate;
+  for (int i = 0; i < 3; ++i) {
+    if ((isfinite(t.position[i]) && fabsf(t.position[i]) > 1e4f) || isinf(t.velocity[i]) || isinf(t.acceleration[i])) {
+      ++stats_.setpoints_ignored;  // nonsense from outside never reaches the controllers
+      return;
+    }
+  }
+  if (!isfinite(t.yaw)) t.yaw = nan;
+  ++stats_.setpoints_in;
+  ctx_.topics.trajectory_setpoint.publish(t);
+}
+
+void Link::send_param(int index) {
+  const core::Params& p = ctx_.params;
+  if (index < 0 || index >= p.count()) return;
+  msg::ParamValue v;
+  const core::ParamDef& d = p.def(index);
+  // 16 characters fill the field without a terminator, as MAVLink allows.
+  for (size_t i = 0; i < sizeof v.param_id && d.name[i]; ++i) v.param_id[i] = d.name[i];
+  if (d.type == core::ParamType::Int32) {
+    // PX4's convention: an int32 parameter's bytes in the float field.
+    const int32_t i = p.get_int(index);
+    memcpy(&v.param_value, &i, sizeof i);
+    v.param_type = kParamTypeInt32;
+  } else {
+    v.param_value = p.get(index);
+    v.param_type = kParamTypeReal32;
+  }
+  v.param_count = static_cast<uint16_t>(p.count());
+  v.param_index = static_cast<uint16_t>(index);
+  send(v);
+}
+
+void Link::handle_param_read(const Frame&, const msg::ParamRequestRead& r) {
+  int index = r.param_index;
+  char name[17];
+  memcpy(name, r.param_id, 16);
+  name[16] = '\0';
+  if (index < 0) index = ctx_.params.find(name);
+  if (index < 0 || index >= ctx_.params.count()) {
+    char why[64];
+    core::TextBuilder(why, sizeof why).put("PARAM_REQUEST_READ: unknown parameter ").put(name);
+    return send_statustext(kSeverityWarning, why);
+  }
+  send_param(index);
+}
+
+void Link::handle_param_set(const msg::ParamSet& s) {
+  char name[17];
+  memcpy(name, s.param_id, 16);
+  name[16] = '\0';
+  const int index = ctx_.params.find(name);
+  char why[64];
+  if (index < 0) {
+    core::TextBuilder(why, sizeof why).put("PARAM_SET: unknown parameter ").put(name);
+    return send_statustext(kSeverityWarning, why);
+  }
+  float value = s.param_value;
+  if (ctx_.params.def(index).type == core::ParamType::Int32) {
+    int32_t i;
+    memcpy(&i, &s.param_value, sizeof i);
+    value = static_cast<float>(i);
+  }
+  const core::ParamResult r = ctx_.params.set(index, value);
+  if (r != core::ParamResult::Ok) {
+    core::TextBuilder(why, sizeof why).put("PARAM_SET ").put(name).put(": ").put(core::to_string(r));
+    send_statustext(kSeverityWarning, why);
+  }
+  send_param(index);  // the value now in force (the old one when refused)
+}
+
+void Link::send_heartbeat() {
+  msg::Heartbeat h;
+  h.type = kMavTypeQuadrotor;
+  h.autopilot = kMavAutopilotPx4;
+  const uint32_t custom = current_custom_mode();
+  h.custom_mode = custom;
+  uint8_t base = kModeFlagCustom;
+  switch (px4::main_mode(custom)) {
+    case px4::kMainPosctl: base |= kModeFlagManualInput | kModeFlagStabilize | kModeFlagGuided; break;
+    case px4::kMainAuto:
+    case px4::kMainOffboard: base |= kModeFlagAuto | kModeFlagGuided | kModeFlagStabilize; break;
+    default: break;
+  }
+  const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
+  if (armed) base |= kModeFlagSafetyArmed;
+  h.base_mode = base;
+  h.system_status = status_.failsafe && armed ? kStateCritical : armed ? kStateActive : kStateStandby;
+  h.mavlink_version = 3;
+  send(h);
+}
+
+void Link::send_available_modes(int index) {
+  for (int i = 0; i < mode_count_; ++i) {
+    if (index != 0 && index != i + 1) continue;
+    msg::AvailableModes a;
+    a.number_modes = static_cast<uint8_t>(mode_count_);
+    a.mode_index = static_cast<uint8_t>(i + 1);
+    a.standard_mode = px4::standard_mode(modes_[i].custom_mode);
+    a.custom_mode = modes_[i].custom_mode;
+    a.properties = 0;  // selectable by the user, not advanced
+    copy_str(a.mode_name, sizeof a.mode_name, modes_[i].name);
+    send(a);
+  }
+}
+
+void Link::send_current_mode() {
+  msg::CurrentMode c;
+  c.custom_mode = current_custom_mode();
+  c.intended_custom_mode = c.custom_mode;
+  c.standard_mode = px4::standard_mode(c.custom_mode);
+  send(c);
+  last_custom_mode_ = c.custom_mode;
+}
+
+void Link::drain_inboxes() {
+  ::nnfc::msg::vehicle_command_ack_s a;
+  while (acks_.pop(a)) {
+    if (a.source == kCommandSource) {
+      uint8_t sys = 0, comp = 0;
+      for (int i = 0; i < pending_count_; ++i) {
+        if (pending_[i].command != a.command) continue;
+        sys = pending_[i].sysid, comp = pending_[i].compid;
+        memmove(&pending_[i], &pending_[i + 1], (pending_count_ - i - 1) * sizeof pending_[0]);
+        --pending_count_;
+        break;
+      }
+      send_ack(static_cast<uint16_t>(a.command), a.result, sys, comp);
+    }
+    if (a.result != kResultAccepted) send_statustext(kSeverityWarning, a.reason[0] ? a.reason : "command refused");
+  }
+  ::nnfc::msg::mode_status_s s;
+  while (mode_statuses_.pop(s)) {
+    if (!s.fault || !s.reason[0]) continue;
+    char text[96];
+    const ModeEntry* m = mode_by_nav_state(s.nav_state);
+    core::TextBuilder(text, sizeof text).put(m ? m->name : "mode").put(" fault: ").put(s.reason);
+    send_statustext(kSeverityCritical, text);
+  }
+  // A failsafe the commander took since the last report (a new entry into a mode by failsafe).
+  if (status_.failsafe && status_.nav_state_timestamp != failsafe_reported_) {
+    failsafe_reported_ = status_.nav_state_timestamp;
+    char text[96];
+    core::TextBuilder(text, sizeof text).put("Failsafe: ").put(status_.nav_state_name).put(" mode (")
+        .put(status_.failsafe_reason).put(")");
+    send_statustext(kSeverityCritical, text);
+  }
+  if (current_custom_mode() != last_custom_mode_) send_current_mode();
+  (void)kSeverityNotice;
+}
+
+void Link::send_telemetry(uint64_t now) {
+  const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
+  if (heartbeat_gate_.due(now, 1000000)) send_heartbeat();
+  if (sys_status_gate_.due(now, 1000000)) {
+    msg::SysStatus s;
+    const uint32_t sensors = kSensorGyro | kSensorAccel | kSensorAttitude | kSensorXyControl | kSensorMotorOutputs;
+    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health = sensors;
+    s.voltage_battery = 0xFFFF;  // unknown
+    s.current_battery = -1;
+    s.battery_remaining = -1;
+    const ParserStats& ps = parser_.stats();
+    const uint32_t total = ps.frames_ok + ps.lost;
+    s.drop_rate_comm = static_cast<uint16_t>(total ? (10000ull * ps.lost) / total : 0);
+    s.errors_comm = static_cast<uint16_t>(ps.crc_errors > 0xFFFF ? 0xFFFF : ps.crc_errors);
+    send(s);
+  }
+  if (attitude_gate_.due(now, 20000)) {  // 50 Hz
+    att_sub_.copy(att_);
+    angvel_sub_.copy(angvel_);
+    if (att_.timestamp) {
+      msg::AttitudeQuaternion a;
+      a.time_boot_ms = t_ms;
+      a.q1 = att_.q[0], a.q2 = att_.q[1], a.q3 = att_.q[2], a.q4 = att_.q[3];
+      a.rollspeed = angvel_.xyz[0], a.pitchspeed = angvel_.xyz[1], a.yawspeed = angvel_.xyz[2];
+      send(a);
+    }
+  }
+  if (lpos_gate_.due(now, 33333)) {  // 30 Hz
+    lpos_sub_.copy(lpos_);
+    if (lpos_.timestamp) {
+      msg::LocalPositionNed l;
+      l.time_boot_ms = t_ms;
+      l.x = lpos_.x, l.y = lpos_.y, l.z = lpos_.z;
+      l.vx = lpos_.vx, l.vy = lpos_.vy, l.vz = lpos_.vz;
+      send(l);
+    }
+  }
+  if (global_gate_.due(now, 100000)) {  // 10 Hz: the local frame placed at the fixed home
+    home_sub_.copy(home_);
+    if (lpos_.timestamp) {
+      const double lat = config_.home_lat_deg + (lpos_.x / kEarthRadius) * 180.0 / kPi;
+      const double lon =
+          config_.home_lon_deg + (lpos_.y / (kEarthRadius * cos(config_.home_lat_deg * kPi / 180.0))) * 180.0 / kPi;
+      const float amsl = config_.home_alt_amsl - lpos_.z;
+      const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
+      msg::GlobalPositionInt g;
+      g.time_boot_ms = t_ms;
+      g.lat = static_cast<int32_t>(lrint(lat * 1e7));
+      g.lon = static_cast<int32_t>(lrint(lon * 1e7));
+      g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
+      g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
+      g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
+      g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
+      g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
+      float hdg = lpos_.heading * 180.f / static_cast<float>(kPi);
+      if (!(hdg >= 0)) hdg = isfinite(hdg) ? hdg + 360.f : 0.f;
+      g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(hdg * 100.f)) % 36000u);
+      send(g);
+      msg::Altitude alt;
+      alt.time_usec = now;
+      alt.altitude_monotonic = amsl;
+      alt.altitude_amsl = amsl;
+      alt.altitude_local = -lpos_.z;
+      alt.altitude_relative = rel;
+      alt.altitude_terrain = nan_f();
+      alt.bottom_clearance = nan_f();
+      send(alt);
+    }
+  }
+  if (actuator_gate_.due(now, 100000)) {  // 10 Hz
+    motors_sub_.copy(motors_);
+    msg::ActuatorOutputStatus o;
+    o.time_usec = now;
+    const int n = ctx_.airframe.num_motors < ::nnfc::msg::actuator_motors_s::kMaxMotors ? ctx_.airframe.num_motors
+                                                                              : ::nnfc::msg::actuator_motors_s::kMaxMotors;
+    o.active = (1u << n) - 1u;
+    for (int i = 0; i < n; ++i) o.actuator[i] = isfinite(motors_.control[i]) ? motors_.control[i] : 0.f;  // NaN: off
+    send(o);
+  }
+}
+
+}  // namespace nnfc::mavlink

@@ -1,0 +1,148 @@
+// The MAVLink link module: what a PX4 ground station needs, over a byte stream the board provides
+// (a UART on the Cortex-M7, a UDP socket in SITL: sitl/mavlink_udp.h). It reads topics and writes
+// telemetry; it turns COMMAND_LONG into vehicle_command (the commander answers on vehicle_command_ack,
+// which becomes COMMAND_ACK); it serves the parameter protocol from the board's Params; it feeds
+// SET_POSITION_TARGET_LOCAL_NED into trajectory_setpoint while offboard or an external mode flies.
+// Freestanding, heap-free: fixed-size inboxes, frames written through one stack buffer.
+//
+// Modes: the board tells the link which commander mode ids exist and their PX4 custom_mode
+// (add_mode(); link_modes.h does it from the commander's registry). custom_mode = main << 16 | sub << 24,
+// PX4's numbers (px4_modes.h).
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/context.h"
+#include "modules/mavlink/parser.h"
+#include "modules/mavlink/px4_modes.h"
+
+namespace nnfc::mavlink {
+
+// The board's byte stream. read() returns what is available now (0 if nothing; never blocks); write()
+// takes one whole frame per call (a datagram on UDP) and returns the bytes taken (short: dropped).
+class ByteStream {
+ public:
+  virtual size_t read(uint8_t* buf, size_t capacity) = 0;
+  virtual size_t write(const uint8_t* data, size_t size) = 0;
+
+ protected:
+  ~ByteStream() = default;
+};
+
+struct LinkConfig {
+  uint8_t sysid = 1;
+  uint8_t compid = 1;  // MAV_COMP_ID_AUTOPILOT1
+  // The fixed home: the local frame's origin on the globe (PX4 SITL's default, Zurich).
+  double home_lat_deg = 47.397742;
+  double home_lon_deg = 8.545594;
+  float home_alt_amsl = 488.0f;  // m
+  int params_per_run = 4;        // PARAM_VALUEs sent per run while a list is being sent
+};
+
+struct LinkStats {
+  uint32_t frames_in = 0;
+  uint32_t frames_out = 0;
+  uint32_t write_short = 0;      // frames the stream did not take whole
+  uint32_t commands_in = 0;
+  uint32_t acks_out = 0;
+  uint32_t statustexts_out = 0;
+  uint32_t setpoints_in = 0;     // SET_POSITION_TARGET_LOCAL_NED published to trajectory_setpoint
+  uint32_t setpoints_ignored = 0;
+  uint32_t inbox_dropped = 0;
+};
+
+class Link final : public core::WorkItem {
+ public:
+  static constexpr int kMaxModes = 12;
+  static constexpr uint8_t kCommandSource = 0x4D;  // vehicle_command.source of the link's commands
+  static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
+
+  Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config = {});
+  // Subscribes, registers its inboxes; runs on every vehicle_angular_velocity (after the modules
+  // registered before it). False if a topic refused a callback.
+  bool init();
+  // A commander mode: its id (nav_state), name (AVAILABLE_MODES) and PX4 custom_mode. False when full.
+  bool add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode);
+  int mode_count() const { return mode_count_; }
+  void run() override;
+
+  const LinkStats& stats() const { return stats_; }
+  const ParserStats& parser_stats() const { return parser_.stats(); }
+
+ private:
+  struct ModeEntry {
+    uint8_t nav_state;
+    uint32_t custom_mode;
+    char name[16];
+  };
+  template <class T, int N>
+  struct Inbox final : core::PublishCallback {
+    Link* owner = nullptr;
+    const core::Topic<T>* topic = nullptr;
+    T ring[N];
+    int head = 0, count = 0;
+    void on_publish() override;
+    bool pop(T& out);
+  };
+  struct Pending {
+    uint16_t command;
+    uint8_t sysid, compid;
+  };
+
+  void receive();
+  void handle(const Frame& f);
+  void handle_command(const Frame& f, const msg::CommandLong& c);
+  void handle_setpoint(const msg::SetPositionTargetLocalNed& s);
+  void handle_param_read(const Frame& f, const msg::ParamRequestRead& r);
+  void handle_param_set(const msg::ParamSet& s);
+  void send_param(int index);
+  void send_ack(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compid);
+  void refuse(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compid, const char* why);
+  void send_statustext(uint8_t severity, const char* text);
+  void publish_command(uint16_t command, const float p[7], uint8_t sysid, uint8_t compid);
+  void send_heartbeat();
+  void send_available_modes(int index);  // 0: all
+  void send_current_mode();
+  void send_telemetry(uint64_t now);
+  void drain_inboxes();
+  const ModeEntry* mode_by_nav_state(uint8_t nav_state) const;
+  const ModeEntry* mode_by_custom(uint32_t custom_mode) const;
+  uint32_t current_custom_mode() const;
+  template <class M>
+  void send(const M& m);
+
+  core::Context& ctx_;
+  ByteStream& stream_;
+  LinkConfig config_;
+  Parser parser_;
+  Sender sender_;
+  LinkStats stats_;
+  ModeEntry modes_[kMaxModes] = {};
+  int mode_count_ = 0;
+
+  Inbox<::nnfc::msg::vehicle_command_ack_s, 8> acks_;
+  Inbox<::nnfc::msg::mode_status_s, 4> mode_statuses_;
+  Pending pending_[8] = {};
+  int pending_count_ = 0;
+
+  core::Subscription<::nnfc::msg::vehicle_status_s> status_sub_;
+  core::Subscription<::nnfc::msg::vehicle_attitude_s> att_sub_;
+  core::Subscription<::nnfc::msg::vehicle_angular_velocity_s> angvel_sub_;
+  core::Subscription<::nnfc::msg::vehicle_local_position_s> lpos_sub_;
+  core::Subscription<::nnfc::msg::actuator_motors_s> motors_sub_;
+  core::Subscription<::nnfc::msg::home_position_s> home_sub_;
+  ::nnfc::msg::vehicle_status_s status_{};
+  ::nnfc::msg::vehicle_attitude_s att_{};
+  ::nnfc::msg::vehicle_angular_velocity_s angvel_{};
+  ::nnfc::msg::vehicle_local_position_s lpos_{};
+  ::nnfc::msg::actuator_motors_s motors_{};
+  ::nnfc::msg::home_position_s home_{};
+  uint64_t failsafe_reported_ = 0;  // nav_state_timestamp of the failsafe last reported
+  uint32_t last_custom_mode_ = 0xFFFFFFFFu;
+
+  int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
+  uint16_t statustext_id_ = 0;
+  core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
+};
+
+}  // namespace nnfc::mavlink
