@@ -9,12 +9,15 @@ target_link_libraries(nnfc PRIVATE CLI11::CLI11 Threads::Threads)
 target_precompile_headers(nnfc PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<CLI/CLI.hpp$<ANGLE-R>>)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries
 # (nnfc_neural_sitl) carry static registrars, linked in whole.
-foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_sysid nnfc_m7_insn_count)
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_sysid nnfc_m7_insn_count nnfc_mavlink_udp)
   if(TARGET ${lib})
     target_link_libraries(nnfc PRIVATE ${lib})
   endif()
 endforeach()
 target_compile_definitions(nnfc PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET nnfc_mavlink_udp)
+  target_compile_definitions(nnfc PRIVATE NNFC_HAVE_MAVLINK_LINK=1)  # `nnfc sitl` (cmd_sitl.cpp)
+endif()
 
 # `cmake --install build/release --prefix P`: P/bin/nnfc, and the files its defaults name (configs/, models/)
 # in P/share/nnfc, where cli/data_files.h looks first (relative to the executable).

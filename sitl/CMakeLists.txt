@@ -10,3 +10,9 @@ target_link_libraries(nnfc_sitl PUBLIC nnfc_fw_sitl_board nnfc_fw_modules nnfc_f
 # An OBJECT library so that its static registrar is linked into whatever uses it.
 add_library(nnfc_neural_sitl OBJECT neural_controller.cpp)
 target_link_libraries(nnfc_neural_sitl PUBLIC nnfc_sitl nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_export)
+
+# The MAVLink link in SITL: a UDP socket as the link module's byte stream (mavlink_udp.h, `nnfc sitl`).
+if(TARGET nnfc_fw_mavlink_link)
+  add_library(nnfc_mavlink_udp STATIC mavlink_udp.cpp)
+  target_link_libraries(nnfc_mavlink_udp PUBLIC nnfc_sitl nnfc_fw_mavlink_link)
+endif()

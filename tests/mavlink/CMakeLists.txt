@@ -31,3 +31,18 @@ nnfc_fuzz_test(mavlink_fuzz_parser SOURCES fuzz_mavlink.cpp ${mavlink_src}/parse
 if(TARGET mavlink_fuzz_parser)
   set_tests_properties(mavlink_fuzz_parser PROPERTIES FIXTURES_REQUIRED mavlink_oracle_node)
 endif()
+
+# The link module on the SITL board against an in-memory ground station (test_link.cpp).
+if(TARGET nnfc_mavlink_udp AND TARGET nnfc_neural_sitl)
+  nnfc_gtest(mavlink_link_test SOURCES test_link.cpp LIBS nnfc_mavlink_udp nnfc_neural_sitl nnfc_sitl)
+  target_compile_definitions(mavlink_link_test PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# node-mavlink as the ground station against `nnfc sitl --speed 10` over UDP on 127.0.0.1
+# (tests/oracles/mavlink_gcs.js); the same flight with 200 garbage datagrams in the middle.
+if(TARGET nnfc_mavlink_udp)
+  set(mavlink_gcs_js ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_gcs.js)
+  add_test(NAME mavlink_gcs_sitl COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc>)
+  add_test(NAME mavlink_gcs_sitl_garbage COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc> --garbage)
+  set_tests_properties(mavlink_gcs_sitl mavlink_gcs_sitl_garbage PROPERTIES TIMEOUT 120)
+endif()

@@ -456,7 +456,10 @@ void Link::drain_inboxes() {
 
 void Link::send_telemetry(uint64_t now) {
   const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
-  if (heartbeat_gate_.due(now, 1000000)) send_heartbeat();
+  if (heartbeat_gate_.due(now, 1000000)) {
+    send_heartbeat();
+    send_current_mode();  // also on every change (drain_inboxes)
+  }
   if (sys_status_gate_.due(now, 1000000)) {
     msg::SysStatus s;
     const uint32_t sensors = kSensorGyro | kSensorAccel | kSensorAttitude | kSensorXyControl | kSensorMotorOutputs;

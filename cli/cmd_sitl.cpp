@@ -1,0 +1,109 @@
+// `nnfc sitl`: the vehicle in SITL until stopped (SIGINT) or for --duration, in real time or --speed
+// times faster, speaking MAVLink 2 on UDP as PX4's SITL does: to a ground station at 127.0.0.1:14550 by
+// default (QGroundControl listens there), --mavlink udp:HOST:PORT for another, answering from the port
+// it sends from. The vehicle is the board's modules plus every registered controller (the neural mode
+// among them), with the robot's parameter file: the parameters `nnfc params` lists.
+#ifdef NNFC_HAVE_MAVLINK_LINK
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "command.h"
+#include "data_files.h"
+#include "sim/robot_config.h"
+#include "sitl/controllers.h"
+#include "sitl/mavlink_udp.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
+
+namespace nnfc::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sigint(int) { g_stop = true; }
+
+struct SitlArgs {
+  std::string robot = data_file("configs/robots/x500.yaml");
+  std::string params;
+  std::string policy;
+  std::string mavlink = "udp:127.0.0.1:14550";
+  int local_port = 0;
+  double duration = 0;  // s of simulated time; 0: until SIGINT
+  double speed = 1;     // x real time; 0: as fast as the machine goes
+  uint64_t seed = 1;
+  bool quiet = false;
+};
+
+int run_sitl(const SitlArgs& a) {
+  const sitl::UdpEndpoint remote = sitl::parse_udp_endpoint(a.mavlink);
+  const sim::RobotConfig robot = sim::load_robot_config(a.robot);
+  sitl::SitlOptions opt;
+  opt.seed = a.seed;
+  sitl::Sitl sitl(robot, opt);
+  std::vector<sitl::PreparedController> prepared;
+  sitl::ControllerOptions copt;
+  copt.policy = a.policy;
+  for (const auto& c : sitl::controller_registry()) prepared.push_back(c.prepare(sitl, copt));
+  const std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
+  if (!file.empty()) sitl::load_param_file(file, sitl.params(), &robot);
+
+  sitl::UdpStream stream(remote, static_cast<uint16_t>(a.local_port));
+  auto link = sitl::add_mavlink_link(sitl, stream);
+  char pace[64], until[64];
+  if (a.speed > 0) std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
+  else std::snprintf(pace, sizeof pace, "as fast as possible");
+  if (a.duration > 0) std::snprintf(until, sizeof until, "for %g s", a.duration);
+  else std::snprintf(until, sizeof until, "until Ctrl-C");
+  std::fprintf(stderr, "nnfc sitl: %s, MAVLink sysid 1 from udp port %u to %s:%u, %s, %s\n", robot.name.c_str(),
+               stream.local_port(), remote.host.c_str(), remote.port, pace, until);
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+
+  using clk = std::chrono::steady_clock;
+  const auto start = clk::now();
+  double paced_until = 0;
+  while (!g_stop && (a.duration <= 0 || sitl.time() < a.duration)) {
+    sitl.step();
+    // Pace every 2 ms of simulated time: sleep until the wall clock catches up with sim time / speed.
+    if (a.speed > 0 && sitl.time() - paced_until >= 0.002) {
+      paced_until = sitl.time();
+      std::this_thread::sleep_until(start + std::chrono::duration_cast<clk::duration>(
+                                                std::chrono::duration<double>(sitl.time() / a.speed)));
+    }
+  }
+  const auto& s = link->stats();
+  const auto& p = link->parser_stats();
+  if (!a.quiet)
+    std::fprintf(stderr,
+                 "nnfc sitl: stopped at t = %.2f s; MAVLink out %u frames, in %u frames (%llu datagrams, %u CRC "
+                 "errors, %u unknown ids, %u bytes dropped), %u commands, %u setpoints\n",
+                 sitl.time(), s.frames_out, s.frames_in, static_cast<unsigned long long>(stream.datagrams_in()),
+                 p.crc_errors, p.unknown_ids, p.bytes_dropped, s.commands_in, s.setpoints_in);
+  return 0;
+}
+
+RegisterCommand reg{"sitl", "Fly the vehicle in SITL, speaking MAVLink on UDP (as PX4's SITL)",
+                    [](CLI::App& sub) -> RunFn {
+  auto a = std::make_shared<SitlArgs>();
+  sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
+  sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
+  sub.add_option("--policy", a->policy, "neural mode's policy (.tflite; default: the compiled-in one)");
+  sub.add_option("--mavlink", a->mavlink, "ground station to send to, udp:HOST:PORT")->capture_default_str();
+  sub.add_option("--mavlink-local-port", a->local_port, "local UDP port to send from (0: any free one)")
+      ->check(CLI::Range(0, 65535));
+  sub.add_option("--duration", a->duration, "simulated seconds to run (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--speed", a->speed, "times real time (0: as fast as possible)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub.add_option("--seed", a->seed, "sensor noise and disturbance seed")->capture_default_str();
+  sub.add_flag("--quiet", a->quiet, "no summary at the end");
+  return [a]() { return run_sitl(*a); };
+}};
+
+}  // namespace
+}  // namespace nnfc::cli
+#endif  // NNFC_HAVE_MAVLINK_LINK

@@ -1,0 +1,87 @@
+#include "sitl/mavlink_udp.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "modules/mavlink/link_modes.h"
+
+namespace nnfc::sitl {
+
+UdpEndpoint parse_udp_endpoint(const std::string& spec) {
+  const std::string prefix = "udp:";
+  const auto bad = [&]() { return std::invalid_argument("expected udp:HOST:PORT, got '" + spec + "'"); };
+  if (spec.compare(0, prefix.size(), prefix) != 0) throw bad();
+  const std::string rest = spec.substr(prefix.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos || colon == 0) throw bad();
+  UdpEndpoint e;
+  e.host = rest.substr(0, colon);
+  if (e.host == "localhost") e.host = "127.0.0.1";
+  in_addr a{};
+  if (inet_pton(AF_INET, e.host.c_str(), &a) != 1) throw bad();
+  const std::string port = rest.substr(colon + 1);
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) throw bad();
+  const unsigned long p = std::stoul(port);
+  if (p == 0 || p > 65535) throw bad();
+  e.port = static_cast<uint16_t>(p);
+  return e;
+}
+
+UdpStream::UdpStream(const UdpEndpoint& remote, uint16_t local_port) {
+  static_assert(sizeof remote_ >= sizeof(sockaddr_in), "room for the remote address");
+  sockaddr_in r{};
+  r.sin_family = AF_INET;
+  r.sin_port = htons(remote.port);
+  if (inet_pton(AF_INET, remote.host.c_str(), &r.sin_addr) != 1)
+    throw std::runtime_error("mavlink: bad remote address " + remote.host);
+  std::memcpy(remote_, &r, sizeof r);
+  fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd_ < 0) throw std::runtime_error(std::string("mavlink: socket: ") + std::strerror(errno));
+  sockaddr_in l{};
+  l.sin_family = AF_INET;
+  l.sin_port = htons(local_port);
+  const bool loopback = (ntohl(r.sin_addr.s_addr) >> 24) == 127;
+  l.sin_addr.s_addr = htonl(loopback ? INADDR_LOOPBACK : INADDR_ANY);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&l), sizeof l) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd_);
+    throw std::runtime_error("mavlink: bind to local port " + std::to_string(local_port) + ": " + why);
+  }
+  socklen_t len = sizeof l;
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&l), &len);
+  local_port_ = ntohs(l.sin_port);
+  ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
+}
+
+UdpStream::~UdpStream() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+size_t UdpStream::read(uint8_t* buf, size_t capacity) {
+  const ssize_t n = ::recv(fd_, buf, capacity, MSG_TRUNC);
+  if (n <= 0) return 0;  // nothing (EAGAIN), or an empty datagram
+  ++datagrams_in_;
+  return static_cast<size_t>(n) < capacity ? static_cast<size_t>(n) : capacity;
+}
+
+size_t UdpStream::write(const uint8_t* data, size_t size) {
+  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(remote_), sizeof(sockaddr_in));
+  return n < 0 ? 0 : static_cast<size_t>(n);  // nobody listening (ECONNREFUSED) is not an error here
+}
+
+std::unique_ptr<mavlink::Link> add_mavlink_link(Sitl& sitl, mavlink::ByteStream& stream,
+                                                const mavlink::LinkConfig& config) {
+  auto link = std::make_unique<mavlink::Link>(sitl.context(), stream, config);
+  if (!link->init()) throw std::runtime_error("mavlink: the link module did not start");
+  mavlink::add_commander_modes(*link, sitl.commander());
+  return link;
+}
+
+}  // namespace nnfc::sitl

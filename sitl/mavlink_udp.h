@@ -1,0 +1,47 @@
+// Host side of the MAVLink link in SITL: a UDP socket as the link module's byte stream, the way PX4's
+// SITL speaks to a ground station. One socket, bound to a local port (0: any free one) on loopback
+// when the remote is loopback (else on all interfaces); every frame goes to the remote (by default
+// QGroundControl's 127.0.0.1:14550) as one datagram, from that socket, so a ground station answers to
+// the port we send from. Datagrams from anyone are read (the parser drops what is not MAVLink).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "modules/mavlink/link.h"
+#include "sitl/sitl.h"
+
+namespace nnfc::sitl {
+
+struct UdpEndpoint {
+  std::string host = "127.0.0.1";
+  uint16_t port = 14550;
+};
+// "udp:HOST:PORT" (HOST a dotted IPv4 address or "localhost"); throws std::invalid_argument otherwise.
+UdpEndpoint parse_udp_endpoint(const std::string& spec);
+
+class UdpStream final : public mavlink::ByteStream {
+ public:
+  // Throws std::runtime_error when the socket cannot be made or bound.
+  explicit UdpStream(const UdpEndpoint& remote, uint16_t local_port = 0);
+  ~UdpStream();
+  UdpStream(const UdpStream&) = delete;
+  UdpStream& operator=(const UdpStream&) = delete;
+  size_t read(uint8_t* buf, size_t capacity) override;  // one datagram (cut to capacity), 0 if none
+  size_t write(const uint8_t* data, size_t size) override;
+  uint16_t local_port() const { return local_port_; }
+  uint64_t datagrams_in() const { return datagrams_in_; }
+
+ private:
+  int fd_ = -1;
+  uint16_t local_port_ = 0;
+  unsigned char remote_[16] = {};  // sockaddr_in
+  uint64_t datagrams_in_ = 0;
+};
+
+// The link module on a Sitl, with every mode the commander has registered (add the neural controller
+// first). Throws std::runtime_error if the module refuses to start.
+std::unique_ptr<mavlink::Link> add_mavlink_link(Sitl& sitl, mavlink::ByteStream& stream,
+                                                const mavlink::LinkConfig& config = {});
+
+}  // namespace nnfc::sitl

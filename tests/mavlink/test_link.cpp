@@ -1,0 +1,382 @@
+// The link module (firmware/modules/mavlink/link.h) on the SITL board, with a ground station made of
+// the codec on the other end of an in-memory stream: heartbeat and PX4's custom_mode values, commands
+// -> vehicle_command -> COMMAND_ACK, STATUSTEXT on refusals, modes announced by name, the parameter
+// protocol against the same store `nnfc params` lists, setpoints only where a mode takes them, and
+// garbage that changes nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "modules/mavlink/link.h"
+#include "modules/mavlink/px4_modes.h"
+#include "sim/robot_config.h"
+#include "sitl/controllers.h"
+#include "sitl/mavlink_udp.h"
+#include "sitl/param_file.h"
+#include "sitl/sitl.h"
+
+namespace mav = nnfc::mavlink;
+namespace sitl = nnfc::sitl;
+using nnfc::commander::Commander;
+
+namespace {
+
+std::string source(const std::string& rel) { return std::string(NNFC_SOURCE_DIR) + "/" + rel; }
+
+struct MemoryStream final : mav::ByteStream {
+  std::deque<std::vector<uint8_t>> in;  // datagrams to the vehicle
+  std::vector<uint8_t> out;             // everything the vehicle wrote
+  size_t read(uint8_t* buf, size_t cap) override {
+    if (in.empty()) return 0;
+    const size_t n = std::min(cap, in.front().size());
+    std::memcpy(buf, in.front().data(), n);
+    in.pop_front();
+    return n;
+  }
+  size_t write(const uint8_t* d, size_t n) override {
+    out.insert(out.end(), d, d + n);
+    return n;
+  }
+};
+
+struct Gcs {
+  static constexpr uint8_t kSys = 255, kComp = 190;
+  nnfc::sim::RobotConfig robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+  std::unique_ptr<sitl::Sitl> sim;
+  std::vector<sitl::PreparedController> prepared;
+  MemoryStream stream;
+  std::unique_ptr<mav::Link> link;
+  mav::Sender tx{kSys, kComp};
+  mav::Parser rx;
+  std::vector<mav::Frame> frames;  // received since the last clear()
+
+  Gcs() {
+    sim = std::make_unique<sitl::Sitl>(robot);
+    // As `nnfc params` and `nnfc sitl` build the vehicle: every controller, then the robot's parameters.
+    for (const auto& c : sitl::controller_registry()) prepared.push_back(c.prepare(*sim, {}));
+    sitl::load_param_file(sitl::default_param_file(source("configs/robots/x500.yaml"), robot.name), sim->params(),
+                          &robot);
+    link = sitl::add_mavlink_link(*sim, stream);
+  }
+  void run(double s) {
+    sim->run_for(s);
+    rx.push(stream.out.data(), stream.out.size(), [&](const mav::Frame& f) { frames.push_back(f); });
+    stream.out.clear();
+  }
+  template <class M>
+  void send(const M& m) {
+    uint8_t buf[mav::kMaxFrameLength];
+    const size_t n = tx.send(m, buf, sizeof buf);
+    stream.in.emplace_back(buf, buf + n);
+  }
+  void command(uint16_t cmd, float p1 = 0, float p2 = 0, float p3 = 0, float p7 = 0) {
+    mav::msg::CommandLong c;
+    c.command = cmd;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.param1 = p1, c.param2 = p2, c.param3 = p3, c.param7 = p7;
+    send(c);
+  }
+  template <class M>
+  std::vector<M> all() const {
+    std::vector<M> v;
+    for (const auto& f : frames)
+      if (f.is<M>()) v.push_back(f.as<M>());
+    return v;
+  }
+  template <class M>
+  M last() const {
+    auto v = all<M>();
+    EXPECT_FALSE(v.empty()) << M::kName;
+    return v.empty() ? M{} : v.back();
+  }
+  // The answer to `cmd` after running `s` seconds.
+  mav::msg::CommandAck ack(uint16_t cmd, double s = 0.05) {
+    frames.clear();
+    run(s);
+    for (const auto& a : all<mav::msg::CommandAck>())
+      if (a.command == cmd) return a;
+    ADD_FAILURE() << "no COMMAND_ACK for " << cmd;
+    return {};
+  }
+  std::vector<std::string> texts() const {
+    std::vector<std::string> v;
+    for (const auto& s : all<mav::msg::Statustext>()) v.emplace_back(s.text, strnlen(s.text, sizeof s.text));
+    return v;
+  }
+  uint32_t heartbeat_mode(double s = 1.1) {
+    frames.clear();
+    run(s);
+    return last<mav::msg::Heartbeat>().custom_mode;
+  }
+  void arm_and_take_off(float alt = 1.5f) {
+    run(0.5);
+    command(400, 1);
+    ASSERT_EQ(ack(400).result, 0);
+    command(22, 0, 0, 0, 488.f + alt);
+    ASSERT_EQ(ack(22).result, 0);
+    ASSERT_TRUE(sim->run_until([&] { return sim->commander().current_mode() == Commander::kPositionMode; }, 15));
+    run(1.0);
+  }
+};
+
+constexpr uint32_t kPosctl = 3u << 16;
+constexpr uint32_t kAutoTakeoff = 4u << 16 | 2u << 24;
+constexpr uint32_t kNeural = 4u << 16 | 11u << 24;  // AUTO.EXTERNAL1
+constexpr uint32_t kOffboard = 6u << 16;
+
+TEST(Px4Modes, Encoding) {
+  EXPECT_EQ(mav::px4::custom_mode(mav::px4::kMainPosctl), 0x00030000u);
+  EXPECT_EQ(mav::px4::custom_mode(mav::px4::kMainAuto, mav::px4::kAutoExternal1), 0x0B040000u);
+  EXPECT_EQ(mav::px4::external_custom_mode(0), kNeural);
+  EXPECT_EQ(mav::px4::builtin_custom_mode("offboard"), kOffboard);
+}
+
+TEST(Link, HeartbeatWithPx4ModeEncoding) {
+  Gcs g;
+  g.frames.clear();
+  g.run(2.05);
+  auto hb = g.all<mav::msg::Heartbeat>();
+  ASSERT_GE(hb.size(), 2u);  // 1 Hz
+  EXPECT_LE(hb.size(), 3u);
+  EXPECT_EQ(hb.back().autopilot, 12);  // MAV_AUTOPILOT_PX4
+  EXPECT_EQ(hb.back().type, 2);        // MAV_TYPE_QUADROTOR
+  EXPECT_EQ(hb.back().custom_mode, kPosctl);
+  EXPECT_EQ(hb.back().base_mode & 1, 1);    // custom mode enabled
+  EXPECT_EQ(hb.back().base_mode & 128, 0);  // not armed
+  EXPECT_EQ(g.frames.back().sysid, 1);
+  for (auto* name : {"SYS_STATUS", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "GLOBAL_POSITION_INT", "ALTITUDE",
+                     "ACTUATOR_OUTPUT_STATUS"}) {
+    bool seen = false;
+    for (const auto& f : g.frames) seen = seen || std::strcmp(g.rx.find(f.msgid)->name, name) == 0;
+    EXPECT_TRUE(seen) << name;
+  }
+}
+
+TEST(Link, CommandsBecomeTopicsAndAcks) {
+  Gcs g;
+  g.run(0.5);
+  g.command(400, 1);
+  const auto a = g.ack(400);
+  EXPECT_EQ(a.result, 0);
+  EXPECT_EQ(a.target_system, Gcs::kSys);
+  EXPECT_EQ(a.target_component, Gcs::kComp);
+  EXPECT_TRUE(g.sim->commander().armed());
+  EXPECT_EQ(g.sim->topics().vehicle_command.latest().command, 400u);
+  EXPECT_EQ(g.sim->topics().vehicle_command.latest().source, mav::Link::kCommandSource);
+  g.frames.clear();
+  g.run(1.1);
+  EXPECT_EQ(g.last<mav::msg::Heartbeat>().base_mode & 128, 128);
+  // Takeoff: param7 AMSL above the fixed home (488 m) -> metres above the arming point.
+  g.command(22, 0, 0, 0, 489.5f);
+  EXPECT_EQ(g.ack(22).result, 0);
+  EXPECT_FLOAT_EQ(g.sim->topics().vehicle_command.latest().param7, 1.5f);
+  EXPECT_EQ(g.heartbeat_mode(), kAutoTakeoff);
+  ASSERT_TRUE(g.sim->run_until([&] { return g.sim->commander().current_mode() == Commander::kPositionMode; }, 15));
+  EXPECT_EQ(g.heartbeat_mode(), kPosctl);
+  EXPECT_NEAR(g.last<mav::msg::GlobalPositionInt>().relative_alt, 1500, 150);
+  EXPECT_NEAR(g.last<mav::msg::Altitude>().altitude_amsl, 489.5f, 0.15f);
+  // Into the neural mode by PX4's numbers, out to offboard, land.
+  g.command(176, 1, 4, 11);
+  EXPECT_EQ(g.ack(176).result, 0);
+  EXPECT_EQ(g.sim->commander().mode(g.sim->commander().current_mode()).name(), std::string("neural"));
+  EXPECT_EQ(g.heartbeat_mode(), kNeural);
+  EXPECT_EQ(g.last<mav::msg::CurrentMode>().custom_mode, kNeural);
+  g.command(176, 1, 6, 0);
+  EXPECT_EQ(g.ack(176).result, 0);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kOffboardMode);
+  g.command(21);
+  EXPECT_EQ(g.ack(21).result, 0);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kLandMode);
+}
+
+TEST(Link, RefusalsAnswerWithAckAndStatustext) {
+  Gcs g;
+  g.run(0.5);
+  // The commander refuses (disarmed): its reason comes back as STATUSTEXT.
+  g.command(176, 1, 4, 11);
+  EXPECT_EQ(g.ack(176).result, 2);  // MAV_RESULT_DENIED
+  ASSERT_FALSE(g.texts().empty());
+  EXPECT_EQ(g.texts().back(), g.sim->topics().vehicle_command_ack.latest().reason);
+  EXPECT_EQ(g.texts().back(), "mode needs an armed, flying vehicle");
+  EXPECT_EQ(g.all<mav::msg::Statustext>().back().severity, 4);  // WARNING
+  // The link refuses: no such PX4 mode.
+  g.command(176, 1, 4, 5);
+  EXPECT_EQ(g.ack(176).result, 2);
+  EXPECT_EQ(g.texts().back(), "DO_SET_MODE: no mode 4.5");
+  g.command(400, 0);  // disarm while disarmed: accepted
+  EXPECT_EQ(g.ack(400).result, 0);
+  g.command(31000);
+  EXPECT_EQ(g.ack(31000).result, 3);  // MAV_RESULT_UNSUPPORTED
+  EXPECT_EQ(g.texts().back(), "command 31000 unsupported");
+  EXPECT_FALSE(g.sim->commander().armed());
+}
+
+TEST(Link, FailsafeReportedAsStatustext) {
+  Gcs g;
+  g.arm_and_take_off();
+  g.command(176, 1, 6, 0);  // offboard without setpoints: COM_OF_LOSS_T later, failsafe
+  EXPECT_EQ(g.ack(176).result, 0);
+  g.frames.clear();
+  g.run(1.5);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kPositionMode);
+  bool seen = false;
+  for (const auto& t : g.texts()) seen = seen || t.find("offboard setpoints lost") != std::string::npos;
+  EXPECT_TRUE(seen);
+}
+
+TEST(Link, AvailableModesNameTheNeuralMode) {
+  Gcs g;
+  g.run(0.1);
+  g.command(512, 435);  // MAV_CMD_REQUEST_MESSAGE AVAILABLE_MODES, all
+  EXPECT_EQ(g.ack(512).result, 0);
+  const auto modes = g.all<mav::msg::AvailableModes>();
+  ASSERT_EQ(int(modes.size()), g.sim->commander().mode_count());
+  bool neural = false;
+  for (const auto& m : modes) {
+    EXPECT_EQ(m.number_modes, modes.size());
+    if (std::string(m.mode_name) == "neural") neural = m.custom_mode == kNeural;
+  }
+  EXPECT_TRUE(neural);
+}
+
+TEST(Link, ParameterProtocolServesTheStore) {
+  Gcs g;
+  const auto& p = g.sim->params();
+  ASSERT_GT(p.count(), 50);
+  g.send(mav::msg::ParamRequestList{1, 1});
+  g.frames.clear();
+  g.run(0.2);
+  const auto values = g.all<mav::msg::ParamValue>();
+  ASSERT_EQ(int(values.size()), p.count());
+  std::set<std::string> names;
+  for (const auto& v : values) {
+    const std::string name(v.param_id, strnlen(v.param_id, 16));
+    names.insert(name);
+    EXPECT_EQ(v.param_count, p.count());
+    const int i = p.find(name.c_str());
+    ASSERT_EQ(i, v.param_index) << name;
+    if (v.param_type == 6) {
+      int32_t x;
+      std::memcpy(&x, &v.param_value, 4);
+      EXPECT_EQ(x, p.get_int(i)) << name;
+    } else {
+      EXPECT_EQ(v.param_value, p.get(i)) << name;
+    }
+  }
+  EXPECT_EQ(int(names.size()), p.count());
+  EXPECT_EQ(names.count("NN_MAX_TILT"), 1u);
+  // Set and read back; a refused value leaves the store as it was and says why.
+  mav::msg::ParamSet s{};
+  s.target_system = 1, s.target_component = 1, s.param_type = 9;
+  std::strncpy(s.param_id, "MIS_TAKEOFF_ALT", 16);
+  s.param_value = 3.25f;
+  g.send(s);
+  g.frames.clear();
+  g.run(0.01);
+  EXPECT_EQ(p.get(p.find("MIS_TAKEOFF_ALT")), 3.25f);
+  EXPECT_EQ(g.last<mav::msg::ParamValue>().param_value, 3.25f);
+  s.param_value = 1000.f;
+  g.send(s);
+  g.frames.clear();
+  g.run(0.01);
+  EXPECT_EQ(p.get(p.find("MIS_TAKEOFF_ALT")), 3.25f);
+  EXPECT_EQ(g.last<mav::msg::ParamValue>().param_value, 3.25f);
+  ASSERT_FALSE(g.texts().empty());
+  EXPECT_NE(g.texts().back().find("MIS_TAKEOFF_ALT"), std::string::npos);
+  mav::msg::ParamRequestRead r{};
+  r.target_system = 1, r.target_component = 1, r.param_index = -1;
+  std::strncpy(r.param_id, "NN_MAX_TILT", 16);
+  g.send(r);
+  g.frames.clear();
+  g.run(0.01);
+  EXPECT_EQ(std::string(g.last<mav::msg::ParamValue>().param_id), "NN_MAX_TILT");
+}
+
+TEST(Link, SetpointsOnlyInOffboardOrExternalModes) {
+  Gcs g;
+  g.arm_and_take_off();
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1;
+  s.type_mask = 0x0DF8;  // position only (velocity, acceleration, yaw rate ignored), yaw given
+  s.x = 1.0f, s.y = 0.f, s.z = -1.5f, s.yaw = 0.f;
+  g.send(s);
+  g.run(0.01);
+  EXPECT_EQ(g.link->stats().setpoints_in, 0u);  // position mode: ignored
+  EXPECT_EQ(g.link->stats().setpoints_ignored, 1u);
+  g.command(176, 1, 6, 0);
+  EXPECT_EQ(g.ack(176).result, 0);
+  for (int i = 0; i < 100; ++i) {  // 20 Hz for 5 s
+    g.send(s);
+    g.run(0.05);
+  }
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kOffboardMode);
+  EXPECT_EQ(g.link->stats().setpoints_in, 100u);
+  EXPECT_EQ(g.sim->topics().trajectory_setpoint.latest().position[0], 1.0f);
+  EXPECT_TRUE(std::isnan(g.sim->topics().trajectory_setpoint.latest().velocity[0]));
+  EXPECT_NEAR(g.sim->vehicle().state().position.x(), 1.0, 0.05);
+}
+
+TEST(Link, GarbageChangesNothing) {
+  Gcs g;
+  std::mt19937 rng(7);
+  g.run(0.5);
+  for (int i = 0; i < 200; ++i) {
+    std::vector<uint8_t> d(1 + rng() % 300);
+    for (auto& b : d) b = static_cast<uint8_t>(rng());
+    if (i % 3 == 0) d[0] = 0xFD;  // frame-like starts
+    g.stream.in.push_back(d);
+    g.run(0.002);
+  }
+  EXPECT_EQ(g.link->stats().frames_in, 0u);
+  EXPECT_EQ(g.link->stats().commands_in, 0u);
+  EXPECT_FALSE(g.sim->commander().armed());
+  EXPECT_EQ(g.sim->topics().vehicle_command.generation(), 0u);
+  // And the link still understands the next real command.
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400).result, 0);
+}
+
+// The same flight twice, once with 200 random datagrams arriving during the takeoff: the vehicle's
+// trajectory and modes are identical to the last bit.
+TEST(Link, GarbageDuringAFlightLeavesItTheSame) {
+  const auto fly = [](bool garbage) {
+    Gcs g;
+    std::mt19937 rng(11);
+    std::vector<double> track;
+    g.run(0.5);
+    g.command(400, 1);
+    g.run(0.05);
+    g.command(22, 0, 0, 0, 490.f);
+    for (int i = 0; i < 400; ++i) {
+      if (garbage && i >= 50 && i < 250) {
+        std::vector<uint8_t> d(1 + rng() % 280);
+        for (auto& b : d) b = static_cast<uint8_t>(rng());
+        if (i % 2) d[0] = 0xFD;
+        g.stream.in.push_back(d);
+      }
+      g.run(0.01);
+      const auto& st = g.sim->vehicle().state();
+      track.insert(track.end(), {st.position.x(), st.position.y(), st.position.z(), double(g.sim->commander().current_mode())});
+    }
+    EXPECT_EQ(g.link->stats().frames_in, 2u);  // the two commands, nothing from the garbage
+    if (garbage) {
+      EXPECT_GT(g.link->parser_stats().bytes_dropped, 20000u);  // it did arrive
+    }
+    EXPECT_GT(-g.sim->vehicle().state().position.z(), 1.8);
+    return track;
+  };
+  const auto clean = fly(false), noisy = fly(true);
+  ASSERT_EQ(clean.size(), noisy.size());
+  for (size_t i = 0; i < clean.size(); ++i) ASSERT_EQ(clean[i], noisy[i]) << "sample " << i;
+}
+
+}  // namespace

@@ -1,0 +1,236 @@
+#!/usr/bin/env node
+// A ground station written with node-mavlink (an independent MAVLink 2 implementation) against
+// `nnfc sitl` over UDP on 127.0.0.1 only:
+//   mavlink_gcs.js NNFC [--garbage]
+// It listens on a free loopback port, starts `NNFC sitl --speed 10 --duration 120 --mavlink
+// udp:127.0.0.1:PORT`, answers to the address the heartbeats come from, and checks: heartbeats with
+// PX4's identity and mode encoding (POSCTL 3 << 16); the full parameter list equal to `NNFC params
+// --json` (names, values, count); AVAILABLE_MODES naming "neural" as AUTO.EXTERNAL1; arm and takeoff
+// acknowledged, AUTO.TAKEOFF reported, the altitude rising to the takeoff height; DO_SET_MODE into the
+// neural mode (custom_mode 4 << 16 | 11 << 24); offboard and a 1 m step reached within 5 cm; a refusal
+// answered with COMMAND_ACK and STATUSTEXT; land and disarm. --garbage: 200 random datagrams are sent
+// to the vehicle during the flight (from the ground station's socket and a second one) and every check
+// must still hold. Exits 0 on success, 1 with the failed check.
+'use strict';
+const dgram = require('dgram');
+const { spawn, execFileSync } = require('child_process');
+const { PassThrough } = require('stream');
+const { minimal, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser } = require('node-mavlink');
+
+const args = process.argv.slice(2);
+const nnfc = args[0];
+const garbage = args.includes('--garbage');
+if (!nnfc) {
+  console.error('usage: mavlink_gcs.js NNFC [--garbage]');
+  process.exit(2);
+}
+const REG = { ...minimal.REGISTRY, ...common.REGISTRY };
+const POSCTL = 3 << 16, AUTO_TAKEOFF = (4 << 16) | (2 << 24), NEURAL = ((4 << 16) | (11 << 24)) >>> 0,
+  OFFBOARD = 6 << 16, AUTO_LAND = ((4 << 16) | (6 << 24)) >>> 0;
+const HOME_AMSL = 488;
+
+const fail = (what) => {
+  console.error(`FAIL: ${what}`);
+  cleanup(1);
+};
+let child = null;
+let sock = null;
+let junk = null;
+function cleanup(code) {
+  if (child && child.exitCode === null) child.kill('SIGINT');
+  if (sock) sock.close();
+  if (junk) junk.close();
+  process.exit(code);
+}
+const watchdog = setTimeout(() => fail('timed out (90 s wall clock)'), 90000);
+
+// The latest of each message, and waiters.
+const latest = new Map();
+const texts = [];
+const waiters = [];
+let vehicle = null;  // { address, port } of the vehicle's socket
+let heartbeats = 0;
+const seenModes = new Set();
+let maxAlt = -1e9;
+const params = new Map();
+const availableModes = new Map();
+
+const input = new PassThrough();
+input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
+  const cls = REG[p.header.msgid];
+  if (!cls) return;
+  const m = p.protocol.data(p.payload, cls);
+  m.header = p.header;
+  latest.set(cls.MSG_NAME, m);
+  if (cls.MSG_NAME === 'HEARTBEAT') {
+    heartbeats++;
+    seenModes.add(m.customMode >>> 0);
+  }
+  if (cls.MSG_NAME === 'GLOBAL_POSITION_INT') maxAlt = Math.max(maxAlt, m.relativeAlt / 1000);
+  if (cls.MSG_NAME === 'STATUSTEXT') texts.push(m.text);
+  if (cls.MSG_NAME === 'PARAM_VALUE') params.set(m.paramId, m);
+  if (cls.MSG_NAME === 'AVAILABLE_MODES') availableModes.set(m.modeIndex, m);
+  for (let i = waiters.length - 1; i >= 0; --i) {
+    if (waiters[i].name === cls.MSG_NAME && waiters[i].pred(m)) {
+      const w = waiters.splice(i, 1)[0];
+      clearTimeout(w.timer);
+      w.resolve(m);
+    }
+  }
+});
+
+// Resolves with the first NAME message for which pred holds, within `seconds` of wall clock.
+function waitFor(name, pred, seconds, what) {
+  return new Promise((resolve) => {
+    const w = { name, pred, resolve };
+    w.timer = setTimeout(() => fail(`${what}: no ${name} within ${seconds} s`), seconds * 1000);
+    waiters.push(w);
+  });
+}
+
+const proto = new MavLinkProtocolV2(255, 190);
+let seq = 0;
+function send(msg) {
+  sock.send(proto.serialize(msg, seq++ % 256), vehicle.port, vehicle.address);
+}
+async function command(cmd, p = [], expect = 0, what = `command ${cmd}`) {
+  const c = new common.CommandLong();
+  c.targetSystem = 1;
+  c.targetComponent = 1;
+  c.command = cmd;
+  for (let i = 0; i < 7; ++i) c[`_param${i + 1}`] = p[i] === undefined ? 0 : p[i];
+  const got = waitFor('COMMAND_ACK', (a) => a.command === cmd, 5, what);
+  send(c);
+  const a = await got;
+  if (a.result !== expect) fail(`${what}: result ${a.result}, expected ${expect} (${texts.slice(-1)[0] || ''})`);
+  return a;
+}
+// Resolves when pred() holds, polled every 10 ms, within `seconds`.
+function until(pred, seconds, what) {
+  return new Promise((resolve) => {
+    const t0 = Date.now();
+    const poll = () => {
+      if (pred()) return resolve();
+      if (Date.now() - t0 > seconds * 1000) return fail(`${what}: not within ${seconds} s`);
+      setTimeout(poll, 10);
+    };
+    poll();
+  });
+}
+const sleep = (s) => new Promise((r) => setTimeout(r, s * 1000));
+
+function sendGarbage(n) {
+  let s = 12345;
+  const rnd = () => ((s = (Math.imul(s, 1103515245) + 12345) >>> 0) / 4294967296);
+  for (let i = 0; i < n; ++i) {
+    const b = Buffer.alloc(1 + Math.floor(rnd() * 280));
+    for (let k = 0; k < b.length; ++k) b[k] = Math.floor(rnd() * 256);
+    if (i % 3 === 0) b[0] = 0xfd;  // frame-like starts
+    (i % 2 ? junk : sock).send(b, vehicle.port, vehicle.address);
+  }
+}
+
+async function flight() {
+  const hb = await waitFor('HEARTBEAT', () => true, 15, 'first heartbeat');
+  if (hb.autopilot !== 12 || hb.type !== 2) fail(`heartbeat autopilot ${hb.autopilot} type ${hb.type}`);
+  if ((hb.customMode >>> 0) !== POSCTL) fail(`custom_mode ${hb.customMode}, expected POSCTL ${POSCTL}`);
+  if (!(hb.baseMode & 1) || (hb.baseMode & 128)) fail(`base_mode ${hb.baseMode}`);
+
+  // The parameter list: the same names and values as `nnfc params --json`.
+  const expected = JSON.parse(execFileSync(nnfc, ['params', '--json'], { encoding: 'utf8' }));
+  const req = new common.ParamRequestList();
+  req.targetSystem = 1;
+  req.targetComponent = 1;
+  send(req);
+  await waitFor('PARAM_VALUE', (v) => v.paramIndex === v.paramCount - 1, 10, 'parameter list');
+  await sleep(0.2);
+  if (params.size !== expected.length) fail(`${params.size} parameters, nnfc params lists ${expected.length}`);
+  for (const e of expected) {
+    const v = params.get(e.name);
+    if (!v) fail(`parameter ${e.name} missing`);
+    if (v.paramCount !== expected.length) fail(`param_count ${v.paramCount}`);
+    let value = v.paramValue;
+    if (e.type === 'int32') {
+      const b = Buffer.alloc(4);
+      b.writeFloatLE(v.paramValue);
+      value = b.readInt32LE();
+    }
+    if (Math.abs(value - e.value) > 1e-5 * Math.max(1, Math.abs(e.value))) fail(`${e.name} = ${value}, nnfc params: ${e.value}`);
+  }
+
+  // Modes by name.
+  availableModes.clear();
+  await command(512, [435, 0], 0, 'REQUEST_MESSAGE AVAILABLE_MODES');
+  await until(() => availableModes.size > 0 && availableModes.size === [...availableModes.values()][0].numberModes,
+    5, 'every AVAILABLE_MODES');
+  const modes = [...availableModes.values()];
+  const neural = modes.find((m) => m.modeName.replace(/\0.*$/, '') === 'neural');
+  if (!neural || (neural.customMode >>> 0) !== NEURAL) fail('AVAILABLE_MODES: no "neural" as AUTO.EXTERNAL1');
+
+  // A refusal: the neural mode while disarmed.
+  const ntext = texts.length;
+  await command(176, [1, 4, 11], 2, 'DO_SET_MODE neural while disarmed');
+  await until(() => texts.length > ntext, 2, 'STATUSTEXT of the refusal');
+
+  if (garbage) sendGarbage(100);
+  await command(400, [1], 0, 'arm');
+  await waitFor('HEARTBEAT', (h) => (h.baseMode & 128) !== 0, 3, 'armed heartbeat');
+  await command(22, [0, 0, 0, NaN, NaN, NaN, HOME_AMSL + 2], 0, 'takeoff to 2 m');
+  await waitFor('GLOBAL_POSITION_INT', (g) => g.relativeAlt > 1800, 10, 'altitude rising to 2 m');
+  if (!seenModes.has(AUTO_TAKEOFF)) fail('no heartbeat in AUTO.TAKEOFF');
+  await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === POSCTL, 10, 'back in position mode');
+  if (garbage) sendGarbage(100);
+
+  await command(176, [1, 4, 11], 0, 'DO_SET_MODE neural');
+  await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === NEURAL, 3, 'heartbeat in the neural mode');
+  await until(() => latest.has('CURRENT_MODE') && (latest.get('CURRENT_MODE').customMode >>> 0) === NEURAL, 3,
+    'CURRENT_MODE neural');
+
+  // Offboard: a 1 m step north, position setpoints at 20 Hz of wall clock (~2 Hz of the vehicle's time
+  // at --speed 10, within COM_OF_LOSS_T).
+  const start = latest.get('LOCAL_POSITION_NED');
+  const sp = new common.SetPositionTargetLocalNed();
+  sp.targetSystem = 1;
+  sp.targetComponent = 1;
+  sp.coordinateFrame = 1;
+  sp.typeMask = 0x0df8;  // position and yaw
+  sp.x = start.x + 1;
+  sp.y = start.y;
+  sp.z = -2;
+  sp.yaw = 0;
+  const streamer = setInterval(() => send(sp), 50);
+  send(sp);
+  await command(176, [1, 6, 0], 0, 'DO_SET_MODE offboard');
+  await waitFor('LOCAL_POSITION_NED', (l) => Math.abs(l.x - sp.x) < 0.05 && Math.abs(l.y - sp.y) < 0.05 &&
+    Math.abs(l.z - sp.z) < 0.05, 15, '1 m offboard step within 5 cm');
+  clearInterval(streamer);
+  if ((latest.get('HEARTBEAT').customMode >>> 0) !== OFFBOARD) fail('not in offboard during the step');
+
+  await command(21, [], 0, 'land');
+  await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === AUTO_LAND, 3, 'AUTO.LAND');
+  await waitFor('HEARTBEAT', (h) => (h.baseMode & 128) === 0, 30, 'landed and disarmed');
+  console.log(`ok: ${heartbeats} heartbeats, ${params.size} parameters, ${modes.length} modes, ` +
+    `max altitude ${maxAlt.toFixed(2)} m, ${texts.length} status texts${garbage ? ', 200 garbage datagrams' : ''}`);
+  clearTimeout(watchdog);
+  cleanup(0);
+}
+
+sock = dgram.createSocket('udp4');
+junk = dgram.createSocket('udp4');
+sock.on('message', (msg, rinfo) => {
+  if (!vehicle) {
+    vehicle = { address: rinfo.address, port: rinfo.port };
+    flight().catch((e) => fail(e.stack || String(e)));
+  }
+  if (rinfo.port !== vehicle.port) fail(`datagram from port ${rinfo.port}, the vehicle sends from ${vehicle.port}`);
+  input.write(msg);
+});
+junk.bind(0, '127.0.0.1');
+sock.bind(0, '127.0.0.1', () => {
+  const port = sock.address().port;
+  child = spawn(nnfc, ['sitl', '--speed', '10', '--duration', '120', '--mavlink', `udp:127.0.0.1:${port}`],
+    { stdio: ['ignore', 'inherit', 'inherit'] });
+  child.on('exit', (code) => {
+    if (code !== 0 && code !== null) fail(`nnfc sitl exited with ${code}`);
+  });
+});
