@@ -379,4 +379,38 @@ TEST(Link, GarbageDuringAFlightLeavesItTheSame) {
   for (size_t i = 0; i < clean.size(); ++i) ASSERT_EQ(clean[i], noisy[i]) << "sample " << i;
 }
 
+// The neural mode flies the setpoints that come over the link, holds the last one when they pause,
+// and the link switches to position mode once none came for COM_OF_LOSS_T.
+TEST(Link, NeuralModeTakesSetpointsAndFailsOverWhenTheyStop) {
+  Gcs g;
+  g.arm_and_take_off();
+  g.command(176, 1, 4, 11);
+  ASSERT_EQ(g.ack(176).result, 0);
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1;
+  s.type_mask = 0x0DF8;
+  const auto st = g.sim->vehicle().state();  // at entry
+  s.x = float(st.position.x()) + 1.f, s.y = float(st.position.y()), s.z = float(st.position.z()), s.yaw = 0.f;
+  s.type_mask = 0x0DFF;  // position ignored: the neural mode needs one
+  g.send(s);
+  g.run(0.01);
+  EXPECT_EQ(g.link->stats().setpoints_in, 0u);
+  s.type_mask = 0x0DF8;
+  for (int i = 0; i < 60; ++i) {  // 20 Hz for 3 s
+    g.send(s);
+    g.run(0.05);
+  }
+  EXPECT_EQ(g.link->stats().setpoints_in, 60u);
+  g.run(0.5);  // 0.5 s without setpoints: held
+  EXPECT_EQ(g.sim->commander().mode(g.sim->commander().current_mode()).name(), std::string("neural"));
+  EXPECT_NEAR(g.sim->vehicle().state().position.x(), s.x, 0.1);
+  g.frames.clear();
+  g.run(1.0);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kPositionMode);
+  bool said = false;
+  for (const auto& t : g.texts()) said = said || t.find("Setpoints over MAVLink lost") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(g.all<mav::msg::CommandAck>().empty());  // its own switch is not acknowledged to anyone
+}
+
 }  // namespace

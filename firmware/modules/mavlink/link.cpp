@@ -73,6 +73,7 @@ bool Link::init() {
   lpos_sub_.subscribe(t.vehicle_local_position);
   motors_sub_.subscribe(t.actuator_motors);
   home_sub_.subscribe(t.home_position);
+  loss_param_ = ctx_.params.find("COM_OF_LOSS_T");
   return t.vehicle_command_ack.register_callback(acks_) && t.mode_status.register_callback(mode_statuses_) &&
          trigger_on(t.vehicle_angular_velocity);
 }
@@ -117,6 +118,7 @@ void Link::run() {
   status_sub_.copy(status_);
   receive();
   drain_inboxes();
+  check_setpoint_loss(now);
   send_telemetry(now);
   for (int i = 0; i < config_.params_per_run && param_next_ >= 0; ++i) {
     send_param(param_next_);
@@ -312,6 +314,8 @@ void Link::handle_setpoint(const msg::SetPositionTargetLocalNed& s) {
   }
   if (!isfinite(t.yaw)) t.yaw = nan;
   ++stats_.setpoints_in;
+  last_setpoint_us_ = t.timestamp;
+  setpoint_nav_state_ = status_.nav_state;
   ctx_.topics.trajectory_setpoint.publish(t);
 }
 
@@ -452,6 +456,27 @@ void Link::drain_inboxes() {
   }
   if (current_custom_mode() != last_custom_mode_) send_current_mode();
   (void)kSeverityNotice;
+}
+
+void Link::check_setpoint_loss(uint64_t now) {
+  const uint32_t custom = current_custom_mode();
+  const bool external = px4::main_mode(custom) == px4::kMainAuto && px4::sub_mode(custom) >= px4::kAutoExternal1;
+  // Only for setpoints this link fed to the mode flying now, since it was entered (offboard has its own).
+  if (!external || last_setpoint_us_ == 0 || setpoint_nav_state_ != status_.nav_state ||
+      last_setpoint_us_ < status_.nav_state_timestamp || loss_param_ < 0)
+    return;
+  const float loss_t = ctx_.params.get(loss_param_);
+  if (!(loss_t > 0) || static_cast<float>(now - last_setpoint_us_) * 1e-6f <= loss_t) return;
+  last_setpoint_us_ = 0;
+  const ModeEntry* position = mode_by_custom(px4::custom_mode(px4::kMainPosctl));
+  if (!position) return;
+  ::nnfc::msg::vehicle_command_s v{};
+  v.timestamp = now;
+  v.command = kCmdDoSetMode;
+  v.param1 = position->nav_state;
+  v.source = kFailoverSource;
+  ctx_.topics.vehicle_command.publish(v);
+  send_statustext(kSeverityCritical, "Setpoints over MAVLink lost (COM_OF_LOSS_T): position mode");
 }
 
 void Link::send_telemetry(uint64_t now) {

@@ -2,7 +2,8 @@
 // (a UART on the Cortex-M7, a UDP socket in SITL: sitl/mavlink_udp.h). It reads topics and writes
 // telemetry; it turns COMMAND_LONG into vehicle_command (the commander answers on vehicle_command_ack,
 // which becomes COMMAND_ACK); it serves the parameter protocol from the board's Params; it feeds
-// SET_POSITION_TARGET_LOCAL_NED into trajectory_setpoint while offboard or an external mode flies.
+// SET_POSITION_TARGET_LOCAL_NED into trajectory_setpoint while offboard or an external mode flies
+// (the neural mode holds the last one; when they stop for COM_OF_LOSS_T the link switches to position).
 // Freestanding, heap-free: fixed-size inboxes, frames written through one stack buffer.
 //
 // Modes: the board tells the link which commander mode ids exist and their PX4 custom_mode
@@ -55,6 +56,7 @@ class Link final : public core::WorkItem {
  public:
   static constexpr int kMaxModes = 12;
   static constexpr uint8_t kCommandSource = 0x4D;  // vehicle_command.source of the link's commands
+  static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
   static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
 
   Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config = {});
@@ -105,6 +107,7 @@ class Link final : public core::WorkItem {
   void send_current_mode();
   void send_telemetry(uint64_t now);
   void drain_inboxes();
+  void check_setpoint_loss(uint64_t now);
   const ModeEntry* mode_by_nav_state(uint8_t nav_state) const;
   const ModeEntry* mode_by_custom(uint32_t custom_mode) const;
   uint32_t current_custom_mode() const;
@@ -140,6 +143,11 @@ class Link final : public core::WorkItem {
   uint64_t failsafe_reported_ = 0;  // nav_state_timestamp of the failsafe last reported
   uint32_t last_custom_mode_ = 0xFFFFFFFFu;
 
+  // Setpoints fed to an external mode: when they stop for COM_OF_LOSS_T (the offboard limit, if the
+  // store has it), the link switches to position mode.
+  uint64_t last_setpoint_us_ = 0;
+  uint8_t setpoint_nav_state_ = 0xFF;
+  int loss_param_ = -1;
   int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
   uint16_t statustext_id_ = 0;
   core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
