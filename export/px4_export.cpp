@@ -8,6 +8,7 @@
 
 #include "export/c_array.h"
 #include "export/tflite_reader.h"
+#include "nn/types.h"
 
 namespace nnfc::exporter {
 
@@ -39,23 +40,6 @@ double objective(const PolicySpec& spec, const Px4Motor& m, double alpha, double
   for (int i = 0; i < kFitPoints; ++i)
     worst = std::max(worst, std::fabs(thrust_error(spec, m, alpha, beta, -1 + 2.0 * i / (kFitPoints - 1))));
   return worst;
-}
-
-const char* op_name(int32_t code) {
-  switch (code) {
-    case 0: return "ADD";
-    case 9: return "FULLY_CONNECTED";
-    case 19: return "RELU";
-    case 6: return "DEQUANTIZE";
-    case 14: return "LOGISTIC";
-    case 18: return "MUL";
-    case 21: return "RELU6";
-    case 22: return "RESHAPE";
-    case 28: return "TANH";
-    case 41: return "SUB";
-    case 114: return "QUANTIZE";
-    default: return nullptr;
-  }
 }
 
 }  // namespace
@@ -138,8 +122,7 @@ std::vector<std::string> px4_incompatibilities(std::span<const uint8_t> model) {
   std::vector<std::string> why;
   for (size_t i = 0; i < g.ops.size(); ++i) {
     if (std::find(std::begin(kPx4Ops), std::end(kPx4Ops), g.ops[i]) != std::end(kPx4Ops)) continue;
-    const char* name = op_name(g.ops[i]);
-    why.push_back("operator " + std::to_string(i) + " is " + (name ? name : "builtin " + std::to_string(g.ops[i])) +
+    why.push_back("operator " + std::to_string(i) + " is " + nn::builtin_op_name(g.ops[i]) +
                   ", which mc_nn_control's op resolver does not register (it has FULLY_CONNECTED, RELU, ADD)");
   }
   if (g.inputs != 1 || g.outputs != 1) why.push_back("the module runs one input and one output tensor");

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "export/policy_spec.h"
+#include "nn/types.h"
 
 namespace nnfc::exporter {
 
@@ -26,7 +27,8 @@ inline constexpr const char* kPx4ModelSymbol = "control_net_tflite";
 inline constexpr const char* kPx4ModelSource = "control_net.cpp";
 inline constexpr const char* kPx4ModelHeader = "control_net.hpp";
 // The builtin operators mc_nn_control's op resolver registers (TFLite BuiltinOperator codes).
-inline constexpr int32_t kPx4Ops[] = {9 /*FULLY_CONNECTED*/, 19 /*RELU*/, 0 /*ADD*/};
+inline constexpr int32_t kPx4Ops[] = {int32_t(nn::BuiltinOp::kFullyConnected), int32_t(nn::BuiltinOp::kRelu),
+                                      int32_t(nn::BuiltinOp::kAdd)};
 
 // Parameter ranges in the module's metadata.
 inline constexpr double kPx4ThrustCoefMin = 0.01, kPx4ThrustCoefMax = 5.0;
