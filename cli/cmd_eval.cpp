@@ -79,10 +79,10 @@ int run_eval(const EvalArgs& a) {
   if (!a.starts_csv.empty()) {
     std::FILE* f = std::fopen(a.starts_csv.c_str(), "w");
     if (!f) throw std::runtime_error(a.starts_csv + ": cannot write");
-    std::fprintf(f, "start,tilt_deg,yaw_error_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
+    std::fprintf(f, "start,distance_m,tilt_deg,yaw_error_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
     for (int i = 0; i < r.starts; ++i) {
       const auto& s = r.per_start[static_cast<std::size_t>(i)];
-      std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.tilt_deg, s.yaw_error_deg, s.speed, s.closing_speed, s.max_tilt_deg,
+      std::fprintf(f, "%d,%.3f,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.distance, s.tilt_deg, s.yaw_error_deg, s.speed, s.closing_speed, s.max_tilt_deg,
                    r.time_to_reach[static_cast<std::size_t>(i)], s.min_distance_after_reach_s, s.hover_error, s.crashed ? 1 : 0);
     }
     std::fclose(f);

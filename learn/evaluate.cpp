@@ -135,6 +135,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     ps.speed = s.velocity.norm();
     const Eigen::Vector3f to_target = (target - s.position).normalized();
     ps.closing_speed = s.velocity.dot(to_target);
+    ps.distance = (target - s.position).norm();
   }
   const double dt = st.empty() ? 1.0 : st[0].board->vehicle().dt();
   const long physics_steps = std::lround(opt.duration_s / dt);
@@ -286,6 +287,7 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
     ps.yaw_error_deg = yaw_error_deg_of(s.attitude);
     ps.speed = s.velocity.norm();
     ps.closing_speed = -s.velocity.dot(dir.normalized());
+    ps.distance = s.position.norm();
   }
   const int steps = static_cast<int>(std::lround(opt.duration_s * opt.rate_hz));
   const int last_second = static_cast<int>(std::lround(opt.rate_hz));

@@ -54,7 +54,7 @@ struct EvalResult {
   metrics::ActuationQuality actuation;
   // Per start: what it started from and how it ended (for finding which starts fail).
   struct Start {
-    float tilt_deg = 0, yaw_error_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
+    float distance = 0, tilt_deg = 0, yaw_error_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;

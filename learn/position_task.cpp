@@ -22,7 +22,7 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   RewardTerms t;
   const float d = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
   t.position = static_cast<float>(r.pos_far_weight * std::exp(-d / r.pos_far_scale) + r.pos_near_weight * std::exp(-d / r.pos_near_scale) -
-                                  r.pos_linear_weight * d);
+                                  r.pos_linear_weight * d + (d < r.pos_arrive_radius ? r.pos_arrive_weight : 0.0));
   // Rotation angle to identity (level, yaw 0): trace R = 1 + 2 cos(angle). The third row follows from the
   // first two: R22 = R00 R11 - R01 R10.
   const float r22 = o[3 + 0] * o[3 + 4] - o[3 + 1] * o[3 + 3];

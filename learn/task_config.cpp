@@ -141,6 +141,8 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("pos_near_weight", r.pos_near_weight, 0, 1e3);
     s.get("pos_near_scale", r.pos_near_scale, 1e-4, 1e3);
     s.get("pos_linear_weight", r.pos_linear_weight, 0, 1e3);
+    s.get("pos_arrive_weight", r.pos_arrive_weight, 0, 1e3);
+    s.get("pos_arrive_radius", r.pos_arrive_radius, 1e-4, 1e3);
     s.get("ori_weight", r.ori_weight, 0, 1e3);
     s.get("ori_scale", r.ori_scale, 1e-4, 1e3);
     s.get("tilt_weight", r.tilt_weight, 0, 1e3);

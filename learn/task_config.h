@@ -20,6 +20,9 @@ struct RewardConfig {
   double pos_near_weight = 2.0, pos_near_scale = 0.1;
   // Minus w * d: a slope that does not fade with distance, so approaching faster always pays.
   double pos_linear_weight = 0.0;
+  // Plus w while within radius: the deployed eval's own success test (5 cm), so arriving earlier and
+  // staying pay directly, not only through the smooth terms' slope.
+  double pos_arrive_weight = 0.0, pos_arrive_radius = 0.05;
   // Orientation: w * exp(-(1 - cos(angle to level, yaw 0)) / scale).
   double ori_weight = 0.5, ori_scale = 0.2;
   // The same split in two, so yaw can count for less than staying upright (a large yaw error otherwise

@@ -82,6 +82,13 @@ TEST(Reward, HandComputedTerms) {
   RewardConfig rl = r;
   rl.pos_linear_weight = 0.7;
   EXPECT_NEAR(reward_terms(rl, o, a, ap, 1.f).position, t.position - 0.35, 1e-6);
+  // The arrive bonus: w inside the radius only (d = 0.5 m here; 0.04 m below).
+  RewardConfig ra = r;
+  ra.pos_arrive_weight = 1.5;
+  ra.pos_arrive_radius = 0.05;
+  EXPECT_NEAR(reward_terms(ra, o, a, ap, 1.f).position, t.position, 1e-6);
+  const float near[kObsSize] = {0.04f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(ra, near, a, a, 1.f).position - reward_terms(r, near, a, a, 1.f).position, 1.5, 1e-6);
   // Rate scaling: at 650 Hz every term is 100/650 of the 100 Hz value.
   EXPECT_NEAR(reward_terms(r, o, a, ap, 100.f / 650.f).total(), t.total() * 100.0 / 650.0, 1e-6);
 }
