@@ -130,7 +130,12 @@ int run_eval(const EvalArgs& a) {
     std::printf("  tilt: worst %.0f deg; %d starts beyond 60 deg (NN_MAX_TILT, where the firmware's neural mode fails over)\n",
                 worst_tilt, over60);
   }
-  return 0;
+  // Below the bar is a failed run for scripts (exit 2, as a failed `fly`), the reason on stderr.
+  if (learn::meets_quality_bar(r, task)) return 0;
+  std::fprintf(stderr, "nnfc eval: %s: below the quality bar: success %d/%d = %.1f%% (needs >= 95%%), hold std %s (needs <= %g)%s\n",
+               a.policy.c_str(), r.successes, r.starts, 100 * r.success_rate, text_num(r.actuation.hold_std, 4).c_str(),
+               task.eval_hold_std_max, r.crashes == r.starts ? "; every start crashed" : "");
+  return 2;
 }
 
 RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded starts: success rate, hover error, time to reach", [](CLI::App& sub) -> RunFn {

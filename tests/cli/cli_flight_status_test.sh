@@ -1,7 +1,8 @@
 #!/bin/sh
 # Exit status of `nnfc fly`: 0 a flown mission, 2 a failed flight (here a takeoff that never reaches its
-# altitude), non-zero with the reason for a garbage policy; the figures of a flight that was never scored
-# are null in JSON and "n/a" in text, never 0.000. `nnfc train` off a terminal logs lines, not a bar.
+# altitude), non-zero with the reason for a garbage policy (its `nnfc eval`: 2, below the quality bar); the
+# figures of a flight that was never scored are null in JSON and "n/a" in text, never 0.000. `nnfc train`
+# off a terminal logs lines, not a bar.
 # usage: cli_flight_status_test.sh NNFC SOURCE_DIR
 set -eu
 nnfc=$1 src=$2
@@ -49,6 +50,14 @@ run garbage fly --policy garbage.tflite --csv ""
 rc=$(cat garbage.rc)
 [ "$rc" = 2 ] || [ "$rc" = 3 ] || fail "garbage policy: exit status $rc: $(cat garbage.out) $(cat garbage.err)"
 grep -Eq "failed|failsafe" garbage.err || fail "garbage policy: no reason on stderr: $(cat garbage.err)"
+# Its eval fails every start: exit 2 with the reason, in text and in JSON.
+run garbage_eval eval --policy garbage.tflite --starts 4
+[ "$(cat garbage_eval.rc)" = 2 ] || fail "garbage eval: exit status $(cat garbage_eval.rc): $(cat garbage_eval.err)"
+grep -q "below the quality bar: success 0/4" garbage_eval.err || fail "garbage eval: no reason on stderr: $(cat garbage_eval.err)"
+grep -q "quality bar .*: not met" garbage_eval.out || fail "garbage eval: $(cat garbage_eval.out)"
+run garbage_eval_json eval --policy garbage.tflite --starts 4 --json
+[ "$(cat garbage_eval_json.rc)" = 2 ] || fail "garbage eval --json: exit status $(cat garbage_eval_json.rc)"
+grep -Eq '"meets_quality_bar": ?false' garbage_eval_json.out || fail "garbage eval --json: $(cat garbage_eval_json.out)"
 
 # The shipped cascade flies: 0, and its JSON parses as numbers.
 run ok fly --controller classical --csv "" --json

@@ -13,8 +13,11 @@ field() { grep -o "\"$1\": *[-0-9.eE+a-z]*" "$2" | head -1 | sed 's/.*: *//'; }
 for case in "x500_ppo x500 position" "lmf_ppo lmf position_lmf"; do
   set -- $case
   policy=$src/models/$1.tflite robot=$src/configs/robots/$2.yaml task=$src/configs/tasks/$3.yaml
+  # Exit 2: below the quality bar (the shipped policies are); only the calibration set is wanted here.
+  rc=0
   "$nnfc" eval --robot "$robot" --task "$task" --policy "$policy" --starts 30 --observations-csv "$tmp/cal.csv" \
-    >"$tmp/eval.txt" 2>&1 || fail "$1: eval: $(cat "$tmp/eval.txt")"
+    >"$tmp/eval.txt" 2>&1 || rc=$?
+  [ "$rc" = 0 ] || [ "$rc" = 2 ] || fail "$1: eval: exit status $rc: $(cat "$tmp/eval.txt")"
   "$nnfc" export "$policy" --int8 --calibration "$tmp/cal.csv" --out "$tmp/$1_int8.tflite" >"$tmp/export.txt" 2>&1 ||
     fail "$1: export: $(cat "$tmp/export.txt")"
   grep -q "hybrid: 1 float layer" "$tmp/export.txt" || fail "$1: not the hybrid scheme: $(cat "$tmp/export.txt")"
