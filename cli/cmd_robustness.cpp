@@ -49,12 +49,6 @@ const std::vector<Condition>& conditions() {
   return c;
 }
 
-struct Cell {  // one entry in one condition, over the seeds
-  int flights = 0, scored = 0, failsafes = 0, crashes = 0, failed = 0;
-  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0;
-  std::string failure;
-};
-
 std::string num(double v, int prec = 4) {
   if (!std::isfinite(v)) return "n/a";
   char b[32];
@@ -98,14 +92,13 @@ int run(const Args& a) {
   if (entries.empty()) entries = default_entries();
   if (a.seeds.empty()) throw std::runtime_error("--seeds: at least one seed");
   const auto& conds = conditions();
-  std::vector<std::vector<Cell>> cells(entries.size(), std::vector<Cell>(conds.size()));
+  std::vector<std::vector<sitl::SquareStats>> cells(entries.size(), std::vector<sitl::SquareStats>(conds.size()));
   const int total = static_cast<int>(entries.size() * conds.size() * a.seeds.size());
   const bool tty = isatty(fileno(stderr));
   int done = 0;
   for (size_t e = 0; e < entries.size(); ++e) {
     for (size_t c = 0; c < conds.size(); ++c) {
-      Cell& cell = cells[e][c];
-      std::vector<double> stds;
+      std::vector<sitl::SquareSummary> flights;
       for (std::uint64_t seed : a.seeds) {
         SquareRunSpec spec;
         spec.robot = entries[e].robot;
@@ -117,8 +110,7 @@ int run(const Args& a) {
         sitl::SquareFlightOptions fo;
         fo.flight_mode = run.prepared.flight_mode;
         const sitl::SquareFlight flight = sitl::fly_square(*run.sitl, fo);
-        const auto& s = flight.summary;
-        ++cell.flights;
+        flights.push_back(flight.summary);
         if (!a.quiet) {
           ++done;
           if (tty)  // redrawn in place
@@ -128,25 +120,8 @@ int run(const Args& a) {
             std::fprintf(stderr, "nnfc robustness: %3d%% (%d/%d flights) %s, %s\n", done * 100 / total, done, total,
                          entries[e].label.c_str(), conds[c].name.c_str());
         }
-        cell.failsafes += s.failsafes;
-        cell.crashes += s.crashed;
-        if (!s.completed) {
-          ++cell.failed;
-          if (cell.failure.empty()) cell.failure = s.failure;
-          if (s.failure.rfind("takeoff", 0) == 0 || s.failure.rfind("arming", 0) == 0) continue;  // no square to score
-        }
-        ++cell.scored;
-        cell.rmse += s.rmse;
-        cell.overshoot = std::max(cell.overshoot, s.max_overshoot);
-        cell.hover += s.hover_error;
-        cell.hold_std += s.actuation.hold_std;
-        cell.hold_std_worst = std::max(cell.hold_std_worst, s.actuation.hold_std_max);
-        cell.change += s.actuation.mean_abs_change;
-        cell.smooth += s.actuation.smoothness;
       }
-      const double k = cell.scored ? 1.0 / cell.scored : NAN;
-      if (!cell.scored) cell.overshoot = cell.hold_std_worst = NAN;
-      cell.rmse *= k, cell.hover *= k, cell.hold_std *= k, cell.change *= k, cell.smooth *= k;
+      cells[e][c] = sitl::square_stats(flights);
     }
   }
   if (!a.quiet && tty) std::fprintf(stderr, "\n");
@@ -155,25 +130,26 @@ int run(const Args& a) {
   std::string seeds;
   for (auto s : a.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
   std::ofstream md(fs::path(a.out) / "robustness.md");
-  md << "Square mission in SITL, seeds " << seeds << " (mean over seeds; overshoot and worst hold std: the worst seed; "
-     << "failsafes and crashes: summed over seeds). "
+  md << "Square mission in SITL, seeds " << seeds << " (mean over the seeds whose flight finished, n/a where none did; "
+     << "overshoot and worst hold std: the worst such seed; failsafes, crashes and failed flights: over all seeds). "
      << "Hold std: motor-command std over the last 2 s of each segment; |du|: mean change per control step; "
      << "Sm: CAPS spectral smoothness.\n\n";
-  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes | failed |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Json rows = Json::array();
   for (size_t c = 0; c < conds.size(); ++c)
     for (size_t e = 0; e < entries.size(); ++e) {
-      const Cell& x = cells[e][c];
+      const sitl::SquareStats& x = cells[e][c];
       md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | " << num(x.overshoot, 3) << " | "
          << num(x.hover, 3) << " | " << num(x.hold_std) << " | " << num(x.hold_std_worst) << " | " << num(x.change) << " | "
-         << num(x.smooth) << " | " << x.failsafes << " | " << x.crashes << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
+         << num(x.smooth) << " | " << x.failsafes << " | " << x.crashes << " | " << x.failed << "/" << x.flights
+         << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
       rows.push_back({{"condition", conds[c].name}, {"controller", entries[e].label}, {"flights", x.flights},
                       {"rmse_m", json_num(x.rmse, 5)}, {"max_overshoot_m", json_num(x.overshoot, 5)},
                       {"hover_error_m", json_num(x.hover, 5)}, {"hold_std", json_num(x.hold_std, 5)},
                       {"hold_std_worst", json_num(x.hold_std_worst, 5)}, {"mean_abs_change", json_num(x.change, 5)},
                       {"smoothness", json_num(x.smooth, 5)}, {"failsafes", x.failsafes}, {"crashes", x.crashes},
-                      {"failed", x.failed}});
+                      {"failed", x.failed}, {"failure", x.failed ? Json(x.failure) : Json()}});
     }
   {
     std::ofstream js(fs::path(a.out) / "robustness.json");
@@ -198,10 +174,10 @@ int run(const Args& a) {
       ax.add_series(entries[e].label, x, y).markers = true;
     }
   };
-  metric("square RMSE", "RMSE [m]", [](const Cell& c) { return c.rmse; });
-  metric("max overshoot", "overshoot [m]", [](const Cell& c) { return c.overshoot; });
-  metric("motor-command std while holding (mean over seeds)", "std [0..1]", [](const Cell& c) { return c.hold_std; });
-  metric("failsafes + crashes", "count", [](const Cell& c) { return double(c.failsafes + c.crashes); });
+  metric("square RMSE", "RMSE [m]", [](const sitl::SquareStats& c) { return c.rmse; });
+  metric("max overshoot", "overshoot [m]", [](const sitl::SquareStats& c) { return c.overshoot; });
+  metric("motor-command std while holding (mean over seeds)", "std [0..1]", [](const sitl::SquareStats& c) { return c.hold_std; });
+  metric("failsafes + crashes", "count", [](const sitl::SquareStats& c) { return double(c.failsafes + c.crashes); });
   fig.save((fs::path(a.out) / ("robustness." + a.figure_format)).string());
 
   std::ifstream in(fs::path(a.out) / "robustness.md");

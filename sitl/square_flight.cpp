@@ -1,5 +1,6 @@
 #include "sitl/square_flight.h"
 
+#include <algorithm>
 #include <chrono>
 #include <vector>
 #include <cmath>
@@ -209,6 +210,33 @@ void write_flight_csv(const SquareFlight& flight, const std::string& path) {
         << f.mission_segment << '\n';
   }
   if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+SquareStats square_stats(const std::vector<SquareSummary>& flights) {
+  SquareStats r;
+  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0;
+  for (const auto& s : flights) {
+    ++r.flights;
+    r.failsafes += s.failsafes;
+    r.crashes += s.crashed;
+    if (!s.completed) {  // its figures are unscored or cut short: not a zero in the means
+      if (!r.failed++) r.failure = s.failure;
+      continue;
+    }
+    ++r.finished;
+    rmse += s.rmse;
+    overshoot = std::max(overshoot, s.max_overshoot);
+    hover += s.hover_error;
+    hold_std += s.actuation.hold_std;
+    hold_std_worst = std::max(hold_std_worst, s.actuation.hold_std_max);
+    change += s.actuation.mean_abs_change;
+    smooth += s.actuation.smoothness;
+  }
+  if (!r.finished) return r;
+  const double k = 1.0 / r.finished;
+  r.rmse = rmse * k, r.overshoot = overshoot, r.hover = hover * k, r.hold_std = hold_std * k;
+  r.hold_std_worst = hold_std_worst, r.change = change * k, r.smooth = smooth * k;
+  return r;
 }
 
 }  // namespace nnfc::sitl

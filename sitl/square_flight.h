@@ -66,4 +66,14 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& options);
 // CSV of the samples (header line, one row per sample).
 void write_flight_csv(const SquareFlight& flight, const std::string& path);
 
+// The square flown several times (seeds, `nnfc robustness`): a failed flight (not completed) counts as
+// failed, never as a zero in the figures; means over the finished flights, overshoot and worst hold std
+// their worst; a figure over no finished flight is NaN (n/a).
+struct SquareStats {
+  int flights = 0, finished = 0, failed = 0, failsafes = 0, crashes = 0;
+  std::string failure;  // the first failed flight's reason
+  double rmse = NAN, overshoot = NAN, hover = NAN, hold_std = NAN, hold_std_worst = NAN, change = NAN, smooth = NAN;
+};
+SquareStats square_stats(const std::vector<SquareSummary>& flights);
+
 }  // namespace nnfc::sitl

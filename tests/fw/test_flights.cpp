@@ -2,6 +2,7 @@
 // as configured, and the per-robot parameter files' error handling.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "sitl/param_file.h"
@@ -66,6 +67,35 @@ TEST(SquareFlight, CsvHasOneRowPerSample) {
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, f.samples.size());
   EXPECT_GT(rows, 5000u);
+}
+
+// `nnfc robustness` over seeds: a flight that failed after takeoff (its figures unscored, 0 in the
+// summary) is counted as failed and left out of the means, never averaged in as RMSE 0.
+TEST(SquareStats, FailedFlightsAreNotZeros) {
+  sitl::SquareSummary ok;
+  ok.completed = ok.scored = true;
+  ok.rmse = 0.4, ok.max_overshoot = 0.02, ok.hover_error = 0.01;
+  ok.actuation.hold_std = ok.actuation.hold_std_max = 0.006;
+  sitl::SquareSummary lost;  // as fly_square leaves a flight whose mode was refused
+  lost.failure = "mode 'neural' refused: no policy";
+  lost.failsafes = 1;
+  const auto two = sitl::square_stats({ok, lost, ok});
+  EXPECT_EQ(two.flights, 3);
+  EXPECT_EQ(two.finished, 2);
+  EXPECT_EQ(two.failed, 1);
+  EXPECT_EQ(two.failure, lost.failure);
+  EXPECT_EQ(two.failsafes, 1);
+  EXPECT_DOUBLE_EQ(two.rmse, 0.4);
+  EXPECT_DOUBLE_EQ(two.hover, 0.01);
+  EXPECT_DOUBLE_EQ(two.hold_std, 0.006);
+  EXPECT_DOUBLE_EQ(two.overshoot, 0.02);
+
+  const auto none = sitl::square_stats({lost, lost});  // nothing finished: no figure exists
+  EXPECT_EQ(none.failed, 2);
+  EXPECT_TRUE(std::isnan(none.rmse));
+  EXPECT_TRUE(std::isnan(none.overshoot));
+  EXPECT_TRUE(std::isnan(none.hold_std_worst));
+  EXPECT_TRUE(std::isnan(none.smooth));
 }
 
 TEST(ParamFile, ErrorsNameFileAndKey) {
