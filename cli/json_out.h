@@ -43,7 +43,7 @@ inline Json actuation_json(const metrics::ActuationQuality& q, int decimals = -1
               {"samples", q.samples}};
 }
 
-// learn::EvalResult as `nnfc eval --json` and train's summary.json have it (the keys of EvalResult::to_json()).
+// learn::EvalResult as `nnfc eval --json` and train's summary.json have it (the one JSON form of an eval).
 // A mean over no starts (no start succeeded, all crashed) does not exist: null.
 inline Json eval_json(const learn::EvalResult& r) {
   const bool any_alive = r.crashes < r.starts, any_success = r.successes > 0;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "core/thrust_curve.h"
 #include "learn/position_task.h"
@@ -376,25 +375,4 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
 }
 
 }  // namespace
-
-std::string EvalResult::to_json() const {
-  std::ostringstream s;
-  s.precision(6);
-  s << "{\"starts\": " << starts << ", \"successes\": " << successes << ", \"success_rate\": " << success_rate
-    << ", \"crashes\": " << crashes << ", \"hover_error_mean_m\": " << hover_error_mean
-    << ", \"hover_error_max_m\": " << hover_error_max << ", \"time_to_reach_mean_s\": " << time_to_reach_mean
-    << ", \"time_to_reach_max_s\": " << time_to_reach_max << ", \"control_rate_hz\": " << control_rate_hz;
-  auto num = [&](const char* k, double v) {
-    s << ", \"" << k << "\": ";
-    if (std::isfinite(v)) s << v;
-    else s << "null";
-  };
-  num("hold_std", actuation.hold_std);
-  num("hold_std_max", actuation.hold_std_max);
-  num("mean_abs_change", actuation.mean_abs_change);
-  num("smoothness", actuation.smoothness);
-  s << "}";
-  return s.str();
-}
-
 }  // namespace nnfc::learn

@@ -8,7 +8,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <string>
 #include <vector>
 
 #include "learn/dense_net.h"
@@ -64,7 +63,6 @@ struct EvalResult {
   // One row per policy step of EvalOptions::trace_start: time, the 15 observations, the 4 actions.
   std::vector<std::array<float, 20>> trace;
   std::vector<std::array<float, 15>> observations;  // EvalOptions::observations_every
-  std::string to_json() const;
 };
 
 EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
