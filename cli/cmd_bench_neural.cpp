@@ -13,7 +13,7 @@
 
 #include "command.h"
 #include "json_out.h"
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "export/tflite_file.h"
 #include "modules/neural_control/default_policy.h"
 #include "modules/neural_control/neural_control.h"
@@ -29,13 +29,7 @@ double thread_cpu_ns() {
   return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
 }
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : boards::BareBoard {
   nc::NeuralControl neural{ctx};
 };
 
@@ -79,21 +73,17 @@ int run(const Options& o) {
   lpos.z = -1.f;
   lpos.xy_valid = lpos.z_valid = lpos.v_xy_valid = lpos.v_z_valid = true;
   msg::vehicle_angular_velocity_s w{};
-  auto one_step = [&] {
-    b->clock.advance_us(1538);
-    const uint64_t now = b->clock.now_us();
-    att.timestamp = lpos.timestamp = w.timestamp = w.timestamp_sample = now;
-    b->topics.vehicle_attitude.publish(att);
-    b->topics.vehicle_local_position.publish(lpos);
-    b->topics.vehicle_angular_velocity.publish(w);
-    b->queue.run_pending();
-  };
   auto publish_inputs_only = [&] {
     b->clock.advance_us(1538);
     const uint64_t now = b->clock.now_us();
     att.timestamp = lpos.timestamp = w.timestamp = w.timestamp_sample = now;
     b->topics.vehicle_attitude.publish(att);
     b->topics.vehicle_local_position.publish(lpos);
+  };
+  auto one_step = [&] {  // the gyro publish triggers the module
+    publish_inputs_only();
+    b->topics.vehicle_angular_velocity.publish(w);
+    b->queue.run_pending();
   };
   for (int i = 0; i < 1000; ++i) one_step();  // warm-up
   const uint32_t before = b->neural.steps();

@@ -13,7 +13,7 @@
 
 #include "command.h"
 #include "json_out.h"
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/logger/logger.h"
 #include "plot/flight_figure.h"
 #include "ulog/ulog_reader.h"
@@ -84,14 +84,7 @@ RegisterBench reg{"ulog", "ULog writer, logger module, reader and flight figure 
 
     // Logger module: one control step = publish 6 topics and run the queue, on a board with the logger
     // and on one without (the baseline: the same publishes, nothing listening).
-    struct Board {
-      msg::Topics topics;
-      core::Params params;
-      core::ManualClock clock;
-      core::WorkQueue queue;
-      core::Airframe airframe;
-      core::Context ctx{topics, params, clock, queue, airframe};
-    };
+    using Board = boards::BareBoard;
     auto with = std::make_unique<Board>(), without = std::make_unique<Board>();
     logger::BufferSink lsink(buf, sizeof buf);
     logger::Logger lg(with->ctx, lsink, "bench");

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/commander/commander.h"
 
 namespace nnfc {
@@ -14,13 +14,7 @@ namespace {
 using msg::vehicle_command_ack_s;
 using msg::vehicle_command_s;
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : boards::BareBoard {
   commander::Commander cmdr{ctx};
   float z = 0, vz = 0;
   bool publish_position = true;

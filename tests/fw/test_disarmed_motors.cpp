@@ -5,20 +5,14 @@
 
 #include <cmath>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/mc_control/mc_control.h"
 #include "sitl/sitl.h"
 
 namespace nnfc {
 namespace {
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : boards::BareBoard {
   mc_control::McControl mc{ctx};
   Board() {
     airframe.num_motors = 4;

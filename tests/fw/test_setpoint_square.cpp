@@ -5,19 +5,13 @@
 #include <cmath>
 #include <vector>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/setpoint_square/setpoint_square.h"
 
 namespace nnfc {
 namespace {
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : boards::BareBoard {
   setpoint_square::SetpointSquare square{ctx};
   std::vector<msg::trajectory_setpoint_s> published;
   core::Subscription<msg::trajectory_setpoint_s> sub{topics.trajectory_setpoint};

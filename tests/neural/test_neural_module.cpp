@@ -5,7 +5,7 @@
 #include <cmath>
 #include <memory>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "core/math.h"
 #include "modules/neural_control/neural_control.h"
 #include "policies.h"
@@ -26,13 +26,7 @@ struct TickingClock final : core::Clock {
   uint64_t now_us() const override { return t += step; }
 };
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : nnfc::boards::BareBoard {
   nc::NeuralControl neural{ctx};
   core::Subscription<msg::actuator_motors_s> motors{topics.actuator_motors};
   core::Subscription<msg::neural_control_s> report{topics.neural_control};

@@ -6,7 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/logger/logger.h"
 #include "modules/logger/ulog_writer.h"
 #include "msg/topics.h"
@@ -231,14 +231,7 @@ SampleFlight run_logger_module(double seconds) {
       {"NN_MAX_ATT", core::ParamType::Float, 0.7853982f, 0.f, 3.2f, "rad", "failsafe attitude"},
       {"NN_ENABLE", core::ParamType::Int32, 0.f, 0.f, 1.f, "", "neural mode allowed"},
   };
-  struct Board {
-    msg::Topics topics;
-    core::Params params;
-    core::ManualClock clock;
-    core::WorkQueue queue;
-    core::Airframe airframe;
-    core::Context ctx{topics, params, clock, queue, airframe};
-  };
+  using Board = boards::BareBoard;
   auto b = std::make_unique<Board>();
   if (b->params.add(kParams) != core::ParamResult::Ok) throw std::runtime_error("sample flight: params");
   SampleFlight f;

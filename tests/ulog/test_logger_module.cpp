@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/context.h"
+#include "boards/sitl/sitl_board.h"
 #include "modules/logger/logger.h"
 #include "ulog/ulog_reader.h"
 
@@ -28,13 +28,7 @@ constexpr core::ParamDef kParams[] = {
     {"NN_ENABLE", core::ParamType::Int32, 0.f, 0.f, 1.f, "", "neural mode allowed"},
 };
 
-struct Board {
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
+struct Board : boards::BareBoard {
   Board() {
     EXPECT_EQ(params.add(kParams), core::ParamResult::Ok);
     clock.set_us(5'000'000);

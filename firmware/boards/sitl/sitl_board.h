@@ -11,10 +11,24 @@
 
 namespace nnfc::boards {
 
-struct SitlBoard {
-  explicit SitlBoard(const core::Airframe& a) : airframe(a) {}
-  SitlBoard(const SitlBoard&) = delete;
-  SitlBoard& operator=(const SitlBoard&) = delete;
+// The board's storage alone, no modules: what each module's Context points to. Tests and benches that
+// run one module (or none) on a clock they set build on it.
+struct BareBoard {
+  BareBoard() = default;
+  explicit BareBoard(const core::Airframe& a) : airframe(a) {}
+  BareBoard(const BareBoard&) = delete;
+  BareBoard& operator=(const BareBoard&) = delete;
+
+  msg::Topics topics;
+  core::Params params;
+  core::ManualClock clock;
+  core::WorkQueue queue;
+  core::Airframe airframe;
+  core::Context ctx{topics, params, clock, queue, airframe};
+};
+
+struct SitlBoard : BareBoard {
+  explicit SitlBoard(const core::Airframe& a) : BareBoard(a) {}
 
   enum class InitError { kNone, kEstimator, kCommander, kMcControl, kSetpointSquare };
   // Starts the modules in run order (estimator, commander, controller, mission); estimator_only: the
@@ -28,12 +42,6 @@ struct SitlBoard {
     return InitError::kNone;
   }
 
-  msg::Topics topics;
-  core::Params params;
-  core::ManualClock clock;
-  core::WorkQueue queue;
-  core::Airframe airframe;
-  core::Context ctx{topics, params, clock, queue, airframe};
   estimator::Estimator estimator{ctx};
   commander::Commander commander{ctx};
   mc_control::McControl mc_control{ctx};
