@@ -188,7 +188,6 @@ class ModelBase {
   OperatorInfo* ops_ = nullptr;
   detail::Step* steps_ = nullptr;
   size_t max_tensors_ = 0, max_ops_ = 0;
-  friend class Loader;
 };
 
 // A model with its own tables for up to T tensors and O operators (T <= kMaxTensors, O <= kMaxOperators:
