@@ -1,1 +1,1 @@
-nnfc_gtest(metrics_test SOURCES test_actuation.cpp LIBS nnfc_metrics)
+nnfc_gtest(metrics_test SOURCES actuation_test.cpp LIBS nnfc_metrics)

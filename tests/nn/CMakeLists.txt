@@ -1,6 +1,6 @@
 nnfc_gtest(nn_test
-  SOURCES test_kernels.cpp test_ops.cpp test_bad_input.cpp
-  TESTDATA_SOURCES test_real_models.cpp
+  SOURCES kernels_test.cpp ops_test.cpp bad_input_test.cpp
+  TESTDATA_SOURCES real_models_test.cpp
   TESTDATA_TESTS NnBadInput.EveryTruncationOfThePx4ModelIsAnError NnBadInput.TenThousandMutationsNeverCrash
   LIBS nnfc_nn yaml-cpp)
 target_include_directories(nn_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -73,6 +73,6 @@ if(NNFC_HAVE_TESTDATA)
       DEPENDS nn_prepare ${NN_TFLITE}/${file} VERBATIM)
     list(APPEND nn_prepared ${out})
   endforeach()
-  nnfc_gtest(nn_prepared_test SOURCES test_capacity_prepared.cpp ${nn_prepared} LIBS nnfc_nn)
+  nnfc_gtest(nn_prepared_test SOURCES capacity_prepared_test.cpp ${nn_prepared} LIBS nnfc_nn)
   target_include_directories(nn_prepared_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

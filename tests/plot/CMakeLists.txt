@@ -1,4 +1,4 @@
-nnfc_gtest(test_plot SOURCES test_plot.cpp LIBS nnfc_plot nnfc_test_sample_flight)
+nnfc_gtest(test_plot SOURCES plot_test.cpp LIBS nnfc_plot nnfc_test_sample_flight)
 target_include_directories(test_plot PRIVATE ${PROJECT_SOURCE_DIR}/tests/ulog)
 
 # The command line: two flight logs (the ULog oracle's, written by the writer and by the logger module)

@@ -3,8 +3,8 @@ target_link_libraries(nnfc_test_sample_flight PUBLIC nnfc_fw_logger)
 # Firmware classes with virtual functions are compiled without RTTI, so UBSan's vptr check (asan preset)
 # finds no typeinfo for them in host code that uses them: that one check is off where they are used.
 target_compile_options(nnfc_test_sample_flight PUBLIC $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=vptr>)
-nnfc_gtest(test_ulog SOURCES test_ulog_writer.cpp test_ulog_roundtrip.cpp test_logger_module.cpp test_logger_sitl.cpp
-           TESTDATA_SOURCES test_ulog_reader.cpp  # PX4's logs
+nnfc_gtest(test_ulog SOURCES ulog_writer_test.cpp ulog_roundtrip_test.cpp logger_module_test.cpp logger_sitl_test.cpp
+           TESTDATA_SOURCES ulog_reader_test.cpp  # PX4's logs
            LIBS nnfc_ulog nnfc_test_sample_flight nnfc_sitl)
 target_compile_options(test_ulog PRIVATE $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=vptr>)
 
