@@ -1,5 +1,5 @@
 // The policy's action spec (ThrustSpec) on the thrust curve, and the firmware's curve (core/thrust_curve.h,
-// tested on its own in tests/fw/test_thrust_curve.cpp) against the simulator's own inverse thrust curve.
+// tested on its own in tests/fw/thrust_curve_test.cpp) against the simulator's own inverse thrust curve.
 #include <gtest/gtest.h>
 
 #include <cmath>

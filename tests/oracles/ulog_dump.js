@@ -1,5 +1,5 @@
 // Prints what @foxglove/ulog (an independent ULog reader) sees in a .ulg file, as JSON: the source of
-// the expected values in tests/ulog/test_ulog_reader.cpp. Usage: node ulog_dump.js FILE [topic ...]
+// the expected values in tests/ulog/ulog_reader_test.cpp. Usage: node ulog_dump.js FILE [topic ...]
 'use strict';
 const { ULog, MessageType } = require('@foxglove/ulog');
 const { FileReader } = require('@foxglove/ulog/node');
