@@ -42,14 +42,7 @@ endif()
 # (tests/oracles/mavlink_gcs.js); the same flight with 200 garbage datagrams in the middle.
 if(TARGET nnfc_mavlink_udp)
   set(mavlink_gcs_js ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_gcs.js)
-  # Registered only where the vehicle is not built with sanitizers: under ASan both variants got no
-  # PARAM_VALUE within 10 s (the sitl had read one datagram, sent 11,568 frames; open, issue 14's note),
-  # while they pass in the release preset. The link's protocol and the garbage are covered in every preset
-  # by mavlink_link_test (an in-memory ground station, a bit-identical flight with 200 random datagrams)
-  # and the parser's fuzz target.
-  if(NOT NNFC_FUZZ)
-    add_test(NAME mavlink_gcs_sitl COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc>)
-    add_test(NAME mavlink_gcs_sitl_garbage COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc> --garbage)
-    set_tests_properties(mavlink_gcs_sitl mavlink_gcs_sitl_garbage PROPERTIES TIMEOUT 120)
-  endif()
+  add_test(NAME mavlink_gcs_sitl COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc>)
+  add_test(NAME mavlink_gcs_sitl_garbage COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc> --garbage)
+  set_tests_properties(mavlink_gcs_sitl mavlink_gcs_sitl_garbage PROPERTIES TIMEOUT 120)
 endif()

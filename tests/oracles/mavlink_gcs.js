@@ -5,12 +5,17 @@
 // It listens on a free loopback port, starts `NNFC sitl --speed 10 --duration-s 120 --mavlink
 // udp:127.0.0.1:PORT`, answers to the address the heartbeats come from, and checks: heartbeats with
 // PX4's identity and mode encoding (POSCTL 3 << 16); the full parameter list equal to `NNFC params
-// --json` (names, values, count); AVAILABLE_MODES naming "neural" as AUTO.EXTERNAL1; arm and takeoff
-// acknowledged, AUTO.TAKEOFF reported, the altitude rising to the takeoff height; DO_SET_MODE into the
+// --json` (names, values, count), a set and read-back; AVAILABLE_MODES naming "neural" as
+// AUTO.EXTERNAL1; arm and takeoff acknowledged, AUTO.TAKEOFF reported, the altitude rising to the takeoff height; DO_SET_MODE into the
 // neural mode (custom_mode 4 << 16 | 11 << 24); offboard and a 1 m step reached within 5 cm; a refusal
 // answered with COMMAND_ACK and STATUSTEXT; land and disarm. --garbage: 200 random datagrams are sent
 // to the vehicle during the flight (from the ground station's socket and a second one) and every check
 // must still hold. Exits 0 on success, 1 with the failed check.
+// Like any UDP receiver it can lose datagrams when its socket's buffer is full (the kernel counts them):
+// it never blocks its event loop while the vehicle talks (`NNFC params --json` runs before the vehicle
+// starts: run during the flight under ASan it blocked long enough for the whole parameter list to be
+// dropped), and, as QGroundControl does, it asks for missing parameters by index, but only where the
+// kernel says it dropped datagrams (else the list must arrive whole).
 'use strict';
 const dgram = require('dgram');
 const { spawn, execFileSync } = require('child_process');
@@ -31,6 +36,7 @@ const HOME_AMSL = 488;
 
 const fail = (what) => {
   console.error(`FAIL: ${what}`);
+  if (texts.length) console.error(`  last STATUSTEXTs: ${texts.slice(-3).map((t) => JSON.stringify(t)).join(', ')}`);
   cleanup(1);
 };
 let child = null;
@@ -50,6 +56,7 @@ const texts = [];
 const waiters = [];
 let vehicle = null;  // { address, port } of the vehicle's socket
 let heartbeats = 0;
+let reRequested = 0;  // parameters asked for by index after the list
 const seenModes = new Set();
 let maxAlt = -1e9;
 const params = new Map();
@@ -106,16 +113,31 @@ async function command(cmd, p = [], expect = 0, what = `command ${cmd}`) {
   return a;
 }
 // Resolves when pred() holds, polled every 10 ms, within `seconds`.
-function until(pred, seconds, what) {
+// `what` may be a function (called on failure); `every`: s between polls.
+function until(pred, seconds, what, every = 0.01) {
   return new Promise((resolve) => {
     const t0 = Date.now();
     const poll = () => {
       if (pred()) return resolve();
-      if (Date.now() - t0 > seconds * 1000) return fail(`${what}: not within ${seconds} s`);
-      setTimeout(poll, 10);
+      if (Date.now() - t0 > seconds * 1000) {
+        return fail(`${typeof what === 'function' ? what() : what}: not within ${seconds} s`);
+      }
+      setTimeout(poll, every * 1000);
     };
     poll();
   });
+}
+// Datagrams the kernel dropped on the ground station's socket (receive buffer full): the last column of
+// /proc/net/udp for its local port; 0 where that file is not there.
+function udpDrops() {
+  try {
+    const port = sock.address().port.toString(16).toUpperCase().padStart(4, '0');
+    for (const line of require('fs').readFileSync('/proc/net/udp', 'utf8').split('\n').slice(1)) {
+      const f = line.trim().split(/\s+/);
+      if (f.length > 12 && f[1].endsWith(`:${port}`)) return Number(f[f.length - 1]);
+    }
+  } catch (e) { /* not Linux */ }
+  return 0;
 }
 const sleep = (s) => new Promise((r) => setTimeout(r, s * 1000));
 
@@ -137,13 +159,31 @@ async function flight() {
   if (!(hb.baseMode & 1) || (hb.baseMode & 128)) fail(`base_mode ${hb.baseMode}`);
 
   // The parameter list: the same names and values as `nnfc params --json`.
-  const expected = JSON.parse(execFileSync(nnfc, ['params', '--json'], { encoding: 'utf8' }));
+  const drops0 = udpDrops();
   const req = new common.ParamRequestList();
   req.targetSystem = 1;
   req.targetComponent = 1;
   send(req);
-  await waitFor('PARAM_VALUE', (v) => v.paramIndex === v.paramCount - 1, 10, 'parameter list');
-  await sleep(0.2);
+  const indices = () => new Set([...params.values()].map((v) => v.paramIndex));
+  let n = -1;
+  await until(() => { const k = params.size; const quiet = k === n; n = k; return k > 0 && quiet; }, 10,
+    () => `parameter list: ${params.size} PARAM_VALUEs (${udpDrops() - drops0} datagrams dropped)`, 0.5);
+  for (let round = 0; round < 3 && indices().size < expected.length; ++round) {
+    const dropped = udpDrops() - drops0;
+    if (dropped === 0) fail(`parameter list: ${params.size} of ${expected.length}, none dropped by the kernel`);
+    const have = indices();
+    for (let i = 0; i < expected.length; ++i) {
+      if (have.has(i)) continue;
+      const r = new common.ParamRequestRead();
+      r.targetSystem = 1;
+      r.targetComponent = 1;
+      r.paramId = '';
+      r.paramIndex = i;
+      send(r);
+      ++reRequested;
+    }
+    await sleep(1);
+  }
   if (params.size !== expected.length) fail(`${params.size} parameters, nnfc params lists ${expected.length}`);
   for (const e of expected) {
     const v = params.get(e.name);
@@ -157,6 +197,28 @@ async function flight() {
     }
     if (Math.abs(value - e.value) > 1e-5 * Math.max(1, Math.abs(e.value))) fail(`${e.name} = ${value}, nnfc params: ${e.value}`);
   }
+
+  // A set and read-back: COM_OF_LOSS_T to 5 s. The offboard step streams setpoints by the wall clock;
+  // at --speed 10 the vehicle's 1 s is 100 ms of it, which a loaded machine (ASan, parallel tests) can
+  // stall this process for: the vehicle then failed over ("offboard setpoints lost").
+  const set = new common.ParamSet();
+  set.targetSystem = 1;
+  set.targetComponent = 1;
+  set.paramId = 'COM_OF_LOSS_T';
+  set.paramValue = 5;
+  set.paramType = 9;  // MAV_PARAM_TYPE_REAL32
+  const isSet = (v) => v.paramId === 'COM_OF_LOSS_T' && v.paramValue === 5;
+  const echo = waitFor('PARAM_VALUE', isSet, 3, 'PARAM_SET COM_OF_LOSS_T 5');
+  send(set);
+  await echo;
+  const read = new common.ParamRequestRead();
+  read.targetSystem = 1;
+  read.targetComponent = 1;
+  read.paramId = 'COM_OF_LOSS_T';
+  read.paramIndex = -1;
+  const readBack = waitFor('PARAM_VALUE', isSet, 3, 'PARAM_REQUEST_READ COM_OF_LOSS_T');
+  send(read);
+  await readBack;
 
   // Modes by name.
   availableModes.clear();
@@ -186,8 +248,8 @@ async function flight() {
   await until(() => latest.has('CURRENT_MODE') && (latest.get('CURRENT_MODE').customMode >>> 0) === NEURAL, 3,
     'CURRENT_MODE neural');
 
-  // Offboard: a 1 m step north, position setpoints at 20 Hz of wall clock (~2 Hz of the vehicle's time
-  // at --speed 10, within COM_OF_LOSS_T).
+  // Offboard: a 1 m step north, position setpoints at 50 Hz of wall clock (5 Hz of the vehicle's time at
+  // --speed 10, well within COM_OF_LOSS_T).
   const start = latest.get('LOCAL_POSITION_NED');
   const sp = new common.SetPositionTargetLocalNed();
   sp.targetSystem = 1;
@@ -198,7 +260,7 @@ async function flight() {
   sp.y = start.y;
   sp.z = -2;
   sp.yaw = 0;
-  const streamer = setInterval(() => send(sp), 50);
+  const streamer = setInterval(() => send(sp), 20);
   send(sp);
   await command(176, [1, 6, 0], 0, 'DO_SET_MODE offboard');
   await waitFor('LOCAL_POSITION_NED', (l) => Math.abs(l.x - sp.x) < 0.05 && Math.abs(l.y - sp.y) < 0.05 &&
@@ -210,11 +272,14 @@ async function flight() {
   await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === AUTO_LAND, 3, 'AUTO.LAND');
   await waitFor('HEARTBEAT', (h) => (h.baseMode & 128) === 0, 30, 'landed and disarmed');
   console.log(`ok: ${heartbeats} heartbeats, ${params.size} parameters, ${modes.length} modes, ` +
-    `max altitude ${maxAlt.toFixed(2)} m, ${texts.length} status texts${garbage ? ', 200 garbage datagrams' : ''}`);
+    `max altitude ${maxAlt.toFixed(2)} m, ${texts.length} status texts, ${reRequested} parameters re-requested, ` +
+    `${udpDrops()} datagrams dropped by the kernel${garbage ? ', 200 garbage datagrams' : ''}`);
   clearTimeout(watchdog);
   cleanup(0);
 }
 
+// Before the vehicle starts (a blocking call during the flight stops this ground station from reading).
+const expected = JSON.parse(execFileSync(nnfc, ['params', '--json'], { encoding: 'utf8' }));
 sock = dgram.createSocket('udp4');
 junk = dgram.createSocket('udp4');
 sock.on('message', (msg, rinfo) => {
