@@ -28,10 +28,18 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
   EXPECT_EQ(msg::HilSensor::kCrcExtra, 108);
   EXPECT_EQ(msg::HilActuatorControls::kCrcExtra, 47);
   EXPECT_EQ(msg::HilStateQuaternion::kCrcExtra, 4);
+  EXPECT_EQ(msg::AutopilotVersion::kCrcExtra, 178);
+  EXPECT_EQ(msg::AvailableModesMonitor::kCrcExtra, 30);
+  EXPECT_EQ(msg::MissionRequestList::kCrcExtra, 132);
+  EXPECT_EQ(msg::MissionCount::kCrcExtra, 221);
+  // Not in node-mavlink's registry: computed by the generator from the spec's fields.
+  EXPECT_EQ(msg::ProtocolVersion::kCrcExtra, 217);
+  EXPECT_EQ(msg::ProtocolVersion::kId, 300u);
+  EXPECT_EQ(msg::ProtocolVersion::kMaxLength, 22);
 }
 
 TEST(MavlinkMessages, TableIsSortedAndConsistent) {
-  ASSERT_EQ(kMessageCount, 21u);
+  ASSERT_EQ(kMessageCount, 26u);
   for (size_t i = 0; i < kMessageCount; ++i) {
     EXPECT_LE(kMessages[i].min_length, kMessages[i].max_length) << kMessages[i].name;
     if (i > 0) {

@@ -248,6 +248,55 @@ TEST(Link, AvailableModesNameTheNeuralMode) {
   EXPECT_TRUE(neural);
 }
 
+// What QGroundControl asks a PX4 vehicle on connection (its InitialConnectStateMachine): the autopilot's
+// version and capabilities (two ways), the protocol version (unanswered, it falls back to MAVLink 1), the
+// modes (AVAILABLE_MODES_MONITOR says when to ask again), and the mission, fence and rally lists.
+TEST(Link, AnswersWhatAGroundStationAsksOnConnection) {
+  Gcs g;
+  g.run(0.1);
+  for (uint16_t cmd : {uint16_t{512}, uint16_t{520}}) {  // REQUEST_MESSAGE 148, REQUEST_AUTOPILOT_CAPABILITIES
+    g.command(cmd, cmd == 512 ? 148 : 1);
+    EXPECT_EQ(g.ack(cmd).result, 0) << cmd;
+    const auto v = g.last<mav::msg::AutopilotVersion>();
+    EXPECT_EQ(v.capabilities & 8192, 8192u) << "MAVLINK2";
+    EXPECT_EQ(v.capabilities & 2, 2u) << "PARAM_FLOAT";
+    EXPECT_EQ(v.capabilities & 16, 16u) << "PARAM_ENCODE_BYTEWISE (int32 parameters as PX4)";
+    EXPECT_EQ(v.capabilities & 1, 0u) << "no MISSION_FLOAT: no missions";
+    EXPECT_EQ(v.flight_sw_version >> 24, 1u);
+    EXPECT_NE(v.uid, 0u);
+  }
+  for (uint16_t cmd : {uint16_t{512}, uint16_t{519}}) {  // REQUEST_MESSAGE 300, REQUEST_PROTOCOL_VERSION
+    g.command(cmd, cmd == 512 ? 300 : 1);
+    EXPECT_EQ(g.ack(cmd).result, 0) << cmd;
+    const auto v = g.last<mav::msg::ProtocolVersion>();
+    EXPECT_EQ(v.version, 200);
+    EXPECT_EQ(v.max_version, 200);
+  }
+  g.frames.clear();
+  g.run(1.05);
+  const auto monitor = g.all<mav::msg::AvailableModesMonitor>();
+  ASSERT_FALSE(monitor.empty());
+  EXPECT_NE(monitor.back().seq, 0) << "modes were added: the sequence moved from its start";
+  g.command(512, 437);
+  EXPECT_EQ(g.ack(512).result, 0);
+  EXPECT_EQ(g.last<mav::msg::AvailableModesMonitor>().seq, monitor.back().seq);
+  for (uint8_t type : {0, 1, 2}) {  // mission, fence, rally
+    mav::msg::MissionRequestList r;
+    r.target_system = 1;
+    r.target_component = 1;
+    r.mission_type = type;
+    g.send(r);
+    g.frames.clear();
+    g.run(0.05);
+    const auto counts = g.all<mav::msg::MissionCount>();
+    ASSERT_EQ(counts.size(), 1u) << int(type);
+    EXPECT_EQ(counts[0].count, 0);
+    EXPECT_EQ(counts[0].mission_type, type);
+    EXPECT_EQ(counts[0].target_system, Gcs::kSys);
+    EXPECT_EQ(counts[0].target_component, Gcs::kComp);
+  }
+}
+
 TEST(Link, ParameterProtocolServesTheStore) {
   Gcs g;
   const auto& p = g.sim->params();

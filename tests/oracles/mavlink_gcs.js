@@ -8,7 +8,9 @@
 // --json` (names, values, count), a set and read-back; AVAILABLE_MODES naming "neural" as
 // AUTO.EXTERNAL1; arm and takeoff acknowledged, AUTO.TAKEOFF reported, the altitude rising to the takeoff height; DO_SET_MODE into the
 // neural mode (custom_mode 4 << 16 | 11 << 24); offboard and a 1 m step reached within 5 cm; a refusal
-// answered with COMMAND_ACK and STATUSTEXT; land and disarm. --garbage: 200 random datagrams are sent
+// answered with COMMAND_ACK and STATUSTEXT; land and disarm. Before the flight, what QGroundControl asks
+// on connection: AUTOPILOT_VERSION (two ways), PROTOCOL_VERSION, AVAILABLE_MODES_MONITOR, empty mission,
+// fence and rally lists. --garbage: 200 random datagrams are sent
 // to the vehicle during the flight (from the ground station's socket and a second one) and every check
 // must still hold. Exits 0 on success, 1 with the failed check.
 // Like any UDP receiver it can lose datagrams when its socket's buffer is full (the kernel counts them):
@@ -20,7 +22,8 @@
 const dgram = require('dgram');
 const { spawn, execFileSync } = require('child_process');
 const { PassThrough } = require('stream');
-const { minimal, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser } = require('node-mavlink');
+const { minimal, standard, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MSG_ID_MAGIC_NUMBER } =
+  require('node-mavlink');
 
 const args = process.argv.slice(2);
 const nnfc = args[0];
@@ -29,7 +32,12 @@ if (!nnfc) {
   console.error('usage: mavlink_gcs.js NNFC [--garbage]');
   process.exit(2);
 }
-const REG = { ...minimal.REGISTRY, ...common.REGISTRY };
+const REG = { ...minimal.REGISTRY, ...standard.REGISTRY, ...common.REGISTRY };
+// PROTOCOL_VERSION (id 300) is not in node-mavlink 2.3.0's registry: its CRC_EXTRA as the MAVLink spec
+// publishes it, and its payload decoded here (uint16 version, min_version, max_version).
+const PROTOCOL_VERSION_ID = 300;
+const magicNumbers = { ...MSG_ID_MAGIC_NUMBER, [PROTOCOL_VERSION_ID]: 217 };
+let protocolVersion = null;
 const POSCTL = 3 << 16, AUTO_TAKEOFF = (4 << 16) | (2 << 24), NEURAL = ((4 << 16) | (11 << 24)) >>> 0,
   OFFBOARD = 6 << 16, AUTO_LAND = ((4 << 16) | (6 << 24)) >>> 0;
 const HOME_AMSL = 488;
@@ -63,7 +71,12 @@ const params = new Map();
 const availableModes = new Map();
 
 const input = new PassThrough();
-input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
+input.pipe(new MavLinkPacketSplitter({}, { magicNumbers })).pipe(new MavLinkPacketParser()).on('data', (p) => {
+  if (p.header.msgid === PROTOCOL_VERSION_ID) {
+    const b = Buffer.alloc(22);
+    p.payload.copy(b);  // zero-extend a truncated payload
+    protocolVersion = { version: b.readUInt16LE(0), min: b.readUInt16LE(2), max: b.readUInt16LE(4) };
+  }
   const cls = REG[p.header.msgid];
   if (!cls) return;
   const m = p.protocol.data(p.payload, cls);
@@ -219,6 +232,30 @@ async function flight() {
   const readBack = waitFor('PARAM_VALUE', isSet, 3, 'PARAM_REQUEST_READ COM_OF_LOSS_T');
   send(read);
   await readBack;
+
+  // What QGroundControl asks first: the autopilot's version and capabilities, the protocol version
+  // (unanswered it falls back to MAVLink 1), the mission, fence and rally lists (empty).
+  latest.delete('AUTOPILOT_VERSION');
+  const version = waitFor('AUTOPILOT_VERSION', () => true, 3, 'AUTOPILOT_VERSION');
+  await command(512, [148], 0, 'REQUEST_MESSAGE AUTOPILOT_VERSION');
+  const caps = BigInt((await version).capabilities);
+  for (const [bit, name] of [[8192n, 'MAVLINK2'], [2n, 'PARAM_FLOAT'], [16n, 'PARAM_ENCODE_BYTEWISE']]) {
+    if ((caps & bit) === 0n) fail(`AUTOPILOT_VERSION: capability ${name} not set (${caps})`);
+  }
+  await command(520, [1], 0, 'REQUEST_AUTOPILOT_CAPABILITIES');
+  await command(512, [PROTOCOL_VERSION_ID], 0, 'REQUEST_MESSAGE PROTOCOL_VERSION');
+  await until(() => protocolVersion !== null, 3, 'PROTOCOL_VERSION');
+  if (protocolVersion.version !== 200 || protocolVersion.max !== 200) fail(`PROTOCOL_VERSION ${JSON.stringify(protocolVersion)}`);
+  await waitFor('AVAILABLE_MODES_MONITOR', () => true, 3, 'AVAILABLE_MODES_MONITOR');
+  for (const type of [0, 1, 2]) {
+    const r = new common.MissionRequestList();
+    r.targetSystem = 1;
+    r.targetComponent = 1;
+    r.missionType = type;
+    const got = waitFor('MISSION_COUNT', (c) => c.missionType === type, 3, `MISSION_COUNT of type ${type}`);
+    send(r);
+    if ((await got).count !== 0) fail(`mission type ${type}: count is not 0`);
+  }
 
   // Modes by name.
   availableModes.clear();

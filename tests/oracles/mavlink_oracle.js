@@ -12,7 +12,8 @@
 const fs = require('fs');
 const path = require('path');
 const { PassThrough } = require('stream');
-const { minimal, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MavLinkPacketSignature } =
+const { minimal, standard, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MavLinkPacketSignature,
+  MSG_ID_MAGIC_NUMBER } =
   require('node-mavlink');
 
 const [mode, dir] = process.argv.slice(2);
@@ -22,7 +23,7 @@ if (!['write', 'check'].includes(mode) || !dir) {
 }
 const byName = new Map();
 const byId = new Map();
-for (const d of [minimal, common]) {
+for (const d of [minimal, standard, common]) {
   for (const cls of Object.values(d.REGISTRY)) {
     if (!byName.has(cls.MSG_NAME)) { byName.set(cls.MSG_NAME, cls); byId.set(cls.MSG_ID, cls); }
   }
@@ -30,7 +31,10 @@ for (const d of [minimal, common]) {
 // The messages nnfc generates (firmware/modules/mavlink/generate_messages.js), read from the header
 // line list there so the two lists cannot drift apart.
 const genSource = fs.readFileSync(path.join(__dirname, '../../firmware/modules/mavlink/generate_messages.js'), 'utf8');
-const NAMES = JSON.parse(genSource.match(/const WANTED = (\[[^\]]*\]);/)[1].replace(/'/g, '"').replace(/,\s*\]/, ']'));
+// Messages node-mavlink lacks (the generator's SUPPLEMENT, e.g. PROTOCOL_VERSION) it cannot write or
+// read; mavlink_gcs.js checks those against the spec's CRC_EXTRA.
+const NAMES = JSON.parse(genSource.match(/const WANTED = (\[[^\]]*\]);/)[1].replace(/'/g, '"').replace(/,\s*\]/, ']'))
+  .filter((name) => byName.has(name));
 
 let seed = 0x6e6e6663;
 const rand = () => {  // mulberry32: deterministic values, same file every run
@@ -143,7 +147,10 @@ const expected = readValues(path.join(dir, 'nnfc_values.txt'));
 const data = fs.readFileSync(path.join(dir, 'nnfc_frames.bin'));
 const packets = [];
 const input = new PassThrough();
-const splitter = new MavLinkPacketSplitter();
+// Messages node-mavlink's registry lacks: their CRC_EXTRA as the MAVLink spec publishes it, so that
+// node-mavlink checks our frames' CRC; their fields are not compared (it cannot decode them).
+const SPEC_ONLY = { 300: 217 };  // PROTOCOL_VERSION
+const splitter = new MavLinkPacketSplitter({}, { magicNumbers: { ...MSG_ID_MAGIC_NUMBER, ...SPEC_ONLY } });
 let crcErrors = 0;
 splitter.onCrcError = () => crcErrors++;
 input.pipe(splitter).pipe(new MavLinkPacketParser()).on('data', (p) => packets.push(p)).on('end', finish);
@@ -164,6 +171,10 @@ function finish() {
       if (h[k] !== e[k]) errors.push(`${where}: ${k} ${h[k]}, expected ${e[k]}`);
     }
     const cls = byId.get(h.msgid);
+    if (!cls && SPEC_ONLY[h.msgid] !== undefined) {
+      offset += p.buffer.length;  // its CRC passed with the spec's CRC_EXTRA; nothing more to compare
+      return;
+    }
     if (!cls) { errors.push(`${where}: node-mavlink does not know id ${h.msgid}`); return; }
     const msg = p.protocol.data(p.payload, cls);
     for (const f of cls.FIELDS) {

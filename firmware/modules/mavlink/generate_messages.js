@@ -21,15 +21,53 @@ const WANTED = [
   'ACTUATOR_OUTPUT_STATUS', 'STATUSTEXT', 'COMMAND_LONG', 'COMMAND_ACK', 'PARAM_REQUEST_LIST',
   'PARAM_REQUEST_READ', 'PARAM_SET', 'PARAM_VALUE', 'AVAILABLE_MODES', 'CURRENT_MODE',
   'SET_POSITION_TARGET_LOCAL_NED', 'FILE_TRANSFER_PROTOCOL', 'HIL_SENSOR', 'HIL_STATE_QUATERNION',
-  'HIL_ACTUATOR_CONTROLS',
+  'HIL_ACTUATOR_CONTROLS', 'AUTOPILOT_VERSION', 'PROTOCOL_VERSION', 'AVAILABLE_MODES_MONITOR',
+  'MISSION_REQUEST_LIST', 'MISSION_COUNT',
 ];
 
-// The dialects nest (common includes minimal); later ones win only for ids not seen yet.
+// The dialects nest (common includes standard includes minimal); earlier ones win for names seen twice.
 const byName = new Map();
-for (const dialect of [mavlink.minimal, mavlink.common]) {
+for (const dialect of [mavlink.minimal, mavlink.standard, mavlink.common]) {
   for (const cls of Object.values(dialect.REGISTRY)) {
     if (!byName.has(cls.MSG_NAME)) byName.set(cls.MSG_NAME, cls);
   }
+}
+
+// CRC_EXTRA as the MAVLink spec defines it (serialization guide): CRC-16/MCRF4XX over "NAME " and, for
+// each base field in wire order, "type name " (and the array length as one byte), folded to 8 bits.
+function crcExtra(name, fields) {
+  let b = Buffer.from(`${name} `);
+  for (const f of fields.filter((x) => !x.extension)) {
+    const t = f.type.replace('[]', '').replace('uint8_t_mavlink_version', 'uint8_t');
+    b = Buffer.concat([b, Buffer.from(`${t} ${f.source} `)]);
+    if (f.length) b = Buffer.concat([b, Buffer.from([f.length])]);
+  }
+  const crc = mavlink.x25crc(b);
+  return (crc & 0xff) ^ (crc >> 8);
+}
+
+// Messages node-mavlink's registry lacks: fields as the MAVLink XML defines them (wire order: by size,
+// largest first), CRC_EXTRA computed by crcExtra() and checked against the value the spec publishes.
+const SUPPLEMENT = {
+  // minimal.xml, id 300 (QGroundControl asks for it on connection; without an answer it falls back to
+  // MAVLink 1, which this firmware does not speak).
+  PROTOCOL_VERSION: { id: 300, publishedCrcExtra: 217, fields: [
+    ['uint16_t', 'version'], ['uint16_t', 'min_version'], ['uint16_t', 'max_version'],
+    ['uint8_t[]', 'spec_version_hash', 8], ['uint8_t[]', 'library_version_hash', 8]] },
+};
+const SIZES = { uint8_t: 1, int8_t: 1, char: 1, uint16_t: 2, int16_t: 2, uint32_t: 4, int32_t: 4, float: 4,
+  uint64_t: 8, int64_t: 8, double: 8 };
+for (const [name, def] of Object.entries(SUPPLEMENT)) {
+  if (byName.has(name)) fail(`${name} is in node-mavlink's registry now: drop it from SUPPLEMENT`);
+  let offset = 0;
+  const fields = def.fields.map(([type, source, length = 0]) => {
+    const f = { type, source, length, offset, extension: false };
+    offset += SIZES[type.replace('[]', '')] * (length || 1);
+    return f;
+  });
+  const crc = crcExtra(name, fields);
+  if (crc !== def.publishedCrcExtra) fail(`${name}: CRC_EXTRA ${crc}, the spec publishes ${def.publishedCrcExtra}`);
+  byName.set(name, { MSG_NAME: name, MSG_ID: def.id, MAGIC_NUMBER: crc, PAYLOAD_LENGTH: offset, FIELDS: fields });
 }
 
 const CTYPES = {
@@ -64,6 +102,7 @@ const messages = WANTED.map((name) => {
     return { name: f.source, cname, ctype: ct[0], size: ct[1], count, offset: f.offset, extension: f.extension };
   });
   if (offset !== cls.PAYLOAD_LENGTH) fail(`${name}: fields make ${offset} bytes, PAYLOAD_LENGTH ${cls.PAYLOAD_LENGTH}`);
+  if (crcExtra(name, cls.FIELDS) !== cls.MAGIC_NUMBER) fail(`${name}: CRC_EXTRA ${cls.MAGIC_NUMBER} is not the spec's`);
   if (minLength < 0) minLength = offset;
   return { name, struct: camel(name), id: cls.MSG_ID, crc: cls.MAGIC_NUMBER, minLength, maxLength: offset, fields };
 });

@@ -18,7 +18,8 @@ constexpr uint8_t kResultAccepted = 0, kResultDenied = 2, kResultUnsupported = 3
 constexpr uint8_t kSeverityCritical = 2, kSeverityWarning = 4, kSeverityNotice = 5, kSeverityInfo = 6;
 constexpr uint8_t kParamTypeInt32 = 6, kParamTypeReal32 = 9;
 constexpr uint8_t kFrameLocalNed = 1;
-constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdArmDisarm = 400;
+constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdArmDisarm = 400,
+                   kCmdRequestProtocolVersion = 519, kCmdRequestAutopilotCapabilities = 520;
 constexpr uint16_t kIgnorePos = 0x7, kIgnoreVel = 0x38, kIgnoreAcc = 0x1C0, kIgnoreYaw = 0x400,
                    kIgnoreYawRate = 0x800;
 constexpr uint32_t kSensorGyro = 0x1, kSensorAccel = 0x2, kSensorAttitude = 0x400, kSensorXyControl = 0x2000,
@@ -84,6 +85,7 @@ bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   m.nav_state = nav_state;
   m.custom_mode = custom_mode;
   copy_str(m.name, sizeof m.name, name);
+  ++modes_seq_;
   return true;
 }
 
@@ -157,6 +159,17 @@ void Link::handle(const Frame& f) {
     case msg::ParamSet::kId: {
       const auto s = f.as<msg::ParamSet>();
       if (targets(s.target_system, s.target_component, config_)) handle_param_set(s);
+      break;
+    }
+    case msg::MissionRequestList::kId: {
+      // No missions, fences or rally points: an empty list of the type asked for ends the transfer.
+      const auto r = f.as<msg::MissionRequestList>();
+      if (!targets(r.target_system, r.target_component, config_)) break;
+      msg::MissionCount c;
+      c.target_system = f.sysid;
+      c.target_component = f.compid;
+      c.mission_type = r.mission_type;
+      send(c);
       break;
     }
     case msg::SetPositionTargetLocalNed::kId: {
@@ -254,29 +267,50 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
       float q[7] = {static_cast<float>(m->nav_state), 0, 0, 0, 0, 0, 0};
       return publish_command(c.command, q, f.sysid, f.compid);
     }
-    case kRequestMessage: {
-      const uint32_t id = isfinite(c.param1) && c.param1 >= 0 ? static_cast<uint32_t>(c.param1) : 0xFFFFFFFFu;
-      if (id == msg::AvailableModes::kId) {
-        const int index = isfinite(c.param2) ? static_cast<int>(c.param2) : 0;
-        if (index < 0 || index > mode_count_)
-          return refuse(c.command, kResultDenied, f.sysid, f.compid, "AVAILABLE_MODES: no mode of that index");
-        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
-        return send_available_modes(index);
-      }
-      if (id == msg::CurrentMode::kId) {
-        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
-        return send_current_mode();
-      }
-      if (id == msg::Heartbeat::kId) {
-        send_ack(c.command, kResultAccepted, f.sysid, f.compid);
-        return send_heartbeat();
-      }
-      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id)
-          .put(" not sent by this vehicle");
-      return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
-    }
+    case kRequestMessage:
+      return handle_request_message(f, c);
+    case kCmdRequestAutopilotCapabilities:  // the older way to ask (QGC falls back to it)
+      send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+      return send_autopilot_version();
+    case kCmdRequestProtocolVersion:
+      send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+      return send_protocol_version();
     default:
       core::TextBuilder(why, sizeof why).put("command ").put_int(static_cast<int>(c.command)).put(" unsupported");
+      return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
+  }
+}
+
+void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
+  const uint32_t id = isfinite(c.param1) && c.param1 >= 0 ? static_cast<uint32_t>(c.param1) : 0xFFFFFFFFu;
+  const auto accept = [&]() { send_ack(c.command, kResultAccepted, f.sysid, f.compid); };
+  char why[64];
+  switch (id) {
+    case msg::AvailableModes::kId: {
+      const int index = isfinite(c.param2) ? static_cast<int>(c.param2) : 0;
+      if (index < 0 || index > mode_count_)
+        return refuse(c.command, kResultDenied, f.sysid, f.compid, "AVAILABLE_MODES: no mode of that index");
+      accept();
+      return send_available_modes(index);
+    }
+    case msg::CurrentMode::kId:
+      accept();
+      return send_current_mode();
+    case msg::Heartbeat::kId:
+      accept();
+      return send_heartbeat();
+    case msg::AutopilotVersion::kId:
+      accept();
+      return send_autopilot_version();
+    case msg::ProtocolVersion::kId:
+      accept();
+      return send_protocol_version();
+    case msg::AvailableModesMonitor::kId:
+      accept();
+      return send_modes_monitor();
+    default:
+      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id)
+          .put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
   }
 }
@@ -413,6 +447,28 @@ void Link::send_available_modes(int index) {
   }
 }
 
+void Link::send_autopilot_version() {
+  msg::AutopilotVersion v;
+  v.capabilities = kCapabilities;
+  v.flight_sw_version = kFlightSwVersion;
+  v.uid = 0x6E6E666300000000ull | config_.sysid;  // "nnfc" and the system id: unique per vehicle on a link
+  send(v);
+}
+
+void Link::send_protocol_version() {
+  msg::ProtocolVersion v;
+  v.version = 200;  // MAVLink 2 only: the parser drops MAVLink 1 frames
+  v.min_version = 200;
+  v.max_version = 200;
+  send(v);
+}
+
+void Link::send_modes_monitor() {
+  msg::AvailableModesMonitor m;
+  m.seq = modes_seq_;
+  send(m);
+}
+
 void Link::send_current_mode() {
   msg::CurrentMode c;
   c.custom_mode = current_custom_mode();
@@ -484,6 +540,7 @@ void Link::send_telemetry(uint64_t now) {
   if (heartbeat_gate_.due(now, 1000000)) {
     send_heartbeat();
     send_current_mode();  // also on every change (drain_inboxes)
+    send_modes_monitor();  // a ground station asks for AVAILABLE_MODES again when its seq changes
   }
   if (sys_status_gate_.due(now, 1000000)) {
     msg::SysStatus s;

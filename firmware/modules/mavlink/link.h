@@ -58,6 +58,12 @@ class Link final : public core::WorkItem {
   static constexpr uint8_t kCommandSource = 0x4D;  // vehicle_command.source of the link's commands
   static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
   static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
+  // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
+  // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
+  static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
+  // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,
+  // official: external modes and AVAILABLE_MODES), so a ground station's PX4 version checks pass.
+  static constexpr uint32_t kFlightSwVersion = 1u << 24 | 15u << 16 | 0u << 8 | 255u;
 
   Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config = {});
   // Subscribes, registers its inboxes; runs on every vehicle_angular_velocity (after the modules
@@ -104,6 +110,10 @@ class Link final : public core::WorkItem {
   void publish_command(uint16_t command, const float p[7], uint8_t sysid, uint8_t compid);
   void send_heartbeat();
   void send_available_modes(int index);  // 0: all
+  void send_autopilot_version();
+  void send_protocol_version();
+  void send_modes_monitor();
+  void handle_request_message(const Frame& f, const msg::CommandLong& c);
   void send_current_mode();
   void send_telemetry(uint64_t now);
   void drain_inboxes();
@@ -122,6 +132,7 @@ class Link final : public core::WorkItem {
   LinkStats stats_;
   ModeEntry modes_[kMaxModes] = {};
   int mode_count_ = 0;
+  uint8_t modes_seq_ = 0;  // AVAILABLE_MODES_MONITOR.seq: changes with the set of modes
 
   Inbox<::nnfc::msg::vehicle_command_ack_s, 8> acks_;
   Inbox<::nnfc::msg::mode_status_s, 4> mode_statuses_;
