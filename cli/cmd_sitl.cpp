@@ -2,7 +2,9 @@
 // times faster, speaking MAVLink 2 on UDP as PX4's SITL does: to a ground station at 127.0.0.1:14550 by
 // default (QGroundControl listens there), --mavlink udp:HOST:PORT for another, answering from the port
 // it sends from. The vehicle is the board's modules plus every registered controller (the neural mode
-// among them), with the robot's parameter file: the parameters `nnfc params` lists.
+// among them), with the robot's parameter file: the parameters `nnfc params` lists. A policy uploaded by
+// MAVLink FTP flies after MAV_CMD_USER_1 (modules/mavlink/link_policy.h); --ulog FILE logs the flight,
+// with the SHA-256 and metadata of every policy the neural mode flew.
 #ifdef NNFC_HAVE_MAVLINK_LINK
 #include <atomic>
 #include <chrono>
@@ -15,11 +17,15 @@
 
 #include "command.h"
 #include "data_files.h"
+#include "modules/logger/logger.h"
+#include "modules/mavlink/link_policy.h"
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
 #include "sitl/mavlink_udp.h"
+#include "sitl/neural_controller.h"
 #include "sitl/param_file.h"
 #include "sitl/sitl.h"
+#include "ulog/file_sink.h"
 
 namespace nnfc::cli {
 namespace {
@@ -31,6 +37,7 @@ struct SitlArgs {
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string params;
   std::string policy;
+  std::string ulog;  // "": none
   std::string mavlink = "udp:127.0.0.1:14550";
   int local_port = 0;
   double duration = 0;  // s of simulated time; 0: until SIGINT
@@ -52,8 +59,25 @@ int run_sitl(const SitlArgs& a) {
   const std::string file = a.params.empty() ? sitl::default_param_file(a.robot, robot.name) : a.params;
   if (!file.empty()) sitl::load_param_file(file, sitl.params(), &robot);
 
+  std::unique_ptr<ulog::FileSink> sink;
+  std::unique_ptr<logger::Logger> log;
+  if (!a.ulog.empty()) {  // after the modules, so it logs their outputs of each step
+    sink = std::make_unique<ulog::FileSink>(a.ulog);
+    log = std::make_unique<logger::Logger>(sitl.context(), *sink, "sitl");
+    if (!log->init(logger::kSitlTopics)) throw std::runtime_error(a.ulog + ": " + log->error());
+  }
+  using Upload = mavlink::NeuralPolicyUpload<mavlink::kHostPolicyUploadBytes>;
+  std::unique_ptr<Upload> upload;
+  for (const auto& p : prepared) {
+    if (p.flight_mode != "neural") continue;
+    const auto neural = std::static_pointer_cast<neural_control::NeuralSitl>(p.resources);
+    upload = std::make_unique<Upload>(*neural->module, log.get());
+    if (log) Upload::log_policy(*log, *neural->module, neural->policy_data, neural->policy_size, neural->policy_source.c_str());
+  }
+
   sitl::UdpStream stream(remote, static_cast<uint16_t>(a.local_port));
   auto link = sitl::add_mavlink_link(sitl, stream);
+  if (upload) link->set_policy_target(upload.get());
   char pace[64], until[64];
   if (a.speed > 0) std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
   else std::snprintf(pace, sizeof pace, "as fast as possible");
@@ -84,6 +108,7 @@ int run_sitl(const SitlArgs& a) {
                  "errors, %u unknown ids, %u bytes dropped), %u commands, %u setpoints\n",
                  sitl.time(), s.frames_out, s.frames_in, static_cast<unsigned long long>(stream.datagrams_in()),
                  p.crc_errors, p.unknown_ids, p.bytes_dropped, s.commands_in, s.setpoints_in);
+  if (log) log->stop_triggers();
   return 0;
 }
 
@@ -99,6 +124,7 @@ RegisterCommand reg{"sitl", "Fly the vehicle in SITL, speaking MAVLink on UDP (a
   sub.add_option("--duration-s", a->duration, "simulated seconds to run (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   sub.add_option("--speed", a->speed, "times real time (0: as fast as possible)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub.add_option("--ulog", a->ulog, "ULog of the flight (with every policy the neural mode flew)");
   sub.add_option("--seed", a->seed, "sensor noise and disturbance seed")->capture_default_str();
   sub.add_flag("--quiet", a->quiet, "no summary at the end");
   return [a]() { return run_sitl(*a); };

@@ -4,6 +4,7 @@ if(NOT TARGET nnfc_fw_mavlink)
   return()  # not built without Node and node-mavlink (see firmware/modules/mavlink/CMakeLists.txt)
 endif()
 nnfc_gtest(mavlink_tests SOURCES test_crc.cpp test_messages.cpp test_parser.cpp LIBS nnfc_fw_mavlink)
+nnfc_gtest(mavlink_ftp_test SOURCES test_ftp.cpp LIBS nnfc_fw_mavlink_link)
 
 # Oracle: node-mavlink serializes known values that our parser must decode (and re-encode byte for
 # byte); our encoder writes frames that node-mavlink's parser must accept with the same values.

@@ -10,7 +10,12 @@
 // neural mode (custom_mode 4 << 16 | 11 << 24); offboard and a 1 m step reached within 5 cm; a refusal
 // answered with COMMAND_ACK and STATUSTEXT; land and disarm. Before the flight, what QGroundControl asks
 // on connection: AUTOPILOT_VERSION (two ways), PROTOCOL_VERSION, AVAILABLE_MODES_MONITOR, empty mission,
-// fence and rally lists. --garbage: 200 random datagrams are sent
+// fence and rally lists. Between takeoff and the neural mode, MAVLink FTP: a good policy
+// (models/x500_ppo.tflite) uploaded and switched to (MAV_CMD_USER_1: COMMAND_ACK accepted, a STATUSTEXT
+// with the first 16 hex digits of its SHA-256, computed here with Node's crypto), then a corrupted one
+// (refused with COMMAND_ACK denied and a STATUSTEXT saying why); the neural mode then flies. The ULog
+// (`--ulog`, read with @foxglove/ulog) must name the good policy by its full SHA-256 before the neural
+// mode was entered, and the corrupted one as refused. --garbage: 200 random datagrams are sent
 // to the vehicle during the flight (from the ground station's socket and a second one) and every check
 // must still hold. Exits 0 on success, 1 with the failed check.
 // Like any UDP receiver it can lose datagrams when its socket's buffer is full (the kernel counts them):
@@ -19,7 +24,11 @@
 // dropped), and, as QGroundControl does, it asks for missing parameters by index, but only where the
 // kernel says it dropped datagrams (else the list must arrive whole).
 'use strict';
+const crypto = require('crypto');
 const dgram = require('dgram');
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
 const { spawn, execFileSync } = require('child_process');
 const { PassThrough } = require('stream');
 const { minimal, standard, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MSG_ID_MAGIC_NUMBER } =
@@ -54,6 +63,7 @@ function cleanup(code) {
   if (child && child.exitCode === null) child.kill('SIGINT');
   if (sock) sock.close();
   if (junk) junk.close();
+  fs.rmSync(path.dirname(ulogFile), { recursive: true, force: true });
   process.exit(code);
 }
 const watchdog = setTimeout(() => fail('timed out (90 s wall clock)'), 90000);
@@ -61,6 +71,7 @@ const watchdog = setTimeout(() => fail('timed out (90 s wall clock)'), 90000);
 // The latest of each message, and waiters.
 const latest = new Map();
 const texts = [];
+const textIds = new Map();  // STATUSTEXT id -> index in texts
 const waiters = [];
 let vehicle = null;  // { address, port } of the vehicle's socket
 let heartbeats = 0;
@@ -87,7 +98,12 @@ input.pipe(new MavLinkPacketSplitter({}, { magicNumbers })).pipe(new MavLinkPack
     seenModes.add(m.customMode >>> 0);
   }
   if (cls.MSG_NAME === 'GLOBAL_POSITION_INT') maxAlt = Math.max(maxAlt, m.relativeAlt / 1000);
-  if (cls.MSG_NAME === 'STATUSTEXT') texts.push(m.text);
+  if (cls.MSG_NAME === 'STATUSTEXT') {  // chunks of one text (id != 0) joined
+    const text = m.text.replace(/\0.*$/s, '');
+    if (m.id && m.chunkSeq > 0 && textIds.get(m.id) === texts.length - 1) texts[texts.length - 1] += text;
+    else texts.push(text);
+    if (m.id) textIds.set(m.id, texts.length - 1);
+  }
   if (cls.MSG_NAME === 'PARAM_VALUE') params.set(m.paramId, m);
   if (cls.MSG_NAME === 'AVAILABLE_MODES') availableModes.set(m.modeIndex, m);
   for (let i = waiters.length - 1; i >= 0; --i) {
@@ -163,6 +179,57 @@ function sendGarbage(n) {
     if (i % 3 === 0) b[0] = 0xfd;  // frame-like starts
     (i % 2 ? junk : sock).send(b, vehicle.port, vehicle.address);
   }
+}
+
+// MAVLink FTP (mavlink.io/en/services/ftp.html): the payload is seq u16, session, opcode, size,
+// req_opcode, burst_complete, padding, offset u32, data[239].
+let ftpSeq = 0;
+async function ftp(opcode, { session = 0, offset = 0, data = Buffer.alloc(0) } = {}, what = `FTP opcode ${opcode}`) {
+  const p = Buffer.alloc(251);
+  const seqNo = ftpSeq++ & 0xffff;
+  p.writeUInt16LE(seqNo, 0);
+  p[2] = session;
+  p[3] = opcode;
+  p[4] = data.length;
+  p.writeUInt32LE(offset, 8);
+  data.copy(p, 12);
+  const m = new common.FileTransferProtocol();
+  m.targetNetwork = 0;
+  m.targetSystem = 1;
+  m.targetComponent = 1;
+  m.payload = [...p];
+  const got = waitFor('FILE_TRANSFER_PROTOCOL', (r) => Buffer.from(r.payload).readUInt16LE(0) === ((seqNo + 1) & 0xffff), 3, what);
+  send(m);
+  const r = Buffer.from((await got).payload);
+  return { opcode: r[3], session: r[2], size: r[4], data: r.subarray(12, 12 + r[4]) };
+}
+async function upload(name, bytes) {
+  const open = await ftp(6, { data: Buffer.from(`/${name}`) }, `CreateFile ${name}`);  // CreateFile
+  if (open.opcode !== 128) fail(`CreateFile ${name}: NAK ${open.data[0]}`);
+  for (let off = 0; off < bytes.length; off += 239) {
+    const w = await ftp(7, { session: open.session, offset: off, data: bytes.subarray(off, off + 239) }, `WriteFile ${off}`);
+    if (w.opcode !== 128) fail(`WriteFile ${name} at ${off}: NAK ${w.data[0]}`);
+  }
+  const t = await ftp(1, { session: open.session }, `TerminateSession ${name}`);
+  if (t.opcode !== 128) fail(`TerminateSession ${name}: NAK ${t.data[0]}`);
+}
+const POLICY = path.join(__dirname, '../../models/x500_ppo.tflite');
+const ulogFile = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'nnfc-gcs-')), 'sitl.ulg');
+
+async function checkUlog(goodSha) {
+  const { ULog, MessageType } = require('@foxglove/ulog');
+  const { FileReader } = require('@foxglove/ulog/node');
+  const u = new ULog(new FileReader(ulogFile));
+  await u.open();
+  const logs = [];
+  for await (const m of u.readMessages()) if (m.type === MessageType.Log) logs.push(m.message);
+  const switched = logs.findIndex((t) => t.startsWith(`[neural] policy policy.tflite: sha256 ${goodSha}, `));
+  const neural = logs.findIndex((t, i) => i > switched && t.startsWith('[commander] mode: neural'));
+  if (switched < 0) fail(`ULog: no "[neural] policy policy.tflite: sha256 ${goodSha}" (${logs.filter((t) => t.includes('neural')).join(' | ')})`);
+  if (neural < 0) fail('ULog: the neural mode was not entered after the switch');
+  if (!logs.some((t) => t.startsWith('[neural] uploaded policy corrupt.tflite refused: '))) fail('ULog: the refusal is not logged');
+  if (logs.some((t) => t.startsWith('[neural] policy corrupt.tflite'))) fail('ULog: the corrupted policy flew');
+  return logs.length;
 }
 
 async function flight() {
@@ -280,6 +347,22 @@ async function flight() {
   await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === POSCTL, 10, 'back in position mode');
   if (garbage) sendGarbage(100);
 
+  // A new policy without a restart, and a corrupted one refused (the good one stays).
+  const good = fs.readFileSync(POLICY);
+  const goodSha = crypto.createHash('sha256').update(good).digest('hex');
+  await upload('policy.tflite', good);
+  let ntexts = texts.length;
+  await command(31010, [], 0, 'switch to the uploaded policy');
+  await until(() => texts.slice(ntexts).some((t) => t.startsWith(`policy switched: policy.tflite, sha256 ${goodSha.slice(0, 16)}`)),
+    2, () => `STATUSTEXT of the switch (sha256 ${goodSha.slice(0, 16)}; got ${JSON.stringify(texts.slice(ntexts))})`);
+  const bad = Buffer.from(good);
+  bad.write('XXXX', 4);  // the FlatBuffers file identifier (TFL3)
+  await upload('corrupt.tflite', bad);
+  ntexts = texts.length;
+  await command(31010, [], 2, 'switch to a corrupted policy');
+  await until(() => texts.slice(ntexts).some((t) => t.startsWith('policy switch refused: corrupt.tflite: ')), 2,
+    () => `STATUSTEXT of the refusal (got ${JSON.stringify(texts.slice(ntexts))})`);
+
   await command(176, [1, 4, 11], 0, 'DO_SET_MODE neural');
   await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === NEURAL, 3, 'heartbeat in the neural mode');
   await until(() => latest.has('CURRENT_MODE') && (latest.get('CURRENT_MODE').customMode >>> 0) === NEURAL, 3,
@@ -308,8 +391,11 @@ async function flight() {
   await command(21, [], 0, 'land');
   await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === AUTO_LAND, 3, 'AUTO.LAND');
   await waitFor('HEARTBEAT', (h) => (h.baseMode & 128) === 0, 30, 'landed and disarmed');
+  child.kill('SIGINT');
+  await new Promise((resolve) => (child.exitCode !== null ? resolve() : child.on('exit', resolve)));
+  const nlogs = await checkUlog(goodSha);
   console.log(`ok: ${heartbeats} heartbeats, ${params.size} parameters, ${modes.length} modes, ` +
-    `max altitude ${maxAlt.toFixed(2)} m, ${texts.length} status texts, ${reRequested} parameters re-requested, ` +
+    `max altitude ${maxAlt.toFixed(2)} m, ${texts.length} status texts, ${nlogs} ULog strings, ${reRequested} parameters re-requested, ` +
     `${udpDrops()} datagrams dropped by the kernel${garbage ? ', 200 garbage datagrams' : ''}`);
   clearTimeout(watchdog);
   cleanup(0);
@@ -330,7 +416,8 @@ sock.on('message', (msg, rinfo) => {
 junk.bind(0, '127.0.0.1');
 sock.bind(0, '127.0.0.1', () => {
   const port = sock.address().port;
-  child = spawn(nnfc, ['sitl', '--speed', '10', '--duration-s', '120', '--mavlink', `udp:127.0.0.1:${port}`],
+  child = spawn(nnfc, ['sitl', '--speed', '10', '--duration-s', '120', '--mavlink', `udp:127.0.0.1:${port}`,
+    '--ulog', ulogFile],
     { stdio: ['ignore', 'inherit', 'inherit'] });
   child.on('exit', (code) => {
     if (code !== 0 && code !== null) fail(`nnfc sitl exited with ${code}`);

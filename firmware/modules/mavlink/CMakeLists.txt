@@ -27,6 +27,6 @@ nnfc_firmware_target(nnfc_fw_mavlink)
 
 # nnfc_fw_mavlink_link: the link module (telemetry, commands, parameters, setpoints) over a byte stream
 # the board provides (link.h). Freestanding; built for the host and the Cortex-M7.
-add_library(nnfc_fw_mavlink_link STATIC link.cpp)
+add_library(nnfc_fw_mavlink_link STATIC link.cpp ftp.cpp)
 target_link_libraries(nnfc_fw_mavlink_link PUBLIC nnfc_fw_mavlink nnfc_fw_core)
 nnfc_firmware_target(nnfc_fw_mavlink_link)

@@ -89,6 +89,11 @@ bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   return true;
 }
 
+void Link::set_policy_target(PolicyTarget* target) {
+  policy_target_ = target;
+  ftp_.set_slot(target ? target->upload_slot() : ftp::UploadSlot{});
+}
+
 const Link::ModeEntry* Link::mode_by_nav_state(uint8_t nav_state) const {
   for (int i = 0; i < mode_count_; ++i)
     if (modes_[i].nav_state == nav_state) return &modes_[i];
@@ -159,6 +164,11 @@ void Link::handle(const Frame& f) {
     case msg::ParamSet::kId: {
       const auto s = f.as<msg::ParamSet>();
       if (targets(s.target_system, s.target_component, config_)) handle_param_set(s);
+      break;
+    }
+    case msg::FileTransferProtocol::kId: {
+      const auto m = f.as<msg::FileTransferProtocol>();
+      if (targets(m.target_system, m.target_component, config_)) handle_ftp(f, m);
       break;
     }
     case msg::MissionRequestList::kId: {
@@ -269,6 +279,8 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
     }
     case kRequestMessage:
       return handle_request_message(f, c);
+    case kCmdSwitchPolicy:
+      return handle_switch_policy(f, c.command);
     case kCmdRequestAutopilotCapabilities:  // the older way to ask (QGC falls back to it)
       send_ack(c.command, kResultAccepted, f.sysid, f.compid);
       return send_autopilot_version();
@@ -313,6 +325,35 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
           .put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
   }
+}
+
+void Link::handle_ftp(const Frame& f, const msg::FileTransferProtocol& m) {
+  msg::FileTransferProtocol r;
+  r.target_system = f.sysid;
+  r.target_component = f.compid;
+  ftp_.handle(m.payload, r.payload);
+  send(r);
+}
+
+void Link::handle_switch_policy(const Frame& f, uint16_t command) {
+  char why[160];
+  core::TextBuilder t(why, sizeof why);
+  t.put("policy switch refused: ");
+  if (!policy_target_) return refuse(command, kResultUnsupported, f.sysid, f.compid, "no policy upload on this board");
+  const uint8_t* file = ftp_.file();
+  if (!file) {
+    t.put(ftp_.missing());
+    return refuse(command, kResultDenied, f.sysid, f.compid, why);
+  }
+  char detail[128];
+  if (!policy_target_->switch_policy(file, ftp_.file_size(), ftp_.file_name(), detail, sizeof detail)) {
+    t.put(detail);
+    return refuse(command, kResultDenied, f.sysid, f.compid, why);
+  }
+  ftp_.set_slot(policy_target_->upload_slot());  // the uploaded bytes fly now: the next upload goes elsewhere
+  send_ack(command, kResultAccepted, f.sysid, f.compid);
+  core::TextBuilder(why, sizeof why).put("policy switched: ").put(detail);
+  send_statustext(kSeverityInfo, why);
 }
 
 void Link::handle_setpoint(const msg::SetPositionTargetLocalNed& s) {
@@ -449,7 +490,7 @@ void Link::send_available_modes(int index) {
 
 void Link::send_autopilot_version() {
   msg::AutopilotVersion v;
-  v.capabilities = kCapabilities;
+  v.capabilities = kCapabilities | (policy_target_ ? kCapabilityFtp : 0);
   v.flight_sw_version = kFlightSwVersion;
   v.uid = 0x6E6E666300000000ull | config_.sysid;  // "nnfc" and the system id: unique per vehicle on a link
   send(v);

@@ -61,7 +61,7 @@ bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) 
   model_ = &no_model();
   nn::Error local;
   nn::Error* err = error ? error : &local;
-  nn::ModelBase* slot = slot_.get();
+  nn::ModelBase* slot = slots_[0].get();
   if (!slot) {
     set_error(err, nn::Status::kTooLarge,
               "this build opens no policy at run time (NNFC_NEURAL_MAX_TENSORS is 0): its policy is prepared at "
@@ -75,22 +75,47 @@ bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) 
   return use_model(*slot, err);
 }
 
+bool NeuralControl::fits(const nn::ModelBase& model, PolicyInfo* info, nn::Error* err) const {
+  char detail[sizeof err->message];
+  if (check_policy_model(model, info, detail, sizeof detail)) {
+    set_error(err, nn::Status::kBadTensor, detail);
+    return false;
+  }
+  if (model.arena_bytes() > kArenaBytes) {
+    set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
+    return false;
+  }
+  return true;
+}
+
 bool NeuralControl::use_model(const nn::ModelBase& model, nn::Error* error) {
   model_ok_ = false;
   model_ = &no_model();
   nn::Error local;
   nn::Error* err = error ? error : &local;
-  char detail[sizeof err->message];
-  if (check_policy_model(model, &policy_, detail, sizeof detail)) {
-    set_error(err, nn::Status::kBadTensor, detail);
-  } else if (model.arena_bytes() > kArenaBytes) {
-    set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
-  } else if (interp_.init(model, arena_, sizeof arena_, err) == nn::Status::kOk) {
+  if (fits(model, &policy_, err) && interp_.init(model, arena_, sizeof arena_, err) == nn::Status::kOk) {
     model_ = &model;
     model_ok_ = true;
   }
   publish_status();  // ready or not: the commander's entry check follows
   return model_ok_;
+}
+
+bool NeuralControl::switch_model(const void* data, size_t size, nn::Error* error) {
+  nn::Error local;
+  nn::Error* err = error ? error : &local;
+  nn::ModelBase* spare = slots_[0].get() == model_ ? slots_[1].get() : slots_[0].get();
+  if (!spare) {
+    set_error(err, nn::Status::kTooLarge, "this build opens no policy at run time (NNFC_NEURAL_MAX_TENSORS is 0)");
+    return false;
+  }
+  if (active_) {
+    set_error(err, nn::Status::kBadArgument, "the neural mode is flying: switch policies outside it");
+    return false;
+  }
+  PolicyInfo info;
+  if (spare->open(data, size, err) != nn::Status::kOk || !fits(*spare, &info, err)) return false;
+  return use_model(*spare, err);  // binds it (the same checks pass again)
 }
 
 const char* NeuralControl::entry_check() const {

@@ -74,6 +74,10 @@ class NeuralControl final : public core::WorkItem {
   // Binds a model verified elsewhere (a prepared constant, or one the caller opened); it must outlive
   // the module. The same policy checks as load_model.
   bool use_model(const nn::ModelBase& model, nn::Error* error = nullptr);
+  // Switches to another policy (read in place, as load_model) after the same checks, opened into the
+  // tables the flying policy does not use: on any failure the policy flying now stays and *error says
+  // why. Refused while the neural mode flies (a policy never changes mid-flight).
+  bool switch_model(const void* data, size_t size, nn::Error* error = nullptr);
   bool model_ok() const { return model_ok_; }
   // nullptr when the mode may be entered as far as the module is concerned, else why not (what
   // mode_status.ready and .reason say).
@@ -117,6 +121,8 @@ class NeuralControl final : public core::WorkItem {
   };
 
   static const nn::ModelBase& no_model();  // what model() returns before a model is bound
+  // The policy checks and the arena: false with *err set when `model` cannot fly here.
+  bool fits(const nn::ModelBase& model, PolicyInfo* info, nn::Error* err) const;
   void update_params();
   // mode_status for the commander: readiness (entry_check), the floor NN_MIN_HGT, the latched fault.
   void publish_status();
@@ -124,7 +130,7 @@ class NeuralControl final : public core::WorkItem {
 
   core::Context& ctx_;
   const core::Clock* timing_;
-  ModelSlot<kMaxTensors, kMaxOperators> slot_;
+  ModelSlot<kMaxTensors, kMaxOperators> slots_[2];  // the flying policy's tables and a spare (switch_model)
   const nn::ModelBase* model_;
   nn::Interpreter interp_;
   alignas(16) uint8_t arena_[kArenaBytes];
