@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <memory>
 #include <random>
@@ -16,10 +18,12 @@
 #include <vector>
 
 #include "modules/mavlink/link.h"
+#include "modules/mavlink/link_policy.h"
 #include "modules/mavlink/px4_modes.h"
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
 #include "sitl/mavlink_udp.h"
+#include "sitl/neural_controller.h"
 #include "sitl/param_file.h"
 #include "sitl/sitl.h"
 
@@ -107,9 +111,15 @@ struct Gcs {
     ADD_FAILURE() << "no COMMAND_ACK for " << cmd;
     return {};
   }
-  std::vector<std::string> texts() const {
+  std::vector<std::string> texts() const {  // chunks of one text (the same id, not 0) joined
     std::vector<std::string> v;
-    for (const auto& s : all<mav::msg::Statustext>()) v.emplace_back(s.text, strnlen(s.text, sizeof s.text));
+    uint16_t last_id = 0;
+    for (const auto& s : all<mav::msg::Statustext>()) {
+      const std::string t(s.text, strnlen(s.text, sizeof s.text));
+      if (s.id != 0 && s.id == last_id && s.chunk_seq > 0 && !v.empty()) v.back() += t;
+      else v.push_back(t);
+      last_id = s.id;
+    }
     return v;
   }
   uint32_t heartbeat_mode(double s = 1.1) {
@@ -463,3 +473,96 @@ TEST(Link, NeuralModeTakesSetpointsAndFailsOverWhenTheyStop) {
 }
 
 }  // namespace
+
+namespace {
+// One FTP request through the link; the response's payload fields.
+nnfc::mavlink::ftp::Packet ftp_request(Gcs& g, nnfc::mavlink::ftp::Packet q) {
+  static uint16_t seq = 0;
+  q.seq = seq++;
+  mav::msg::FileTransferProtocol m;
+  m.target_system = 1;
+  m.target_component = 1;
+  q.encode(m.payload);
+  g.send(m);
+  g.frames.clear();
+  g.run(0.01);
+  const auto r = g.all<mav::msg::FileTransferProtocol>();
+  EXPECT_EQ(r.size(), 1u);
+  return r.empty() ? nnfc::mavlink::ftp::Packet{} : nnfc::mavlink::ftp::Packet::decode(r.back().payload);
+}
+void ftp_upload(Gcs& g, const std::string& name, const std::vector<uint8_t>& bytes) {
+  namespace ftp = nnfc::mavlink::ftp;
+  ftp::Packet open;
+  open.opcode = ftp::kOpCreateFile;
+  open.size = static_cast<uint8_t>(name.size());
+  std::memcpy(open.data, name.data(), name.size());
+  const auto o = ftp_request(g, open);
+  ASSERT_EQ(o.opcode, ftp::kOpAck);
+  for (size_t off = 0; off < bytes.size(); off += ftp::kMaxData) {
+    ftp::Packet w;
+    w.opcode = ftp::kOpWriteFile;
+    w.session = o.session;
+    w.offset = static_cast<uint32_t>(off);
+    w.size = static_cast<uint8_t>(std::min(ftp::kMaxData, bytes.size() - off));
+    std::memcpy(w.data, bytes.data() + off, w.size);
+    ASSERT_EQ(ftp_request(g, w).opcode, ftp::kOpAck) << off;
+  }
+  ftp::Packet t;
+  t.opcode = ftp::kOpTerminateSession;
+  t.session = o.session;
+  ASSERT_EQ(ftp_request(g, t).opcode, ftp::kOpAck);
+}
+}  // namespace
+
+// A policy uploaded by FTP is verified and flown after MAV_CMD_USER_1; a corrupted one is refused with
+// the reason and the policy flying stays.
+TEST(Link, UploadedPolicyIsVerifiedAndSwitchedTo) {
+  Gcs g;
+  std::shared_ptr<nnfc::neural_control::NeuralSitl> neural;
+  for (const auto& p : g.prepared)
+    if (p.flight_mode == "neural") neural = std::static_pointer_cast<nnfc::neural_control::NeuralSitl>(p.resources);
+  ASSERT_TRUE(neural);
+  using Upload = mav::NeuralPolicyUpload<64 * 1024>;
+  auto upload = std::make_unique<Upload>(*neural->module, nullptr);
+  g.run(0.1);
+  g.command(31010);
+  EXPECT_EQ(g.ack(31010).result, 3) << "no policy target yet: unsupported";
+  g.link->set_policy_target(upload.get());
+  g.command(512, 148);
+  EXPECT_EQ(g.ack(512).result, 0);
+  EXPECT_EQ(g.last<mav::msg::AutopilotVersion>().capabilities & 32, 32u) << "FTP";
+  g.command(31010);
+  EXPECT_EQ(g.ack(31010).result, 2);
+  EXPECT_EQ(g.texts().back(), "policy switch refused: no file uploaded");
+
+  std::ifstream in(source("models/x500_ppo.tflite"), std::ios::binary);
+  const std::vector<uint8_t> good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(good.size(), 1000u);
+  const nnfc::nn::ModelBase* before = &neural->module->model();
+  ftp_upload(g, "/policy.tflite", good);
+  g.command(31010);
+  EXPECT_EQ(g.ack(31010).result, 0);
+  EXPECT_NE(&neural->module->model(), before) << "the uploaded policy's tables";
+  EXPECT_TRUE(neural->module->model_ok());
+  EXPECT_EQ(g.texts().back().rfind("policy switched: policy.tflite, sha256 ", 0), 0u) << g.texts().back();
+
+  auto bad = good;
+  bad[good.size() / 2] ^= 0xFF;  // somewhere in the weights or the graph
+  std::memcpy(bad.data() + 4, "XXXX", 4);
+  const nnfc::nn::ModelBase* flying = &neural->module->model();
+  ftp_upload(g, "/corrupt.tflite", bad);
+  g.command(31010);
+  EXPECT_EQ(g.ack(31010).result, 2);
+  EXPECT_EQ(g.texts().back().rfind("policy switch refused: corrupt.tflite: file identifier", 0), 0u) << g.texts().back();
+  EXPECT_EQ(&neural->module->model(), flying) << "the old policy stays";
+  EXPECT_TRUE(neural->module->model_ok());
+
+  // It flies: into the neural mode and holding.
+  g.arm_and_take_off();
+  g.command(176, 1, 4, 11);
+  EXPECT_EQ(g.ack(176).result, 0);
+  g.run(2.0);
+  EXPECT_EQ(g.heartbeat_mode(), kNeural);
+  g.command(31010);
+  EXPECT_EQ(g.ack(31010).result, 2) << "no switch while the neural mode flies";
+}
