@@ -557,6 +557,31 @@ TEST(Link, UploadedPolicyIsVerifiedAndSwitchedTo) {
   EXPECT_EQ(&neural->module->model(), flying) << "the old policy stays";
   EXPECT_TRUE(neural->module->model_ok());
 
+  // Too big for the slot: WriteFile NAKed (ENOSPC) and one STATUSTEXT saying why.
+  {
+    namespace ftp = nnfc::mavlink::ftp;
+    ftp::Packet open;
+    open.opcode = ftp::kOpCreateFile;
+    open.size = 11;
+    std::memcpy(open.data, "/big.tflite", 11);
+    const auto o = ftp_request(g, open);
+    ASSERT_EQ(o.opcode, ftp::kOpAck);
+    ftp::Packet w;
+    w.opcode = ftp::kOpWriteFile;
+    w.session = o.session;
+    w.offset = 64 * 1024 - 100;
+    w.size = 200;
+    const auto r = ftp_request(g, w);
+    EXPECT_EQ(r.opcode, ftp::kOpNak);
+    EXPECT_EQ(r.data[0], ftp::kErrFailErrno);
+    const auto texts = g.texts();
+    ASSERT_EQ(texts.size(), 1u) << "one STATUSTEXT with the NAK";
+    EXPECT_EQ(texts[0], "FTP upload refused: the file does not fit the upload slot (65536 bytes)");
+    ftp::Packet t;
+    t.opcode = ftp::kOpResetSessions;
+    ftp_request(g, t);
+  }
+
   // It flies: into the neural mode and holding.
   g.arm_and_take_off();
   g.command(176, 1, 4, 11);

@@ -63,6 +63,7 @@ void Server::open_file(const Packet& q, Packet& r, bool truncate) {
   memcpy(name_, name, n + 1);
   have_file_ = true;
   open_ = true;
+  told_no_space_ = false;
   session_ = next_session_++;
   r.session = session_;
 }

@@ -53,6 +53,10 @@ class Server {
   void handle(const uint8_t request[kPayloadBytes], uint8_t response[kPayloadBytes]);
 
   bool session_open() const { return open_; }
+  size_t capacity() const { return slot_.capacity; }
+  // Whether the ground station was told (once per session) that the file does not fit.
+  bool told_no_space() const { return told_no_space_; }
+  void set_told_no_space() { told_no_space_ = true; }
   // The last file written and closed, whole: nullptr while a session is open or bytes are missing.
   const uint8_t* file() const { return complete() ? slot_.data : nullptr; }
   size_t file_size() const { return size_; }
@@ -69,7 +73,7 @@ class Server {
   void write(const Packet& q, Packet& r);
 
   UploadSlot slot_;
-  bool open_ = false, have_file_ = false;
+  bool open_ = false, have_file_ = false, told_no_space_ = false;
   uint8_t session_ = 0;      // id of the open session
   uint8_t next_session_ = 0;
   size_t size_ = 0;          // one past the last byte written

@@ -333,6 +333,15 @@ void Link::handle_ftp(const Frame& f, const msg::FileTransferProtocol& m) {
   r.target_component = f.compid;
   ftp_.handle(m.payload, r.payload);
   send(r);
+  const ftp::Packet a = ftp::Packet::decode(r.payload);
+  if (a.opcode == ftp::kOpNak && a.data[0] == ftp::kErrFailErrno && a.data[1] == ftp::kErrnoNoSpace &&
+      a.req_opcode == ftp::kOpWriteFile && !ftp_.told_no_space()) {
+    char why[96];
+    core::TextBuilder(why, sizeof why).put("FTP upload refused: the file does not fit the upload slot (")
+        .put_uint(ftp_.capacity()).put(" bytes)");
+    send_statustext(kSeverityWarning, why);
+    ftp_.set_told_no_space();
+  }
 }
 
 void Link::handle_switch_policy(const Frame& f, uint16_t command) {
