@@ -42,7 +42,9 @@ uint32_t WorkQueue::run_pending(uint32_t max_runs) {
     item->next_ = nullptr;
     item->queued_ = false;  // cleared before run(), so a publish during run() queues it again
     ++item->runs_;
+    if (observer_) observer_->before_run(*item);
     item->run();
+    if (observer_) observer_->after_run(*item);
     ++n;
   }
   return n;

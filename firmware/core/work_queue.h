@@ -45,8 +45,19 @@ class WorkItem {
   Trigger triggers_[kMaxTriggers];
 };
 
+// Told of every run (a board's per-module instruction or time count); called around run().
+class RunObserver {
+ public:
+  virtual void before_run(const WorkItem& item) = 0;
+  virtual void after_run(const WorkItem& item) = 0;
+
+ protected:
+  ~RunObserver() = default;
+};
+
 class WorkQueue {
  public:
+  void set_observer(RunObserver* observer) { observer_ = observer; }
   // Runs queued items until the queue is empty or `max_runs` items ran (a guard against two modules
   // triggering each other forever). Returns how many ran.
   uint32_t run_pending(uint32_t max_runs = 1000);
@@ -57,6 +68,7 @@ class WorkQueue {
   void push(WorkItem& item);
   WorkItem* head_ = nullptr;
   WorkItem* tail_ = nullptr;
+  RunObserver* observer_ = nullptr;
 };
 
 }  // namespace nnfc::core

@@ -22,3 +22,12 @@ if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_portable)
   target_compile_definitions(nnfc_nn_portable PUBLIC NNFC_NN_KERNELS_M7=0)
   nnfc_firmware_target(nnfc_nn_portable)
 endif()
+
+# The hardware-in-the-loop image (`nnfc fly --hitl`, sitl/hitl.h): the flight firmware fed over the
+# CMSDK UART by the HIL module (flight/hitl_input.cpp), the default policy prepared at build time.
+if(TARGET nnfc_m7_flight_image AND TARGET nnfc_fw_mavlink_hil AND TARGET nnfc_fw_neural_default_policy)
+  nnfc_m7_executable(nnfc_m7_hitl SOURCES flight/hitl_input.cpp uart.cpp
+                     LIBS nnfc_m7_flight_image nnfc_fw_mavlink_hil DEFINES NNFC_M7_PREPARED_POLICY)
+  get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
+  nnfc_nn_prepared_model(nnfc_m7_hitl ${policy_file} nnfc_prepared_policy)
+endif()

@@ -5,6 +5,7 @@ namespace {
 constexpr uint32_t kSysOpen = 0x01;
 constexpr uint32_t kSysClose = 0x02;
 constexpr uint32_t kSysWrite0 = 0x04;
+constexpr uint32_t kSysWrite = 0x05;
 constexpr uint32_t kSysRead = 0x06;
 constexpr uint32_t kSysFlen = 0x0C;
 constexpr uint32_t kSysGetCmdline = 0x15;
@@ -41,6 +42,18 @@ int32_t semihost_read_file(const char* path, void* buf, uint32_t capacity) {
   }
   semihost_call(kSysClose, fd_block);
   return result;
+}
+
+bool semihost_write_file(const char* path, const void* buf, uint32_t size) {
+  uint32_t len = 0;
+  while (path[len]) ++len;
+  const uint32_t open_block[3] = {reinterpret_cast<uintptr_t>(path), 5 /* "wb" */, len};
+  const int32_t fd = static_cast<int32_t>(semihost_call(kSysOpen, open_block));
+  if (fd < 0) return false;
+  const uint32_t write_block[3] = {static_cast<uint32_t>(fd), reinterpret_cast<uintptr_t>(buf), size};
+  const bool ok = semihost_call(kSysWrite, write_block) == 0;  // returns the bytes NOT written
+  const uint32_t fd_block[1] = {static_cast<uint32_t>(fd)};
+  return semihost_call(kSysClose, fd_block) == 0 && ok;
 }
 
 void semihost_exit(int status) {

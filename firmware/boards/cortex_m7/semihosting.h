@@ -17,4 +17,7 @@ bool semihost_cmdline(char* buf, uint32_t size);
 // larger than `capacity`.
 int32_t semihost_read_file(const char* path, void* buf, uint32_t capacity);
 
+// Writes buf to a host file (created or truncated); false if it cannot be opened or written.
+bool semihost_write_file(const char* path, const void* buf, uint32_t size);
+
 }  // namespace nnfc::m7

@@ -30,3 +30,9 @@ nnfc_firmware_target(nnfc_fw_mavlink)
 add_library(nnfc_fw_mavlink_link STATIC link.cpp)
 target_link_libraries(nnfc_fw_mavlink_link PUBLIC nnfc_fw_mavlink nnfc_fw_core)
 nnfc_firmware_target(nnfc_fw_mavlink_link)
+
+# nnfc_fw_mavlink_hil: the firmware side of hardware in the loop (hil.h: HIL_SENSOR, ODOMETRY, commands
+# and parameters in, HIL_ACTUATOR_CONTROLS out). Freestanding; built for the host and the Cortex-M7.
+add_library(nnfc_fw_mavlink_hil STATIC hil.cpp)
+target_link_libraries(nnfc_fw_mavlink_hil PUBLIC nnfc_fw_mavlink nnfc_fw_core)
+nnfc_firmware_target(nnfc_fw_mavlink_hil)

@@ -15,13 +15,13 @@ if (!nodeModules || !output) {
 const mavlink = require(path.join(path.resolve(nodeModules), 'node-mavlink'));
 const version = (pkg) => JSON.parse(fs.readFileSync(path.join(nodeModules, pkg, 'package.json'))).version;
 
-// What a PX4 ground station and the rest of issue 14 need.
+// What a PX4 ground station and the rest of issue 14 need; ODOMETRY: the external pose in HITL (issue 16).
 const WANTED = [
   'HEARTBEAT', 'SYS_STATUS', 'ATTITUDE_QUATERNION', 'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'ALTITUDE',
   'ACTUATOR_OUTPUT_STATUS', 'STATUSTEXT', 'COMMAND_LONG', 'COMMAND_ACK', 'PARAM_REQUEST_LIST',
   'PARAM_REQUEST_READ', 'PARAM_SET', 'PARAM_VALUE', 'AVAILABLE_MODES', 'CURRENT_MODE',
   'SET_POSITION_TARGET_LOCAL_NED', 'FILE_TRANSFER_PROTOCOL', 'HIL_SENSOR', 'HIL_STATE_QUATERNION',
-  'HIL_ACTUATOR_CONTROLS',
+  'HIL_ACTUATOR_CONTROLS', 'ODOMETRY',
 ];
 
 // The dialects nest (common includes minimal); later ones win only for ids not seen yet.

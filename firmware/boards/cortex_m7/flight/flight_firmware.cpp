@@ -116,7 +116,7 @@ void publish_odometry(uint32_t age_us, const float position[3], const float velo
 
 void run_pending() { g_fw->queue.run_pending(); }
 
-void command(uint32_t cmd, float p1, float p2, float p7) {
+int command(uint32_t cmd, float p1, float p2, float p7) {
   msg::vehicle_command_s c{};
   c.timestamp = g_fw->clock.now_us();
   c.command = cmd;
@@ -124,8 +124,29 @@ void command(uint32_t cmd, float p1, float p2, float p7) {
   c.param2 = p2;
   c.param3 = c.param4 = c.param5 = c.param6 = NAN;
   c.param7 = p7;
+  auto& acks = g_fw->topics.vehicle_command_ack;
+  const uint32_t before = acks.generation();
   g_fw->topics.vehicle_command.publish(c);
   g_fw->queue.run_pending();
+  if (acks.generation() == before || acks.latest().command != cmd) return -1;
+  return acks.latest().result;
+}
+
+const char* module_name(int module) {
+  static const char* const kNames[kModuleCount] = {"estimator", "commander", "mc_control",
+                                                   "setpoint_square", "neural", "logger"};
+  return module >= 0 && module < kModuleCount ? kNames[module] : "other";
+}
+
+void set_run_observer(core::RunObserver* observer) { g_fw->queue.set_observer(observer); }
+
+int module_of(const core::WorkItem& item) {
+  const Firmware& f = *g_fw;
+  const core::WorkItem* const items[kModuleCount] = {&f.estimator, &f.commander, &f.mc_control,
+                                                     &f.square,    &f.neural,    &f.logger};
+  for (int k = 0; k < kModuleCount; ++k)
+    if (items[k] == &item) return k;
+  return -1;
 }
 
 void read_outputs(Outputs* r) {

@@ -9,6 +9,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/work_queue.h"
+
 namespace nnfc::m7_flight {
 
 struct Outputs {
@@ -30,10 +32,18 @@ void set_time(uint64_t now_us);
 void publish_imu(uint32_t age_us, const float accel[3], const float gyro[3]);
 void publish_odometry(uint32_t age_us, const float position[3], const float velocity[3], const float q[4]);
 void run_pending();
-// A vehicle_command (NaN for the unused parameters 3..6), handled at once.
-void command(uint32_t cmd, float p1, float p2, float p7);
+// A vehicle_command (NaN for the unused parameters 3..6), handled at once: the commander's
+// vehicle_command_ack result, or -1 when nobody answered.
+int command(uint32_t cmd, float p1, float p2, float p7);
 // Motor commands published since the last call, and the current mode and arming state.
 void read_outputs(Outputs* out);
+
+// The modules in run order, for per-module counts: a board observes the work queue (set_run_observer)
+// and asks which module a run belongs to (module_of: -1 for none of them).
+enum Module { kEstimator, kCommander, kMcControl, kSquare, kNeural, kLogger, kModuleCount };
+const char* module_name(int module);
+void set_run_observer(core::RunObserver* observer);
+int module_of(const core::WorkItem& item);
 
 // For the report: the neural mode's id, the neural module's published steps, the log.
 int neural_mode_id();

@@ -1,0 +1,104 @@
+#include "modules/mavlink/hil.h"
+
+#include <math.h>
+
+namespace nnfc::mavlink {
+
+bool HilPort::poll(HilEvent* e) {
+  uint8_t byte;
+  bool done = false;
+  // One byte at a time: the bytes behind a completed event stay in the stream for the next poll.
+  while (!done && stream_.read(&byte, 1) == 1) {
+    parser_.push(byte, [&](const Frame& f) {
+      if (!done) done = handle(f, e);
+    });
+  }
+  return done;
+}
+
+bool HilPort::handle(const Frame& f, HilEvent* e) {
+  if (f.is<msg::HilSensor>()) {
+    const msg::HilSensor s = f.as<msg::HilSensor>();
+    ++stats_.sensors_in;
+    *e = pending_;
+    pending_.odometry = false;
+    e->kind = HilEvent::kSensor;
+    e->time_usec = s.time_usec;
+    const uint32_t imu = kHilFieldsAccel | kHilFieldsGyro;
+    e->imu = (s.fields_updated & imu) == imu;
+    e->accel[0] = s.xacc, e->accel[1] = s.yacc, e->accel[2] = s.zacc;
+    e->gyro[0] = s.xgyro, e->gyro[1] = s.ygyro, e->gyro[2] = s.zgyro;
+    return true;
+  }
+  if (f.is<msg::Odometry>()) {
+    const msg::Odometry o = f.as<msg::Odometry>();
+    ++stats_.odometry_in;
+    pending_.odometry = true;
+    pending_.odometry_time_usec = o.time_usec;
+    pending_.position[0] = o.x, pending_.position[1] = o.y, pending_.position[2] = o.z;
+    pending_.velocity[0] = o.vx, pending_.velocity[1] = o.vy, pending_.velocity[2] = o.vz;
+    for (int k = 0; k < 4; ++k) pending_.q[k] = o.q[k];
+    return false;
+  }
+  if (f.is<msg::CommandLong>()) {
+    const msg::CommandLong c = f.as<msg::CommandLong>();
+    ++stats_.commands_in;
+    e->kind = HilEvent::kCommand;
+    e->command = c.command;
+    const float p[7] = {c.param1, c.param2, c.param3, c.param4, c.param5, c.param6, c.param7};
+    for (int k = 0; k < 7; ++k) e->param[k] = p[k];
+    e->source_sysid = f.sysid, e->source_compid = f.compid;
+    return true;
+  }
+  if (f.is<msg::ParamSet>()) {
+    const msg::ParamSet s = f.as<msg::ParamSet>();
+    ++stats_.params_in;
+    e->kind = HilEvent::kParamSet;
+    for (int k = 0; k < 16; ++k) e->param_id[k] = s.param_id[k];
+    e->param_id[16] = 0;
+    e->param_value = s.param_value;
+    return true;
+  }
+  ++stats_.ignored_in;
+  return false;
+}
+
+template <class M>
+void HilPort::send(const M& m) {
+  uint8_t buf[kMaxFrameLength];
+  const size_t n = sender_.send(m, buf, sizeof buf);
+  if (n == 0) return;
+  ++stats_.frames_out;
+  if (stream_.write(buf, n) != n) ++stats_.write_short;
+}
+
+void HilPort::send_actuators(uint64_t time_usec, const float* motors, int count, bool published, bool armed,
+                             uint8_t nav_state) {
+  msg::HilActuatorControls a;
+  a.time_usec = time_usec;
+  for (int k = 0; k < count && k < 16; ++k) a.controls[k] = motors[k];
+  a.flags = kHilFlagLockstep | (published ? kHilFlagMotorsPublished : 0) |
+            (static_cast<uint64_t>(nav_state) << kHilNavStateShift);
+  a.mode = kMavModeFlagHilEnabled | (armed ? kMavModeFlagSafetyArmed : 0);
+  send(a);
+}
+
+void HilPort::send_ack(const HilEvent& command, uint8_t result) {
+  msg::CommandAck a;
+  a.command = command.command;
+  a.result = result;
+  a.target_system = command.source_sysid;
+  a.target_component = command.source_compid;
+  send(a);
+}
+
+void HilPort::send_param(const char* id, float value, bool accepted) {
+  msg::ParamValue v;
+  for (int k = 0; k < 16 && id[k]; ++k) v.param_id[k] = id[k];
+  v.param_value = accepted ? value : NAN;
+  v.param_index = accepted ? 0 : 0xFFFF;
+  v.param_type = 9;  // MAV_PARAM_TYPE_REAL32
+  send(v);
+}
+
+}  // namespace nnfc::mavlink

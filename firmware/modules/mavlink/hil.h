@@ -1,0 +1,80 @@
+// Hardware in the loop over MAVLink 2 (issue 16): the firmware side of PX4's HITL messages, beside the
+// link module and independent of it. In: HIL_SENSOR (the IMU: accel and gyro; time_usec is the step's
+// time, fields_updated says whether the sample is new: 0 = a time step without one), ODOMETRY (the
+// external pose, its time_usec the sample's time; applied with the next HIL_SENSOR), COMMAND_LONG and
+// PARAM_SET. Out: HIL_ACTUATOR_CONTROLS (one per HIL_SENSOR: the lockstep reply), COMMAND_ACK,
+// PARAM_VALUE. The board acts on the events (its clock, topics, work queue); this module only speaks.
+//
+// HIL_ACTUATOR_CONTROLS.flags: bit 0 HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP (always set); nnfc's own bits
+// above the defined ones: bit 32 = motor commands published this step (else controls hold the last
+// ones), bits 40..47 = the commander's nav_state. mode: MAV_MODE_FLAG_HIL_ENABLED, plus SAFETY_ARMED.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+#include "modules/mavlink/link.h"
+#include "modules/mavlink/parser.h"
+
+namespace nnfc::mavlink {
+
+inline constexpr uint32_t kHilFieldsAccel = 0x7;   // HIL_SENSOR fields_updated: xacc, yacc, zacc
+inline constexpr uint32_t kHilFieldsGyro = 0x38;   // xgyro, ygyro, zgyro
+inline constexpr uint64_t kHilFlagLockstep = 1;
+inline constexpr uint64_t kHilFlagMotorsPublished = 1ull << 32;
+inline constexpr int kHilNavStateShift = 40;
+inline constexpr uint8_t kMavModeFlagHilEnabled = 32, kMavModeFlagSafetyArmed = 128;
+inline constexpr uint16_t kMavCmdRebootShutdown = 246;  // param1 = 2: shut down (the end of a HITL run)
+
+struct HilEvent {
+  enum Kind : uint8_t { kNone, kSensor, kCommand, kParamSet };
+  Kind kind = kNone;
+  // kSensor: the step's time; the IMU sample (when imu) and the pose received since the last one.
+  uint64_t time_usec = 0;
+  bool imu = false;
+  float accel[3] = {0, 0, 0}, gyro[3] = {0, 0, 0};
+  bool odometry = false;
+  uint64_t odometry_time_usec = 0;
+  float position[3] = {0, 0, 0}, velocity[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
+  // kCommand
+  uint16_t command = 0;
+  float param[7] = {0, 0, 0, 0, 0, 0, 0};
+  uint8_t source_sysid = 0, source_compid = 0;
+  // kParamSet
+  char param_id[17] = {};
+  float param_value = 0;
+};
+
+struct HilStats {
+  uint32_t sensors_in = 0, odometry_in = 0, commands_in = 0, params_in = 0, ignored_in = 0;
+  uint32_t frames_out = 0, write_short = 0;
+};
+
+class HilPort {
+ public:
+  HilPort(ByteStream& stream, uint8_t sysid = 1, uint8_t compid = 1) : stream_(stream), sender_(sysid, compid) {}
+
+  // Reads what the stream has (never blocks) until one event is complete: true with *e filled.
+  bool poll(HilEvent* e);
+  // The lockstep reply to a kSensor event.
+  void send_actuators(uint64_t time_usec, const float* motors, int count, bool published, bool armed,
+                      uint8_t nav_state);
+  void send_ack(const HilEvent& command, uint8_t result);
+  // PARAM_VALUE for a PARAM_SET: the stored value, or index 0xFFFF and NaN when the store refused it.
+  void send_param(const char* id, float value, bool accepted);
+
+  const HilStats& stats() const { return stats_; }
+  const ParserStats& parser_stats() const { return parser_.stats(); }
+
+ private:
+  bool handle(const Frame& f, HilEvent* e);
+  template <class M>
+  void send(const M& m);
+
+  ByteStream& stream_;
+  Sender sender_;
+  Parser parser_;
+  HilStats stats_;
+  HilEvent pending_;  // the pose waiting for its step's HIL_SENSOR
+};
+
+}  // namespace nnfc::mavlink
