@@ -126,8 +126,7 @@ bool begin(const char** why) {
 
 bool next() {
   mavlink::HilEvent e;
-  while (!g_port.poll(&e)) {
-  }
+  while (!g_port.poll(&e)) g_uart.wait();
   switch (e.kind) {
     case mavlink::HilEvent::kSensor: step(e); return true;
     case mavlink::HilEvent::kParamSet: {
