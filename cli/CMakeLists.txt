@@ -9,12 +9,15 @@ target_link_libraries(nnfc PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Thr
 target_precompile_headers(nnfc PRIVATE $<$<COMPILE_LANGUAGE:CXX>:<CLI/CLI.hpp$<ANGLE-R>>)
 # The host libraries each folder defines; a folder that has none yet is simply skipped. OBJECT libraries
 # (nnfc_neural_sitl) carry static registrars, linked in whole.
-foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_sysid nnfc_m7_insn_count nnfc_mavlink_udp)
+foreach(lib IN ITEMS nnfc_sim nnfc_nn nnfc_export nnfc_learn nnfc_fw_core nnfc_fw_modules nnfc_sitl nnfc_neural_sitl nnfc_ulog nnfc_plot nnfc_sysid nnfc_m7_insn_count nnfc_mavlink_udp nnfc_hitl)
   if(TARGET ${lib})
     target_link_libraries(nnfc PRIVATE ${lib})
   endif()
 endforeach()
 target_compile_definitions(nnfc PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET nnfc_hitl)
+  target_compile_definitions(nnfc PRIVATE NNFC_HAVE_HITL=1)  # `nnfc fly --hitl` (sitl/hitl.h)
+endif()
 if(TARGET nnfc_mavlink_udp)
   target_compile_definitions(nnfc PRIVATE NNFC_HAVE_MAVLINK_LINK=1)  # `nnfc sitl` (cmd_sitl.cpp)
 endif()

@@ -16,6 +16,9 @@
 #include "sitl/square_flight.h"
 #include "json_out.h"
 #include "square_run.h"
+#ifdef NNFC_HAVE_HITL
+#include "sitl/hitl.h"
+#endif
 
 namespace nnfc::cli {
 namespace {
@@ -36,7 +39,71 @@ struct FlyArgs {
   // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
   double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
   double noise_scale = 1, latency_s = -1, wind_std = -1, thrust_sag = 0;
+  // --hitl: the Cortex-M7 flight image under QEMU flies (sitl/hitl.h); the SITL board runs beside it.
+  bool hitl = false;
+  std::string hitl_image = std::string(NNFC_SOURCE_DIR) + "/build/m7/firmware/boards/cortex_m7/nnfc_m7_hitl.elf";
+  double hitl_timeout_s = 20;
 };
+
+#ifdef NNFC_HAVE_HITL
+// The STM32H743 of the paper's Pixracer Pro, at 650 Hz, and the cycles per instruction the paper's TFLM
+// figure implies (93.4 us at 460 MHz = 43k cycles for about 21k instructions).
+constexpr double kH743Hz = 460e6, kGyroHz = 650, kCyclesPerInsn = 43.0 / 21.0;
+
+Json hitl_json(const sitl::HitlReport& r) {
+  auto count = [](const sitl::InsnCount& c) {
+    Json j;
+    j["n"] = c.n;
+    j["mean"] = json_num(c.mean, 1);
+    j["min"] = c.min;
+    j["max"] = c.max;
+    return j;
+  };
+  Json j, modules;
+  j["exchanges"] = r.exchanges;
+  j["control_steps"] = r.control_steps;
+  j["insn_step"] = count(r.step);
+  for (const auto& m : r.modules) modules[m.name] = count(m);
+  j["insn_modules"] = modules;
+  j["insn_per_gyro_period"] = json_num(r.insn_per_gyro_period, 1);
+  j["cycles_per_insn_assumed"] = json_num(kCyclesPerInsn, 3);
+  j["stm32h743_share_at_650hz"] = json_num(r.insn_per_gyro_period * kCyclesPerInsn * kGyroHz / kH743Hz, 4);
+  j["max_thrust_diff_vs_sitl_board"] = json_num(r.max_thrust_diff, 9);
+  j["compared_steps"] = r.compared;
+  j["publish_mismatches"] = r.publish_mismatches;
+  j["mode_mismatches"] = r.mode_mismatches;
+  j["frames_dropped"] = r.frames_dropped;
+  j["frames_corrupted"] = r.frames_corrupted;
+  j["image_crc_errors"] = r.image_crc_errors;
+  j["log_bytes"] = r.log_bytes;
+  j["wall_time_s"] = json_num(r.wall_s, 2);
+  return j;
+}
+
+void print_hitl(const sitl::HitlReport& r) {
+  std::printf("  hardware in the loop (QEMU mps2-an500, -icount shift=0; counts from the image's 25 MHz timer, "
+              "40 instructions per tick):\n");
+  std::printf("    %llu exchanges, %llu control steps; instructions per control step: min %llu, mean %.0f, max %llu\n",
+              static_cast<unsigned long long>(r.exchanges), static_cast<unsigned long long>(r.control_steps),
+              static_cast<unsigned long long>(r.step.min), r.step.mean, static_cast<unsigned long long>(r.step.max));
+  for (const auto& m : r.modules)
+    std::printf("    %-16s min %6llu  mean %8.1f  max %6llu\n", m.name.c_str(), static_cast<unsigned long long>(m.min),
+                m.mean, static_cast<unsigned long long>(m.max));
+  const double share = r.insn_per_gyro_period * kCyclesPerInsn * kGyroHz / kH743Hz;
+  std::printf("    %.0f instructions per gyro period: %.2f%% of a 460 MHz STM32H743 at 650 Hz, assuming %.2f cycles "
+              "per instruction (the paper's TFLM: 43k cycles for ~21k instructions)\n",
+              r.insn_per_gyro_period, 100 * share, kCyclesPerInsn);
+  std::printf("    motor commands vs the SITL board on the same inputs: max %.2e of max thrust over %llu steps "
+              "(%llu publish and %llu mode mismatches)\n",
+              r.max_thrust_diff, static_cast<unsigned long long>(r.compared),
+              static_cast<unsigned long long>(r.publish_mismatches), static_cast<unsigned long long>(r.mode_mismatches));
+  if (r.frames_dropped || r.frames_corrupted)
+    std::printf("    link faults injected: %llu frames dropped, %llu corrupted (the image rejected %u)\n",
+                static_cast<unsigned long long>(r.frames_dropped), static_cast<unsigned long long>(r.frames_corrupted),
+                r.image_crc_errors);
+  std::printf("    QEMU run %.2f s wall; the image's ULog %zu bytes\n", r.wall_s, r.log_bytes);
+}
+#endif
 
 // A figure that does not exist prints "n/a" (text) or null (JSON), never 0.
 std::string fmt4(double v) { return text_num(v, 4); }
@@ -62,16 +129,34 @@ int run_fly(const FlyArgs& a) {
   so.thrust_sag = a.thrust_sag;
   SquareRun run = prepare_square_run(spec);
   sitl::Sitl& sitl = *run.sitl;
+#ifdef NNFC_HAVE_HITL
+  std::unique_ptr<sitl::Hitl> hitl;
+  sitl::HitlReport hitl_report;
+  if (a.hitl) {
+    sitl::HitlOptions ho;
+    ho.image = a.hitl_image;
+    ho.reply_timeout_s = a.hitl_timeout_s;
+    hitl = std::make_unique<sitl::Hitl>(sitl, ho);
+  }
+#else
+  if (a.hitl) throw std::runtime_error("--hitl: this nnfc was built without the MAVLink HIL module (Node/node-mavlink)");
+#endif
   const sim::RobotConfig& robot = run.robot;
   const sitl::PreparedController& prepared = run.prepared;
   const auto& timing = run.timing;
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.before_flight) addon.before_flight(sitl);
+#ifdef NNFC_HAVE_HITL
+  if (hitl) hitl->start();
+#endif
 
   sitl::SquareFlightOptions fo;
   fo.flight_mode = prepared.flight_mode;
   fo.takeoff_altitude = a.takeoff_alt;
   sitl::SquareFlight flight = sitl::fly_square(sitl, fo);
+#ifdef NNFC_HAVE_HITL
+  if (hitl) hitl_report = hitl->finish();
+#endif
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.after_flight) addon.after_flight(sitl, flight);
 
@@ -114,6 +199,9 @@ int run_fly(const FlyArgs& a) {
     j["actuation"] = s.scored ? actuation_json(s.actuation, 4) : actuation_json(metrics::ActuationQuality{NA, NA, NA, NA, NA, 0, 0}, 4);
     j["heading_error_deg"] = heading;
     j["csv"] = a.csv;
+#ifdef NNFC_HAVE_HITL
+    if (hitl) j["hitl"] = hitl_json(hitl_report);
+#endif
     print_json(j);
   } else {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
@@ -140,6 +228,9 @@ int run_fly(const FlyArgs& a) {
                   timing->step_mean(), timing->step_max);
     std::printf("  %.1f s flown in %.2f s wall (%.0fx real time)%s%s\n", s.flight_time, s.wall_time, s.realtime_factor,
                 a.csv.empty() ? "" : ", CSV ", a.csv.c_str());
+#ifdef NNFC_HAVE_HITL
+    if (hitl) print_hitl(hitl_report);
+#endif
   }
   // Exit status: 0 the controller flew the mission; 2 the flight failed (arming or takeoff refused or not
   // reached, the mission not finished, a crash, no landing); 3 it landed but a failsafe took over from the
@@ -180,9 +271,17 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   sub.add_option("--latency-s", a->latency_s, "estimate latency, s (default: the robot config's)")->check(CLI::Range(0.0, 1.0));
   sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));
   sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  sub.add_flag("--hitl", a->hitl, "hardware in the loop: the Cortex-M7 flight image under QEMU flies, over its "
+               "emulated UART (MAVLink HIL messages, lockstep); needs the m7 build");
+  sub.add_option("--hitl-image", a->hitl_image, "the HITL image (nnfc_m7_hitl.elf)")->capture_default_str();
+  sub.add_option("--hitl-timeout-s", a->hitl_timeout_s, "wall seconds the image may take to answer")
+      ->capture_default_str()->check(positive_number());
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.add_options) addon.add_options(sub);
   return [a, csv]() {
+    if (a->hitl && !a->policy.empty())
+      throw std::runtime_error("--policy with --hitl: the image flies the policy it was built with; uploading "
+                               "one needs the link's MAVLink FTP (not there yet)");
     if (!csv->count()) a->csv = a->out.empty() ? "" : a->out + ".csv";
     return run_fly(*a);
   };

@@ -36,6 +36,23 @@ void make_parent(const std::string& path) {
   if (!dir.empty()) std::filesystem::create_directories(dir);
 }
 
+void write_figure(const FlyLog& s, const sitl::SquareFlight& flight) {
+  if (s.figure.empty()) return;
+  const ulog::Log log = ulog::Log::read_file(s.ulog);
+  make_parent(s.figure);
+  const auto& q = flight.summary.actuation;
+  auto f = [](double v, int d) {
+    if (!std::isfinite(v)) return std::string("n/a");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", d, v);
+    return std::string(b);
+  };
+  const std::string note = !flight.summary.scored ? "not scored: " + flight.summary.failure : "square: hold std " + f(q.hold_std, 4) + ", mean |du| " + f(q.mean_abs_change, 4) + ", Sm " +
+                           f(q.smoothness, 4) + " (" + f(q.rate_hz, 0) + " Hz)";
+  plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save(s.figure);
+  std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
+}
+
 sitl::RegisterFlyAddon reg{{
     "ulog",
     [](CLI::App& sub) {
@@ -53,13 +70,18 @@ sitl::RegisterFlyAddon reg{{
       if (!s.figure_option->count()) s.figure = base.empty() || s.ulog.empty() ? "" : base + ".png";
       if (s.ulog.empty()) return;
       make_parent(s.ulog);
+      if (sitl.remote()) {  // hardware in the loop: the image's own log
+        sitl.remote()->set_log_file(s.ulog);
+        return;
+      }
       s.sink = std::make_unique<ulog::FileSink>(s.ulog);
       // Constructed after the board's modules, so it runs after them in each step and logs their outputs.
       s.logger = std::make_unique<logger::Logger>(sitl.context(), *s.sink, "sitl");
       if (!s.logger->init(logger::kSitlTopics)) throw std::runtime_error(s.ulog + ": " + s.logger->error());
     },
-    [](sitl::Sitl&, const sitl::SquareFlight& flight) {
+    [](sitl::Sitl& sitl, const sitl::SquareFlight& flight) {
       FlyLog& s = state();
+      if (sitl.remote() && !s.ulog.empty()) return write_figure(s, flight);
       if (!s.logger) return;
       s.logger->log_string(flight.summary.completed ? logger::LogLevel::Info : logger::LogLevel::Error,
                            flight.summary.completed ? "[fly] square completed" : "[fly] square failed");
@@ -70,20 +92,7 @@ sitl::RegisterFlyAddon reg{{
       s.logger.reset();
       s.sink->close();
       s.sink.reset();
-      if (s.figure.empty()) return;
-      const ulog::Log log = ulog::Log::read_file(s.ulog);
-      make_parent(s.figure);
-      const auto& q = flight.summary.actuation;
-      auto f = [](double v, int d) {
-        if (!std::isfinite(v)) return std::string("n/a");
-        char b[32];
-        std::snprintf(b, sizeof b, "%.*f", d, v);
-        return std::string(b);
-      };
-      const std::string note = !flight.summary.scored ? "not scored: " + flight.summary.failure : "square: hold std " + f(q.hold_std, 4) + ", mean |du| " + f(q.mean_abs_change, 4) + ", Sm " +
-                               f(q.smoothness, 4) + " (" + f(q.rate_hz, 0) + " Hz)";
-      plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save(s.figure);
-      std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
+      write_figure(s, flight);
     },
 }};
 

@@ -16,3 +16,10 @@ if(TARGET nnfc_fw_mavlink_link)
   add_library(nnfc_mavlink_udp STATIC mavlink_udp.cpp)
   target_link_libraries(nnfc_mavlink_udp PUBLIC nnfc_sitl nnfc_fw_mavlink_link)
 endif()
+
+# Hardware in the loop: the Cortex-M7 flight image under QEMU flies the simulator over its UART
+# (hitl.h, `nnfc fly --hitl`).
+if(TARGET nnfc_fw_mavlink_hil)
+  add_library(nnfc_hitl STATIC hitl.cpp)
+  target_link_libraries(nnfc_hitl PUBLIC nnfc_sitl nnfc_fw_mavlink_hil)
+endif()

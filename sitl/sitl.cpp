@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace nnfc::sitl {
 
@@ -90,9 +91,12 @@ Sitl::~Sitl() = default;
 
 void Sitl::step() {
   msg::actuator_motors_s m;
-  if (motors_sub_.update(m)) {
+  const bool board_published = motors_sub_.update(m);
+  std::vector<float> remote(applied_.size(), 0.f);
+  const bool apply = remote_ ? remote_->take_motors(&remote) : board_published;
+  if (apply) {
     for (size_t j = 0; j < applied_.size(); ++j) {
-      float c = m.control[j];
+      float c = remote_ ? remote[j] : m.control[j];
       applied_[j] = std::isfinite(c) ? std::clamp(c, 0.f, 1.f) : 0.f;
       vehicle_.set_command(static_cast<int>(j), applied_[j]);
     }
@@ -106,38 +110,45 @@ void Sitl::step() {
   ++steps_;
   const double t = vehicle_.time();
   board_.clock.set_us(static_cast<uint64_t>(std::llround(t * 1e6)));
-  const uint64_t now = board_.clock.now_us();
+  StepInputs in;
+  in.now_us = board_.clock.now_us();
   const auto s = vehicle_.state();
   const Eigen::Vector3d omega = s.angular_velocity.cast<double>();
   const Eigen::Vector3d f_body = vehicle_.specific_force_body().cast<double>();
   if (imu_.update(t, omega, f_body)) {
     const auto& smp = imu_.sample();
     const uint64_t ts = static_cast<uint64_t>(std::llround(smp.time * 1e6));
-    msg::sensor_accel_s a{};
-    a.timestamp = now;
+    in.imu = true;
+    msg::sensor_accel_s& a = in.accel;
+    a.timestamp = in.now_us;
     a.timestamp_sample = ts;
     a.x = float(smp.accel.x()), a.y = float(smp.accel.y()), a.z = float(smp.accel.z());
-    board_.topics.sensor_accel.publish(a);
-    msg::sensor_gyro_s g{};
-    g.timestamp = now;
+    msg::sensor_gyro_s& g = in.gyro;
+    g.timestamp = in.now_us;
     g.timestamp_sample = ts;
     g.x = float(smp.gyro.x()), g.y = float(smp.gyro.y()), g.z = float(smp.gyro.z());
-    board_.topics.sensor_gyro.publish(g);
   }
   const Eigen::Quaterniond q = s.attitude.cast<double>();
   if (estimate_.update(t, s.position.cast<double>(), s.velocity.cast<double>(), q)) {
     const auto& e = estimate_.latest();
-    msg::vehicle_odometry_s o{};
-    o.timestamp = now;
+    in.odometry = true;
+    msg::vehicle_odometry_s& o = in.odometry_msg;
+    o.timestamp = in.now_us;
     o.timestamp_sample = static_cast<uint64_t>(std::llround(e.time * 1e6));
     for (int i = 0; i < 3; ++i) {
       o.position[i] = float(e.position[i]);
       o.velocity[i] = float(e.velocity[i]);
     }
     o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()), o.q[3] = float(e.attitude.z());
-    board_.topics.vehicle_odometry.publish(o);
   }
+  if (remote_) remote_->filter(in);
+  if (in.imu) {
+    board_.topics.sensor_accel.publish(in.accel);
+    board_.topics.sensor_gyro.publish(in.gyro);
+  }
+  if (in.odometry) board_.topics.vehicle_odometry.publish(in.odometry_msg);
   board_.queue.run_pending();
+  if (remote_) remote_->step(in);
   for (auto& f : observers_) f(*this);
 }
 
@@ -173,6 +184,13 @@ msg::vehicle_command_ack_s Sitl::command(uint32_t command, float p1, float p2, f
     a.command = command;
     a.result = msg::vehicle_command_ack_s::kUnsupported;
     std::snprintf(a.reason, sizeof a.reason, "no answer");
+  }
+  if (remote_) {
+    const int r = remote_->command(command, p1, p2, p7, now_us());
+    if (r != a.result)
+      throw std::runtime_error("hardware in the loop: command " + std::to_string(command) + " answered " +
+                               std::to_string(r) + " by the remote firmware, " + std::to_string(a.result) +
+                               " by the SITL board");
   }
   return a;
 }

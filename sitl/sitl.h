@@ -39,6 +39,35 @@ struct SitlOptions {
   bool estimator_only = false;
 };
 
+// What the sensor models published into the firmware in one step (sensor_accel/sensor_gyro when imu,
+// vehicle_odometry when odometry).
+struct StepInputs {
+  uint64_t now_us = 0;
+  bool imu = false;
+  msg::sensor_accel_s accel{};
+  msg::sensor_gyro_s gyro{};
+  bool odometry = false;
+  msg::vehicle_odometry_s odometry_msg{};
+};
+
+// Another copy of the firmware that flies the vehicle (hardware in the loop: sitl/hitl.h). The SITL
+// board keeps running beside it on the same inputs, as the host's twin the flight logic reads and the
+// remote's commands are compared with; the simulator's motors follow the remote.
+class RemoteFirmware {
+ public:
+  virtual ~RemoteFirmware() = default;
+  // Before the step's inputs are published: withholds what a link fault loses (for both copies).
+  virtual void filter(StepInputs& in) = 0;
+  // After the SITL board ran the step: the remote runs it on the same inputs.
+  virtual void step(const StepInputs& in) = 0;
+  // The remote's motor commands for the next step; false when it published none since the last call.
+  virtual bool take_motors(std::vector<float>* commands) = 0;
+  // A vehicle_command at the board's time: the remote's vehicle_command_ack result (-1: no answer).
+  virtual int command(uint32_t command, float p1, float p2, float p7, uint64_t now_us) = 0;
+  // Where the remote writes the flight's ULog at the end ("" none): the log comes from it, not the board.
+  virtual void set_log_file(const std::string& path) = 0;
+};
+
 // Plain-data robot description for the firmware.
 core::Airframe airframe_from_robot(const sim::RobotConfig& robot);
 
@@ -73,6 +102,9 @@ class Sitl {
 
   // Called after every step (recorders, loggers on the host side).
   void add_step_observer(std::function<void(const Sitl&)> f) { observers_.push_back(std::move(f)); }
+  // Hardware in the loop: `remote` flies, the board runs beside it (nullptr: the board flies).
+  void set_remote(RemoteFirmware* remote) { remote_ = remote; }
+  RemoteFirmware* remote() const { return remote_; }
   // Last motor commands applied to the simulator (NaN -> 0).
   const std::vector<float>& applied_commands() const { return applied_; }
 
@@ -87,6 +119,7 @@ class Sitl {
   std::vector<float> applied_;
   std::vector<std::function<void(const Sitl&)>> observers_;
   uint64_t steps_ = 0;
+  RemoteFirmware* remote_ = nullptr;
 };
 
 }  // namespace nnfc::sitl

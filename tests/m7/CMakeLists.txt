@@ -27,6 +27,14 @@ if(NOT NNFC_FIRMWARE_ONLY)
       target_compile_definitions(m7_recording_test PRIVATE NNFC_RECORDING_BYTE_EXACT=1)
     endif()
   endif()
+  # Hardware in the loop (sitl/hitl.h) against the image: built here, run by the m7 preset's CTest
+  # (m7.hitl_flight below), which names the image it built.
+  if(TARGET nnfc_hitl AND TARGET nnfc_neural_sitl AND TARGET nnfc_ulog)
+    add_executable(m7_hitl_test hitl/hitl_test.cpp)
+    target_link_libraries(m7_hitl_test PRIVATE nnfc_hitl nnfc_neural_sitl nnfc_ulog nlohmann_json::nlohmann_json
+                          GTest::gtest_main Threads::Threads)
+    target_compile_definitions(m7_hitl_test PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
   return()
 endif()
 
@@ -192,4 +200,15 @@ endif()
 if(TARGET nnfc_fw_mavlink_link)
   nnfc_m7_executable(m7_link_test SOURCES ${PROJECT_SOURCE_DIR}/tests/mavlink/m7_link_test.cpp
                      LIBS nnfc_fw_mavlink_link QEMU_TEST)
+endif()
+
+# Hardware in the loop: the host build's m7_hitl_test (NNFC_HOST_BUILD, default build/release) flies the
+# HITL image in lockstep: motor commands equal SITL's step by step, link faults end in the stale-input
+# failsafe, a silent image is an error. Skipped (77) when the host build has no test binary.
+if(TARGET nnfc_m7_hitl)
+  set(NNFC_HOST_BUILD ${PROJECT_SOURCE_DIR}/build/release CACHE PATH "The host build whose m7_hitl_test runs the HITL image")
+  add_test(NAME m7.hitl_flight COMMAND sh -c "test -x \"$1\" || { echo \"$1 not built: skipped\"; exit 77; }; exec \"$1\""
+           hitl ${NNFC_HOST_BUILD}/tests/m7/m7_hitl_test)
+  set_tests_properties(m7.hitl_flight PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                       ENVIRONMENT "NNFC_HITL_IMAGE=$<TARGET_FILE:nnfc_m7_hitl>")
 endif()
