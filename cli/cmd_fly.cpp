@@ -133,6 +133,8 @@ int run_fly(const FlyArgs& a) {
   std::unique_ptr<sitl::Hitl> hitl;
   sitl::HitlReport hitl_report;
   if (a.hitl) {
+    if (!std::filesystem::is_regular_file(a.hitl_image))
+      throw std::runtime_error("--hitl-image: " + a.hitl_image + " not found (cmake --preset m7 && cmake --build --preset m7)");
     sitl::HitlOptions ho;
     ho.image = a.hitl_image;
     ho.reply_timeout_s = a.hitl_timeout_s;

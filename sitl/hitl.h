@@ -68,7 +68,9 @@ class Hitl final : public RemoteFirmware {
   Hitl& operator=(const Hitl&) = delete;
 
   // Starts QEMU, waits for its connection, copies every parameter of the SITL board into the image.
-  // Throws std::runtime_error naming the image or QEMU on failure.
+  // Throws std::runtime_error naming the image or QEMU on failure. (Uploading a policy, `--policy`
+  // with `--hitl`, belongs here after the parameters: it needs the link's MAVLink FTP, issue 14 item 5,
+  // and a command that makes the neural module load the file; neither exists yet.)
   void start();
   // Ends the run (MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN): the image writes its log and counts, QEMU exits.
   HitlReport finish();
