@@ -76,6 +76,7 @@ Json hitl_json(const sitl::HitlReport& r) {
   j["frames_corrupted"] = r.frames_corrupted;
   j["image_crc_errors"] = r.image_crc_errors;
   j["log_bytes"] = r.log_bytes;
+  j["log_dropped"] = r.log_dropped;
   j["wall_time_s"] = json_num(r.wall_s, 2);
   return j;
 }
@@ -101,7 +102,8 @@ void print_hitl(const sitl::HitlReport& r) {
     std::printf("    link faults injected: %llu frames dropped, %llu corrupted (the image rejected %u)\n",
                 static_cast<unsigned long long>(r.frames_dropped), static_cast<unsigned long long>(r.frames_corrupted),
                 r.image_crc_errors);
-  std::printf("    QEMU run %.2f s wall; the image's ULog %zu bytes\n", r.wall_s, r.log_bytes);
+  std::printf("    QEMU run %.2f s wall; the image's ULog %zu bytes (%llu messages refused by its full buffer)\n", r.wall_s,
+              r.log_bytes, static_cast<unsigned long long>(r.log_dropped));
 }
 #endif
 
@@ -157,7 +159,12 @@ int run_fly(const FlyArgs& a) {
   fo.takeoff_altitude = a.takeoff_alt;
   sitl::SquareFlight flight = sitl::fly_square(sitl, fo);
 #ifdef NNFC_HAVE_HITL
-  if (hitl) hitl_report = hitl->finish();
+  if (hitl) {
+    hitl_report = hitl->finish();
+    if (hitl_report.log_dropped)
+      std::fprintf(stderr, "nnfc fly: the image's 256 KB log buffer was full: %llu messages not logged\n",
+                   static_cast<unsigned long long>(hitl_report.log_dropped));
+  }
 #endif
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.after_flight) addon.after_flight(sitl, flight);

@@ -348,6 +348,7 @@ HitlReport Hitl::finish() {
   report_.insn_per_gyro_period = report_.step.n ? double(all) / double(report_.step.n) : 0;
   report_.image_crc_errors = static_cast<uint32_t>(field(report_.console, "crc_errors"));
   report_.log_bytes = field(report_.console, "log_bytes");
+  report_.log_dropped = field(report_.console, "log_dropped");
   report_.wall_s = wall_now() - wall0_;
   return report_;
 }

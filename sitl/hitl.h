@@ -55,6 +55,7 @@ struct HitlReport {
   uint64_t frames_dropped = 0, frames_corrupted = 0;
   uint32_t image_crc_errors = 0;   // frames the image rejected
   size_t log_bytes = 0;
+  uint64_t log_dropped = 0;        // messages the image's full log buffer refused
   double wall_s = 0;
   std::string console;             // the image's semihosting output
 };

@@ -31,7 +31,7 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
 }
 
 TEST(MavlinkMessages, TableIsSortedAndConsistent) {
-  ASSERT_EQ(kMessageCount, 21u);
+  ASSERT_EQ(kMessageCount, 22u);
   for (size_t i = 0; i < kMessageCount; ++i) {
     EXPECT_LE(kMessages[i].min_length, kMessages[i].max_length) << kMessages[i].name;
     if (i > 0) {
@@ -43,6 +43,9 @@ TEST(MavlinkMessages, TableIsSortedAndConsistent) {
   EXPECT_EQ(msg::Statustext::kMinLength, 51);
   EXPECT_EQ(msg::Statustext::kMaxLength, 54);
   EXPECT_EQ(msg::FileTransferProtocol::kMaxLength, 254);
+  EXPECT_EQ(msg::Odometry::kId, 331u);  // HITL's external pose (issue 16)
+  EXPECT_EQ(msg::Odometry::kMinLength, 230);
+  EXPECT_EQ(msg::Odometry::kMaxLength, 233);
 }
 
 }  // namespace
