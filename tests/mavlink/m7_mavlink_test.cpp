@@ -53,8 +53,9 @@ int main() {
   parser.push(garbage, sizeof garbage, [&](const mav::Frame&) { ++frames; });
   mav::msg::Heartbeat hb;
   hb.type = 2;
-  // Frames 0..20 came; seq 22 next: one frame lost.
-  const size_t n = mav::encode(g_out, sizeof g_out, mav::FrameHeader{22, 1, 1, 0}, hb);
+  // Frames 0..kMessageCount-1 came; seq kMessageCount + 1 next: one frame lost.
+  const auto next = static_cast<uint8_t>(mav::kMessageCount + 1);
+  const size_t n = mav::encode(g_out, sizeof g_out, mav::FrameHeader{next, 1, 1, 0}, hb);
   parser.push(g_out, n, [&](const mav::Frame& f) { frames += f.as<mav::msg::Heartbeat>().type == 2; });
   check(frames == 1, "a frame after garbage is received");
   check(parser.stats().lost == 1, "the gap in the sequence is counted");
