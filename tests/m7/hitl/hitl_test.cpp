@@ -157,6 +157,10 @@ TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {
   EXPECT_GE(r.image_crc_errors, r.frames_corrupted);  // the image rejected every corrupted frame
   EXPECT_GE(hitl.flight.summary.failsafes, 1);
   EXPECT_EQ(r.mode_mismatches, 0u);
+  std::printf("HITL faults: %llu frames dropped, %llu corrupted, %u rejected by the image (CRC); %d failsafe(s); %s\n",
+              static_cast<unsigned long long>(r.frames_dropped), static_cast<unsigned long long>(r.frames_corrupted),
+              r.image_crc_errors, hitl.flight.summary.failsafes,
+              hitl.flight.summary.completed ? "landed" : hitl.flight.summary.failure.c_str());
 }
 
 TEST_F(HitlTest, AnImageThatStopsAnsweringIsAClearErrorNotAHang) {
