@@ -162,7 +162,7 @@ int run_fly(const FlyArgs& a) {
   if (hitl) {
     hitl_report = hitl->finish();
     if (hitl_report.log_dropped)
-      std::fprintf(stderr, "nnfc fly: the image's 256 KB log buffer was full: %llu messages not logged\n",
+      std::fprintf(stderr, "nnfc fly: the image's log buffer was full: %llu messages not logged\n",
                    static_cast<unsigned long long>(hitl_report.log_dropped));
   }
 #endif

@@ -27,7 +27,8 @@ endif()
 # CMSDK UART by the HIL module (flight/hitl_input.cpp), the default policy prepared at build time.
 if(TARGET nnfc_m7_flight_image AND TARGET nnfc_fw_mavlink_hil AND TARGET nnfc_fw_neural_default_policy)
   nnfc_m7_executable(nnfc_m7_hitl SOURCES flight/hitl_input.cpp uart.cpp
-                     LIBS nnfc_m7_flight_image nnfc_fw_mavlink_hil DEFINES NNFC_M7_PREPARED_POLICY)
+                     LIBS nnfc_m7_flight_image nnfc_fw_mavlink_hil
+                     DEFINES NNFC_M7_PREPARED_POLICY NNFC_M7_FLIGHT_LOG_KB=2048)  # QEMU's 4 MB: ~75 s of log
   get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
   nnfc_nn_prepared_model(nnfc_m7_hitl ${policy_file} nnfc_prepared_policy)
 endif()

@@ -25,7 +25,11 @@ namespace msg = nnfc::msg;
 
 // The log: ULog in a RAM buffer (large; in the AXI SRAM on the STM32H743). The fast topics at 100 Hz,
 // the rest at their own rates, so that the 5 s flight fits.
-constexpr size_t kLogBytes = 256 * 1024;
+// NNFC_M7_FLIGHT_LOG_KB: an image for QEMU alone may take more (the HITL image: a whole square).
+#ifndef NNFC_M7_FLIGHT_LOG_KB
+#define NNFC_M7_FLIGHT_LOG_KB 256
+#endif
+constexpr size_t kLogBytes = NNFC_M7_FLIGHT_LOG_KB * 1024;
 __attribute__((section(".bss.big.flight_log"))) uint8_t g_log[kLogBytes];
 logger::BufferSink g_sink{g_log, kLogBytes};
 constexpr logger::LoggedTopic kLogged[] = {
