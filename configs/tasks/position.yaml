@@ -26,8 +26,10 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   latency_max_substeps: 1    # 0..1 physics substeps (0-5 ms) before a new action acts
   # Estimate latency as deployed: position and velocity 1-N policy steps old (SITL: 10 ms, the robustness
   # suite 30 ms). Without it the policy limit-cycles on SITL's 10 ms (hold std 0.13 -> 0.008 with it).
+  # Up to 60 ms: SITL's 30 ms plus its 100 Hz estimate held for up to 10 ms sits at the edge of 1-4 steps
+  # (hold std 0.079 at 30 ms with 1-4, 0.008 with 1-6).
   obs_latency_min_steps: 1
-  obs_latency_max_steps: 4
+  obs_latency_max_steps: 6
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 1.0
@@ -38,7 +40,7 @@ reward:
   ori_weight: 0.0
   ori_scale: 0.2
   tilt_weight: 0.5
-  tilt_scale: 0.2
+  tilt_scale: 1.0              # 0.2 made tilting for speed cost more than arriving paid (eval 77% -> 80%, faster learning)
   yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
   yaw_scale: 0.5
   # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
@@ -47,6 +49,10 @@ reward:
   ang_vel_weight: 0.01
   action_weight: 0.01
   action_rate_weight: 0.015
+  # Plus 3 per step within 4 cm: the eval's own success test (5 cm by 2 s and after), 1 cm inside it.
+  # Eval 57% -> 77% (weight 1) -> 84% (weight 3).
+  pos_arrive_weight: 3.0
+  pos_arrive_radius: 0.04
   crash_penalty: 10.0
 train:
   num_envs: 4096

@@ -1,5 +1,5 @@
 # Aerial Gym's PX4 position-setpoint task (CONVENTIONS.md), trained by `nnfc train`: the shipped lmf_ppo's
-# variant of position.yaml (sharper yaw term 0.2, lighter velocity penalty 0.01, far scale 2 m, latency to 5 steps).
+# variant of position.yaml (tilt scale 0.5, sharper yaw term 0.2, lighter velocity penalty 0.01, far scale 2 m).
 task: position
 policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
@@ -28,7 +28,7 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   # Estimate latency as deployed: position and velocity 1-N policy steps old (SITL: 10 ms, the robustness
   # suite 30 ms). Without it the policy limit-cycles on SITL's 10 ms (hold std 0.13 -> 0.008 with it).
   obs_latency_min_steps: 1
-  obs_latency_max_steps: 5
+  obs_latency_max_steps: 6
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 2.0
@@ -39,7 +39,7 @@ reward:
   ori_weight: 0.0
   ori_scale: 0.2
   tilt_weight: 0.5
-  tilt_scale: 0.2
+  tilt_scale: 0.5
   yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
   yaw_scale: 0.2
   # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
@@ -48,6 +48,8 @@ reward:
   ang_vel_weight: 0.01
   action_weight: 0.01
   action_rate_weight: 0.015
+  pos_arrive_weight: 3.0       # as position.yaml: +3 per step within 4 cm
+  pos_arrive_radius: 0.04
   crash_penalty: 10.0
 train:
   num_envs: 4096
