@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 
 #include "command.h"
 #include "data_files.h"
@@ -17,6 +18,7 @@
 #include "learn/checkpoint.h"
 #include "learn/evaluate.h"
 #include "learn/position_task.h"
+#include "modules/neural_control/neural_control_params.h"
 #include "nn/nn.h"
 #include "sim/robot_config.h"
 
@@ -121,14 +123,19 @@ int run_eval(const EvalArgs& a) {
                 eo.hold_s, f4(q.hold_std).c_str(), f4(q.hold_std_max).c_str(), f4(q.mean_abs_change).c_str(), f4(q.smoothness).c_str());
     std::printf("  quality bar (success >= 95%%, hold std <= %g): %s\n", task.eval_hold_std_max,
                 learn::meets_quality_bar(r, task) ? "met" : "not met");
-    int over60 = 0;
+    // The firmware's default limit (the tilt now; it also fails over on the predicted tilt, which this
+    // eval does not compute).
+    float max_tilt = 0;
+    for (const auto& p : neural_control::kParams)
+      if (std::string_view(p.name) == "NN_MAX_TILT") max_tilt = p.def;
+    int over = 0;
     float worst_tilt = 0;
     for (const auto& s : r.per_start) {
-      over60 += s.max_tilt_deg > 60.f;
+      over += s.max_tilt_deg > max_tilt;
       worst_tilt = std::max(worst_tilt, s.max_tilt_deg);
     }
-    std::printf("  tilt: worst %.0f deg; %d starts beyond 60 deg (NN_MAX_TILT, where the firmware's neural mode fails over)\n",
-                worst_tilt, over60);
+    std::printf("  tilt: worst %.0f deg; %d starts beyond %.0f deg (NN_MAX_TILT, where the firmware's neural mode fails over)\n",
+                worst_tilt, over, max_tilt);
   }
   // Below the bar is a failed run for scripts (exit 2, as a failed `fly`), the reason on stderr.
   if (learn::meets_quality_bar(r, task)) return 0;
