@@ -99,6 +99,19 @@ TEST(SetpointSquare, ReverseOrderAndParameters) {
   EXPECT_TRUE(b.square.finished());
 }
 
+TEST(SetpointSquare, ReadsItsParametersAgainWhenTheyChange) {
+  // Names are resolved once at init; a value set mid-mission applies from the next setpoint on.
+  Board b;
+  b.set_external(true);
+  b.start();
+  b.run(6.0);  // in the first corner (d, d)
+  EXPECT_FLOAT_EQ(b.published.back().position[0], 0.7f);
+  ASSERT_EQ(b.params.set("NN_TEST_DIST", 1.2f), core::ParamResult::Ok);
+  b.run(0.2);
+  EXPECT_FLOAT_EQ(b.published.back().position[0], 1.2f);
+  EXPECT_FLOAT_EQ(b.published.back().position[1], 1.2f);
+}
+
 TEST(SetpointSquare, SilentUnlessTheModeTakesExternalSetpoints) {
   Board b;
   b.set_external(false);

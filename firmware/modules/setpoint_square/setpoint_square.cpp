@@ -18,7 +18,6 @@ inline constexpr core::ParamDef kParams[] = {
     {"NN_F8_PERIOD", ParamType::Float, 6.7f, 1.f, 120.f, "s", "figure-eight: time of one loop"},
     {"NN_F8_LOOPS", ParamType::Int32, 2.f, 1.f, 20.f, "", "figure-eight: loops flown"},
 };
-float param(const core::Params& p, const char* n) { return p.get(p.find(n)); }
 }  // namespace
 
 void square_setpoint(float t, float d, float period, float alt, bool clockwise, float pos[3], int* segment_out) {
@@ -40,21 +39,32 @@ float Mission::segment_end(int seg) const {
   return (seg + 1) * period;
 }
 
+bool MissionParams::resolve(const core::Params& p) {
+  static_assert(sizeof kParams / sizeof kParams[0] == kCount, "read() takes kParams by position");
+  for (int i = 0; i < kCount; ++i)
+    if ((index_[i] = p.find(kParams[i].name)) < 0) return false;
+  return true;
+}
+
+void MissionParams::read(const core::Params& p, Mission* m) const {
+  const auto v = [&](int i) { return p.get(index_[i]); };
+  // kParams order.
+  m->d = v(0);
+  m->period = v(1);
+  m->clockwise = p.get_int(index_[2]) != 0;
+  m->altitude = v(3);
+  m->yaw = v(4) * 0.01745329252f;
+  m->shape = p.get_int(index_[5]);
+  m->f8_x = v(6);
+  m->f8_y = v(7);
+  m->f8_period = v(8);
+  m->f8_loops = p.get_int(index_[9]);
+}
+
 bool mission_from_params(const core::Params& p, Mission* m) {
-  const char* names[] = {"NN_TEST_DIST", "NN_TEST_TIME", "NN_TEST_ALT", "NN_TEST_CLK", "NN_TEST_YAW",
-                         "NN_TEST_SHAPE", "NN_F8_X", "NN_F8_Y", "NN_F8_PERIOD", "NN_F8_LOOPS"};
-  for (const char* n : names)
-    if (p.find(n) < 0) return false;
-  m->d = param(p, "NN_TEST_DIST");
-  m->period = param(p, "NN_TEST_TIME");
-  m->altitude = param(p, "NN_TEST_ALT");
-  m->clockwise = p.get_int(p.find("NN_TEST_CLK")) != 0;
-  m->yaw = param(p, "NN_TEST_YAW") * 0.01745329252f;
-  m->shape = p.get_int(p.find("NN_TEST_SHAPE"));
-  m->f8_x = param(p, "NN_F8_X");
-  m->f8_y = param(p, "NN_F8_Y");
-  m->f8_period = param(p, "NN_F8_PERIOD");
-  m->f8_loops = p.get_int(p.find("NN_F8_LOOPS"));
+  MissionParams mp;
+  if (!mp.resolve(p)) return false;
+  mp.read(p, m);
   return true;
 }
 
@@ -90,7 +100,9 @@ void SetpointSquare::Inbox::on_publish() {
 }
 
 bool SetpointSquare::init() {
-  if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
+  if (ctx_.params.add(kParams) != core::ParamResult::Ok || !params_.resolve(ctx_.params)) return false;
+  params_.read(ctx_.params, &mission_);
+  param_generation_ = ctx_.params.generation();
   inbox_.owner = this;
   mode_sub_.subscribe(ctx_.topics.vehicle_control_mode);
   return ctx_.topics.vehicle_command.register_callback(inbox_) && trigger_on(ctx_.topics.vehicle_angular_velocity);
@@ -98,6 +110,11 @@ bool SetpointSquare::init() {
 
 void SetpointSquare::run() {
   const uint64_t now = ctx_.clock.now_us();
+  // Names resolved at init; values read again only when the store changes.
+  if (ctx_.params.generation() != param_generation_) {
+    param_generation_ = ctx_.params.generation();
+    params_.read(ctx_.params, &mission_);
+  }
   if (inbox_.start_requested) {
     inbox_.start_requested = false;
     running_ = true;
@@ -112,8 +129,7 @@ void SetpointSquare::run() {
     ctx_.topics.vehicle_command_ack.publish(a);
   }
   if (!running_) return;
-  Mission mission;
-  mission_from_params(ctx_.params, &mission);  // init() added the parameters
+  const Mission& mission = mission_;
   const uint64_t interval = mission.interval_us();
   if (now >= next_publish_) {
     // Fixed grid from the start (k * interval), whatever the trigger's phase.

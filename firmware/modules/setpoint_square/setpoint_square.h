@@ -30,6 +30,16 @@ struct Mission {
   float segment_end(int seg) const;  // s from the start
   uint64_t interval_us() const { return shape == kFigureEight ? 20000 : 100000; }
 };
+// The store's indexes of the mission's parameters: names resolved once, values read when they change.
+class MissionParams {
+ public:
+  bool resolve(const core::Params& p);  // false if the store lacks any of them
+  void read(const core::Params& p, Mission* m) const;
+
+ private:
+  static constexpr int kCount = 10;
+  int index_[kCount] = {};
+};
 // False if the store lacks the mission's parameters.
 bool mission_from_params(const core::Params& p, Mission* m);
 // Setpoint at t (s since the start): position NED; velocity and acceleration feed-forward (NaN for the
@@ -54,6 +64,9 @@ class SetpointSquare final : public core::WorkItem {
   core::Context& ctx_;
   Inbox inbox_;
   core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
+  MissionParams params_;
+  Mission mission_;
+  uint32_t param_generation_ = 0;
   bool running_ = false, finished_ = false;
   uint64_t start_ = 0, next_publish_ = 0;
   core::IntervalGate status_gate_;
