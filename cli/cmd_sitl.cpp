@@ -40,6 +40,7 @@ struct SitlArgs {
   std::string ulog;  // "": none
   std::string mavlink = "udp:127.0.0.1:14550";
   int local_port = 0;
+  std::string signing_key;  // "": unsigned (until a ground station sends SETUP_SIGNING)
   double duration = 0;  // s of simulated time; 0: until SIGINT
   double speed = 1;     // x real time; 0: as fast as the machine goes
   uint64_t seed = 1;
@@ -48,6 +49,10 @@ struct SitlArgs {
 
 int run_sitl(const SitlArgs& a) {
   const sitl::UdpEndpoint remote = sitl::parse_udp_endpoint(a.mavlink);
+  mavlink::LinkConfig link_config;
+  link_config.signing_epoch = sitl::signing_timestamp_now();
+  std::array<uint8_t, 32> key{};
+  if (!a.signing_key.empty()) key = sitl::parse_signing_key(a.signing_key);
   const sim::RobotConfig robot = sim::load_robot_config(a.robot);
   sitl::SitlOptions opt;
   opt.seed = a.seed;
@@ -76,7 +81,8 @@ int run_sitl(const SitlArgs& a) {
   }
 
   sitl::UdpStream stream(remote, static_cast<uint16_t>(a.local_port));
-  auto link = sitl::add_mavlink_link(sitl, stream);
+  auto link = sitl::add_mavlink_link(sitl, stream, link_config);
+  link->set_signing_key(key.data());
   if (upload) link->set_policy_target(upload.get());
   char pace[64], until[64];
   if (a.speed > 0) std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
@@ -105,9 +111,9 @@ int run_sitl(const SitlArgs& a) {
   if (!a.quiet)
     std::fprintf(stderr,
                  "nnfc sitl: stopped at t = %.2f s; MAVLink out %u frames, in %u frames (%llu datagrams, %u CRC "
-                 "errors, %u unknown ids, %u bytes dropped), %u commands, %u setpoints\n",
+                 "errors, %u unknown ids, %u bytes dropped), %u commands, %u setpoints, %u refused unsigned\n",
                  sitl.time(), s.frames_out, s.frames_in, static_cast<unsigned long long>(stream.datagrams_in()),
-                 p.crc_errors, p.unknown_ids, p.bytes_dropped, s.commands_in, s.setpoints_in);
+                 p.crc_errors, p.unknown_ids, p.bytes_dropped, s.commands_in, s.setpoints_in, s.unsigned_refused);
   if (log) log->stop_triggers();
   return 0;
 }
@@ -119,6 +125,8 @@ RegisterCommand reg{"sitl", "Fly the vehicle in SITL, speaking MAVLink on UDP (a
   sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
   sub.add_option("--policy", a->policy, "neural mode's policy (.tflite; default: the compiled-in one)");
   sub.add_option("--mavlink", a->mavlink, "ground station to send to, udp:HOST:PORT")->capture_default_str();
+  sub.add_option("--signing-key", a->signing_key,
+                 "MAVLink 2 signing key, 64 hex digits: commands, parameter writes and uploads must be signed");
   sub.add_option("--mavlink-local-port", a->local_port, "local UDP port to send from (0: any free one)")
       ->check(CLI::Range(0, 65535));
   sub.add_option("--duration-s", a->duration, "simulated seconds to run (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
@@ -74,6 +75,30 @@ size_t UdpStream::read(uint8_t* buf, size_t capacity) {
 size_t UdpStream::write(const uint8_t* data, size_t size) {
   const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(remote_), sizeof(sockaddr_in));
   return n < 0 ? 0 : static_cast<size_t>(n);  // nobody listening (ECONNREFUSED) is not an error here
+}
+
+std::array<uint8_t, 32> parse_signing_key(const std::string& hex) {
+  std::array<uint8_t, 32> key{};
+  if (hex.size() != 2 * key.size())
+    throw std::invalid_argument("--signing-key: expected 64 hex digits (32 bytes), got " +
+                                std::to_string(hex.size()) + " characters");
+  const auto digit = [&](size_t i) {
+    const char c = hex[i];
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    throw std::invalid_argument(std::string("--signing-key: '") + c + "' at position " + std::to_string(i) +
+                                " is not a hex digit");
+  };
+  for (size_t i = 0; i < key.size(); ++i) key[i] = static_cast<uint8_t>(digit(2 * i) << 4 | digit(2 * i + 1));
+  return key;
+}
+
+uint64_t signing_timestamp_now() {
+  constexpr int64_t kUnix2015 = 1420070400;  // s, 2015-01-01 00:00 UTC
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count();
+  return static_cast<uint64_t>((us - kUnix2015 * 1000000) / 10);
 }
 
 std::unique_ptr<mavlink::Link> add_mavlink_link(Sitl& sitl, mavlink::ByteStream& stream,

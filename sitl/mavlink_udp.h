@@ -4,6 +4,7 @@
 // QGroundControl's 127.0.0.1:14550) as one datagram, from that socket, so a ground station answers to
 // the port we send from. Datagrams from anyone are read (the parser drops what is not MAVLink).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +39,12 @@ class UdpStream final : public mavlink::ByteStream {
   unsigned char remote_[16] = {};  // sockaddr_in
   uint64_t datagrams_in_ = 0;
 };
+
+// `--signing-key HEX`: 64 hex digits, the 32-byte MAVLink 2 signing key. Throws std::invalid_argument
+// naming what is wrong.
+std::array<uint8_t, 32> parse_signing_key(const std::string& hex);
+// Now in signing's units: 10 us since 2015-01-01 00:00 UTC (LinkConfig::signing_epoch).
+uint64_t signing_timestamp_now();
 
 // The link module on a Sitl, with every mode the commander has registered (add the neural controller
 // first). Throws std::runtime_error if the module refuses to start.

@@ -46,4 +46,8 @@ if(TARGET nnfc_mavlink_udp)
   add_test(NAME mavlink_gcs_sitl COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc>)
   add_test(NAME mavlink_gcs_sitl_garbage COMMAND ${NNFC_NODE_EXE} ${mavlink_gcs_js} $<TARGET_FILE:nnfc> --garbage)
   set_tests_properties(mavlink_gcs_sitl mavlink_gcs_sitl_garbage PROPERTIES TIMEOUT 120)
+  # Signing with node-mavlink's signatures as the oracle, both ways (tests/oracles/mavlink_signing.js).
+  add_test(NAME mavlink_signing_sitl COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_signing.js
+           $<TARGET_FILE:nnfc>)
+  set_tests_properties(mavlink_signing_sitl PROPERTIES TIMEOUT 60)
 endif()

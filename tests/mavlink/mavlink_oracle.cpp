@@ -4,6 +4,9 @@
 //   mavlink_oracle read DIR: parses DIR/node_frames.bin (serialized by node-mavlink) with nnfc's parser;
 //       each frame's header and fields must equal DIR/node_values.txt, and nnfc re-encoding the
 //       decoded message must give node-mavlink's bytes (CRC, truncation, signature included).
+// Signed frames both ways use node-mavlink's key for the passphrase "nnfc oracle" (SHA-256 of it): nnfc
+// verifies node-mavlink's signatures, node-mavlink verifies nnfc's.
+#include <array>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -13,10 +16,17 @@
 #include <string>
 #include <vector>
 
+#include "core/sha256.h"
 #include "mavlink_test_util.h"
 
 namespace nnfc::mavlink {
 namespace {
+
+std::array<uint8_t, Signing::kKeyLength> oracle_key() {
+  std::array<uint8_t, Signing::kKeyLength> key{};
+  core::Sha256::hash("nnfc oracle", 11, key.data());
+  return key;
+}
 
 struct Expected {
   std::string name;
@@ -142,7 +152,10 @@ int read(const std::string& dir) {
     return 1;
   }
   Parser parser;
-  size_t i = 0, offset = 0, same_bytes = 0, signed_frames = 0, zero_length = 0;
+  Signing signing;  // node-mavlink's signatures checked with the key it signed with
+  signing.set_key(oracle_key().data());
+  parser.set_signing(&signing);
+  size_t i = 0, offset = 0, same_bytes = 0, signed_frames = 0, zero_length = 0, verified = 0;
   parser.push(bytes.data(), bytes.size(), [&](const Frame& f) {
     const size_t size = kHeaderLength + f.length + kChecksumLength + (f.is_signed ? kSignatureLength : 0);
     const uint8_t* theirs = bytes.data() + offset;
@@ -159,6 +172,9 @@ int read(const std::string& dir) {
     const std::string sig = f.is_signed ? hex(f.signature, kSignatureLength) : "-";
     if (sig != e.signature) error(where + ": signature " + sig + ", node-mavlink wrote " + e.signature);
     signed_frames += f.is_signed;
+    if (f.is_signed && f.signature_check != SignatureCheck::kValid)
+      error(where + ": node-mavlink's signature " + to_string(f.signature_check));
+    verified += f.signature_check == SignatureCheck::kValid;
     zero_length += f.length == 0;
     const bool known = with_message(f.msgid, [&]<class M>() {
       const M m = f.as<M>();
@@ -180,13 +196,14 @@ int read(const std::string& dir) {
   if (i != expected.size()) error("parsed " + std::to_string(i) + " frames, node-mavlink wrote " + std::to_string(expected.size()));
   const auto& st = parser.stats();
   if (st.crc_errors || st.unknown_ids || st.bad_flags || st.bytes_dropped || st.lost) error("parser counted errors or losses");
-  std::printf("nnfc parsed %zu frames of node-mavlink (%zu signed, %zu with an empty payload); %zu re-encoded byte for byte\n",
-              i, signed_frames, zero_length, same_bytes);
+  std::printf("nnfc parsed %zu frames of node-mavlink (%zu signed, %zu of them verified, %zu with an empty payload); "
+              "%zu re-encoded byte for byte\n", i, signed_frames, verified, zero_length, same_bytes);
   return g_errors ? 1 : 0;
 }
 
 struct Writer {
   std::mt19937_64& rng;
+  Signing& signing;
   std::ostream& values;
   std::vector<uint8_t>& frames;
   int& seq;
@@ -201,14 +218,15 @@ struct Writer {
         for (size_t k = M::kMaxLength / 2; k < M::kMaxLength; ++k) p[k] = 0;
         m = M::unpack(p, M::kMaxLength / 2);
       }
-      uint8_t sig[kSignatureLength];
-      for (auto& b : sig) b = static_cast<uint8_t>(rng());
+      const uint8_t placeholder[kSignatureLength] = {};
       const FrameHeader h{static_cast<uint8_t>(seq), static_cast<uint8_t>(1 + seq % 250), static_cast<uint8_t>(190 + seq % 7), 0};
       uint8_t out[kMaxFrameLength];
-      const size_t n = encode(out, sizeof out, h, m, variant == 2 ? sig : nullptr);
+      const size_t n = encode(out, sizeof out, h, m, variant == 2 ? placeholder : nullptr);
+      if (variant == 2) signing.sign(out, n);  // node-mavlink checks it with the key
+      const uint8_t* sig = out + n - kSignatureLength;
       frames.insert(frames.end(), out, out + n);
       values << "frame " << M::kName << ' ' << M::kId << ' ' << int(h.sysid) << ' ' << int(h.compid) << ' ' << int(h.seq)
-             << ' ' << (variant == 2 ? hex(sig, sizeof sig) : "-") << '\n';
+             << ' ' << (variant == 2 ? hex(sig, kSignatureLength) : "-") << '\n';
       m.visit(Printer{values});
       values << "end\n";
       seq = (seq + 1) % 256;
@@ -221,7 +239,10 @@ int write(const std::string& dir) {
   std::ofstream values(dir + "/nnfc_values.txt");
   std::vector<uint8_t> frames;
   int seq = 0;
-  for_each_message_type(Writer{rng, values, frames, seq});
+  Signing signing;
+  signing.set_key(oracle_key().data());
+  signing.advance(28399680000000);  // 2024-01-01 in 10 us since 2015: the same bytes on every run
+  for_each_message_type(Writer{rng, signing, values, frames, seq});
   std::ofstream(dir + "/nnfc_frames.bin", std::ios::binary).write(reinterpret_cast<const char*>(frames.data()),
                                                                      static_cast<std::streamsize>(frames.size()));
   std::printf("nnfc wrote %d frames of %zu messages\n", 4 * static_cast<int>(kMessageCount), kMessageCount);

@@ -5,6 +5,7 @@
 // garbage that changes nothing.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -61,6 +62,7 @@ struct Gcs {
   mav::Sender tx{kSys, kComp};
   mav::Parser rx;
   std::vector<mav::Frame> frames;  // received since the last clear()
+  mav::Signing* signer = nullptr;   // signs what send() sends
 
   Gcs() {
     sim = std::make_unique<sitl::Sitl>(robot);
@@ -78,7 +80,9 @@ struct Gcs {
   template <class M>
   void send(const M& m) {
     uint8_t buf[mav::kMaxFrameLength];
-    const size_t n = tx.send(m, buf, sizeof buf);
+    static constexpr uint8_t kPlaceholder[mav::kSignatureLength] = {};
+    const size_t n = tx.send(m, buf, sizeof buf, signer ? kPlaceholder : nullptr);
+    if (signer) signer->sign(buf, n);
     stream.in.emplace_back(buf, buf + n);
   }
   void command(uint16_t cmd, float p1 = 0, float p2 = 0, float p3 = 0, float p7 = 0) {
@@ -591,3 +595,167 @@ TEST(Link, UploadedPolicyIsVerifiedAndSwitchedTo) {
   g.command(31010);
   EXPECT_EQ(g.ack(31010).result, 2) << "no switch while the neural mode flies";
 }
+
+// ---- MAVLink 2 signing (firmware/modules/mavlink/signing.h) ----
+
+namespace {
+
+std::array<uint8_t, 32> signing_key(uint8_t seed) {
+  std::array<uint8_t, 32> k{};
+  for (size_t i = 0; i < k.size(); ++i) k[i] = static_cast<uint8_t>(seed + 17 * i);
+  return k;
+}
+
+TEST(LinkSigning, SignedCommandsAcceptedUnsignedWrongKeyAndReplayRefused) {
+  Gcs g;
+  const auto key = signing_key(1), wrong = signing_key(2);
+  g.link->set_signing_key(key.data());
+  mav::Signing verify, sign, sign_wrong;  // the ground station's side
+  verify.set_key(key.data());
+  sign.set_key(key.data());
+  sign.set_link_id(7);
+  sign_wrong.set_key(wrong.data());
+  g.rx.set_signing(&verify);
+  // Telemetry flows, every frame signed with the key, timestamps rising.
+  g.frames.clear();
+  g.run(1.1);
+  ASSERT_FALSE(g.all<mav::msg::Heartbeat>().empty());
+  ASSERT_FALSE(g.all<mav::msg::AttitudeQuaternion>().empty());
+  uint64_t last_ts = 0;
+  for (const auto& f : g.frames) {
+    ASSERT_EQ(f.signature_check, mav::SignatureCheck::kValid) << f.msgid;
+    uint64_t ts = 0;
+    for (int i = 6; i >= 1; --i) ts = ts << 8 | f.signature[i];
+    EXPECT_GT(ts, last_ts);
+    last_ts = ts;
+  }
+  // Unsigned: refused with an ack and one STATUSTEXT a second.
+  g.command(400, 1);
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400).result, 2);
+  EXPECT_FALSE(g.sim->commander().armed());
+  EXPECT_EQ(g.texts(), std::vector<std::string>{"COMMAND_LONG refused: unsigned"});
+  EXPECT_EQ(g.all<mav::msg::CommandAck>().size(), 2u);
+  g.run(1.0);
+  // Another key: refused.
+  g.signer = &sign_wrong;
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400).result, 2);
+  EXPECT_FALSE(g.sim->commander().armed());
+  EXPECT_EQ(g.texts().back(), "COMMAND_LONG refused: wrong signature");
+  // The key: accepted. Keep the signed arm to replay it.
+  g.signer = &sign;
+  g.command(400, 1);
+  const std::vector<uint8_t> signed_arm = g.stream.in.back();
+  EXPECT_EQ(g.ack(400).result, 0);
+  EXPECT_TRUE(g.sim->commander().armed());
+  g.command(400, 0);
+  EXPECT_EQ(g.ack(400).result, 0);
+  EXPECT_FALSE(g.sim->commander().armed());
+  g.run(1.0);
+  g.stream.in.push_back(signed_arm);  // the same frame again: its timestamp is used
+  EXPECT_EQ(g.ack(400).result, 2);
+  EXPECT_FALSE(g.sim->commander().armed());
+  EXPECT_EQ(g.texts().back(), "COMMAND_LONG refused: replayed or old timestamp");
+  EXPECT_EQ(g.link->stats().unsigned_refused, 4u);
+}
+
+TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {
+  Gcs g;
+  const auto key = signing_key(3);
+  g.link->set_signing_key(key.data());
+  mav::Signing sign;
+  sign.set_key(key.data());
+  g.run(0.5);
+  const int index = g.sim->params().find("MIS_TAKEOFF_ALT");
+  ASSERT_GE(index, 0);
+  const float before = g.sim->params().get(index);
+  mav::msg::ParamSet s;
+  s.target_system = 1;
+  s.target_component = 1;
+  std::memcpy(s.param_id, "MIS_TAKEOFF_ALT", 15);
+  s.param_value = before + 1;
+  s.param_type = 9;
+  g.send(s);
+  g.frames.clear();
+  g.run(0.05);
+  EXPECT_EQ(g.sim->params().get(index), before);
+  EXPECT_TRUE(g.all<mav::msg::ParamValue>().empty());
+  EXPECT_EQ(g.texts().back(), "PARAM_SET refused: unsigned");
+  mav::msg::FileTransferProtocol f;
+  f.target_system = 1;
+  f.target_component = 1;
+  f.payload[3] = 1;  // ResetSessions... any opcode: the server never sees it
+  g.send(f);
+  g.frames.clear();
+  g.run(0.05);
+  EXPECT_TRUE(g.all<mav::msg::FileTransferProtocol>().empty());
+  EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
+  g.signer = &sign;
+  g.send(s);
+  g.frames.clear();
+  g.run(0.05);
+  EXPECT_FLOAT_EQ(g.sim->params().get(index), before + 1);
+  EXPECT_EQ(g.all<mav::msg::ParamValue>().size(), 1u);
+  g.send(f);
+  g.frames.clear();
+  g.run(0.05);
+  EXPECT_EQ(g.all<mav::msg::FileTransferProtocol>().size(), 1u);
+  EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
+}
+
+TEST(LinkSigning, SetupSigningOnlyUnsignedWithoutKeyOrSignedWithTheKey) {
+  Gcs g;
+  g.run(0.5);
+  const auto key = signing_key(5), other = signing_key(6);
+  mav::msg::SetupSigning s;
+  s.target_system = 1;
+  s.target_component = 1;
+  std::memcpy(s.secret_key, key.data(), 32);
+  s.initial_timestamp = 5000000000ull;
+  g.send(s);  // no key yet: accepted over the unsigned link
+  g.frames.clear();
+  g.run(0.2);
+  ASSERT_TRUE(g.link->signing().enabled());
+  EXPECT_TRUE(g.link->signing().key_is(key.data()));
+  EXPECT_GE(g.link->signing().timestamp(), 5000000000ull);
+  EXPECT_EQ(g.texts().front(), "MAVLink signing on");
+  std::memcpy(s.secret_key, other.data(), 32);
+  g.send(s);  // unsigned, with a key set: refused
+  g.run(0.2);
+  EXPECT_TRUE(g.link->signing().key_is(key.data()));
+  mav::Signing sign;
+  sign.set_key(key.data());
+  sign.advance(5000000000ull);
+  g.signer = &sign;
+  std::memset(s.secret_key, 0, 32);
+  g.send(s);  // signed with the key: all zero turns signing off
+  g.frames.clear();
+  g.run(0.2);
+  EXPECT_FALSE(g.link->signing().enabled());
+  for (const auto& f : g.frames) EXPECT_FALSE(f.is_signed);
+}
+
+TEST(LinkSigning, NewStreamOverAMinuteBehindIsRefused) {
+  Gcs g;
+  const auto key = signing_key(7);
+  g.link->set_signing_key(key.data());
+  mav::Signing now, old;
+  now.set_key(key.data());
+  old.set_key(key.data());
+  now.advance(100000000);          // 1000 s
+  old.advance(100000000 - 6000001);  // a minute and 10 us before
+  g.run(0.5);
+  g.signer = &now;
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400).result, 0);
+  g.command(400, 0);
+  EXPECT_EQ(g.ack(400).result, 0);
+  g.signer = &old;
+  g.tx = mav::Sender(Gcs::kSys, 191);  // another component: a new stream
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400).result, 2);
+  EXPECT_FALSE(g.sim->commander().armed());
+}
+
+}  // namespace

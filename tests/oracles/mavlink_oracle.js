@@ -86,8 +86,8 @@ const sameToken = (type, a, b) => {
   return BigInt(a) === BigInt(b);
 };
 
+const key = MavLinkPacketSignature.key('nnfc oracle');  // both ways' signing key
 if (mode === 'write') {
-  const key = MavLinkPacketSignature.key('nnfc oracle');
   const frames = [];
   const lines = [];
   let seq = 0;
@@ -161,7 +161,7 @@ function finish() {
   if (crcErrors) errors.push(`node-mavlink found ${crcErrors} CRC errors`);
   if (packets.length !== expected.length) errors.push(`node-mavlink parsed ${packets.length} frames, nnfc wrote ${expected.length}`);
   let offset = 0;
-  let sameBytes = 0;
+  let sameBytes = 0, signedOk = 0;
   packets.forEach((p, i) => {
     const e = expected[i];
     if (!e) return;
@@ -186,6 +186,8 @@ function finish() {
     }
     const sig = p.signature ? p.buffer.subarray(p.buffer.length - 13).toString('hex') : '-';
     if (sig !== e.sig) errors.push(`${where}: signature ${sig}, expected ${e.sig}`);
+    if (p.signature && !p.signature.matches(key)) errors.push(`${where}: nnfc's signature does not match the key`);
+    if (p.signature) signedOk++;
     // The same values serialized by node-mavlink: byte for byte nnfc's frame (the one difference the
     // spec allows: node-mavlink truncates an all-zero payload to 0 bytes, MAVLink 2 keeps 1).
     const ours = data.subarray(offset, offset + p.buffer.length);
@@ -202,5 +204,5 @@ function finish() {
     console.error(`${errors.length} mismatches`);
     process.exit(1);
   }
-  console.log(`node-mavlink accepted all ${packets.length} frames of nnfc's encoder; ${sameBytes} byte-identical to its own`);
+  console.log(`node-mavlink accepted all ${packets.length} frames of nnfc's encoder (${signedOk} signed, verified with the key); ${sameBytes} byte-identical to its own`);
 }

@@ -20,9 +20,10 @@ add_custom_command(
   COMMENT "Generating MAVLink message header from node-mavlink" VERBATIM)
 add_custom_target(nnfc_fw_mavlink_messages DEPENDS ${gen_header})
 
-add_library(nnfc_fw_mavlink STATIC frame.cpp parser.cpp ${gen_header})
+add_library(nnfc_fw_mavlink STATIC frame.cpp parser.cpp signing.cpp ${gen_header})
 add_dependencies(nnfc_fw_mavlink nnfc_fw_mavlink_messages)
 target_include_directories(nnfc_fw_mavlink PUBLIC ${PROJECT_SOURCE_DIR}/firmware ${gen_dir})
+target_link_libraries(nnfc_fw_mavlink PUBLIC nnfc_fw_core)  # SHA-256 for signing
 nnfc_firmware_target(nnfc_fw_mavlink)
 
 # nnfc_fw_mavlink_link: the link module (telemetry, commands, parameters, setpoints) over a byte stream

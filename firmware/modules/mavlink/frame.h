@@ -9,6 +9,7 @@
 
 #include "modules/mavlink/crc.h"
 #include "modules/mavlink/messages.h"
+#include "modules/mavlink/signing.h"
 
 namespace nnfc::mavlink {
 
@@ -34,9 +35,10 @@ struct Frame {
   uint32_t msgid = 0;
   uint8_t payload[kMaxPayloadLength] = {};
   uint16_t checksum = 0;
-  // Kept as received, for the signing check of a later layer (this codec does not verify it).
   bool is_signed = false;
-  uint8_t signature[kSignatureLength] = {};
+  uint8_t signature[kSignatureLength] = {};  // as received
+  // The parser's verdict with its Signing (Parser::set_signing); kUnchecked without one.
+  SignatureCheck signature_check = SignatureCheck::kUnsigned;
 
   template <class M>
   bool is() const { return msgid == M::kId; }
@@ -77,9 +79,10 @@ class Sender {
  public:
   Sender(uint8_t sysid, uint8_t compid) : sysid_(sysid), compid_(compid) {}
 
+  // `signature` as for encode_frame() (Signing::sign() then fills it in).
   template <class M>
-  size_t send(const M& message, uint8_t* out, size_t capacity) {
-    const size_t n = encode(out, capacity, FrameHeader{seq_, sysid_, compid_, 0}, message);
+  size_t send(const M& message, uint8_t* out, size_t capacity, const uint8_t* signature = nullptr) {
+    const size_t n = encode(out, capacity, FrameHeader{seq_, sysid_, compid_, 0}, message, signature);
     if (n != 0) ++seq_;  // a frame that did not fit was not sent: no gap for the receiver
     return n;
   }

@@ -60,6 +60,8 @@ bool Link::Inbox<T, N>::pop(T& out) {
 
 Link::Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config)
     : core::WorkItem(ctx.queue), ctx_(ctx), stream_(stream), config_(config), sender_(config.sysid, config.compid) {
+  parser_.set_signing(&signing_);
+  signing_.set_link_id(config.signing_link_id);
   acks_.owner = this;
   mode_statuses_.owner = this;
 }
@@ -114,14 +116,17 @@ uint32_t Link::current_custom_mode() const {
 template <class M>
 void Link::send(const M& m) {
   uint8_t buf[kMaxFrameLength];
-  const size_t n = sender_.send(m, buf, sizeof buf);
+  static constexpr uint8_t kPlaceholder[kSignatureLength] = {};
+  const size_t n = sender_.send(m, buf, sizeof buf, signing_.enabled() ? kPlaceholder : nullptr);
   if (n == 0) return;
+  signing_.sign(buf, n);
   ++stats_.frames_out;
   if (stream_.write(buf, n) != n) ++stats_.write_short;
 }
 
 void Link::run() {
   const uint64_t now = ctx_.clock.now_us();
+  if (config_.signing_epoch != 0) signing_.advance(config_.signing_epoch + now / 10);
   status_sub_.copy(status_);
   receive();
   drain_inboxes();
@@ -145,7 +150,11 @@ void Link::receive() {
 void Link::handle(const Frame& f) {
   ++stats_.frames_in;
   if (f.sysid == config_.sysid && f.compid == config_.compid) return;  // our own echo
+  if (refused_by_signing(f)) return;
   switch (f.msgid) {
+    case msg::SetupSigning::kId:
+      handle_setup_signing(f);
+      break;
     case msg::CommandLong::kId: {
       const auto c = f.as<msg::CommandLong>();
       if (targets(c.target_system, c.target_component, config_)) handle_command(f, c);
@@ -190,6 +199,42 @@ void Link::handle(const Frame& f) {
     default:
       break;  // heartbeats of the ground station and everything else: nothing to do
   }
+}
+
+// With a key, what changes the vehicle needs the key's signature; telemetry requests and heartbeats
+// do not (the answers are signed anyway).
+bool Link::refused_by_signing(const Frame& f) {
+  if (!signing_.enabled() || f.signature_check == SignatureCheck::kValid) return false;
+  const char* what = nullptr;
+  switch (f.msgid) {
+    case msg::CommandLong::kId: what = "COMMAND_LONG"; break;
+    case msg::ParamSet::kId: what = "PARAM_SET"; break;
+    case msg::FileTransferProtocol::kId: what = "FTP"; break;
+    case msg::SetPositionTargetLocalNed::kId: what = "SET_POSITION_TARGET"; break;
+    case msg::SetupSigning::kId: what = "SETUP_SIGNING"; break;
+    default: return false;
+  }
+  ++stats_.unsigned_refused;
+  if (f.msgid == msg::CommandLong::kId) {
+    const auto c = f.as<msg::CommandLong>();
+    if (targets(c.target_system, c.target_component, config_)) send_ack(c.command, kResultDenied, f.sysid, f.compid);
+  }
+  if (signing_text_gate_.due(ctx_.clock.now_us(), 1000000)) {
+    char why[50];
+    core::TextBuilder(why, sizeof why).put(what).put(" refused: ").put(to_string(f.signature_check));
+    send_statustext(kSeverityWarning, why);
+  }
+  return true;
+}
+
+// SETUP_SIGNING (256): here only while no key is set (any link) or signed with the current key
+// (refused_by_signing). An all-zero key turns signing off.
+void Link::handle_setup_signing(const Frame& f) {
+  const auto m = f.as<msg::SetupSigning>();
+  if (!targets(m.target_system, m.target_component, config_)) return;
+  signing_.set_key(m.secret_key);
+  signing_.advance(m.initial_timestamp);
+  send_statustext(kSeverityNotice, signing_.enabled() ? "MAVLink signing on" : "MAVLink signing off");
 }
 
 void Link::send_ack(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compid) {

@@ -53,6 +53,10 @@ struct LinkConfig {
   double home_lon_deg = 8.545594;
   float home_alt_amsl = 488.0f;  // m
   int params_per_run = 4;        // PARAM_VALUEs sent per run while a list is being sent
+  // Signing's timestamp at boot (10 us since 2015-01-01 UTC; SITL: the host's clock). 0 without a wall
+  // clock: the timestamps then rise from SETUP_SIGNING's initial_timestamp and what the link hears.
+  uint64_t signing_epoch = 0;
+  uint8_t signing_link_id = 0;   // the link id in the frames this link signs
 };
 
 struct LinkStats {
@@ -65,6 +69,7 @@ struct LinkStats {
   uint32_t setpoints_in = 0;     // SET_POSITION_TARGET_LOCAL_NED published to trajectory_setpoint
   uint32_t setpoints_ignored = 0;
   uint32_t inbox_dropped = 0;
+  uint32_t unsigned_refused = 0;  // commands, parameter writes, setpoints, FTP and SETUP_SIGNING refused by signing
 };
 
 class Link final : public core::WorkItem {
@@ -93,6 +98,10 @@ class Link final : public core::WorkItem {
   // Enables FTP uploads and the policy switch (AUTOPILOT_VERSION then says FTP).
   void set_policy_target(PolicyTarget* target);
   const ftp::Server& ftp() const { return ftp_; }
+  // MAVLink 2 signing: with a key (32 bytes; all zero: off) commands, parameter writes, setpoints, FTP
+  // and SETUP_SIGNING must carry its valid signature; every frame sent is signed.
+  void set_signing_key(const uint8_t key[Signing::kKeyLength]) { signing_.set_key(key); }
+  const Signing& signing() const { return signing_; }
   void run() override;
 
   const LinkStats& stats() const { return stats_; }
@@ -120,6 +129,8 @@ class Link final : public core::WorkItem {
 
   void receive();
   void handle(const Frame& f);
+  bool refused_by_signing(const Frame& f);
+  void handle_setup_signing(const Frame& f);
   void handle_command(const Frame& f, const msg::CommandLong& c);
   void handle_setpoint(const msg::SetPositionTargetLocalNed& s);
   void handle_param_read(const Frame& f, const msg::ParamRequestRead& r);
@@ -151,6 +162,7 @@ class Link final : public core::WorkItem {
   ByteStream& stream_;
   LinkConfig config_;
   Parser parser_;
+  Signing signing_;
   Sender sender_;
   LinkStats stats_;
   ModeEntry modes_[kMaxModes] = {};
@@ -186,6 +198,7 @@ class Link final : public core::WorkItem {
   int loss_param_ = -1;
   int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
   uint16_t statustext_id_ = 0;
+  core::IntervalGate signing_text_gate_;  // one STATUSTEXT a second about refused unsigned frames
   core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
 };
 

@@ -60,6 +60,9 @@ Parser::Step Parser::step() {
   for (size_t i = 0; i < kSignatureLength; ++i) {
     frame_.signature[i] = is_signed ? buf_[crc_at + kChecksumLength + i] : 0;
   }
+  frame_.signature_check = !is_signed ? SignatureCheck::kUnsigned
+                           : signing_ ? signing_->check(buf_, total)
+                                      : SignatureCheck::kUnchecked;
   frame_total_ = total;
   ++stats_.frames_ok;
   count_sequence(frame_);

@@ -58,6 +58,10 @@ class Parser {
     for (size_t i = 0; i < size; ++i) push(data[i], on_frame);
   }
 
+  // Signed frames are checked against `signing` (its key, its replay record) and delivered with the
+  // verdict in Frame::signature_check; what to accept is the caller's decision.
+  void set_signing(Signing* signing) { signing_ = signing; }
+
   const ParserStats& stats() const { return stats_; }
   size_t sender_count() const { return sender_count_; }
   const SenderStats& sender(size_t i) const { return senders_[i]; }
@@ -72,6 +76,7 @@ class Parser {
 
   const MessageInfo* messages_;
   size_t message_count_;
+  Signing* signing_ = nullptr;
   uint8_t buf_[kMaxFrameLength];
   size_t len_ = 0;
   size_t frame_total_ = 0;
