@@ -68,13 +68,13 @@ function waitFor(name, pred, seconds, what) {
 }
 
 const proto = new MavLinkProtocolV2(255, 190);
+const signedProto = new MavLinkProtocolV2(255, 190, MavLinkProtocolV2.IFLAG_SIGNED);  // flag set before the CRC
 let seq = 0, signMs = Date.now();
 // node-mavlink's own signing; its timestamps have 1 ms steps, so each frame gets a later millisecond.
 function frame(msg, signKey) {
-  const buf = proto.serialize(msg, seq++ % 256);
-  if (!signKey) return buf;
+  if (!signKey) return proto.serialize(msg, seq++ % 256);
   signMs = Math.max(signMs + 1, Date.now());
-  return proto.sign(buf, 3, signKey, signMs);
+  return signedProto.sign(signedProto.serialize(msg, seq++ % 256), 3, signKey, signMs);
 }
 const sendRaw = (buf) => sock.send(buf, vehicle.port, vehicle.address);
 function commandLong(cmd, p1) {
