@@ -194,10 +194,27 @@ int read(const std::string& dir) {
     if (!known) error(where + ": id not generated");
   });
   if (i != expected.size()) error("parsed " + std::to_string(i) + " frames, node-mavlink wrote " + std::to_string(expected.size()));
+  // Each signed frame with one signature bit flipped, to a fresh record: refused.
+  size_t tampered_refused = 0;
+  for (size_t at = 0, k = 0; at < bytes.size() && k < expected.size(); ++k) {
+    const size_t size = kHeaderLength + bytes[at + 1] + kChecksumLength + (bytes[at + 2] & kIncompatSigned ? kSignatureLength : 0);
+    if (bytes[at + 2] & kIncompatSigned) {
+      std::vector<uint8_t> bad(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + size));
+      bad.back() ^= 0x10;
+      Signing fresh;
+      fresh.set_key(oracle_key().data());
+      Parser p;
+      p.set_signing(&fresh);
+      p.push(bad.data(), bad.size(), [&](const Frame& f) { tampered_refused += f.signature_check == SignatureCheck::kBadSignature; });
+    }
+    at += size;
+  }
+  if (tampered_refused != signed_frames) error("a tampered signature was not refused");
   const auto& st = parser.stats();
   if (st.crc_errors || st.unknown_ids || st.bad_flags || st.bytes_dropped || st.lost) error("parser counted errors or losses");
   std::printf("nnfc parsed %zu frames of node-mavlink (%zu signed, %zu of them verified, %zu with an empty payload); "
-              "%zu re-encoded byte for byte\n", i, signed_frames, verified, zero_length, same_bytes);
+              "%zu re-encoded byte for byte; %zu tampered signatures refused\n", i, signed_frames, verified, zero_length,
+              same_bytes, tampered_refused);
   return g_errors ? 1 : 0;
 }
 
