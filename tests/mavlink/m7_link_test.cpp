@@ -1,7 +1,7 @@
 // The link module on the emulated Cortex-M7 (QEMU mps2-an500): a Link on static storage with a memory
 // stream; one second of gyro publishes must send a HEARTBEAT with PX4's identity, a COMMAND_LONG it
 // does not know must be answered UNSUPPORTED with a STATUSTEXT, and a parameter list must come back
-// whole. The image's link check proves the module pulls in no heap, exceptions or RTTI. Exits 0 or 1.
+// whole; with a signing key, every frame is signed with it and an unsigned command is denied. The image's link check proves the module pulls in no heap, exceptions or RTTI. Exits 0 or 1.
 #include <string.h>
 
 #include "console.h"
@@ -23,7 +23,7 @@ struct MemoryStream final : mav::ByteStream {
   uint8_t in[512];
   size_t in_len = 0;
   mav::Parser out;  // parses what the link writes
-  int heartbeats = 0, acks_unsupported = 0, texts = 0, params = 0;
+  int heartbeats = 0, acks_unsupported = 0, acks_denied = 0, texts = 0, params = 0, signed_ok = 0, not_signed_ok = 0;
   bool px4 = false;
   size_t read(uint8_t* buf, size_t cap) override {
     const size_t n = in_len < cap ? in_len : cap;
@@ -39,6 +39,9 @@ struct MemoryStream final : mav::ByteStream {
         px4 = h.autopilot == 12 && h.type == 2 && h.custom_mode == (3u << 16);
       }
       if (f.is<mav::msg::CommandAck>()) acks_unsupported += f.as<mav::msg::CommandAck>().result == 3;
+      if (f.is<mav::msg::CommandAck>()) acks_denied += f.as<mav::msg::CommandAck>().result == 2;
+      if (f.signature_check == mav::SignatureCheck::kValid) ++signed_ok;
+      else ++not_signed_ok;
       if (f.is<mav::msg::Statustext>()) ++texts;
       if (f.is<mav::msg::ParamValue>()) ++params;
     });
@@ -92,6 +95,20 @@ int main() {
   g_stream.in_len = gcs.send(r, g_stream.in, sizeof g_stream.in);
   run_ms(3);
   check(g_stream.params == 2, "parameter list");
+
+  uint8_t key[mav::Signing::kKeyLength];
+  for (size_t i = 0; i < sizeof key; ++i) key[i] = static_cast<uint8_t>(3 * i + 1);
+  mav::Signing verify;
+  verify.set_key(key);
+  g_stream.out.set_signing(&verify);
+  g_link.set_signing_key(key);
+  g_stream.signed_ok = g_stream.not_signed_ok = 0;
+  run_ms(1100);
+  check(g_stream.signed_ok > 10 && g_stream.not_signed_ok == 0, "signing: every frame signed with the key");
+  c.command = 400;
+  g_stream.in_len = gcs.send(c, g_stream.in, sizeof g_stream.in);
+  run_ms(2);
+  check(g_stream.acks_denied == 1 && g_link.stats().unsigned_refused == 1, "signing: unsigned command denied");
 
   con::write(g_failures ? "m7_link_test: FAILED\n" : "m7_link_test: passed\n");
   return g_failures ? 1 : 0;
