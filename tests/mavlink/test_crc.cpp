@@ -32,6 +32,9 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
   EXPECT_EQ(msg::AvailableModesMonitor::kCrcExtra, 30);
   EXPECT_EQ(msg::MissionRequestList::kCrcExtra, 132);
   EXPECT_EQ(msg::MissionCount::kCrcExtra, 221);
+  EXPECT_EQ(msg::SetupSigning::kCrcExtra, 71);
+  EXPECT_EQ(msg::SetupSigning::kId, 256u);
+  EXPECT_EQ(msg::SetupSigning::kMaxLength, 42);
   // Not in node-mavlink's registry: computed by the generator from the spec's fields.
   EXPECT_EQ(msg::ProtocolVersion::kCrcExtra, 217);
   EXPECT_EQ(msg::ProtocolVersion::kId, 300u);
@@ -39,7 +42,7 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
 }
 
 TEST(MavlinkMessages, TableIsSortedAndConsistent) {
-  ASSERT_EQ(kMessageCount, 27u);
+  ASSERT_EQ(kMessageCount, 28u);
   for (size_t i = 0; i < kMessageCount; ++i) {
     EXPECT_LE(kMessages[i].min_length, kMessages[i].max_length) << kMessages[i].name;
     if (i > 0) {
