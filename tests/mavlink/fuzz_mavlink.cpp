@@ -1,10 +1,12 @@
 // libFuzzer target: any byte string through the MAVLink parser, fed byte by byte and in one go (the
 // two must agree); every accepted frame must be self-consistent and re-encode to a frame that parses
-// to the same message.
+// to the same message. Both check signatures with the oracle's key (its signed seeds pass, the rest
+// fail): their verdicts and replay records must agree too.
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
+#include "core/sha256.h"
 #include "modules/mavlink/parser.h"
 
 using namespace nnfc::mavlink;
@@ -18,10 +20,17 @@ struct Counter {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Parser whole, bytewise;
+  uint8_t key[Signing::kKeyLength];
+  nnfc::core::Sha256::hash("nnfc oracle", 11, key);  // node-mavlink's key for this passphrase
+  Signing whole_signing, bytewise_signing;
+  whole_signing.set_key(key);
+  bytewise_signing.set_key(key);
+  whole.set_signing(&whole_signing);
+  bytewise.set_signing(&bytewise_signing);
   Counter a, b;
   whole.push(data, size, [&](const Frame& f) {
     ++a.frames;
-    a.sum += f.msgid + f.seq + f.length;
+    a.sum += f.msgid + f.seq + f.length + 1000u * static_cast<uint32_t>(f.signature_check);
     if (f.length > kMaxPayloadLength || !whole.find(f.msgid)) __builtin_trap();
     for (size_t i = f.length; i < kMaxPayloadLength; ++i) {
       if (f.payload[i] != 0) __builtin_trap();  // zero-extension
@@ -43,10 +52,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t i = 0; i < size; ++i) {
     bytewise.push(data[i], [&](const Frame& f) {
       ++b.frames;
-      b.sum += f.msgid + f.seq + f.length;
+      b.sum += f.msgid + f.seq + f.length + 1000u * static_cast<uint32_t>(f.signature_check);
     });
   }
-  if (a.frames != b.frames || a.sum != b.sum) __builtin_trap();
+  if (a.frames != b.frames || a.sum != b.sum || whole_signing.timestamp() != bytewise_signing.timestamp())
+    __builtin_trap();
   const ParserStats& s = whole.stats();
   // Every byte is in an accepted frame, dropped, or still kept for the frame being assembled.
   if (s.bytes_dropped > size || s.frames_ok != a.frames) __builtin_trap();
