@@ -3,8 +3,8 @@
 if(NOT TARGET nnfc_fw_mavlink)
   return()  # not built without Node and node-mavlink (see firmware/modules/mavlink/CMakeLists.txt)
 endif()
-nnfc_gtest(mavlink_tests SOURCES test_crc.cpp test_messages.cpp test_parser.cpp LIBS nnfc_fw_mavlink)
-nnfc_gtest(mavlink_ftp_test SOURCES test_ftp.cpp LIBS nnfc_fw_mavlink_link)
+nnfc_gtest(mavlink_tests SOURCES crc_test.cpp messages_test.cpp parser_test.cpp LIBS nnfc_fw_mavlink)
+nnfc_gtest(mavlink_ftp_test SOURCES ftp_test.cpp LIBS nnfc_fw_mavlink_link)
 
 # Oracle: node-mavlink serializes known values that our parser must decode (and re-encode byte for
 # byte); our encoder writes frames that node-mavlink's parser must accept with the same values.
@@ -33,9 +33,9 @@ if(TARGET mavlink_fuzz_parser)
   set_tests_properties(mavlink_fuzz_parser PROPERTIES FIXTURES_REQUIRED mavlink_oracle_node)
 endif()
 
-# The link module on the SITL board against an in-memory ground station (test_link.cpp).
+# The link module on the SITL board against an in-memory ground station (link_test.cpp).
 if(TARGET nnfc_mavlink_udp AND TARGET nnfc_neural_sitl)
-  nnfc_gtest(mavlink_link_test SOURCES test_link.cpp LIBS nnfc_mavlink_udp nnfc_neural_sitl nnfc_sitl)
+  nnfc_gtest(mavlink_link_test SOURCES link_test.cpp LIBS nnfc_mavlink_udp nnfc_neural_sitl nnfc_sitl)
   target_compile_definitions(mavlink_link_test PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
