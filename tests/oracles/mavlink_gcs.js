@@ -30,6 +30,7 @@ const fs = require('fs');
 const os = require('os');
 const path = require('path');
 const { spawn, execFileSync } = require('child_process');
+const { makeWaiters } = require('./mavlink_waiters');
 const { PassThrough } = require('stream');
 const { minimal, standard, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MSG_ID_MAGIC_NUMBER } =
   require('node-mavlink');
@@ -72,7 +73,7 @@ const watchdog = setTimeout(() => fail('timed out (90 s wall clock)'), 90000);
 const latest = new Map();
 const texts = [];
 const textIds = new Map();  // STATUSTEXT id -> index in texts
-const waiters = [];
+const waiters = makeWaiters((why) => fail(why));
 let vehicle = null;  // { address, port } of the vehicle's socket
 let heartbeats = 0;
 let reRequested = 0;  // parameters asked for by index after the list
@@ -106,23 +107,10 @@ input.pipe(new MavLinkPacketSplitter({}, { magicNumbers })).pipe(new MavLinkPack
   }
   if (cls.MSG_NAME === 'PARAM_VALUE') params.set(m.paramId, m);
   if (cls.MSG_NAME === 'AVAILABLE_MODES') availableModes.set(m.modeIndex, m);
-  for (let i = waiters.length - 1; i >= 0; --i) {
-    if (waiters[i].name === cls.MSG_NAME && waiters[i].pred(m)) {
-      const w = waiters.splice(i, 1)[0];
-      clearTimeout(w.timer);
-      w.resolve(m);
-    }
-  }
+  waiters.deliver(cls.MSG_NAME, m);
 });
 
-// Resolves with the first NAME message for which pred holds, within `seconds` of wall clock.
-function waitFor(name, pred, seconds, what) {
-  return new Promise((resolve) => {
-    const w = { name, pred, resolve };
-    w.timer = setTimeout(() => fail(`${what}: no ${name} within ${seconds} s`), seconds * 1000);
-    waiters.push(w);
-  });
-}
+const waitFor = waiters.waitFor;
 
 const proto = new MavLinkProtocolV2(255, 190);
 let seq = 0;

@@ -10,6 +10,7 @@
 const dgram = require('dgram');
 const { spawn } = require('child_process');
 const { PassThrough } = require('stream');
+const { makeWaiters } = require('./mavlink_waiters');
 const { minimal, common, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, MavLinkPacketSignature } =
   require('node-mavlink');
 
@@ -37,7 +38,7 @@ function cleanup(code) {
 setTimeout(() => fail('timed out (40 s wall clock)'), 40000);
 
 let vehicle = null, framesIn = 0, badSig = 0, unsignedIn = 0, lastTs = -1, tsNotRising = 0;
-const waiters = [];
+const waiters = makeWaiters((why) => fail(why));
 const input = new PassThrough();
 input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
   ++framesIn;
@@ -51,21 +52,9 @@ input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data
   if (!cls) return;
   const m = p.protocol.data(p.payload, cls);
   if (cls.MSG_NAME === 'STATUSTEXT') texts.push(m.text.replace(/\0.*$/s, ''));
-  for (let i = waiters.length - 1; i >= 0; --i) {
-    if (waiters[i].name === cls.MSG_NAME && waiters[i].pred(m)) {
-      const w = waiters.splice(i, 1)[0];
-      clearTimeout(w.timer);
-      w.resolve(m);
-    }
-  }
+  waiters.deliver(cls.MSG_NAME, m);
 });
-function waitFor(name, pred, seconds, what) {
-  return new Promise((resolve) => {
-    const w = { name, pred, resolve };
-    w.timer = setTimeout(() => fail(`${what}: no ${name} within ${seconds} s`), seconds * 1000);
-    waiters.push(w);
-  });
-}
+const waitFor = waiters.waitFor;
 
 const proto = new MavLinkProtocolV2(255, 190);
 const signedProto = new MavLinkProtocolV2(255, 190, MavLinkProtocolV2.IFLAG_SIGNED);  // flag set before the CRC
