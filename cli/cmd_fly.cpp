@@ -39,6 +39,7 @@ struct FlyArgs {
   // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
   double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
   double noise_scale = 1, latency_s = -1, wind_std = -1, thrust_sag = 0;
+  double outage_at_s = -1, outage_s = 1;  // the external estimate drops out (sitl::SitlOptions)
   // --hitl: the Cortex-M7 flight image under QEMU flies (sitl/hitl.h); the SITL board runs beside it.
   bool hitl = false;
   std::string hitl_image = std::string(NNFC_SOURCE_DIR) + "/build/m7/firmware/boards/cortex_m7/nnfc_m7_hitl.elf";
@@ -129,6 +130,8 @@ int run_fly(const FlyArgs& a) {
   so.estimate_latency_ms = a.latency_s < 0 ? -1 : a.latency_s * 1000;  // --latency-s
   so.wind_force_std = a.wind_std;
   so.thrust_sag = a.thrust_sag;
+  so.estimate_outage_at_s = a.outage_at_s;
+  so.estimate_outage_s = a.outage_s;
   SquareRun run = prepare_square_run(spec);
   sitl::Sitl& sitl = *run.sitl;
 #ifdef NNFC_HAVE_HITL
@@ -280,6 +283,9 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   sub.add_option("--latency-s", a->latency_s, "estimate latency, s (default: the robot config's)")->check(CLI::Range(0.0, 1.0));
   sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));
   sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  sub.add_option("--estimate-outage-at", a->outage_at_s, "the position estimate drops out at this flight time, s "
+                 "(the failsafe without position: descend)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--estimate-outage-s", a->outage_s, "how long the estimate stays out, s")->capture_default_str()->check(positive_number());
   sub.add_flag("--hitl", a->hitl, "hardware in the loop: the Cortex-M7 flight image under QEMU flies, over its "
                "emulated UART (MAVLink HIL messages, lockstep); needs the m7 build");
   sub.add_option("--hitl-image", a->hitl_image, "the HITL image (nnfc_m7_hitl.elf)")->capture_default_str();

@@ -17,6 +17,8 @@ ImuModel::ImuModel(const ImuAxisConfig& gyro, const ImuAxisConfig& accel, uint64
 }
 
 bool ImuModel::update(double t, const Eigen::Vector3d& omega, const Eigen::Vector3d& specific_force) {
+  force_sum_ += specific_force;
+  ++force_n_;
   // Small tolerance so that t = k/rate computed by repeated addition still samples.
   if (t + 1e-9 < next_time_) return false;
   const double since = sample_.time == 0 && last_time_ == 0 ? 0.0 : t - last_time_;
@@ -26,7 +28,9 @@ bool ImuModel::update(double t, const Eigen::Vector3d& omega, const Eigen::Vecto
   }
   sample_.time = t;
   sample_.gyro = omega + gyro_bias_ + normal3(rng_, gyro_cfg_.noise_std);
-  sample_.accel = specific_force + accel_bias_ + normal3(rng_, accel_cfg_.noise_std);
+  sample_.accel = force_sum_ / force_n_ + accel_bias_ + normal3(rng_, accel_cfg_.noise_std);
+  force_sum_.setZero();
+  force_n_ = 0;
   last_time_ = t;
   const double period = 1.0 / gyro_cfg_.rate_hz;
   next_time_ = std::floor((t + 1e-9) / period + 1.0) * period;

@@ -23,7 +23,9 @@ class ImuModel {
  public:
   ImuModel(const ImuAxisConfig& gyro, const ImuAxisConfig& accel, uint64_t seed, uint64_t stream = 0);
   // Truth at time t; returns true when a new sample was taken (then sample() holds it). Samples are
-  // taken at multiples of 1/gyro.rate_hz (the accelerometer is sampled with the gyro).
+  // taken at multiples of 1/gyro.rate_hz (the accelerometer is sampled with the gyro). The accelerometer
+  // reads the mean specific force of the truths given since the last sample, as a real IMU's delta
+  // velocity does: a touchdown's stop shows in it whichever physics step it falls in.
   bool update(double t, const Eigen::Vector3d& angular_velocity_body, const Eigen::Vector3d& specific_force_body);
   const ImuSample& sample() const { return sample_; }
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
@@ -35,6 +37,8 @@ class ImuModel {
   Eigen::Vector3d gyro_bias_, accel_bias_;
   double next_time_ = 0;
   double last_time_ = 0;
+  Eigen::Vector3d force_sum_{0, 0, 0};  // specific force summed since the last sample
+  int force_n_ = 0;
   ImuSample sample_;
 };
 

@@ -141,6 +141,9 @@ void Sitl::step() {
     }
     o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()), o.q[3] = float(e.attitude.z());
   }
+  if (in.odometry && options_.estimate_outage_at_s >= 0 && t >= options_.estimate_outage_at_s &&
+      t < options_.estimate_outage_at_s + options_.estimate_outage_s)
+    in.odometry = false;
   if (remote_) remote_->filter(in);
   if (in.imu) {
     board_.topics.sensor_accel.publish(in.accel);

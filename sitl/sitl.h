@@ -34,6 +34,10 @@ struct SitlOptions {
   double wind_correlation_s = 1;    // s, with wind_force_std
   double thrust_sag = 0;            // thrust falls linearly by this fraction over thrust_sag_s (battery sag)
   double thrust_sag_s = 40;
+  // The external estimate (motion capture) drops out: no vehicle_odometry from estimate_outage_at_s for
+  // estimate_outage_s seconds of simulated time (at < 0: never).
+  double estimate_outage_at_s = -1;
+  double estimate_outage_s = 0;
   // Only the estimator runs (no commander, cascade or mission): the caller drives the motors through
   // vehicle().set_command(), as `nnfc eval` flies a policy on the board's sensors and estimator.
   bool estimator_only = false;
@@ -100,6 +104,11 @@ class Sitl {
   msg::vehicle_command_ack_s command(uint32_t command, float p1 = 0, float p2 = 0, float p7 = NAN);
   msg::vehicle_command_ack_s set_mode(const std::string& name);
 
+  // The external estimate drops out from `at_s` (simulated time) for `duration_s` (SitlOptions).
+  void set_estimate_outage(double at_s, double duration_s) {
+    options_.estimate_outage_at_s = at_s;
+    options_.estimate_outage_s = duration_s;
+  }
   // Called after every step (recorders, loggers on the host side).
   void add_step_observer(std::function<void(const Sitl&)> f) { observers_.push_back(std::move(f)); }
   // Hardware in the loop: `remote` flies, the board runs beside it (nullptr: the board flies).

@@ -154,7 +154,7 @@ TEST(Commander, RegisteredModeSwitchingRefusalAndFailsafe) {
   Board b;
   ModelMode nn;
   const int id = b.cmdr.register_mode(nn);
-  ASSERT_EQ(id, 4);
+  ASSERT_EQ(id, commander::Commander::kDescendMode + 1);  // after the built-in modes
   EXPECT_EQ(b.cmdr.register_mode(nn), -1);  // one name once
   EXPECT_EQ(b.cmdr.mode_id("neural"), id);
   b.run(0.1);
@@ -202,7 +202,7 @@ TEST(Commander, RegisteredModeSwitchingRefusalAndFailsafe) {
 TEST(Commander, ExternalModeTalksThroughModeStatus) {
   Board b;
   const int id = b.cmdr.register_external_mode("neural");
-  ASSERT_EQ(id, 4);
+  ASSERT_EQ(id, commander::Commander::kDescendMode + 1);  // after the built-in modes
   EXPECT_EQ(b.cmdr.register_external_mode("neural"), -1);
   EXPECT_EQ(b.cmdr.register_external_mode("a_name_over_15_chars"), -1);
   auto status = [&](bool ready, bool fault, const char* reason, float min_height = 0.5f) {

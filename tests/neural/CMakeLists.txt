@@ -2,7 +2,7 @@ set(_neural_tests observation_test.cpp action_mapping_test.cpp policy_model_test
     envelope_test.cpp)
 set(_neural_libs nnfc_fw_neural_control nnfc_fw_neural_default_policy nnfc_fw_modules nnfc_export nnfc_sim Eigen3::Eigen)
 if(TARGET nnfc_sitl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/neural_sitl_test.cpp)
-  list(APPEND _neural_tests neural_sitl_test.cpp envelope_sitl_test.cpp)
+  list(APPEND _neural_tests neural_sitl_test.cpp envelope_sitl_test.cpp position_loss_sitl_test.cpp)
   list(APPEND _neural_libs nnfc_neural_sitl nnfc_sitl)
 endif()
 nnfc_gtest(neural_test SOURCES ${_neural_tests} LIBS ${_neural_libs}

@@ -105,6 +105,27 @@ TEST(SimImu, RateNoiseAndBias) {
   EXPECT_GT(std::abs(imu.accel_bias().z()) + std::abs(imu.accel_bias().x()) + std::abs(imu.accel_bias().y()), 0.0);
 }
 
+// The accelerometer reads the mean specific force since its last sample (a real IMU's delta velocity):
+// a one-physics-step impulse (a touchdown) between samples is seen in full, not only when it happens to
+// fall on a sampled step. Four physics steps per sample here.
+TEST(SimImu, AccelIsTheMeanSinceTheLastSample) {
+  ImuAxisConfig gyro{250, 0.0, 0.0, 0.0}, accel{250, 0.0, 0.0, 0.0};
+  ImuModel imu(gyro, accel, 1);
+  const double dt = 1.0 / 1000;
+  const Eigen::Vector3d omega(0, 0, 0), rest(0, 0, -g), impulse(0, 0, -g - 400);
+  ASSERT_TRUE(imu.update(0, omega, rest));
+  EXPECT_NEAR(imu.sample().accel.z(), -g, 1e-12);
+  int samples = 0;
+  for (int k = 1; k <= 8; ++k) {
+    // The impulse in the second physics step after a sample: not on a sampled step.
+    if (imu.update(k * dt, omega, k == 2 ? impulse : rest)) {
+      ++samples;
+      EXPECT_NEAR(imu.sample().accel.z(), k == 4 ? -g - 100 : -g, 1e-9) << "sample at step " << k;
+    }
+  }
+  EXPECT_EQ(samples, 2);
+}
+
 TEST(SimEstimate, RateLatencyAndNoise) {
   EstimateConfig cfg{100, 10, 0.002, 0.0, 0.0};
   EstimateModel est(cfg, 1);

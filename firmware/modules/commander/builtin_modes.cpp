@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "core/math.h"
+
 namespace nnfc::commander {
 
 namespace {
@@ -82,6 +84,34 @@ void OffboardMode::update(const ModeInputs& in, ModeOutput& out) {
   const uint64_t last = in.setpoint ? in.setpoint->timestamp : 0;
   const uint64_t since = last > in.entered_at ? last : in.entered_at;  // wait loss_t for the first one
   if (in.now > since && (in.now - since) * 1e-6f > loss_t) out.failsafe_reason = "offboard setpoints lost";
+}
+
+void DescendMode::on_enter(const ModeInputs& in) {
+  yaw_ = core::Quat::from(in.attitude->q).yaw();
+  integral_ = 0;
+  last_ = in.now;
+}
+
+void DescendMode::update(const ModeInputs& in, ModeOutput& out) {
+  const float dt = in.now > last_ ? core::clamp((in.now - last_) * 1e-6f, 0.f, 0.02f) : 0.f;
+  last_ = in.now;
+  float thrust = 0;  // on the ground: idle (the land detector disarms)
+  if (!in.landed) {
+    if (in.vertical_velocity_fresh) {
+      const float error = settings_.land_speed - in.local_position->vz;  // NED: positive = descend faster
+      integral_ = core::clamp(integral_ + error * dt, -2.f, 4.f);
+      const float accel_down = kVelocityGain * error + kIntegralGain * integral_;
+      thrust = in.hover_thrust * core::clamp(1.f - accel_down / core::kGravity, 0.2f, 1.5f);
+    } else {
+      thrust = in.hover_thrust * kOpenLoopThrust;
+    }
+  }
+  msg::vehicle_attitude_setpoint_s& a = out.attitude_setpoint;
+  core::Quat::from_euler(0.f, 0.f, yaw_).to(a.q_d);
+  a.thrust_body[0] = a.thrust_body[1] = 0.f;
+  a.thrust_body[2] = -thrust;
+  a.yaw_sp_move_rate = 0.f;
+  out.publish_attitude_setpoint = true;
 }
 
 }  // namespace nnfc::commander

@@ -1,5 +1,6 @@
 // The commander's own flight modes: position (hold), takeoff, land, offboard (track a mission's setpoints
-// with the classical cascade). Registered by Commander::init() in this order (ids 0..3).
+// with the classical cascade), descend (the failsafe without a position estimate). Registered by
+// Commander::init() in this order (ids 0..4).
 #pragma once
 #include "modules/commander/commander_params.h"
 #include "modules/commander/flight_mode.h"
@@ -61,6 +62,36 @@ class OffboardMode final : public FlightMode {
 
  private:
   const Settings& settings_;
+};
+
+// The failsafe when the position estimate is gone (PX4's Descend): level attitude at the heading it was
+// entered with, collective thrust from the hover thrust and the vertical velocity (dead-reckoned by the
+// estimator) descending at MPC_LAND_SPEED, an integral term carrying the hover-thrust error; open loop
+// at 85% of hover thrust once no vertical velocity is left. Needs no position: the mode of last resort.
+// On the ground the integral pushes the thrust down, so the land detector ends it as it ends land mode.
+class DescendMode final : public FlightMode {
+ public:
+  explicit DescendMode(const Settings& settings) : settings_(settings) {}
+  const char* name() const override { return "descend"; }
+  ModeFlags flags() const override {
+    ModeFlags f;
+    f.control_position = f.control_velocity = false;
+    f.needs_position = false;
+    return f;
+  }
+  void on_enter(const ModeInputs& in) override;
+  void update(const ModeInputs& in, ModeOutput& out) override;
+
+  // Vertical velocity loop: error -> downward acceleration (damping 1.15, 1.7 rad/s). On the ground the
+  // integral brings the thrust under the land detector's 0.6 x hover within about 0.5 s.
+  static constexpr float kVelocityGain = 4.f;      // 1/s
+  static constexpr float kIntegralGain = 3.f;      // 1/s^2
+  static constexpr float kOpenLoopThrust = 0.85f;  // of hover thrust, without a vertical velocity
+
+ private:
+  const Settings& settings_;
+  float yaw_ = 0, integral_ = 0;  // integral_: m/s, the velocity error integrated
+  uint64_t last_ = 0;
 };
 
 }  // namespace nnfc::commander

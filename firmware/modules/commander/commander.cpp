@@ -61,7 +61,8 @@ bool Commander::init() {
   for (size_t i = 0; i < sizeof kParams / sizeof kParams[0]; ++i) param_index_[i] = ctx_.params.find(kParams[i].name);
   update_params();
   if (register_mode(position_mode_) != kPositionMode || register_mode(takeoff_mode_) != kTakeoffMode ||
-      register_mode(land_mode_) != kLandMode || register_mode(offboard_mode_) != kOffboardMode)
+      register_mode(land_mode_) != kLandMode || register_mode(offboard_mode_) != kOffboardMode ||
+      register_mode(descend_mode_) != kDescendMode)
     return false;
   auto& t = ctx_.topics;
   lpos_sub_.subscribe(t.vehicle_local_position);
@@ -113,6 +114,8 @@ void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
   in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
                             lpos_.xy_valid && lpos_.z_valid;
   in.attitude_fresh = att_.timestamp && now - att_.timestamp <= msg::vehicle_attitude_s::kStaleAfterUs;
+  in.vertical_velocity_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
+                               lpos_.v_z_valid;
   in.angular_velocity_fresh =
       angvel_.timestamp && now - angvel_.timestamp <= msg::vehicle_angular_velocity_s::kStaleAfterUs;
   in.setpoint = &traj_;
@@ -120,6 +123,7 @@ void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
   for (int i = 0; i < 3; ++i) in.home[i] = home_[i];
   in.takeoff_altitude = takeoff_alt_;
   in.params = &ctx_.params;
+  in.hover_thrust = hover_thrust_;
 }
 
 const char* Commander::prearm_check() {
@@ -146,6 +150,7 @@ const char* Commander::switch_mode(int id, bool failsafe, const char* reason) {
     return "mode needs an armed, flying vehicle";
   }
   if (id != current_ || failsafe) {
+    descending_for_position_ = false;
     modes_[current_]->on_exit();
     current_ = id;
     mode_time_ = now;
@@ -241,9 +246,10 @@ void Commander::update_land_detector(uint64_t now) {
     return;
   }
   const float alt = home_[2] - lpos_.z;
-  const float speed_xy = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
+  // Without a horizontal velocity (descend after the position was lost) stillness is judged vertically.
+  const float speed_xy = lpos_.v_xy_valid ? sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy) : 0.f;
   if (landed_) {
-    if (alt > 0.15f || lpos_.vz < -0.5f) {
+    if ((lpos_.z_valid && alt > 0.15f) || (lpos_.v_z_valid && lpos_.vz < -0.5f)) {
       landed_ = false;
       took_off_ = true;
       landed_candidate_since_ = 0;
@@ -312,18 +318,36 @@ void Commander::run() {
   update_land_detector(now);
   in.landed = landed_;
 
+  if (armed_ && modes_[current_]->flags().needs_position && !in.local_position_fresh) {
+    // No mode that flies on position can go on: descend on attitude and vertical velocity.
+    switch_mode(kDescendMode, true, "local position lost");
+    descending_for_position_ = true;
+    fill_inputs(in, now);
+  }
+  // The estimate back (fresh for kPositionBackUs) in the air: hold there in position mode.
+  if (!in.local_position_fresh) position_fresh_since_ = 0;
+  else if (!position_fresh_since_) position_fresh_since_ = now;
+  if (armed_ && current_ == kDescendMode && descending_for_position_ && !landed_ && position_fresh_since_ &&
+      now - position_fresh_since_ >= kPositionBackUs) {
+    switch_mode(kPositionMode, true, "local position back: holding");
+    fill_inputs(in, now);
+  }
   if (armed_) {
     ModeOutput out;
     modes_[current_]->update(in, out);
     if (out.failsafe_reason) {
-      const char* why = switch_mode(kPositionMode, true, out.failsafe_reason);
-      if (why) switch_mode(kLandMode, true, out.failsafe_reason);
+      if (switch_mode(kPositionMode, true, out.failsafe_reason) && switch_mode(kLandMode, true, out.failsafe_reason))
+        switch_mode(kDescendMode, true, out.failsafe_reason);
     } else if (out.next_mode) {
       switch_mode(mode_id(out.next_mode), false, nullptr);
     } else if (out.publish_setpoint && !modes_[current_]->flags().external_setpoint &&
                setpoint_gate_.due(now, 20000)) {  // 50 Hz, as a position loop needs
       out.setpoint.timestamp = now;
       ctx_.topics.trajectory_setpoint.publish(out.setpoint);
+    }
+    if (out.publish_attitude_setpoint) {
+      out.attitude_setpoint.timestamp = now;
+      ctx_.topics.vehicle_attitude_setpoint.publish(out.attitude_setpoint);
     }
     // Auto-disarm: landed in land mode, or never took off.
     const float disarm_land = settings_.disarm_land;

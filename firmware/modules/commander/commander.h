@@ -1,6 +1,7 @@
 // The commander: arming (pre-arm checks: fresh estimates, and whatever the mode's entry_check demands,
 // e.g. a loaded and verified model), flight modes from a registry, mode switching at any time, failsafe
-// back to position mode, land detection and auto-disarm. vehicle_command in (every one answered with a
+// to position mode (land where position is refused, descend where land is too), descend whenever a mode
+// that needs a position loses it (position mode again when it is back), land detection and auto-disarm. vehicle_command in (every one answered with a
 // vehicle_command_ack: accepted, or refused with the reason), vehicle_status and vehicle_control_mode out.
 //
 // Adding a flight mode: implement FlightMode and call register_mode() before the flight; its id is the
@@ -21,7 +22,7 @@ class Commander final : public core::WorkItem {
  public:
   static constexpr int kMaxModes = 12;
   static constexpr int kMaxExternalModes = 4;
-  static constexpr int kPositionMode = 0, kTakeoffMode = 1, kLandMode = 2, kOffboardMode = 3;
+  static constexpr int kPositionMode = 0, kTakeoffMode = 1, kLandMode = 2, kOffboardMode = 3, kDescendMode = 4;
 
   explicit Commander(core::Context& ctx);
   bool init();
@@ -77,6 +78,7 @@ class Commander final : public core::WorkItem {
   TakeoffMode takeoff_mode_{settings_};
   LandMode land_mode_{settings_};
   OffboardMode offboard_mode_{settings_};
+  DescendMode descend_mode_{settings_};
   ExternalMode external_[kMaxExternalModes];
   int external_id_[kMaxExternalModes] = {};
   int external_count_ = 0;
@@ -103,6 +105,11 @@ class Commander final : public core::WorkItem {
   float home_[3] = {0, 0, 0};
   float takeoff_alt_ = 0;
   float hover_thrust_ = 0.5f;  // normalized, from the airframe
+  // Descend because the position estimate was lost: back to position mode once it is fresh again for
+  // kPositionBackUs (not on one stray sample).
+  static constexpr uint64_t kPositionBackUs = 200000;  // 20 estimates at 100 Hz
+  bool descending_for_position_ = false;
+  uint64_t position_fresh_since_ = 0;
   char failsafe_reason_[48] = "";
   core::IntervalGate setpoint_gate_, status_gate_;
 };

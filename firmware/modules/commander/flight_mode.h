@@ -2,13 +2,14 @@
 // commander only ever talks to this interface, so a new mode (the neural mode is the first) needs no
 // change to the commander. A mode declares which classical loops run (ModeFlags, published as
 // vehicle_control_mode), may refuse to be entered (entry_check returns the reason), may produce the
-// trajectory setpoint itself, and may ask to leave: a failsafe (back to position mode, with a reason)
-// or a regular switch (takeoff -> position when it reached its altitude).
+// trajectory setpoint itself, and may ask to leave: a failsafe (to position mode, else land, else descend,
+// with a reason) or a regular switch (takeoff -> position when it reached its altitude).
 #pragma once
 #include <stdint.h>
 
 #include "core/params.h"
 #include "msg/trajectory_setpoint.h"
+#include "msg/vehicle_attitude_setpoint.h"
 #include "msg/vehicle_angular_velocity.h"
 #include "msg/vehicle_attitude.h"
 #include "msg/vehicle_local_position.h"
@@ -45,6 +46,7 @@ struct ModeInputs {
   bool armed = false;
   bool landed = true;
   bool local_position_fresh = false, attitude_fresh = false, angular_velocity_fresh = false;
+  bool vertical_velocity_fresh = false;  // local_position->vz usable (also dead-reckoned without position)
   const msg::vehicle_local_position_s* local_position = nullptr;
   const msg::vehicle_attitude_s* attitude = nullptr;
   const msg::vehicle_angular_velocity_s* angular_velocity = nullptr;
@@ -54,11 +56,15 @@ struct ModeInputs {
   float home[3] = {0, 0, 0};    // NED position at arming
   float takeoff_altitude = 0;   // m above home, from the last takeoff command
   const core::Params* params = nullptr;  // for modes with parameters of their own
+  float hover_thrust = 0.5f;    // normalized collective thrust that holds the airframe's mass
 };
 
 struct ModeOutput {
   bool publish_setpoint = false;   // publish `setpoint` (timestamp filled in by the commander)
   msg::trajectory_setpoint_s setpoint{};
+  // A mode flying on attitude alone (no position loop: descend) publishes vehicle_attitude_setpoint.
+  bool publish_attitude_setpoint = false;
+  msg::vehicle_attitude_setpoint_s attitude_setpoint{};
   const char* failsafe_reason = nullptr;  // non-null: leave for position mode (failsafe), logged reason
   const char* next_mode = nullptr;        // non-null: switch to the mode of this name (regular)
 };

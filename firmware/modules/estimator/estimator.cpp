@@ -72,17 +72,24 @@ void Estimator::run() {
     t.vehicle_angular_velocity.publish(av);
   }
 
-  if (new_odom) {
-    const FilterOutput& o = filter_->output();
+  // Without an external estimate, keep publishing at its rate what is still known (heading, vertical
+  // velocity while dead-reckoned), position marked invalid: what a descent without position flies on.
+  const FilterOutput& out = filter_->output();
+  const bool dead_reckoning = !new_odom && out.odometry_lost && out.attitude_valid &&
+                              out.timestamp_sample >= last_lost_publish_ + kLostPublishIntervalUs;
+  if (dead_reckoning) last_lost_publish_ = out.timestamp_sample;
+  if (new_odom || dead_reckoning) {
+    const FilterOutput& o = out;
     msg::vehicle_local_position_s lp{};
     lp.timestamp = now;
-    lp.timestamp_sample = odom.timestamp_sample;
+    lp.timestamp_sample = new_odom ? odom.timestamp_sample : o.timestamp_sample;
     lp.x = o.position.x, lp.y = o.position.y, lp.z = o.position.z;
     lp.vx = o.velocity.x, lp.vy = o.velocity.y, lp.vz = o.velocity.z;
     lp.ax = o.acceleration.x, lp.ay = o.acceleration.y, lp.az = o.acceleration.z;
     lp.heading = o.attitude.yaw();
     lp.xy_valid = lp.z_valid = o.position_valid;
-    lp.v_xy_valid = lp.v_z_valid = o.velocity_valid;
+    lp.v_xy_valid = o.velocity_valid;
+    lp.v_z_valid = o.velocity_valid || o.vertical_velocity_valid;
     t.vehicle_local_position.publish(lp);
   }
 }

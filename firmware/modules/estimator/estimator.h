@@ -1,7 +1,8 @@
 // The estimator module: sensor_gyro (+ sensor_accel) and vehicle_odometry in, a StateFilter in between,
 // vehicle_angular_velocity (low-passed, with its derivative) and vehicle_attitude out on every gyro
 // sample (650 Hz on the paper's board), vehicle_local_position out on every external estimate (its
-// position carried forward over the estimate's latency with its velocity).
+// position carried forward over the estimate's latency with its velocity; while the external estimate is
+// lost, at 100 Hz with the position invalid and the dead-reckoned vertical velocity).
 #pragma once
 #include "core/context.h"
 #include "core/low_pass_filter.h"
@@ -30,6 +31,8 @@ class Estimator final : public core::WorkItem {
   uint64_t last_gyro_sample_ = 0;
   uint32_t param_generation_ = 0;
   bool filters_started_ = false;
+  static constexpr uint64_t kLostPublishIntervalUs = 10000;  // 100 Hz, the external estimate's rate
+  uint64_t last_lost_publish_ = 0;
 };
 
 }  // namespace nnfc::estimator

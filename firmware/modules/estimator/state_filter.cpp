@@ -18,6 +18,14 @@ void ExternalPoseFilter::predict(const msg::sensor_gyro_s& g, const msg::sensor_
   if (out_.attitude_valid && dt > 0.f) out_.attitude = (out_.attitude * Quat::from_rotation_vector(w * dt)).normalized();
   out_.timestamp_sample = g.timestamp_sample;
   out_.acceleration = out_.attitude.rotate(Vec3{a.x, a.y, a.z}) + Vec3{0, 0, core::kGravity};
+  if (out_.attitude_valid) vz_dead_reckoned_ += out_.acceleration.z * dt;
+  const uint64_t since = odom_arrival_t_ && g.timestamp_sample > odom_arrival_t_ ? g.timestamp_sample - odom_arrival_t_ : 0;
+  if (since > FilterOutput::kOdometryLostUs) {
+    out_.odometry_lost = true;
+    out_.position_valid = out_.velocity_valid = false;
+    out_.vertical_velocity_valid = out_.attitude_valid && since < FilterOutput::kDeadReckonUs;
+    out_.velocity.z = vz_dead_reckoned_;
+  }
   if (out_.position_valid) {
     float age = (g.timestamp_sample - ext_t_) * 1e-6f;
     out_.position = ext_pos_ + ext_vel_ * core::clamp(age, 0.f, 0.2f);
@@ -37,10 +45,13 @@ void ExternalPoseFilter::correct(const msg::vehicle_odometry_s& o) {
     out_.attitude_valid = true;
   }
   Vec3 p = Vec3::from(o.position), v = Vec3::from(o.velocity);
-  out_.velocity_valid = v.finite();
+  odom_arrival_t_ = last_gyro_t_ ? last_gyro_t_ : 1;
+  out_.odometry_lost = false;
+  out_.velocity_valid = out_.vertical_velocity_valid = v.finite();
   if (v.finite()) {
     ext_vel_ = v;
     out_.velocity = v;
+    vz_dead_reckoned_ = v.z;
   }
   if (p.finite()) {
     ext_pos_ = p;

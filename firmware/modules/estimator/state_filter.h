@@ -13,6 +13,12 @@ struct FilterOutput {
   core::Quat attitude;            // body FRD -> NED
   core::Vec3 position, velocity, acceleration;  // NED
   bool attitude_valid = false, position_valid = false, velocity_valid = false;
+  // The external estimate stopped (none for kOdometryLostUs after one came): position and velocity are
+  // invalid; velocity.z is dead-reckoned from the accelerometer since the last estimate and stays valid
+  // (vertical_velocity_valid) for kDeadReckonUs, long enough for a descent without position.
+  bool odometry_lost = false, vertical_velocity_valid = false;
+  static constexpr uint64_t kOdometryLostUs = 100000;
+  static constexpr uint64_t kDeadReckonUs = 10000000;
 };
 
 class StateFilter {
@@ -31,7 +37,8 @@ class StateFilter {
 // attitude from the latest external attitude, carried forward to now with the gyro samples taken since
 // its (delayed) sample time, so the attitude loop gets a fresh attitude at gyro rate; position and
 // velocity from the external estimate, position extrapolated over its latency with the velocity;
-// acceleration from the accelerometer rotated to NED plus gravity.
+// acceleration from the accelerometer rotated to NED plus gravity. When the external estimate stops, the
+// vertical velocity is carried on with the accelerometer (FilterOutput::odometry_lost).
 class ExternalPoseFilter final : public StateFilter {
  public:
   void predict(const msg::sensor_gyro_s& gyro, const msg::sensor_accel_s& accel) override;
@@ -47,6 +54,8 @@ class ExternalPoseFilter final : public StateFilter {
   FilterOutput out_;
   core::Vec3 ext_pos_, ext_vel_;
   uint64_t ext_t_ = 0;
+  uint64_t odom_arrival_t_ = 0;  // gyro sample time when the last external estimate arrived (0: never)
+  float vz_dead_reckoned_ = 0;   // m/s NED, the last estimate's vz integrated with the accelerometer
 };
 
 }  // namespace nnfc::estimator

@@ -83,7 +83,9 @@ bool Link::init() {
 
 bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   if (mode_count_ >= kMaxModes || custom_mode == 0) return false;
+  const bool selectable = mode_by_custom(custom_mode) == nullptr;  // DO_SET_MODE finds the first one
   ModeEntry& m = modes_[mode_count_++];
+  m.selectable = selectable;
   m.nav_state = nav_state;
   m.custom_mode = custom_mode;
   copy_str(m.name, sizeof m.name, name);
@@ -536,7 +538,7 @@ void Link::send_available_modes(int index) {
     a.mode_index = static_cast<uint8_t>(i + 1);
     a.standard_mode = px4::standard_mode(modes_[i].custom_mode);
     a.custom_mode = modes_[i].custom_mode;
-    a.properties = 0;  // selectable by the user, not advanced
+    a.properties = modes_[i].selectable ? 0 : kModePropertyNotUserSelectable;
     copy_str(a.mode_name, sizeof a.mode_name, modes_[i].name);
     send(a);
   }

@@ -82,6 +82,7 @@ class Link final : public core::WorkItem {
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
   static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
   static constexpr uint64_t kCapabilityFtp = 32;  // with a policy target (set_policy_target)
+  static constexpr uint8_t kModePropertyNotUserSelectable = 2;  // MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it.
   static constexpr uint16_t kCmdSwitchPolicy = 31010;
   // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,
@@ -112,6 +113,7 @@ class Link final : public core::WorkItem {
     uint8_t nav_state;
     uint32_t custom_mode;
     char name[16];
+    bool selectable;  // false: a second mode under an earlier one's custom_mode (descend under land)
   };
   template <class T, int N>
   struct Inbox final : core::PublishCallback {

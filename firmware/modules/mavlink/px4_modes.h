@@ -1,6 +1,7 @@
 // PX4's flight-mode encoding in HEARTBEAT.custom_mode (numbers from PX4's px4_custom_mode.h, facts
 // only): the main mode in bits 16..23, the sub mode (AUTO's) in bits 24..31. nnfc's modes map by name:
-// position -> POSCTL, offboard -> OFFBOARD, takeoff -> AUTO.TAKEOFF, land -> AUTO.LAND, and the k-th
+// position -> POSCTL, offboard -> OFFBOARD, takeoff -> AUTO.TAKEOFF, land and descend (the failsafe without
+// position) -> AUTO.LAND, and the k-th
 // external mode (the neural mode first) -> AUTO.EXTERNAL1 + k, as PX4 announces external modes.
 #pragma once
 #include <stdint.h>
@@ -33,6 +34,7 @@ inline uint32_t builtin_custom_mode(const char* name) {
   if (strcmp(name, "offboard") == 0) return custom_mode(kMainOffboard);
   if (strcmp(name, "takeoff") == 0) return custom_mode(kMainAuto, kAutoTakeoff);
   if (strcmp(name, "land") == 0) return custom_mode(kMainAuto, kAutoLand);
+  if (strcmp(name, "descend") == 0) return custom_mode(kMainAuto, kAutoLand);  // as PX4 reports its Descend
   return 0;
 }
 // The k-th external mode (0-based): AUTO.EXTERNAL(k+1); 0 beyond EXTERNAL8.
