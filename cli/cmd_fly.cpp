@@ -194,6 +194,7 @@ int run_fly(const FlyArgs& a) {
     j["failure"] = s.failure;
     j["crashed"] = s.crashed;
     j["failsafes"] = s.failsafes;
+    j["failsafe_events"] = s.failsafe_events;
     j["rmse_m"] = json_num(scored(s.rmse), 4);
     j["max_error_m"] = json_num(scored(s.max_error), 4);
     j["reach_time_s"] = reach;
@@ -227,6 +228,7 @@ int run_fly(const FlyArgs& a) {
                   !s.scored ? "n/a" : s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
                   text_num(scored(s.overshoot[i]), 3).c_str());
     std::printf("  hover error %s m RMS, failsafes %d\n", text_num(scored(s.hover_error), 3).c_str(), s.failsafes);
+    for (const std::string& e : s.failsafe_events) std::printf("    failsafe at %s\n", e.c_str());
     std::string head;
     for (double h : s.heading_error_deg) head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
     std::printf("  heading error to the setpoint yaw over the last 2 s of each segment, deg:%s\n", head.c_str());

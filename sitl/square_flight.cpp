@@ -4,6 +4,7 @@
 #include <chrono>
 #include <vector>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -48,7 +49,12 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
       }
     }
     const auto& st = t.vehicle_status.latest();
-    if (st.failsafe && (!last_failsafe || st.nav_state != last_nav)) ++sum.failsafes;
+    if (st.failsafe && (!last_failsafe || st.nav_state != last_nav)) {
+      ++sum.failsafes;
+      char when[32];
+      std::snprintf(when, sizeof when, "%.2f s -> ", s.time() - t0);
+      sum.failsafe_events.push_back(when + std::string(st.nav_state_name) + ": " + st.failsafe_reason);
+    }
     last_failsafe = st.failsafe;
     last_nav = st.nav_state;
     if (s.vehicle().crashed()) sum.crashed = true;

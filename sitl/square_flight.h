@@ -37,6 +37,8 @@ struct SquareSummary {
   bool scored = false;          // the mission ran to its end and was scored (else the figures below do not exist)
   bool crashed = false;
   int failsafes = 0;            // failsafe switches seen
+  std::vector<std::string> failsafe_events;  // each of them: "12.34 s -> descend: local position lost"
+
   double rmse = 0;              // m, 3D position error against the mission's setpoint, over the square (6T)
   double max_error = 0;         // m, same span
   std::array<double, 5> reach_time{};  // s from each segment's start (corners 1-4, back at start) to within 10 cm; -1 never

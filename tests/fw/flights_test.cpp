@@ -55,6 +55,22 @@ TEST(SquareFlight, SlowerMotorsStillFly) {
   EXPECT_LT(f.summary.rmse, 0.5);
 }
 
+// The estimate dropping out for 1 s in the middle of the square (SitlOptions::estimate_outage_*): the
+// summary names each failsafe with its time and reason; the vehicle lands, it does not crash.
+TEST(SquareFlight, EstimateOutageFailsafesAreNamed) {
+  sitl::SitlOptions o;
+  o.estimate_outage_at_s = 15;
+  o.estimate_outage_s = 1;
+  auto f = fly("x500", o);
+  EXPECT_FALSE(f.summary.crashed);
+  ASSERT_EQ(f.summary.failsafe_events.size(), 2u);
+  EXPECT_NE(f.summary.failsafe_events[0].find("descend: local position lost"), std::string::npos)
+      << f.summary.failsafe_events[0];
+  EXPECT_NE(f.summary.failsafe_events[1].find("position: local position back: holding"), std::string::npos)
+      << f.summary.failsafe_events[1];
+  EXPECT_EQ(f.summary.failsafes, 2);
+}
+
 TEST(SquareFlight, CsvHasOneRowPerSample) {
   auto f = fly("x500");
   const std::string path = testing::TempDir() + "/flight.csv";
