@@ -109,6 +109,12 @@ void print_hitl(const sitl::HitlReport& r) {
 
 // A figure that does not exist prints "n/a" (text) or null (JSON), never 0.
 std::string fmt4(double v) { return text_num(v, 4); }
+// An unscored flight's actuation figures: none exist (null in JSON).
+metrics::ActuationQuality unscored_actuation() {
+  metrics::ActuationQuality q;
+  q.hold_std = q.hold_std_max = q.mean_abs_change = q.smoothness = q.saturated_fraction = q.max_abs_change = q.rate_hz = NAN;
+  return q;
+}
 
 int run_fly(const FlyArgs& a) {
   SquareRunSpec spec;
@@ -205,7 +211,7 @@ int run_fly(const FlyArgs& a) {
     j["inference_us_max"] = neural ? Json(timing->inference_max) : Json();
     j["step_us_mean"] = neural ? json_num(timing->step_mean(), 3) : Json();
     j["step_us_max"] = neural ? Json(timing->step_max) : Json();
-    j["actuation"] = s.scored ? actuation_json(s.actuation, 4) : actuation_json(metrics::ActuationQuality{NA, NA, NA, NA, NA, 0, 0}, 4);
+    j["actuation"] = s.scored ? actuation_json(s.actuation, 4) : actuation_json(unscored_actuation(), 4);
     j["heading_error_deg"] = heading;
     j["csv"] = a.csv;
 #ifdef NNFC_HAVE_HITL
@@ -231,6 +237,9 @@ int run_fly(const FlyArgs& a) {
     std::printf("  motor commands (%s Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
                 text_num(scored(q.rate_hz), 0).c_str(), fmt4(scored(q.hold_std)).c_str(), fmt4(scored(q.hold_std_max)).c_str(),
                 fmt4(scored(q.mean_abs_change)).c_str(), fmt4(scored(q.smoothness)).c_str());
+    std::printf("  motor saturation: %s%% of control steps with a motor below %.2f or above %.2f, max one-step change %s\n",
+                text_num(100 * scored(q.saturated_fraction), 2).c_str(), metrics::kCommandFloor, metrics::kCommandCeiling,
+                fmt4(scored(q.max_abs_change)).c_str());
     if (timing->steps)
       std::printf("  neural steps %llu: inference %.2f us mean (max %d), whole step %.2f us mean (max %d), host CPU\n",
                   static_cast<unsigned long long>(timing->steps), timing->inference_mean(), timing->inference_max,

@@ -133,22 +133,24 @@ int run(const Args& a) {
   md << "Square mission in SITL, seeds " << seeds << " (mean over the seeds whose flight finished, n/a where none did; "
      << "overshoot and worst hold std: the worst such seed; failsafes, crashes and failed flights: over all seeds). "
      << "Hold std: motor-command std over the last 2 s of each segment; |du|: mean change per control step; "
-     << "Sm: CAPS spectral smoothness.\n\n";
-  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | failsafes | crashes | failed |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "Sm: CAPS spectral smoothness; sat %: control steps with a motor command below 0.05 or above 0.95; "
+     << "max du: the largest one-step change of any motor command (worst seed).\n\n";
+  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | sat % | max du | failsafes | crashes | failed |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Json rows = Json::array();
   for (size_t c = 0; c < conds.size(); ++c)
     for (size_t e = 0; e < entries.size(); ++e) {
       const sitl::SquareStats& x = cells[e][c];
       md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | " << num(x.overshoot, 3) << " | "
          << num(x.hover, 3) << " | " << num(x.hold_std) << " | " << num(x.hold_std_worst) << " | " << num(x.change) << " | "
-         << num(x.smooth) << " | " << x.failsafes << " | " << x.crashes << " | " << x.failed << "/" << x.flights
+         << num(x.smooth) << " | " << num(100 * x.saturated, 2) << " | " << num(x.max_change, 3) << " | " << x.failsafes << " | " << x.crashes << " | " << x.failed << "/" << x.flights
          << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
       rows.push_back({{"condition", conds[c].name}, {"controller", entries[e].label}, {"flights", x.flights},
                       {"rmse_m", json_num(x.rmse, 5)}, {"max_overshoot_m", json_num(x.overshoot, 5)},
                       {"hover_error_m", json_num(x.hover, 5)}, {"hold_std", json_num(x.hold_std, 5)},
                       {"hold_std_worst", json_num(x.hold_std_worst, 5)}, {"mean_abs_change", json_num(x.change, 5)},
-                      {"smoothness", json_num(x.smooth, 5)}, {"failsafes", x.failsafes}, {"crashes", x.crashes},
+                      {"smoothness", json_num(x.smooth, 5)}, {"saturated_fraction", json_num(x.saturated, 5)},
+                      {"max_abs_change", json_num(x.max_change, 5)}, {"failsafes", x.failsafes}, {"crashes", x.crashes},
                       {"failed", x.failed}, {"failure", x.failed ? Json(x.failure) : Json()}});
     }
   {

@@ -46,12 +46,21 @@ ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const
   const std::size_t m = motors_of(u), n = span.size();
   q.samples = n;
   q.hold_std = q.hold_std_max = NAN;
-  q.mean_abs_change = q.smoothness = NAN;
+  q.mean_abs_change = q.smoothness = q.saturated_fraction = q.max_abs_change = NAN;
   if (m == 0 || n < 2) return q;
-  double change = 0;
+  double change = 0, max_change = 0;
   for (std::size_t k = span.first + 1; k < span.last; ++k)
-    for (std::size_t j = 0; j < m; ++j) change += std::abs(u[k][j] - u[k - 1][j]);
+    for (std::size_t j = 0; j < m; ++j) {
+      const double d = std::abs(u[k][j] - u[k - 1][j]);
+      change += d;
+      max_change = std::max(max_change, d);
+    }
   q.mean_abs_change = change / (static_cast<double>(n - 1) * static_cast<double>(m));
+  q.max_abs_change = max_change;
+  std::size_t saturated = 0;
+  for (std::size_t k = span.first; k < span.last; ++k)
+    saturated += std::any_of(u[k].begin(), u[k].end(), [](float c) { return c < kCommandFloor || c > kCommandCeiling; });
+  q.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(n);
   std::vector<float> flat(n * m);
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t j = 0; j < m; ++j) flat[k * m + j] = u[span.first + k][j];
@@ -72,14 +81,18 @@ ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const
 
 ActuationQuality average(const std::vector<ActuationQuality>& qs) {
   ActuationQuality r;
-  r.hold_std = r.hold_std_max = r.mean_abs_change = r.smoothness = NAN;
-  double s[3] = {0, 0, 0};
-  int c[3] = {0, 0, 0};
+  r.hold_std = r.hold_std_max = r.mean_abs_change = r.smoothness = r.saturated_fraction = r.max_abs_change = NAN;
+  double s[4] = {0, 0, 0, 0};
+  int c[4] = {0, 0, 0, 0};
+  auto worst = [](double& acc, double v) {
+    if (!std::isnan(v)) acc = std::isnan(acc) ? v : std::max(acc, v);
+  };
   for (const auto& q : qs) {
-    const double v[3] = {q.hold_std, q.mean_abs_change, q.smoothness};
-    for (int i = 0; i < 3; ++i)
+    const double v[4] = {q.hold_std, q.mean_abs_change, q.smoothness, q.saturated_fraction};
+    for (int i = 0; i < 4; ++i)
       if (!std::isnan(v[i])) s[i] += v[i], ++c[i];
-    if (!std::isnan(q.hold_std_max)) r.hold_std_max = std::isnan(r.hold_std_max) ? q.hold_std_max : std::max(r.hold_std_max, q.hold_std_max);
+    worst(r.hold_std_max, q.hold_std_max);
+    worst(r.max_abs_change, q.max_abs_change);
     r.samples += q.samples;
     r.hold_windows += q.hold_windows;
     r.rate_hz = q.rate_hz;
@@ -87,6 +100,7 @@ ActuationQuality average(const std::vector<ActuationQuality>& qs) {
   if (c[0]) r.hold_std = s[0] / c[0];
   if (c[1]) r.mean_abs_change = s[1] / c[1];
   if (c[2]) r.smoothness = s[2] / c[2];
+  if (c[3]) r.saturated_fraction = s[3] / c[3];
   return r;
 }
 

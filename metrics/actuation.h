@@ -8,6 +8,9 @@
 
 namespace nnfc::metrics {
 
+// Normalized motor commands (0..1) below this count as at the floor, above kCommandCeiling at the ceiling.
+inline constexpr float kCommandFloor = 0.05f, kCommandCeiling = 0.95f;
+
 // One motor-command vector per control step (normalized commands, one value per motor).
 using CommandSeries = std::vector<std::vector<float>>;
 
@@ -25,6 +28,12 @@ struct ActuationQuality {
   double mean_abs_change = 0;
   // CAPS spectral smoothness Sm = 2 / (n f_s) sum_i M_i f_i, averaged over motors (the whole series).
   double smoothness = 0;
+  // Saturation (the whole series): the fraction of control steps with any motor command at the floor
+  // (< kCommandFloor) or the ceiling (> kCommandCeiling), where the motors have no authority left in one
+  // direction; and the largest one-step change |u_k - u_{k-1}| of any motor (a drop to the floor and
+  // back shows here, however rare). Averages over flights or starts: the mean fraction, the worst change.
+  double saturated_fraction = 0;
+  double max_abs_change = 0;
   double rate_hz = 0;
   std::size_t samples = 0, hold_windows = 0;
 };

@@ -214,7 +214,7 @@ void write_flight_csv(const SquareFlight& flight, const std::string& path) {
 
 SquareStats square_stats(const std::vector<SquareSummary>& flights) {
   SquareStats r;
-  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0;
+  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0, saturated = 0, max_change = 0;
   for (const auto& s : flights) {
     ++r.flights;
     r.failsafes += s.failsafes;
@@ -231,11 +231,14 @@ SquareStats square_stats(const std::vector<SquareSummary>& flights) {
     hold_std_worst = std::max(hold_std_worst, s.actuation.hold_std_max);
     change += s.actuation.mean_abs_change;
     smooth += s.actuation.smoothness;
+    saturated += s.actuation.saturated_fraction;
+    max_change = std::max(max_change, s.actuation.max_abs_change);
   }
   if (!r.finished) return r;
   const double k = 1.0 / r.finished;
   r.rmse = rmse * k, r.overshoot = overshoot, r.hover = hover * k, r.hold_std = hold_std * k;
   r.hold_std_worst = hold_std_worst, r.change = change * k, r.smooth = smooth * k;
+  r.saturated = saturated * k, r.max_change = max_change;
   return r;
 }
 

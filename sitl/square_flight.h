@@ -73,6 +73,8 @@ struct SquareStats {
   int flights = 0, finished = 0, failed = 0, failsafes = 0, crashes = 0;
   std::string failure;  // the first failed flight's reason
   double rmse = NAN, overshoot = NAN, hover = NAN, hold_std = NAN, hold_std_worst = NAN, change = NAN, smooth = NAN;
+  double saturated = NAN;   // mean over the finished flights of the fraction of steps with a motor at the floor or ceiling
+  double max_change = NAN;  // the worst one-step change of any motor command over the finished flights
 };
 SquareStats square_stats(const std::vector<SquareSummary>& flights);
 

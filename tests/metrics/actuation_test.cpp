@@ -80,5 +80,35 @@ TEST(Actuation, MissingFiguresAreNaNNotZero) {
   EXPECT_DOUBLE_EQ(avg.hold_std_max, 0.02);
 }
 
+TEST(Actuation, SaturationCountsStepsWithAnyMotorAtTheFloorOrCeiling) {
+  // 100 steps at 0.5 with a corner's drop: motor 2 at 0.0 for steps 10-12 (3 steps), motor 0 at 0.97 on
+  // step 50 and motor 3 at 0.03 on the same step (one step, two motors), motor 1 at exactly the limits on
+  // steps 70 and 80 (not beyond them: not counted).
+  CommandSeries u(100, {0.5f, 0.5f, 0.5f, 0.5f});
+  for (int k = 10; k < 13; ++k) u[k][2] = 0.0f;
+  u[50][0] = 0.97f, u[50][3] = 0.03f;
+  u[70][1] = kCommandFloor, u[80][1] = kCommandCeiling;
+  const auto q = actuation_quality(u, 650, {});
+  EXPECT_NEAR(q.saturated_fraction, 4.0 / 100, 1e-12);
+  // The largest one-step change of any motor: 0.5 -> 0.0 and back (0.5), more than 0.5 -> 0.97 (0.47)
+  // and the 0.45 steps to the limits.
+  EXPECT_NEAR(q.max_abs_change, 0.5, 1e-6);
+  // The span counts too: steps 40-60 hold only the two-motor step.
+  const auto w = actuation_quality(u, 650, {}, {40, 60});
+  EXPECT_NEAR(w.saturated_fraction, 1.0 / 20, 1e-12);
+  EXPECT_NEAR(w.max_abs_change, 0.47, 1e-6);
+  // Smooth commands inside the limits: none.
+  const auto s = actuation_quality(sine(650, 650, 0.3, 2, 0.5), 650, {});
+  EXPECT_DOUBLE_EQ(s.saturated_fraction, 0.0);
+  EXPECT_NEAR(s.max_abs_change, 0.3 * 2 * M_PI * 2 / 650, 1e-5);  // the sine's steepest step: A w / fs
+  // Averages: the mean fraction, the worst change; missing figures stay NaN.
+  const auto avg = average({q, s});
+  EXPECT_NEAR(avg.saturated_fraction, 2.0 / 100, 1e-12);
+  EXPECT_NEAR(avg.max_abs_change, 0.5, 1e-6);
+  const auto none = actuation_quality({}, 650, {});
+  EXPECT_TRUE(std::isnan(none.saturated_fraction));
+  EXPECT_TRUE(std::isnan(none.max_abs_change));
+}
+
 }  // namespace
 }  // namespace nnfc::metrics
