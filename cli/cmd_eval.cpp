@@ -1,5 +1,6 @@
-// `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) in the
-// simulator over seeded start states 1 m from the target; success rate, hover error, time to reach.
+// `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) over
+// seeded start states (learn/evaluate.h: as deployed on SITL's sensors and estimator, under the neural
+// module's safety envelope; or --ideal); success rate, envelope trips, hover error, time to reach.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +36,7 @@ struct EvalArgs {
   std::optional<std::uint64_t> seed;
   bool json = false;
   bool ideal = false;
+  bool no_envelope = false;
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -46,6 +48,7 @@ int run_eval(const EvalArgs& a) {
   const auto task = learn::load_task_config(a.task);
   learn::EvalOptions eo = learn::eval_options(task);
   eo.deployed = !a.ideal;
+  eo.envelope = !a.no_envelope;
   if (a.rate) {
     eo.rate_hz = *a.rate;
     eo.substeps = 1;
@@ -81,17 +84,19 @@ int run_eval(const EvalArgs& a) {
   if (!a.starts_csv.empty()) {
     std::FILE* f = std::fopen(a.starts_csv.c_str(), "w");
     if (!f) throw std::runtime_error(a.starts_csv + ": cannot write");
-    std::fprintf(f, "start,distance_m,tilt_deg,yaw_error_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed\n");
+    std::fprintf(f, "start,distance_m,tilt_deg,yaw_error_deg,speed_mps,closing_speed_mps,max_tilt_deg,time_to_reach_s,min_distance_after_reach_s_m,hover_error_m,crashed,envelope_fault_s,envelope_fault_step,envelope_fault\n");
     for (int i = 0; i < r.starts; ++i) {
       const auto& s = r.per_start[static_cast<std::size_t>(i)];
-      std::fprintf(f, "%d,%.3f,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d\n", i, s.distance, s.tilt_deg, s.yaw_error_deg, s.speed, s.closing_speed, s.max_tilt_deg,
-                   r.time_to_reach[static_cast<std::size_t>(i)], s.min_distance_after_reach_s, s.hover_error, s.crashed ? 1 : 0);
+      std::fprintf(f, "%d,%.3f,%.2f,%.2f,%.3f,%.3f,%.1f,%.3f,%.4f,%.4f,%d,%.3f,%d,%s\n", i, s.distance, s.tilt_deg, s.yaw_error_deg, s.speed, s.closing_speed, s.max_tilt_deg,
+                   r.time_to_reach[static_cast<std::size_t>(i)], s.min_distance_after_reach_s, s.hover_error, s.crashed ? 1 : 0,
+                   s.envelope_fault_s, s.envelope_fault_step, s.envelope_fault ? neural_control::fault_reason(static_cast<neural_control::Fault>(s.envelope_fault)) : "");
     }
     std::fclose(f);
   }
   if (a.json) {
     Json j = eval_json(r);
     j["mode"] = eo.deployed ? "deployed" : "ideal";
+    j["envelope"] = eo.deployed && eo.envelope;
     j["position_m"] = eo.position;
     j["speed_mps"] = eo.speed;
     j["distance_m"] = eo.distance;
@@ -108,8 +113,16 @@ int run_eval(const EvalArgs& a) {
     else
       std::printf("%s on %s, ideal (true state) at %g Hz: %d starts %g m from the target\n", a.policy.c_str(), robot.name.c_str(),
                   eo.rate_hz, r.starts, eo.distance);
-    std::printf("  success (within %g m by %g s and after): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s, r.successes, r.starts,
-                100 * r.success_rate, r.crashes);
+    std::printf("  success (within %g m by %g s and after%s): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s,
+                eo.deployed && eo.envelope ? ", no envelope fault" : "", r.successes, r.starts, 100 * r.success_rate, r.crashes);
+    if (eo.deployed && eo.envelope) {
+      std::printf("  envelope trips (the neural module's safety envelope, NN_* defaults; on the vehicle: failover to position "
+                  "mode): %d\n", r.envelope_trips);
+      for (const auto& t : envelope_trip_reasons(r))
+        std::printf("    %3d  %s (%d on the first control step: the start state itself)\n", t.count, t.reason.c_str(), t.at_entry);
+    } else if (eo.deployed) {
+      std::printf("  envelope: not run (--no-envelope)\n");
+    }
     const bool any_alive = r.crashes < r.starts, any_success = r.successes > 0;
     const double NA = std::nan("");
     std::printf("  hover error over the last second (starts that did not crash): mean %s m, worst %s m\n",
@@ -121,10 +134,13 @@ int run_eval(const EvalArgs& a) {
     std::printf("  motor commands (starts that did not crash): std over the last %g s %s (worst %s), mean |du| per step %s, "
                 "smoothness Sm %s\n",
                 eo.hold_s, f4(q.hold_std).c_str(), f4(q.hold_std_max).c_str(), f4(q.mean_abs_change).c_str(), f4(q.smoothness).c_str());
+    std::printf("  motor saturation: %s%% of control steps with a motor below %.2f or above %.2f, max one-step change %s (worst start)\n",
+                text_num(100 * q.saturated_fraction, 2).c_str(), metrics::kCommandFloor, metrics::kCommandCeiling,
+                f4(q.max_abs_change).c_str());
     std::printf("  quality bar (success >= 95%%, hold std <= %g): %s\n", task.eval_hold_std_max,
                 learn::meets_quality_bar(r, task) ? "met" : "not met");
-    // The firmware's default limit (the tilt now; it also fails over on the predicted tilt, which this
-    // eval does not compute).
+    // The firmware's default limit on the true tilt (the envelope judges the estimated tilt now and the
+    // predicted one: its trips are above).
     float max_tilt = 0;
     for (const auto& p : neural_control::kParams)
       if (std::string_view(p.name) == "NN_MAX_TILT") max_tilt = p.def;
@@ -151,6 +167,8 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->capture_default_str();
   sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")->required();
   sub.add_flag("--ideal", a->ideal, "the policy on the true state at the task's rate, starts --distance away (the training view)");
+  sub.add_flag("--no-envelope", a->no_envelope,
+               "deployed eval without the neural module's safety envelope (by default a start it fails over counts as failed)");
   sub.add_option("--rate", a->rate, "ideal eval: policy rate in Hz (default: the task's; physics then steps once per policy step)")->check(CLI::Range(1.0, 10000.0));
   sub.add_option("--substeps", a->substeps, "physics steps per policy step")->check(CLI::Range(1, 1000));
   sub.add_option("--starts", a->starts, "number of seeded starts (default: the task's eval.starts)")->check(CLI::Range(1, 1000000));
@@ -160,11 +178,13 @@ RegisterCommand reg{"eval", "Fly a policy (.tflite or checkpoint) over seeded st
   sub.add_option("--trace-start", a->trace_start, "which start --trace-csv records (default 0)")->check(CLI::NonNegativeNumber);
   sub.add_option("--observations-csv", a->observations_csv,
                  "write the observations the policy saw (every 10th control step): a calibration set for export --int8");
-  sub.add_option("--starts-csv", a->starts_csv, "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash)");
+  sub.add_option("--starts-csv", a->starts_csv,
+                 "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash, envelope fault)");
   return [a] {
     if (std::filesystem::is_directory(a->policy)) throw std::invalid_argument("--policy " + a->policy + ": is a folder, not a .tflite or checkpoint");
     if (!std::filesystem::exists(a->policy)) throw std::invalid_argument("--policy " + a->policy + ": no such file");
     if (a->rate && !a->ideal) throw std::invalid_argument("--rate: only with --ideal (the deployed eval runs at the firmware's rate)");
+    if (a->no_envelope && a->ideal) throw std::invalid_argument("--no-envelope: only for the deployed eval (the ideal one runs no envelope)");
     if (a->substeps && !a->ideal) throw std::invalid_argument("--substeps: only with --ideal");
     if (a->starts && a->trace_start >= *a->starts)
       throw std::invalid_argument("--trace-start " + std::to_string(a->trace_start) + ": only " + std::to_string(*a->starts) + " starts");

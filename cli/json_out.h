@@ -1,13 +1,16 @@
 // JSON output of the `nnfc` commands, through nlohmann::json (never printf): strings are escaped, and a
 // figure that does not exist (NaN, infinite) is null, never 0.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "learn/evaluate.h"
 #include "metrics/actuation.h"
+#include "modules/neural_control/neural_fault.h"
 
 namespace nnfc::cli {
 
@@ -39,8 +42,29 @@ inline Json actuation_json(const metrics::ActuationQuality& q, int decimals = -1
               {"hold_std_max", json_num(q.hold_std_max, decimals)},
               {"mean_abs_change", json_num(q.mean_abs_change, decimals)},
               {"smoothness", json_num(q.smoothness, decimals)},
+              {"saturated_fraction", json_num(q.saturated_fraction, decimals)},
+              {"max_abs_change", json_num(q.max_abs_change, decimals)},
               {"rate_hz", json_num(q.rate_hz, decimals)},
               {"samples", q.samples}};
+}
+
+// The envelope's faults over the starts, by reason (the module's fault text), in the order first seen:
+// how many, and how many of them on the first control step (the start state itself outside the envelope).
+struct EnvelopeTrips {
+  std::string reason;
+  int count = 0, at_entry = 0;
+};
+inline std::vector<EnvelopeTrips> envelope_trip_reasons(const learn::EvalResult& r) {
+  std::vector<EnvelopeTrips> out;
+  for (const auto& s : r.per_start) {
+    if (!s.envelope_fault) continue;
+    const std::string why = neural_control::fault_reason(static_cast<neural_control::Fault>(s.envelope_fault));
+    auto it = std::find_if(out.begin(), out.end(), [&](const EnvelopeTrips& p) { return p.reason == why; });
+    if (it == out.end()) it = out.insert(out.end(), EnvelopeTrips{why, 0, 0});
+    ++it->count;
+    it->at_entry += s.envelope_fault_step == 0;
+  }
+  return out;
 }
 
 // learn::EvalResult as `nnfc eval --json` and train's summary.json have it (the one JSON form of an eval).
@@ -51,6 +75,13 @@ inline Json eval_json(const learn::EvalResult& r) {
               {"successes", r.successes},
               {"success_rate", json_num(r.success_rate)},
               {"crashes", r.crashes},
+              {"envelope_trips", r.envelope_trips},
+              {"envelope_trip_reasons", [&] {
+                 Json o = Json::array();
+                 for (const auto& t : envelope_trip_reasons(r))
+                   o.push_back({{"reason", t.reason}, {"starts", t.count}, {"at_entry", t.at_entry}});
+                 return o;
+               }()},
               {"hover_error_mean_m", any_alive ? json_num(r.hover_error_mean) : Json()},
               {"hover_error_max_m", any_alive ? json_num(r.hover_error_max) : Json()},
               {"time_to_reach_mean_s", any_success ? json_num(r.time_to_reach_mean) : Json()},
@@ -59,7 +90,9 @@ inline Json eval_json(const learn::EvalResult& r) {
               {"hold_std", json_num(r.actuation.hold_std)},
               {"hold_std_max", json_num(r.actuation.hold_std_max)},
               {"mean_abs_change", json_num(r.actuation.mean_abs_change)},
-              {"smoothness", json_num(r.actuation.smoothness)}};
+              {"smoothness", json_num(r.actuation.smoothness)},
+              {"saturated_fraction", json_num(r.actuation.saturated_fraction)},
+              {"max_abs_change", json_num(r.actuation.max_abs_change)}};
 }
 
 }  // namespace nnfc::cli

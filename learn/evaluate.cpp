@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "core/thrust_curve.h"
 #include "learn/position_task.h"
 #include "learn/thread_pool.h"
 #include "modules/neural_control/action_mapping.h"
+#include "modules/neural_control/envelope.h"
+#include "modules/neural_control/neural_control_params.h"
 #include "modules/neural_control/observation.h"
 #include "sim/batch.h"
 #include "sim/motor_model.h"
@@ -79,6 +83,11 @@ struct DeployedStart {
   core::Subscription<msg::vehicle_local_position_s> lpos;
   bool ready = false;       // an observation for this step is in obs
   bool crashed = false;
+  neural_control::Envelope envelope;
+  neural_control::Fault fault = neural_control::Fault::kNone;  // the first; the envelope is not run after it
+  uint64_t last_step_us = 0;  // the envelope's dt, from the board's clock as the module takes it
+  float dt = 0;
+  float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
   double t0 = 0;
   int last_outside = -1, controls = 0;  // control step index of the last sample outside the tolerance
   double hover_sum = 0, min_after = 1e9;
@@ -104,6 +113,16 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
   EvalResult r;
   r.per_start.resize(n);
   std::vector<DeployedStart> st(n);
+  // The envelope's limits: the caller's, else the neural module's parameters at their defaults.
+  core::Params default_params;
+  if (!opt.envelope_params && default_params.add(neural_control::kParams) != core::ParamResult::Ok)
+    throw std::logic_error("deployed eval: the neural module's parameters do not fit a parameter store");
+  const core::Params& envelope_params = opt.envelope_params ? *opt.envelope_params : default_params;
+  for (const auto& p : neural_control::kParams)
+    if (envelope_params.find(p.name) < 0)
+      throw std::invalid_argument(std::string("deployed eval: envelope parameters lack ") + p.name);
+  // The takeoff point the envelope's floor is measured from: the ground under the target (NED z 0).
+  constexpr float kHomeZ = 0.f;
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
     auto s = sample_start(task, rng, hover_speed);
@@ -128,6 +147,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     // Until the estimator has a full state the motors hold the start's hover thrust.
     const float c = core::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
     for (int j = 0; j < M; ++j) d.board->vehicle().set_command(j, c);
+    d.envelope.configure(envelope_params, d.board->airframe());
+    d.envelope.reset(kHomeZ);
     auto& ps = r.per_start[i];
     ps.tilt_deg = tilt_deg_of(s.attitude);
     ps.yaw_error_deg = yaw_error_deg_of(s.attitude);
@@ -160,6 +181,15 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         const float pos[3] = {lp.x, lp.y, lp.z}, vel[3] = {lp.vx, lp.vy, lp.vz};
         neural_control::build_observation(att.q, pos, vel, av.xyz, target_a, obs.data() + static_cast<std::size_t>(i) * kObsSize);
         d.ready = true;
+        // The envelope's state checks, before inference, on what the module reads (neural_control.cpp's
+        // step): the attitude, the local position's velocity, the gyro sample; dt since the last step
+        // (0 on the first: the mode's entry).
+        const uint64_t now = d.board->now_us();
+        d.dt = d.controls ? static_cast<float>(now - d.last_step_us) * 1e-6f : 0.f;
+        d.last_step_us = now;
+        std::copy_n(pos, 3, d.pos);
+        std::copy_n(vel, 3, d.vel);
+        if (opt.envelope && d.fault == neural_control::Fault::kNone) d.fault = d.envelope.check_state(att.q, vel, av.xyz, d.dt);
       }
     });
     ready_idx.clear();
@@ -177,11 +207,31 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       auto& d = st[i];
       const float* a = act_ready.data() + static_cast<std::size_t>(c) * kActSize;
       std::vector<float> u(static_cast<std::size_t>(M));
+      float thrust[neural_control::kActionSize] = {};
+      bool finite = true;
       for (int j = 0; j < M; ++j) {
-        u[j] = core::thrust_to_command(neural_control::action_to_thrust(a[j], spec), max_thrust[j], thr_fac[j]);
+        const float th = neural_control::action_to_thrust(a[j], spec);
+        if (j < neural_control::kActionSize) thrust[j] = th;
+        finite = finite && std::isfinite(a[j]);
+        u[j] = core::thrust_to_command(th, max_thrust[j], thr_fac[j]);
         d.board->vehicle().set_command(j, u[j]);
       }
       const double t = d.board->time() - d.t0;
+      // The envelope's command checks, after inference (the module's order: a non-finite output first).
+      if (d.fault != neural_control::Fault::kNone && r.per_start[i].envelope_fault == 0) {  // a state check's
+        r.per_start[i].envelope_fault = static_cast<int>(d.fault);
+        r.per_start[i].envelope_fault_s = t;
+        r.per_start[i].envelope_fault_step = d.controls;
+      }
+      if (opt.envelope && d.fault == neural_control::Fault::kNone) {
+        d.fault = !finite ? neural_control::Fault::kNonFiniteOutput
+                          : d.envelope.check_command(d.pos, d.vel, target_a, thrust, d.dt);
+        if (d.fault != neural_control::Fault::kNone) {
+          r.per_start[i].envelope_fault = static_cast<int>(d.fault);
+          r.per_start[i].envelope_fault_s = t;
+          r.per_start[i].envelope_fault_step = d.controls;
+        }
+      }
       if (i == opt.trace_start) {
         std::array<float, 20> row{};
         row[0] = static_cast<float>(t);
@@ -233,6 +283,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         break;
       }
     ps.actuation = metrics::actuation_quality(d.commands, rate_hz, {hold});
+    if (ps.envelope_fault) ++r.envelope_trips;  // crashed or not
     if (d.crashed) {
       ++r.crashes;
       continue;
@@ -240,7 +291,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     qs.push_back(ps.actuation);
     r.hover_error_mean += hover;
     r.hover_error_max = std::max(r.hover_error_max, hover);
-    if (reach >= 0 && reach <= opt.reach_s + 1e-9) {
+    if (reach >= 0 && !ps.envelope_fault && reach <= opt.reach_s + 1e-9) {
       ++r.successes;
       reach_sum += reach;
       r.time_to_reach_max = std::max(r.time_to_reach_max, reach);

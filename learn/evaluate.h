@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/params.h"
 #include "learn/dense_net.h"
 #include "learn/task_config.h"
 #include "metrics/actuation.h"
@@ -23,6 +24,11 @@ BatchPolicy dense_policy(const DenseNet& net);
 
 struct EvalOptions {
   bool deployed = true;     // SITL's sensors, estimator and control rate (else: ideal)
+  // Deployed: the neural module's safety envelope (firmware/modules/neural_control/envelope.h, the
+  // firmware's own code with the NN_* defaults) judges every control step as the module does; a start
+  // whose envelope faults fails (on the vehicle the neural mode fails over to position mode there).
+  bool envelope = true;
+  const core::Params* envelope_params = nullptr;  // the NN_* limits (neural_control_params.h); nullptr: defaults
   double position = 2.0;    // deployed: start position error up to this per axis, m
   double speed = 1.0;       // deployed: start speed up to this, m/s
   double hold_s = 2.0;      // actuation-quality hold window at the end of each start
@@ -42,6 +48,7 @@ EvalOptions eval_options(const TaskConfig& task);
 
 struct EvalResult {
   int starts = 0, successes = 0, crashes = 0;
+  int envelope_trips = 0;          // deployed: starts the envelope failed over (not successes, even if they arrive)
   double success_rate = 0;
   double hover_error_mean = 0;   // mean distance over the last second, averaged over starts that did not crash (m)
   double hover_error_max = 0;    // worst such start's mean distance over the last second
@@ -57,6 +64,11 @@ struct EvalResult {
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;
+    // The envelope's first fault (neural_control::Fault as its integer; 0: none) and when, s from the
+    // start. The start flies on with the policy after it, so its other figures still describe the policy.
+    int envelope_fault = 0;
+    double envelope_fault_s = -1;
+    int envelope_fault_step = -1;  // the control step (0: the first, where the start state itself is judged)
     metrics::ActuationQuality actuation;
   };
   std::vector<Start> per_start;

@@ -4,9 +4,12 @@
 
 #include <cmath>
 
+#include "core/params.h"
 #include "learn/evaluate.h"
 #include "learn/position_task.h"
 #include "learn/task_config.h"
+#include "modules/neural_control/neural_control_params.h"
+#include "modules/neural_control/neural_fault.h"
 #include "sim/motor_model.h"
 #include "sim/robot_config.h"
 
@@ -101,4 +104,75 @@ TEST(DeployedEval, ChatteringCommandsScoreTheirSwing) {
   const double half_swing = (command(a + 0.2f) - command(a - 0.2f)) / 2;
   EXPECT_NEAR(r.actuation.hold_std, half_swing, 1e-3);
   EXPECT_NEAR(r.actuation.mean_abs_change, 2 * half_swing, 1e-3);
+}
+
+namespace {
+// Level, at rest, at the target: a policy holding hover thrust arrives at once and stays.
+EvalOptions at_target(X500Task& s) {
+  s.task.init.roll_pitch_deg = 0;
+  s.task.init.rates = 0;
+  s.task.init.yaw_deg = 0;
+  EvalOptions o = eval_options(s.task);
+  o.starts = 3;
+  o.duration_s = 2.5;
+  o.position = 0;
+  o.speed = 0;
+  o.reach_s = 0.5;
+  return o;
+}
+}  // namespace
+
+TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
+  using nnfc::neural_control::Fault;
+  X500Task s;
+  EvalOptions o = at_target(s);
+  const float a = s.hover_action();
+  const BatchPolicy hover = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n * kActSize; ++i) act[i] = a;
+  };
+  // With the defaults a hover at the target is no fault: every start succeeds.
+  const EvalResult ok = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_EQ(ok.envelope_trips, 0);
+  EXPECT_EQ(ok.successes, o.starts);
+  // The same flights under a floor 10 m above the takeoff point (the target is 4 m up): the envelope
+  // faults on the first control step, and a start it fails over is no success however well it flies.
+  nnfc::core::Params p;
+  ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(p.set("NN_MIN_HGT", 10.f), nnfc::core::ParamResult::Ok);
+  o.envelope_params = &p;
+  const EvalResult low = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_EQ(low.envelope_trips, o.starts);
+  EXPECT_EQ(low.successes, 0);
+  EXPECT_EQ(low.crashes, 0);
+  for (const auto& st : low.per_start) {
+    EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kPredictedGround));
+    EXPECT_EQ(st.envelope_fault_step, 0);  // the first control step
+    EXPECT_LT(st.hover_error, 0.05);              // it flew on with the policy: the figures are the policy's
+  }
+  // Without the envelope the same flights count.
+  o.envelope = false;
+  const EvalResult off = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_EQ(off.envelope_trips, 0);
+  EXPECT_EQ(off.successes, o.starts);
+}
+
+TEST(DeployedEval, AFlipTripsThePredictedTiltWithTheDefaults) {
+  // Left motors full, right motors off (the adversarial suite's flip): the envelope's predicted tilt
+  // faults within a few control steps, long before the vehicle is far from level.
+  using nnfc::neural_control::Fault;
+  X500Task s;
+  EvalOptions o = at_target(s);
+  o.duration_s = 0.5;
+  const BatchPolicy flip = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n; ++i) {
+      float* m = act + static_cast<std::size_t>(i) * kActSize;
+      for (int j = 0; j < kActSize; ++j) m[j] = s.robot.motors[j].position[1] < 0 ? 1.f : -1.f;  // FRD: y < 0 left
+    }
+  };
+  const EvalResult r = evaluate_position(s.robot, s.task, flip, o);
+  EXPECT_EQ(r.envelope_trips, o.starts);
+  for (const auto& st : r.per_start) {
+    EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kTiltLimit));
+    EXPECT_LT(st.envelope_fault_s, 0.1);
+  }
 }
