@@ -87,6 +87,7 @@ struct DeployedStart {
   neural_control::Fault fault = neural_control::Fault::kNone;  // the first; the envelope is not run after it
   uint64_t last_step_us = 0;  // the envelope's dt, from the board's clock as the module takes it
   float dt = 0;
+  float hold_yaw = 0;         // NED heading the policy holds: the estimate's at entry, then NN_YAW_SLEW toward the target's
   float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
   double t0 = 0;
   int last_outside = -1, controls = 0;  // control step index of the last sample outside the tolerance
@@ -123,6 +124,9 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       throw std::invalid_argument(std::string("deployed eval: envelope parameters lack ") + p.name);
   // The takeoff point the envelope's floor is measured from: the ground under the target (NED z 0).
   constexpr float kHomeZ = 0.f;
+  // The heading of the target: ENU yaw 0 (east), the policies' own (CONVENTIONS.md).
+  const float kTargetHeading = 0.5f * static_cast<float>(M_PI);
+  const float yaw_slew = envelope_params.get(envelope_params.find("NN_YAW_SLEW")) * static_cast<float>(M_PI / 180);
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
     auto s = sample_start(task, rng, hover_speed);
@@ -179,14 +183,20 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.lpos.copy(lp);
         if (!att.timestamp || !lp.timestamp || !lp.xy_valid || !lp.z_valid) continue;
         const float pos[3] = {lp.x, lp.y, lp.z}, vel[3] = {lp.vx, lp.vy, lp.vz};
-        neural_control::build_observation(att.q, pos, vel, av.xyz, target_a, obs.data() + static_cast<std::size_t>(i) * kObsSize);
-        d.ready = true;
-        // The envelope's state checks, before inference, on what the module reads (neural_control.cpp's
-        // step): the attitude, the local position's velocity, the gyro sample; dt since the last step
-        // (0 on the first: the mode's entry).
+        // dt since the last step as the module takes it (0 on the first: the mode's entry).
         const uint64_t now = d.board->now_us();
         d.dt = d.controls ? static_cast<float>(now - d.last_step_us) * 1e-6f : 0.f;
         d.last_step_us = now;
+        float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
+        neural_control::build_observation(att.q, pos, vel, av.xyz, target_a, o);
+        // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
+        // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.
+        if (!d.controls) d.hold_yaw = neural_control::ned_heading(att.q);
+        d.hold_yaw = neural_control::slew_heading(d.hold_yaw, kTargetHeading, yaw_slew, d.dt);
+        neural_control::rotate_observation_heading(o, neural_control::enu_yaw_of_ned_heading(d.hold_yaw));
+        d.ready = true;
+        // The envelope's state checks, before inference, on what the module reads (neural_control.cpp's
+        // step): the attitude, the local position's velocity, the gyro sample.
         std::copy_n(pos, 3, d.pos);
         std::copy_n(vel, 3, d.vel);
         if (opt.envelope && d.fault == neural_control::Fault::kNone) d.fault = d.envelope.check_state(att.q, vel, av.xyz, d.dt);

@@ -1,7 +1,9 @@
 // Flies a policy over seeded start states and scores it: reached the target (within tolerance, for good)
 // by reach_s, hover error, time to reach, and how smoothly it drives the motors.
 // Deployed (the default): each start is flown as the firmware flies it, on the SITL board's IMU, estimate
-// and estimator models (noise, biases, latency) with the policy run on every gyro sample; starts cover
+// and estimator models (noise, biases, latency) with the policy run on every gyro sample, the neural
+// module's held heading (from the start's toward the target's at NN_YAW_SLEW, the observation in its
+// frame) and its safety envelope (a start it fails over counts as failed); starts cover
 // the missions (task eval.position per axis, eval.speed, init tilt and heading). Ideal: the policy at
 // rate_hz on the true state, starts exactly `distance` away (the training task's view).
 #pragma once

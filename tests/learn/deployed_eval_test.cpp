@@ -34,6 +34,12 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   o.starts = 6;
   o.duration_s = 1.0;
   o.trace_start = 0;
+  // The held heading at the target's at once (NN_YAW_SLEW 0): the observation's frame stays put, so the
+  // position it shows changes only when the estimate does (a slewing heading rotates it on every step).
+  nnfc::core::Params p;
+  ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(p.set("NN_YAW_SLEW", 0.f), nnfc::core::ParamResult::Ok);
+  o.envelope_params = &p;
   const float a = s.hover_action();
   std::vector<std::array<float, 15>> seen;
   const BatchPolicy hover = [&](const float* obs, int n, float* act) {
@@ -154,6 +160,45 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   const EvalResult off = evaluate_position(s.robot, s.task, hover, o);
   EXPECT_EQ(off.envelope_trips, 0);
   EXPECT_EQ(off.successes, o.starts);
+}
+
+TEST(DeployedEval, TheHeldHeadingSlewsAsTheModulesDoes) {
+  // The module holds the heading it was entered at and turns it toward the setpoint's (the target's ENU
+  // yaw 0) at NN_YAW_SLEW, 90 deg/s, expressing the observation in the held heading's frame. A hovering
+  // policy (no yaw torque) keeps the start's heading, so the yaw it sees grows at 90 deg/s from 0 until
+  // it is the start's whole heading error; with NN_YAW_SLEW 0 it sees the whole error at once.
+  X500Task s;
+  EvalOptions o = at_target(s);
+  s.task.init.yaw_deg = 180;  // after at_target, which levels and faces the start east
+  o.starts = 8;
+  o.duration_s = 0.05;
+  const float a = s.hover_action();
+  const BatchPolicy hover = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n * kActSize; ++i) act[i] = a;
+  };
+  // The start with the largest heading error.
+  const EvalResult pick = evaluate_position(s.robot, s.task, hover, o);
+  int k = 0;
+  for (int i = 1; i < o.starts; ++i)
+    if (std::abs(pick.per_start[i].yaw_error_deg) > std::abs(pick.per_start[k].yaw_error_deg)) k = i;
+  const double yaw0 = pick.per_start[k].yaw_error_deg;
+  ASSERT_GT(std::abs(yaw0), 90.0);
+  o.trace_start = k;
+  o.duration_s = 1.5;
+  // Yaw of body x in the observation's frame: atan2(R10, R00) of the attitude rows (obs 6 and 3).
+  auto seen_deg = [](const std::array<float, 20>& row) { return std::atan2(row[1 + 6], row[1 + 3]) * 57.29578; };
+  const EvalResult r = evaluate_position(s.robot, s.task, hover, o);
+  ASSERT_GT(r.trace.size(), 600u);
+  for (const auto& row : r.trace) {
+    const double expect = std::min(90.0 * row[0], std::abs(yaw0));  // row[0]: s from the start
+    EXPECT_NEAR(std::abs(seen_deg(row)), expect, 2.5) << "t " << row[0];
+  }
+  nnfc::core::Params p;
+  ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(p.set("NN_YAW_SLEW", 0.f), nnfc::core::ParamResult::Ok);
+  o.envelope_params = &p;
+  const EvalResult now = evaluate_position(s.robot, s.task, hover, o);
+  for (const auto& row : now.trace) EXPECT_NEAR(std::abs(seen_deg(row)), std::abs(yaw0), 1.0) << "t " << row[0];
 }
 
 TEST(DeployedEval, AFlipTripsThePredictedTiltWithTheDefaults) {

@@ -205,15 +205,8 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   const float dt = static_cast<float>(now - last_step_at_) * 1e-6f;
   last_step_at_ = now;
   if (sp_ok && isfinite(traj.yaw)) {
-    // The held heading moves toward the setpoint's at most NN_YAW_SLEW: handed a 180 deg heading error at
-    // once, a policy turns as fast as it can (lmf_ppo: past NN_MAX_YAW_RATE, a failsafe).
-    float d = traj.yaw - hold_yaw_;
-    if (d > core::kPi || d < -core::kPi) d -= 2.f * core::kPi * floorf(d * (0.5f / core::kPi) + 0.5f);
-    const float m = yaw_slew_ * dt;
-    if (yaw_slew_ > 0.f) d = d > m ? m : (d < -m ? -m : d);
-    hold_yaw_ += d;
-    if (hold_yaw_ > core::kPi) hold_yaw_ -= 2.f * core::kPi;
-    if (hold_yaw_ < -core::kPi) hold_yaw_ += 2.f * core::kPi;
+    // The held heading moves toward the setpoint's at most NN_YAW_SLEW (observation.h).
+    hold_yaw_ = slew_heading(hold_yaw_, traj.yaw, yaw_slew_, dt);
   }
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};

@@ -10,6 +10,8 @@
 #pragma once
 #include <math.h>
 
+#include "core/math.h"
+
 namespace nnfc::neural_control {
 
 inline constexpr int kObservationSize = 15;
@@ -61,6 +63,21 @@ inline float enu_yaw_of_ned_heading(float heading_ned) { return 1.5707963268f - 
 // NED heading of a unit quaternion (body FRD -> world NED).
 inline float ned_heading(const float q[4]) {
   return atan2f(2.f * (q[0] * q[3] + q[1] * q[2]), 1.f - 2.f * (q[2] * q[2] + q[3] * q[3]));
+}
+
+// The heading the policy holds (NED, rad, in [-pi, pi]) moved toward the setpoint's `target` by at most
+// rate x dt (rate in rad/s; rate <= 0: at once), the short way round: handed a 180 deg heading error at
+// once, a policy turns as fast as it can (lmf_ppo: past NN_MAX_YAW_RATE, a failsafe). neural_control.cpp
+// steps it with NN_YAW_SLEW on every control step; the deployed eval (learn/evaluate.cpp) the same.
+inline float slew_heading(float hold, float target, float rate, float dt) {
+  float d = target - hold;
+  if (d > core::kPi || d < -core::kPi) d -= 2.f * core::kPi * floorf(d * (0.5f / core::kPi) + 0.5f);
+  const float m = rate * dt;
+  if (rate > 0.f) d = d > m ? m : (d < -m ? -m : d);
+  hold += d;
+  if (hold > core::kPi) hold -= 2.f * core::kPi;
+  if (hold < -core::kPi) hold += 2.f * core::kPi;
+  return hold;
 }
 
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.
