@@ -90,12 +90,22 @@ TEST(SquareStats, FailedFlightsAreNotZeros) {
   EXPECT_DOUBLE_EQ(two.hold_std, 0.006);
   EXPECT_DOUBLE_EQ(two.overshoot, 0.02);
 
+  // Saturation: the mean fraction over the finished flights, the worst one-step change.
+  sitl::SquareSummary spiky = ok;
+  ok.actuation.saturated_fraction = 0.002, ok.actuation.max_abs_change = 0.2;
+  spiky.actuation.saturated_fraction = 0.004, spiky.actuation.max_abs_change = 0.6;
+  const auto sat = sitl::square_stats({ok, lost, spiky});
+  EXPECT_DOUBLE_EQ(sat.saturated, 0.003);
+  EXPECT_DOUBLE_EQ(sat.max_change, 0.6);
+
   const auto none = sitl::square_stats({lost, lost});  // nothing finished: no figure exists
   EXPECT_EQ(none.failed, 2);
   EXPECT_TRUE(std::isnan(none.rmse));
   EXPECT_TRUE(std::isnan(none.overshoot));
   EXPECT_TRUE(std::isnan(none.hold_std_worst));
   EXPECT_TRUE(std::isnan(none.smooth));
+  EXPECT_TRUE(std::isnan(none.saturated));
+  EXPECT_TRUE(std::isnan(none.max_change));
 }
 
 TEST(ParamFile, ErrorsNameFileAndKey) {
