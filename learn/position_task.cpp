@@ -38,19 +38,24 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   auto sat = [](double w, float x) { return static_cast<float>(w * (1.0 - std::exp(-static_cast<double>(x)))); };
   t.lin_vel = sat(r.lin_vel_weight, o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);
   t.ang_vel = sat(r.ang_vel_weight, o[12] * o[12] + o[13] * o[13] + o[14] * o[14]);
-  float aa = 0, da = 0;
+  float aa = 0, da = 0, jump = 0;
+  const float limit = static_cast<float>(r.action_jump_limit);
   for (int j = 0; j < kActSize; ++j) {
     aa += a[j] * a[j];
     da += (a[j] - ap[j]) * (a[j] - ap[j]);
+    const float beyond = std::abs(a[j] - ap[j]) - limit;
+    if (beyond > 0.f) jump += beyond * beyond;
   }
   t.action = sat(r.action_weight, aa);
   t.action_rate = sat(r.action_rate_weight, da);
+  t.action_jump = static_cast<float>(r.action_jump_weight) * jump;
   t.position *= dt_scale;
   t.orientation *= dt_scale;
   t.lin_vel *= dt_scale;
   t.ang_vel *= dt_scale;
   t.action *= dt_scale;
   t.action_rate *= dt_scale;
+  t.action_jump *= dt_scale;
   return t;
 }
 

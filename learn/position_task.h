@@ -25,8 +25,8 @@ void make_observation(const float target_ned[3], const float pos_ned[3], const f
                       const float rates_frd[3], float obs[kObsSize]);
 
 struct RewardTerms {
-  float position = 0, orientation = 0, lin_vel = 0, ang_vel = 0, action = 0, action_rate = 0;
-  float total() const { return position + orientation - lin_vel - ang_vel - action - action_rate; }
+  float position = 0, orientation = 0, lin_vel = 0, ang_vel = 0, action = 0, action_rate = 0, action_jump = 0;
+  float total() const { return position + orientation - lin_vel - ang_vel - action - action_rate - action_jump; }
 };
 // From a noise-free observation and clipped actions; dt_scale = dt / 0.01 s.
 RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const float a[kActSize], const float a_prev[kActSize],

@@ -153,6 +153,8 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("ang_vel_weight", r.ang_vel_weight, 0, 1e3);
     s.get("action_weight", r.action_weight, 0, 1e3);
     s.get("action_rate_weight", r.action_rate_weight, 0, 1e3);
+    s.get("action_jump_weight", r.action_jump_weight, 0, 1e3);
+    s.get("action_jump_limit", r.action_jump_limit, 0, 2);
     s.get("crash_penalty", r.crash_penalty, 0, 1e6);
   }
   {

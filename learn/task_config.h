@@ -36,6 +36,10 @@ struct RewardConfig {
   double ang_vel_weight = 0.05;    // x = |omega|^2
   double action_weight = 0.05;     // x = |a|^2
   double action_rate_weight = 0.2; // x = |a - a_prev|^2
+  // Large one-step changes of a motor's action, beyond the limit: w sum_j max(0, |a_j - a_prev_j| - limit)^2.
+  // Not saturating (at most 4 (2 - limit)^2 w), so a motor dropped to the floor and back costs in
+  // proportion, where the saturating action-rate term costs a jump of 1 and of 2 alike. 0: off.
+  double action_jump_weight = 0.0, action_jump_limit = 0.2;
   double crash_penalty = 10.0;
 };
 

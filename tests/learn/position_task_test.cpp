@@ -68,6 +68,7 @@ TEST(Reward, HandComputedTerms) {
   EXPECT_NEAR(t.ang_vel, 0.05 * (1 - std::exp(-0.25)), 1e-6);
   EXPECT_NEAR(t.action, 0.05 * (1 - std::exp(-0.25)), 1e-6);
   EXPECT_NEAR(t.action_rate, 0.2 * (1 - std::exp(-0.5)), 1e-6);
+  EXPECT_EQ(t.action_jump, 0.f);  // off by default
   EXPECT_NEAR(t.total(), t.position + t.orientation - t.lin_vel - t.ang_vel - t.action - t.action_rate, 1e-6);
   EXPECT_NEAR(t.total(), std::exp(-0.5) + 2 * std::exp(-5.0) + 0.5 - 0.02 * (1 - std::exp(-9.0)) - 0.05 * (1 - std::exp(-0.25)) -
                              0.05 * (1 - std::exp(-0.25)) - 0.2 * (1 - std::exp(-0.5)),
@@ -203,4 +204,24 @@ TEST(TaskConfig, ErrorsNameFileAndKey) {
   EXPECT_THROW(parse_task_config("crash_tilt_deg: 0\n", "t.yaml"), TaskConfigError);
   EXPECT_THROW(parse_task_config("reward: {yaw_scale: 0}\n", "t.yaml"), TaskConfigError);
   EXPECT_THROW(load_task_config("/nonexistent/task.yaml"), TaskConfigError);
+}
+
+TEST(Reward, ActionJumpCostsEachMotorsChangeBeyondTheLimitSquared) {
+  RewardConfig r;
+  r.action_jump_weight = 0.5;
+  r.action_jump_limit = 0.2;
+  const float o[kObsSize] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+  // Motor 0 to the floor from hover (-1 from 0: 0.8 beyond), motor 1 by 0.5 (0.3 beyond), motor 2 by 0.2
+  // (at the limit: nothing), motor 3 back up by 1.5 (1.3 beyond).
+  const float a[4] = {-1.f, 0.5f, 0.2f, 0.5f}, ap[4] = {0.f, 0.f, 0.f, -1.f};
+  const RewardTerms t = reward_terms(r, o, a, ap, 1.f);
+  EXPECT_NEAR(t.action_jump, 0.5 * (0.8 * 0.8 + 0.3 * 0.3 + 1.3 * 1.3), 1e-5);
+  // Part of the total, scaled with the control step as every term is.
+  RewardConfig off = r;
+  off.action_jump_weight = 0;
+  EXPECT_NEAR(reward_terms(off, o, a, ap, 1.f).total() - t.total(), t.action_jump, 1e-5);
+  EXPECT_NEAR(reward_terms(r, o, a, ap, 0.5f).action_jump, 0.5f * t.action_jump, 1e-6);
+  // Not saturating: twice the excess costs four times as much (the action-rate term costs about the same).
+  const float a2[4] = {0.2f + 0.4f, 0, 0, 0}, a1[4] = {0.2f + 0.2f, 0, 0, 0}, z[4] = {0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, o, a2, z, 1.f).action_jump, 4 * reward_terms(r, o, a1, z, 1.f).action_jump, 1e-5);
 }
