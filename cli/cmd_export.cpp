@@ -44,8 +44,8 @@ struct ExportArgs {
 void print_eval(const char* label, const learn::EvalResult& r) {
   const bool alive = r.crashes < r.starts, reached = r.successes > 0;
   const double NA = std::nan("");
-  std::printf("  %-6s success %5.1f%%, crashes %d, hover error %s m, time to reach %s s, hold std %s, mean |du| %s\n", label,
-              100 * r.success_rate, r.crashes, text_num(alive ? r.hover_error_mean : NA, 4).c_str(),
+  std::printf("  %-6s success %5.1f%%, crashes %d, envelope trips %d, hover error %s m, time to reach %s s, hold std %s, mean |du| %s\n",
+              label, 100 * r.success_rate, r.crashes, r.envelope_trips, text_num(alive ? r.hover_error_mean : NA, 4).c_str(),
               text_num(reached ? r.time_to_reach_mean : NA, 3).c_str(), text_num(r.actuation.hold_std, 4).c_str(),
               text_num(r.actuation.mean_abs_change, 4).c_str());
 }
