@@ -125,7 +125,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
   // The takeoff point the envelope's floor is measured from: the ground under the target (NED z 0).
   constexpr float kHomeZ = 0.f;
   // The heading of the target: ENU yaw 0 (east), the policies' own (CONVENTIONS.md).
-  const float kTargetHeading = 0.5f * static_cast<float>(M_PI);
+  constexpr float kTargetHeading = 1.5707963268f;  // NED, rad
   const float yaw_slew = envelope_params.get(envelope_params.find("NN_YAW_SLEW")) * static_cast<float>(M_PI / 180);
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
