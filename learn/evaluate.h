@@ -82,7 +82,8 @@ struct EvalResult {
 EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
                              const EvalOptions& opt);
 
-// The quality bar of `nnfc train` and the shipped policies: success >= 95% and hold std <= the task's.
+// The quality bar of `nnfc train` and the shipped policies: success (deployed: no envelope fault) >= 95%
+// and hold std <= the task's.
 bool meets_quality_bar(const EvalResult& r, const TaskConfig& task);
 
 }  // namespace nnfc::learn
