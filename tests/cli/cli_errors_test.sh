@@ -32,6 +32,7 @@ expect_error train_name_dir "--name" -- train --robot "$robot" --task "$task" -o
 expect_error eval_rate0 "--rate" -- eval --policy "$policy" --ideal --rate 0
 expect_error eval_rate_huge "--rate" -- eval --policy "$policy" --ideal --rate 1e9
 expect_error eval_rate_deployed "--rate" -- eval --policy "$policy" --rate 50
+expect_error eval_no_envelope_ideal "--no-envelope" -- eval --policy "$policy" --ideal --no-envelope
 expect_error eval_starts0 "--starts" -- eval --policy "$policy" --starts 0
 expect_error eval_policy_dir "--policy" -- eval --policy "$src/models"
 expect_error eval_task_dir "$src/configs" -- eval --policy "$policy" --task "$src/configs"
