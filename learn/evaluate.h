@@ -1,7 +1,9 @@
 // Flies a policy over seeded start states and scores it: reached the target (within tolerance, for good)
 // by reach_s, hover error, time to reach, and how smoothly it drives the motors.
 // Deployed (the default): each start is flown as the firmware flies it, on the SITL board's IMU, estimate
-// and estimator models (noise, biases, latency) with the policy run on every gyro sample; starts cover
+// and estimator models (noise, biases, latency) with the policy run on every gyro sample, the neural
+// module's held heading (from the start's toward the target's at NN_YAW_SLEW, the observation in its
+// frame) and its safety envelope (a start it fails over counts as failed); starts cover
 // the missions (task eval.position per axis, eval.speed, init tilt and heading). Ideal: the policy at
 // rate_hz on the true state, starts exactly `distance` away (the training task's view).
 #pragma once
@@ -10,6 +12,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/params.h"
 #include "learn/dense_net.h"
 #include "learn/task_config.h"
 #include "metrics/actuation.h"
@@ -23,6 +26,11 @@ BatchPolicy dense_policy(const DenseNet& net);
 
 struct EvalOptions {
   bool deployed = true;     // SITL's sensors, estimator and control rate (else: ideal)
+  // Deployed: the neural module's safety envelope (firmware/modules/neural_control/envelope.h, the
+  // firmware's own code with the NN_* defaults) judges every control step as the module does; a start
+  // whose envelope faults fails (on the vehicle the neural mode fails over to position mode there).
+  bool envelope = true;
+  const core::Params* envelope_params = nullptr;  // the NN_* limits (neural_control_params.h); nullptr: defaults
   double position = 2.0;    // deployed: start position error up to this per axis, m
   double speed = 1.0;       // deployed: start speed up to this, m/s
   double hold_s = 2.0;      // actuation-quality hold window at the end of each start
@@ -42,6 +50,7 @@ EvalOptions eval_options(const TaskConfig& task);
 
 struct EvalResult {
   int starts = 0, successes = 0, crashes = 0;
+  int envelope_trips = 0;          // deployed: starts the envelope failed over (not successes, even if they arrive)
   double success_rate = 0;
   double hover_error_mean = 0;   // mean distance over the last second, averaged over starts that did not crash (m)
   double hover_error_max = 0;    // worst such start's mean distance over the last second
@@ -57,6 +66,11 @@ struct EvalResult {
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;
+    // The envelope's first fault (neural_control::Fault as its integer; 0: none) and when, s from the
+    // start. The start flies on with the policy after it, so its other figures still describe the policy.
+    int envelope_fault = 0;
+    double envelope_fault_s = -1;
+    int envelope_fault_step = -1;  // the control step (0: the first, where the start state itself is judged)
     metrics::ActuationQuality actuation;
   };
   std::vector<Start> per_start;
@@ -68,7 +82,8 @@ struct EvalResult {
 EvalResult evaluate_position(const sim::RobotConfig& robot, const TaskConfig& task, const BatchPolicy& policy,
                              const EvalOptions& opt);
 
-// The quality bar of `nnfc train` and the shipped policies: success >= 95% and hold std <= the task's.
+// The quality bar of `nnfc train` and the shipped policies: success (deployed: no envelope fault) >= 95%
+// and hold std <= the task's.
 bool meets_quality_bar(const EvalResult& r, const TaskConfig& task);
 
 }  // namespace nnfc::learn
