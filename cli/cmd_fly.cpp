@@ -78,12 +78,16 @@ Json hitl_json(const sitl::HitlReport& r) {
   j["log_bytes"] = r.log_bytes;
   j["log_dropped"] = r.log_dropped;
   j["wall_time_s"] = json_num(r.wall_s, 2);
+  j["policy_switch"] = r.policy_switch.empty() ? Json() : Json(r.policy_switch);  // --policy: what the image said
+  j["policy_upload_wall_s"] = r.policy_switch.empty() ? Json() : json_num(r.policy_upload_wall_s, 2);
   return j;
 }
 
 void print_hitl(const sitl::HitlReport& r) {
   std::printf("  hardware in the loop (QEMU mps2-an500, -icount shift=0; counts from the image's 25 MHz timer, "
               "40 instructions per tick):\n");
+  if (!r.policy_switch.empty())
+    std::printf("    uploaded over MAVLink FTP in %.1f s wall; the image: %s\n", r.policy_upload_wall_s, r.policy_switch.c_str());
   std::printf("    %llu exchanges, %llu control steps; instructions per control step: min %llu, mean %.0f, max %llu\n",
               static_cast<unsigned long long>(r.exchanges), static_cast<unsigned long long>(r.control_steps),
               static_cast<unsigned long long>(r.step.min), r.step.mean, static_cast<unsigned long long>(r.step.max));
@@ -140,6 +144,7 @@ int run_fly(const FlyArgs& a) {
     sitl::HitlOptions ho;
     ho.image = a.hitl_image;
     ho.reply_timeout_s = a.hitl_timeout_s;
+    ho.policy = a.policy;  // uploaded over the link before the flight; the SITL board beside it flies the same file
     hitl = std::make_unique<sitl::Hitl>(sitl, ho);
   }
 #else
@@ -288,9 +293,6 @@ RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, squar
   for (auto& addon : sitl::fly_addon_registry())
     if (addon.add_options) addon.add_options(sub);
   return [a, csv]() {
-    if (a->hitl && !a->policy.empty())
-      throw std::runtime_error("--policy with --hitl: the image flies the policy it was built with; uploading "
-                               "one needs the link's MAVLink FTP (not there yet)");
     if (!csv->count()) a->csv = a->out.empty() ? "" : a->out + ".csv";
     return run_fly(*a);
   };

@@ -20,6 +20,7 @@
 
 #include "core/thrust_curve.h"
 #include "modules/mavlink/hil.h"
+#include "modules/mavlink/policy_upload.h"
 
 namespace nnfc::sitl {
 namespace {
@@ -163,6 +164,85 @@ void Hitl::start() {
     if (v.param_index == 0xFFFF && !params.is_default(i)) refused += std::string(refused.empty() ? "" : ", ") + name;
   }
   if (!refused.empty()) fail("the image has no parameter " + refused + " (set away from its default here)");
+  if (!options_.policy.empty()) {
+    std::ifstream in(options_.policy, std::ios::binary);
+    if (!in) throw std::runtime_error(options_.policy + ": cannot read the policy to upload");
+    const std::vector<uint8_t> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // The image takes "/NAME.tflite" (NAME without '/', shorter than FTP's name limit).
+    std::string name = std::filesystem::path(options_.policy).filename().string();
+    const std::string ext = ".tflite";
+    if (name.size() <= ext.size() || name.size() >= mav::ftp::kMaxName ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+      name = "policy.tflite";
+    const double t0 = wall_now();
+    const PolicyUploadResult r = upload_policy(file, name);
+    report_.policy_upload_wall_s = wall_now() - t0;
+    if (!r.accepted)
+      fail(options_.policy + ": the image refused the policy (" + (r.ftp_error.empty() ? "" : r.ftp_error + "; ") +
+           (r.text.empty() ? "no reason given" : r.text) + "); it would fly its compiled-in one");
+    report_.policy_switch = r.text;
+  }
+}
+
+mav::ftp::Packet Hitl::ftp_request(uint8_t opcode, uint8_t session, uint32_t offset, const uint8_t* data, size_t size) {
+  mav::ftp::Packet q;
+  q.seq = ftp_seq_++;
+  q.session = session;
+  q.opcode = opcode;
+  q.offset = offset;
+  q.size = static_cast<uint8_t>(std::min(size, mav::ftp::kMaxData));
+  if (data) std::memcpy(q.data, data, q.size);
+  mav::msg::FileTransferProtocol m;
+  m.target_network = 0, m.target_system = 1, m.target_component = 1;
+  q.encode(m.payload);
+  send(m);
+  const auto r = receive<mav::msg::FileTransferProtocol>("FILE_TRANSFER_PROTOCOL");
+  const mav::ftp::Packet a = mav::ftp::Packet::decode(r.payload);
+  if (a.seq != static_cast<uint16_t>(q.seq + 1) || a.req_opcode != opcode)
+    fail("FTP answer seq " + std::to_string(a.seq) + " to opcode " + std::to_string(a.req_opcode) + " for request seq " +
+         std::to_string(q.seq) + " opcode " + std::to_string(opcode));
+  return a;
+}
+
+PolicyUploadResult Hitl::upload_policy(const std::vector<uint8_t>& file, const std::string& name) {
+  PolicyUploadResult res;
+  statustext_.clear();
+  auto nak = [&](const char* what, const mav::ftp::Packet& a) {
+    res.ftp_error = std::string("FTP ") + what + ": NAK error " + std::to_string(a.size ? a.data[0] : 0);
+    if (a.size >= 2 && a.data[0] == mav::ftp::kErrFailErrno) res.ftp_error += " errno " + std::to_string(a.data[1]);
+  };
+  ftp_request(mav::ftp::kOpResetSessions, 0, 0, nullptr, 0);
+  const std::string path = "/" + name;
+  const auto created = ftp_request(mav::ftp::kOpCreateFile, 0, 0, reinterpret_cast<const uint8_t*>(path.data()), path.size());
+  if (created.opcode != mav::ftp::kOpAck) {
+    nak("CreateFile", created);
+  } else {
+    const uint8_t session = created.session;
+    const size_t chunk = mav::ftp::kMaxData;
+    const size_t chunks = (file.size() + chunk - 1) / chunk;
+    for (size_t n = 0; n < chunks && res.ftp_error.empty(); ++n) {
+      const size_t k = n == 0 ? chunks - 1 : n - 1;  // the last chunk first (a file too big fails at once)
+      const size_t off = k * chunk;
+      const auto a = ftp_request(mav::ftp::kOpWriteFile, session, static_cast<uint32_t>(off), file.data() + off,
+                                 std::min(chunk, file.size() - off));
+      if (a.opcode != mav::ftp::kOpAck) nak("WriteFile", a);
+    }
+    const auto t = ftp_request(mav::ftp::kOpTerminateSession, session, 0, nullptr, 0);
+    if (res.ftp_error.empty() && t.opcode != mav::ftp::kOpAck) nak("TerminateSession", t);
+  }
+  if (res.ftp_error.empty()) {
+    mav::msg::CommandLong c;
+    c.command = mav::kCmdSwitchPolicy;
+    c.target_system = 1, c.target_component = 1;
+    send(c);
+    const auto a = receive<mav::msg::CommandAck>("COMMAND_ACK (policy switch)");
+    if (a.command != mav::kCmdSwitchPolicy) fail("COMMAND_ACK for command " + std::to_string(a.command) + " answered the policy switch");
+    res.result = a.result;
+    res.accepted = a.result == mav::kMavResultAccepted;
+  }
+  res.text = statustext_;
+  if (!res.text.empty() && res.text.back() == '\n') res.text.pop_back();
+  return res;
 }
 
 template <class M>
@@ -186,6 +266,14 @@ M Hitl::receive(const char* waiting_for) {
       const mav::Frame f = inbox_.front();
       inbox_.erase(inbox_.begin());
       if (f.is<M>()) return f.as<M>();
+      if (f.is<mav::msg::Statustext>()) {  // set aside (the reasons of policy uploads' refusals)
+        const auto t = f.as<mav::msg::Statustext>();
+        if (t.chunk_seq == 0 && !statustext_.empty() && statustext_.back() != '\n') statustext_ += '\n';
+        const size_t n = strnlen(t.text, sizeof t.text);
+        statustext_.append(t.text, n);
+        if (n < sizeof t.text || t.id == 0) statustext_ += '\n';  // the message's last chunk
+        continue;
+      }
       fail("message " + std::to_string(f.msgid) + " while waiting for " + waiting_for +
            " (the image answered a frame it should have dropped?)");
     }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "modules/mavlink/ftp.h"
 #include "modules/mavlink/parser.h"
 #include "sitl/sitl.h"
 
@@ -26,6 +27,9 @@ struct HitlOptions {
   std::string image;                // nnfc_m7_hitl.elf
   std::string qemu = "qemu-system-arm";
   std::string log_file;             // where the image writes its ULog at the end ("" none)
+  // A policy (.tflite) start() uploads and switches the image to (`nnfc fly --hitl --policy F`; the SITL
+  // board beside it must fly the same file). "" : the image flies its compiled-in policy.
+  std::string policy;
   double reply_timeout_s = 20;      // wall seconds the image may take to answer an exchange
   // Link faults injected on this side during [fault_begin_s, fault_end_s) of simulated time: every
   // ODOMETRY frame dropped, every `corrupt_every`-th HIL_SENSOR sent with one payload byte flipped.
@@ -58,6 +62,16 @@ struct HitlReport {
   uint64_t log_dropped = 0;        // messages the image's full log buffer refused
   double wall_s = 0;
   std::string console;             // the image's semihosting output
+  std::string policy_switch;       // the image's STATUSTEXT for HitlOptions::policy ("" when none was uploaded)
+  double policy_upload_wall_s = 0;
+};
+
+// What the image said to one policy upload (Hitl::upload_policy).
+struct PolicyUploadResult {
+  bool accepted = false;  // the image flies the file now
+  int result = -1;        // MAV_CMD_USER_1's COMMAND_ACK result (0 accepted, 2 denied); -1: the FTP transfer was refused
+  std::string ftp_error;  // the refused FTP request and its MAV_FTP_ERR ("" when the file got through)
+  std::string text;       // the image's STATUSTEXTs meanwhile (the reason of a refusal), one a line
 };
 
 class Hitl final : public RemoteFirmware {
@@ -69,10 +83,16 @@ class Hitl final : public RemoteFirmware {
   Hitl& operator=(const Hitl&) = delete;
 
   // Starts QEMU, waits for its connection, copies every parameter of the SITL board into the image.
-  // Throws std::runtime_error naming the image or QEMU on failure. (Uploading a policy, `--policy`
-  // with `--hitl`, belongs here after the parameters: it needs the link's MAVLink FTP, issue 14 item 5,
-  // and a command that makes the neural module load the file; neither exists yet.)
+  // Then uploads HitlOptions::policy (upload_policy) and fails unless the image accepted it.
+  // Throws std::runtime_error naming the image or QEMU on failure.
   void start();
+  // Uploads a policy file over the link as a ground station would (MAVLink FTP, modules/mavlink/ftp.h:
+  // ResetSessions, CreateFile "/NAME", WriteFile chunks - the last one first, so that a file too big for
+  // the image's slot is refused before the rest crosses the link - TerminateSession), then
+  // MAV_CMD_USER_1 (31010): the image verifies the file and switches its neural mode to it. After
+  // start(), before the flight (the switch is refused while the neural mode flies). A refusal is a
+  // result, not an exception (those are for a broken link). `name` must end in .tflite.
+  PolicyUploadResult upload_policy(const std::vector<uint8_t>& file, const std::string& name);
   // Ends the run (MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN): the image writes its log and counts, QEMU exits.
   HitlReport finish();
 
@@ -90,6 +110,8 @@ class Hitl final : public RemoteFirmware {
   M receive(const char* waiting_for);
   void exchange(uint64_t time_us, const StepInputs* in);
   [[noreturn]] void fail(const std::string& why);
+  // One FTP request and its answer (sequence numbers checked).
+  mavlink::ftp::Packet ftp_request(uint8_t opcode, uint8_t session, uint32_t offset, const uint8_t* data, size_t size);
   bool in_fault_window() const;
 
   Sitl& sitl_;
@@ -100,6 +122,8 @@ class Hitl final : public RemoteFirmware {
   mavlink::Sender sender_{255, 190};  // a ground station's ids (MAV_COMP_ID_MISSIONPLANNER)
   mavlink::Parser parser_;
   std::vector<mavlink::Frame> inbox_;
+  std::string statustext_;  // STATUSTEXTs received (receive() sets them aside), one a line
+  uint16_t ftp_seq_ = 0;
   uint64_t last_time_us_ = 0;
   bool have_time_ = false;
   uint64_t sensors_sent_ = 0;

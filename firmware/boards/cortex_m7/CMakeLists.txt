@@ -24,11 +24,19 @@ if(TARGET nnfc_nn AND NOT TARGET nnfc_nn_portable)
 endif()
 
 # The hardware-in-the-loop image (`nnfc fly --hitl`, sitl/hitl.h): the flight firmware fed over the
-# CMSDK UART by the HIL module (flight/hitl_input.cpp), the default policy prepared at build time.
+# CMSDK UART by the HIL module (flight/hitl_input.cpp), the default policy prepared at build time, and
+# policy uploads (`nnfc fly --hitl --policy F`): two 64 KiB RAM slots and the neural module compiled into
+# the image with tables to open an uploaded file (NNFC_NEURAL_MAX_TENSORS / _OPERATORS, as objects of the
+# image, so that they and not the table-less archive member are linked: a clash is a link error). The
+# STM32H743 images keep the prepared policy alone (no verifier, no slots).
 if(TARGET nnfc_m7_flight_image AND TARGET nnfc_fw_mavlink_hil AND TARGET nnfc_fw_neural_default_policy)
+  set(_nc ${PROJECT_SOURCE_DIR}/firmware/modules/neural_control)
   nnfc_m7_executable(nnfc_m7_hitl SOURCES flight/hitl_input.cpp uart.cpp
+                     ${_nc}/neural_control.cpp ${_nc}/envelope.cpp ${_nc}/policy_model.cpp
                      LIBS nnfc_m7_flight_image nnfc_fw_mavlink_hil
-                     DEFINES NNFC_M7_PREPARED_POLICY NNFC_M7_FLIGHT_LOG_KB=2048)  # QEMU's 4 MB: ~75 s of log
+                     DEFINES NNFC_M7_PREPARED_POLICY NNFC_M7_FLIGHT_LOG_KB=2048  # QEMU's 4 MB: ~75 s of log
+                             NNFC_M7_POLICY_UPLOAD_BYTES=65536 NNFC_NEURAL_MAX_TENSORS=32 NNFC_NEURAL_MAX_OPERATORS=16)
+  set_source_files_properties(${_nc}/envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)  # as the module's own
   get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
   nnfc_nn_prepared_model(nnfc_m7_hitl ${policy_file} nnfc_prepared_policy)
 endif()

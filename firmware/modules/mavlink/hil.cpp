@@ -1,6 +1,7 @@
 #include "modules/mavlink/hil.h"
 
 #include <math.h>
+#include <string.h>
 
 namespace nnfc::mavlink {
 
@@ -38,6 +39,32 @@ bool HilPort::handle(const Frame& f, HilEvent* e) {
     pending_.position[0] = o.x, pending_.position[1] = o.y, pending_.position[2] = o.z;
     pending_.velocity[0] = o.vx, pending_.velocity[1] = o.vy, pending_.velocity[2] = o.vz;
     for (int k = 0; k < 4; ++k) pending_.q[k] = o.q[k];
+    return false;
+  }
+  if (f.is<msg::FileTransferProtocol>()) {
+    const msg::FileTransferProtocol q = f.as<msg::FileTransferProtocol>();
+    ++stats_.ftp_in;
+    msg::FileTransferProtocol r;
+    r.target_system = f.sysid;
+    r.target_component = f.compid;
+    uint8_t severity = kMavSeverityWarning;
+    char why[96];
+    uploads_.handle_ftp(q.payload, r.payload, &severity, why, sizeof why);
+    if (why[0]) send_statustext(severity, why);
+    send(r);
+    return false;
+  }
+  if (f.is<msg::CommandLong>() && f.as<msg::CommandLong>().command == kCmdSwitchPolicy) {
+    ++stats_.commands_in;
+    HilEvent c;
+    c.command = kCmdSwitchPolicy;
+    c.source_sysid = f.sysid, c.source_compid = f.compid;
+    uint8_t severity = kMavSeverityWarning;
+    char why[160];
+    const uint8_t result = uploads_.switch_policy(&severity, why, sizeof why);
+    ++(result == kMavResultAccepted ? stats_.policy_switches : stats_.policy_refusals);
+    send_statustext(severity, why);
+    send_ack(c, result);
     return false;
   }
   if (f.is<msg::CommandLong>()) {
@@ -90,6 +117,19 @@ void HilPort::send_ack(const HilEvent& command, uint8_t result) {
   a.target_system = command.source_sysid;
   a.target_component = command.source_compid;
   send(a);
+}
+
+void HilPort::send_statustext(uint8_t severity, const char* text) {
+  msg::Statustext s;
+  static_assert(sizeof s.text == 50, "STATUSTEXT.text: 50 characters a chunk");
+  s.severity = severity;
+  statustext_chunks(text, strlen(text), &statustext_id_, [&](uint8_t seq, uint16_t id, const char* chunk, size_t n) {
+    memset(s.text, 0, sizeof s.text);
+    memcpy(s.text, chunk, n);
+    s.id = id;
+    s.chunk_seq = seq;
+    send(s);
+  });
 }
 
 void HilPort::send_param(const char* id, float value, bool accepted) {

@@ -14,6 +14,7 @@
 
 #include "modules/mavlink/link.h"
 #include "modules/mavlink/parser.h"
+#include "modules/mavlink/policy_upload.h"
 
 namespace nnfc::mavlink {
 
@@ -47,6 +48,7 @@ struct HilEvent {
 struct HilStats {
   uint32_t sensors_in = 0, odometry_in = 0, commands_in = 0, params_in = 0, ignored_in = 0;
   uint32_t frames_out = 0, write_short = 0;
+  uint32_t ftp_in = 0, policy_switches = 0, policy_refusals = 0;
 };
 
 class HilPort {
@@ -62,6 +64,11 @@ class HilPort {
   // PARAM_VALUE for a PARAM_SET: the stored value, or index 0xFFFF and NaN when the store refused it.
   void send_param(const char* id, float value, bool accepted);
 
+  // Serves FTP uploads into the target's slot and MAV_CMD_USER_1 (policy_upload.h); nullptr: neither
+  // (the switch is answered UNSUPPORTED, FTP requests NAKed as for a board without a slot).
+  void set_policy_target(PolicyTarget* target) { uploads_.set_target(target); }
+  void send_statustext(uint8_t severity, const char* text);
+
   const HilStats& stats() const { return stats_; }
   const ParserStats& parser_stats() const { return parser_.stats(); }
 
@@ -75,6 +82,8 @@ class HilPort {
   Parser parser_;
   HilStats stats_;
   HilEvent pending_;  // the pose waiting for its step's HIL_SENSOR
+  PolicyUploadServer uploads_;
+  uint16_t statustext_id_ = 0;
 };
 
 }  // namespace nnfc::mavlink

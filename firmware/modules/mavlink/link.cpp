@@ -91,11 +91,6 @@ bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   return true;
 }
 
-void Link::set_policy_target(PolicyTarget* target) {
-  policy_target_ = target;
-  ftp_.set_slot(target ? target->upload_slot() : ftp::UploadSlot{});
-}
-
 const Link::ModeEntry* Link::mode_by_nav_state(uint8_t nav_state) const {
   for (int i = 0; i < mode_count_; ++i)
     if (modes_[i].nav_state == nav_state) return &modes_[i];
@@ -253,23 +248,16 @@ void Link::refuse(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compi
 }
 
 void Link::send_statustext(uint8_t severity, const char* text) {
-  const size_t len = strlen(text);
-  constexpr size_t kChunk = sizeof(msg::Statustext{}.text);
   msg::Statustext s;
   s.severity = severity;
-  if (len > kChunk) {
-    if (++statustext_id_ == 0) statustext_id_ = 1;
-    s.id = statustext_id_;
-  }
-  for (size_t off = 0, seq = 0; off < len || off == 0; off += kChunk, ++seq) {
+  statustext_chunks(text, strlen(text), &statustext_id_, [&](uint8_t seq, uint16_t id, const char* chunk, size_t n) {
     memset(s.text, 0, sizeof s.text);
-    const size_t n = len - off < kChunk ? len - off : kChunk;
-    memcpy(s.text, text + off, n);
-    s.chunk_seq = static_cast<uint8_t>(seq);
+    memcpy(s.text, chunk, n);
+    s.id = id;
+    s.chunk_seq = seq;
     send(s);
     ++stats_.statustexts_out;
-    if (len == 0) break;
-  }
+  });
 }
 
 void Link::publish_command(uint16_t command, const float p[7], uint8_t sysid, uint8_t compid) {
@@ -376,38 +364,19 @@ void Link::handle_ftp(const Frame& f, const msg::FileTransferProtocol& m) {
   msg::FileTransferProtocol r;
   r.target_system = f.sysid;
   r.target_component = f.compid;
-  ftp_.handle(m.payload, r.payload);
+  uint8_t severity = kSeverityWarning;
+  char why[96];
+  uploads_.handle_ftp(m.payload, r.payload, &severity, why, sizeof why);
   send(r);
-  const ftp::Packet a = ftp::Packet::decode(r.payload);
-  if (a.opcode == ftp::kOpNak && a.data[0] == ftp::kErrFailErrno && a.data[1] == ftp::kErrnoNoSpace &&
-      a.req_opcode == ftp::kOpWriteFile && !ftp_.told_no_space()) {
-    char why[96];
-    core::TextBuilder(why, sizeof why).put("FTP upload refused: the file does not fit the upload slot (")
-        .put_uint(ftp_.capacity()).put(" bytes)");
-    send_statustext(kSeverityWarning, why);
-    ftp_.set_told_no_space();
-  }
+  if (why[0]) send_statustext(severity, why);
 }
 
 void Link::handle_switch_policy(const Frame& f, uint16_t command) {
+  uint8_t severity = kSeverityWarning;
   char why[160];
-  core::TextBuilder t(why, sizeof why);
-  t.put("policy switch refused: ");
-  if (!policy_target_) return refuse(command, kResultUnsupported, f.sysid, f.compid, "no policy upload on this board");
-  const uint8_t* file = ftp_.file();
-  if (!file) {
-    t.put(ftp_.missing());
-    return refuse(command, kResultDenied, f.sysid, f.compid, why);
-  }
-  char detail[128];
-  if (!policy_target_->switch_policy(file, ftp_.file_size(), ftp_.file_name(), detail, sizeof detail)) {
-    t.put(detail);
-    return refuse(command, kResultDenied, f.sysid, f.compid, why);
-  }
-  ftp_.set_slot(policy_target_->upload_slot());  // the uploaded bytes fly now: the next upload goes elsewhere
-  send_ack(command, kResultAccepted, f.sysid, f.compid);
-  core::TextBuilder(why, sizeof why).put("policy switched: ").put(detail);
-  send_statustext(kSeverityInfo, why);
+  const uint8_t result = uploads_.switch_policy(&severity, why, sizeof why);
+  send_ack(command, result, f.sysid, f.compid);
+  send_statustext(severity, why);
 }
 
 void Link::handle_setpoint(const msg::SetPositionTargetLocalNed& s) {
@@ -544,7 +513,7 @@ void Link::send_available_modes(int index) {
 
 void Link::send_autopilot_version() {
   msg::AutopilotVersion v;
-  v.capabilities = kCapabilities | (policy_target_ ? kCapabilityFtp : 0);
+  v.capabilities = kCapabilities | (uploads_.enabled() ? kCapabilityFtp : 0);
   v.flight_sw_version = kFlightSwVersion;
   v.uid = 0x6E6E666300000000ull | config_.sysid;  // "nnfc" and the system id: unique per vehicle on a link
   send(v);

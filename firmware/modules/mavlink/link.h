@@ -16,6 +16,7 @@
 #include "core/context.h"
 #include "modules/mavlink/ftp.h"
 #include "modules/mavlink/parser.h"
+#include "modules/mavlink/policy_upload.h"
 #include "modules/mavlink/px4_modes.h"
 
 namespace nnfc::mavlink {
@@ -29,20 +30,6 @@ class ByteStream {
 
  protected:
   ~ByteStream() = default;
-};
-
-// A new policy without a restart (ftp.h writes it into an upload slot; MAV_CMD_USER_1 switches to it).
-// The board wires it to the neural module (link_policy.h).
-class PolicyTarget {
- public:
-  // Where the next upload goes (never the bytes a policy flies from); capacity 0: no uploads.
-  virtual ftp::UploadSlot upload_slot() = 0;
-  // Verifies the uploaded file and makes the neural mode fly it. False, with `why`, when refused: the
-  // policy flying now stays.
-  virtual bool switch_policy(const uint8_t* data, size_t size, const char* name, char* why, size_t why_size) = 0;
-
- protected:
-  ~PolicyTarget() = default;
 };
 
 struct LinkConfig {
@@ -82,8 +69,8 @@ class Link final : public core::WorkItem {
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
   static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
   static constexpr uint64_t kCapabilityFtp = 32;  // with a policy target (set_policy_target)
-  // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it.
-  static constexpr uint16_t kCmdSwitchPolicy = 31010;
+  // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
+  static constexpr uint16_t kCmdSwitchPolicy = ::nnfc::mavlink::kCmdSwitchPolicy;
   // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,
   // official: external modes and AVAILABLE_MODES), so a ground station's PX4 version checks pass.
   static constexpr uint32_t kFlightSwVersion = 1u << 24 | 15u << 16 | 0u << 8 | 255u;
@@ -95,9 +82,9 @@ class Link final : public core::WorkItem {
   // A commander mode: its id (nav_state), name (AVAILABLE_MODES) and PX4 custom_mode. False when full.
   bool add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode);
   int mode_count() const { return mode_count_; }
-  // Enables FTP uploads and the policy switch (AUTOPILOT_VERSION then says FTP).
-  void set_policy_target(PolicyTarget* target);
-  const ftp::Server& ftp() const { return ftp_; }
+  // Enables FTP uploads and the policy switch (AUTOPILOT_VERSION then says FTP; policy_upload.h).
+  void set_policy_target(PolicyTarget* target) { uploads_.set_target(target); }
+  const ftp::Server& ftp() const { return uploads_.ftp(); }
   // MAVLink 2 signing: with a key (32 bytes; all zero: off) commands, parameter writes, setpoints, FTP
   // and SETUP_SIGNING must carry its valid signature; every frame sent is signed.
   void set_signing_key(const uint8_t key[Signing::kKeyLength]) { signing_.set_key(key); }
@@ -168,8 +155,7 @@ class Link final : public core::WorkItem {
   ModeEntry modes_[kMaxModes] = {};
   int mode_count_ = 0;
   uint8_t modes_seq_ = 0;  // AVAILABLE_MODES_MONITOR.seq: changes with the set of modes
-  PolicyTarget* policy_target_ = nullptr;
-  ftp::Server ftp_;
+  PolicyUploadServer uploads_;
 
   Inbox<::nnfc::msg::vehicle_command_ack_s, 8> acks_;
   Inbox<::nnfc::msg::mode_status_s, 4> mode_statuses_;

@@ -1,11 +1,12 @@
-// Board wiring of policy uploads (link.h's PolicyTarget) to the neural module: two fixed-size upload
+// Board wiring of policy uploads (policy_upload.h's PolicyTarget, served by link.h and hil.h) to the neural module: two fixed-size upload
 // slots of N bytes (a policy flies from one, read in place, while the next upload fills the other),
 // verified and switched by NeuralControl::switch_model (the model loader's checks: 15 -> 4 float I/O or
 // what the metadata declares, operators the engine runs, the arena fits; a file too big never gets in,
 // FTP refuses it). Each switch is written to the ULog (when a logger is given) with the file's SHA-256
 // and its nnfc metadata, so the log says which policy flew from then on.
-// Heap-free; the board chooses N (kHostPolicyUploadBytes on the host; the Cortex-M7 flight image opens
-// no policy at run time, see neural_control.h, so it has no slot).
+// Heap-free; the board chooses N (kHostPolicyUploadBytes on the host; on the Cortex-M7 the HITL image on
+// mps2-an500 has 2 x 64 KiB, NNFC_M7_POLICY_UPLOAD_BYTES; the STM32H743 flight image opens no policy at run
+// time, see neural_control.h, so it has no slot).
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -14,7 +15,7 @@
 #include "core/sha256.h"
 #include "core/text_builder.h"
 #include "modules/logger/logger.h"
-#include "modules/mavlink/link.h"
+#include "modules/mavlink/policy_upload.h"
 #include "modules/neural_control/neural_control.h"
 #include "modules/neural_control/policy_model.h"
 

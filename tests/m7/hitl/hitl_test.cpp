@@ -7,13 +7,18 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/sha256.h"
 #include "core/thrust_curve.h"
+#include "nn/nn.h"
 #include "sim/config_file.h"
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
@@ -42,7 +47,10 @@ struct Flight {
   HitlReport report;
 };
 
-Flight fly(const HitlOptions* hitl, double test_time = 0.4) {
+// `policy`: the file the SITL board flies ("" its default; the HITL image gets it from HitlOptions::policy).
+// `before`: runs after Hitl::start(), before the flight.
+Flight fly(const HitlOptions* hitl, double test_time = 0.4, const std::string& policy = "",
+           const std::function<void(Hitl&)>& before = {}) {
   Flight f;
   const std::string robot_file = source("configs/robots/x500.yaml");
   const sim::RobotConfig robot = sim::load_robot_config(robot_file);
@@ -50,7 +58,9 @@ Flight fly(const HitlOptions* hitl, double test_time = 0.4) {
   so.seed = 1;
   f.sitl = std::make_unique<Sitl>(robot, so);
   Sitl& sitl = *f.sitl;
-  const PreparedController prepared = find_controller("neural")->prepare(sitl, ControllerOptions{});
+  ControllerOptions co;
+  co.policy = policy;
+  const PreparedController prepared = find_controller("neural")->prepare(sitl, co);
   load_param_file(default_param_file(robot_file, robot.name), sitl.params(), &robot);
   load_param_file(source("configs/missions/square.yaml"), sitl.params(), &robot);
   apply_param_override("NN_TEST_TIME=" + std::to_string(test_time), sitl.params(), "test");
@@ -58,6 +68,7 @@ Flight fly(const HitlOptions* hitl, double test_time = 0.4) {
   if (hitl) {
     f.hitl = std::make_unique<Hitl>(sitl, *hitl);
     f.hitl->start();
+    if (before) before(*f.hitl);
   }
   SquareFlightOptions fo;
   fo.flight_mode = prepared.flight_mode;
@@ -65,6 +76,115 @@ Flight fly(const HitlOptions* hitl, double test_time = 0.4) {
   f.flight = fly_square(sitl, fo);
   if (hitl) f.report = f.hitl->finish();
   return f;
+}
+
+// A shorter flight for the upload test: arm, take off in position mode, then `hold_s` in the neural mode
+// holding where it entered (the policy flies it), and the end of the run in the air. False, with *why,
+// when a step was refused or the neural mode did not hold to the end.
+struct HoldFlight {
+  std::unique_ptr<Sitl> sitl;
+  std::unique_ptr<Hitl> hitl;
+  std::vector<std::vector<float>> applied;
+  uint64_t neural_steps = 0;  // simulator steps flown in the neural mode
+  std::string failure;
+  HitlReport report;
+};
+
+HoldFlight fly_neural_hold(const HitlOptions* hitl, const std::string& policy, double hold_s) {
+  HoldFlight f;
+  const std::string robot_file = source("configs/robots/x500.yaml");
+  const sim::RobotConfig robot = sim::load_robot_config(robot_file);
+  SitlOptions so;
+  so.seed = 1;
+  f.sitl = std::make_unique<Sitl>(robot, so);
+  Sitl& sitl = *f.sitl;
+  ControllerOptions co;
+  co.policy = policy;
+  const PreparedController prepared = find_controller("neural")->prepare(sitl, co);
+  load_param_file(default_param_file(robot_file, robot.name), sitl.params(), &robot);
+  const int neural = sitl.commander().mode_id(prepared.flight_mode.c_str());
+  sitl.add_step_observer([&f, &sitl, neural](const Sitl& s) {
+    f.applied.push_back(s.applied_commands());
+    if (sitl.topics().vehicle_status.latest().nav_state == neural) ++f.neural_steps;
+  });
+  if (hitl) {
+    f.hitl = std::make_unique<Hitl>(sitl, *hitl);
+    f.hitl->start();
+  }
+  using C = msg::vehicle_command_s;
+  const auto accepted = [](const msg::vehicle_command_ack_s& a) { return a.result == msg::vehicle_command_ack_s::kAccepted; };
+  sitl.run_for(0.5);
+  if (!accepted(sitl.command(C::kComponentArmDisarm, 1.f))) f.failure = "arming refused";
+  else if (!accepted(sitl.command(C::kNavTakeoff, 0, 0, 1.f))) f.failure = "takeoff refused";
+  else if (!sitl.run_until([&] { return sitl.commander().current_mode() == commander::Commander::kPositionMode; }, 20.0))
+    f.failure = "takeoff did not end within 20 s";
+  else if (sitl.run_for(0.3), !accepted(sitl.set_mode(prepared.flight_mode))) f.failure = "the neural mode refused entry";
+  else if (sitl.run_for(hold_s), sitl.topics().vehicle_status.latest().nav_state != neural)
+    f.failure = "the neural mode did not hold (a failsafe?)";
+  if (hitl) f.report = f.hitl->finish();
+  return f;
+}
+
+template <class A, class B>
+double worst_thrust_diff(const A& a, const B& b, size_t* worst_step = nullptr) {
+  const float k = a.sitl->params().get(a.sitl->params().find("THR_MDL_FAC"));
+  double worst = 0;
+  for (size_t i = 0; i < a.applied.size() && i < b.applied.size(); ++i)
+    for (size_t j = 0; j < a.applied[i].size(); ++j) {
+      const double d = std::fabs(core::command_to_thrust_fraction(a.applied[i][j], k) -
+                                 core::command_to_thrust_fraction(b.applied[i][j], k));
+      if (d > worst) {
+        worst = d;
+        if (worst_step) *worst_step = i;
+      }
+    }
+  return worst;
+}
+
+std::vector<uint8_t> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string sha256_hex(const std::vector<uint8_t>& b) {
+  uint8_t d[core::Sha256::kDigestBytes];
+  core::Sha256::hash(b.data(), b.size(), d);
+  std::string h;
+  char x[3];
+  for (uint8_t v : d) std::snprintf(x, sizeof x, "%02x", v), h += x;
+  return h;
+}
+
+// The image's logged strings, one a line.
+std::string logged_strings(const std::string& ulog_file) {
+  std::string all;
+  const ulog::Log log = ulog::Log::read_file(ulog_file);
+  for (const auto& s : log.logged_strings()) all += s.text + "\n";
+  return all;
+}
+
+// nnfc's x500 policy with its last layer's bias moved by `delta`: a policy the image was not built with
+// that still flies the square.
+std::vector<uint8_t> perturbed_policy(float delta) {
+  std::vector<uint8_t> file = read_bytes(source("models/x500_ppo.tflite"));
+  alignas(16) static uint8_t copy[64 * 1024];
+  if (file.size() > sizeof copy) return {};
+  std::memcpy(copy, file.data(), file.size());
+  nn::Model m;
+  if (m.open(copy, file.size()) != nn::Status::kOk) return {};
+  int bias = -1;
+  for (size_t i = 0; i < m.num_operators(); ++i)
+    if (m.op(i).op == nn::BuiltinOp::kFullyConnected && m.op(i).num_inputs > 2 && m.op(i).inputs[2] >= 0)
+      bias = m.op(i).inputs[2];
+  if (bias < 0 || !m.tensor(bias).is_constant() || m.tensor(bias).type != nn::TensorType::kFloat32) return {};
+  const size_t at = static_cast<size_t>(m.tensor(bias).data - copy);
+  for (uint32_t k = 0; k < m.tensor(bias).num_elements; ++k) {
+    float v;
+    std::memcpy(&v, &file[at + 4 * k], 4);
+    v += delta;
+    std::memcpy(&file[at + 4 * k], &v, 4);
+  }
+  return file;
 }
 
 class HitlTest : public ::testing::Test {
@@ -79,7 +199,28 @@ TEST_F(HitlTest, FliesTheSquareWithSitlsMotorCommandsStepByStep) {
   HitlOptions o;
   o.image = image();
   o.log_file = (std::filesystem::temp_directory_path() / "nnfc_hitl_test.ulg").string();
-  const Flight hitl = fly(&o);
+  // Before it, two uploads the image refuses, so that its compiled-in policy flies (the match with SITL
+  // below says so): a corrupted file (not a TFLite flatbuffer: its identifier overwritten) and one too
+  // big for the image's 64 KiB slot.
+  PolicyUploadResult corrupted, too_big;
+  const Flight hitl = fly(&o, 0.4, "", [&](Hitl& h) {
+    std::vector<uint8_t> bad = read_bytes(source("models/x500_ppo.tflite"));
+    std::memcpy(bad.data() + 4, "XXXX", 4);
+    corrupted = h.upload_policy(bad, "corrupted.tflite");
+    std::vector<uint8_t> big = read_bytes(source("models/x500_ppo.tflite"));
+    big.resize(64 * 1024 + 1, 0);
+    too_big = h.upload_policy(big, "too_big.tflite");
+  });
+  EXPECT_FALSE(corrupted.accepted);
+  EXPECT_EQ(corrupted.result, 2);  // MAV_RESULT_DENIED
+  EXPECT_TRUE(corrupted.ftp_error.empty()) << corrupted.ftp_error;
+  EXPECT_NE(corrupted.text.find("policy switch refused: corrupted.tflite: "), std::string::npos) << corrupted.text;
+  EXPECT_FALSE(too_big.accepted);
+  EXPECT_EQ(too_big.result, -1);  // never switched: FTP refused the write
+  EXPECT_NE(too_big.ftp_error.find("errno 28"), std::string::npos) << too_big.ftp_error;  // ENOSPC
+  EXPECT_NE(too_big.text.find("does not fit the upload slot (65536 bytes)"), std::string::npos) << too_big.text;
+  std::printf("refused uploads: \"%s\"; \"%s\" (%s)\n", corrupted.text.c_str(), too_big.text.c_str(),
+              too_big.ftp_error.c_str());
   const auto& s = hitl.flight.summary;
   EXPECT_TRUE(s.completed) << s.failure;
   EXPECT_TRUE(s.scored);
@@ -128,6 +269,54 @@ TEST_F(HitlTest, FliesTheSquareWithSitlsMotorCommandsStepByStep) {
     if (sub["name"] == "actuator_motors") foxglove_motors = sub["count"].get<size_t>();
   EXPECT_EQ(foxglove_motors, motors);
   EXPECT_EQ(j["dropouts"].size(), 0u);
+  // It says which policy flew, and what it refused.
+  const std::string strings = logged_strings(o.log_file);
+  EXPECT_NE(strings.find("[neural] policy compiled-in: sha256 " + sha256_hex(read_bytes(source("models/x500_ppo.tflite")))),
+            std::string::npos) << strings;
+  EXPECT_NE(strings.find("[neural] uploaded policy corrupted.tflite refused: "), std::string::npos) << strings;
+}
+
+TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
+  // A policy the image was not built with, uploaded over its UART before the flight (as `nnfc fly --hitl
+  // --policy F`); the SITL board beside it flies the same file. A short flight: take off, 1.5 s in the
+  // neural mode.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "nnfc_hitl_x500_perturbed.tflite";
+  const std::vector<uint8_t> policy = perturbed_policy(0.02f);
+  ASSERT_FALSE(policy.empty()) << "no float bias in models/x500_ppo.tflite's last layer";
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(policy.data()), std::streamsize(policy.size()));
+  // The file changes the flight: SITL with it against SITL with the compiled-in policy.
+  const double hold_s = 1.5;
+  const HoldFlight built_in = fly_neural_hold(nullptr, "", hold_s), twin = fly_neural_hold(nullptr, file.string(), hold_s);
+  ASSERT_EQ(twin.failure, "");
+  const double changed = worst_thrust_diff(built_in, twin);
+  EXPECT_GT(changed, 1e-3) << "the perturbed policy flies like the compiled-in one: the test would prove nothing";
+  HitlOptions o;
+  o.image = image();
+  o.policy = file.string();
+  o.log_file = (std::filesystem::temp_directory_path() / "nnfc_hitl_upload_test.ulg").string();
+  const HoldFlight hitl = fly_neural_hold(&o, file.string(), hold_s);
+  const HitlReport& r = hitl.report;
+  EXPECT_NE(r.policy_switch.find("policy switched: nnfc_hitl_x500_perturbed.tflite, sha256 " +
+                                 sha256_hex(policy).substr(0, 16)), std::string::npos) << r.policy_switch;
+  EXPECT_EQ(hitl.failure, "");
+  EXPECT_GT(hitl.neural_steps, 1000u);  // 1.5 s at the simulator's rate: the uploaded policy flew
+  EXPECT_EQ(r.mode_mismatches, 0u);
+  EXPECT_EQ(r.publish_mismatches, 0u);
+  EXPECT_GT(r.compared, 1000u);
+  EXPECT_LT(r.max_thrust_diff, 1e-5) << "the image does not fly the uploaded policy";
+  size_t worst_step = 0;
+  ASSERT_EQ(hitl.applied.size(), twin.applied.size());
+  const double worst = worst_thrust_diff(hitl, twin, &worst_step);
+  EXPECT_LT(worst, 1e-5) << "at step " << worst_step;
+  // The image's ULog names the policy that flew: the uploaded file's SHA-256 and its metadata.
+  const std::string strings = logged_strings(o.log_file);
+  EXPECT_NE(strings.find("[neural] policy nnfc_hitl_x500_perturbed.tflite: sha256 " + sha256_hex(policy) + ", " +
+                         std::to_string(policy.size()) + " bytes, metadata {"),
+            std::string::npos) << strings;
+  std::printf("HITL with an uploaded policy: upload %.1f s wall, %llu control steps (%llu simulator steps in the neural "
+              "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); %.1f s wall\n",
+              r.policy_upload_wall_s, static_cast<unsigned long long>(r.control_steps),
+              static_cast<unsigned long long>(hitl.neural_steps), worst, changed, r.wall_s);
 }
 
 TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {

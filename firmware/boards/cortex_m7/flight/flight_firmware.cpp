@@ -12,6 +12,9 @@
 #include "modules/neural_control/neural_control.h"
 #include "modules/setpoint_square/setpoint_square.h"
 #include "robot_airframe.h"  // generated from the robot config (cmake/airframe_header.cmake)
+#ifdef NNFC_M7_POLICY_UPLOAD_BYTES
+#include "modules/mavlink/link_policy.h"
+#endif
 
 #ifdef NNFC_M7_PREPARED_POLICY
 // The default policy verified and planned at build time (nn/prepare): no verifier in the image.
@@ -60,6 +63,14 @@ struct Firmware {
 
 Firmware g_firmware;
 Firmware* g_fw = nullptr;  // set once init() ran
+
+#ifdef NNFC_M7_POLICY_UPLOAD_BYTES
+// Uploads need the module's own model tables (NNFC_NEURAL_MAX_TENSORS > 0: the image compiles the module
+// with them) and RAM for two slots (in the big region, beside the log).
+static_assert(neural_control::NeuralControl::kMaxTensors > 0, "policy uploads need the neural module's tables");
+using PolicyUpload = mavlink::NeuralPolicyUpload<NNFC_M7_POLICY_UPLOAD_BYTES>;
+__attribute__((section(".bss.big.policy_upload"))) PolicyUpload g_upload{g_firmware.neural, &g_firmware.logger};
+#endif
 msg::vehicle_status_s g_status{};
 }  // namespace
 
@@ -85,7 +96,20 @@ bool init(const char** why) {
   if (f.neural_id < 0) return *why = "commander refused the neural mode", false;
   f.neural.set_mode_id(f.neural_id);
   if (!f.logger.init(kLogged)) return *why = f.logger.error(), false;
+#ifdef NNFC_M7_POLICY_UPLOAD_BYTES
+  // Which policy flies until an upload switches (each switch is logged by the upload target).
+  const nn::detail::ModelState& built_in = f.neural.model().state();
+  PolicyUpload::log_policy(f.logger, f.neural, built_in.base, built_in.size, "compiled-in");
+#endif
   return true;
+}
+
+mavlink::PolicyTarget* policy_target() {
+#ifdef NNFC_M7_POLICY_UPLOAD_BYTES
+  return &g_upload;
+#else
+  return nullptr;
+#endif
 }
 
 bool set_param(const char* name, float value) { return g_fw->params.set(name, value) == core::ParamResult::Ok; }

@@ -11,6 +11,10 @@
 
 #include "core/work_queue.h"
 
+namespace nnfc::mavlink {
+class PolicyTarget;
+}
+
 namespace nnfc::m7_flight {
 
 struct Outputs {
@@ -44,6 +48,12 @@ enum Module { kEstimator, kCommander, kMcControl, kSquare, kNeural, kLogger, kMo
 const char* module_name(int module);
 void set_run_observer(core::RunObserver* observer);
 int module_of(const core::WorkItem& item);
+
+// Policy uploads (images built with NNFC_M7_POLICY_UPLOAD_BYTES, the HITL image): the neural module's
+// upload target for the MAVLink side (modules/mavlink/link_policy.h: two RAM slots of that size, the
+// uploaded file verified as load_model verifies, each switch and refusal in the ULog); nullptr in images
+// without (the policy is prepared at build time and the module has no tables to open another).
+mavlink::PolicyTarget* policy_target();
 
 // For the report: the neural mode's id, the neural module's published steps, the log.
 int neural_mode_id();

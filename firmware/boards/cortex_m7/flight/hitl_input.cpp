@@ -4,7 +4,9 @@
 // published, the modules run, HIL_ACTUATOR_CONTROLS answers. COMMAND_LONG and PARAM_SET are applied at
 // once and answered; MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN with param1 = 2 ends the run: the ULog is
 // written to the host file named last on the semihosting command line (QEMU -append) and the counts
-// are reported on the console.
+// are reported on the console. FILE_TRANSFER_PROTOCOL and MAV_CMD_USER_1 (31010) upload a policy into
+// the image's RAM slot, verify it and switch the neural mode to it (hil.h serves them as the link module
+// does: modules/mavlink/policy_upload.h); the firmware's upload target logs each switch (flight_firmware.h).
 //
 // Counts: CMSDK timer 0 (0x40000000) runs free at the board's 25 MHz; under QEMU's -icount shift=0
 // (1 ns of virtual time per instruction) one tick is 40 guest instructions. Each control step's
@@ -119,6 +121,7 @@ void report(const char* name, const Stat& s) {
 bool begin(const char** why) {
   *why = nullptr;
   g_uart.init();
+  g_port.set_policy_target(policy_target());  // nullptr without NNFC_M7_POLICY_UPLOAD_BYTES: no uploads
   Timer::start();
   set_run_observer(&g_counter);
   return true;
