@@ -80,6 +80,7 @@ Json hitl_json(const sitl::HitlReport& r) {
   j["wall_time_s"] = json_num(r.wall_s, 2);
   j["policy_switch"] = r.policy_switch.empty() ? Json() : Json(r.policy_switch);  // --policy: what the image said
   j["policy_upload_wall_s"] = r.policy_switch.empty() ? Json() : json_num(r.policy_upload_wall_s, 2);
+  j["insn_policy_switch"] = r.policy_switch.empty() ? Json() : Json(r.policy_switch_insn.max);
   return j;
 }
 
@@ -87,7 +88,8 @@ void print_hitl(const sitl::HitlReport& r) {
   std::printf("  hardware in the loop (QEMU mps2-an500, -icount shift=0; counts from the image's 25 MHz timer, "
               "40 instructions per tick):\n");
   if (!r.policy_switch.empty())
-    std::printf("    uploaded over MAVLink FTP in %.1f s wall; the image: %s\n", r.policy_upload_wall_s, r.policy_switch.c_str());
+    std::printf("    uploaded over MAVLink FTP in %.1f s wall; the image (%.0f instructions to verify and switch): %s\n",
+                r.policy_upload_wall_s, r.policy_switch_insn.mean, r.policy_switch.c_str());
   std::printf("    %llu exchanges, %llu control steps; instructions per control step: min %llu, mean %.0f, max %llu\n",
               static_cast<unsigned long long>(r.exchanges), static_cast<unsigned long long>(r.control_steps),
               static_cast<unsigned long long>(r.step.min), r.step.mean, static_cast<unsigned long long>(r.step.max));

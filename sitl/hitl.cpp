@@ -429,6 +429,7 @@ HitlReport Hitl::finish() {
     InsnCount ic;
     if (!parse_ticks(line, &ic)) continue;
     if (ic.name == "step") report_.step = ic;
+    else if (ic.name == "policy_switch") report_.policy_switch_insn = ic;
     else report_.modules.push_back(ic);
   }
   if (report_.step.n == 0 && report_.control_steps > 0) fail("the image reported no counts");

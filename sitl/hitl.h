@@ -64,6 +64,7 @@ struct HitlReport {
   std::string console;             // the image's semihosting output
   std::string policy_switch;       // the image's STATUSTEXT for HitlOptions::policy ("" when none was uploaded)
   double policy_upload_wall_s = 0;
+  InsnCount policy_switch_insn;    // the image's MAV_CMD_USER_1 runs (verify, switch, log), accepted or not
 };
 
 // What the image said to one policy upload (Hitl::upload_policy).

@@ -23,13 +23,11 @@ namespace nnfc::mavlink {
 
 inline constexpr size_t kHostPolicyUploadBytes = 256 * 1024;  // 17x nnfc's 15 KB policies
 
-// "sha256 HEX" of `size` bytes into t (hex_chars of the digest's 64).
-inline void put_sha256(core::TextBuilder& t, const uint8_t* data, size_t size, int hex_chars = 64) {
-  uint8_t d[core::Sha256::kDigestBytes];
-  core::Sha256::hash(data, size, d);
+// "sha256 HEX" of a digest into t (hex_chars of its 64).
+inline void put_sha256(core::TextBuilder& t, const uint8_t digest[core::Sha256::kDigestBytes], int hex_chars = 64) {
   static constexpr char kHex[] = "0123456789abcdef";
   t.put("sha256 ");
-  for (int i = 0; i < hex_chars && i < 64; ++i) t.put(kHex[(d[i / 2] >> (i % 2 ? 0 : 4)) & 0xF]);
+  for (int i = 0; i < hex_chars && i < 64; ++i) t.put(kHex[(digest[i / 2] >> (i % 2 ? 0 : 4)) & 0xF]);
 }
 
 template <size_t N>
@@ -51,20 +49,25 @@ class NeuralPolicyUpload final : public PolicyTarget {
       return false;
     }
     flying_ = data == slots_[0] ? 0 : 1;
+    uint8_t digest[core::Sha256::kDigestBytes];  // once, for the STATUSTEXT and the log (the file's bytes are many)
+    core::Sha256::hash(data, size, digest);
     core::TextBuilder w(why, why_size);
     w.put(name).put(", ");
-    put_sha256(w, data, size, 16);
-    if (log_) log_policy(*log_, neural_, data, size, name);
+    put_sha256(w, digest, 16);
+    if (log_) log_policy(*log_, neural_, data, size, name, digest);
     return true;
   }
 
   // "[neural] policy NAME: sha256 HEX, N bytes, metadata JSON" (the metadata cut to fit the line).
+  // `digest`: the file's SHA-256 when the caller has it (else computed here).
   static void log_policy(logger::Logger& log, const neural_control::NeuralControl& neural, const uint8_t* data,
-                         size_t size, const char* name) {
+                         size_t size, const char* name, const uint8_t* digest = nullptr) {
+    uint8_t d[core::Sha256::kDigestBytes];
+    if (!digest) core::Sha256::hash(data, size, d), digest = d;
     char text[320];
     core::TextBuilder t(text, sizeof text);
     t.put("[neural] policy ").put(name).put(": ");
-    put_sha256(t, data, size);
+    put_sha256(t, digest);
     t.put(", ").put_uint(size).put(" bytes, metadata ");
     const nn::ModelBase& m = neural.model();
     bool found = false;

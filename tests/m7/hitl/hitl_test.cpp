@@ -313,10 +313,17 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   EXPECT_NE(strings.find("[neural] policy nnfc_hitl_x500_perturbed.tflite: sha256 " + sha256_hex(policy) + ", " +
                          std::to_string(policy.size()) + " bytes, metadata {"),
             std::string::npos) << strings;
-  std::printf("HITL with an uploaded policy: upload %.1f s wall, %llu control steps (%llu simulator steps in the neural "
-              "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); %.1f s wall\n",
-              r.policy_upload_wall_s, static_cast<unsigned long long>(r.control_steps),
-              static_cast<unsigned long long>(hitl.neural_steps), worst, changed, r.wall_s);
+  const size_t stack_at = r.console.find("flight_stack_bytes=");
+  ASSERT_NE(stack_at, std::string::npos) << r.console;
+  const unsigned long stack = std::strtoul(r.console.c_str() + stack_at + 19, nullptr, 10);
+  EXPECT_LT(stack, 16u * 1024);  // the verifier's scratch fits the image's stack, with room left
+  EXPECT_EQ(r.policy_switch_insn.n, 1u);
+  EXPECT_GT(r.policy_switch_insn.max, 1000u);  // the image did verify a file
+  std::printf("HITL with an uploaded policy: upload %.1f s wall, verified and switched in %llu instructions, %llu control steps (%llu simulator steps in the neural "
+              "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); stack %lu B; %.1f s wall\n",
+              r.policy_upload_wall_s, static_cast<unsigned long long>(r.policy_switch_insn.max),
+              static_cast<unsigned long long>(r.control_steps),
+              static_cast<unsigned long long>(hitl.neural_steps), worst, changed, stack, r.wall_s);
 }
 
 TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {

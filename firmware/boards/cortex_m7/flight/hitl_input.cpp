@@ -57,7 +57,22 @@ struct ModuleCounter final : core::RunObserver {
   }
 };
 
+// The firmware's upload target, its switches timed (verification, interpreter init, the SHA-256s of the
+// STATUSTEXT and the log line): the instructions an upload costs the image, reported at the end.
+struct TimedPolicyTarget final : mavlink::PolicyTarget {
+  mavlink::PolicyTarget* inner = nullptr;
+  Stat ticks;
+  mavlink::ftp::UploadSlot upload_slot() override { return inner->upload_slot(); }
+  bool switch_policy(const uint8_t* data, size_t size, const char* name, char* why, size_t why_size) override {
+    const uint32_t t0 = Timer::now();
+    const bool ok = inner->switch_policy(data, size, name, why, why_size);
+    ticks.add(t0 - Timer::now());
+    return ok;
+  }
+};
+
 m7::CmsdkUart g_uart;
+TimedPolicyTarget g_policy_target;
 mavlink::HilPort g_port{g_uart};
 ModuleCounter g_counter;
 Stat g_step, g_module[kModuleCount + 1];
@@ -121,7 +136,8 @@ void report(const char* name, const Stat& s) {
 bool begin(const char** why) {
   *why = nullptr;
   g_uart.init();
-  g_port.set_policy_target(policy_target());  // nullptr without NNFC_M7_POLICY_UPLOAD_BYTES: no uploads
+  g_policy_target.inner = policy_target();  // nullptr without NNFC_M7_POLICY_UPLOAD_BYTES: no uploads
+  g_port.set_policy_target(g_policy_target.inner ? &g_policy_target : nullptr);
   Timer::start();
   set_run_observer(&g_counter);
   return true;
@@ -167,6 +183,7 @@ int end() {
   con::write_uint(g_port.parser_stats().lost);
   con::write("\n");
   report("step", g_step);
+  report("policy_switch", g_policy_target.ticks);
   for (int m = 0; m <= kModuleCount; ++m) report(module_name(m), g_module[m]);
   return 0;
 }
