@@ -7,6 +7,8 @@
 // the run depends on neither host load nor QEMU's speed. The SITL board runs beside the image on the
 // same inputs (sitl.h, RemoteFirmware): the flight logic reads its modes, every command goes to both
 // and their answers must agree, and the motor commands of the two are compared step by step.
+// With HitlOptions::policy (`nnfc fly --hitl --policy F`) the image first gets F over the same link
+// (MAVLink FTP into its RAM slot, then MAV_CMD_USER_1: upload_policy()), so both fly F.
 //
 // QEMU runs with -icount shift=0 (one guest instruction = 1 ns of virtual time); the image counts
 // with the board's 25 MHz timer, so one tick is 40 instructions (flight/hitl_input.cpp).
