@@ -5,6 +5,7 @@ if(NOT TARGET nnfc_fw_mavlink)
 endif()
 nnfc_gtest(mavlink_tests SOURCES crc_test.cpp messages_test.cpp parser_test.cpp LIBS nnfc_fw_mavlink)
 nnfc_gtest(mavlink_ftp_test SOURCES ftp_test.cpp LIBS nnfc_fw_mavlink_link)
+nnfc_gtest(mavlink_hil_upload_test SOURCES hil_upload_test.cpp LIBS nnfc_fw_mavlink_hil)
 
 # Oracle: node-mavlink serializes known values that our parser must decode (and re-encode byte for
 # byte); our encoder writes frames that node-mavlink's parser must accept with the same values.
