@@ -4,7 +4,9 @@
 // published, the modules run, HIL_ACTUATOR_CONTROLS answers. COMMAND_LONG and PARAM_SET are applied at
 // once and answered; MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN with param1 = 2 ends the run: the ULog is
 // written to the host file named last on the semihosting command line (QEMU -append) and the counts
-// are reported on the console.
+// are reported on the console. FILE_TRANSFER_PROTOCOL and MAV_CMD_USER_1 (31010) upload a policy into
+// the image's RAM slot, verify it and switch the neural mode to it (hil.h serves them as the link module
+// does: modules/mavlink/policy_upload.h); the firmware's upload target logs each switch (flight_firmware.h).
 //
 // Counts: CMSDK timer 0 (0x40000000) runs free at the board's 25 MHz; under QEMU's -icount shift=0
 // (1 ns of virtual time per instruction) one tick is 40 guest instructions. Each control step's
@@ -55,7 +57,22 @@ struct ModuleCounter final : core::RunObserver {
   }
 };
 
+// The firmware's upload target, its switches timed (verification, interpreter init, the SHA-256s of the
+// STATUSTEXT and the log line): the instructions an upload costs the image, reported at the end.
+struct TimedPolicyTarget final : mavlink::PolicyTarget {
+  mavlink::PolicyTarget* inner = nullptr;
+  Stat ticks;
+  mavlink::ftp::UploadSlot upload_slot() override { return inner->upload_slot(); }
+  bool switch_policy(const uint8_t* data, size_t size, const char* name, char* why, size_t why_size) override {
+    const uint32_t t0 = Timer::now();
+    const bool ok = inner->switch_policy(data, size, name, why, why_size);
+    ticks.add(t0 - Timer::now());
+    return ok;
+  }
+};
+
 m7::CmsdkUart g_uart;
+TimedPolicyTarget g_policy_target;
 mavlink::HilPort g_port{g_uart};
 ModuleCounter g_counter;
 Stat g_step, g_module[kModuleCount + 1];
@@ -119,6 +136,8 @@ void report(const char* name, const Stat& s) {
 bool begin(const char** why) {
   *why = nullptr;
   g_uart.init();
+  g_policy_target.inner = policy_target();  // nullptr without NNFC_M7_POLICY_UPLOAD_BYTES: no uploads
+  g_port.set_policy_target(g_policy_target.inner ? &g_policy_target : nullptr);
   Timer::start();
   set_run_observer(&g_counter);
   return true;
@@ -164,6 +183,7 @@ int end() {
   con::write_uint(g_port.parser_stats().lost);
   con::write("\n");
   report("step", g_step);
+  report("policy_switch", g_policy_target.ticks);
   for (int m = 0; m <= kModuleCount; ++m) report(module_name(m), g_module[m]);
   return 0;
 }
