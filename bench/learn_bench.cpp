@@ -163,7 +163,8 @@ static void BM_PositionEnvStep(benchmark::State& st) {
   TaskConfig task;
   const int n = static_cast<int>(st.range(0));
   PositionEnv env(robot, task, n, 1, static_cast<int>(st.range(1)));
-  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), act(static_cast<std::size_t>(n) * kActSize, 0.01f), rew(n);
+  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), act(static_cast<std::size_t>(n) * kActSize, 0.01f),
+      rew(n);
   std::vector<std::uint8_t> done(n), tout(n);
   env.reset(1, obs.data());
   for (auto _ : st) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());

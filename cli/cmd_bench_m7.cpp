@@ -1,9 +1,9 @@
 // `nnfc bench m7 [--json]`: the Cortex-M7 figures from the m7 preset's build (build/m7): instructions
 // per X500 policy inference on the emulated M7 (counted by bench/m7/insn_count.h from QEMU's execution
-// log; the empty bench pair subtracted), with the M7 kernel and the portable one, the layer shapes alone against a plain loop,
-// one whole neural control step (module + default policy), the X500 policy quantized to int8 by
-// export/ (loaded by the M7 image at run time through semihosting), and flash/RAM per part from the STM32H743
-// images' map files (inference alone, neural step, the whole flight firmware), with the issue's bars.
+// log; the empty bench pair subtracted), with the M7 kernel and the portable one, the layer shapes alone against a
+// plain loop, one whole neural control step (module + default policy), the X500 policy quantized to int8 by export/
+// (loaded by the M7 image at run time through semihosting), and flash/RAM per part from the STM32H743 images' map files
+// (inference alone, neural step, the whole flight firmware), with the issue's bars.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -38,8 +38,8 @@ constexpr uint64_t kBarNeuralFlash = 32768;      // issue: engine + module + wei
 constexpr uint64_t kH743Flash = 2097152, kH743Dtcm = 131072, kH743AxiSram = 524288;
 
 struct Run {
-  std::vector<uint64_t> regions;               // the counter's region0..N (bench_begin .. bench_end passes)
-  std::map<std::string, std::string> values;   // the firmware's "bench: key=value" lines
+  std::vector<uint64_t> regions;              // the counter's region0..N (bench_begin .. bench_end passes)
+  std::map<std::string, std::string> values;  // the firmware's "bench: key=value" lines
 };
 
 std::string shell_quote(const std::string& s) {
@@ -52,7 +52,8 @@ std::string shell_quote(const std::string& s) {
 // else plain (for the firmware's own "bench:" lines only).
 Run run_m7(const m7::CountOptions& base, const fs::path& elf, const std::string& qemu_args = "", bool count = true) {
   if (!fs::exists(elf))
-    throw std::runtime_error(elf.string() + " not found: build the Cortex-M7 images first "
+    throw std::runtime_error(elf.string() +
+                             " not found: build the Cortex-M7 images first "
                              "(cmake --preset m7 && cmake --build --preset m7)");
   m7::CountOptions o = base;
   o.extra_args = qemu_args;
@@ -76,7 +77,8 @@ Run run_m7(const m7::CountOptions& base, const fs::path& elf, const std::string&
 // Instructions per measured pass: each region minus the empty pair (region 0); all passes must agree
 // to within a few instructions (data-dependent branches only), the largest is reported.
 uint64_t per_pass(const Run& r, const fs::path& elf) {
-  if (r.regions.size() < 2) throw std::runtime_error(elf.string() + ": expected an empty pair and at least one measured pass");
+  if (r.regions.size() < 2)
+    throw std::runtime_error(elf.string() + ": expected an empty pair and at least one measured pass");
   uint64_t worst = 0;
   for (size_t i = 1; i < r.regions.size(); ++i) worst = std::max(worst, r.regions[i] - r.regions[0]);
   return worst;
@@ -96,7 +98,8 @@ std::string part_of(const m7::InputSection& s) {
   if (s.output == ".stack") return "stack";
   if (f.find("/embedded/") != std::string::npos) return "weights";
   // A model prepared at build time (nn/prepare): the file's bytes, and the plan's constant tables.
-  if (f.find("/prepared/") != std::string::npos) return s.name.find("kBytes") != std::string::npos ? "weights" : "model_plan";
+  if (f.find("/prepared/") != std::string::npos)
+    return s.name.find("kBytes") != std::string::npos ? "weights" : "model_plan";
   if (f.find("libnnfc_nn") != std::string::npos) return "engine";
   if (f.find("libnnfc_fw_neural_default_policy") != std::string::npos) return "weights";
   if (f.find("libnnfc_fw_neural_control") != std::string::npos) return "neural_module";
@@ -162,11 +165,12 @@ struct Report {
 Json sizes_json(const Sizes& s) {
   Json parts = Json::object();
   for (const auto& [name, p] : s.parts) parts[name] = {{"flash", p.flash}, {"ram", p.ram}};
-  return {{"map", s.map.string()},
-          {"parts", parts},
-          {"neural_flash_engine_module_weights_plan", flash_of(s, {"engine", "neural_module", "weights", "model_plan"})},
-          {"total", {{"flash", s.total.flash}, {"ram", s.total.ram}}},
-          {"capacity", {{"flash", 2097152}, {"dtcm", 131072}, {"axi_sram", 524288}}}};
+  return {
+      {"map", s.map.string()},
+      {"parts", parts},
+      {"neural_flash_engine_module_weights_plan", flash_of(s, {"engine", "neural_module", "weights", "model_plan"})},
+      {"total", {{"flash", s.total.flash}, {"ram", s.total.ram}}},
+      {"capacity", {{"flash", 2097152}, {"dtcm", 131072}, {"axi_sram", 524288}}}};
 }
 
 void print_sizes_text(const char* title, const Sizes& s) {
@@ -197,19 +201,27 @@ void print_json(const Report& r) {
   const SizeBars b = size_bars(r);
   Json j;
   j["device"] = "QEMU mps2-an500 (Cortex-M7 r1p2, FPv5-D16), instructions counted from QEMU's execution log";
-  j["x500_inference_instructions"] = {{"m7_kernel", r.m7}, {"portable_kernel", r.portable},
+  j["x500_inference_instructions"] = {{"m7_kernel", r.m7},
+                                      {"portable_kernel", r.portable},
                                       {"speedup", r.m7 ? json_num(double(r.portable) / double(r.m7), 2) : Json()}};
-  j["x500_layers_only_instructions"] = {{"m7_kernel", r.layers_m7}, {"plain_loop", r.layers_plain},
-                                        {"int8_reference_loop", r.layers_i8_portable}, {"int8_m7_kernel", r.layers_i8_m7}};
+  j["x500_layers_only_instructions"] = {{"m7_kernel", r.layers_m7},
+                                        {"plain_loop", r.layers_plain},
+                                        {"int8_reference_loop", r.layers_i8_portable},
+                                        {"int8_m7_kernel", r.layers_i8_m7}};
   j["neural_step_instructions"] = r.step;
   j["x500_int8_inference_instructions"] = r.int8;
   j["x500_float_from_file_instructions"] = r.float_file;
-  j["bars"] = {{"inference", kBarInstructions}, {"inference_met", r.m7 <= kBarInstructions},
-               {"step", kBarStepInstructions}, {"step_met", r.step <= kBarStepInstructions},
-               {"neural_ram_bytes", b.neural_ram}, {"neural_ram_max", kBarNeuralRam},
+  j["bars"] = {{"inference", kBarInstructions},
+               {"inference_met", r.m7 <= kBarInstructions},
+               {"step", kBarStepInstructions},
+               {"step_met", r.step <= kBarStepInstructions},
+               {"neural_ram_bytes", b.neural_ram},
+               {"neural_ram_max", kBarNeuralRam},
                {"neural_ram_met", b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam},
-               {"neural_flash_bytes", b.neural_flash}, {"neural_flash_below", kBarNeuralFlash},
-               {"neural_flash_met", b.neural_flash < kBarNeuralFlash}, {"flight_image_fits_stm32h743", b.fits}};
+               {"neural_flash_bytes", b.neural_flash},
+               {"neural_flash_below", kBarNeuralFlash},
+               {"neural_flash_met", b.neural_flash < kBarNeuralFlash},
+               {"flight_image_fits_stm32h743", b.fits}};
   j["issue_reference_instructions"] = {{"tflm_invoke_O2", 20986}, {"plain_triple_loop_O2", 16988}};
   // The images' own key=value reports: numbers where they are numbers, else their text.
   for (const auto& [k, v] : r.values) {
@@ -231,9 +243,11 @@ void print_text(const Report& r) {
               (unsigned long long)r.int8, (unsigned long long)r.float_file);
   std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
-  std::printf("  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (reference loop), %llu (M7 DSP kernel)\n",
-              (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain,
-              (unsigned long long)r.layers_i8_portable, (unsigned long long)r.layers_i8_m7);
+  std::printf(
+      "  15-64-32-4 layers alone: %llu (M7 kernel), %llu (plain loop); int8: %llu (reference loop), %llu (M7 DSP "
+      "kernel)\n",
+      (unsigned long long)r.layers_m7, (unsigned long long)r.layers_plain, (unsigned long long)r.layers_i8_portable,
+      (unsigned long long)r.layers_i8_m7);
   const SizeBars b = size_bars(r);
   std::printf("  neural module RAM (arena and state): %llu bytes; bar %llu: %s\n", (unsigned long long)b.neural_ram,
               (unsigned long long)kBarNeuralRam, b.neural_ram > 0 && b.neural_ram <= kBarNeuralRam ? "met" : "NOT met");
@@ -247,54 +261,60 @@ void print_text(const Report& r) {
   print_sizes_text("STM32H743 whole flight image (with the replay test's expected data)", r.flight);
 }
 
-RegisterBench reg{"m7", "Cortex-M7: X500 inference instructions (QEMU) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
-  auto json = std::make_shared<bool>(false);
-  auto build = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/build/m7");
-  auto qemu = std::make_shared<m7::CountOptions>();
-  sub.add_flag("--json", *json, "Print JSON");
-  sub.add_option("--build-dir", *build, "The m7 preset's build directory")->capture_default_str();
-  sub.add_option("--qemu", qemu->qemu, "QEMU for Arm (Debian's qemu-system-arm)")->capture_default_str();
-  sub.add_option("--nm", qemu->nm, "nm for the images' symbols (binutils-arm-none-eabi)")->capture_default_str();
-  return [=]() {
-    const m7::CountOptions& q = *qemu;
-    const fs::path dir = fs::path(*build) / "bench" / "m7";
-    Report r;
-    const Run fast = run_m7(q, dir / "m7_policy_bench_m7.elf");
-    const Run port = run_m7(q, dir / "m7_policy_bench_portable.elf");
-    const Run layers = run_m7(q, dir / "m7_fc_layers_bench.elf");
-    r.m7 = per_pass(fast, dir / "m7_policy_bench_m7.elf");
-    r.portable = per_pass(port, dir / "m7_policy_bench_portable.elf");
-    if (layers.regions.size() < 5) throw std::runtime_error("m7_fc_layers_bench: expected 5 regions");
-    r.layers_m7 = layers.regions[1] - layers.regions[0];
-    r.layers_plain = layers.regions[2] - layers.regions[0];
-    r.layers_i8_portable = layers.regions[3] - layers.regions[0];
-    r.layers_i8_m7 = layers.regions[4] - layers.regions[0];
-    r.values = fast.values;
-    r.values.erase("last_output");
-    const Run step = run_m7(q, dir / "m7_neural_step_bench_qemu.elf");
-    r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
-    for (const auto& [k, v] : step.values) r.values[k] = v;
-    // nnfc's X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
-    const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / "models" / "x500_ppo.tflite";
-    const fs::path int8_file = fs::temp_directory_path() / ("nnfc_bench_m7_x500_int8_" + std::to_string(getpid()) + ".tflite");
-    write_int8_x500(x500, int8_file);
-    const fs::path file_elf = dir / "m7_model_file_bench.elf";
-    const Run int8_run = run_m7(q, file_elf, "-append " + shell_quote(int8_file.string()));
-    fs::remove(int8_file);
-    r.int8 = per_pass(int8_run, file_elf);
-    r.values["x500_int8_file_bytes"] = int8_run.values.count("file_model_bytes") ? int8_run.values.at("file_model_bytes") : "0";
-    r.values["x500_int8_arena_bytes"] = int8_run.values.count("file_model_arena_bytes") ? int8_run.values.at("file_model_arena_bytes") : "0";
-    r.float_file = per_pass(run_m7(q, file_elf, "-append " + shell_quote(x500.string())), file_elf);
-    // The whole flight firmware's deepest stack use (painted stack, the replay test's flight): no counting.
-    const Run flight = run_m7(q, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf", "", false);
-    for (const auto& [k, v] : flight.values) r.values[k] = v;
-    r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
-    r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");
-    r.flight = sizes_of(fs::path(*build) / "tests" / "m7" / "m7_flight_image_h743.map");
-    if (*json) print_json(r);
-    else print_text(r);
-    return 0;
-  };
-}};
+RegisterBench reg{
+    "m7", "Cortex-M7: X500 inference instructions (QEMU) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
+      auto json = std::make_shared<bool>(false);
+      auto build = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/build/m7");
+      auto qemu = std::make_shared<m7::CountOptions>();
+      sub.add_flag("--json", *json, "Print JSON");
+      sub.add_option("--build-dir", *build, "The m7 preset's build directory")->capture_default_str();
+      sub.add_option("--qemu", qemu->qemu, "QEMU for Arm (Debian's qemu-system-arm)")->capture_default_str();
+      sub.add_option("--nm", qemu->nm, "nm for the images' symbols (binutils-arm-none-eabi)")->capture_default_str();
+      return [=]() {
+        const m7::CountOptions& q = *qemu;
+        const fs::path dir = fs::path(*build) / "bench" / "m7";
+        Report r;
+        const Run fast = run_m7(q, dir / "m7_policy_bench_m7.elf");
+        const Run port = run_m7(q, dir / "m7_policy_bench_portable.elf");
+        const Run layers = run_m7(q, dir / "m7_fc_layers_bench.elf");
+        r.m7 = per_pass(fast, dir / "m7_policy_bench_m7.elf");
+        r.portable = per_pass(port, dir / "m7_policy_bench_portable.elf");
+        if (layers.regions.size() < 5) throw std::runtime_error("m7_fc_layers_bench: expected 5 regions");
+        r.layers_m7 = layers.regions[1] - layers.regions[0];
+        r.layers_plain = layers.regions[2] - layers.regions[0];
+        r.layers_i8_portable = layers.regions[3] - layers.regions[0];
+        r.layers_i8_m7 = layers.regions[4] - layers.regions[0];
+        r.values = fast.values;
+        r.values.erase("last_output");
+        const Run step = run_m7(q, dir / "m7_neural_step_bench_qemu.elf");
+        r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
+        for (const auto& [k, v] : step.values) r.values[k] = v;
+        // nnfc's X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
+        const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / "models" / "x500_ppo.tflite";
+        const fs::path int8_file =
+            fs::temp_directory_path() / ("nnfc_bench_m7_x500_int8_" + std::to_string(getpid()) + ".tflite");
+        write_int8_x500(x500, int8_file);
+        const fs::path file_elf = dir / "m7_model_file_bench.elf";
+        const Run int8_run = run_m7(q, file_elf, "-append " + shell_quote(int8_file.string()));
+        fs::remove(int8_file);
+        r.int8 = per_pass(int8_run, file_elf);
+        r.values["x500_int8_file_bytes"] =
+            int8_run.values.count("file_model_bytes") ? int8_run.values.at("file_model_bytes") : "0";
+        r.values["x500_int8_arena_bytes"] =
+            int8_run.values.count("file_model_arena_bytes") ? int8_run.values.at("file_model_arena_bytes") : "0";
+        r.float_file = per_pass(run_m7(q, file_elf, "-append " + shell_quote(x500.string())), file_elf);
+        // The whole flight firmware's deepest stack use (painted stack, the replay test's flight): no counting.
+        const Run flight = run_m7(q, fs::path(*build) / "tests" / "m7" / "m7_flight_replay.elf", "", false);
+        for (const auto& [k, v] : flight.values) r.values[k] = v;
+        r.inference = sizes_of(dir / "m7_policy_bench_h743.map");
+        r.neural = sizes_of(dir / "m7_neural_step_bench_stm32h743.map");
+        r.flight = sizes_of(fs::path(*build) / "tests" / "m7" / "m7_flight_image_h743.map");
+        if (*json)
+          print_json(r);
+        else
+          print_text(r);
+        return 0;
+      };
+    }};
 }  // namespace
 }  // namespace nnfc::cli

@@ -91,7 +91,8 @@ int run(const Options& o) {
   for (long i = 0; i < o.steps; ++i) one_step();
   const double step_ns = (thread_cpu_ns() - t0) / double(o.steps);
   if (b->neural.fault() != nc::Fault::kNone || b->neural.steps() - before != uint32_t(o.steps))
-    throw std::runtime_error(std::string("bench neural: the module stopped flying: ") + nc::fault_reason(b->neural.fault()));
+    throw std::runtime_error(std::string("bench neural: the module stopped flying: ") +
+                             nc::fault_reason(b->neural.fault()));
   // The estimate publishes alone (part of the loop above, not the module's work).
   t0 = thread_cpu_ns();
   for (long i = 0; i < o.steps; ++i) publish_inputs_only();
@@ -99,7 +100,8 @@ int run(const Options& o) {
   // Inference alone, on a second interpreter over the same model.
   alignas(16) static uint8_t arena[nc::NeuralControl::kArenaBytes];
   nn::Interpreter interp;
-  if (interp.init(b->neural.model(), arena, sizeof arena, &err) != nn::Status::kOk) throw std::runtime_error(err.message);
+  if (interp.init(b->neural.model(), arena, sizeof arena, &err) != nn::Status::kOk)
+    throw std::runtime_error(err.message);
   volatile float sink = 0;
   t0 = thread_cpu_ns();
   for (long i = 0; i < o.steps; ++i) {
@@ -111,8 +113,12 @@ int run(const Options& o) {
   const double infer_ns = (thread_cpu_ns() - t0) / double(o.steps);
   const double module_ns = step_ns - inputs_ns;
   if (o.json) {
-    print_json({{"policy", source}, {"steps", o.steps}, {"step_ns", json_num(step_ns, 1)}, {"module_step_ns", json_num(module_ns, 1)},
-                {"inference_ns", json_num(infer_ns, 1)}, {"step_over_inference", json_num(module_ns / infer_ns, 3)}});
+    print_json({{"policy", source},
+                {"steps", o.steps},
+                {"step_ns", json_num(step_ns, 1)},
+                {"module_step_ns", json_num(module_ns, 1)},
+                {"inference_ns", json_num(infer_ns, 1)},
+                {"step_over_inference", json_num(module_ns / infer_ns, 3)}});
   } else {
     std::printf("nnfc bench neural: %s, %ld steps (thread CPU time)\n", source.c_str(), o.steps);
     std::printf("  whole step (estimate publishes + gyro publish + neural_control): %8.1f ns\n", step_ns);

@@ -63,62 +63,71 @@ Timing ns_per_call(F&& f, double seconds) {
   return {wall[3], cpu[3]};
 }
 
-RegisterBench reg{"nn", "Host ns per inference: nn engine vs a plain loop (PX4 X500 policy by default)",
-                  [](CLI::App& sub) -> RunFn {
-  auto o = std::make_shared<Options>();
-  sub.add_option("--model", o->model, "Float MLP model (.tflite)");
-  sub.add_option("--time-s", o->seconds, "Time per measurement")->check(positive_number());
-  sub.add_flag("--json", o->json, "Print JSON");
-  return [o]() {
-    const exporter::TfliteModel file = exporter::open_tflite(o->model);
-    const nn::Model* model = file.model.get();
-    nn::Error err;
-    std::vector<uint8_t> arena_storage(model->arena_bytes() + 16);
-    uint8_t* arena = arena_storage.data() + (16 - reinterpret_cast<uintptr_t>(arena_storage.data()) % 16) % 16;
-    nn::Interpreter interp;
-    if (interp.init(*model, arena, model->arena_bytes(), &err) != nn::Status::kOk) throw std::runtime_error(err.message);
-    bench::PlainMlp mlp;
-    if (!mlp.from_model(*model) || model->input(0).type != nn::TensorType::kFloat32)
-      throw std::runtime_error(o->model + ": not a float32 MLP (FULLY_CONNECTED layers), nothing to compare");
-    const size_t n_in = model->input(0).num_elements, n_out = model->output(0).num_elements;
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    std::vector<float> inputs(64 * n_in);
-    for (float& v : inputs) v = u(rng);
-    // Same outputs first (float rounding only): the comparison is between equal computations.
-    double max_diff = 0;
-    for (int k = 0; k < 64; ++k) {
-      std::copy_n(&inputs[size_t(k) * n_in], n_in, interp.input_f32(0));
-      interp.invoke();
-      const float* y = mlp.run(&inputs[size_t(k) * n_in]);
-      for (size_t i = 0; i < n_out; ++i) max_diff = std::max(max_diff, double(std::fabs(y[i] - interp.output_f32(0)[i])));
-    }
-    volatile float sink = 0;
-    float* x = interp.input_f32(0);
-    const Timing engine = ns_per_call([&](int i) {
-      std::copy_n(&inputs[size_t(i & 63) * n_in], n_in, x);
-      interp.invoke();
-      sink = interp.output_f32(0)[0];
-    }, o->seconds);
-    const Timing plain = ns_per_call([&](int i) { sink = mlp.run(&inputs[size_t(i & 63) * n_in])[0]; }, o->seconds);
-    (void)sink;
-    const std::string name = o->model.substr(o->model.find_last_of('/') + 1);
-    if (o->json) {
-      print_json({{"bench", "nn"}, {"model", name}, {"host_ns_per_inference", json_num(engine.cpu_ns, 1)},
-                  {"plain_loop_ns_per_inference", json_num(plain.cpu_ns, 1)},
-                  {"ratio_engine_over_plain", json_num(engine.cpu_ns / plain.cpu_ns, 3)},
-                  {"host_wall_ns_per_inference", json_num(engine.wall_ns, 1)},
-                  {"plain_loop_wall_ns_per_inference", json_num(plain.wall_ns, 1)}, {"macs", model->macs()},
-                  {"arena_bytes", model->arena_bytes()}, {"max_abs_output_diff", json_num(max_diff)}});
-    } else {
-      std::printf("%s: nn engine %.1f ns/inference, plain loop %.1f ns/inference (thread CPU time; ratio %.2f); "
-                  "wall clock %.1f vs %.1f ns; %llu MACs, arena %zu B, max |diff| %.3g\n",
-                  name.c_str(), engine.cpu_ns, plain.cpu_ns, engine.cpu_ns / plain.cpu_ns, engine.wall_ns, plain.wall_ns,
-                  (unsigned long long)model->macs(), model->arena_bytes(), max_diff);
-    }
-    return 0;
-  };
-}};
+RegisterBench reg{
+    "nn", "Host ns per inference: nn engine vs a plain loop (PX4 X500 policy by default)", [](CLI::App& sub) -> RunFn {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--model", o->model, "Float MLP model (.tflite)");
+      sub.add_option("--time-s", o->seconds, "Time per measurement")->check(positive_number());
+      sub.add_flag("--json", o->json, "Print JSON");
+      return [o]() {
+        const exporter::TfliteModel file = exporter::open_tflite(o->model);
+        const nn::Model* model = file.model.get();
+        nn::Error err;
+        std::vector<uint8_t> arena_storage(model->arena_bytes() + 16);
+        uint8_t* arena = arena_storage.data() + (16 - reinterpret_cast<uintptr_t>(arena_storage.data()) % 16) % 16;
+        nn::Interpreter interp;
+        if (interp.init(*model, arena, model->arena_bytes(), &err) != nn::Status::kOk)
+          throw std::runtime_error(err.message);
+        bench::PlainMlp mlp;
+        if (!mlp.from_model(*model) || model->input(0).type != nn::TensorType::kFloat32)
+          throw std::runtime_error(o->model + ": not a float32 MLP (FULLY_CONNECTED layers), nothing to compare");
+        const size_t n_in = model->input(0).num_elements, n_out = model->output(0).num_elements;
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        std::vector<float> inputs(64 * n_in);
+        for (float& v : inputs) v = u(rng);
+        // Same outputs first (float rounding only): the comparison is between equal computations.
+        double max_diff = 0;
+        for (int k = 0; k < 64; ++k) {
+          std::copy_n(&inputs[size_t(k) * n_in], n_in, interp.input_f32(0));
+          interp.invoke();
+          const float* y = mlp.run(&inputs[size_t(k) * n_in]);
+          for (size_t i = 0; i < n_out; ++i)
+            max_diff = std::max(max_diff, double(std::fabs(y[i] - interp.output_f32(0)[i])));
+        }
+        volatile float sink = 0;
+        float* x = interp.input_f32(0);
+        const Timing engine = ns_per_call(
+            [&](int i) {
+              std::copy_n(&inputs[size_t(i & 63) * n_in], n_in, x);
+              interp.invoke();
+              sink = interp.output_f32(0)[0];
+            },
+            o->seconds);
+        const Timing plain = ns_per_call([&](int i) { sink = mlp.run(&inputs[size_t(i & 63) * n_in])[0]; }, o->seconds);
+        (void)sink;
+        const std::string name = o->model.substr(o->model.find_last_of('/') + 1);
+        if (o->json) {
+          print_json({{"bench", "nn"},
+                      {"model", name},
+                      {"host_ns_per_inference", json_num(engine.cpu_ns, 1)},
+                      {"plain_loop_ns_per_inference", json_num(plain.cpu_ns, 1)},
+                      {"ratio_engine_over_plain", json_num(engine.cpu_ns / plain.cpu_ns, 3)},
+                      {"host_wall_ns_per_inference", json_num(engine.wall_ns, 1)},
+                      {"plain_loop_wall_ns_per_inference", json_num(plain.wall_ns, 1)},
+                      {"macs", model->macs()},
+                      {"arena_bytes", model->arena_bytes()},
+                      {"max_abs_output_diff", json_num(max_diff)}});
+        } else {
+          std::printf(
+              "%s: nn engine %.1f ns/inference, plain loop %.1f ns/inference (thread CPU time; ratio %.2f); "
+              "wall clock %.1f vs %.1f ns; %llu MACs, arena %zu B, max |diff| %.3g\n",
+              name.c_str(), engine.cpu_ns, plain.cpu_ns, engine.cpu_ns / plain.cpu_ns, engine.wall_ns, plain.wall_ns,
+              (unsigned long long)model->macs(), model->arena_bytes(), max_diff);
+        }
+        return 0;
+      };
+    }};
 
 }  // namespace
 }  // namespace nnfc::cli

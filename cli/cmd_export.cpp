@@ -37,22 +37,25 @@ struct ExportArgs {
   bool int8 = false, int8_io = false, per_tensor = false;
   std::string int8_scheme = "hybrid";
   double activation_quantile = -1;  // < 0: the scheme's
-  std::string robot, task;  // with --int8: the deployed eval of the float and the int8 model, side by side
-  std::string px4;          // PX4 mc_nn_control drop-in (C array + action-mapping parameters) for --robot
+  std::string robot, task;          // with --int8: the deployed eval of the float and the int8 model, side by side
+  std::string px4;                  // PX4 mc_nn_control drop-in (C array + action-mapping parameters) for --robot
 };
 
 void print_eval(const char* label, const learn::EvalResult& r) {
-  const bool alive = r.crashes < r.starts, reached = r.successes > 0;
+  const bool alive = r.crashes<r.starts, reached = r.successes> 0;
   const double NA = std::nan("");
-  std::printf("  %-6s success %5.1f%%, crashes %d, envelope trips %d, hover error %s m, time to reach %s s, hold std %s, mean |du| %s\n",
-              label, 100 * r.success_rate, r.crashes, r.envelope_trips, text_num(alive ? r.hover_error_mean : NA, 4).c_str(),
-              text_num(reached ? r.time_to_reach_mean : NA, 3).c_str(), text_num(r.actuation.hold_std, 4).c_str(),
-              text_num(r.actuation.mean_abs_change, 4).c_str());
+  std::printf(
+      "  %-6s success %5.1f%%, crashes %d, envelope trips %d, hover error %s m, time to reach %s s, hold std %s, mean "
+      "|du| %s\n",
+      label, 100 * r.success_rate, r.crashes, r.envelope_trips, text_num(alive ? r.hover_error_mean : NA, 4).c_str(),
+      text_num(reached ? r.time_to_reach_mean : NA, 3).c_str(), text_num(r.actuation.hold_std, 4).c_str(),
+      text_num(r.actuation.mean_abs_change, 4).c_str());
 }
 
 Network load_network(const std::string& path) {
   const std::vector<uint8_t> bytes = read_file(path);
-  if (bytes.size() >= 8 && std::equal(bytes.begin() + 4, bytes.begin() + 8, "TFL3")) return network_from_tflite(bytes, path);
+  if (bytes.size() >= 8 && std::equal(bytes.begin() + 4, bytes.begin() + 8, "TFL3"))
+    return network_from_tflite(bytes, path);
   if (bytes.size() >= 8 && std::equal(bytes.begin(), bytes.begin() + 8, "NNFCPPO1"))
     return from_dense_net(learn::load_policy(path));
   return parse_weights(std::string(bytes.begin(), bytes.end()), path);
@@ -87,7 +90,8 @@ std::vector<std::vector<float>> load_calibration(const std::string& path, int si
 
 std::string layer_sizes(const Network& net) {
   std::string s = std::to_string(net.input_size());
-  for (const DenseLayer& d : net.layers) s += std::string(" -> ") + std::to_string(d.out) + " " + activation_name(d.act);
+  for (const DenseLayer& d : net.layers)
+    s += std::string(" -> ") + std::to_string(d.out) + " " + activation_name(d.act);
   return s;
 }
 
@@ -97,19 +101,22 @@ void check_output_file(const std::string& option, const std::string& path) {
   if (path.empty()) return;
   if (fs::is_directory(path)) throw std::invalid_argument(option + " " + path + ": is a folder, not a file");
   const fs::path dir = fs::path(path).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir)) throw std::invalid_argument(option + " " + path + ": no folder " + dir.string());
+  if (!dir.empty() && !fs::is_directory(dir))
+    throw std::invalid_argument(option + " " + path + ": no folder " + dir.string());
 }
 
 bool is_c_identifier(const std::string& s) {
   if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
 int run_export(const ExportArgs& a) {
   // Everything is read and checked first; only then is anything written.
   Network net = load_network(a.weights);
   if (!a.policy_spec.empty()) {
-    if (a.policy_spec == "x500") net.policy = x500_policy_spec();
+    if (a.policy_spec == "x500")
+      net.policy = x500_policy_spec();
     else {
       const auto text = read_file(a.policy_spec);
       net.policy = parse_policy_spec(std::string(text.begin(), text.end()), a.policy_spec);
@@ -121,13 +128,15 @@ int run_export(const ExportArgs& a) {
   if (!a.robot.empty()) robot = sim::load_robot_config(a.robot);
   if (!a.task.empty()) task = learn::load_task_config(a.task);
   if (!a.px4.empty()) {
-    if (!net.policy) throw std::invalid_argument(a.weights + ": no policy spec (its thrust mapping); give --policy-spec");
+    if (!net.policy)
+      throw std::invalid_argument(a.weights + ": no policy spec (its thrust mapping); give --policy-spec");
     if (std::filesystem::exists(a.px4) && !std::filesystem::is_directory(a.px4))
       throw std::invalid_argument("--px4 " + a.px4 + ": not a folder");
   }
   check_output_file("--out", a.out);
   check_output_file("--c-array", a.c_array);
-  if (!a.name.empty() && !is_c_identifier(a.name)) throw std::invalid_argument("--name '" + a.name + "': not a C identifier");
+  if (!a.name.empty() && !is_c_identifier(a.name))
+    throw std::invalid_argument("--name '" + a.name + "': not a C identifier");
   if (!a.out.empty() && !a.c_array.empty() && std::filesystem::absolute(a.out) == std::filesystem::absolute(a.c_array))
     throw std::invalid_argument("--out and --c-array name the same file " + a.out);
   WriteOptions wo;
@@ -160,11 +169,12 @@ int run_export(const ExportArgs& a) {
         worst = std::max(worst, std::fabs(f - g));
       }
     }
-    std::printf("int8 (%s: %zu float layer(s), %s input range, activation ranges from the %g quantile, %s weights, "
-                "%s I/O): worst |int8 - float| on the %zu calibration samples: %.6g\n",
-                a.int8_scheme.c_str(), q.float_layers.size(), q.input_prescale.empty() ? "one" : "per-input",
-                qo.activation_range_quantile, a.per_tensor ? "per-tensor" : "per-channel", a.int8_io ? "int8" : "float",
-                calib.size(), worst);
+    std::printf(
+        "int8 (%s: %zu float layer(s), %s input range, activation ranges from the %g quantile, %s weights, "
+        "%s I/O): worst |int8 - float| on the %zu calibration samples: %.6g\n",
+        a.int8_scheme.c_str(), q.float_layers.size(), q.input_prescale.empty() ? "one" : "per-input",
+        qo.activation_range_quantile, a.per_tensor ? "per-tensor" : "per-channel", a.int8_io ? "int8" : "float",
+        calib.size(), worst);
   } else {
     model = write_tflite(net, wo);
   }
@@ -173,13 +183,15 @@ int run_export(const ExportArgs& a) {
     const Px4Motor motor{mc.max_thrust, mc.max_rotor_speed * 60 / (2 * M_PI), mc.thrust_curve_factor,
                          robot->mass * 9.80665 / static_cast<double>(robot->motors.size())};
     const Px4ActionMapping p = fit_px4_action_mapping(*net.policy, motor);
-    write_px4_export(a.px4, model, p, robot->name + " policy from " + std::filesystem::path(a.weights).filename().string());
-    std::printf("wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
-                "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d; thrust within %.3f N of nnfc's mapping (%.1f%% of the %.1f N range), "
-                "%+.3f N at hover\n",
-                a.px4.c_str(), p.thrust_coef, p.min_rpm, p.max_rpm, p.worst_error_n,
-                100 * p.worst_error_n / (net.policy->thrust_max_n - net.policy->thrust_min_n),
-                net.policy->thrust_max_n - net.policy->thrust_min_n, p.hover_error_n);
+    write_px4_export(a.px4, model, p,
+                     robot->name + " policy from " + std::filesystem::path(a.weights).filename().string());
+    std::printf(
+        "wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
+        "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d; thrust within %.3f N of nnfc's mapping (%.1f%% of the %.1f N range), "
+        "%+.3f N at hover\n",
+        a.px4.c_str(), p.thrust_coef, p.min_rpm, p.max_rpm, p.worst_error_n,
+        100 * p.worst_error_n / (net.policy->thrust_max_n - net.policy->thrust_min_n),
+        net.policy->thrust_max_n - net.policy->thrust_min_n, p.hover_error_n);
   }
   if (!a.out.empty()) {
     write_file(a.out, model);
@@ -189,7 +201,8 @@ int run_export(const ExportArgs& a) {
     const learn::EvalOptions eo = learn::eval_options(*task);
     const learn::BatchPolicy float_policy = [&net](const float* obs, int n, float* act) {
       for (int i = 0; i < n; ++i) {
-        const std::vector<float> x(obs + static_cast<size_t>(i) * learn::kObsSize, obs + static_cast<size_t>(i + 1) * learn::kObsSize);
+        const std::vector<float> x(obs + static_cast<size_t>(i) * learn::kObsSize,
+                                   obs + static_cast<size_t>(i + 1) * learn::kObsSize);
         const auto y = evaluate(net, x);
         for (int j = 0; j < learn::kActSize; ++j)
           act[static_cast<size_t>(i) * learn::kActSize + j] = std::clamp(static_cast<float>(y[j]), -1.f, 1.f);
@@ -208,7 +221,8 @@ int run_export(const ExportArgs& a) {
     const CArray arr = to_c_array(model, name, h.filename().string());
     write_file(c.string(), arr.source);
     write_file(h.string(), arr.header);
-    std::printf("wrote %s and %s (symbol %s, %s_len)\n", c.string().c_str(), h.string().c_str(), name.c_str(), name.c_str());
+    std::printf("wrote %s and %s (symbol %s, %s_len)\n", c.string().c_str(), h.string().c_str(), name.c_str(),
+                name.c_str());
   }
   return 0;
 }
@@ -226,7 +240,8 @@ RegisterCommand reg{
                      "representative inputs: one sample per line, comma-separated (# comments)")
           ->check(CLI::ExistingFile);
       sub.add_flag("--int8-io", a->int8_io, "int8 graph input/output (default: float in, float out)")->needs(int8);
-      sub.add_flag("--per-tensor", a->per_tensor, "one weight scale per layer instead of per output channel")->needs(int8);
+      sub.add_flag("--per-tensor", a->per_tensor, "one weight scale per layer instead of per output channel")
+          ->needs(int8);
       sub.add_option("--int8-scheme", a->int8_scheme,
                      "hybrid (default): first layer float32, the rest int8; per-input: every layer int8, each input "
                      "quantized over its own range (a float MUL before QUANTIZE); tflite: TFLite converter's scheme "
@@ -257,18 +272,23 @@ RegisterCommand reg{
       auto old_policy = std::make_shared<std::string>();
       CLI::Option* old = sub.add_option("--policy", *old_policy)->group("");
       return [a, old, old_policy]() {
-        if (old->count()) throw std::invalid_argument("--policy: export embeds a policy spec with --policy-spec ('x500' or a JSON file)");
+        if (old->count())
+          throw std::invalid_argument(
+              "--policy: export embeds a policy spec with --policy-spec ('x500' or a JSON file)");
         if (a->out.empty() && a->px4.empty()) throw std::invalid_argument("--out (or --px4 DIR) is required");
-        if (!a->px4.empty() && a->robot.empty()) throw std::invalid_argument("--px4 needs --robot (the vehicle's motors)");
-        if (a->int8 && a->robot.empty() != a->task.empty()) throw std::invalid_argument("--robot and --task go together");
+        if (!a->px4.empty() && a->robot.empty())
+          throw std::invalid_argument("--px4 needs --robot (the vehicle's motors)");
+        if (a->int8 && a->robot.empty() != a->task.empty())
+          throw std::invalid_argument("--robot and --task go together");
         if (!a->int8 && !a->task.empty()) throw std::invalid_argument("--task is only used with --int8");
         if (!a->int8 && a->px4.empty() && !a->robot.empty())
           throw std::invalid_argument("--robot is only used with --int8 (with --task) or --px4");
         if (a->int8 && a->calibration.empty()) throw std::invalid_argument("--int8 needs --calibration FILE");
         if (!a->int8 && !a->calibration.empty()) throw std::invalid_argument("--calibration is only used with --int8");
         if (a->int8_io && a->int8_scheme != "tflite")
-          throw std::invalid_argument("--int8-io needs --int8-scheme tflite (an int8 graph input has one range and no "
-                                      "float first layer)");
+          throw std::invalid_argument(
+              "--int8-io needs --int8-scheme tflite (an int8 graph input has one range and no "
+              "float first layer)");
         return run_export(*a);
       };
     }};

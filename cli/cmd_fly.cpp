@@ -27,7 +27,7 @@ struct FlyArgs {
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string controller = sitl::find_controller("neural") ? "neural" : "classical";  // the main job: neural
   std::string policy;
-  std::string params;   // "" = configs/params/<robot>.yaml
+  std::string params;  // "" = configs/params/<robot>.yaml
   std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;
   std::string out = "runs/fly";  // -o: BASE.csv here, BASE.ulg and BASE.png (cmd_fly_ulog.cpp)
@@ -86,11 +86,13 @@ Json hitl_json(const sitl::HitlReport& r) {
 }
 
 void print_hitl(const sitl::HitlReport& r) {
-  std::printf("  hardware in the loop (QEMU mps2-an500, -icount shift=0; counts from the image's 25 MHz timer, "
-              "40 instructions per tick):\n");
+  std::printf(
+      "  hardware in the loop (QEMU mps2-an500, -icount shift=0; counts from the image's 25 MHz timer, "
+      "40 instructions per tick):\n");
   if (!r.policy_switch.empty())
-    std::printf("    uploaded over MAVLink FTP in %.1f s wall; the image (%.0f instructions to verify and switch): %s\n",
-                r.policy_upload_wall_s, r.policy_switch_insn.mean, r.policy_switch.c_str());
+    std::printf(
+        "    uploaded over MAVLink FTP in %.1f s wall; the image (%.0f instructions to verify and switch): %s\n",
+        r.policy_upload_wall_s, r.policy_switch_insn.mean, r.policy_switch.c_str());
   std::printf("    %llu exchanges, %llu control steps; instructions per control step: min %llu, mean %.0f, max %llu\n",
               static_cast<unsigned long long>(r.exchanges), static_cast<unsigned long long>(r.control_steps),
               static_cast<unsigned long long>(r.step.min), r.step.mean, static_cast<unsigned long long>(r.step.max));
@@ -98,19 +100,21 @@ void print_hitl(const sitl::HitlReport& r) {
     std::printf("    %-16s min %6llu  mean %8.1f  max %6llu\n", m.name.c_str(), static_cast<unsigned long long>(m.min),
                 m.mean, static_cast<unsigned long long>(m.max));
   const double share = r.insn_per_gyro_period * kCyclesPerInsn * kGyroHz / kH743Hz;
-  std::printf("    %.0f instructions per gyro period: %.2f%% of a 460 MHz STM32H743 at 650 Hz, assuming %.2f cycles "
-              "per instruction (the paper's TFLM: 43k cycles for ~21k instructions)\n",
-              r.insn_per_gyro_period, 100 * share, kCyclesPerInsn);
-  std::printf("    motor commands vs the SITL board on the same inputs: max %.2e of max thrust over %llu steps "
-              "(%llu publish and %llu mode mismatches)\n",
-              r.max_thrust_diff, static_cast<unsigned long long>(r.compared),
-              static_cast<unsigned long long>(r.publish_mismatches), static_cast<unsigned long long>(r.mode_mismatches));
+  std::printf(
+      "    %.0f instructions per gyro period: %.2f%% of a 460 MHz STM32H743 at 650 Hz, assuming %.2f cycles "
+      "per instruction (the paper's TFLM: 43k cycles for ~21k instructions)\n",
+      r.insn_per_gyro_period, 100 * share, kCyclesPerInsn);
+  std::printf(
+      "    motor commands vs the SITL board on the same inputs: max %.2e of max thrust over %llu steps "
+      "(%llu publish and %llu mode mismatches)\n",
+      r.max_thrust_diff, static_cast<unsigned long long>(r.compared),
+      static_cast<unsigned long long>(r.publish_mismatches), static_cast<unsigned long long>(r.mode_mismatches));
   if (r.frames_dropped || r.frames_corrupted)
     std::printf("    link faults injected: %llu frames dropped, %llu corrupted (the image rejected %u)\n",
                 static_cast<unsigned long long>(r.frames_dropped), static_cast<unsigned long long>(r.frames_corrupted),
                 r.image_crc_errors);
-  std::printf("    QEMU run %.2f s wall; the image's ULog %zu bytes (%llu messages refused by its full buffer)\n", r.wall_s,
-              r.log_bytes, static_cast<unsigned long long>(r.log_dropped));
+  std::printf("    QEMU run %.2f s wall; the image's ULog %zu bytes (%llu messages refused by its full buffer)\n",
+              r.wall_s, r.log_bytes, static_cast<unsigned long long>(r.log_dropped));
 }
 #endif
 
@@ -119,7 +123,8 @@ std::string fmt4(double v) { return text_num(v, 4); }
 // An unscored flight's actuation figures: none exist (null in JSON).
 metrics::ActuationQuality unscored_actuation() {
   metrics::ActuationQuality q;
-  q.hold_std = q.hold_std_max = q.mean_abs_change = q.smoothness = q.saturated_fraction = q.max_abs_change = q.rate_hz = NAN;
+  q.hold_std = q.hold_std_max = q.mean_abs_change = q.smoothness = q.saturated_fraction = q.max_abs_change = q.rate_hz =
+      NAN;
   return q;
 }
 
@@ -151,7 +156,8 @@ int run_fly(const FlyArgs& a) {
   sitl::HitlReport hitl_report;
   if (a.hitl) {
     if (!std::filesystem::is_regular_file(a.hitl_image))
-      throw std::runtime_error("--hitl-image: " + a.hitl_image + " not found (cmake --preset m7 && cmake --build --preset m7)");
+      throw std::runtime_error("--hitl-image: " + a.hitl_image +
+                               " not found (cmake --preset m7 && cmake --build --preset m7)");
     sitl::HitlOptions ho;
     ho.image = a.hitl_image;
     ho.reply_timeout_s = a.hitl_timeout_s;
@@ -159,7 +165,8 @@ int run_fly(const FlyArgs& a) {
     hitl = std::make_unique<sitl::Hitl>(sitl, ho);
   }
 #else
-  if (a.hitl) throw std::runtime_error("--hitl: this nnfc was built without the MAVLink HIL module (Node/node-mavlink)");
+  if (a.hitl)
+    throw std::runtime_error("--hitl: this nnfc was built without the MAVLink HIL module (Node/node-mavlink)");
 #endif
   const sim::RobotConfig& robot = run.robot;
   const sitl::PreparedController& prepared = run.prepared;
@@ -233,25 +240,31 @@ int run_fly(const FlyArgs& a) {
     std::printf("nnfc fly: %s, controller %s (mode %s)\n", robot.name.c_str(), a.controller.c_str(),
                 prepared.flight_mode.c_str());
     if (!s.completed) std::printf("  FAILED: %s\n", s.failure.c_str());
-    std::printf("  %s: position RMSE %s m, max error %s m, max overshoot %s m\n", s.figure_eight ? "figure-eight" : "square",
-                text_num(scored(s.rmse), 3).c_str(), text_num(scored(s.max_error), 3).c_str(), text_num(scored(s.max_overshoot), 3).c_str());
+    std::printf("  %s: position RMSE %s m, max error %s m, max overshoot %s m\n",
+                s.figure_eight ? "figure-eight" : "square", text_num(scored(s.rmse), 3).c_str(),
+                text_num(scored(s.max_error), 3).c_str(), text_num(scored(s.max_overshoot), 3).c_str());
     const char* names[5] = {"corner 1", "corner 2", "corner 3", "corner 4", "start"};
     for (int i = 0; i < 5 && !s.figure_eight; ++i)
       std::printf("  %-8s reached within 10 cm after %s, overshoot %s m\n", names[i],
-                  !s.scored ? "n/a" : s.reach_time[i] < 0 ? "never" : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
+                  !s.scored             ? "n/a"
+                  : s.reach_time[i] < 0 ? "never"
+                                        : (std::to_string(s.reach_time[i]).substr(0, 5) + " s").c_str(),
                   text_num(scored(s.overshoot[i]), 3).c_str());
     std::printf("  hover error %s m RMS, failsafes %d\n", text_num(scored(s.hover_error), 3).c_str(), s.failsafes);
     for (const std::string& e : s.failsafe_events) std::printf("    failsafe at %s\n", e.c_str());
     std::string head;
-    for (double h : s.heading_error_deg) head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
+    for (double h : s.heading_error_deg)
+      head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
     std::printf("  heading error to the setpoint yaw over the last 2 s of each segment, deg:%s\n", head.c_str());
     const auto& q = s.actuation;
     std::printf("  motor commands (%s Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
-                text_num(scored(q.rate_hz), 0).c_str(), fmt4(scored(q.hold_std)).c_str(), fmt4(scored(q.hold_std_max)).c_str(),
-                fmt4(scored(q.mean_abs_change)).c_str(), fmt4(scored(q.smoothness)).c_str());
-    std::printf("  motor saturation: %s%% of control steps with a motor below %.2f or above %.2f, max one-step change %s\n",
-                text_num(100 * scored(q.saturated_fraction), 2).c_str(), metrics::kCommandFloor, metrics::kCommandCeiling,
-                fmt4(scored(q.max_abs_change)).c_str());
+                text_num(scored(q.rate_hz), 0).c_str(), fmt4(scored(q.hold_std)).c_str(),
+                fmt4(scored(q.hold_std_max)).c_str(), fmt4(scored(q.mean_abs_change)).c_str(),
+                fmt4(scored(q.smoothness)).c_str());
+    std::printf(
+        "  motor saturation: %s%% of control steps with a motor below %.2f or above %.2f, max one-step change %s\n",
+        text_num(100 * scored(q.saturated_fraction), 2).c_str(), metrics::kCommandFloor, metrics::kCommandCeiling,
+        fmt4(scored(q.max_abs_change)).c_str());
     if (timing->steps)
       std::printf("  neural steps %llu: inference %.2f us mean (max %d), whole step %.2f us mean (max %d), host CPU\n",
                   static_cast<unsigned long long>(timing->steps), timing->inference_mean(), timing->inference_max,
@@ -277,45 +290,70 @@ int run_fly(const FlyArgs& a) {
   return 0;
 }
 
-RegisterCommand reg{"fly", "Fly the square mission in SITL (arm, take off, square, land) and score it",
-                    [](CLI::App& sub) -> RunFn {
-  auto a = std::make_shared<FlyArgs>();
-  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
-  sub.add_option("--controller", a->controller, "controller flying the square (neural, classical)")->capture_default_str();
-  sub.add_option("--policy", a->policy, "policy file for a learned controller (.tflite)");
-  sub.add_option("--params", a->params, "firmware parameter file (default configs/params/<robot>.yaml)");
-  sub.add_option("--mission", a->mission, "mission parameter file")->capture_default_str();
-  sub.add_option("--param", a->param_overrides, "override a parameter: NAME=VALUE (repeatable)");
-  sub.add_option("-o,--out", a->out, "base of the output files: BASE.csv, BASE.ulg, BASE.png (each one overridden by "
-                 "--csv, --ulog, --figure; \"\" for none)")->capture_default_str();
-  CLI::Option* csv = sub.add_option("--csv", a->csv, "CSV of the flight (default BASE.csv; \"\" for none)");
-  sub.add_flag("--json", a->json, "print the summary as JSON");
-  sub.add_option("--seed", a->seed, "sensor noise / disturbance seed")->capture_default_str();
-  sub.add_flag("--no-noise", a->no_noise, "ideal sensors (no noise, bias or latency)");
-  sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")->capture_default_str()->check(positive_number());
-  sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")->capture_default_str()->check(positive_number());
-  sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")->capture_default_str()->check(positive_number());
-  sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")->capture_default_str()->check(positive_number());
-  sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")->capture_default_str()->check(positive_number());
-  sub.add_option("--noise-scale", a->noise_scale, "sensor and estimate noise x this")->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub.add_option("--latency-s", a->latency_s, "estimate latency, s (default: the robot config's)")->check(CLI::Range(0.0, 1.0));
-  sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")->check(CLI::Range(0.0, 100.0));
-  sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")->capture_default_str()->check(CLI::Range(0.0, 0.9));
-  sub.add_option("--estimate-outage-at", a->outage_at_s, "the position estimate drops out at this flight time, s "
-                 "(the failsafe without position: descend)")->check(CLI::NonNegativeNumber);
-  sub.add_option("--estimate-outage-s", a->outage_s, "how long the estimate stays out, s")->capture_default_str()->check(positive_number());
-  sub.add_flag("--hitl", a->hitl, "hardware in the loop: the Cortex-M7 flight image under QEMU flies, over its "
-               "emulated UART (MAVLink HIL messages, lockstep); needs the m7 build");
-  sub.add_option("--hitl-image", a->hitl_image, "the HITL image (nnfc_m7_hitl.elf)")->capture_default_str();
-  sub.add_option("--hitl-timeout-s", a->hitl_timeout_s, "wall seconds the image may take to answer")
-      ->capture_default_str()->check(positive_number());
-  for (auto& addon : sitl::fly_addon_registry())
-    if (addon.add_options) addon.add_options(sub);
-  return [a, csv]() {
-    if (!csv->count()) a->csv = a->out.empty() ? "" : a->out + ".csv";
-    return run_fly(*a);
-  };
-}};
+RegisterCommand reg{
+    "fly", "Fly the square mission in SITL (arm, take off, square, land) and score it", [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<FlyArgs>();
+      sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
+      sub.add_option("--controller", a->controller, "controller flying the square (neural, classical)")
+          ->capture_default_str();
+      sub.add_option("--policy", a->policy, "policy file for a learned controller (.tflite)");
+      sub.add_option("--params", a->params, "firmware parameter file (default configs/params/<robot>.yaml)");
+      sub.add_option("--mission", a->mission, "mission parameter file")->capture_default_str();
+      sub.add_option("--param", a->param_overrides, "override a parameter: NAME=VALUE (repeatable)");
+      sub.add_option("-o,--out", a->out,
+                     "base of the output files: BASE.csv, BASE.ulg, BASE.png (each one overridden by "
+                     "--csv, --ulog, --figure; \"\" for none)")
+          ->capture_default_str();
+      CLI::Option* csv = sub.add_option("--csv", a->csv, "CSV of the flight (default BASE.csv; \"\" for none)");
+      sub.add_flag("--json", a->json, "print the summary as JSON");
+      sub.add_option("--seed", a->seed, "sensor noise / disturbance seed")->capture_default_str();
+      sub.add_flag("--no-noise", a->no_noise, "ideal sensors (no noise, bias or latency)");
+      sub.add_option("--takeoff-alt", a->takeoff_alt, "takeoff altitude, m")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_option("--motor-tau-scale", a->motor_tau_scale, "flown vehicle: motor time constants x this")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_option("--mass-scale", a->mass_scale, "flown vehicle: mass x this")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_option("--thrust-scale", a->thrust_scale, "flown vehicle: thrust coefficient x this")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_option("--inertia-scale", a->inertia_scale, "flown vehicle: inertia x this")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_option("--noise-scale", a->noise_scale, "sensor and estimate noise x this")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--latency-s", a->latency_s, "estimate latency, s (default: the robot config's)")
+          ->check(CLI::Range(0.0, 1.0));
+      sub.add_option("--wind-std", a->wind_std, "wind gusts: force std per axis, N (1 s correlation)")
+          ->check(CLI::Range(0.0, 100.0));
+      sub.add_option("--thrust-sag", a->thrust_sag, "battery sag: thrust falls by this fraction over 40 s")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 0.9));
+      sub.add_option("--estimate-outage-at", a->outage_at_s,
+                     "the position estimate drops out at this flight time, s "
+                     "(the failsafe without position: descend)")
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--estimate-outage-s", a->outage_s, "how long the estimate stays out, s")
+          ->capture_default_str()
+          ->check(positive_number());
+      sub.add_flag("--hitl", a->hitl,
+                   "hardware in the loop: the Cortex-M7 flight image under QEMU flies, over its "
+                   "emulated UART (MAVLink HIL messages, lockstep); needs the m7 build");
+      sub.add_option("--hitl-image", a->hitl_image, "the HITL image (nnfc_m7_hitl.elf)")->capture_default_str();
+      sub.add_option("--hitl-timeout-s", a->hitl_timeout_s, "wall seconds the image may take to answer")
+          ->capture_default_str()
+          ->check(positive_number());
+      for (auto& addon : sitl::fly_addon_registry())
+        if (addon.add_options) addon.add_options(sub);
+      return [a, csv]() {
+        if (!csv->count()) a->csv = a->out.empty() ? "" : a->out + ".csv";
+        return run_fly(*a);
+      };
+    }};
 
 }  // namespace
 }  // namespace nnfc::cli

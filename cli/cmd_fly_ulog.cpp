@@ -47,10 +47,13 @@ void write_figure(const FlyLog& s, const sitl::SquareFlight& flight) {
     std::snprintf(b, sizeof b, "%.*f", d, v);
     return std::string(b);
   };
-  const std::string note = !flight.summary.scored ? "not scored: " + flight.summary.failure : "square: hold std " + f(q.hold_std, 4) + ", mean |du| " + f(q.mean_abs_change, 4) + ", Sm " +
-                           f(q.smoothness, 4) + " (" + f(q.rate_hz, 0) + " Hz)";
+  const std::string note = !flight.summary.scored
+                               ? "not scored: " + flight.summary.failure
+                               : "square: hold std " + f(q.hold_std, 4) + ", mean |du| " + f(q.mean_abs_change, 4) +
+                                     ", Sm " + f(q.smoothness, 4) + " (" + f(q.rate_hz, 0) + " Hz)";
   plot::flight_figure({{std::filesystem::path(s.ulog).stem().string(), &log}}, note).save(s.figure);
-  std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(), s.figure.c_str());  // stdout stays the summary (--json)
+  std::fprintf(stderr, "nnfc fly: wrote %s and %s\n", s.ulog.c_str(),
+               s.figure.c_str());  // stdout stays the summary (--json)
 }
 
 sitl::RegisterFlyAddon reg{{
@@ -58,9 +61,11 @@ sitl::RegisterFlyAddon reg{{
     [](CLI::App& sub) {
       FlyLog& s = state();
       s.ulog_option = sub.add_option("--ulog", s.ulog, "ULog of the flight (default BASE.ulg; \"\" for none)");
-      s.figure_option = sub.add_option("--figure", s.figure,
-                                       "figure of the flight, from its ULog: .png, .svg or .pdf (default BASE.png; \"\" for none)")
-                            ->check(CLI::Validator([](std::string& p) { return p.empty() ? std::string() : plot::figure_format_error(p); }, "FIGURE"));
+      s.figure_option =
+          sub.add_option("--figure", s.figure,
+                         "figure of the flight, from its ULog: .png, .svg or .pdf (default BASE.png; \"\" for none)")
+              ->check(CLI::Validator(
+                  [](std::string& p) { return p.empty() ? std::string() : plot::figure_format_error(p); }, "FIGURE"));
       s.out_option = sub.get_option_no_throw("--out");
     },
     [](sitl::Sitl& sitl) {

@@ -44,26 +44,34 @@ int run_params(const ParamsArgs& a) {
     const bool is_int = d.type == core::ParamType::Int32;
     if (a.json) {
       auto value = [is_int](double v) { return is_int ? Json(static_cast<long long>(std::llround(v))) : json_num(v); };
-      list.push_back({{"name", d.name}, {"type", is_int ? "int32" : "float"}, {"value", value(p.get(i))}, {"default", value(d.def)},
-                      {"min", value(d.min)}, {"max", value(d.max)}, {"unit", d.unit}, {"description", d.description}});
+      list.push_back({{"name", d.name},
+                      {"type", is_int ? "int32" : "float"},
+                      {"value", value(p.get(i))},
+                      {"default", value(d.def)},
+                      {"min", value(d.min)},
+                      {"max", value(d.max)},
+                      {"unit", d.unit},
+                      {"description", d.description}});
     } else {
       std::printf("%-17s %-5s %10g%s [%g .. %g] %-8s %s\n", d.name, is_int ? "int32" : "float", p.get(i),
                   p.is_default(i) ? " " : "*", d.min, d.max, d.unit, d.description);
     }
   }
-  if (a.json) std::printf("%s\n", list.dump(2).c_str());
-  else std::printf("(%d parameters; * = not the default: set by the robot file %s%s%s)\n", p.count(), a.robot.c_str(),
-                   file.empty() ? "" : " or by ", file.c_str());
+  if (a.json)
+    std::printf("%s\n", list.dump(2).c_str());
+  else
+    std::printf("(%d parameters; * = not the default: set by the robot file %s%s%s)\n", p.count(), a.robot.c_str(),
+                file.empty() ? "" : " or by ", file.c_str());
   return 0;
 }
 
 RegisterCommand reg{"params", "List the firmware parameters (as set for a robot)", [](CLI::App& sub) -> RunFn {
-  auto a = std::make_shared<ParamsArgs>();
-  sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
-  sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
-  sub.add_flag("--json", a->json, "JSON output");
-  return [a]() { return run_params(*a); };
-}};
+                      auto a = std::make_shared<ParamsArgs>();
+                      sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
+                      sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
+                      sub.add_flag("--json", a->json, "JSON output");
+                      return [a]() { return run_params(*a); };
+                    }};
 
 }  // namespace
 }  // namespace nnfc::cli

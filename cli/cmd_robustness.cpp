@@ -42,7 +42,8 @@ const std::vector<Condition>& conditions() {
       {"mass x0.8", "m x0.8", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 0.8; }},
       {"mass x1.2", "m x1.2", [](sitl::SitlOptions& o) { o.vehicle_scales.mass = 1.2; }},
       {"thrust x0.85", "T x0.85", [](sitl::SitlOptions& o) { o.vehicle_scales.thrust_coefficient = 0.85; }},
-      {"inertia x1.3", "J x1.3", [](sitl::SitlOptions& o) { o.vehicle_scales.inertia = Eigen::Vector3d::Constant(1.3); }},
+      {"inertia x1.3", "J x1.3",
+       [](sitl::SitlOptions& o) { o.vehicle_scales.inertia = Eigen::Vector3d::Constant(1.3); }},
       {"wind gusts 2 N (1 s)", "wind", [](sitl::SitlOptions& o) { o.wind_force_std = 2, o.wind_correlation_s = 1; }},
       {"battery sag -10%", "sag", [](sitl::SitlOptions& o) { o.thrust_sag = 0.1; }},
   };
@@ -114,8 +115,8 @@ int run(const Args& a) {
         if (!a.quiet) {
           ++done;
           if (tty)  // redrawn in place
-            std::fprintf(stderr, "\r[%3d/%3d] %-24s %-24s seed %llu   ", done, total, entries[e].label.c_str(), conds[c].name.c_str(),
-                         static_cast<unsigned long long>(seed));
+            std::fprintf(stderr, "\r[%3d/%3d] %-24s %-24s seed %llu   ", done, total, entries[e].label.c_str(),
+                         conds[c].name.c_str(), static_cast<unsigned long long>(seed));
           else if (done * 10 / total != (done - 1) * 10 / total)  // a log: a line per 10%
             std::fprintf(stderr, "nnfc robustness: %3d%% (%d/%d flights) %s, %s\n", done * 100 / total, done, total,
                          entries[e].label.c_str(), conds[c].name.c_str());
@@ -135,30 +136,40 @@ int run(const Args& a) {
      << "Hold std: motor-command std over the last 2 s of each segment; |du|: mean change per control step; "
      << "Sm: CAPS spectral smoothness; sat %: control steps with a motor command below 0.05 or above 0.95; "
      << "max du: the largest one-step change of any motor command (worst seed).\n\n";
-  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du | Sm | sat % | max du | failsafes | crashes | failed |\n";
+  md << "| condition | controller | RMSE m | max overshoot m | hover error m | hold std | worst hold std | mean abs du "
+        "| Sm | sat % | max du | failsafes | crashes | failed |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   Json rows = Json::array();
   for (size_t c = 0; c < conds.size(); ++c)
     for (size_t e = 0; e < entries.size(); ++e) {
       const sitl::SquareStats& x = cells[e][c];
-      md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | " << num(x.overshoot, 3) << " | "
-         << num(x.hover, 3) << " | " << num(x.hold_std) << " | " << num(x.hold_std_worst) << " | " << num(x.change) << " | "
-         << num(x.smooth) << " | " << num(100 * x.saturated, 2) << " | " << num(x.max_change, 3) << " | " << x.failsafes << " | " << x.crashes << " | " << x.failed << "/" << x.flights
-         << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
-      rows.push_back({{"condition", conds[c].name}, {"controller", entries[e].label}, {"flights", x.flights},
-                      {"rmse_m", json_num(x.rmse, 5)}, {"max_overshoot_m", json_num(x.overshoot, 5)},
-                      {"hover_error_m", json_num(x.hover, 5)}, {"hold_std", json_num(x.hold_std, 5)},
-                      {"hold_std_worst", json_num(x.hold_std_worst, 5)}, {"mean_abs_change", json_num(x.change, 5)},
-                      {"smoothness", json_num(x.smooth, 5)}, {"saturated_fraction", json_num(x.saturated, 5)},
-                      {"max_abs_change", json_num(x.max_change, 5)}, {"failsafes", x.failsafes}, {"crashes", x.crashes},
-                      {"failed", x.failed}, {"failure", x.failed ? Json(x.failure) : Json()}});
+      md << "| " << conds[c].name << " | " << entries[e].label << " | " << num(x.rmse, 3) << " | "
+         << num(x.overshoot, 3) << " | " << num(x.hover, 3) << " | " << num(x.hold_std) << " | "
+         << num(x.hold_std_worst) << " | " << num(x.change) << " | " << num(x.smooth) << " | "
+         << num(100 * x.saturated, 2) << " | " << num(x.max_change, 3) << " | " << x.failsafes << " | " << x.crashes
+         << " | " << x.failed << "/" << x.flights << (x.failed ? " (" + x.failure + ")" : "") << " |\n";
+      rows.push_back({{"condition", conds[c].name},
+                      {"controller", entries[e].label},
+                      {"flights", x.flights},
+                      {"rmse_m", json_num(x.rmse, 5)},
+                      {"max_overshoot_m", json_num(x.overshoot, 5)},
+                      {"hover_error_m", json_num(x.hover, 5)},
+                      {"hold_std", json_num(x.hold_std, 5)},
+                      {"hold_std_worst", json_num(x.hold_std_worst, 5)},
+                      {"mean_abs_change", json_num(x.change, 5)},
+                      {"smoothness", json_num(x.smooth, 5)},
+                      {"saturated_fraction", json_num(x.saturated, 5)},
+                      {"max_abs_change", json_num(x.max_change, 5)},
+                      {"failsafes", x.failsafes},
+                      {"crashes", x.crashes},
+                      {"failed", x.failed},
+                      {"failure", x.failed ? Json(x.failure) : Json()}});
     }
   {
     std::ofstream js(fs::path(a.out) / "robustness.json");
     js << Json{{"seeds", a.seeds}, {"rows", rows}}.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
     if (!js) throw std::runtime_error((fs::path(a.out) / "robustness.json").string() + ": cannot write");
   }
-
 
   plot::Figure fig;
   fig.title = "nnfc robustness: the SITL square per condition (robustness.md)";
@@ -178,7 +189,8 @@ int run(const Args& a) {
   };
   metric("square RMSE", "RMSE [m]", [](const sitl::SquareStats& c) { return c.rmse; });
   metric("max overshoot", "overshoot [m]", [](const sitl::SquareStats& c) { return c.overshoot; });
-  metric("motor-command std while holding (mean over seeds)", "std [0..1]", [](const sitl::SquareStats& c) { return c.hold_std; });
+  metric("motor-command std while holding (mean over seeds)", "std [0..1]",
+         [](const sitl::SquareStats& c) { return c.hold_std; });
   metric("failsafes + crashes", "count", [](const sitl::SquareStats& c) { return double(c.failsafes + c.crashes); });
   fig.save((fs::path(a.out) / ("robustness." + a.figure_format)).string());
 
@@ -191,20 +203,22 @@ int run(const Args& a) {
   return bad ? 2 : 0;
 }
 
-RegisterCommand reg{"robustness", "Fly controllers through the SITL square across harsher conditions; one table and one figure",
-                    [](CLI::App& sub) -> RunFn {
-  auto a = std::make_shared<Args>();
-  sub.add_option("--entry", a->entries,
-                 "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite] (repeatable; default: the shipped policies, PX4's policy where "
-                 "../shared has it, the cascade)");
-  sub.add_option("--seeds", a->seeds, "sensor-noise seeds")->delimiter(',')->capture_default_str();
-  sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json and the figure)")->capture_default_str();
-  sub.add_option("--figure-format", a->figure_format, "format of the figure robustness.*")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
-  sub.add_flag("--quiet", a->quiet, "no progress line");
-  return [a] { return run(*a); };
-}};
+RegisterCommand reg{
+    "robustness", "Fly controllers through the SITL square across harsher conditions; one table and one figure",
+    [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<Args>();
+      sub.add_option(
+          "--entry", a->entries,
+          "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite] (repeatable; default: the shipped policies, PX4's policy where "
+          "../shared has it, the cascade)");
+      sub.add_option("--seeds", a->seeds, "sensor-noise seeds")->delimiter(',')->capture_default_str();
+      sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json and the figure)")->capture_default_str();
+      sub.add_option("--figure-format", a->figure_format, "format of the figure robustness.*")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"png", "svg", "pdf"}));
+      sub.add_flag("--quiet", a->quiet, "no progress line");
+      return [a] { return run(*a); };
+    }};
 
 }  // namespace
 }  // namespace nnfc::cli

@@ -41,8 +41,8 @@ struct SitlArgs {
   std::string mavlink = "udp:127.0.0.1:14550";
   int local_port = 0;
   std::string signing_key;  // "": unsigned (until a ground station sends SETUP_SIGNING)
-  double duration = 0;  // s of simulated time; 0: until SIGINT
-  double speed = 1;     // x real time; 0: as fast as the machine goes
+  double duration = 0;      // s of simulated time; 0: until SIGINT
+  double speed = 1;         // x real time; 0: as fast as the machine goes
   uint64_t seed = 1;
   bool quiet = false;
 };
@@ -77,7 +77,9 @@ int run_sitl(const SitlArgs& a) {
     if (p.flight_mode != "neural") continue;
     const auto neural = std::static_pointer_cast<neural_control::NeuralSitl>(p.resources);
     upload = std::make_unique<Upload>(*neural->module, log.get());
-    if (log) Upload::log_policy(*log, *neural->module, neural->policy_data, neural->policy_size, neural->policy_source.c_str());
+    if (log)
+      Upload::log_policy(*log, *neural->module, neural->policy_data, neural->policy_size,
+                         neural->policy_source.c_str());
   }
 
   sitl::UdpStream stream(remote, static_cast<uint16_t>(a.local_port));
@@ -85,10 +87,14 @@ int run_sitl(const SitlArgs& a) {
   link->set_signing_key(key.data());
   if (upload) link->set_policy_target(upload.get());
   char pace[64], until[64];
-  if (a.speed > 0) std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
-  else std::snprintf(pace, sizeof pace, "as fast as possible");
-  if (a.duration > 0) std::snprintf(until, sizeof until, "for %g s", a.duration);
-  else std::snprintf(until, sizeof until, "until Ctrl-C");
+  if (a.speed > 0)
+    std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
+  else
+    std::snprintf(pace, sizeof pace, "as fast as possible");
+  if (a.duration > 0)
+    std::snprintf(until, sizeof until, "for %g s", a.duration);
+  else
+    std::snprintf(until, sizeof until, "until Ctrl-C");
   std::fprintf(stderr, "nnfc sitl: %s, MAVLink sysid 1 from udp port %u to %s:%u, %s, %s\n", robot.name.c_str(),
                stream.local_port(), remote.host.c_str(), remote.port, pace, until);
   std::signal(SIGINT, on_sigint);
@@ -102,8 +108,8 @@ int run_sitl(const SitlArgs& a) {
     // Pace every 2 ms of simulated time: sleep until the wall clock catches up with sim time / speed.
     if (a.speed > 0 && sitl.time() - paced_until >= 0.002) {
       paced_until = sitl.time();
-      std::this_thread::sleep_until(start + std::chrono::duration_cast<clk::duration>(
-                                                std::chrono::duration<double>(sitl.time() / a.speed)));
+      std::this_thread::sleep_until(
+          start + std::chrono::duration_cast<clk::duration>(std::chrono::duration<double>(sitl.time() / a.speed)));
     }
   }
   const auto& s = link->stats();
@@ -118,25 +124,27 @@ int run_sitl(const SitlArgs& a) {
   return 0;
 }
 
-RegisterCommand reg{"sitl", "Fly the vehicle in SITL, speaking MAVLink on UDP (as PX4's SITL)",
-                    [](CLI::App& sub) -> RunFn {
-  auto a = std::make_shared<SitlArgs>();
-  sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
-  sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
-  sub.add_option("--policy", a->policy, "neural mode's policy (.tflite; default: the compiled-in one)");
-  sub.add_option("--mavlink", a->mavlink, "ground station to send to, udp:HOST:PORT")->capture_default_str();
-  sub.add_option("--signing-key", a->signing_key,
-                 "MAVLink 2 signing key, 64 hex digits: commands, parameter writes and uploads must be signed");
-  sub.add_option("--mavlink-local-port", a->local_port, "local UDP port to send from (0: any free one)")
-      ->check(CLI::Range(0, 65535));
-  sub.add_option("--duration-s", a->duration, "simulated seconds to run (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  sub.add_option("--speed", a->speed, "times real time (0: as fast as possible)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub.add_option("--ulog", a->ulog, "ULog of the flight (with every policy the neural mode flew)");
-  sub.add_option("--seed", a->seed, "sensor noise and disturbance seed")->capture_default_str();
-  sub.add_flag("--quiet", a->quiet, "no summary at the end");
-  return [a]() { return run_sitl(*a); };
-}};
+RegisterCommand reg{
+    "sitl", "Fly the vehicle in SITL, speaking MAVLink on UDP (as PX4's SITL)", [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<SitlArgs>();
+      sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
+      sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
+      sub.add_option("--policy", a->policy, "neural mode's policy (.tflite; default: the compiled-in one)");
+      sub.add_option("--mavlink", a->mavlink, "ground station to send to, udp:HOST:PORT")->capture_default_str();
+      sub.add_option("--signing-key", a->signing_key,
+                     "MAVLink 2 signing key, 64 hex digits: commands, parameter writes and uploads must be signed");
+      sub.add_option("--mavlink-local-port", a->local_port, "local UDP port to send from (0: any free one)")
+          ->check(CLI::Range(0, 65535));
+      sub.add_option("--duration-s", a->duration, "simulated seconds to run (0: until Ctrl-C)")
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--speed", a->speed, "times real time (0: as fast as possible)")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--ulog", a->ulog, "ULog of the flight (with every policy the neural mode flew)");
+      sub.add_option("--seed", a->seed, "sensor noise and disturbance seed")->capture_default_str();
+      sub.add_flag("--quiet", a->quiet, "no summary at the end");
+      return [a]() { return run_sitl(*a); };
+    }};
 
 }  // namespace
 }  // namespace nnfc::cli

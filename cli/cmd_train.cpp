@@ -53,7 +53,8 @@ double stat(const learn::IterationStats& st, const std::string& key, double fall
   return fallback;
 }
 
-void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& task, const fs::path& dir, const std::string& name) {
+void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& task, const fs::path& dir,
+                        const std::string& name) {
   exporter::Network n = exporter::from_dense_net(net);
   exporter::PolicySpec spec = exporter::x500_policy_spec();
   spec.rate_hz = task.policy_rate_hz;
@@ -93,7 +94,8 @@ int run_train(const TrainArgs& a) {
 
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
-         "eval_success,eval_hover_error_m,eval_time_to_reach_s,eval_hold_std,t_sim,t_rollout_forward,t_train_forward,t_train_backward,t_other\n";
+         "eval_success,eval_hover_error_m,eval_time_to_reach_s,eval_hold_std,t_sim,t_rollout_forward,t_train_forward,t_"
+         "train_backward,t_other\n";
   std::vector<double> xs, rets, ev_x, ev_s, ev_h, ev_std, ev_min;  // ev_min: wall minutes of each eval
   double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
   double time_to_quality = -1;
@@ -132,11 +134,15 @@ int run_train(const TrainArgs& a) {
     xs.push_back(static_cast<double>(st.env_steps));
     rets.push_back(st.mean_return);
     char line[512];
-    std::snprintf(line, sizeof line, "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
-                  st.iteration, st.env_steps, now, st.mean_return, st.mean_length, stat(st, "success"), stat(st, "crash_rate"),
-                  stat(st, "final_dist"), st.kl, st.lr, st.mean_std, ev ? std::to_string(ev->success_rate).c_str() : "",
-                  ev ? std::to_string(ev->hover_error_mean).c_str() : "", ev ? std::to_string(ev->time_to_reach_mean).c_str() : "",
-                  ev ? std::to_string(ev->actuation.hold_std).c_str() : "", st.t_sim, st.t_rollout_forward, st.t_train_forward, st.t_train_backward, st.t_other);
+    std::snprintf(line, sizeof line,
+                  "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                  st.iteration, st.env_steps, now, st.mean_return, st.mean_length, stat(st, "success"),
+                  stat(st, "crash_rate"), stat(st, "final_dist"), st.kl, st.lr, st.mean_std,
+                  ev ? std::to_string(ev->success_rate).c_str() : "",
+                  ev ? std::to_string(ev->hover_error_mean).c_str() : "",
+                  ev ? std::to_string(ev->time_to_reach_mean).c_str() : "",
+                  ev ? std::to_string(ev->actuation.hold_std).c_str() : "", st.t_sim, st.t_rollout_forward,
+                  st.t_train_forward, st.t_train_backward, st.t_other);
     csv << line;
     csv.flush();
     if (st.iteration % task.checkpoint_every == 0) ppo.save((out / "checkpoint.ckpt").string());
@@ -147,14 +153,17 @@ int run_train(const TrainArgs& a) {
         const int width = 24, filled = static_cast<int>(frac * width);
         std::string bar(filled, '#');
         bar.resize(width, '.');
-        std::fprintf(stderr, "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f std %.3f  ",
-                     bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
-                     st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate,
-                     last_eval.actuation.hold_std);
+        std::fprintf(
+            stderr,
+            "\r[%s] %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f len %.0f succ %.2f crash %.2f eval %.2f std %.3f  ",
+            bar.c_str(), frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6,
+            st.mean_return, st.mean_length, stat(st, "success", 0), stat(st, "crash_rate", 0), last_eval.success_rate,
+            last_eval.actuation.hold_std);
       } else if (ev) {  // a log (CI, a file): one line per evaluation
-        std::fprintf(stderr, "nnfc train: %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f eval success %.2f hold std %s\n", frac * 100,
-                     hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6, st.mean_return, ev->success_rate,
-                     text_num(ev->actuation.hold_std, 3).c_str());
+        std::fprintf(stderr,
+                     "nnfc train: %3.0f%% %s ETA %s it %ld %.1fM steps ret %.1f eval success %.2f hold std %s\n",
+                     frac * 100, hms(now).c_str(), hms(eta).c_str(), st.iteration, st.env_steps / 1e6, st.mean_return,
+                     ev->success_rate, text_num(ev->actuation.hold_std, 3).c_str());
       }
     }
     if (a.stop_at_quality && time_to_quality >= 0) break;
@@ -188,10 +197,13 @@ int run_train(const TrainArgs& a) {
   ax2.add_series("success", ev_x, ev_s).markers = true;
   ax2.ylim = std::make_pair(-0.04, 1.04);
   fig.add_axes("evaluation hover error (mean over the last second)", "error [m]")
-      .add_series("hover error", ev_x, ev_h).markers = true;
+      .add_series("hover error", ev_x, ev_h)
+      .markers = true;
   auto& ax4 = fig.add_axes("evaluation motor-command std over the last 2 s", "std [0..1]");
   ax4.add_series("hold std", ev_x, ev_std).markers = true;
-  if (!ev_x.empty()) ax4.add_series("bar", {0.0, ev_x.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90}, true);
+  if (!ev_x.empty())
+    ax4.add_series("bar", {0.0, ev_x.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90},
+                   true);
   try {
     fig.save((out / curve).string());
   } catch (const std::exception& e) {
@@ -208,7 +220,9 @@ int run_train(const TrainArgs& a) {
   q.ylim = std::make_pair(-0.04, 1.04);
   auto& q2 = ttq.add_axes("motor-command std while holding", "std [0..1]");
   q2.add_series("hold std", ev_min, ev_std).markers = true;
-  if (!ev_min.empty()) q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max}, plot::Color{90, 90, 90}, true);
+  if (!ev_min.empty())
+    q2.add_series("bar", {0.0, ev_min.back()}, {task.eval_hold_std_max, task.eval_hold_std_max},
+                  plot::Color{90, 90, 90}, true);
   try {
     ttq.save((out / ttq_name).string());
   } catch (const std::exception& e) {
@@ -224,53 +238,63 @@ int run_train(const TrainArgs& a) {
     // Never reached: null (not -1).
     js["time_to_quality_s"] = time_to_quality >= 0 ? Json(time_to_quality) : Json();
     js["steps_to_quality"] = steps_to_quality >= 0 ? Json(steps_to_quality) : Json();
-    js["time_s"] = Json{{"simulation", tot_sim}, {"rollout_forward", tot_fwd}, {"train_forward", tot_tf},
-                        {"train_backward", tot_tb}, {"other", tot_other}, {"eval", tot_eval}};
+    js["time_s"] = Json{{"simulation", tot_sim},    {"rollout_forward", tot_fwd}, {"train_forward", tot_tf},
+                        {"train_backward", tot_tb}, {"other", tot_other},         {"eval", tot_eval}};
     js["final_eval"] = eval_json(final_eval);
     std::ofstream f(out / "summary.json");
     f << js.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
     if (!f) throw std::runtime_error((out / "summary.json").string() + ": cannot write");
   }
-  std::printf("trained %ld iterations, %.1fM env steps in %s (%.0f steps/s)\n", ppo.iteration(), (xs.empty() ? 0 : xs.back()) / 1e6,
-              hms(wall).c_str(), (xs.empty() ? 0 : xs.back()) / wall);
-  std::printf("time: simulation %.1f s, rollout forward %.1f s, train forward %.1f s, train backward %.1f s, other %.1f s, eval %.1f s\n",
-              tot_sim, tot_fwd, tot_tf, tot_tb, tot_other, tot_eval);
+  std::printf("trained %ld iterations, %.1fM env steps in %s (%.0f steps/s)\n", ppo.iteration(),
+              (xs.empty() ? 0 : xs.back()) / 1e6, hms(wall).c_str(), (xs.empty() ? 0 : xs.back()) / wall);
+  std::printf(
+      "time: simulation %.1f s, rollout forward %.1f s, train forward %.1f s, train backward %.1f s, other %.1f s, "
+      "eval %.1f s\n",
+      tot_sim, tot_fwd, tot_tf, tot_tb, tot_other, tot_eval);
   if (time_to_quality >= 0)
-    std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) first reached at %.1f s, %.1fM env steps\n", task.eval_hold_std_max, time_to_quality, steps_to_quality / 1e6);
+    std::printf(
+        "quality bar (deployed eval success >= 95%%, hold std <= %g) first reached at %.1f s, %.1fM env steps\n",
+        task.eval_hold_std_max, time_to_quality, steps_to_quality / 1e6);
   else
     std::printf("quality bar (deployed eval success >= 95%%, hold std <= %g) not reached\n", task.eval_hold_std_max);
   std::printf("final eval: %s\n", eval_json(final_eval).dump().c_str());
-  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, %s, %s, summary.json}\n", out.string().c_str(),
-              a.name.c_str(), a.name.c_str(), curve.c_str(), ttq_name.c_str());
+  std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, %s, %s, summary.json}\n",
+              out.string().c_str(), a.name.c_str(), a.name.c_str(), curve.c_str(), ttq_name.c_str());
   return 0;
 }
 
-RegisterCommand reg{"train", "Train a policy with PPO in the simulator (position task) and export it", [](CLI::App& sub) -> RunFn {
-  auto a = std::make_shared<TrainArgs>();
-  sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
-  sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
-  sub.add_option("-o,--out", a->out, "output folder")->required();
-  sub.add_option("--name", a->name, "base name of the exported policy files (a plain file name: written into --out)");
-  sub.add_option("--max-time-s", a->minutes, "wall-clock limit, s (overrides train.max_minutes)")->check(positive_number());
-  sub.add_option("--steps", a->steps, "env-step limit (overrides train.max_env_steps)")->check(positive_number());
-  sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)")->check(CLI::Range(1, 65536));
-  sub.add_option("--seed", a->seed, "seed (overrides ppo.seed)");
-  sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(positive_number());
-  sub.add_flag("--stop-at-quality", a->stop_at_quality, "stop once the evaluation meets the quality bar (95% success, smooth hold)");
-  sub.add_flag("--quiet", a->quiet, "no progress (a bar on a terminal, otherwise a line per evaluation)");
-  sub.add_option("--figure-format", a->figure_format, "format of curve.* and time_to_quality.*")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"png", "svg", "pdf"}));
-  return [a] {
-    // --name is a base name inside --out: no folder, no "..", nothing that would land outside it.
-    const fs::path n(a->name);
-    if (a->name.empty() || a->name == "." || a->name == ".." || n.has_parent_path() || n.is_absolute() ||
-        a->name.find_first_of("/\\") != std::string::npos)
-      throw std::invalid_argument("--name '" + a->name + "': a plain file name (no folders), written into --out");
-    if (fs::exists(a->out) && !fs::is_directory(a->out)) throw std::invalid_argument("--out " + a->out + ": not a folder");
-    return run_train(*a);
-  };
-}};
+RegisterCommand reg{
+    "train", "Train a policy with PPO in the simulator (position task) and export it", [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<TrainArgs>();
+      sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->required();
+      sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->required();
+      sub.add_option("-o,--out", a->out, "output folder")->required();
+      sub.add_option("--name", a->name,
+                     "base name of the exported policy files (a plain file name: written into --out)");
+      sub.add_option("--max-time-s", a->minutes, "wall-clock limit, s (overrides train.max_minutes)")
+          ->check(positive_number());
+      sub.add_option("--steps", a->steps, "env-step limit (overrides train.max_env_steps)")->check(positive_number());
+      sub.add_option("--envs", a->envs, "parallel environments (overrides train.num_envs)")
+          ->check(CLI::Range(1, 65536));
+      sub.add_option("--seed", a->seed, "seed (overrides ppo.seed)");
+      sub.add_option("--eval-every", a->eval_every, "evaluate every N iterations")->check(positive_number());
+      sub.add_flag("--stop-at-quality", a->stop_at_quality,
+                   "stop once the evaluation meets the quality bar (95% success, smooth hold)");
+      sub.add_flag("--quiet", a->quiet, "no progress (a bar on a terminal, otherwise a line per evaluation)");
+      sub.add_option("--figure-format", a->figure_format, "format of curve.* and time_to_quality.*")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"png", "svg", "pdf"}));
+      return [a] {
+        // --name is a base name inside --out: no folder, no "..", nothing that would land outside it.
+        const fs::path n(a->name);
+        if (a->name.empty() || a->name == "." || a->name == ".." || n.has_parent_path() || n.is_absolute() ||
+            a->name.find_first_of("/\\") != std::string::npos)
+          throw std::invalid_argument("--name '" + a->name + "': a plain file name (no folders), written into --out");
+        if (fs::exists(a->out) && !fs::is_directory(a->out))
+          throw std::invalid_argument("--out " + a->out + ": not a folder");
+        return run_train(*a);
+      };
+    }};
 
 }  // namespace
 }  // namespace nnfc::cli

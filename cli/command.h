@@ -20,7 +20,8 @@ inline CLI::Validator positive_number() {
       [](std::string& text) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != 0 || !(v > 0) || !std::isfinite(v)) return "must be a number > 0, not '" + text + "'";
+        if (text.empty() || *end != 0 || !(v > 0) || !std::isfinite(v))
+          return "must be a number > 0, not '" + text + "'";
         return {};
       },
       "> 0", "POSITIVE");

@@ -20,7 +20,8 @@ using Json = nlohmann::ordered_json;  // keys in the order the command writes th
 inline Json json_num(double v, int decimals = -1) {
   if (!std::isfinite(v)) return nullptr;
   if (decimals < 0) return v;
-  if (decimals == 0 && std::fabs(v) < 9e18) return static_cast<long long>(std::llround(v));  // printf's %.0f: an integer
+  if (decimals == 0 && std::fabs(v) < 9e18)
+    return static_cast<long long>(std::llround(v));  // printf's %.0f: an integer
   const double p = std::pow(10.0, decimals);
   const double r = std::round(v * p) / p;
   return std::isfinite(r) ? Json(r) : Json(v);
@@ -35,7 +36,9 @@ inline std::string text_num(double v, int decimals = 4) {
 }
 
 // One object per line on stdout.
-inline void print_json(const Json& j) { std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str()); }
+inline void print_json(const Json& j) {
+  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
+}
 
 inline Json actuation_json(const metrics::ActuationQuality& q, int decimals = -1) {
   return Json{{"hold_std", json_num(q.hold_std, decimals)},
@@ -70,13 +73,14 @@ inline std::vector<EnvelopeTrips> envelope_trip_reasons(const learn::EvalResult&
 // learn::EvalResult as `nnfc eval --json` and train's summary.json have it (the one JSON form of an eval).
 // A mean over no starts (no start succeeded, all crashed) does not exist: null.
 inline Json eval_json(const learn::EvalResult& r) {
-  const bool any_alive = r.crashes < r.starts, any_success = r.successes > 0;
+  const bool any_alive = r.crashes<r.starts, any_success = r.successes> 0;
   return Json{{"starts", r.starts},
               {"successes", r.successes},
               {"success_rate", json_num(r.success_rate)},
               {"crashes", r.crashes},
               {"envelope_trips", r.envelope_trips},
-              {"envelope_trip_reasons", [&] {
+              {"envelope_trip_reasons",
+               [&] {
                  Json o = Json::array();
                  for (const auto& t : envelope_trip_reasons(r))
                    o.push_back({{"reason", t.reason}, {"starts", t.count}, {"at_entry", t.at_entry}});

@@ -14,10 +14,11 @@ std::vector<Command>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace nnfc::cli;
-  CLI::App app{"nnfc: neural network flight control. Every command: nnfc <command> --help.\n"
-               "Exit status: 0 done; 1 an error in the options or files (the message names them); 2 the run failed "
-               "its purpose (fly: the flight failed; robustness: a flight failed; eval: the policy is below the quality bar); "
-               "3 fly: a failsafe took over"};
+  CLI::App app{
+      "nnfc: neural network flight control. Every command: nnfc <command> --help.\n"
+      "Exit status: 0 done; 1 an error in the options or files (the message names them); 2 the run failed "
+      "its purpose (fly: the flight failed; robustness: a flight failed; eval: the policy is below the quality bar); "
+      "3 fly: a failsafe took over"};
   app.require_subcommand(1);
   auto& commands = command_registry();
   std::sort(commands.begin(), commands.end(), [](const Command& a, const Command& b) { return a.name < b.name; });

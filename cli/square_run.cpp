@@ -28,7 +28,8 @@ SquareRun prepare_square_run(const SquareRunSpec& spec) {
   co.policy = spec.policy;
   run.prepared = controller->prepare(sitl, co);
 
-  const std::string param_file = spec.params.empty() ? sitl::default_param_file(spec.robot, run.robot.name) : spec.params;
+  const std::string param_file =
+      spec.params.empty() ? sitl::default_param_file(spec.robot, run.robot.name) : spec.params;
   // The robot file gave the vehicle's parameters (Sitl); the parameter file may only tune.
   if (!param_file.empty()) sitl::load_param_file(param_file, sitl.params(), &run.robot);
   if (!spec.mission.empty()) {  // a mission named but missing or empty is an error, never silently the default

@@ -17,8 +17,8 @@ namespace nnfc::cli {
 struct SquareRunSpec {
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string controller = "classical";
-  std::string policy;    // "" = the controller's default
-  std::string params;    // "" = configs/params/<robot>.yaml
+  std::string policy;  // "" = the controller's default
+  std::string params;  // "" = configs/params/<robot>.yaml
   std::string mission = data_file("configs/missions/square.yaml");
   std::vector<std::string> param_overrides;  // NAME=VALUE
   sitl::SitlOptions options;

@@ -22,7 +22,8 @@ learn::BatchPolicy tflite_batch_policy(const std::string& path) {
   auto interp = std::make_shared<nn::Interpreter>();
   nn::Error err;
   void* aligned = arena->data() + ((16 - reinterpret_cast<std::uintptr_t>(arena->data()) % 16) % 16);
-  if (interp->init(*model, aligned, model->arena_bytes(), &err) != nn::Status::kOk) throw std::runtime_error(path + ": " + err.message);
+  if (interp->init(*model, aligned, model->arena_bytes(), &err) != nn::Status::kOk)
+    throw std::runtime_error(path + ": " + err.message);
   return [file, arena, interp](const float* obs, int n, float* act) {
     for (int i = 0; i < n; ++i) {
       float* in = interp->input_f32(0);

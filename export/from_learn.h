@@ -20,9 +20,15 @@ inline Network from_dense_net(const learn::DenseNet& net) {
     d.weights = s.weight;
     d.bias = s.bias;
     switch (s.act) {
-      case learn::Activation::None: d.act = Activation::None; break;
-      case learn::Activation::Relu: d.act = Activation::Relu; break;
-      case learn::Activation::Tanh: d.act = Activation::Tanh; break;
+      case learn::Activation::None:
+        d.act = Activation::None;
+        break;
+      case learn::Activation::Relu:
+        d.act = Activation::Relu;
+        break;
+      case learn::Activation::Tanh:
+        d.act = Activation::Tanh;
+        break;
       case learn::Activation::Elu:
         throw std::invalid_argument("layer " + std::to_string(l) +
                                     ": ELU is not among the exported activations (none, relu, relu6, tanh, logistic)");

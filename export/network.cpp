@@ -7,11 +7,16 @@ namespace nnfc::exporter {
 
 const char* activation_name(Activation a) {
   switch (a) {
-    case Activation::None: return "none";
-    case Activation::Relu: return "relu";
-    case Activation::Relu6: return "relu6";
-    case Activation::Tanh: return "tanh";
-    case Activation::Logistic: return "logistic";
+    case Activation::None:
+      return "none";
+    case Activation::Relu:
+      return "relu";
+    case Activation::Relu6:
+      return "relu6";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::Logistic:
+      return "logistic";
   }
   return "?";
 }
@@ -39,11 +44,16 @@ void check_affine(const Affine& a, int size, const std::string& what) {
 
 double activate(Activation a, double v) {
   switch (a) {
-    case Activation::None: return v;
-    case Activation::Relu: return v > 0 ? v : 0;
-    case Activation::Relu6: return v < 0 ? 0 : (v > 6 ? 6 : v);
-    case Activation::Tanh: return std::tanh(v);
-    case Activation::Logistic: return 1.0 / (1.0 + std::exp(-v));
+    case Activation::None:
+      return v;
+    case Activation::Relu:
+      return v > 0 ? v : 0;
+    case Activation::Relu6:
+      return v < 0 ? 0 : (v > 6 ? 6 : v);
+    case Activation::Tanh:
+      return std::tanh(v);
+    case Activation::Logistic:
+      return 1.0 / (1.0 + std::exp(-v));
   }
   return v;
 }
@@ -59,8 +69,8 @@ void validate(const Network& net) {
       throw std::invalid_argument(name + ": in and out must be positive (got " + std::to_string(d.in) + ", " +
                                   std::to_string(d.out) + ")");
     if (l > 0 && d.in != net.layers[l - 1].out)
-      throw std::invalid_argument(name + ": in = " + std::to_string(d.in) + " but the previous layer has out = " +
-                                  std::to_string(net.layers[l - 1].out));
+      throw std::invalid_argument(name + ": in = " + std::to_string(d.in) +
+                                  " but the previous layer has out = " + std::to_string(net.layers[l - 1].out));
     if (d.weights.size() != static_cast<size_t>(d.in) * static_cast<size_t>(d.out))
       throw std::invalid_argument(name + ".weights: expected " + std::to_string(d.in * d.out) + " values (" +
                                   std::to_string(d.out) + " x " + std::to_string(d.in) + "), got " +
@@ -105,11 +115,13 @@ Network fold_normalization(const Network& net) {
   if (net.output_norm) {
     DenseLayer& d = out.layers.back();
     if (d.act != Activation::None)
-      throw std::invalid_argument(std::string("output_normalization cannot be folded into a last layer with activation ") +
-                                  activation_name(d.act) + " (it must be none)");
+      throw std::invalid_argument(
+          std::string("output_normalization cannot be folded into a last layer with activation ") +
+          activation_name(d.act) + " (it must be none)");
     const Affine& a = *net.output_norm;
     for (int r = 0; r < d.out; ++r) {
-      for (int c = 0; c < d.in; ++c) d.weights[r * d.in + c] = static_cast<float>(double(d.weights[r * d.in + c]) * a.scale[r]);
+      for (int c = 0; c < d.in; ++c)
+        d.weights[r * d.in + c] = static_cast<float>(double(d.weights[r * d.in + c]) * a.scale[r]);
       d.bias[r] = static_cast<float>(double(d.bias[r]) * a.scale[r] + a.offset[r]);
     }
   }

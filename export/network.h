@@ -13,7 +13,7 @@
 namespace nnfc::exporter {
 
 enum class Activation { None, Relu, Relu6, Tanh, Logistic };
-const char* activation_name(Activation a);                     // "none", "relu", "relu6", "tanh", "logistic"
+const char* activation_name(Activation a);                       // "none", "relu", "relu6", "tanh", "logistic"
 std::optional<Activation> parse_activation(std::string_view s);  // inverse of activation_name
 
 struct DenseLayer {

@@ -62,8 +62,8 @@ std::string to_json(const PolicySpec& spec) {
   append_channels(s, spec.observation);
   s += ", \"action\": ";
   append_channels(s, spec.action);
-  s += ", \"thrust\": {\"t_min_n\": " + json_number(spec.thrust_min_n) + ", \"t_max_n\": " +
-       json_number(spec.thrust_max_n) + "}}";
+  s += ", \"thrust\": {\"t_min_n\": " + json_number(spec.thrust_min_n) +
+       ", \"t_max_n\": " + json_number(spec.thrust_max_n) + "}}";
   return s;
 }
 
@@ -107,7 +107,8 @@ PolicySpec x500_policy_spec() {
       "linear velocity world ENU [m/s], angular velocity body FLU [rad/s]; action: PX4 quad-X motor order";
   const char* axes[] = {"x", "y", "z"};
   for (const char* a : axes) s.observation.push_back({std::string("pos_err_enu_") + a, -2, 2});
-  for (const char* r : {"r00", "r01", "r02", "r10", "r11", "r12"}) s.observation.push_back({std::string("rot6d_") + r, -1, 1});
+  for (const char* r : {"r00", "r01", "r02", "r10", "r11", "r12"})
+    s.observation.push_back({std::string("rot6d_") + r, -1, 1});
   for (const char* a : axes) s.observation.push_back({std::string("vel_enu_") + a, -3, 3});
   for (const char* a : axes) s.observation.push_back({std::string("rate_flu_") + a, -3, 3});
   for (const char* m : {"motor1_front_right", "motor2_rear_left", "motor3_front_left", "motor4_rear_right"})

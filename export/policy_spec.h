@@ -26,11 +26,11 @@ struct Channel {
 };
 
 struct PolicySpec {
-  double rate_hz = 0;                 // how often the policy is evaluated
-  std::string frames;                 // free text: frames/conventions of the observation
+  double rate_hz = 0;  // how often the policy is evaluated
+  std::string frames;  // free text: frames/conventions of the observation
   std::vector<Channel> observation;
   std::vector<Channel> action;
-  double thrust_min_n = 0;            // action -1 -> T_min, +1 -> T_max (newtons per motor)
+  double thrust_min_n = 0;  // action -1 -> T_min, +1 -> T_max (newtons per motor)
   double thrust_max_n = 0;
 
   bool operator==(const PolicySpec&) const = default;

@@ -58,10 +58,13 @@ double motor_thrust(const Px4Motor& m, double c) {
 
 Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& m) {
   if (spec.thrust_min_n != 0)
-    throw std::invalid_argument("mc_nn_control maps an action a to a thrust proportional to a + 1; the policy's "
-                                "thrust_min " + std::to_string(spec.thrust_min_n) + " N has no place in it");
+    throw std::invalid_argument(
+        "mc_nn_control maps an action a to a thrust proportional to a + 1; the policy's "
+        "thrust_min " +
+        std::to_string(spec.thrust_min_n) + " N has no place in it");
   if (!(m.max_thrust_n > 0) || !(m.max_rpm > 0) || !(m.thrust_curve >= 0 && m.thrust_curve <= 1))
-    throw std::invalid_argument("robot motor model: max_thrust, max_rotor_speed > 0 and thrust_curve_factor in [0, 1] needed");
+    throw std::invalid_argument(
+        "robot motor model: max_thrust, max_rotor_speed > 0 and thrust_curve_factor in [0, 1] needed");
   // A grid first (the objective has several valleys), then a shrinking pattern search from its best.
   double best_alpha = 0, best_beta = 0, best = 1e300;
   for (int i = 1; i <= 120; ++i)
@@ -108,8 +111,8 @@ Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& 
   // The error as the module computes it, with the rounded integers.
   for (int i = 0; i < kFitPoints; ++i) {
     const double a = -1 + 2.0 * i / (kFitPoints - 1);
-    const double e = std::fabs(motor_thrust(m, px4_motor_command(a, p.thrust_coef, p.min_rpm, p.max_rpm)) -
-                               nnfc_thrust(spec, a));
+    const double e =
+        std::fabs(motor_thrust(m, px4_motor_command(a, p.thrust_coef, p.min_rpm, p.max_rpm)) - nnfc_thrust(spec, a));
     if (e > p.worst_error_n) p.worst_error_n = e, p.worst_at_action = a;
   }
   const double ah = hover_action(spec, m);
@@ -159,21 +162,25 @@ void write_px4_export(const std::string& dir, std::span<const uint8_t> model, co
                 "1\t1\tMC_NN_THRST_COEF\t%.6f\t9\n"
                 "1\t1\tMC_NN_MIN_RPM\t%d\t6\n"
                 "1\t1\tMC_NN_MAX_RPM\t%d\t6\n",
-                description.c_str(), p.worst_error_n, p.worst_at_action, p.hover_error_n, p.thrust_coef, p.min_rpm, p.max_rpm);
+                description.c_str(), p.worst_error_n, p.worst_at_action, p.hover_error_n, p.thrust_coef, p.min_rpm,
+                p.max_rpm);
   write_file((d / "nnfc_policy.params").string(), std::string(params));
-  write_file((d / "README.md").string(),
-             "# " + description + " for PX4's mc_nn_control\n\n"
-             "1. Copy control_net.cpp and control_net.hpp over the module's files in\n"
-             "   src/modules/mc_nn_control/ and build PX4 as usual.\n"
-             "2. Load nnfc_policy.params (QGroundControl: Vehicle Setup > Parameters > Tools > Load from file),\n"
-             "   or `param set` the three values it holds.\n\n"
-             "The model uses only FULLY_CONNECTED, RELU and ADD (what the module's op resolver registers), float32\n"
-             "[1,15] -> [1,4]. The module does not rotate the observation into the setpoint's heading as nnfc's\n"
-             "neural mode does: the policy holds the yaw it was trained around.\n\n"
-             "Thrust: the module turns an action into an rpm fraction x and commands 0.8 x^2 + 0.2 x. On this\n"
-             "vehicle's motor model that reproduces nnfc's newtons within " + std::to_string(p.worst_error_n).substr(0, 5) +
-             " N per motor at worst and " + std::to_string(p.hover_error_n).substr(0, 6) +
-             " N at hover; the policy's feedback has to absorb the rest.\n");
+  write_file(
+      (d / "README.md").string(),
+      "# " + description +
+          " for PX4's mc_nn_control\n\n"
+          "1. Copy control_net.cpp and control_net.hpp over the module's files in\n"
+          "   src/modules/mc_nn_control/ and build PX4 as usual.\n"
+          "2. Load nnfc_policy.params (QGroundControl: Vehicle Setup > Parameters > Tools > Load from file),\n"
+          "   or `param set` the three values it holds.\n\n"
+          "The model uses only FULLY_CONNECTED, RELU and ADD (what the module's op resolver registers), float32\n"
+          "[1,15] -> [1,4]. The module does not rotate the observation into the setpoint's heading as nnfc's\n"
+          "neural mode does: the policy holds the yaw it was trained around.\n\n"
+          "Thrust: the module turns an action into an rpm fraction x and commands 0.8 x^2 + 0.2 x. On this\n"
+          "vehicle's motor model that reproduces nnfc's newtons within " +
+          std::to_string(p.worst_error_n).substr(0, 5) + " N per motor at worst and " +
+          std::to_string(p.hover_error_n).substr(0, 6) +
+          " N at hover; the policy's feedback has to absorb the rest.\n");
 }
 
 }  // namespace nnfc::exporter

@@ -42,9 +42,9 @@ struct Px4Motor {         // the vehicle's motors, from its robot config
 };
 
 struct Px4ActionMapping {
-  double thrust_coef = 0;  // MC_NN_THRST_COEF (k x 1e5)
-  int32_t min_rpm = 0;     // MC_NN_MIN_RPM
-  int32_t max_rpm = 0;     // MC_NN_MAX_RPM
+  double thrust_coef = 0;    // MC_NN_THRST_COEF (k x 1e5)
+  int32_t min_rpm = 0;       // MC_NN_MIN_RPM
+  int32_t max_rpm = 0;       // MC_NN_MAX_RPM
   double worst_error_n = 0;  // worst |thrust(PX4 mapping) - thrust(nnfc mapping)| over a in [-1, 1], per motor
   double worst_at_action = 0;
   double hover_error_n = 0;  // signed, at the hover thrust

@@ -15,11 +15,16 @@ constexpr int kQMax = 127;
 
 double activate(Activation a, double v) {
   switch (a) {
-    case Activation::None: return v;
-    case Activation::Relu: return std::max(v, 0.0);
-    case Activation::Relu6: return std::clamp(v, 0.0, 6.0);
-    case Activation::Tanh: return std::tanh(v);
-    case Activation::Logistic: return 1.0 / (1.0 + std::exp(-v));
+    case Activation::None:
+      return v;
+    case Activation::Relu:
+      return std::max(v, 0.0);
+    case Activation::Relu6:
+      return std::clamp(v, 0.0, 6.0);
+    case Activation::Tanh:
+      return std::tanh(v);
+    case Activation::Logistic:
+      return 1.0 / (1.0 + std::exp(-v));
   }
   return v;
 }
@@ -42,9 +47,12 @@ QParams asymmetric_params(Range r) {
   const float scale = static_cast<float>((hi - lo) / (kQMax - kQMin));
   const double zp_from_min = kQMin - lo / static_cast<double>(scale);
   int32_t zp;
-  if (zp_from_min < kQMin) zp = kQMin;
-  else if (zp_from_min > kQMax) zp = kQMax;
-  else zp = static_cast<int32_t>(std::round(zp_from_min));
+  if (zp_from_min < kQMin)
+    zp = kQMin;
+  else if (zp_from_min > kQMax)
+    zp = kQMax;
+  else
+    zp = static_cast<int32_t>(std::round(zp_from_min));
   return {scale, zp};
 }
 
@@ -89,8 +97,8 @@ int32_t multiply_by_quantized_multiplier(int32_t x, int32_t multiplier, int shif
   const int left = shift > 0 ? shift : 0;
   const int right = shift > 0 ? 0 : -shift;
   const int64_t shifted = static_cast<int64_t>(x) * (int64_t{1} << left);
-  const int32_t sat = static_cast<int32_t>(std::clamp<int64_t>(shifted, std::numeric_limits<int32_t>::min(),
-                                                                std::numeric_limits<int32_t>::max()));
+  const int32_t sat = static_cast<int32_t>(
+      std::clamp<int64_t>(shifted, std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max()));
   return rounding_divide_by_pot(saturating_rounding_doubling_high_mul(sat, multiplier), right);
 }
 
@@ -134,10 +142,12 @@ void check_calibration(std::span<const std::vector<float>> calibration, size_t n
   if (calibration.empty()) throw std::invalid_argument("quantize: the calibration set is empty");
   for (size_t s = 0; s < calibration.size(); ++s) {
     if (calibration[s].size() != n_in)
-      throw std::invalid_argument("calibration sample " + std::to_string(s) + ": " + std::to_string(calibration[s].size()) +
-                                  " values, the network takes " + std::to_string(n_in));
+      throw std::invalid_argument("calibration sample " + std::to_string(s) + ": " +
+                                  std::to_string(calibration[s].size()) + " values, the network takes " +
+                                  std::to_string(n_in));
     for (float v : calibration[s])
-      if (!std::isfinite(v)) throw std::invalid_argument("calibration sample " + std::to_string(s) + ": value not finite");
+      if (!std::isfinite(v))
+        throw std::invalid_argument("calibration sample " + std::to_string(s) + ": value not finite");
   }
 }
 
@@ -189,7 +199,8 @@ QuantizedNetwork quantize_folded(Network net, std::span<const std::vector<float>
     in_range = value_range(in_values, input_is_activation ? options.activation_range_quantile : 1.0);
   }
   std::vector<Range> fc_range(net.layers.size());
-  for (size_t l = 0; l < net.layers.size(); ++l) fc_range[l] = value_range(fc_values[l], options.activation_range_quantile);
+  for (size_t l = 0; l < net.layers.size(); ++l)
+    fc_range[l] = value_range(fc_values[l], options.activation_range_quantile);
   if (options.clip_output_to_action_range && net.policy &&
       net.policy->action.size() == static_cast<size_t>(net.output_size()) && fused(net.layers.back().act)) {
     Range action;  // the union of the channels' ranges: the output tensor has one scale
@@ -311,8 +322,8 @@ std::vector<float> evaluate_quantized(const QuantizedNetwork& q, std::span<const
   if (!q.float_layers.empty()) {  // float32, as the engine runs them
     for (const DenseLayer& d : q.float_layers) {
       if (x.size() != static_cast<size_t>(d.in))
-        throw std::invalid_argument("evaluate_quantized: " + std::to_string(x.size()) + " inputs given, the float layer takes " +
-                                    std::to_string(d.in));
+        throw std::invalid_argument("evaluate_quantized: " + std::to_string(x.size()) +
+                                    " inputs given, the float layer takes " + std::to_string(d.in));
       std::vector<float> y(d.out);
       for (int r = 0; r < d.out; ++r) {
         float acc = d.bias[r];

@@ -38,8 +38,8 @@ struct QuantizedLayer {
   std::vector<float> weight_scales;  // [out] per channel, or [1] per tensor
   std::vector<int32_t> bias;         // [out], scale input_scale * weight_scale
   Activation act = Activation::None;
-  QParams fc_output;                 // FULLY_CONNECTED output (relu/relu6 already applied)
-  std::optional<QParams> act_output; // TANH/LOGISTIC output, when act is one of them
+  QParams fc_output;                  // FULLY_CONNECTED output (relu/relu6 already applied)
+  std::optional<QParams> act_output;  // TANH/LOGISTIC output, when act is one of them
   float weight_scale(int row) const { return weight_scales.size() == 1 ? weight_scales[0] : weight_scales[row]; }
   QParams output() const { return act_output ? *act_output : fc_output; }
 };
@@ -59,7 +59,7 @@ struct QuantizedNetwork {
 // The defaults are TFLite's converter's scheme; `nnfc export --int8` asks for flight_quality().
 struct QuantizeOptions {
   bool per_channel = true;
-  bool per_input_range = false;      // the MUL before QUANTIZE (above); false: one range for every input
+  bool per_input_range = false;  // the MUL before QUANTIZE (above); false: one range for every input
   // The policy's consumer clamps each action to the spec's [min, max] (the firmware and eval do), so a
   // wider calibrated output range only spends int8 steps on values that are clamped away.
   bool clip_output_to_action_range = false;
@@ -85,7 +85,7 @@ struct QuantizeOptions {
 QuantizedNetwork quantize(const Network& net, std::span<const std::vector<float>> calibration,
                           const QuantizeOptions& options = {});
 
-int8_t quantize_value(float x, QParams q);   // round(x / scale) + zero_point, clamped
+int8_t quantize_value(float x, QParams q);    // round(x / scale) + zero_point, clamped
 float dequantize_value(int8_t q, QParams p);  // (q - zero_point) * scale
 
 // The int8 layers on int8 input (int8_input_size() values), as TFLite's reference integer kernels compute it.

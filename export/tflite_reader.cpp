@@ -17,7 +17,9 @@ namespace fb = nnfc::export_fb;
 
 namespace {
 
-[[noreturn]] void bad(const std::string& where, const std::string& what) { throw std::invalid_argument(where + ": " + what); }
+[[noreturn]] void bad(const std::string& where, const std::string& what) {
+  throw std::invalid_argument(where + ": " + what);
+}
 
 const fb::Model* verified_model(std::span<const uint8_t> file, const std::string& where) {
   if (file.size() < 8) bad(where, "too short for a .tflite file (" + std::to_string(file.size()) + " bytes)");
@@ -36,14 +38,13 @@ std::span<const uint8_t> buffer_data(const fb::Model* m, uint32_t index, const s
     bad(where, "buffer index " + std::to_string(index) + " out of range (" +
                    std::to_string(buffers ? buffers->size() : 0) + " buffers)");
   const fb::Buffer* b = buffers->Get(index);
-  if (b->offset() > 1) bad(where, "buffer " + std::to_string(index) + " is stored outside the FlatBuffer (not supported)");
+  if (b->offset() > 1)
+    bad(where, "buffer " + std::to_string(index) + " is stored outside the FlatBuffer (not supported)");
   if (!b->data()) return {};
   return {b->data()->data(), b->data()->size()};
 }
 
-int effective_op(const fb::OperatorCode* c) {
-  return std::max<int>(c->builtin_code(), c->deprecated_builtin_code());
-}
+int effective_op(const fb::OperatorCode* c) { return std::max<int>(c->builtin_code(), c->deprecated_builtin_code()); }
 
 struct Graph {
   const fb::Model* model;
@@ -91,11 +92,16 @@ struct Graph {
 
 Activation from_fused(fb::ActivationFunctionType a, const std::string& where) {
   switch (a) {
-    case fb::ActivationFunctionType_NONE: return Activation::None;
-    case fb::ActivationFunctionType_RELU: return Activation::Relu;
-    case fb::ActivationFunctionType_RELU6: return Activation::Relu6;
-    case fb::ActivationFunctionType_TANH: return Activation::Tanh;
-    default: bad(where, "fused activation " + std::to_string(a) + " not supported");
+    case fb::ActivationFunctionType_NONE:
+      return Activation::None;
+    case fb::ActivationFunctionType_RELU:
+      return Activation::Relu;
+    case fb::ActivationFunctionType_RELU6:
+      return Activation::Relu6;
+    case fb::ActivationFunctionType_TANH:
+      return Activation::Tanh;
+    default:
+      bad(where, "fused activation " + std::to_string(a) + " not supported");
   }
 }
 
@@ -198,8 +204,10 @@ Network network_from_tflite(std::span<const uint8_t> file, const std::string& wh
           bad(where, at + ": weights take " + std::to_string(d.in) + " inputs, the previous result has " +
                          std::to_string(prev_out));
         d.weights = g.constant(in[1], size_t(d.in) * size_t(d.out));
-        if (in.size() >= 3 && in[2] >= 0) d.bias = g.constant(in[2], size_t(d.out));
-        else d.bias.assign(d.out, 0.0f);
+        if (in.size() >= 3 && in[2] >= 0)
+          d.bias = g.constant(in[2], size_t(d.out));
+        else
+          d.bias.assign(d.out, 0.0f);
         if (const auto* o = op->builtin_options_as_FullyConnectedOptions()) {
           if (o->weights_format() != 0) bad(where, at + ": shuffled weights format not supported");
           d.act = from_fused(o->fused_activation_function(), where + ": " + at);
@@ -216,7 +224,8 @@ Network network_from_tflite(std::span<const uint8_t> file, const std::string& wh
         if (in.size() != 2) bad(where, at + ": expected two inputs");
         const size_t n = g.elements(in[1]);
         if (n != 1 && n != static_cast<size_t>(d.out))
-          bad(where, at + ": constant operand has " + std::to_string(n) + " elements, expected 1 or " + std::to_string(d.out));
+          bad(where,
+              at + ": constant operand has " + std::to_string(n) + " elements, expected 1 or " + std::to_string(d.out));
         const std::vector<float> c = g.constant(in[1], n);
         fb::ActivationFunctionType fused = fb::ActivationFunctionType_NONE;
         if (const auto* o = op->builtin_options_as_AddOptions()) fused = o->fused_activation_function();
@@ -249,7 +258,8 @@ Network network_from_tflite(std::span<const uint8_t> file, const std::string& wh
       case fb::BuiltinOperator_RESHAPE:
         if (g.elements(y) != g.elements(cur)) bad(where, at + ": RESHAPE changes the element count");
         break;
-      default: bad(where, at + ": op code " + std::to_string(code) + " not supported by the dense-network reader");
+      default:
+        bad(where, at + ": op code " + std::to_string(code) + " not supported by the dense-network reader");
     }
     cur = y;
   }

@@ -35,7 +35,7 @@ Network network_from_tflite(std::span<const uint8_t> file, const std::string& wh
 // The graph's interface and the operators it uses (first subgraph), for checks against what another
 // runtime registers.
 struct GraphSummary {
-  std::vector<int32_t> ops;  // builtin operator code of each operator, in order
+  std::vector<int32_t> ops;                   // builtin operator code of each operator, in order
   int32_t input_type = -1, output_type = -1;  // TFLite TensorType codes (0: float32, 9: int8)
   std::vector<int32_t> input_shape, output_shape;
   size_t inputs = 0, outputs = 0;

@@ -20,12 +20,15 @@ namespace {
 // TFLite runtime versions that first ran each (op, version) we write (TFLite's runtime_version table).
 const char* min_runtime_for(fb::BuiltinOperator op, int version) {
   switch (op) {
-    case fb::BuiltinOperator_FULLY_CONNECTED: return version >= 4 ? "1.14.0" : "1.5.0";
+    case fb::BuiltinOperator_FULLY_CONNECTED:
+      return version >= 4 ? "1.14.0" : "1.5.0";
     case fb::BuiltinOperator_QUANTIZE:
     case fb::BuiltinOperator_DEQUANTIZE:
     case fb::BuiltinOperator_TANH:
-    case fb::BuiltinOperator_LOGISTIC: return "1.14.0";
-    default: return "1.5.0";
+    case fb::BuiltinOperator_LOGISTIC:
+      return "1.14.0";
+    default:
+      return "1.5.0";
   }
 }
 
@@ -109,12 +112,12 @@ class GraphBuilder {
       metadata.push_back(fb::CreateMetadata(fbb_, fbb_.CreateString(kPolicyMetadataName), b));
     }
     const std::vector<int32_t> ins{input}, outs{output};
-    auto subgraph = fb::CreateSubGraph(fbb_, fbb_.CreateVector(tensors_), fbb_.CreateVector(ins), fbb_.CreateVector(outs),
-                                       fbb_.CreateVector(ops_), fbb_.CreateString("main"));
+    auto subgraph = fb::CreateSubGraph(fbb_, fbb_.CreateVector(tensors_), fbb_.CreateVector(ins),
+                                       fbb_.CreateVector(outs), fbb_.CreateVector(ops_), fbb_.CreateString("main"));
     const std::vector<flatbuffers::Offset<fb::SubGraph>> subgraphs{subgraph};
-    auto model = fb::CreateModel(fbb_, 3, fbb_.CreateVector(opcodes_), fbb_.CreateVector(subgraphs),
-                                 fbb_.CreateString(description), fbb_.CreateVector(buffers_), 0,
-                                 fbb_.CreateVector(metadata));
+    auto model =
+        fb::CreateModel(fbb_, 3, fbb_.CreateVector(opcodes_), fbb_.CreateVector(subgraphs),
+                        fbb_.CreateString(description), fbb_.CreateVector(buffers_), 0, fbb_.CreateVector(metadata));
     fb::FinishModelBuffer(fbb_, model);
     return std::vector<uint8_t>(fbb_.GetBufferPointer(), fbb_.GetBufferPointer() + fbb_.GetSize());
   }
@@ -131,9 +134,12 @@ class GraphBuilder {
 
 fb::ActivationFunctionType fused_code(Activation a) {
   switch (a) {
-    case Activation::Relu: return fb::ActivationFunctionType_RELU;
-    case Activation::Relu6: return fb::ActivationFunctionType_RELU6;
-    default: return fb::ActivationFunctionType_NONE;  // tanh/logistic are separate ops
+    case Activation::Relu:
+      return fb::ActivationFunctionType_RELU;
+    case Activation::Relu6:
+      return fb::ActivationFunctionType_RELU6;
+    default:
+      return fb::ActivationFunctionType_NONE;  // tanh/logistic are separate ops
   }
 }
 
@@ -189,13 +195,15 @@ std::vector<uint8_t> write_tflite(const QuantizedNetwork& net, const WriteOption
     if (!net.float_layers.empty())
       throw std::invalid_argument("write_tflite: a hybrid model (float first layers) has float input; no int8 I/O");
     if (!net.input_prescale.empty())
-      throw std::invalid_argument("write_tflite: int8 graph input cannot carry per-input ranges (quantize with one input range)");
+      throw std::invalid_argument(
+          "write_tflite: int8 graph input cannot carry per-input ranges (quantize with one input range)");
     graph_input = cur = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_INT8, 0, &in_q);
   } else {
     graph_input = g.add_tensor("input", {1, net.input_size()}, fb::TensorType_FLOAT32);
     int scaled = add_float_layers(g, net.float_layers, graph_input);
     if (!net.input_prescale.empty()) {  // each input onto its own range, before the one QUANTIZE
-      const int p = g.add_constant("input/range_factor", {1, net.input_size()}, fb::TensorType_FLOAT32, net.input_prescale);
+      const int p =
+          g.add_constant("input/range_factor", {1, net.input_size()}, fb::TensorType_FLOAT32, net.input_prescale);
       scaled = g.add_tensor("input/scaled", {1, net.input_size()}, fb::TensorType_FLOAT32);
       g.add_op(fb::BuiltinOperator_MUL, 1, {graph_input, p}, {scaled}, fb::BuiltinOptions_MulOptions,
                fb::CreateMulOptions(g.fbb(), fb::ActivationFunctionType_NONE).Union());

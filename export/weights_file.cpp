@@ -34,7 +34,8 @@ std::vector<float> floats(const YAML::Node& n, const std::string& key, const std
       throw std::invalid_argument(where + "." + key + "[" + std::to_string(i) + "]" + at(n[i]) + ": not a number");
     }
     if (!std::isfinite(f))
-      throw std::invalid_argument(where + "." + key + "[" + std::to_string(i) + "]" + at(n[i]) + ": not a finite float");
+      throw std::invalid_argument(where + "." + key + "[" + std::to_string(i) + "]" + at(n[i]) +
+                                  ": not a finite float");
     v.push_back(f);
   }
   return v;
@@ -148,8 +149,8 @@ std::string format_weights(const Network& net) {
   if (net.output_norm) norm("output_normalization", *net.output_norm);
   s += "layers:\n";
   for (const DenseLayer& d : net.layers) {
-    s += "  - in: " + std::to_string(d.in) + "\n    out: " + std::to_string(d.out) + "\n    activation: " +
-         activation_name(d.act) + "\n    weights:\n";
+    s += "  - in: " + std::to_string(d.in) + "\n    out: " + std::to_string(d.out) +
+         "\n    activation: " + activation_name(d.act) + "\n    weights:\n";
     for (int r = 0; r < d.out; ++r) {
       s += "      - ";
       append_list(s, d.weights.data() + size_t(r) * d.in, static_cast<size_t>(d.in));

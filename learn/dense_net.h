@@ -10,10 +10,14 @@ enum class Activation { None, Relu, Tanh, Elu };
 
 inline float activate(Activation a, float x) {
   switch (a) {
-    case Activation::Relu: return x > 0.f ? x : 0.f;
-    case Activation::Tanh: return std::tanh(x);
-    case Activation::Elu: return x > 0.f ? x : std::expm1(x);
-    case Activation::None: break;
+    case Activation::Relu:
+      return x > 0.f ? x : 0.f;
+    case Activation::Tanh:
+      return std::tanh(x);
+    case Activation::Elu:
+      return x > 0.f ? x : std::expm1(x);
+    case Activation::None:
+      break;
   }
   return x;
 }

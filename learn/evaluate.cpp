@@ -81,13 +81,13 @@ struct DeployedStart {
   core::Subscription<msg::vehicle_angular_velocity_s> av;
   core::Subscription<msg::vehicle_attitude_s> att;
   core::Subscription<msg::vehicle_local_position_s> lpos;
-  bool ready = false;       // an observation for this step is in obs
+  bool ready = false;  // an observation for this step is in obs
   bool crashed = false;
   neural_control::Envelope envelope;
   neural_control::Fault fault = neural_control::Fault::kNone;  // the first; the envelope is not run after it
   uint64_t last_step_us = 0;  // the envelope's dt, from the board's clock as the module takes it
   float dt = 0;
-  float hold_yaw = 0;         // NED heading the policy holds: the estimate's at entry, then NN_YAW_SLEW toward the target's
+  float hold_yaw = 0;  // NED heading the policy holds: the estimate's at entry, then NN_YAW_SLEW toward the target's
   float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
   double t0 = 0;
   int last_outside = -1, controls = 0;  // control step index of the last sample outside the tolerance
@@ -199,7 +199,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         // step): the attitude, the local position's velocity, the gyro sample.
         std::copy_n(pos, 3, d.pos);
         std::copy_n(vel, 3, d.vel);
-        if (opt.envelope && d.fault == neural_control::Fault::kNone) d.fault = d.envelope.check_state(att.q, vel, av.xyz, d.dt);
+        if (opt.envelope && d.fault == neural_control::Fault::kNone)
+          d.fault = d.envelope.check_state(att.q, vel, av.xyz, d.dt);
       }
     });
     ready_idx.clear();
@@ -210,7 +211,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     obs_ready.resize(static_cast<std::size_t>(m) * kObsSize);
     act_ready.resize(static_cast<std::size_t>(m) * kActSize);
     for (int c = 0; c < m; ++c)
-      std::copy_n(obs.data() + static_cast<std::size_t>(ready_idx[c]) * kObsSize, kObsSize, obs_ready.data() + static_cast<std::size_t>(c) * kObsSize);
+      std::copy_n(obs.data() + static_cast<std::size_t>(ready_idx[c]) * kObsSize, kObsSize,
+                  obs_ready.data() + static_cast<std::size_t>(c) * kObsSize);
     policy(obs_ready.data(), m, act_ready.data());
     for (int c = 0; c < m; ++c) {
       const int i = ready_idx[c];
@@ -278,8 +280,10 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     if (ct.size() > 1) rate_hz = static_cast<double>(ct.size() - 1) / (ct.back() - ct.front());
     // Reached when the sample after the last one outside the tolerance was taken.
     double reach = -1;
-    if (d.last_outside < 0 && !ct.empty()) reach = ct.front();
-    else if (d.last_outside + 1 < static_cast<int>(ct.size())) reach = ct[static_cast<std::size_t>(d.last_outside) + 1];
+    if (d.last_outside < 0 && !ct.empty())
+      reach = ct.front();
+    else if (d.last_outside + 1 < static_cast<int>(ct.size()))
+      reach = ct[static_cast<std::size_t>(d.last_outside) + 1];
     r.time_to_reach[i] = d.crashed ? -1.0 : reach;
     const double hover = d.hover_n ? d.hover_sum / d.hover_n : 0;
     auto& ps = r.per_start[i];
@@ -366,7 +370,8 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
     for (int i = 0; i < n; ++i) {
       const float p[3] = {batch.field(F::kPx)[i], batch.field(F::kPy)[i], batch.field(F::kPz)[i]};
       const float v[3] = {batch.field(F::kVx)[i], batch.field(F::kVy)[i], batch.field(F::kVz)[i]};
-      const float q[4] = {batch.field(F::kQw)[i], batch.field(F::kQx)[i], batch.field(F::kQy)[i], batch.field(F::kQz)[i]};
+      const float q[4] = {batch.field(F::kQw)[i], batch.field(F::kQx)[i], batch.field(F::kQy)[i],
+                          batch.field(F::kQz)[i]};
       const float w[3] = {batch.field(F::kWx)[i], batch.field(F::kWy)[i], batch.field(F::kWz)[i]};
       make_observation(target, p, v, q, w, obs.data() + static_cast<std::size_t>(i) * kObsSize);
     }
@@ -386,8 +391,8 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
       std::vector<float> u(kActSize);
       for (int j = 0; j < kActSize; ++j)
         u[j] = core::thrust_to_command(thrust[static_cast<std::size_t>(i) * kActSize + j],
-                                                 static_cast<float>(robot.motors[j].max_thrust),
-                                                 static_cast<float>(robot.motors[j].thrust_curve_factor));
+                                       static_cast<float>(robot.motors[j].max_thrust),
+                                       static_cast<float>(robot.motors[j].thrust_curve_factor));
       commands[i].push_back(std::move(u));
     }
     batch.set_thrusts(thrust);
@@ -422,7 +427,8 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
     r.per_start[i].crashed = crashed[i];
     const std::size_t hold = static_cast<std::size_t>(std::lround(opt.hold_s * opt.rate_hz));
     const std::size_t len = commands[i].size();
-    r.per_start[i].actuation = metrics::actuation_quality(commands[i], opt.rate_hz, {{len > hold ? len - hold : 0, len}});
+    r.per_start[i].actuation =
+        metrics::actuation_quality(commands[i], opt.rate_hz, {{len > hold ? len - hold : 0, len}});
     if (crashed[i]) ++r.crashes;
     if (!crashed[i] && reach >= 0 && reach <= opt.reach_s + 1e-9) {
       ++r.successes;

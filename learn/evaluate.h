@@ -25,44 +25,45 @@ using BatchPolicy = std::function<void(const float* obs, int n, float* actions)>
 BatchPolicy dense_policy(const DenseNet& net);
 
 struct EvalOptions {
-  bool deployed = true;     // SITL's sensors, estimator and control rate (else: ideal)
+  bool deployed = true;  // SITL's sensors, estimator and control rate (else: ideal)
   // Deployed: the neural module's safety envelope (firmware/modules/neural_control/envelope.h, the
   // firmware's own code with the NN_* defaults) judges every control step as the module does; a start
   // whose envelope faults fails (on the vehicle the neural mode fails over to position mode there).
   bool envelope = true;
   const core::Params* envelope_params = nullptr;  // the NN_* limits (neural_control_params.h); nullptr: defaults
-  double position = 2.0;    // deployed: start position error up to this per axis, m
-  double speed = 1.0;       // deployed: start speed up to this, m/s
-  double hold_s = 2.0;      // actuation-quality hold window at the end of each start
-  int threads = 0;          // deployed: vehicles stepped in parallel (0: all cores); the policy runs batched
-  double rate_hz = 100;     // ideal: policy rate
-  int substeps = 2;         // physics steps per policy step
+  double position = 2.0;                          // deployed: start position error up to this per axis, m
+  double speed = 1.0;                             // deployed: start speed up to this, m/s
+  double hold_s = 2.0;                            // actuation-quality hold window at the end of each start
+  int threads = 0;       // deployed: vehicles stepped in parallel (0: all cores); the policy runs batched
+  double rate_hz = 100;  // ideal: policy rate
+  int substeps = 2;      // physics steps per policy step
   int starts = 100;
-  double distance = 1.0;    // start this far from the target, random direction
+  double distance = 1.0;  // start this far from the target, random direction
   double reach_s = 2.0;
   double tolerance = 0.05;  // m
   double duration_s = 5.0;
   std::uint64_t seed = 1000;
-  int trace_start = -1;     // >= 0: record this start's trajectory in EvalResult::trace
+  int trace_start = -1;        // >= 0: record this start's trajectory in EvalResult::trace
   int observations_every = 0;  // deployed: > 0 keeps every Nth observation of every start (calibration sets)
 };
 EvalOptions eval_options(const TaskConfig& task);
 
 struct EvalResult {
   int starts = 0, successes = 0, crashes = 0;
-  int envelope_trips = 0;          // deployed: starts the envelope failed over (not successes, even if they arrive)
+  int envelope_trips = 0;  // deployed: starts the envelope failed over (not successes, even if they arrive)
   double success_rate = 0;
-  double hover_error_mean = 0;   // mean distance over the last second, averaged over starts that did not crash (m)
-  double hover_error_max = 0;    // worst such start's mean distance over the last second
-  double time_to_reach_mean = 0; // over successful starts (s)
+  double hover_error_mean = 0;    // mean distance over the last second, averaged over starts that did not crash (m)
+  double hover_error_max = 0;     // worst such start's mean distance over the last second
+  double time_to_reach_mean = 0;  // over successful starts (s)
   double time_to_reach_max = 0;
-  std::vector<double> time_to_reach; // per start; negative: never settled within tolerance
+  std::vector<double> time_to_reach;  // per start; negative: never settled within tolerance
   double control_rate_hz = 0;
   // Actuation quality averaged over starts that did not crash (hold window: the last hold_s seconds).
   metrics::ActuationQuality actuation;
   // Per start: what it started from and how it ended (for finding which starts fail).
   struct Start {
-    float distance = 0, tilt_deg = 0, yaw_error_deg = 0, speed = 0, closing_speed = 0;  // closing: velocity toward the target
+    float distance = 0, tilt_deg = 0, yaw_error_deg = 0, speed = 0,
+          closing_speed = 0;  // closing: velocity toward the target
     double hover_error = 0, min_distance_after_reach_s = 0;
     float max_tilt_deg = 0;  // over the flight (the firmware's neural mode fails over past NN_MAX_TILT)
     bool crashed = false;

@@ -21,29 +21,36 @@ struct Variant {
 // This build has the variant and this CPU runs it.
 bool runnable(Isa isa) {
   switch (isa) {
-    case Isa::kGeneric: return true;
+    case Isa::kGeneric:
+      return true;
 #if defined(NNFC_LEARN_HAVE_AVX2)
-    case Isa::kAvx2: return sim::cpu_runs(isa);
+    case Isa::kAvx2:
+      return sim::cpu_runs(isa);
 #endif
 #if defined(NNFC_LEARN_HAVE_AVX512)
-    case Isa::kAvx512: return sim::cpu_runs(isa);
+    case Isa::kAvx512:
+      return sim::cpu_runs(isa);
 #endif
-    default: return false;
+    default:
+      return false;
   }
 }
 
 Variant variant(Isa isa) {
   switch (isa) {
 #if defined(NNFC_LEARN_HAVE_AVX512)
-    case Isa::kAvx512: return {&detail::avx512::lanes, &detail::avx512::dense, &detail::avx512::dense_rowdot, &detail::avx512::outer_accumulate,
-                           &detail::avx512::row_sums};
+    case Isa::kAvx512:
+      return {&detail::avx512::lanes, &detail::avx512::dense, &detail::avx512::dense_rowdot,
+              &detail::avx512::outer_accumulate, &detail::avx512::row_sums};
 #endif
 #if defined(NNFC_LEARN_HAVE_AVX2)
-    case Isa::kAvx2: return {&detail::avx2::lanes, &detail::avx2::dense, &detail::avx2::dense_rowdot, &detail::avx2::outer_accumulate,
-                           &detail::avx2::row_sums};
+    case Isa::kAvx2:
+      return {&detail::avx2::lanes, &detail::avx2::dense, &detail::avx2::dense_rowdot, &detail::avx2::outer_accumulate,
+              &detail::avx2::row_sums};
 #endif
-    default: return {&detail::generic::lanes, &detail::generic::dense, &detail::generic::dense_rowdot, &detail::generic::outer_accumulate,
-                           &detail::generic::row_sums};
+    default:
+      return {&detail::generic::lanes, &detail::generic::dense, &detail::generic::dense_rowdot,
+              &detail::generic::outer_accumulate, &detail::generic::row_sums};
   }
 }
 

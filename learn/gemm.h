@@ -21,8 +21,8 @@ std::vector<Isa> runnable_isas();
 // (column-major, lda >= m) or, with trans_a, the transpose of a k x m column-major A (lda >= k).
 // X is k x n (ldx >= k); bias has m entries or is null. gate is null or laid out like Y (ldy): outputs
 // where gate <= 0 become 0 (the ReLU derivative, gate = the layer's post-activations).
-void dense(const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n,
-           const float* bias, bool relu, float* Y, int ldy, const float* gate = nullptr);
+void dense(const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n, const float* bias,
+           bool relu, float* Y, int ldy, const float* gate = nullptr);
 void dense(Isa isa, const float* A, int lda, bool trans_a, int m, int k, const float* X, int ldx, int n,
            const float* bias, bool relu, float* Y, int ldy, const float* gate = nullptr);
 

@@ -197,13 +197,18 @@ void dense_rows(const DenseArgs& a, int r0v, int j0, int j1, Mask last) {
 template <bool PART>
 void dense_rows_any(int mv, const DenseArgs& a, int r0v, int j0, int j1, Mask last) {
   switch (mv) {
-    case 1: return dense_rows<1, PART>(a, r0v, j0, j1, last);
-    case 2: return dense_rows<2, PART>(a, r0v, j0, j1, last);
+    case 1:
+      return dense_rows<1, PART>(a, r0v, j0, j1, last);
+    case 2:
+      return dense_rows<2, PART>(a, r0v, j0, j1, last);
 #if NNFC_GEMM_ISA == 512
-    case 3: return dense_rows<3, PART>(a, r0v, j0, j1, last);
-    case 4: return dense_rows<4, PART>(a, r0v, j0, j1, last);
+    case 3:
+      return dense_rows<3, PART>(a, r0v, j0, j1, last);
+    case 4:
+      return dense_rows<4, PART>(a, r0v, j0, j1, last);
 #endif
-    default: return;
+    default:
+      return;
   }
 }
 
@@ -262,13 +267,18 @@ void outer_rows(const OuterArgs& a, int r0v, int j0, int j1, Mask last) {
 template <bool PART>
 void outer_rows_any(int mv, const OuterArgs& a, int r0v, int j0, int j1, Mask last) {
   switch (mv) {
-    case 1: return outer_rows<1, PART>(a, r0v, j0, j1, last);
-    case 2: return outer_rows<2, PART>(a, r0v, j0, j1, last);
+    case 1:
+      return outer_rows<1, PART>(a, r0v, j0, j1, last);
+    case 2:
+      return outer_rows<2, PART>(a, r0v, j0, j1, last);
 #if NNFC_GEMM_ISA == 512
-    case 3: return outer_rows<3, PART>(a, r0v, j0, j1, last);
-    case 4: return outer_rows<4, PART>(a, r0v, j0, j1, last);
+    case 3:
+      return outer_rows<3, PART>(a, r0v, j0, j1, last);
+    case 4:
+      return outer_rows<4, PART>(a, r0v, j0, j1, last);
 #endif
-    default: return;
+    default:
+      return;
   }
 }
 
@@ -310,13 +320,18 @@ void row_sums_block(const float* D, int ldd, int n, float* out, Mask last) {
 template <bool PART>
 void row_sums_any(int mv, const float* D, int ldd, int n, float* out, Mask last) {
   switch (mv) {
-    case 1: return row_sums_block<1, PART>(D, ldd, n, out, last);
-    case 2: return row_sums_block<2, PART>(D, ldd, n, out, last);
+    case 1:
+      return row_sums_block<1, PART>(D, ldd, n, out, last);
+    case 2:
+      return row_sums_block<2, PART>(D, ldd, n, out, last);
 #if NNFC_GEMM_ISA == 512
-    case 3: return row_sums_block<3, PART>(D, ldd, n, out, last);
-    case 4: return row_sums_block<4, PART>(D, ldd, n, out, last);
+    case 3:
+      return row_sums_block<3, PART>(D, ldd, n, out, last);
+    case 4:
+      return row_sums_block<4, PART>(D, ldd, n, out, last);
 #endif
-    default: return;
+    default:
+      return;
   }
 }
 

@@ -36,10 +36,17 @@ void Mlp::init(std::mt19937_64& rng, float out_scale) {
 
 static void apply_activation(Activation a, Mat& m) {
   switch (a) {
-    case Activation::Relu: m = m.cwiseMax(0.f); break;
-    case Activation::Tanh: m = m.array().tanh().matrix(); break;
-    case Activation::Elu: m = (m.array() > 0.f).select(m.array(), m.array().exp() - 1.f).matrix(); break;
-    case Activation::None: break;
+    case Activation::Relu:
+      m = m.cwiseMax(0.f);
+      break;
+    case Activation::Tanh:
+      m = m.array().tanh().matrix();
+      break;
+    case Activation::Elu:
+      m = (m.array() > 0.f).select(m.array(), m.array().exp() - 1.f).matrix();
+      break;
+    case Activation::None:
+      break;
   }
 }
 
@@ -59,7 +66,8 @@ static void apply_derivative(Activation a, const Mat& y, Mat& delta) {
     case Activation::Elu:
       for (Eigen::Index i = 0; i < n; ++i) pd[i] = py[i] > 0.f ? pd[i] : pd[i] * (py[i] + 1.f);
       break;
-    case Activation::None: break;
+    case Activation::None:
+      break;
   }
 }
 
@@ -76,8 +84,8 @@ const Mat& Mlp::forward(const MatRef& X, Cache& cache) const {
     y.resize(m, n);
     // Bias and ReLU are fused into the kernel; other activations are a separate pass.
     const bool relu = act(l) == Activation::Relu;
-    gemm::dense(params_.data() + w_off_[l], m, false, m, k, cache.a[l].data(), k, n, params_.data() + b_off_[l],
-                relu, y.data(), m);
+    gemm::dense(params_.data() + w_off_[l], m, false, m, k, cache.a[l].data(), k, n, params_.data() + b_off_[l], relu,
+                y.data(), m);
     if (!relu) apply_activation(act(l), y);
   }
   return cache.a[L];

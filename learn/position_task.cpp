@@ -17,12 +17,13 @@ void make_observation(const float target_ned[3], const float p[3], const float v
   neural_control::build_observation(q, p, v, w, target_ned, obs);
 }
 
-RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const float a[kActSize], const float ap[kActSize],
-                         float dt_scale) {
+RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const float a[kActSize],
+                         const float ap[kActSize], float dt_scale) {
   RewardTerms t;
   const float d = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
-  t.position = static_cast<float>(r.pos_far_weight * std::exp(-d / r.pos_far_scale) + r.pos_near_weight * std::exp(-d / r.pos_near_scale) -
-                                  r.pos_linear_weight * d + (d < r.pos_arrive_radius ? r.pos_arrive_weight : 0.0));
+  t.position = static_cast<float>(r.pos_far_weight * std::exp(-d / r.pos_far_scale) +
+                                  r.pos_near_weight * std::exp(-d / r.pos_near_scale) - r.pos_linear_weight * d +
+                                  (d < r.pos_arrive_radius ? r.pos_arrive_weight : 0.0));
   // Rotation angle to identity (level, yaw 0): trace R = 1 + 2 cos(angle). The third row follows from the
   // first two: R22 = R00 R11 - R01 R10.
   const float r22 = o[3 + 0] * o[3 + 4] - o[3 + 1] * o[3 + 3];
@@ -77,8 +78,13 @@ sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float h
   return s;
 }
 
-PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, int num_envs, std::uint64_t seed, int threads)
-    : robot_(robot), task_(task), n_(num_envs), seed_(seed), pool_(threads > 0 ? threads : ThreadPool::default_threads()) {
+PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, int num_envs, std::uint64_t seed,
+                         int threads)
+    : robot_(robot),
+      task_(task),
+      n_(num_envs),
+      seed_(seed),
+      pool_(threads > 0 ? threads : ThreadPool::default_threads()) {
   if (static_cast<int>(robot.motors.size()) != kActSize)
     throw std::invalid_argument(robot.source + ": the position task needs a 4-motor vehicle, this one has " +
                                 std::to_string(robot.motors.size()));
@@ -110,19 +116,23 @@ void PositionEnv::start_episode(int i) {
   batch_->reset(i, sample_start(task_, rng, hover_speed_));
   const auto& dr = task_.randomization;
   sim::ScaleRanges ranges{dr.mass, dr.inertia, dr.thrust_coefficient, dr.motor_time_constant};
-  batch_->set_scales(i, sim::sample_scales(ranges, seed_ ^ 0xD0A1ull, static_cast<std::uint64_t>(i) * 1000003ull + episode_index_[i]));
+  batch_->set_scales(
+      i, sim::sample_scales(ranges, seed_ ^ 0xD0A1ull, static_cast<std::uint64_t>(i) * 1000003ull + episode_index_[i]));
   noise_scale_[i] = rng.uniform(static_cast<float>(dr.obs_noise_scale_min), static_cast<float>(dr.obs_noise_scale_max));
   latency_[i] = static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.latency_max_substeps) + 1));
-  obs_latency_[i] = dr.obs_latency_min_steps +
-                    static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.obs_latency_max_steps - dr.obs_latency_min_steps) + 1));
+  obs_latency_[i] =
+      dr.obs_latency_min_steps +
+      static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.obs_latency_max_steps - dr.obs_latency_min_steps) + 1));
   // The estimate before the start: as if the vehicle had been where it starts all along.
   for (int h = 0; h < history_len_; ++h) push_history(i);
   steps_[i] = 0;
   ++episode_index_[i];
   // Actions start at the hover thrust, so the first action-rate penalty is relative to hover.
-  const float hover_a = 2.f * (static_cast<float>(sim::hover_thrust_per_motor(robot_, batch_->options().gravity)) -
-                               static_cast<float>(task_.thrust_min)) /
-                            static_cast<float>(task_.thrust_max - task_.thrust_min) - 1.f;
+  const float hover_a = 2.f *
+                            (static_cast<float>(sim::hover_thrust_per_motor(robot_, batch_->options().gravity)) -
+                             static_cast<float>(task_.thrust_min)) /
+                            static_cast<float>(task_.thrust_max - task_.thrust_min) -
+                        1.f;
   for (int j = 0; j < kActSize; ++j) {
     prev_action_[static_cast<std::size_t>(i) * kActSize + j] = hover_a;
     cur_action_[static_cast<std::size_t>(i) * kActSize + j] = hover_a;
@@ -196,8 +206,10 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   const int blocks = batch_->block_count();
   for (int s = 0; s < S; ++s) {
     for (int i = 0; i < n_; ++i) {
-      const float* a = (s < latency_[i] ? prev_action_.data() : cur_action_.data()) + static_cast<std::size_t>(i) * kActSize;
-      for (int j = 0; j < kActSize; ++j) thrust_[static_cast<std::size_t>(i) * kActSize + j] = core::action_to_thrust(a[j], tmin, tmax);
+      const float* a =
+          (s < latency_[i] ? prev_action_.data() : cur_action_.data()) + static_cast<std::size_t>(i) * kActSize;
+      for (int j = 0; j < kActSize; ++j)
+        thrust_[static_cast<std::size_t>(i) * kActSize + j] = core::action_to_thrust(a[j], tmin, tmax);
     }
     batch_->set_thrusts(thrust_);
     pool_.run(pool_.size(), [&](int p) {
@@ -209,7 +221,8 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   sim_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const float crash2 = static_cast<float>(task_.crash_distance * task_.crash_distance);
-  const float cos_crash_tilt = task_.crash_tilt_deg >= 180 ? -2.f : static_cast<float>(std::cos(task_.crash_tilt_deg * 3.14159265358979 / 180));
+  const float cos_crash_tilt =
+      task_.crash_tilt_deg >= 180 ? -2.f : static_cast<float>(std::cos(task_.crash_tilt_deg * 3.14159265358979 / 180));
   const int parts = pool_.size();
   std::vector<long> fin(parts, 0), cr(parts, 0), near(parts, 0);
   std::vector<double> fd(parts, 0.0);
@@ -223,14 +236,15 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
       const float target[3] = {0, 0, 0};
       const float pp[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
       const float vv[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
-      const float qq[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i], batch_->field(F::kQz)[i]};
+      const float qq[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
+                           batch_->field(F::kQz)[i]};
       const float ww[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
       make_observation(target, pp, vv, qq, ww, o);
       const std::size_t ai = static_cast<std::size_t>(i) * kActSize;
       RewardTerms t = reward_terms(task_.reward, o, cur_action_.data() + ai, prev_action_.data() + ai, dt_scale);
       float r = t.total();
       const float d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
-      const float r22 = o[3] * o[7] - o[4] * o[6];  // cos(tilt)
+      const float r22 = o[3] * o[7] - o[4] * o[6];                    // cos(tilt)
       const bool crash = !(d2 < crash2) || !(r22 >= cos_crash_tilt);  // also catches NaN
       ++steps_[i];
       const bool tout = !crash && steps_[i] >= max_steps_;

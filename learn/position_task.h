@@ -29,8 +29,8 @@ struct RewardTerms {
   float total() const { return position + orientation - lin_vel - ang_vel - action - action_rate - action_jump; }
 };
 // From a noise-free observation and clipped actions; dt_scale = dt / 0.01 s.
-RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const float a[kActSize], const float a_prev[kActSize],
-                         float dt_scale);
+RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const float a[kActSize],
+                         const float a_prev[kActSize], float dt_scale);
 
 // Random start (world NED relative to the target at the origin) per the task's init ranges.
 sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed);

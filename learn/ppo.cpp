@@ -77,7 +77,8 @@ void Ppo::normalize_obs(const float* raw, float* out, int n) const {
     is[k] = obs_stats_.inv_std(k);
   }
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < O_; ++k) out[static_cast<std::size_t>(i) * O_ + k] = (raw[static_cast<std::size_t>(i) * O_ + k] - m[k]) * is[k];
+    for (int k = 0; k < O_; ++k)
+      out[static_cast<std::size_t>(i) * O_ + k] = (raw[static_cast<std::size_t>(i) * O_ + k] - m[k]) * is[k];
 }
 
 IterationStats Ppo::iterate() {
@@ -139,7 +140,8 @@ IterationStats Ppo::iterate() {
     st.t_rollout_forward += seconds_since(t0);
     const std::size_t base = static_cast<std::size_t>(t) * N_;
     t0 = Clock::now();
-    env_.step(act_.data() + base * A_, cur_obs_raw_.data(), rew_.data() + base, done_.data() + base, timeout_.data() + base);
+    env_.step(act_.data() + base * A_, cur_obs_raw_.data(), rew_.data() + base, done_.data() + base,
+              timeout_.data() + base);
     st.t_sim += seconds_since(t0);
     for (int i = 0; i < N_; ++i) {
       const std::size_t s = base + i;
@@ -203,8 +205,9 @@ IterationStats Ppo::iterate() {
   return st;
 }
 
-void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std, const std::vector<float>& old_log_std,
-                    const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std, PpoLossSums& sums) {
+void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std,
+                    const std::vector<float>& old_log_std, const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std,
+                    PpoLossSums& sums) {
   const int A = static_cast<int>(log_std.size());
   const int m = static_cast<int>(c.mu.cols());
   std::vector<float> inv_var(A), kl_const(A), inv_2var(A);
@@ -309,9 +312,23 @@ struct Ppo::Minibatch {
     double t_fwd = 0, t_bwd = 0;
   };
   Minibatch(int B, int O, int A, int M, int parts, std::size_t actor_params, std::size_t critic_params)
-      : M(M), ret_n(B), val_n(B), X(O, M), Aa(A, M), MuOld(A, M), lp_old(M), advm(M), retm(M), valm(M),
-        ga(parts, std::vector<float>(actor_params)), gc(parts, std::vector<float>(critic_params)),
-        gls(parts, std::vector<double>(A)), sums(parts), g_actor(actor_params), g_critic(critic_params), g_ls(A) {}
+      : M(M),
+        ret_n(B),
+        val_n(B),
+        X(O, M),
+        Aa(A, M),
+        MuOld(A, M),
+        lp_old(M),
+        advm(M),
+        retm(M),
+        valm(M),
+        ga(parts, std::vector<float>(actor_params)),
+        gc(parts, std::vector<float>(critic_params)),
+        gls(parts, std::vector<double>(A)),
+        sums(parts),
+        g_actor(actor_params),
+        g_critic(critic_params),
+        g_ls(A) {}
   int M;
   std::vector<float> ret_n, val_n;  // value targets and old values, normalized, per sample
   Mat X, Aa, MuOld;                 // this minibatch's observations, actions, old means (columns)
@@ -368,8 +385,14 @@ void Ppo::part_gradients(int p, int parts, const std::vector<int>& perm, int mb,
     const Mat& v = critic_.forward(b.X.middleCols(c0, m), caches_[2 * p + 1]);
     b.sums[p].t_fwd += seconds_since(t0);
     Mat dmu(A_, m), dv(1, m);
-    const PpoChunk chunk{mu, v, b.Aa.middleCols(c0, m), b.MuOld.middleCols(c0, m), b.lp_old.data() + c0, b.advm.data() + c0,
-                         b.retm.data() + c0, b.valm.data() + c0};
+    const PpoChunk chunk{mu,
+                         v,
+                         b.Aa.middleCols(c0, m),
+                         b.MuOld.middleCols(c0, m),
+                         b.lp_old.data() + c0,
+                         b.advm.data() + c0,
+                         b.retm.data() + c0,
+                         b.valm.data() + c0};
     PpoLossSums ls;
     ppo_chunk_loss(cfg_, M, log_std_, old_log_std, chunk, dmu, dv, b.gls[p].data(), ls);
     b.sums[p].pg += ls.pg;
@@ -409,8 +432,10 @@ void Ppo::apply_gradients(Minibatch& b, double kl) {
   critic_opt_.step(critic_.params(), b.g_critic, lr_);
   if (cfg_.learn_log_std) log_std_opt_.step(log_std_, b.g_ls, lr_);
   if (cfg_.kl_adaptive) {
-    if (kl > 2.0 * cfg_.kl_threshold) lr_ = std::max(cfg_.lr_min, lr_ / 1.5f);
-    else if (kl < 0.5 * cfg_.kl_threshold) lr_ = std::min(cfg_.lr_max, lr_ * 1.5f);
+    if (kl > 2.0 * cfg_.kl_threshold)
+      lr_ = std::max(cfg_.lr_min, lr_ / 1.5f);
+    else if (kl < 0.5 * cfg_.kl_threshold)
+      lr_ = std::min(cfg_.lr_max, lr_ * 1.5f);
   }
 }
 

@@ -21,15 +21,15 @@ struct PpoConfig {
   std::vector<int> actor_hidden{64, 32};
   std::vector<int> critic_hidden{128, 64};
   Activation activation = Activation::Relu;  // hidden layers
-  int horizon = 32;                           // steps per env per iteration
+  int horizon = 32;                          // steps per env per iteration
   int mini_epochs = 4;
   int minibatch_size = 8192;
   float gamma = 0.99f, lambda = 0.95f;
   float clip = 0.2f;
   bool clip_value = true;
-  float critic_coef = 2.f;       // total loss: pg + 0.5 * critic_coef * value - entropy_coef * H + bounds
+  float critic_coef = 2.f;  // total loss: pg + 0.5 * critic_coef * value - entropy_coef * H + bounds
   float entropy_coef = 0.f;
-  float bounds_coef = 1e-4f;     // rl_games' soft bound at |mu| = 1.1
+  float bounds_coef = 1e-4f;  // rl_games' soft bound at |mu| = 1.1
   float lr = 3e-4f;
   bool kl_adaptive = true;
   float kl_threshold = 0.016f;
@@ -37,20 +37,20 @@ struct PpoConfig {
   float max_grad_norm = 1.f;
   float init_log_std = 0.f;
   bool learn_log_std = true;
-  float final_log_std = -1.5f;    // when not learned: linear schedule init -> final over schedule_iters
+  float final_log_std = -1.5f;  // when not learned: linear schedule init -> final over schedule_iters
   int log_std_schedule_iters = 100;
   bool normalize_obs = true;
   bool normalize_value = true;
   bool normalize_advantage = true;
-  bool value_bootstrap = true;    // on timeouts, add gamma * V(s) to the reward
-  int threads = 0;                // 0: hardware concurrency
+  bool value_bootstrap = true;  // on timeouts, add gamma * V(s) to the reward
+  int threads = 0;              // 0: hardware concurrency
   std::uint64_t seed = 1;
 };
 
 struct IterationStats {
   long iteration = 0;
-  long env_steps = 0;             // total so far
-  int episodes = 0;               // finished in this iteration
+  long env_steps = 0;  // total so far
+  int episodes = 0;    // finished in this iteration
   double mean_return = 0, mean_length = 0;
   double kl = 0, lr = 0, policy_loss = 0, value_loss = 0, entropy = 0, mean_std = 0;
   std::vector<std::pair<std::string, double>> env_stats;
@@ -70,8 +70,9 @@ struct PpoChunk {
 struct PpoLossSums {
   double pg = 0, vl = 0, kl = 0;  // sums over the chunk (not divided by M)
 };
-void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std, const std::vector<float>& old_log_std,
-                    const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std, PpoLossSums& sums);
+void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std,
+                    const std::vector<float>& old_log_std, const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std,
+                    PpoLossSums& sums);
 
 class Ppo {
  public:
@@ -101,7 +102,7 @@ class Ppo {
   void part_gradients(int part, int parts, const std::vector<int>& perm, int mb, const std::vector<float>& old_log_std,
                       Minibatch& b);  // one thread's share of a minibatch: forward, loss, backward
   PpoLossSums reduce_parts(Minibatch& b, IterationStats& st) const;  // fixed order
-  void apply_gradients(Minibatch& b, double kl);  // clip, optimizer steps, KL-adaptive learning rate
+  void apply_gradients(Minibatch& b, double kl);                     // clip, optimizer steps, KL-adaptive learning rate
 
   VecEnv& env_;
   PpoConfig cfg_;

@@ -23,8 +23,10 @@ struct Ctx {
 // Reads known keys of one mapping and rejects the rest.
 class Section {
  public:
-  Section(const Ctx& ctx, const YAML::Node& node, std::string prefix) : ctx_(ctx), node_(node), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) ctx_.fail(prefix_.empty() ? "(top level)" : prefix_, "expected a mapping");
+  Section(const Ctx& ctx, const YAML::Node& node, std::string prefix)
+      : ctx_(ctx), node_(node), prefix_(std::move(prefix)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap())
+      ctx_.fail(prefix_.empty() ? "(top level)" : prefix_, "expected a mapping");
   }
   ~Section() noexcept(false) {
     if (std::uncaught_exceptions()) return;

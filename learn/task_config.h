@@ -32,10 +32,10 @@ struct RewardConfig {
   double yaw_weight = 0.0, yaw_scale = 0.5;
   // Penalties w (1 - exp(-x)) (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are
   // rate-independent).
-  double lin_vel_weight = 0.02;    // x = |v|^2
-  double ang_vel_weight = 0.05;    // x = |omega|^2
-  double action_weight = 0.05;     // x = |a|^2
-  double action_rate_weight = 0.2; // x = |a - a_prev|^2
+  double lin_vel_weight = 0.02;     // x = |v|^2
+  double ang_vel_weight = 0.05;     // x = |omega|^2
+  double action_weight = 0.05;      // x = |a|^2
+  double action_rate_weight = 0.2;  // x = |a - a_prev|^2
   // Large one-step changes of a motor's action, beyond the limit: w sum_j max(0, |a_j - a_prev_j| - limit)^2.
   // Not saturating (at most 4 (2 - limit)^2 w), so a motor dropped to the floor and back costs in
   // proportion, where the saturating action-rate term costs a jump of 1 and of 2 alike. 0: off.
@@ -63,11 +63,11 @@ struct InitRanges {
 struct TaskConfig {
   std::string source;
   double policy_rate_hz = 100;
-  int sim_substeps = 2;            // physics steps per policy step
+  int sim_substeps = 2;  // physics steps per policy step
   double episode_s = 5;
   double thrust_min = 0, thrust_max = 8;  // action -1..1 -> newtons
-  double crash_distance = 6.5;     // m from the target ends the episode as a failure
-  double crash_tilt_deg = 180;     // tilting further ends it as a failure too (180: never)
+  double crash_distance = 6.5;            // m from the target ends the episode as a failure
+  double crash_tilt_deg = 180;            // tilting further ends it as a failure too (180: never)
   InitRanges init;
   ObsNoise noise;
   Randomization randomization;
@@ -76,11 +76,11 @@ struct TaskConfig {
   int num_envs = 4096;
   long max_env_steps = 100'000'000;
   double max_minutes = 10;
-  int checkpoint_every = 50;       // iterations
+  int checkpoint_every = 50;  // iterations
   PpoConfig ppo;
   // Evaluation (nnfc eval and the training run's periodic checks)
   int eval_starts = 100;
-  double eval_distance = 1.0;      // ideal eval: starts exactly this far away
+  double eval_distance = 1.0;  // ideal eval: starts exactly this far away
   // Deployed eval (the default): starts cover the missions' steps. Position error uniform per axis up
   // to eval_position, speed up to eval_speed in a random direction, tilt and heading as init.
   double eval_position = 2.0, eval_speed = 1.0;

@@ -15,7 +15,8 @@ double spectral_smoothness(const float* x, std::size_t n, std::size_t stride, do
   Eigen::FFT<double> fft;  // any n (mixed radix), so no zero padding distorts the spectrum
   fft.fwd(spec, v);
   double s = 0;
-  for (std::size_t i = 1; i <= n / 2; ++i) s += std::abs(spec[i]) * (static_cast<double>(i) * fs / static_cast<double>(n));
+  for (std::size_t i = 1; i <= n / 2; ++i)
+    s += std::abs(spec[i]) * (static_cast<double>(i) * fs / static_cast<double>(n));
   return 2.0 / (static_cast<double>(n) * fs) * s;
 }
 
@@ -38,7 +39,8 @@ double window_std(const CommandSeries& u, const Window& w) {
   return acc / static_cast<double>(m);
 }
 
-ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const std::vector<Window>& holds, Window span) {
+ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const std::vector<Window>& holds,
+                                   Window span) {
   ActuationQuality q;
   q.rate_hz = rate_hz;
   if (span.size() == 0) span = {0, u.size()};
@@ -59,7 +61,8 @@ ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const
   q.max_abs_change = max_change;
   std::size_t saturated = 0;
   for (std::size_t k = span.first; k < span.last; ++k)
-    saturated += std::any_of(u[k].begin(), u[k].end(), [](float c) { return c < kCommandFloor || c > kCommandCeiling; });
+    saturated +=
+        std::any_of(u[k].begin(), u[k].end(), [](float c) { return c < kCommandFloor || c > kCommandCeiling; });
   q.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(n);
   std::vector<float> flat(n * m);
   for (std::size_t k = 0; k < n; ++k)

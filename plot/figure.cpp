@@ -53,11 +53,20 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -136,8 +145,8 @@ class Painter {
   }
   // (x, y): the anchor; halign 0 left, 0.5 centre, 1 right of x; y is the vertical middle of capitals.
   // up: rotated to read upwards (halign then runs along the rotated baseline).
-  void text(double x, double y, const std::string& s, double size, double halign = 0, bool bold = false, bool up = false,
-            Color c = kText) {
+  void text(double x, double y, const std::string& s, double size, double halign = 0, bool bold = false,
+            bool up = false, Color c = kText) {
     if (s.empty()) return;
     const double w = text_width(s, size, bold);
     const double mid = 0.36 * size;  // half of DejaVu Sans' cap height
@@ -145,8 +154,9 @@ class Painter {
       const char* anchor = halign == 0 ? "start" : halign == 1 ? "end" : "middle";
       char head[320];
       const double bx = up ? x + mid : x, by = up ? y : y + mid;
-      std::snprintf(head, sizeof head, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%.1f\"%s text-anchor=\"%s\" fill=\"#%02x%02x%02x\"",
-                    bx, by, size, bold ? " font-weight=\"bold\"" : "", anchor, c.r, c.g, c.b);
+      std::snprintf(head, sizeof head,
+                    "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%.1f\"%s text-anchor=\"%s\" fill=\"#%02x%02x%02x\"", bx,
+                    by, size, bold ? " font-weight=\"bold\"" : "", anchor, c.r, c.g, c.b);
       svg_ += head;
       if (up) {
         char rot[96];
@@ -170,7 +180,8 @@ class Painter {
 
  private:
   void font(double size, bool bold) {
-    cairo_select_font_face(cr_, kFont, CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_select_font_face(cr_, kFont, CAIRO_FONT_SLANT_NORMAL,
+                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr_, size);
   }
   cairo_t* cr_;
@@ -312,7 +323,8 @@ void draw(const Figure& f, Painter& p, int height) {
     for (size_t i = 0; i < yticks.size(); ++i) p.text(plot.left - 7, fr.py(yticks[i]), ylabels[i], kTickSize, 1);
     if (ai + 1 == f.axes.size())
       for (size_t i = 0; i < xt.at.size(); ++i)
-        p.text(fr.px(xt.at[i]), plot.bottom + 14 + (xt.staggered && i % 2 ? kTickSize + 4 : 0), xt.labels[i], kTickSize, 0.5);
+        p.text(fr.px(xt.at[i]), plot.bottom + 14 + (xt.staggered && i % 2 ? kTickSize + 4 : 0), xt.labels[i], kTickSize,
+               0.5);
     if (!ax.ylabel.empty()) p.text(18, (plot.top + plot.bottom) / 2, ax.ylabel, kLabelSize, 0.5, false, true);
     if (ax.legend) draw_legend(p, ax, fr);
   }
@@ -347,7 +359,7 @@ std::string draw_on(const Figure& f, cairo_surface_t* surface, bool svg_text, co
 }  // namespace
 
 Color palette(size_t i) {
-  static constexpr Color kColors[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},  {214, 39, 40},  {148, 103, 189},
+  static constexpr Color kColors[] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
                                       {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
   return kColors[i % 10];
 }
@@ -382,7 +394,8 @@ int Figure::height() const {
 
 std::vector<AxesFrame> Figure::layout() const {
   if (axes.empty()) throw std::invalid_argument("plot: a figure needs at least one axes");
-  if (width < kMarginLeft + kMarginRight + 50 || axes_height < 40) throw std::invalid_argument("plot: figure too small");
+  if (width < kMarginLeft + kMarginRight + 50 || axes_height < 40)
+    throw std::invalid_argument("plot: figure too small");
   // Shared x range.
   double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
   for (const auto& ax : axes)
@@ -412,7 +425,8 @@ std::vector<AxesFrame> Figure::layout() const {
   double top = title.empty() ? 10 : 44;
   for (const Axes& ax : axes) {
     top += kAxesTitleSpace;
-    const Rect plot{static_cast<double>(kMarginLeft), top, static_cast<double>(width - kMarginRight), top + axes_height};
+    const Rect plot{static_cast<double>(kMarginLeft), top, static_cast<double>(width - kMarginRight),
+                    top + axes_height};
     top += axes_height;
     // y range from the data inside the x range.
     double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;

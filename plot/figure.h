@@ -65,7 +65,7 @@ struct Rect {
 
 // Where an axes ended up in the figure and how data maps to its coordinates (pixels in a PNG).
 struct AxesFrame {
-  Rect plot;  // the plotting area inside the frame
+  Rect plot;              // the plotting area inside the frame
   double x0, x1, y0, y1;  // data range shown
   double px(double x) const { return plot.left + (x - x0) / (x1 - x0) * (plot.right - plot.left); }
   double py(double y) const { return plot.bottom - (y - y0) / (y1 - y0) * (plot.bottom - plot.top); }
@@ -86,7 +86,7 @@ struct Figure {
   std::string title;
   std::string xlabel;  // with its unit ("time [s]")
   int width = 1400;
-  int axes_height = 220;  // plotting area height of each axes, pixels
+  int axes_height = 220;                          // plotting area height of each axes, pixels
   std::optional<std::pair<double, double>> xlim;  // default: all series' x range
   // Named x ticks (e.g. conditions at 0, 1, 2 ...) instead of numbers.
   std::vector<std::pair<double, std::string>> xticks;

@@ -42,7 +42,9 @@ std::vector<std::pair<double, double>> mode_intervals(const ulog::Log& log, cons
   // The end of the log: the last timestamp of any topic.
   double end = t.back();
   for (const auto& tp : log.topics())
-    if (!tp.empty()) end = std::max(end, static_cast<double>(tp.timestamp_us(tp.size() - 1)) * 1e-6 - static_cast<double>(log.start_timestamp_us()) * 1e-6);
+    if (!tp.empty())
+      end = std::max(end, static_cast<double>(tp.timestamp_us(tp.size() - 1)) * 1e-6 -
+                              static_cast<double>(log.start_timestamp_us()) * 1e-6);
   bool in = false;
   double start = 0;
   for (size_t i = 0; i < st->size(); ++i) {
@@ -94,13 +96,13 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
     }
     for (int k = 0; k < 3; ++k) {
       if (k < 2 && !xy_valid) {
-        pos[k]->title += k == 0 ? " -- not valid in " + flights[fi].label + " (xy_valid false: no horizontal fix)" : " -- not valid";
+        pos[k]->title +=
+            k == 0 ? " -- not valid in " + flights[fi].label + " (xy_valid false: no horizontal fix)" : " -- not valid";
         continue;
       }
       if (series_of(log, "vehicle_local_position", axis_names[k], t, v))
         pos[k]->add_series(many ? flights[fi].label : axis_names[k], t, v, palette(fi), dashed);
-      if (series_of(log, "trajectory_setpoint", "position[" + std::to_string(k) + "]", t, v))
-      {
+      if (series_of(log, "trajectory_setpoint", "position[" + std::to_string(k) + "]", t, v)) {
         Series& sp = pos[k]->add_series(fi == 0 ? "setpoint" : "", t, v, kSetpoint, true);
         sp.width = 1.5;
         sp.steps = true;
@@ -125,8 +127,8 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
         const auto mc = ulog::motor_commands(log, static_cast<int>(driven.size()), driven);
         std::vector<double> tt = rel_times(log, *ao);
         for (size_t j = 0; j < driven.size(); ++j)
-          mot.add_series(tag + "out" + std::to_string(driven[j] + 1), tt, mc->command[j],
-                         palette(j + 4 * fi), dashed).width = 1.5;
+          mot.add_series(tag + "out" + std::to_string(driven[j] + 1), tt, mc->command[j], palette(j + 4 * fi), dashed)
+              .width = 1.5;
         if (fi == 0) mot.title += " -- " + mc->from + "; below min: off";
       }
     }
@@ -141,7 +143,8 @@ Figure flight_figure(const std::vector<FlightLog>& flights, const std::string& m
         for (double& x : c)
           if (std::isnan(x)) x = 0;  // NaN is PX4's "disarmed": the motor is off
         mot.add_series(tag + "m" + std::to_string(m + 1), rel_times(log, *am), std::move(c),
-                       palette(static_cast<size_t>(m) + 4 * fi), dashed).width = 1.5;
+                       palette(static_cast<size_t>(m) + 4 * fi), dashed)
+            .width = 1.5;
       }
     }
   }
@@ -185,7 +188,9 @@ void add_attitude_panels(Figure& fig, const std::vector<FlightLog>& flights) {
       if (tp == nullptr || tp->empty() || !tp->has(src.f[0])) continue;
       const auto t = rel_times(log, *tp);
       const char* names[3] = {"p", "q", "r"};
-      for (int k = 0; k < 3; ++k) rates.add_series(tag + names[k], t, tp->series(src.f[k]), palette(3 * fi + static_cast<size_t>(k)), dashed).width = 1.5;
+      for (int k = 0; k < 3; ++k)
+        rates.add_series(tag + names[k], t, tp->series(src.f[k]), palette(3 * fi + static_cast<size_t>(k)), dashed)
+            .width = 1.5;
       if (fi == 0) rates.title += std::string(" (") + src.topic + ")";
       break;
     }

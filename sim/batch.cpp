@@ -79,7 +79,9 @@ class WorkerPool {
 };
 
 void check_index(int i, int n, const char* what) {
-  if (i < 0 || i >= n) throw std::out_of_range(std::string("sim::Batch: ") + what + " index " + std::to_string(i) + " out of range [0, " + std::to_string(n) + ")");
+  if (i < 0 || i >= n)
+    throw std::out_of_range(std::string("sim::Batch: ") + what + " index " + std::to_string(i) + " out of range [0, " +
+                            std::to_string(n) + ")");
 }
 
 }  // namespace
@@ -91,8 +93,8 @@ struct BatchT<T>::Impl {
   V rotor[kMaxMotors], rotor_cmd[kMaxMotors], cmd[kMaxMotors], k_thrust[kMaxMotors];
   V lag_up_half[kMaxMotors], lag_up_full[kMaxMotors], lag_down_half[kMaxMotors], lag_down_full[kMaxMotors];
   V inv_mass, inertia[6], inv_inertia[6];
-  V user_force[3], user_torque[3];     // set_external_wrench
-  V total_force[3], total_torque[3];   // user + disturbance, what the kernel reads
+  V user_force[3], user_torque[3];    // set_external_wrench
+  V total_force[3], total_torque[3];  // user + disturbance, what the kernel reads
   double dist_phi = 0, dist_force_sigma = 0, dist_torque_sigma = 0;
   std::vector<Eigen::Matrix<double, 6, 1>> dist;  // per vehicle: force world xyz, torque body xyz
   bool disturb = false;
@@ -134,7 +136,11 @@ struct BatchT<T>::Impl {
 
 template <typename T>
 BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, int threads, uint64_t first_stream)
-    : robot_(robot), options_(options), n_(n), m_(static_cast<int>(robot.motors.size())), impl_(std::make_unique<Impl>()) {
+    : robot_(robot),
+      options_(options),
+      n_(n),
+      m_(static_cast<int>(robot.motors.size())),
+      impl_(std::make_unique<Impl>()) {
   validate_robot_config(robot_);
   if (n < 1) throw std::invalid_argument("sim::Batch: need at least one vehicle");
   if (!(options.dt > 0) || !std::isfinite(options.dt)) throw std::invalid_argument("sim::Batch: dt must be > 0");
@@ -143,7 +149,7 @@ BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, in
   Impl& d = *impl_;
   auto alloc = [&](std::vector<T>& v, T value) { v.assign(static_cast<size_t>(padded_), value); };
   for (auto& v : d.state) alloc(v, T(0));
-  alloc(d.state[6], T(1));  // qw
+  alloc(d.state[6], T(1));               // qw
   km_ = detail::kernel_motor_count(m_);  // extra motors: k = 0, never thrust
   for (int j = 0; j < km_; ++j) {
     for (auto* v : {&d.rotor[j], &d.rotor_cmd[j], &d.cmd[j], &d.k_thrust[j], &d.lag_up_half[j], &d.lag_up_full[j],
@@ -156,7 +162,8 @@ BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, in
     alloc(d.inv_inertia[a], T(0));
   }
   for (int a = 0; a < 3; ++a)
-    for (auto* v : {&d.user_force[a], &d.user_torque[a], &d.total_force[a], &d.total_torque[a], &d.accel[a]}) alloc(*v, T(0));
+    for (auto* v : {&d.user_force[a], &d.user_torque[a], &d.total_force[a], &d.total_torque[a], &d.accel[a]})
+      alloc(*v, T(0));
   alloc(d.on_ground, T(0));
   alloc(d.touchdown, T(0));
   alloc(d.crashed, T(0));
@@ -197,7 +204,8 @@ BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, in
     set_scales(i, ParamScales{});
     reset(i, State{});
   }
-  d.pool = std::make_unique<WorkerPool>(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  d.pool = std::make_unique<WorkerPool>(
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 template <typename T>
@@ -227,7 +235,8 @@ typename BatchT<T>::State BatchT<T>::state(int i) const {
 template <typename T>
 void BatchT<T>::set_state(int i, const State& s) {
   check_index(i, padded_, "vehicle");
-  if (!(s.attitude.norm() > T(1e-6)) || !s.position.allFinite() || !s.velocity.allFinite() || !s.angular_velocity.allFinite())
+  if (!(s.attitude.norm() > T(1e-6)) || !s.position.allFinite() || !s.velocity.allFinite() ||
+      !s.angular_velocity.allFinite())
     throw std::invalid_argument("sim::Batch::set_state: non-finite state or zero quaternion");
   Impl& d = *impl_;
   const auto u = static_cast<size_t>(i);
@@ -377,7 +386,8 @@ void BatchT<T>::set_external_wrench(int i, const Vec3& force_world, const Vec3& 
 
 template <typename T>
 void BatchT<T>::step_blocks(int first_block, int last_block) {
-  if (first_block < 0 || last_block > block_count() || first_block > last_block) throw std::out_of_range("sim::Batch::step_blocks: bad block range");
+  if (first_block < 0 || last_block > block_count() || first_block > last_block)
+    throw std::out_of_range("sim::Batch::step_blocks: bad block range");
   Impl& d = *impl_;
   for (int b = first_block; b < last_block; ++b) {
     const int first = b * kBlock;
@@ -386,7 +396,8 @@ void BatchT<T>::step_blocks(int first_block, int last_block) {
         const auto u = static_cast<size_t>(i);
         auto& w = d.dist[u];
         Rng& r = d.rng[u];
-        for (int a = 0; a < 6; ++a) w[a] = d.dist_phi * w[a] + (a < 3 ? d.dist_force_sigma : d.dist_torque_sigma) * r.normal();
+        for (int a = 0; a < 6; ++a)
+          w[a] = d.dist_phi * w[a] + (a < 3 ? d.dist_force_sigma : d.dist_torque_sigma) * r.normal();
         for (int a = 0; a < 3; ++a) {
           d.total_force[a][u] = d.user_force[a][u] + static_cast<T>(w[a]);
           d.total_torque[a][u] = d.user_torque[a][u] + static_cast<T>(w[3 + a]);

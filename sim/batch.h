@@ -46,7 +46,7 @@ class BatchT {
   void reset(int i, const State& s);
   const T* field(Field f) const;
   const T* rotor_speed(int motor) const;
-  uint8_t flags(int i) const;             // ContactFlags
+  uint8_t flags(int i) const;  // ContactFlags
   bool on_ground(int i) const { return flags(i) & kOnGround; }
   bool crashed(int i) const { return flags(i) & kCrashed; }
   // Mean acceleration over the last step (world NED, m/s^2, includes contact forces, not gravity's
@@ -60,8 +60,8 @@ class BatchT {
   void randomize_scales(const ScaleRanges& ranges, uint64_t seed);  // vehicle i <- sample_scales(ranges, seed, i)
 
   // --- inputs, held until changed
-  void set_command(int i, int motor, T command);             // normalized, clamped to [0,1]
-  void set_commands(std::span<const T> row_major);            // size() x motor_count(), vehicle-major
+  void set_command(int i, int motor, T command);    // normalized, clamped to [0,1]
+  void set_commands(std::span<const T> row_major);  // size() x motor_count(), vehicle-major
   // Newtons through the motor's nominal inverse thrust curve, clamped to [0, max_thrust] (as the
   // flight stack does: the vehicle's actual thrust differs when its thrust-coefficient scale != 1).
   void set_thrust(int i, int motor, T newtons);
@@ -71,7 +71,7 @@ class BatchT {
   void set_external_wrench(int i, const Vec3& force_world, const Vec3& torque_body);
 
   // --- stepping
-  void step();                          // all vehicles, one options().dt, on threads() threads
+  void step();                                        // all vehicles, one options().dt, on threads() threads
   void step_blocks(int first_block, int last_block);  // blocks [first, last) only: for a caller's own pool
   int block_count() const { return padded_ / kBlock; }
   uint64_t step_count() const { return steps_; }

@@ -31,7 +31,9 @@ inline double thrust_to_command(const MotorConfig& m, double newtons) {
 inline double command_to_thrust(const MotorConfig& m, double command) {
   return thrust_curve(m.thrust_curve_factor, command) * m.max_thrust;
 }
-inline double thrust_coefficient(const MotorConfig& m) { return m.max_thrust / (m.max_rotor_speed * m.max_rotor_speed); }
+inline double thrust_coefficient(const MotorConfig& m) {
+  return m.max_thrust / (m.max_rotor_speed * m.max_rotor_speed);
+}
 
 // Equal thrust per motor that holds the vehicle still when level: m g / sum_j(-axis_j.z).
 double hover_thrust_per_motor(const RobotConfig& robot, double gravity);

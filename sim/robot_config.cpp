@@ -20,7 +20,9 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const { throw ConfigError(file_, key, problem); }
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw ConfigError(file_, key, problem);
+  }
 
   void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
     if (!n.IsMap()) fail(key.empty() ? "(top level)" : key, "expected a mapping");
@@ -84,11 +86,13 @@ class Reader {
   std::string file_;
 };
 
-constexpr std::initializer_list<const char*> kMotorModelKeys = {
-    "max_thrust", "max_rotor_speed", "time_constant_up", "time_constant_down", "thrust_curve_factor", "torque_coefficient"};
+constexpr std::initializer_list<const char*> kMotorModelKeys = {"max_thrust",          "max_rotor_speed",
+                                                                "time_constant_up",    "time_constant_down",
+                                                                "thrust_curve_factor", "torque_coefficient"};
 
 // Motor parameters: from `n` where present, else from `defaults` (the motor_model block).
-void read_motor_params(const Reader& r, const YAML::Node& n, const std::string& key, const MotorConfig* defaults, MotorConfig& m) {
+void read_motor_params(const Reader& r, const YAML::Node& n, const std::string& key, const MotorConfig* defaults,
+                       MotorConfig& m) {
   auto get = [&](const char* name, double fallback, bool has_fallback) {
     if (!n[name] && has_fallback) return fallback;
     return r.number(n, key, name);
@@ -116,7 +120,8 @@ void check_motor_params(const Reader& r, const MotorConfig& m, const std::string
   if (!(m.max_rotor_speed > 0)) r.fail(k + ".max_rotor_speed", "must be > 0");
   if (!(m.time_constant_up > 0)) r.fail(k + ".time_constant_up", "must be > 0");
   if (!(m.time_constant_down > 0)) r.fail(k + ".time_constant_down", "must be > 0");
-  if (!(m.thrust_curve_factor >= 0 && m.thrust_curve_factor <= 1)) r.fail(k + ".thrust_curve_factor", "must be in [0, 1]");
+  if (!(m.thrust_curve_factor >= 0 && m.thrust_curve_factor <= 1))
+    r.fail(k + ".thrust_curve_factor", "must be in [0, 1]");
   if (!(m.torque_coefficient >= 0)) r.fail(k + ".torque_coefficient", "must be >= 0");
 }
 
@@ -131,7 +136,8 @@ void validate_robot_config(const RobotConfig& rc) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(rc.inertia);
   if (!(eig.eigenvalues().minCoeff() > 0)) r.fail("inertia", "must be positive definite");
   if (rc.motors.empty()) r.fail("motors", "no motors");
-  if (rc.motors.size() > static_cast<size_t>(kMaxMotors)) r.fail("motors", "at most " + std::to_string(kMaxMotors) + " motors");
+  if (rc.motors.size() > static_cast<size_t>(kMaxMotors))
+    r.fail("motors", "at most " + std::to_string(kMaxMotors) + " motors");
   for (size_t j = 0; j < rc.motors.size(); ++j) {
     const MotorConfig& m = rc.motors[j];
     const std::string k = "motors[" + std::to_string(j) + "]";
@@ -155,8 +161,9 @@ void validate_robot_config(const RobotConfig& rc) {
 
 namespace {
 RobotConfig read_robot(const Reader& r, const YAML::Node& root, const std::string& source) {
-  r.expect_map(root, "", {"name", "mass", "inertia", "motor_model", "motors", "drag", "ground_contact", "gyro", "accel",
-                          "estimate", "disturbance"});
+  r.expect_map(root, "",
+               {"name", "mass", "inertia", "motor_model", "motors", "drag", "ground_contact", "gyro", "accel",
+                "estimate", "disturbance"});
   RobotConfig rc;
   rc.source = source;
   rc.name = r.text(root, "", "name");
@@ -181,8 +188,9 @@ RobotConfig read_robot(const Reader& r, const YAML::Node& root, const std::strin
   for (size_t j = 0; j < motors.size(); ++j) {
     const std::string k = "motors[" + std::to_string(j) + "]";
     const YAML::Node n = motors[j];
-    r.expect_map(n, k, {"position", "axis", "direction", "max_thrust", "max_rotor_speed", "time_constant_up", "time_constant_down",
-                        "thrust_curve_factor", "torque_coefficient"});
+    r.expect_map(n, k,
+                 {"position", "axis", "direction", "max_thrust", "max_rotor_speed", "time_constant_up",
+                  "time_constant_down", "thrust_curve_factor", "torque_coefficient"});
     MotorConfig m;
     m.position = r.vec3(n, k, "position");
     m.axis = r.vec3(n, k, "axis");
@@ -208,7 +216,8 @@ RobotConfig read_robot(const Reader& r, const YAML::Node& root, const std::strin
   read_imu_axis(r, root, "accel", rc.accel);
 
   const YAML::Node est = r.child(root, "", "estimate");
-  r.expect_map(est, "estimate", {"rate_hz", "latency_ms", "position_noise_std", "velocity_noise_std", "attitude_noise_std"});
+  r.expect_map(est, "estimate",
+               {"rate_hz", "latency_ms", "position_noise_std", "velocity_noise_std", "attitude_noise_std"});
   rc.estimate.rate_hz = r.positive(est, "estimate", "rate_hz");
   rc.estimate.latency_ms = r.non_negative(est, "estimate", "latency_ms");
   rc.estimate.position_noise_std = r.non_negative(est, "estimate", "position_noise_std");

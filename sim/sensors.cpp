@@ -40,7 +40,8 @@ bool ImuModel::update(double t, const Eigen::Vector3d& omega, const Eigen::Vecto
 EstimateModel::EstimateModel(const EstimateConfig& config, uint64_t seed, uint64_t stream)
     : cfg_(config), rng_(seed ^ 0xE57ull, stream) {}
 
-bool EstimateModel::update(double t, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Quaterniond& attitude) {
+bool EstimateModel::update(double t, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                           const Eigen::Quaterniond& attitude) {
   if (t + 1e-9 >= next_time_) {  // take a measurement now, deliver it after the latency
     Estimate e;
     e.time = t;

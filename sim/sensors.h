@@ -14,7 +14,7 @@
 namespace nnfc::sim {
 
 struct ImuSample {
-  double time = 0;              // s, when the sample was taken
+  double time = 0;                 // s, when the sample was taken
   Eigen::Vector3d gyro{0, 0, 0};   // rad/s, body FRD
   Eigen::Vector3d accel{0, 0, 0};  // m/s^2 specific force, body FRD (level at rest: (0, 0, -g))
 };
@@ -43,10 +43,10 @@ class ImuModel {
 };
 
 struct Estimate {
-  double time = 0;              // s, when the underlying measurement was taken (time_available - latency)
-  double time_available = 0;    // s, when the flight controller gets it
-  Eigen::Vector3d position{0, 0, 0};   // world NED, m
-  Eigen::Vector3d velocity{0, 0, 0};   // world NED, m/s
+  double time = 0;                    // s, when the underlying measurement was taken (time_available - latency)
+  double time_available = 0;          // s, when the flight controller gets it
+  Eigen::Vector3d position{0, 0, 0};  // world NED, m
+  Eigen::Vector3d velocity{0, 0, 0};  // world NED, m/s
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body FRD -> world NED
 };
 
@@ -54,7 +54,8 @@ class EstimateModel {
  public:
   EstimateModel(const EstimateConfig& config, uint64_t seed, uint64_t stream = 0);
   // Truth at time t; returns true when a new estimate became available (then latest() holds it).
-  bool update(double t, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity, const Eigen::Quaterniond& attitude);
+  bool update(double t, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+              const Eigen::Quaterniond& attitude);
   const Estimate& latest() const { return latest_; }
   bool has_estimate() const { return has_; }
 

@@ -15,37 +15,37 @@ inline constexpr double kStandardGravity = 9.80665;
 enum class Integrator { kRk4, kSemiImplicitEuler };
 
 struct SimOptions {
-  double dt = 0.001;                    // fixed step, s
+  double dt = 0.001;  // fixed step, s
   Integrator integrator = Integrator::kRk4;
-  double gravity = kStandardGravity;    // m/s^2 along world +z (down)
-  bool ground = true;                   // ground plane at z = ground_z (NED: z > ground_z is below ground)
+  double gravity = kStandardGravity;  // m/s^2 along world +z (down)
+  bool ground = true;                 // ground plane at z = ground_z (NED: z > ground_z is below ground)
   double ground_z = 0;
-  bool disturbances = true;             // apply robot.disturbance (nothing happens when its stds are 0)
-  uint64_t seed = 1;                    // disturbance random streams (vehicle i uses stream first_stream + i)
+  bool disturbances = true;  // apply robot.disturbance (nothing happens when its stds are 0)
+  uint64_t seed = 1;         // disturbance random streams (vehicle i uses stream first_stream + i)
 };
 
 template <typename T>
 struct VehicleStateT {
   using Vec3 = Eigen::Matrix<T, 3, 1>;
-  Vec3 position = Vec3::Zero();         // world NED, m
-  Vec3 velocity = Vec3::Zero();         // world NED, m/s
+  Vec3 position = Vec3::Zero();                                      // world NED, m
+  Vec3 velocity = Vec3::Zero();                                      // world NED, m/s
   Eigen::Quaternion<T> attitude = Eigen::Quaternion<T>::Identity();  // body FRD -> world NED
-  Vec3 angular_velocity = Vec3::Zero(); // body FRD, rad/s
-  std::array<T, kMaxMotors> rotor_speed{};  // rad/s, first motor_count() used
+  Vec3 angular_velocity = Vec3::Zero();                              // body FRD, rad/s
+  std::array<T, kMaxMotors> rotor_speed{};                           // rad/s, first motor_count() used
 };
 
 // Multiplicative scales of the nominal robot parameters for one vehicle (domain randomization).
 struct ParamScales {
   double mass = 1;
-  Eigen::Vector3d inertia{1, 1, 1};   // scales I_ij by sqrt(s_i s_j): stays positive definite
-  double thrust_coefficient = 1;      // actual k (and max thrust); commands still use the nominal curve
-  double motor_time_constant = 1;     // both up and down
+  Eigen::Vector3d inertia{1, 1, 1};  // scales I_ij by sqrt(s_i s_j): stays positive definite
+  double thrust_coefficient = 1;     // actual k (and max thrust); commands still use the nominal curve
+  double motor_time_constant = 1;    // both up and down
 };
 
 // Uniform ranges [1 - x, 1 + x] for each scale (x in [0, 1)).
 struct ScaleRanges {
   double mass = 0;
-  double inertia = 0;                 // drawn independently per axis
+  double inertia = 0;  // drawn independently per axis
   double thrust_coefficient = 0;
   double motor_time_constant = 0;
 };
@@ -54,9 +54,9 @@ ParamScales sample_scales(const ScaleRanges& ranges, uint64_t seed, uint64_t ind
 
 // Ground contact flags.
 enum ContactFlags : uint8_t {
-  kOnGround = 1,    // resting on (or pushed into) the ground this step
-  kTouchdown = 2,   // went from airborne to ground contact during the last step
-  kCrashed = 4,     // touched down faster than crash_speed or tilted beyond crash_tilt (sticky until reset)
+  kOnGround = 1,   // resting on (or pushed into) the ground this step
+  kTouchdown = 2,  // went from airborne to ground contact during the last step
+  kCrashed = 4,    // touched down faster than crash_speed or tilted beyond crash_tilt (sticky until reset)
 };
 
 }  // namespace nnfc::sim

@@ -32,7 +32,9 @@ class VehicleT {
   void set_command(int motor, T c) { batch_.set_command(0, motor, c); }
   void set_commands(std::span<const T> c) { batch_.set_commands(c); }  // motor_count() values
   void set_thrust(int motor, T newtons) { batch_.set_thrust(0, motor, newtons); }
-  void set_external_wrench(const Vec3& f_world, const Vec3& tau_body) { batch_.set_external_wrench(0, f_world, tau_body); }
+  void set_external_wrench(const Vec3& f_world, const Vec3& tau_body) {
+    batch_.set_external_wrench(0, f_world, tau_body);
+  }
 
   void step() { batch_.step(); }
 

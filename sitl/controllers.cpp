@@ -4,8 +4,9 @@ namespace nnfc::sitl {
 
 std::vector<Controller>& controller_registry() {
   static std::vector<Controller> controllers{
-      {"classical", "PX4-style cascade (mc_control) in offboard mode",
-       [](Sitl&, const ControllerOptions&) { return PreparedController{"offboard", nullptr}; }}};
+      {"classical", "PX4-style cascade (mc_control) in offboard mode", [](Sitl&, const ControllerOptions&) {
+         return PreparedController{"offboard", nullptr};
+       }}};
   return controllers;
 }
 

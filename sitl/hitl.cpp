@@ -26,9 +26,7 @@ namespace nnfc::sitl {
 namespace {
 namespace mav = nnfc::mavlink;
 
-double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double wall_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -97,7 +95,8 @@ void Hitl::fail(const std::string& why) {
 
 void Hitl::start() {
   if (!std::filesystem::is_regular_file(options_.image))
-    throw std::runtime_error(options_.image + ": no HITL image (build it: cmake --preset m7 && "
+    throw std::runtime_error(options_.image +
+                             ": no HITL image (build it: cmake --preset m7 && "
                              "cmake --build --preset m7 --target nnfc_m7_hitl)");
   const char* tmp = std::getenv("TMPDIR");
   std::string templ = std::string(tmp && *tmp ? tmp : "/tmp") + "/nnfc_hitl_XXXXXX";
@@ -114,14 +113,29 @@ void Hitl::start() {
       listen(listen_fd_, 1) != 0)
     throw std::runtime_error(socket_path_ + ": cannot listen: " + std::strerror(errno));
 
-  std::vector<std::string> args = {options_.qemu, "-M", "mps2-an500", "-display", "none", "-monitor", "none",
-                                   "-no-reboot", "-semihosting-config", "enable=on,target=native",
-                                   "-icount", "shift=0", "-chardev", "socket,id=hil,path=" + socket_path_,
-                                   "-serial", "chardev:hil", "-kernel", options_.image};
+  std::vector<std::string> args = {options_.qemu,
+                                   "-M",
+                                   "mps2-an500",
+                                   "-display",
+                                   "none",
+                                   "-monitor",
+                                   "none",
+                                   "-no-reboot",
+                                   "-semihosting-config",
+                                   "enable=on,target=native",
+                                   "-icount",
+                                   "shift=0",
+                                   "-chardev",
+                                   "socket,id=hil,path=" + socket_path_,
+                                   "-serial",
+                                   "chardev:hil",
+                                   "-kernel",
+                                   options_.image};
   if (!options_.log_file.empty()) {
     // The image takes the last word of its command line: an absolute path without spaces.
     const std::string log = std::filesystem::absolute(options_.log_file).string();
-    if (log.find(' ') != std::string::npos) throw std::runtime_error(log + ": the HITL image's log path may not hold spaces");
+    if (log.find(' ') != std::string::npos)
+      throw std::runtime_error(log + ": the HITL image's log path may not hold spaces");
     args.insert(args.end(), {"-append", log});
   }
   qemu_ = fork();
@@ -199,8 +213,8 @@ mav::ftp::Packet Hitl::ftp_request(uint8_t opcode, uint8_t session, uint32_t off
   const auto r = receive<mav::msg::FileTransferProtocol>("FILE_TRANSFER_PROTOCOL");
   const mav::ftp::Packet a = mav::ftp::Packet::decode(r.payload);
   if (a.seq != static_cast<uint16_t>(q.seq + 1) || a.req_opcode != opcode)
-    fail("FTP answer seq " + std::to_string(a.seq) + " to opcode " + std::to_string(a.req_opcode) + " for request seq " +
-         std::to_string(q.seq) + " opcode " + std::to_string(opcode));
+    fail("FTP answer seq " + std::to_string(a.seq) + " to opcode " + std::to_string(a.req_opcode) +
+         " for request seq " + std::to_string(q.seq) + " opcode " + std::to_string(opcode));
   return a;
 }
 
@@ -213,7 +227,8 @@ PolicyUploadResult Hitl::upload_policy(const std::vector<uint8_t>& file, const s
   };
   ftp_request(mav::ftp::kOpResetSessions, 0, 0, nullptr, 0);
   const std::string path = "/" + name;
-  const auto created = ftp_request(mav::ftp::kOpCreateFile, 0, 0, reinterpret_cast<const uint8_t*>(path.data()), path.size());
+  const auto created =
+      ftp_request(mav::ftp::kOpCreateFile, 0, 0, reinterpret_cast<const uint8_t*>(path.data()), path.size());
   if (created.opcode != mav::ftp::kOpAck) {
     nak("CreateFile", created);
   } else {
@@ -236,7 +251,8 @@ PolicyUploadResult Hitl::upload_policy(const std::vector<uint8_t>& file, const s
     c.target_system = 1, c.target_component = 1;
     send(c);
     const auto a = receive<mav::msg::CommandAck>("COMMAND_ACK (policy switch)");
-    if (a.command != mav::kCmdSwitchPolicy) fail("COMMAND_ACK for command " + std::to_string(a.command) + " answered the policy switch");
+    if (a.command != mav::kCmdSwitchPolicy)
+      fail("COMMAND_ACK for command " + std::to_string(a.command) + " answered the policy switch");
     res.result = a.result;
     res.accepted = a.result == mav::kMavResultAccepted;
   }
@@ -333,8 +349,8 @@ void Hitl::exchange(uint64_t time_us, const StepInputs* in) {
     for (int k = 0; k < 4; ++k) m.q[k] = o.q[k];
     m.rollspeed = m.pitchspeed = m.yawspeed = NAN;
     m.pose_covariance[0] = m.velocity_covariance[0] = NAN;  // unknown
-    m.frame_id = 1;         // MAV_FRAME_LOCAL_NED
-    m.child_frame_id = 12;  // MAV_FRAME_BODY_FRD
+    m.frame_id = 1;                                         // MAV_FRAME_LOCAL_NED
+    m.child_frame_id = 12;                                  // MAV_FRAME_BODY_FRD
     send(m);
   }
   mav::msg::HilSensor s;
@@ -347,8 +363,8 @@ void Hitl::exchange(uint64_t time_us, const StepInputs* in) {
   send(s);
   const auto a = receive<mav::msg::HilActuatorControls>("HIL_ACTUATOR_CONTROLS");
   if (a.time_usec != time_us)
-    fail("HIL_ACTUATOR_CONTROLS for t=" + std::to_string(a.time_usec) + " us answered the step at t=" +
-         std::to_string(time_us) + " us");
+    fail("HIL_ACTUATOR_CONTROLS for t=" + std::to_string(a.time_usec) +
+         " us answered the step at t=" + std::to_string(time_us) + " us");
   ++report_.exchanges;
   if (in && in->imu) ++report_.control_steps;
   last_time_us_ = time_us;
@@ -368,7 +384,9 @@ void Hitl::exchange(uint64_t time_us, const StepInputs* in) {
     const int fac = sitl_.params().find("THR_MDL_FAC");
     const float f = fac >= 0 ? sitl_.params().get(fac) : 1.f;
     for (size_t j = 0; j < motors_.size(); ++j) {
-      auto thrust = [f](float c) { return core::command_to_thrust_fraction(std::isfinite(c) ? std::clamp(c, 0.f, 1.f) : 0.f, f); };
+      auto thrust = [f](float c) {
+        return core::command_to_thrust_fraction(std::isfinite(c) ? std::clamp(c, 0.f, 1.f) : 0.f, f);
+      };
       report_.max_thrust_diff =
           std::max(report_.max_thrust_diff, double(std::fabs(thrust(motors_[j]) - thrust(board.latest().control[j]))));
     }
@@ -402,7 +420,8 @@ int Hitl::command(uint32_t command, float p1, float p2, float p7, uint64_t now_u
   c.target_system = 1, c.target_component = 1;
   send(c);
   const auto a = receive<mav::msg::CommandAck>("COMMAND_ACK");
-  if (a.command != command) fail("COMMAND_ACK for command " + std::to_string(a.command) + " answered " + std::to_string(command));
+  if (a.command != command)
+    fail("COMMAND_ACK for command " + std::to_string(a.command) + " answered " + std::to_string(command));
   return a.result;
 }
 
@@ -428,9 +447,12 @@ HitlReport Hitl::finish() {
   while (std::getline(lines, line)) {
     InsnCount ic;
     if (!parse_ticks(line, &ic)) continue;
-    if (ic.name == "step") report_.step = ic;
-    else if (ic.name == "policy_switch") report_.policy_switch_insn = ic;
-    else report_.modules.push_back(ic);
+    if (ic.name == "step")
+      report_.step = ic;
+    else if (ic.name == "policy_switch")
+      report_.policy_switch_insn = ic;
+    else
+      report_.modules.push_back(ic);
   }
   if (report_.step.n == 0 && report_.control_steps > 0) fail("the image reported no counts");
   const uint64_t all = field(report_.console, "all_ticks") * HitlReport::kInsnPerTick;

@@ -26,13 +26,13 @@
 namespace nnfc::sitl {
 
 struct HitlOptions {
-  std::string image;                // nnfc_m7_hitl.elf
+  std::string image;  // nnfc_m7_hitl.elf
   std::string qemu = "qemu-system-arm";
-  std::string log_file;             // where the image writes its ULog at the end ("" none)
+  std::string log_file;  // where the image writes its ULog at the end ("" none)
   // A policy (.tflite) start() uploads and switches the image to (`nnfc fly --hitl --policy F`; the SITL
   // board beside it must fly the same file). "" : the image flies its compiled-in policy.
   std::string policy;
-  double reply_timeout_s = 20;      // wall seconds the image may take to answer an exchange
+  double reply_timeout_s = 20;  // wall seconds the image may take to answer an exchange
   // Link faults injected on this side during [fault_begin_s, fault_end_s) of simulated time: every
   // ODOMETRY frame dropped, every `corrupt_every`-th HIL_SENSOR sent with one payload byte flipped.
   double fault_begin_s = -1, fault_end_s = -1;
@@ -50,29 +50,29 @@ struct InsnCount {
 
 struct HitlReport {
   uint64_t exchanges = 0, control_steps = 0;
-  InsnCount step;                  // the whole step on the image: clock, publishes, modules, outputs
-  std::vector<InsnCount> modules;  // estimator, commander, mc_control, setpoint_square, neural, logger, other
-  double insn_per_gyro_period = 0; // every exchange's instructions / control steps
+  InsnCount step;                   // the whole step on the image: clock, publishes, modules, outputs
+  std::vector<InsnCount> modules;   // estimator, commander, mc_control, setpoint_square, neural, logger, other
+  double insn_per_gyro_period = 0;  // every exchange's instructions / control steps
   static constexpr uint32_t kInsnPerTick = 40;  // 25 MHz timer, -icount shift=0
   // The image's motor commands against the SITL board's, as fractions of maximum thrust.
   double max_thrust_diff = 0;
   uint64_t compared = 0;
   uint64_t publish_mismatches = 0, mode_mismatches = 0;  // steps where only one published / modes differ
   uint64_t frames_dropped = 0, frames_corrupted = 0;
-  uint32_t image_crc_errors = 0;   // frames the image rejected
+  uint32_t image_crc_errors = 0;  // frames the image rejected
   size_t log_bytes = 0;
-  uint64_t log_dropped = 0;        // messages the image's full log buffer refused
+  uint64_t log_dropped = 0;  // messages the image's full log buffer refused
   double wall_s = 0;
-  std::string console;             // the image's semihosting output
-  std::string policy_switch;       // the image's STATUSTEXT for HitlOptions::policy ("" when none was uploaded)
+  std::string console;        // the image's semihosting output
+  std::string policy_switch;  // the image's STATUSTEXT for HitlOptions::policy ("" when none was uploaded)
   double policy_upload_wall_s = 0;
-  InsnCount policy_switch_insn;    // the image's MAV_CMD_USER_1 runs (verify, switch, log), accepted or not
+  InsnCount policy_switch_insn;  // the image's MAV_CMD_USER_1 runs (verify, switch, log), accepted or not
 };
 
 // What the image said to one policy upload (Hitl::upload_policy).
 struct PolicyUploadResult {
   bool accepted = false;  // the image flies the file now
-  int result = -1;        // MAV_CMD_USER_1's COMMAND_ACK result (0 accepted, 2 denied); -1: the FTP transfer was refused
+  int result = -1;  // MAV_CMD_USER_1's COMMAND_ACK result (0 accepted, 2 denied); -1: the FTP transfer was refused
   std::string ftp_error;  // the refused FTP request and its MAV_FTP_ERR ("" when the file got through)
   std::string text;       // the image's STATUSTEXTs meanwhile (the reason of a refusal), one a line
 };

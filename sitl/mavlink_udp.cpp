@@ -80,8 +80,8 @@ size_t UdpStream::write(const uint8_t* data, size_t size) {
 std::array<uint8_t, 32> parse_signing_key(const std::string& hex) {
   std::array<uint8_t, 32> key{};
   if (hex.size() != 2 * key.size())
-    throw std::invalid_argument("--signing-key: expected 64 hex digits (32 bytes), got " +
-                                std::to_string(hex.size()) + " characters");
+    throw std::invalid_argument("--signing-key: expected 64 hex digits (32 bytes), got " + std::to_string(hex.size()) +
+                                " characters");
   const auto digit = [&](size_t i) {
     const char c = hex[i];
     if (c >= '0' && c <= '9') return c - '0';
@@ -96,8 +96,9 @@ std::array<uint8_t, 32> parse_signing_key(const std::string& hex) {
 
 uint64_t signing_timestamp_now() {
   constexpr int64_t kUnix2015 = 1420070400;  // s, 2015-01-01 00:00 UTC
-  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
-                      std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto us =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   return static_cast<uint64_t>((us - kUnix2015 * 1000000) / 10);
 }
 

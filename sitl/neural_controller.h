@@ -1,8 +1,8 @@
 // Host-only glue (SITL, tests, `nnfc fly --controller neural`): adds the neural module to a Sitl and
-// registers its flight mode with the commander by name ("neural"), loads and verifies the policy (--policy FILE, or the compiled-in default), times
-// inference with the thread's CPU clock for the report (lockstep time does not move during a step), and
-// has NN_INF_BUDGET_US judged on the modeled time on the target (inference_cost.h), so that no SITL
-// flight depends on host timing.
+// registers its flight mode with the commander by name ("neural"), loads and verifies the policy (--policy FILE, or the
+// compiled-in default), times inference with the thread's CPU clock for the report (lockstep time does not move during
+// a step), and has NN_INF_BUDGET_US judged on the modeled time on the target (inference_cost.h), so that no SITL flight
+// depends on host timing.
 #pragma once
 #include <memory>
 #include <string>

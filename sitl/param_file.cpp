@@ -29,7 +29,8 @@ std::vector<VehicleParam> vehicle_params(const sim::RobotConfig& robot) {
     const double f = robot.motors.front().thrust_curve_factor;
     for (const auto& m : robot.motors)
       if (m.thrust_curve_factor != f)
-        throw std::runtime_error(robot.source + ": motors: thrust_curve_factor differs between motors; the firmware "
+        throw std::runtime_error(robot.source +
+                                 ": motors: thrust_curve_factor differs between motors; the firmware "
                                  "has one THR_MDL_FAC");
     v.push_back({"THR_MDL_FAC", static_cast<float>(f), "motor_model.thrust_curve_factor"});
   }
@@ -40,7 +41,8 @@ std::vector<VehicleParam> vehicle_params(const sim::RobotConfig& robot) {
 
 void apply_vehicle_params(const sim::RobotConfig& robot, core::Params& params) {
   for (const auto& p : vehicle_params(robot))
-    if (params.find(p.name.c_str()) >= 0) set_param_or_throw(params, p.name, p.value, robot.source + ": " + p.robot_key);
+    if (params.find(p.name.c_str()) >= 0)
+      set_param_or_throw(params, p.name, p.value, robot.source + ": " + p.robot_key);
 }
 
 std::vector<std::pair<std::string, float>> load_param_file(const std::string& path, core::Params& params,
@@ -83,7 +85,8 @@ void apply_param_override(const std::string& a, core::Params& params, const std:
   std::string name = a.substr(0, eq), value = a.substr(eq + 1);
   char* end = nullptr;
   float v = std::strtof(value.c_str(), &end);
-  if (value.empty() || *end != '\0') throw std::runtime_error(origin + ": " + name + ": '" + value + "' is not a number");
+  if (value.empty() || *end != '\0')
+    throw std::runtime_error(origin + ": " + name + ": '" + value + "' is not a number");
   set_param_or_throw(params, name, v, origin);
 }
 

@@ -15,7 +15,7 @@ namespace nnfc::sitl {
 
 // A firmware parameter whose value the robot file gives, and where in the robot file it is.
 struct VehicleParam {
-  std::string name;       // e.g. THR_MDL_FAC
+  std::string name;  // e.g. THR_MDL_FAC
   float value = 0;
   std::string robot_key;  // e.g. motor_model.thrust_curve_factor
 };

@@ -72,12 +72,16 @@ Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
       applied_(robot.motors.size(), 0.f) {
   // Module order = run order within a step: estimator, commander, controller, mission.
   switch (board_.init(options.estimator_only)) {
-    case boards::SitlBoard::InitError::kNone: break;
-    case boards::SitlBoard::InitError::kEstimator: throw std::runtime_error("estimator: init failed");
-    case boards::SitlBoard::InitError::kCommander: throw std::runtime_error("commander: init failed");
+    case boards::SitlBoard::InitError::kNone:
+      break;
+    case boards::SitlBoard::InitError::kEstimator:
+      throw std::runtime_error("estimator: init failed");
+    case boards::SitlBoard::InitError::kCommander:
+      throw std::runtime_error("commander: init failed");
     case boards::SitlBoard::InitError::kMcControl:
       throw std::runtime_error(robot.source + ": mc_control cannot allocate this motor geometry");
-    case boards::SitlBoard::InitError::kSetpointSquare: throw std::runtime_error("setpoint_square: init failed");
+    case boards::SitlBoard::InitError::kSetpointSquare:
+      throw std::runtime_error("setpoint_square: init failed");
   }
   // The vehicle's own parameters (thrust curve, gyro rate) from the robot file; parameter files tune.
   apply_vehicle_params(robot, board_.params);
@@ -139,7 +143,8 @@ void Sitl::step() {
       o.position[i] = float(e.position[i]);
       o.velocity[i] = float(e.velocity[i]);
     }
-    o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()), o.q[3] = float(e.attitude.z());
+    o.q[0] = float(e.attitude.w()), o.q[1] = float(e.attitude.x()), o.q[2] = float(e.attitude.y()),
+    o.q[3] = float(e.attitude.z());
   }
   if (in.odometry && options_.estimate_outage_at_s >= 0 && t >= options_.estimate_outage_at_s &&
       t < options_.estimate_outage_at_s + options_.estimate_outage_s)

@@ -1,7 +1,7 @@
 // SITL: the firmware on the SITL board (firmware/boards/sitl: estimator, commander, mc_control,
-// setpoint_square, plus any module a caller adds through context()) against the simulator in lockstep. Each step: the simulator advances one dt
-// with the motor commands last published on actuator_motors; the clock jumps to the simulator's time;
-// the IMU and estimate models publish sensor_gyro/sensor_accel/vehicle_odometry when they have a new
+// setpoint_square, plus any module a caller adds through context()) against the simulator in lockstep. Each step: the
+// simulator advances one dt with the motor commands last published on actuator_motors; the clock jumps to the
+// simulator's time; the IMU and estimate models publish sensor_gyro/sensor_accel/vehicle_odometry when they have a new
 // sample (at their own rates); the work queue runs the modules those publishes triggered.
 //
 // The firmware gets the robot as plain data (core::Airframe, built from the nominal RobotConfig); the
@@ -21,10 +21,10 @@
 namespace nnfc::sitl {
 
 struct SitlOptions {
-  double sim_dt = 0;            // s; 0: half the gyro period (two physics steps per gyro sample)
-  uint64_t seed = 1;            // sensor noise and disturbances
-  bool sensor_noise = true;     // false: IMU and estimate without noise, bias and latency
-  bool disturbances = true;     // the robot config's random wrench
+  double sim_dt = 0;                // s; 0: half the gyro period (two physics steps per gyro sample)
+  uint64_t seed = 1;                // sensor noise and disturbances
+  bool sensor_noise = true;         // false: IMU and estimate without noise, bias and latency
+  bool disturbances = true;         // the robot config's random wrench
   sim::ParamScales vehicle_scales;  // the flown vehicle relative to the robot config (firmware unaware)
   sim::Integrator integrator = sim::Integrator::kRk4;
   // Harsher conditions than the robot config's (the robustness suite's rows):

@@ -43,7 +43,8 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
       if (square_t0 >= 0 && t.mission_status.published() && ms.running && !ms.finished) {
         const auto& m = t.actuator_motors.latest();
         std::vector<float> u(static_cast<size_t>(motor_count));
-        for (int j = 0; j < motor_count; ++j) u[static_cast<size_t>(j)] = std::isfinite(m.control[j]) ? m.control[j] : 0.f;
+        for (int j = 0; j < motor_count; ++j)
+          u[static_cast<size_t>(j)] = std::isfinite(m.control[j]) ? m.control[j] : 0.f;
         flight.commands.push_back(std::move(u));
         flight.command_times.push_back(s.time() - square_t0);
       }
@@ -170,7 +171,8 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
       }
     }
   }
-  for (size_t k = 0; k < head_sum.size(); ++k) sum.heading_error_deg.push_back(head_n[k] ? head_sum[k] / head_n[k] : NAN);
+  for (size_t k = 0; k < head_sum.size(); ++k)
+    sum.heading_error_deg.push_back(head_n[k] ? head_sum[k] / head_n[k] : NAN);
   sum.rmse = n ? std::sqrt(se / n) : 0;
   sum.hover_error = hover_n ? std::sqrt(hover_se / hover_n) : 0;
   for (double o : sum.overshoot) sum.max_overshoot = std::max(sum.max_overshoot, o);
@@ -220,7 +222,8 @@ void write_flight_csv(const SquareFlight& flight, const std::string& path) {
 
 SquareStats square_stats(const std::vector<SquareSummary>& flights) {
   SquareStats r;
-  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0, saturated = 0, max_change = 0;
+  double rmse = 0, overshoot = 0, hover = 0, hold_std = 0, hold_std_worst = 0, change = 0, smooth = 0, saturated = 0,
+         max_change = 0;
   for (const auto& s : flights) {
     ++r.flights;
     r.failsafes += s.failsafes;

@@ -32,24 +32,25 @@ struct FlightSample {
 };
 
 struct SquareSummary {
-  bool completed = false;       // every step happened and the vehicle disarmed on the ground
-  std::string failure;          // what went wrong otherwise
-  bool scored = false;          // the mission ran to its end and was scored (else the figures below do not exist)
+  bool completed = false;  // every step happened and the vehicle disarmed on the ground
+  std::string failure;     // what went wrong otherwise
+  bool scored = false;     // the mission ran to its end and was scored (else the figures below do not exist)
   bool crashed = false;
-  int failsafes = 0;            // failsafe switches seen
+  int failsafes = 0;                         // failsafe switches seen
   std::vector<std::string> failsafe_events;  // each of them: "12.34 s -> descend: local position lost"
 
-  double rmse = 0;              // m, 3D position error against the mission's setpoint, over the square (6T)
-  double max_error = 0;         // m, same span
-  std::array<double, 5> reach_time{};  // s from each segment's start (corners 1-4, back at start) to within 10 cm; -1 never
-  std::array<double, 5> overshoot{};   // m past each target along the direction of travel
+  double rmse = 0;       // m, 3D position error against the mission's setpoint, over the square (6T)
+  double max_error = 0;  // m, same span
+  std::array<double, 5>
+      reach_time{};  // s from each segment's start (corners 1-4, back at start) to within 10 cm; -1 never
+  std::array<double, 5> overshoot{};  // m past each target along the direction of travel
   double max_overshoot = 0;
-  double hover_error = 0;       // m RMS, first segment (hold at the start point), after its first second
-  bool figure_eight = false;    // the mission was the figure-eight (no corners: reach times and overshoot unused)
+  double hover_error = 0;     // m RMS, first segment (hold at the start point), after its first second
+  bool figure_eight = false;  // the mission was the figure-eight (no corners: reach times and overshoot unused)
   std::vector<double> heading_error_deg;  // per segment: mean |yaw - setpoint yaw| over its last 2 s
-  double flight_time = 0;       // s simulated
-  double wall_time = 0;         // s
-  double realtime_factor = 0;   // simulated / wall
+  double flight_time = 0;                 // s simulated
+  double wall_time = 0;                   // s
+  double realtime_factor = 0;             // simulated / wall
   // Motor commands over the square, at the rate they were issued (every actuator_motors publish); hold
   // windows: the last 2 s of each of the 6 segments, when the vehicle should sit still at its setpoint.
   metrics::ActuationQuality actuation;
@@ -75,7 +76,8 @@ struct SquareStats {
   int flights = 0, finished = 0, failed = 0, failsafes = 0, crashes = 0;
   std::string failure;  // the first failed flight's reason
   double rmse = NAN, overshoot = NAN, hover = NAN, hold_std = NAN, hold_std_worst = NAN, change = NAN, smooth = NAN;
-  double saturated = NAN;   // mean over the finished flights of the fraction of steps with a motor at the floor or ceiling
+  double saturated =
+      NAN;  // mean over the finished flights of the fraction of steps with a motor at the floor or ceiling
   double max_change = NAN;  // the worst one-step change of any motor command over the finished flights
 };
 SquareStats square_stats(const std::vector<SquareSummary>& flights);

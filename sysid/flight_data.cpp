@@ -41,7 +41,7 @@ std::optional<Series3> series3(const ulog::Topic* tp, const std::string& x, cons
   s.from += '.';
   s.from.append(x, 0, x.find_first_of("[."));
   if (x.find('[') != std::string::npos) s.from += "[]";
-  const ulog::Leaf& lx = tp->leaf(x), &ly = tp->leaf(y), &lz = tp->leaf(z);
+  const ulog::Leaf &lx = tp->leaf(x), &ly = tp->leaf(y), &lz = tp->leaf(z);
   const ulog::Leaf* ls = tp->has(stamp) ? &tp->leaf(stamp) : nullptr;
   const ulog::Leaf* lr = relative && tp->has(relative) ? &tp->leaf(relative) : nullptr;
   for (size_t i = 0; i < tp->size(); ++i) {
@@ -77,7 +77,8 @@ std::optional<Series3> pick(std::vector<std::optional<Series3>> c) {
 struct Interp {
   const std::vector<double>& t;
   size_t i = 0;
-  template <class V> V at(const std::vector<V>& v, double x) {
+  template <class V>
+  V at(const std::vector<V>& v, double x) {
     while (i + 2 < t.size() && t[i + 1] <= x) ++i;
     if (x <= t.front()) return v.front();
     if (x >= t.back()) return v.back();
@@ -105,8 +106,10 @@ FlightData load_flight(const ulog::Log& log, const std::string& source, const Fl
   } catch (const std::exception& e) {
     fail(e.what());
   }
-  if (!mc || mc->t_s.size() < 2) fail("no motor commands: the log has neither actuator_motors nor actuator_outputs data");
-  if (static_cast<int>(mc->command.size()) != o.motors) fail("expected " + std::to_string(o.motors) + " motor channels");
+  if (!mc || mc->t_s.size() < 2)
+    fail("no motor commands: the log has neither actuator_motors nor actuator_outputs data");
+  if (static_cast<int>(mc->command.size()) != o.motors)
+    fail("expected " + std::to_string(o.motors) + " motor channels");
 
   const ulog::Topic* sc = log.find("sensor_combined");
   auto gyro = pick({series3(log.find("sensor_gyro"), "x", "y", "z", "timestamp_sample"),
@@ -146,7 +149,8 @@ FlightData load_flight(const ulog::Log& log, const std::string& source, const Fl
 
   // The grid: the gyro's own sample times' mean step, over the span where commands and rates overlap.
   const double t0 = std::max(gyro->t.front(), mc->t_s.front()), t1 = std::min(gyro->t.back(), mc->t_s.back());
-  if (!(t1 - t0 > o.min_segment_s)) fail("the motor commands and angular rates overlap for less than " + std::to_string(o.min_segment_s) + " s");
+  if (!(t1 - t0 > o.min_segment_s))
+    fail("the motor commands and angular rates overlap for less than " + std::to_string(o.min_segment_s) + " s");
   d.dt = 1.0 / gyro->rate();
   const size_t n = static_cast<size_t>(std::floor((t1 - t0) / d.dt)) + 1;
   const double tlog0 = static_cast<double>(log.start_timestamp_us()) * 1e-6;
@@ -193,7 +197,8 @@ FlightData load_flight(const ulog::Log& log, const std::string& source, const Fl
   d.accel_rate_hz = accel ? accel->rate() : 0;
   d.sources.push_back("motor commands: " + mc->from + ", " + rate_text(d.command_rate_hz));
   d.sources.push_back("angular rates: " + gyro->from + ", " + rate_text(gyro->rate()));
-  d.sources.push_back(accel ? "acceleration: " + accel->from + ", " + rate_text(accel->rate()) : "acceleration: none in the log");
+  d.sources.push_back(accel ? "acceleration: " + accel->from + ", " + rate_text(accel->rate())
+                            : "acceleration: none in the log");
   d.sources.push_back(d.has_attitude ? "attitude: vehicle_attitude.q" : "attitude: none in the log");
   d.sources.push_back(d.has_velocity ? "velocity: vehicle_local_position.v[xyz]" : "velocity: none (or never valid)");
 
@@ -214,7 +219,8 @@ FlightData load_flight(const ulog::Log& log, const std::string& source, const Fl
     if (std::isnan(z_ground)) z_ground = height.front();
     for (size_t k = 0; k < n; ++k) air[k] = armed[k] && height[k] - z_ground > o.min_height_m;
     char b[128];
-    std::snprintf(b, sizeof b, "airborne: motors on and %.2f m above the take-off point (no land detector)", o.min_height_m);
+    std::snprintf(b, sizeof b, "airborne: motors on and %.2f m above the take-off point (no land detector)",
+                  o.min_height_m);
     d.sources.push_back(b);
   } else {
     air = armed;

@@ -294,7 +294,8 @@ Params params_from(const Problem& pb, const BlockStats& st, const std::vector<do
   if (q.ok && q.beta[0] > 0) p.iyy = p.tmax / q.beta[0];
   // Yaw sees c_q T_max / I_zz only: I_zz follows the roll/pitch inertia's ratio to the base.
   const Eigen::Vector3d I = base.inertia.diagonal();
-  const double scale = roll_pitch_ok && std::isfinite(p.ixx) && std::isfinite(p.iyy) ? 0.5 * (p.ixx / I.x() + p.iyy / I.y()) : 1.0;
+  const double scale =
+      roll_pitch_ok && std::isfinite(p.ixx) && std::isfinite(p.iyy) ? 0.5 * (p.ixx / I.x() + p.iyy / I.y()) : 1.0;
   p.izz = I.z() * scale;
   const Solution y = solve_iv(Problem::total(st, kYaw, w), 2);
   if (y.ok) {
@@ -378,12 +379,18 @@ std::string fmt(const char* f, double a, double b = 0) {
 }  // namespace
 
 SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const SysidOptions& o) {
-  if (!(o.mass > 0) || !std::isfinite(o.mass)) throw std::invalid_argument("--mass must be > 0 kg (got " + fmt("%g", o.mass) + ")");
-  if (base.motors.size() != d.command.size()) throw std::invalid_argument(d.source + ": the log's motor count differs from the base robot's");
-  if (!d.has_accel) throw std::runtime_error(d.source + ": no accelerometer data (sensor_accel or sensor_combined): thrust cannot be identified");
+  if (!(o.mass > 0) || !std::isfinite(o.mass))
+    throw std::invalid_argument("--mass must be > 0 kg (got " + fmt("%g", o.mass) + ")");
+  if (base.motors.size() != d.command.size())
+    throw std::invalid_argument(d.source + ": the log's motor count differs from the base robot's");
+  if (!d.has_accel)
+    throw std::runtime_error(d.source +
+                             ": no accelerometer data (sensor_accel or sensor_combined): thrust cannot be identified");
   if (d.airborne_s < o.min_airborne_s)
-    throw std::runtime_error(d.source + ": nothing to identify: " + fmt("%.1f", d.airborne_s) +
-                             fmt(" s airborne with the motors on (at least %.1f s needed; was the vehicle armed and flying?)", o.min_airborne_s));
+    throw std::runtime_error(
+        d.source + ": nothing to identify: " + fmt("%.1f", d.airborne_s) +
+        fmt(" s airborne with the motors on (at least %.1f s needed; was the vehicle armed and flying?)",
+            o.min_airborne_s));
   SysidResult res;
   res.sources = d.sources;
   res.airborne_s = d.airborne_s;
@@ -403,7 +410,8 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   // Bootstrap weights: whole blocks drawn with replacement.
   std::mt19937_64 rng(o.seed);
   std::uniform_int_distribution<int> pick(0, pb.blocks() - 1);
-  std::vector<std::vector<double>> weights(static_cast<size_t>(std::max(0, o.bootstrap)), std::vector<double>(ones.size(), 0.0));
+  std::vector<std::vector<double>> weights(static_cast<size_t>(std::max(0, o.bootstrap)),
+                                           std::vector<double>(ones.size(), 0.0));
   for (auto& w : weights)
     for (int i = 0; i < pb.blocks(); ++i) w[static_cast<size_t>(pick(rng))] += 1;
 
@@ -424,7 +432,9 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     const auto fu = log_grid(tu0 / 1.45, tu0 * 1.45, nf), fd = log_grid(td0 / 1.45, td0 * 1.45, nf);
     std::vector<BlockStats> fine(static_cast<size_t>(nf * nf));
     for (int a = 0; a < nf; ++a)
-      for (int b = 0; b < nf; ++b) fine[static_cast<size_t>(a * nf + b)] = pb.stats({fu[static_cast<size_t>(a)], fd[static_cast<size_t>(b)], phi0.curve});
+      for (int b = 0; b < nf; ++b)
+        fine[static_cast<size_t>(a * nf + b)] =
+            pb.stats({fu[static_cast<size_t>(a)], fd[static_cast<size_t>(b)], phi0.curve});
     auto minimum = [&](const std::vector<double>& w) {
       std::vector<double> c(fine.size());
       for (size_t i = 0; i < fine.size(); ++i) c[i] = pb.cost(fine[i], w);
@@ -435,7 +445,8 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     for (size_t r = 0; r < weights.size(); ++r) boot_phi[r] = minimum(weights[r]);
     tau_ok = !tau_at_bound;
   } else {
-    lag_note = fmt("motor commands logged at %.0f Hz: too slow to see a lag of tens of ms (50 Hz or more needed)", d.command_rate_hz);
+    lag_note = fmt("motor commands logged at %.0f Hz: too slow to see a lag of tens of ms (50 Hz or more needed)",
+                   d.command_rate_hz);
   }
 
   // Thrust curve factor: a profile over [0, 1] at the time constants found; kept when the data pin it down.
@@ -459,7 +470,8 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   const bool curve_ok = std::isfinite(curve_sp.std) && curve_sp.std < 0.1 && pb.blocks() >= 8;
 
   // The linear parameters at the chosen motor model, and their bootstrap (motor model refitted per replicate).
-  const Phi chosen{tau_ok ? best.tau_up : phi0.tau_up, tau_ok ? best.tau_down : phi0.tau_down, curve_ok ? curve_fit : phi0.curve};
+  const Phi chosen{tau_ok ? best.tau_up : phi0.tau_up, tau_ok ? best.tau_down : phi0.tau_down,
+                   curve_ok ? curve_fit : phi0.curve};
   const BlockStats st = pb.stats(chosen);
   const Params p0 = params_from(pb, st, ones, chosen, base, true);
   std::vector<Params> boot;
@@ -478,8 +490,10 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   };
 
   // A bootstrap over a handful of blocks says nothing about the spread.
-  const std::string few_blocks = pb.blocks() < 8 ? fmt("only %.0f blocks of 0.5 s in the air: too few for an uncertainty", pb.blocks()) : "";
-  auto add = [&](std::string key, std::string unit, double fitted, Spread s, double base_v, double max_rel, std::string why_not) {
+  const std::string few_blocks =
+      pb.blocks() < 8 ? fmt("only %.0f blocks of 0.5 s in the air: too few for an uncertainty", pb.blocks()) : "";
+  auto add = [&](std::string key, std::string unit, double fitted, Spread s, double base_v, double max_rel,
+                 std::string why_not) {
     if (why_not.empty()) why_not = few_blocks;
     Estimate e;
     e.key = std::move(key), e.unit = std::move(unit), e.fitted = fitted, e.base = base_v;
@@ -488,10 +502,14 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     e.value = e.identified ? fitted : base_v;
     e.std = e.identified ? s.std : 0;
     if (!e.identified) {
-      if (!why_not.empty()) e.note = why_not + (why_not == few_blocks && std::isfinite(fitted) ? fmt(" (fit %.4g)", fitted) : "");
-      else if (!std::isfinite(fitted)) e.note = "no fit (the regressor never varied)";
-      else if (!(fitted > 0)) e.note = "the fit is not physical (" + fmt("%.4g", fitted) + ")";
-      else e.note = fmt("too uncertain: fit %.4g", fitted) + fmt(" +- %.0f%% (1 sigma)", 100 * s.std / std::abs(fitted));
+      if (!why_not.empty())
+        e.note = why_not + (why_not == few_blocks && std::isfinite(fitted) ? fmt(" (fit %.4g)", fitted) : "");
+      else if (!std::isfinite(fitted))
+        e.note = "no fit (the regressor never varied)";
+      else if (!(fitted > 0))
+        e.note = "the fit is not physical (" + fmt("%.4g", fitted) + ")";
+      else
+        e.note = fmt("too uncertain: fit %.4g", fitted) + fmt(" +- %.0f%% (1 sigma)", 100 * s.std / std::abs(fitted));
       e.note += "; base value kept";
     }
     res.estimates.push_back(e);
@@ -505,15 +523,20 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
     e.identified = curve_ok && few_blocks.empty();
     e.value = curve_ok ? curve_fit : bm.thrust_curve_factor;
     e.std = curve_ok ? curve_sp.std : 0;
-    if (curve_ok && (curve_fit <= 0.0 || curve_fit >= 1.0)) e.note = "at the bound of [0, 1] in every bootstrap replicate";
+    if (curve_ok && (curve_fit <= 0.0 || curve_fit >= 1.0))
+      e.note = "at the bound of [0, 1] in every bootstrap replicate";
     if (!e.identified)
       e.note = fmt("the commands spanned only %.2f..%.2f in the air", cmin, cmax) +
                fmt(" (fit %.2f +- %.2f): base value kept, max thrust is at the base curve", curve_fit, curve_sp.std);
     res.estimates.push_back(e);
   }
-  const std::string tau_why = !lag_visible ? lag_note : tau_at_bound ? "the best fit lies at the search bound (3 ms .. 300 ms)" : "";
-  add("motor_model.time_constant_up", "s", lag_visible ? best.tau_up : kNaN, sp(&Params::tau_up), bm.time_constant_up, 0.3, tau_why);
-  add("motor_model.time_constant_down", "s", lag_visible ? best.tau_down : kNaN, sp(&Params::tau_down), bm.time_constant_down, 0.3, tau_why);
+  const std::string tau_why = !lag_visible   ? lag_note
+                              : tau_at_bound ? "the best fit lies at the search bound (3 ms .. 300 ms)"
+                                             : "";
+  add("motor_model.time_constant_up", "s", lag_visible ? best.tau_up : kNaN, sp(&Params::tau_up), bm.time_constant_up,
+      0.3, tau_why);
+  add("motor_model.time_constant_down", "s", lag_visible ? best.tau_down : kNaN, sp(&Params::tau_down),
+      bm.time_constant_down, 0.3, tau_why);
   const std::string need_thrust = tmax_ok ? "" : "needs the max thrust, which was not identified";
   const bool ixx = add("inertia[0][0]", "kg m^2", p0.ixx, sp(&Params::ixx), base.inertia(0, 0), 0.25, need_thrust);
   const bool iyy = add("inertia[1][1]", "kg m^2", p0.iyy, sp(&Params::iyy), base.inertia(1, 1), 0.25, need_thrust);
@@ -541,7 +564,8 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
       if (d.use[k]) wz += d.gyro[k].z() * d.gyro[k].z(), nz += 1;
     const std::string why = !tmax_ok ? need_thrust : "";
     if (!add("motor_model.torque_coefficient", "m", pz.cq, s, bm.torque_coefficient, 0.3, why))
-      res.estimates.back().note += fmt(" (yaw rate RMS %.3f rad/s in the air: little yaw excitation)", std::sqrt(wz / std::max(1.0, nz)));
+      res.estimates.back().note +=
+          fmt(" (yaw rate RMS %.3f rad/s in the air: little yaw excitation)", std::sqrt(wz / std::max(1.0, nz)));
   }
   const std::string no_vel = pb.cols(kDragX) > 0 ? "" : "no velocity estimate (vehicle_local_position) in the log";
   double vmax[3] = {0, 0, 0};
@@ -553,7 +577,9 @@ SysidResult identify(const FlightData& d, const sim::RobotConfig& base, const Sy
   double Params::*df[3] = {&Params::cx, &Params::cy, &Params::cz};
   for (int i = 0; i < 3; ++i) {
     // Drag is a small force: below 0.3 m/s it hides under the accelerometer's bias.
-    const std::string why = !no_vel.empty() ? no_vel : vmax[i] < 0.3 ? fmt("body speed only up to %.2f m/s (0.3 needed)", vmax[i]) : "";
+    const std::string why = !no_vel.empty() ? no_vel
+                            : vmax[i] < 0.3 ? fmt("body speed only up to %.2f m/s (0.3 needed)", vmax[i])
+                                            : "";
     if (!add(dk[i], "N/(m/s)", dfit[i], sp(df[i]), base.drag_linear[i], 0.5, why) && why.empty())
       res.estimates.back().note += fmt(" (body speed up to %.2f m/s)", vmax[i]);
   }

@@ -71,7 +71,8 @@ Replay replay(const FlightData& d, const sim::RobotConfig& robot, double window_
     double fz = v.specific_force_body().z();
     if (start) {
       double thrust = 0;
-      for (size_t j = 0; j < m; ++j) thrust += sim::thrust_coefficient(robot.motors[j]) * rotor[j][k] * rotor[j][k] * -robot.motors[j].axis.z();
+      for (size_t j = 0; j < m; ++j)
+        thrust += sim::thrust_coefficient(robot.motors[j]) * rotor[j][k] * rotor[j][k] * -robot.motors[j].axis.z();
       fz = -thrust / robot.mass;
     }
     out.fz_sim.push_back(fz);
@@ -102,21 +103,26 @@ plot::Figure replay_figure(const std::string& title, const Replay& id, const Rep
     i = e;
   }
   while (best1 > best0 && id.t[best1 - 1] - id.t[best0] > excerpt_s) --best1;
-  auto slice = [&](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(best0), v.begin() + static_cast<long>(best1)); };
+  auto slice = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin() + static_cast<long>(best0), v.begin() + static_cast<long>(best1));
+  };
   const std::vector<double> t = slice(id.t);
   const char* names[3] = {"roll rate p", "pitch rate q", "yaw rate r"};
   for (int ax = 0; ax < 3; ++ax) {
     char b[160];
-    std::snprintf(b, sizeof b, "%s [rad/s]: RMS error identified %.3f, base %.3f (whole log)", names[ax], id.rate_rms[ax], base.rate_rms[ax]);
+    std::snprintf(b, sizeof b, "%s [rad/s]: RMS error identified %.3f, base %.3f (whole log)", names[ax],
+                  id.rate_rms[ax], base.rate_rms[ax]);
     auto& a = fig.add_axes(b);
     std::vector<double> l, s, s0;
-    for (size_t i = best0; i < best1; ++i) l.push_back(id.rate_log[i][ax]), s.push_back(id.rate_sim[i][ax]), s0.push_back(base.rate_sim[i][ax]);
+    for (size_t i = best0; i < best1; ++i)
+      l.push_back(id.rate_log[i][ax]), s.push_back(id.rate_sim[i][ax]), s0.push_back(base.rate_sim[i][ax]);
     a.add_series("log", t, l, plot::Color{20, 20, 20});
     a.add_series("simulated, identified", t, s, plot::palette(0));
     a.add_series("simulated, base", t, s0, plot::palette(1), true);
   }
   char b[160];
-  std::snprintf(b, sizeof b, "body z specific force [m/s^2]: RMS error identified %.3f, base %.3f", id.fz_rms, base.fz_rms);
+  std::snprintf(b, sizeof b, "body z specific force [m/s^2]: RMS error identified %.3f, base %.3f", id.fz_rms,
+                base.fz_rms);
   auto& a = fig.add_axes(b);
   a.add_series("log", t, slice(id.fz_log), plot::Color{20, 20, 20});
   a.add_series("simulated, identified", t, slice(id.fz_sim), plot::palette(0));

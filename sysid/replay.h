@@ -13,13 +13,13 @@
 namespace nnfc::sysid {
 
 struct Replay {
-  std::vector<double> t;                     // s since the log's start, the used samples
-  std::vector<Eigen::Vector3d> rate_log;     // rad/s, low-passed at the fits' cutoff
-  std::vector<Eigen::Vector3d> rate_sim;     // rad/s
-  std::vector<double> fz_log, fz_sim;        // body z specific force, m/s^2 (low-passed log)
-  std::vector<bool> window_start;            // the simulator was reset to the log here
-  Eigen::Vector3d rate_rms{0, 0, 0};         // rad/s, per axis
-  double fz_rms = 0;                         // m/s^2
+  std::vector<double> t;                  // s since the log's start, the used samples
+  std::vector<Eigen::Vector3d> rate_log;  // rad/s, low-passed at the fits' cutoff
+  std::vector<Eigen::Vector3d> rate_sim;  // rad/s
+  std::vector<double> fz_log, fz_sim;     // body z specific force, m/s^2 (low-passed log)
+  std::vector<bool> window_start;         // the simulator was reset to the log here
+  Eigen::Vector3d rate_rms{0, 0, 0};      // rad/s, per axis
+  double fz_rms = 0;                      // m/s^2
 };
 
 Replay replay(const FlightData& data, const sim::RobotConfig& robot, double window_s, double cutoff_hz);

@@ -52,7 +52,8 @@ PwmRange pwm_range(const Log& log, int channel) {
     r.min = 1000, r.max = 2000;
     from_lo = from_hi = "";
   }
-  r.from = (from_lo.empty() ? std::string("default 1000") : from_lo) + "/" + (from_hi.empty() ? std::string("default 2000") : from_hi);
+  r.from = (from_lo.empty() ? std::string("default 1000") : from_lo) + "/" +
+           (from_hi.empty() ? std::string("default 2000") : from_hi);
   return r;
 }
 

@@ -22,7 +22,7 @@ struct MotorCommands {
   std::vector<double> t_s;                   // timestamps, s (as Topic::times_s)
   std::vector<std::vector<double>> command;  // [motor][sample], [0, 1]; 0 where the motor is off
   std::vector<std::vector<bool>> armed;      // [motor][sample]: false where off (NaN, or PWM below min)
-  std::string from;                          // e.g. "actuator_outputs[0] channels 1-4, PWM 1075..1950 (PWM_MIN/PWM_MAX)"
+  std::string from;  // e.g. "actuator_outputs[0] channels 1-4, PWM 1075..1950 (PWM_MIN/PWM_MAX)"
 };
 // `channels` (0-based): which slots are the motors; empty: the first `count`. Nothing if the log has
 // neither topic (or they are empty). Throws if a channel is beyond the topic's slots.

@@ -16,7 +16,7 @@ struct TypeName {
   BaseType type;
 };
 constexpr TypeName kTypes[] = {
-    {"int8_t", BaseType::Int8},   {"uint8_t", BaseType::UInt8},   {"int16_t", BaseType::Int16},
+    {"int8_t", BaseType::Int8},     {"uint8_t", BaseType::UInt8},   {"int16_t", BaseType::Int16},
     {"uint16_t", BaseType::UInt16}, {"int32_t", BaseType::Int32},   {"uint32_t", BaseType::UInt32},
     {"int64_t", BaseType::Int64},   {"uint64_t", BaseType::UInt64}, {"float", BaseType::Float},
     {"double", BaseType::Double},   {"bool", BaseType::Bool},       {"char", BaseType::Char},
@@ -37,19 +37,32 @@ T load(const uint8_t* p) {
 
 double load_number(BaseType t, const uint8_t* p) {
   switch (t) {
-    case BaseType::Int8: return load<int8_t>(p);
-    case BaseType::UInt8: return load<uint8_t>(p);
-    case BaseType::Int16: return load<int16_t>(p);
-    case BaseType::UInt16: return load<uint16_t>(p);
-    case BaseType::Int32: return load<int32_t>(p);
-    case BaseType::UInt32: return load<uint32_t>(p);
-    case BaseType::Int64: return static_cast<double>(load<int64_t>(p));
-    case BaseType::UInt64: return static_cast<double>(load<uint64_t>(p));
-    case BaseType::Float: return load<float>(p);
-    case BaseType::Double: return load<double>(p);
-    case BaseType::Bool: return p[0] != 0 ? 1.0 : 0.0;
-    case BaseType::Char: return p[0];
-    case BaseType::Nested: break;
+    case BaseType::Int8:
+      return load<int8_t>(p);
+    case BaseType::UInt8:
+      return load<uint8_t>(p);
+    case BaseType::Int16:
+      return load<int16_t>(p);
+    case BaseType::UInt16:
+      return load<uint16_t>(p);
+    case BaseType::Int32:
+      return load<int32_t>(p);
+    case BaseType::UInt32:
+      return load<uint32_t>(p);
+    case BaseType::Int64:
+      return static_cast<double>(load<int64_t>(p));
+    case BaseType::UInt64:
+      return static_cast<double>(load<uint64_t>(p));
+    case BaseType::Float:
+      return load<float>(p);
+    case BaseType::Double:
+      return load<double>(p);
+    case BaseType::Bool:
+      return p[0] != 0 ? 1.0 : 0.0;
+    case BaseType::Char:
+      return p[0];
+    case BaseType::Nested:
+      break;
   }
   throw std::logic_error("ulog: load_number on a nested field");
 }
@@ -87,11 +100,24 @@ bool split_key(std::string_view key, std::string_view& type, std::string_view& n
 
 uint32_t base_type_size(BaseType t) {
   switch (t) {
-    case BaseType::Int8: case BaseType::UInt8: case BaseType::Bool: case BaseType::Char: return 1;
-    case BaseType::Int16: case BaseType::UInt16: return 2;
-    case BaseType::Int32: case BaseType::UInt32: case BaseType::Float: return 4;
-    case BaseType::Int64: case BaseType::UInt64: case BaseType::Double: return 8;
-    case BaseType::Nested: return 0;
+    case BaseType::Int8:
+    case BaseType::UInt8:
+    case BaseType::Bool:
+    case BaseType::Char:
+      return 1;
+    case BaseType::Int16:
+    case BaseType::UInt16:
+      return 2;
+    case BaseType::Int32:
+    case BaseType::UInt32:
+    case BaseType::Float:
+      return 4;
+    case BaseType::Int64:
+    case BaseType::UInt64:
+    case BaseType::Double:
+      return 8;
+    case BaseType::Nested:
+      return 0;
   }
   return 0;
 }
@@ -107,7 +133,8 @@ int64_t InfoValue::as_int() const {
   const auto t = builtin(type);
   if (!t || *t == BaseType::Float || *t == BaseType::Double || *t == BaseType::Char)
     throw std::runtime_error("ulog: info value of type " + type + " is not an integer");
-  if (bytes.size() != base_type_size(*t)) throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
+  if (bytes.size() != base_type_size(*t))
+    throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
   if (*t == BaseType::UInt64) return static_cast<int64_t>(load<uint64_t>(bytes.data()));
   if (*t == BaseType::Int64) return load<int64_t>(bytes.data());
   return static_cast<int64_t>(load_number(*t, bytes.data()));
@@ -116,7 +143,8 @@ int64_t InfoValue::as_int() const {
 double InfoValue::as_double() const {
   const auto t = builtin(type);
   if (!t || *t == BaseType::Char) throw std::runtime_error("ulog: info value of type " + type + " is not a number");
-  if (bytes.size() != base_type_size(*t)) throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
+  if (bytes.size() != base_type_size(*t))
+    throw std::runtime_error("ulog: info value of type " + type + " has the wrong size");
   return load_number(*t, bytes.data());
 }
 
@@ -173,7 +201,8 @@ const Topic* Log::find(std::string_view name, uint8_t multi_id) const {
 const Topic& Log::topic(std::string_view name, uint8_t multi_id) const {
   const Topic* t = find(name, multi_id);
   if (t == nullptr)
-    throw std::runtime_error(source_ + ": no topic " + std::string(name) + " (multi id " + std::to_string(multi_id) + ")");
+    throw std::runtime_error(source_ + ": no topic " + std::string(name) + " (multi id " + std::to_string(multi_id) +
+                             ")");
   return *t;
 }
 
@@ -297,20 +326,34 @@ class Log::Parser {
 
   void handle(Message& m, bool was_first) {
     switch (m.type) {
-      case 'B': return flag_bits(m, was_first);
-      case 'F': return format(m);
-      case 'I': return info(m);
-      case 'M': return info_multi(m);
-      case 'P': return parameter(m);
-      case 'Q': return default_parameter(m);
-      case 'A': return add_logged(m);
-      case 'R': return remove_logged(m);
-      case 'D': return data(m);
+      case 'B':
+        return flag_bits(m, was_first);
+      case 'F':
+        return format(m);
+      case 'I':
+        return info(m);
+      case 'M':
+        return info_multi(m);
+      case 'P':
+        return parameter(m);
+      case 'Q':
+        return default_parameter(m);
+      case 'A':
+        return add_logged(m);
+      case 'R':
+        return remove_logged(m);
+      case 'D':
+        return data(m);
       case 'L':
-      case 'C': return logged_string(m);
-      case 'S': return sync(m);
-      case 'O': return dropout(m);
-      default: ++log_.unknown_count_; return;  // the format says: skip what you do not know
+      case 'C':
+        return logged_string(m);
+      case 'S':
+        return sync(m);
+      case 'O':
+        return dropout(m);
+      default:
+        ++log_.unknown_count_;
+        return;  // the format says: skip what you do not know
     }
   }
 
@@ -398,11 +441,16 @@ class Log::Parser {
     std::string_view type, name;
     if (!split_key(key, type, name)) m.fail("parameter with a bad key '" + std::string(key) + "'");
     Parameter p;
-    if (type == "float") p.is_float = true;
-    else if (type != "int32_t") m.fail("parameter " + std::string(name) + " has type " + std::string(type) + " (int32_t or float expected)");
-    if (value_len != 4) m.fail("parameter " + std::string(name) + " has " + std::to_string(value_len) + " value bytes, 4 expected");
-    if (p.is_float) p.f = load<float>(value);
-    else p.i = load<int32_t>(value);
+    if (type == "float")
+      p.is_float = true;
+    else if (type != "int32_t")
+      m.fail("parameter " + std::string(name) + " has type " + std::string(type) + " (int32_t or float expected)");
+    if (value_len != 4)
+      m.fail("parameter " + std::string(name) + " has " + std::to_string(value_len) + " value bytes, 4 expected");
+    if (p.is_float)
+      p.f = load<float>(value);
+    else
+      p.i = load<int32_t>(value);
     name_out = std::string(name);
     return p;
   }
@@ -410,8 +458,10 @@ class Log::Parser {
   void parameter(Message& m) {
     std::string name;
     const Parameter prm = read_param(m, name);
-    if (in_data_) log_.param_changes_.push_back({last_ts_, name, prm});
-    else log_.params_[name] = prm;
+    if (in_data_)
+      log_.param_changes_.push_back({last_ts_, name, prm});
+    else
+      log_.params_[name] = prm;
   }
 
   void default_parameter(Message& m) {
@@ -455,7 +505,8 @@ class Log::Parser {
     if (depth > 16) fail(at, "message format '" + name + "' nests too deeply (a cycle?)");
     uint64_t off = 0;
     for (auto& fd : f.fields) {
-      const uint64_t elem = fd.base == BaseType::Nested ? resolve(fd.type, at, depth + 1)->size : base_type_size(fd.base);
+      const uint64_t elem =
+          fd.base == BaseType::Nested ? resolve(fd.type, at, depth + 1)->size : base_type_size(fd.base);
       fd.offset = static_cast<uint32_t>(off);
       const uint64_t size = elem * (fd.array_len == 0 ? 1 : fd.array_len);
       off += size;
@@ -501,7 +552,8 @@ class Log::Parser {
   void data(Message& m) {
     in_data_ = true;
     const uint16_t id = load<uint16_t>(m.need(2, "msg id"));
-    if (active_[id] < 0) m.fail("data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
+    if (active_[id] < 0)
+      m.fail("data message for msg id " + std::to_string(id) + ", which no add_logged message declared");
     Topic& t = log_.topics_[static_cast<size_t>(active_[id])];
     // PX4 leaves the trailing padding out of the data (its format still lists it): accept any length
     // that holds every real field, and fill the rest with zeros.

@@ -13,13 +13,27 @@
 
 namespace nnfc::ulog {
 
-enum class BaseType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float, Double, Bool, Char, Nested };
+enum class BaseType : uint8_t {
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float,
+  Double,
+  Bool,
+  Char,
+  Nested
+};
 
 // Size in bytes of a builtin type (0 for Nested).
 uint32_t base_type_size(BaseType t);
 
 struct FieldDef {
-  std::string type;    // as written: "float", "uint8_t", or a nested format's name
+  std::string type;  // as written: "float", "uint8_t", or a nested format's name
   std::string name;
   BaseType base;
   uint32_t array_len;  // 0: scalar
@@ -49,14 +63,14 @@ struct Parameter {
   double value() const { return is_float ? static_cast<double>(f) : static_cast<double>(i); }
 };
 
-struct ParameterChange {  // a 'P' message in the data section
+struct ParameterChange {        // a 'P' message in the data section
   uint64_t after_timestamp_us;  // timestamp of the last data message before it
   std::string name;
   Parameter value;
 };
 
 struct LoggedString {
-  uint8_t level;  // 0 emergency ... 7 debug (the file holds the ASCII digit)
+  uint8_t level;                // 0 emergency ... 7 debug (the file holds the ASCII digit)
   std::optional<uint16_t> tag;  // tagged strings ('C') only
   uint64_t timestamp_us;
   std::string text;
@@ -90,7 +104,7 @@ class Topic {
   uint64_t timestamp_us(size_t i) const;
   const Leaf& leaf(std::string_view path) const;  // throws if the topic has no such field
   bool has(std::string_view path) const;
-  double value(size_t i, const Leaf& leaf) const;  // numeric leaves
+  double value(size_t i, const Leaf& leaf) const;              // numeric leaves
   std::string string_value(size_t i, const Leaf& leaf) const;  // char[N] leaves (trailing NULs dropped)
   std::vector<double> series(std::string_view path) const;
   std::vector<double> times_s() const;  // timestamps in seconds

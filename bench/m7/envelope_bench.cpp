@@ -39,8 +39,8 @@ int main() {
   }
   g_env.configure(g_params, g_airframe);
   g_env.reset(0.f);
-  const float init[16] = {0.9962f, 0.0436f, 0.0523f, 0.01f, 0.3f, -0.2f, -1.0f, 0.8f, -0.4f, 0.1f,
-                          0.5f, -0.3f, 0.05f, 4.1f, 4.3f, 3.9f};
+  const float init[16] = {0.9962f, 0.0436f, 0.0523f, 0.01f, 0.3f,  -0.2f, -1.0f, 0.8f,
+                          -0.4f,   0.1f,    0.5f,    -0.3f, 0.05f, 4.1f,  4.3f,  3.9f};
   for (int i = 0; i < 16; ++i) g_in[i] = init[i];
   bench_begin();
   bench_end();

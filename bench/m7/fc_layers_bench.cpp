@@ -32,7 +32,8 @@ __attribute__((noinline)) void plain_fc_i8(const int8_t* x, const int8_t* w, con
     for (int i = 0; i < in; ++i) acc += (x[i] + p.input_offset) * w[o * in + i];
     acc += bias[o];
     const int c = p.per_channel ? o : 0;
-    const int32_t v = nnfc::nn::kernels::multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c]) + p.output_offset;
+    const int32_t v =
+        nnfc::nn::kernels::multiply_by_quantized_multiplier(acc, p.multiplier[c], p.shift[c]) + p.output_offset;
     y[o] = int8_t(v < p.act_min ? p.act_min : (v > p.act_max ? p.act_max : v));
   }
 }

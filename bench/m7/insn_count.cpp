@@ -79,10 +79,14 @@ bool parse_trace_line(std::string_view line, uint32_t* pc) {
   for (; i < line.size(); ++i, ++digits) {
     const char c = line[i];
     int d;
-    if (c >= '0' && c <= '9') d = c - '0';
-    else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-    else if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-    else break;
+    if (c >= '0' && c <= '9')
+      d = c - '0';
+    else if (c >= 'a' && c <= 'f')
+      d = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F')
+      d = c - 'A' + 10;
+    else
+      break;
     v = v * 16 + static_cast<uint64_t>(d);
   }
   if (digits == 0 || digits > 16 || i >= line.size() || line[i] != '/') return false;
@@ -156,7 +160,8 @@ uint32_t symbol_address(const std::string& nm, const std::string& elf, const std
   std::array<char, 4096> buf;
   for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
   const int status = pclose(p);
-  if (exit_status_of(status) != 0) throw std::runtime_error(nm + " " + elf + " failed: is binutils-arm-none-eabi installed?");
+  if (exit_status_of(status) != 0)
+    throw std::runtime_error(nm + " " + elf + " failed: is binutils-arm-none-eabi installed?");
   std::istringstream lines(out);
   for (std::string l; std::getline(lines, l);) {
     std::istringstream f(l);
@@ -182,7 +187,8 @@ CountResult count_instructions(const std::string& elf, const CountOptions& o) {
   r.console = console.read();
   r.total = counter.total();
   r.regions = counter.regions();
-  if (r.exit_status == 127) throw std::runtime_error(o.qemu + ": not found (install qemu-system-arm: scripts/setup.sh)");
+  if (r.exit_status == 127)
+    throw std::runtime_error(o.qemu + ": not found (install qemu-system-arm: scripts/setup.sh)");
   return r;
 }
 
@@ -192,7 +198,8 @@ CountResult run_image(const std::string& elf, const CountOptions& o) {
   CountResult r;
   r.exit_status = exit_status_of(std::system(qemu_command(elf, o, false, console.path).c_str()));
   r.console = console.read();
-  if (r.exit_status == 127) throw std::runtime_error(o.qemu + ": not found (install qemu-system-arm: scripts/setup.sh)");
+  if (r.exit_status == 127)
+    throw std::runtime_error(o.qemu + ": not found (install qemu-system-arm: scripts/setup.sh)");
   return r;
 }
 

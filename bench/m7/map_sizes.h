@@ -15,9 +15,9 @@
 namespace nnfc::bench::m7 {
 
 struct InputSection {
-  std::string output;   // output section: .text, .data, .bss, ...
-  std::string name;     // input section: .text._ZN..., .bss.nnfc_policy_arena, *fill*
-  std::string file;     // object or archive(member); empty for fill
+  std::string output;  // output section: .text, .data, .bss, ...
+  std::string name;    // input section: .text._ZN..., .bss.nnfc_policy_arena, *fill*
+  std::string file;    // object or archive(member); empty for fill
   uint64_t address = 0;
   uint64_t size = 0;
 };
@@ -70,7 +70,7 @@ inline std::vector<InputSection> parse_map(std::istream& in, const std::string& 
       pending.clear();
       continue;
     }
-    if (line.size() > 1 && line[1] == '.' ) {  // " .name [addr size file]"
+    if (line.size() > 1 && line[1] == '.') {  // " .name [addr size file]"
       if (tok.size() >= 4 && hex(tok[1], addr) && hex(tok[2], size)) {
         out.push_back({current, tok[0], tok[3], addr, size});
         pending.clear();

@@ -45,7 +45,8 @@ int main() {
   for (int i = 0; i < 4; ++i) g_airframe.motors[i].max_thrust = 20.f;
   g_airframe.mass = 1.656f;
   const float arms[4][2] = {{0.174f, 0.174f}, {-0.174f, -0.174f}, {0.174f, -0.174f}, {-0.174f, 0.174f}};
-  for (int i = 0; i < 4; ++i) g_airframe.motors[i].position[0] = arms[i][0], g_airframe.motors[i].position[1] = arms[i][1];
+  for (int i = 0; i < 4; ++i)
+    g_airframe.motors[i].position[0] = arms[i][0], g_airframe.motors[i].position[1] = arms[i][1];
   g_airframe.inertia[0] = g_airframe.inertia[1] = 0.0139f;
   g_airframe.inertia[2] = 0.0246f;
   nnfc::nn::Error err;
@@ -71,7 +72,7 @@ int main() {
   bench_end();
   int published = 0;
   for (int step = 0; step < 4; ++step) {  // step 0 enters the mode (takes the hold point): not measured
-    g_clock.advance_us(1538);  // 650 Hz
+    g_clock.advance_us(1538);             // 650 Hz
     msg::vehicle_attitude_s a{};
     a.timestamp = a.timestamp_sample = g_clock.now_us();
     a.q[0] = 0.9998f, a.q[1] = 0.01f, a.q[2] = -0.015f, a.q[3] = 0.005f;

@@ -1,8 +1,8 @@
 // Instruction counts of one X500 policy inference (nn::Interpreter::invoke; nnfc's policy,
-// models/x500_ppo.tflite) on the emulated M7, for bench/m7/insn_count.h. Regions: 0 = empty begin/end pair (subtract it), 1..3 = invoke() on the
-// policy_golden.json inputs zeros, all 0.1, ramp. Also prints, as "bench: key=value" lines, the
-// arena size, the engine objects' sizes and the stack depth of invoke() (painted stack).
-// The same source built for the STM32H743 memory map gives the size figures (map file).
+// models/x500_ppo.tflite) on the emulated M7, for bench/m7/insn_count.h. Regions: 0 = empty begin/end pair (subtract
+// it), 1..3 = invoke() on the policy_golden.json inputs zeros, all 0.1, ramp. Also prints, as "bench: key=value" lines,
+// the arena size, the engine objects' sizes and the stack depth of invoke() (painted stack). The same source built for
+// the STM32H743 memory map gives the size figures (map file).
 #include <stdint.h>
 
 #include "bench.h"
@@ -70,7 +70,8 @@ int main() {
   nnfc_policy_interpreter.invoke();
   uint32_t* low = _sstack;
   while (low < sp && *low == kPaint) ++low;
-  report("stack_bytes_invoke", static_cast<uint64_t>(reinterpret_cast<uintptr_t>(sp) - reinterpret_cast<uintptr_t>(low)));
+  report("stack_bytes_invoke",
+         static_cast<uint64_t>(reinterpret_cast<uintptr_t>(sp) - reinterpret_cast<uintptr_t>(low)));
   report("arena_bytes", nnfc_policy_model.arena_bytes());
   report("model_object_bytes", sizeof(nnfc_policy_model));
   report("interpreter_object_bytes", sizeof(nnfc::nn::Interpreter));

@@ -8,14 +8,21 @@ namespace nnfc::core {
 inline constexpr float kPi = 3.14159265358979f;
 inline constexpr float kGravity = 9.80665f;  // m/s^2, +z (down) in NED
 
-template <class T> constexpr T clamp(T v, T lo, T hi) { return v < lo ? lo : (v > hi ? hi : v); }
+template <class T>
+constexpr T clamp(T v, T lo, T hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 struct Vec3 {
   float x = 0, y = 0, z = 0;
   constexpr Vec3() = default;
   constexpr Vec3(float x_, float y_, float z_) : x(x_), y(y_), z(z_) {}
   static Vec3 from(const float v[3]) { return {v[0], v[1], v[2]}; }
-  void to(float v[3]) const { v[0] = x; v[1] = y; v[2] = z; }
+  void to(float v[3]) const {
+    v[0] = x;
+    v[1] = y;
+    v[2] = z;
+  }
   constexpr float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
   float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
   constexpr Vec3 operator+(const Vec3& o) const { return {x + o.x, y + o.y, z + o.z}; }
@@ -23,23 +30,51 @@ struct Vec3 {
   constexpr Vec3 operator-() const { return {-x, -y, -z}; }
   constexpr Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
   constexpr Vec3 operator/(float s) const { return {x / s, y / s, z / s}; }
-  Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  Vec3& operator*=(float s) { x *= s; y *= s; z *= s; return *this; }
+  Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  Vec3& operator*=(float s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
   constexpr float dot(const Vec3& o) const { return x * o.x + y * o.y + z * o.z; }
   constexpr Vec3 cross(const Vec3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
   constexpr Vec3 emult(const Vec3& o) const { return {x * o.x, y * o.y, z * o.z}; }
   float norm() const { return sqrtf(dot(*this)); }
   constexpr float norm_squared() const { return dot(*this); }
-  Vec3 normalized() const { float n = norm(); return n > 0 ? *this / n : Vec3{}; }
+  Vec3 normalized() const {
+    float n = norm();
+    return n > 0 ? *this / n : Vec3{};
+  }
   bool finite() const { return isfinite(x) && isfinite(y) && isfinite(z); }
 };
 constexpr Vec3 operator*(float s, const Vec3& v) { return v * s; }
 
 struct Mat3 {
   float m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  static constexpr Mat3 identity() { Mat3 r; r.m[0][0] = r.m[1][1] = r.m[2][2] = 1; return r; }
-  static constexpr Mat3 diag(const Vec3& d) { Mat3 r; r.m[0][0] = d.x; r.m[1][1] = d.y; r.m[2][2] = d.z; return r; }
+  static constexpr Mat3 identity() {
+    Mat3 r;
+    r.m[0][0] = r.m[1][1] = r.m[2][2] = 1;
+    return r;
+  }
+  static constexpr Mat3 diag(const Vec3& d) {
+    Mat3 r;
+    r.m[0][0] = d.x;
+    r.m[1][1] = d.y;
+    r.m[2][2] = d.z;
+    return r;
+  }
   constexpr float operator()(int r, int c) const { return m[r][c]; }
   float& operator()(int r, int c) { return m[r][c]; }
   constexpr Vec3 row(int r) const { return {m[r][0], m[r][1], m[r][2]}; }
@@ -64,7 +99,12 @@ struct Quat {
   constexpr Quat() = default;
   constexpr Quat(float w_, float x_, float y_, float z_) : w(w_), x(x_), y(y_), z(z_) {}
   static Quat from(const float q[4]) { return {q[0], q[1], q[2], q[3]}; }
-  void to(float q[4]) const { q[0] = w; q[1] = x; q[2] = y; q[3] = z; }
+  void to(float q[4]) const {
+    q[0] = w;
+    q[1] = x;
+    q[2] = y;
+    q[3] = z;
+  }
   constexpr Vec3 imag() const { return {x, y, z}; }
 
   // Hamilton product: (a*b) rotates by b first, then by a.
@@ -94,9 +134,15 @@ struct Quat {
   constexpr Mat3 to_dcm() const {
     Mat3 r;
     float ww = w * w, xx = x * x, yy = y * y, zz = z * z;
-    r.m[0][0] = ww + xx - yy - zz; r.m[0][1] = 2 * (x * y - w * z); r.m[0][2] = 2 * (x * z + w * y);
-    r.m[1][0] = 2 * (x * y + w * z); r.m[1][1] = ww - xx + yy - zz; r.m[1][2] = 2 * (y * z - w * x);
-    r.m[2][0] = 2 * (x * z - w * y); r.m[2][1] = 2 * (y * z + w * x); r.m[2][2] = ww - xx - yy + zz;
+    r.m[0][0] = ww + xx - yy - zz;
+    r.m[0][1] = 2 * (x * y - w * z);
+    r.m[0][2] = 2 * (x * z + w * y);
+    r.m[1][0] = 2 * (x * y + w * z);
+    r.m[1][1] = ww - xx + yy - zz;
+    r.m[1][2] = 2 * (y * z - w * x);
+    r.m[2][0] = 2 * (x * z - w * y);
+    r.m[2][1] = 2 * (y * z + w * x);
+    r.m[2][2] = ww - xx - yy + zz;
     return r;
   }
   static Quat from_dcm(const Mat3& r);

@@ -14,10 +14,22 @@ enum class FieldType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int6
 
 constexpr uint32_t field_type_size(FieldType t) {
   switch (t) {
-    case FieldType::Int8: case FieldType::UInt8: case FieldType::Bool: case FieldType::Char: return 1;
-    case FieldType::Int16: case FieldType::UInt16: return 2;
-    case FieldType::Int32: case FieldType::UInt32: case FieldType::Float: return 4;
-    case FieldType::Int64: case FieldType::UInt64: case FieldType::Double: return 8;
+    case FieldType::Int8:
+    case FieldType::UInt8:
+    case FieldType::Bool:
+    case FieldType::Char:
+      return 1;
+    case FieldType::Int16:
+    case FieldType::UInt16:
+      return 2;
+    case FieldType::Int32:
+    case FieldType::UInt32:
+    case FieldType::Float:
+      return 4;
+    case FieldType::Int64:
+    case FieldType::UInt64:
+    case FieldType::Double:
+      return 8;
   }
   return 0;
 }
@@ -40,22 +52,33 @@ struct MessageFormat {
 };
 
 namespace detail {
-template <class T> constexpr FieldType scalar_field_type() {
+template <class T>
+constexpr FieldType scalar_field_type() {
   using U = std::remove_cv_t<T>;
-  if constexpr (std::is_same_v<U, bool>) return FieldType::Bool;
-  else if constexpr (std::is_same_v<U, char>) return FieldType::Char;
-  else if constexpr (std::is_same_v<U, float>) return FieldType::Float;
-  else if constexpr (std::is_same_v<U, double>) return FieldType::Double;
-  else if constexpr (std::is_enum_v<U>) return scalar_field_type<std::underlying_type_t<U>>();
+  if constexpr (std::is_same_v<U, bool>)
+    return FieldType::Bool;
+  else if constexpr (std::is_same_v<U, char>)
+    return FieldType::Char;
+  else if constexpr (std::is_same_v<U, float>)
+    return FieldType::Float;
+  else if constexpr (std::is_same_v<U, double>)
+    return FieldType::Double;
+  else if constexpr (std::is_enum_v<U>)
+    return scalar_field_type<std::underlying_type_t<U>>();
   else {
     static_assert(std::is_integral_v<U> && sizeof(U) <= 8, "message field: unsupported member type");
-    if constexpr (sizeof(U) == 1) return std::is_signed_v<U> ? FieldType::Int8 : FieldType::UInt8;
-    else if constexpr (sizeof(U) == 2) return std::is_signed_v<U> ? FieldType::Int16 : FieldType::UInt16;
-    else if constexpr (sizeof(U) == 4) return std::is_signed_v<U> ? FieldType::Int32 : FieldType::UInt32;
-    else return std::is_signed_v<U> ? FieldType::Int64 : FieldType::UInt64;
+    if constexpr (sizeof(U) == 1)
+      return std::is_signed_v<U> ? FieldType::Int8 : FieldType::UInt8;
+    else if constexpr (sizeof(U) == 2)
+      return std::is_signed_v<U> ? FieldType::Int16 : FieldType::UInt16;
+    else if constexpr (sizeof(U) == 4)
+      return std::is_signed_v<U> ? FieldType::Int32 : FieldType::UInt32;
+    else
+      return std::is_signed_v<U> ? FieldType::Int64 : FieldType::UInt64;
   }
 }
-template <class M> constexpr Field make_field(const char* name, size_t offset) {
+template <class M>
+constexpr Field make_field(const char* name, size_t offset) {
   static_assert(std::rank_v<M> <= 1, "message field: only one-dimensional arrays");
   using E = std::remove_extent_t<M>;
   return Field{name, scalar_field_type<E>(), static_cast<uint16_t>(std::rank_v<M> == 1 ? std::extent_v<M> : 1),
@@ -90,7 +113,10 @@ constexpr uint32_t fields_size(const MessageFormat& f) {
 
 // The format of message type T, found by argument-dependent lookup of the message_format() overload
 // that NNFC_MSG_FORMAT defines beside the struct.
-template <class T> constexpr const MessageFormat& format_of() { return message_format(static_cast<const T*>(nullptr)); }
+template <class T>
+constexpr const MessageFormat& format_of() {
+  return message_format(static_cast<const T*>(nullptr));
+}
 
 }  // namespace nnfc::core
 
@@ -101,12 +127,12 @@ template <class T> constexpr const MessageFormat& format_of() { return message_f
 // NNFC_MSG_FORMAT(vehicle_attitude_s, "vehicle_attitude", NNFC_MSG_FIELD(...), ...): in the message's
 // namespace, after the struct. Defines vehicle_attitude_s_fields, vehicle_attitude_s_format and the
 // message_format() overload; checks that the table starts with the timestamp and covers every member.
-#define NNFC_MSG_FORMAT(Struct, topic_name, ...)                                                           \
-  inline constexpr ::nnfc::core::Field Struct##_fields[] = {__VA_ARGS__};                                  \
-  inline constexpr ::nnfc::core::MessageFormat Struct##_format =                                           \
-      ::nnfc::core::make_format<Struct>(topic_name, Struct##_fields);                                      \
+#define NNFC_MSG_FORMAT(Struct, topic_name, ...)                                                         \
+  inline constexpr ::nnfc::core::Field Struct##_fields[] = {__VA_ARGS__};                                \
+  inline constexpr ::nnfc::core::MessageFormat Struct##_format =                                         \
+      ::nnfc::core::make_format<Struct>(topic_name, Struct##_fields);                                    \
   constexpr const ::nnfc::core::MessageFormat& message_format(const Struct*) { return Struct##_format; } \
-  static_assert(offsetof(Struct, timestamp) == 0 && Struct##_fields[0].offset == 0,                        \
-                #Struct ": timestamp must be the first member and field");                                 \
-  static_assert(::nnfc::core::covers_all_members(Struct##_format, alignof(Struct)),                     \
+  static_assert(offsetof(Struct, timestamp) == 0 && Struct##_fields[0].offset == 0,                      \
+                #Struct ": timestamp must be the first member and field");                               \
+  static_assert(::nnfc::core::covers_all_members(Struct##_format, alignof(Struct)),                      \
                 #Struct ": the field table must list every member, in order");

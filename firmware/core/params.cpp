@@ -7,14 +7,22 @@ namespace nnfc::core {
 
 const char* to_string(ParamResult r) {
   switch (r) {
-    case ParamResult::Ok: return "ok";
-    case ParamResult::UnknownName: return "unknown parameter";
-    case ParamResult::OutOfRange: return "value out of range";
-    case ParamResult::NotInteger: return "integer parameter given a fractional value";
-    case ParamResult::NotFinite: return "value is not a finite number";
-    case ParamResult::Full: return "parameter store full";
-    case ParamResult::Duplicate: return "parameter defined twice with different definitions";
-    case ParamResult::BadDefinition: return "bad parameter definition";
+    case ParamResult::Ok:
+      return "ok";
+    case ParamResult::UnknownName:
+      return "unknown parameter";
+    case ParamResult::OutOfRange:
+      return "value out of range";
+    case ParamResult::NotInteger:
+      return "integer parameter given a fractional value";
+    case ParamResult::NotFinite:
+      return "value is not a finite number";
+    case ParamResult::Full:
+      return "parameter store full";
+    case ParamResult::Duplicate:
+      return "parameter defined twice with different definitions";
+    case ParamResult::BadDefinition:
+      return "bad parameter definition";
   }
   return "?";
 }

@@ -22,12 +22,12 @@ struct ParamDef {
 enum class ParamResult : uint8_t {
   Ok,
   UnknownName,
-  OutOfRange,   // value outside [min, max]
-  NotInteger,   // an Int32 parameter given a fractional value
+  OutOfRange,  // value outside [min, max]
+  NotInteger,  // an Int32 parameter given a fractional value
   NotFinite,
-  Full,         // add(): the store has no room for the table
-  Duplicate,    // add(): a name already defined differently
-  BadDefinition // add(): default outside [min, max], or a bad name
+  Full,          // add(): the store has no room for the table
+  Duplicate,     // add(): a name already defined differently
+  BadDefinition  // add(): default outside [min, max], or a bad name
 };
 const char* to_string(ParamResult r);
 
@@ -39,7 +39,10 @@ class Params {
   // Adds a table (kept by pointer: pass static storage). A name already present with the same type,
   // default and range is shared (e.g. THR_MDL_FAC used by two modules); any other clash is refused.
   ParamResult add(const ParamDef* defs, int count);
-  template <int N> ParamResult add(const ParamDef (&defs)[N]) { return add(defs, N); }
+  template <int N>
+  ParamResult add(const ParamDef (&defs)[N]) {
+    return add(defs, N);
+  }
 
   int find(const char* name) const;  // index or -1
   int count() const { return count_; }

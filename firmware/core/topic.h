@@ -78,7 +78,10 @@ class Subscription {
  public:
   Subscription() = default;
   explicit Subscription(const Topic<T>& topic) : topic_(&topic) {}
-  void subscribe(const Topic<T>& topic) { topic_ = &topic; seen_ = 0; }
+  void subscribe(const Topic<T>& topic) {
+    topic_ = &topic;
+    seen_ = 0;
+  }
   bool valid() const { return topic_ != nullptr; }
 
   // True when the topic was published since this subscription last copied it.

@@ -28,8 +28,10 @@ void WorkItem::schedule() {
 
 void WorkQueue::push(WorkItem& item) {
   item.next_ = nullptr;
-  if (tail_) tail_->next_ = &item;
-  else head_ = &item;
+  if (tail_)
+    tail_->next_ = &item;
+  else
+    head_ = &item;
   tail_ = &item;
 }
 

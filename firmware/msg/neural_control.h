@@ -14,7 +14,7 @@ struct neural_control_s {
   int32_t inference_time;   // us, model invoke only
 };
 #define NNFC_F(m) NNFC_MSG_FIELD(neural_control_s, m)
-NNFC_MSG_FORMAT(neural_control_s, "neural_control", NNFC_F(timestamp), NNFC_F(observation),
-                NNFC_F(network_output), NNFC_F(controller_time), NNFC_F(inference_time))
+NNFC_MSG_FORMAT(neural_control_s, "neural_control", NNFC_F(timestamp), NNFC_F(observation), NNFC_F(network_output),
+                NNFC_F(controller_time), NNFC_F(inference_time))
 #undef NNFC_F
 }  // namespace nnfc::msg

@@ -27,26 +27,26 @@
 #include "msg/vehicle_torque_setpoint.h"
 
 // X(member name, message struct)
-#define NNFC_TOPICS(X)                                        \
-  X(sensor_gyro, sensor_gyro_s)                               \
-  X(sensor_accel, sensor_accel_s)                             \
-  X(vehicle_odometry, vehicle_odometry_s)                     \
-  X(vehicle_angular_velocity, vehicle_angular_velocity_s)     \
-  X(vehicle_attitude, vehicle_attitude_s)                     \
-  X(vehicle_local_position, vehicle_local_position_s)         \
-  X(trajectory_setpoint, trajectory_setpoint_s)               \
-  X(vehicle_attitude_setpoint, vehicle_attitude_setpoint_s)   \
-  X(vehicle_rates_setpoint, vehicle_rates_setpoint_s)         \
-  X(vehicle_torque_setpoint, vehicle_torque_setpoint_s)       \
-  X(vehicle_thrust_setpoint, vehicle_thrust_setpoint_s)       \
-  X(actuator_motors, actuator_motors_s)                       \
-  X(vehicle_control_mode, vehicle_control_mode_s)             \
-  X(vehicle_status, vehicle_status_s)                         \
-  X(vehicle_command, vehicle_command_s)                       \
-  X(vehicle_command_ack, vehicle_command_ack_s)               \
-  X(neural_control, neural_control_s)                         \
-  X(mission_status, mission_status_s)                         \
-  X(home_position, home_position_s)                           \
+#define NNFC_TOPICS(X)                                      \
+  X(sensor_gyro, sensor_gyro_s)                             \
+  X(sensor_accel, sensor_accel_s)                           \
+  X(vehicle_odometry, vehicle_odometry_s)                   \
+  X(vehicle_angular_velocity, vehicle_angular_velocity_s)   \
+  X(vehicle_attitude, vehicle_attitude_s)                   \
+  X(vehicle_local_position, vehicle_local_position_s)       \
+  X(trajectory_setpoint, trajectory_setpoint_s)             \
+  X(vehicle_attitude_setpoint, vehicle_attitude_setpoint_s) \
+  X(vehicle_rates_setpoint, vehicle_rates_setpoint_s)       \
+  X(vehicle_torque_setpoint, vehicle_torque_setpoint_s)     \
+  X(vehicle_thrust_setpoint, vehicle_thrust_setpoint_s)     \
+  X(actuator_motors, actuator_motors_s)                     \
+  X(vehicle_control_mode, vehicle_control_mode_s)           \
+  X(vehicle_status, vehicle_status_s)                       \
+  X(vehicle_command, vehicle_command_s)                     \
+  X(vehicle_command_ack, vehicle_command_ack_s)             \
+  X(neural_control, neural_control_s)                       \
+  X(mission_status, mission_status_s)                       \
+  X(home_position, home_position_s)                         \
   X(mode_status, mode_status_s)
 
 namespace nnfc::msg {
@@ -57,7 +57,8 @@ struct Topics {
 #undef NNFC_X
 
   // Calls f(core::TopicBase&) for each topic, in NNFC_TOPICS order.
-  template <class F> void for_each(F&& f) {
+  template <class F>
+  void for_each(F&& f) {
 #define NNFC_X(member, type) f(static_cast<core::TopicBase&>(member));
     NNFC_TOPICS(NNFC_X)
 #undef NNFC_X

@@ -9,7 +9,7 @@ namespace nnfc::msg {
 struct vehicle_attitude_setpoint_s {
   uint64_t timestamp;
   float q_d[4];
-  float thrust_body[3];  // [-1, 1]
+  float thrust_body[3];    // [-1, 1]
   float yaw_sp_move_rate;  // rad/s feed-forward
 };
 #define NNFC_F(m) NNFC_MSG_FIELD(vehicle_attitude_setpoint_s, m)

@@ -6,11 +6,11 @@
 
 namespace nnfc::msg {
 struct vehicle_command_s {
-  static constexpr uint32_t kNavLand = 21;               // land here
-  static constexpr uint32_t kNavTakeoff = 22;            // param7: altitude above the arming point, m (NaN: MIS_TAKEOFF_ALT)
-  static constexpr uint32_t kDoSetMode = 176;            // param1: flight mode id (Commander::mode_id("name"))
-  static constexpr uint32_t kMissionStart = 300;         // start the mission module (setpoint_square)
-  static constexpr uint32_t kComponentArmDisarm = 400;   // param1: 1 arm, 0 disarm; param2 21196: force
+  static constexpr uint32_t kNavLand = 21;        // land here
+  static constexpr uint32_t kNavTakeoff = 22;     // param7: altitude above the arming point, m (NaN: MIS_TAKEOFF_ALT)
+  static constexpr uint32_t kDoSetMode = 176;     // param1: flight mode id (Commander::mode_id("name"))
+  static constexpr uint32_t kMissionStart = 300;  // start the mission module (setpoint_square)
+  static constexpr uint32_t kComponentArmDisarm = 400;  // param1: 1 arm, 0 disarm; param2 21196: force
   static constexpr float kForceMagic = 21196.f;
   uint64_t timestamp;
   uint32_t command;

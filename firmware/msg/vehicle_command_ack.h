@@ -13,8 +13,8 @@ struct vehicle_command_ack_s {
   uint64_t timestamp;
   uint32_t command;
   uint8_t result;
-  uint8_t source;    // the command's source
-  char reason[64];   // "" when accepted
+  uint8_t source;   // the command's source
+  char reason[64];  // "" when accepted
 };
 #define NNFC_F(m) NNFC_MSG_FIELD(vehicle_command_ack_s, m)
 NNFC_MSG_FORMAT(vehicle_command_ack_s, "vehicle_command_ack", NNFC_F(timestamp), NNFC_F(command), NNFC_F(result),

@@ -19,8 +19,7 @@ struct vehicle_local_position_s {
 };
 #define NNFC_F(m) NNFC_MSG_FIELD(vehicle_local_position_s, m)
 NNFC_MSG_FORMAT(vehicle_local_position_s, "vehicle_local_position", NNFC_F(timestamp), NNFC_F(timestamp_sample),
-                NNFC_F(x), NNFC_F(y), NNFC_F(z), NNFC_F(vx), NNFC_F(vy), NNFC_F(vz), NNFC_F(ax), NNFC_F(ay),
-                NNFC_F(az), NNFC_F(heading), NNFC_F(xy_valid), NNFC_F(z_valid), NNFC_F(v_xy_valid),
-                NNFC_F(v_z_valid))
+                NNFC_F(x), NNFC_F(y), NNFC_F(z), NNFC_F(vx), NNFC_F(vy), NNFC_F(vz), NNFC_F(ax), NNFC_F(ay), NNFC_F(az),
+                NNFC_F(heading), NNFC_F(xy_valid), NNFC_F(z_valid), NNFC_F(v_xy_valid), NNFC_F(v_z_valid))
 #undef NNFC_F
 }  // namespace nnfc::msg

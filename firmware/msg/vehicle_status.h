@@ -20,8 +20,8 @@ struct vehicle_status_s {
   char failsafe_reason[48];  // why the last failsafe happened ("" if none)
 };
 #define NNFC_F(m) NNFC_MSG_FIELD(vehicle_status_s, m)
-NNFC_MSG_FORMAT(vehicle_status_s, "vehicle_status", NNFC_F(timestamp), NNFC_F(armed_time),
-                NNFC_F(nav_state_timestamp), NNFC_F(arming_state), NNFC_F(nav_state), NNFC_F(failsafe),
-                NNFC_F(pre_flight_checks_pass), NNFC_F(landed), NNFC_F(nav_state_name), NNFC_F(failsafe_reason))
+NNFC_MSG_FORMAT(vehicle_status_s, "vehicle_status", NNFC_F(timestamp), NNFC_F(armed_time), NNFC_F(nav_state_timestamp),
+                NNFC_F(arming_state), NNFC_F(nav_state), NNFC_F(failsafe), NNFC_F(pre_flight_checks_pass),
+                NNFC_F(landed), NNFC_F(nav_state_name), NNFC_F(failsafe_reason))
 #undef NNFC_F
 }  // namespace nnfc::msg

@@ -5,7 +5,8 @@ namespace nnfc::nn::fb {
 
 bool Reader::table_at(uint32_t pos, Table* t, const char* what) {
   if (pos % 4 != 0) return fail(Status::kMalformed).s(what).s(" table misaligned at ").u(pos), false;
-  if (uint64_t(pos) + 4 > n_) return fail(Status::kTruncated).s(what).s(" table at ").u(pos).s(" past end of file"), false;
+  if (uint64_t(pos) + 4 > n_)
+    return fail(Status::kTruncated).s(what).s(" table at ").u(pos).s(" past end of file"), false;
   int32_t soff = int32_t(rd32(p_ + pos));
   int64_t vt = int64_t(pos) - soff;
   if (vt < 0 || vt % 2 != 0) return fail(Status::kMalformed).s(what).s(" vtable offset invalid"), false;
@@ -27,9 +28,11 @@ bool Reader::field(const Table& t, int id, uint32_t size, uint32_t* out, const c
   if (vo + 2 > t.vt_size) return true;
   uint16_t off = rd16(p_ + t.vt + vo);
   if (off == 0) return true;
-  if (uint32_t(off) + size > t.t_size) return fail(Status::kMalformed).s(what).s(": field ").i(id).s(" outside its table"), false;
+  if (uint32_t(off) + size > t.t_size)
+    return fail(Status::kMalformed).s(what).s(": field ").i(id).s(" outside its table"), false;
   uint32_t abs = t.pos + off;
-  if (abs % (size > 4 ? 4 : size) != 0) return fail(Status::kMalformed).s(what).s(": field ").i(id).s(" misaligned"), false;
+  if (abs % (size > 4 ? 4 : size) != 0)
+    return fail(Status::kMalformed).s(what).s(": field ").i(id).s(" misaligned"), false;
   *out = abs;
   return true;
 }
@@ -44,7 +47,10 @@ bool Reader::flag(const Table& t, int id, bool* v, const char* what) {
 bool Reader::ref(const Table& t, int id, uint32_t* target, const char* what) {
   uint32_t at;
   if (!field(t, id, 4, &at, what)) return false;
-  if (at == 0) { *target = 0; return true; }
+  if (at == 0) {
+    *target = 0;
+    return true;
+  }
   return follow(at, target, what);
 }
 
@@ -61,7 +67,8 @@ bool Reader::vec_at(uint32_t pos, uint32_t elem, Vec* v, const char* what) {
   if (uint64_t(pos) + 4 > n_) return fail(Status::kTruncated).s(what).s(": vector past end of file"), false;
   uint32_t len = rd32(p_ + pos);
   uint32_t data = pos + 4;
-  if (uint64_t(len) * elem > n_ - data) return fail(Status::kTruncated).s(what).s(": vector of ").u(len).s(" past end of file"), false;
+  if (uint64_t(len) * elem > n_ - data)
+    return fail(Status::kTruncated).s(what).s(": vector of ").u(len).s(" past end of file"), false;
   if (elem == 8 && data % 8 != 0) return fail(Status::kMalformed).s(what).s(": vector misaligned"), false;
   v->data = data;
   v->len = len;

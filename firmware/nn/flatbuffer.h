@@ -10,20 +10,32 @@
 
 namespace nnfc::nn::fb {
 
-inline uint16_t rd16(const uint8_t* p) { uint16_t v; memcpy(&v, p, 2); return v; }
-inline uint32_t rd32(const uint8_t* p) { uint32_t v; memcpy(&v, p, 4); return v; }
-inline uint64_t rd64(const uint8_t* p) { uint64_t v; memcpy(&v, p, 8); return v; }
+inline uint16_t rd16(const uint8_t* p) {
+  uint16_t v;
+  memcpy(&v, p, 2);
+  return v;
+}
+inline uint32_t rd32(const uint8_t* p) {
+  uint32_t v;
+  memcpy(&v, p, 4);
+  return v;
+}
+inline uint64_t rd64(const uint8_t* p) {
+  uint64_t v;
+  memcpy(&v, p, 8);
+  return v;
+}
 
 struct Table {
-  uint32_t pos = 0;       // table start (its soffset to the vtable)
-  uint32_t vt = 0;        // vtable start
+  uint32_t pos = 0;  // table start (its soffset to the vtable)
+  uint32_t vt = 0;   // vtable start
   uint16_t vt_size = 0;
   uint16_t t_size = 0;
 };
 
 struct Vec {
-  uint32_t data = 0;      // first element
-  uint32_t len = 0;       // element count (0 when absent)
+  uint32_t data = 0;  // first element
+  uint32_t len = 0;   // element count (0 when absent)
   bool present = false;
 };
 
@@ -44,7 +56,10 @@ class Reader {
   bool scalar(const Table& t, int id, T def, T* v, const char* what) {
     uint32_t at;
     if (!field(t, id, sizeof(T), &at, what)) return false;
-    if (at == 0) { *v = def; return true; }
+    if (at == 0) {
+      *v = def;
+      return true;
+    }
     memcpy(v, p_ + at, sizeof(T));
     return true;
   }

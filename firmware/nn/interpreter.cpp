@@ -18,7 +18,8 @@ Status Interpreter::init(const ModelBase& model, void* arena, size_t arena_size,
   if (reinterpret_cast<uintptr_t>(arena) % kArenaAlign != 0)
     return Msg(e, Status::kBadArgument).s("arena must be ").u(kArenaAlign).s("-byte aligned"), e->status;
   if (arena_size < model.arena_bytes())
-    return Msg(e, Status::kArenaTooSmall).s("arena is ").u(arena_size).s(" bytes, model needs ").u(model.arena_bytes()), e->status;
+    return Msg(e, Status::kArenaTooSmall).s("arena is ").u(arena_size).s(" bytes, model needs ").u(model.arena_bytes()),
+           e->status;
   uint8_t* base = static_cast<uint8_t*>(arena);
   memset(base, 0, model.arena_bytes());
   for (size_t k = 0; k < model.num_steps(); ++k)

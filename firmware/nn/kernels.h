@@ -72,16 +72,16 @@ int32_t multiply_by_quantized_multiplier(int32_t x, int32_t multiplier, int shif
 void quantize_multiplier(double real_multiplier, int32_t* multiplier, int* shift);
 
 struct FcInt8Params {
-  int32_t input_offset;      // -input zero point
-  int32_t output_offset;     // +output zero point
-  const int32_t* multiplier; // per output channel (or one entry, per_channel=false)
+  int32_t input_offset;       // -input zero point
+  int32_t output_offset;      // +output zero point
+  const int32_t* multiplier;  // per output channel (or one entry, per_channel=false)
   const int32_t* shift;
   bool per_channel;
   int32_t act_min, act_max;  // in output quantized units
 };
 // y[b*out+o] = clamp(requant(sum_i (x+input_offset)*w + bias[o]) + output_offset); weights zero point is 0.
-void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches,
-                        int in_dim, int out_dim, const FcInt8Params& p);
+void fully_connected_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8_t* y, int batches, int in_dim,
+                        int out_dim, const FcInt8Params& p);
 
 // int8 ADD / SUB / MUL with broadcasting (dims padded to kBroadcastRank), TFLite's reference integer
 // arithmetic. ADD/SUB: inputs rescaled to a common scale with 20 bits of headroom, summed, requantized;

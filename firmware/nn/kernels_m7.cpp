@@ -35,11 +35,12 @@
 #define NNFC_M7_REGS_6 "{s8-s13}", "{s16-s21}", "{s24-s29}"
 #define NNFC_M7_REGS_7 "{s8-s14}", "{s16-s22}", "{s24-s30}"
 #define NNFC_M7_REGS_8 "{s8-s15}", "{s16-s23}", "{s24-s31}"
-#define NNFC_M7_CHUNK_TEXT(xr, w0r, w1r, fma01, fma23)                                      \
-  "vldmia %[xp]!, " xr "\n\tvldmia %[w0]!, " w0r "\n\tvldmia %[w1]!, " w1r "\n\t" fma01 \
-  "vldmia %[w2]!, " w0r "\n\tvldmia %[w3]!, " w1r "\n\t" fma23
+#define NNFC_M7_CHUNK_TEXT(xr, w0r, w1r, fma01, fma23)                                                        \
+  "vldmia %[xp]!, " xr "\n\tvldmia %[w0]!, " w0r "\n\tvldmia %[w1]!, " w1r "\n\t" fma01 "vldmia %[w2]!, " w0r \
+  "\n\tvldmia %[w3]!, " w1r "\n\t" fma23
 #define NNFC_M7_CHUNK_TEXT_N(regs, fma01, fma23) NNFC_M7_CHUNK_TEXT(regs, fma01, fma23)
-#define NNFC_M7_CHUNK(n) NNFC_M7_CHUNK_TEXT_N(NNFC_M7_REGS_##n, NNFC_M7_FMA_##n("s0", "s1"), NNFC_M7_FMA_##n("s2", "s3"))
+#define NNFC_M7_CHUNK(n) \
+  NNFC_M7_CHUNK_TEXT_N(NNFC_M7_REGS_##n, NNFC_M7_FMA_##n("s0", "s1"), NNFC_M7_FMA_##n("s2", "s3"))
 #define NNFC_M7_REST(n) "1" #n ":\n\t" NNFC_M7_CHUNK(n) "b 9f\n\t"
 
 // Clamp of the four accumulators with lo in s4 and hi in s5.
@@ -52,7 +53,7 @@
 // per group the bias (4 floats, advancing) starts the accumulators, the input goes through in chunks
 // of 8 (a loop) and then the rest of 0..7 (a TBH jump to the chunk of that size), the clamp, and one
 // VSTM of the four results. row_bytes / 32 is the count of 8-chunks, (row_bytes / 4) % 8 the rest.
-#define NNFC_M7_GROUPS_ASM(CLAMP)                                                                  \
+#define NNFC_M7_GROUPS_ASM(CLAMP) \
   asm volatile(                                                                                   \
       "vldmia %[cnt], {s4-s5}\n\t"                                                                \
       "8:\n\t"                                                                                    \
@@ -94,9 +95,12 @@ template <Clamp C>
 __attribute__((noinline)) void row_groups(const float* x, const float* w, const float* bias, float* y, int groups,
                                           uint32_t row_bytes, const float* lohi) {
   const float *xp, *w1, *w2, *w3;
-  if constexpr (C == Clamp::kNone) NNFC_M7_GROUPS_ASM("");
-  else if constexpr (C == Clamp::kLow) NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW);
-  else NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW NNFC_M7_CLAMP_HIGH);
+  if constexpr (C == Clamp::kNone)
+    NNFC_M7_GROUPS_ASM("");
+  else if constexpr (C == Clamp::kLow)
+    NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW);
+  else
+    NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW NNFC_M7_CLAMP_HIGH);
 }
 
 // Zeros standing in for an absent bias, for up to kZeroRows rows per call of row_groups.
@@ -109,8 +113,8 @@ namespace {
 using RowGroups = void (*)(const float*, const float*, const float*, float*, int, uint32_t, const float*);
 
 // Batches, an absent bias, or 1..3 rows beyond the last group of four.
-__attribute__((noinline)) void fc_general(RowGroups groups, const float* x, const float* w, const float* bias,
-                                          float* y, int batches, int in_dim, int out_dim, const float* lohi) {
+__attribute__((noinline)) void fc_general(RowGroups groups, const float* x, const float* w, const float* bias, float* y,
+                                          int batches, int in_dim, int out_dim, const float* lohi) {
   const uint32_t row_bytes = static_cast<uint32_t>(in_dim) * 4u;
   const int full = out_dim & ~3;
   for (int b = 0; b < batches; ++b, x += in_dim, y += out_dim) {
@@ -131,7 +135,7 @@ __attribute__((noinline)) void fc_general(RowGroups groups, const float* x, cons
 void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
                          int out_dim, float lo, float hi) {
   const float lohi[2] = {lo, hi};
-  const RowGroups groups = hi < INFINITY ? row_groups<Clamp::kBoth>
+  const RowGroups groups = hi < INFINITY    ? row_groups<Clamp::kBoth>
                            : lo > -INFINITY ? row_groups<Clamp::kLow>
                                             : row_groups<Clamp::kNone>;
   if (batches == 1 && bias && (out_dim & 3) == 0 && out_dim > 0)  // the usual policy layer

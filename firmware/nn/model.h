@@ -28,17 +28,17 @@ namespace nnfc::nn {
 #endif
 inline constexpr size_t kMaxTensors = NNFC_NN_MAX_TENSORS;
 inline constexpr size_t kMaxOperators = NNFC_NN_MAX_OPERATORS;
-inline constexpr size_t kMaxIo = 4;          // graph inputs/outputs
-inline constexpr size_t kMaxOpInputs = 3;    // FULLY_CONNECTED: input, weights, bias
-inline constexpr size_t kArenaAlign = 16;    // arena base and every planned offset
+inline constexpr size_t kMaxIo = 4;        // graph inputs/outputs
+inline constexpr size_t kMaxOpInputs = 3;  // FULLY_CONNECTED: input, weights, bias
+inline constexpr size_t kArenaAlign = 16;  // arena base and every planned offset
 inline constexpr size_t kMaxArenaBytes = NNFC_NN_MAX_ARENA_BYTES;
 
 // 48 bytes on a 32-bit target: shapes, names, constant data and per-channel scales stay in the model.
 struct TensorInfo {
-  const int32_t* dims = nullptr;      // rank entries, the model's shape vector (verified aligned)
-  const char* name = "";              // NUL-terminated, points into the model
-  const uint8_t* data = nullptr;      // constant tensor: its bytes in the model; else nullptr
-  const uint8_t* scales_ = nullptr;   // in-model float vector (verified aligned)
+  const int32_t* dims = nullptr;          // rank entries, the model's shape vector (verified aligned)
+  const char* name = "";                  // NUL-terminated, points into the model
+  const uint8_t* data = nullptr;          // constant tensor: its bytes in the model; else nullptr
+  const uint8_t* scales_ = nullptr;       // in-model float vector (verified aligned)
   const uint8_t* zero_points_ = nullptr;  // in-model int64 vector, or nullptr
   uint32_t num_elements = 0;
   uint32_t bytes = 0;
@@ -46,25 +46,25 @@ struct TensorInfo {
   // per-channel scales are read in place through scale_at().
   float scale = 0.0f;
   int32_t zero_point = 0;
-  int32_t arena_offset = -1;          // activation tensor: byte offset in the arena; else -1
+  int32_t arena_offset = -1;  // activation tensor: byte offset in the arena; else -1
   uint16_t num_scales = 0;
   TensorType type = TensorType::kFloat32;
   uint8_t rank = 0;
   uint8_t quantized_dimension = 0;
-  float scale_at(uint32_t channel) const;   // per-channel scale (channel < num_scales)
+  float scale_at(uint32_t channel) const;  // per-channel scale (channel < num_scales)
   int32_t zero_point_at(uint32_t channel) const;
   bool is_constant() const { return data != nullptr; }
 };
 
 struct OperatorInfo {
-  BuiltinOp op = BuiltinOp::kAdd;     // effective op code: max(builtin_code, deprecated_builtin_code)
-  uint8_t version = 1;                // bounded by the op's maximum (<= 13)
+  BuiltinOp op = BuiltinOp::kAdd;  // effective op code: max(builtin_code, deprecated_builtin_code)
+  uint8_t version = 1;             // bounded by the op's maximum (<= 13)
   Activation activation = Activation::kNone;
-  bool keep_num_dims = false;         // FULLY_CONNECTED
+  bool keep_num_dims = false;  // FULLY_CONNECTED
   uint8_t num_inputs = 0;
   uint8_t num_outputs = 0;
   int16_t inputs[kMaxOpInputs] = {-1, -1, -1};  // tensor indices; -1 = absent optional input
-  int16_t output = -1;                // every supported op has exactly one output
+  int16_t output = -1;                          // every supported op has exactly one output
 };
 
 class ModelBase;
@@ -76,30 +76,38 @@ using StepFn = void (*)(const ModelBase& m, const Step& s, uint8_t* arena);
 // One step of the execution plan built by open(): ops after fusion (FULLY_CONNECTED without bias
 // followed by ADD of a constant bias runs as one step), with everything the kernel needs.
 enum class StepKind : uint8_t {
-  kFcF32, kFcI8, kBinaryF32, kBinaryBroadcastF32, kClampF32, kTanhF32, kLogisticF32, kCopy,
-  kQuantize, kDequantize,
-  kLutI8,                             // int8 TANH / LOGISTIC: 256-entry table built by Interpreter::init
-  kBinaryI8,                          // int8 ADD / SUB / MUL (broadcasting); parameters built by init
+  kFcF32,
+  kFcI8,
+  kBinaryF32,
+  kBinaryBroadcastF32,
+  kClampF32,
+  kTanhF32,
+  kLogisticF32,
+  kCopy,
+  kQuantize,
+  kDequantize,
+  kLutI8,     // int8 TANH / LOGISTIC: 256-entry table built by Interpreter::init
+  kBinaryI8,  // int8 ADD / SUB / MUL (broadcasting); parameters built by init
 };
 struct Step {
-  StepFn run = nullptr;               // the kernel of `kind`
-  StepFn init = nullptr;              // Interpreter::init's precomputation (int8 steps), or nullptr
+  StepFn run = nullptr;   // the kernel of `kind`
+  StepFn init = nullptr;  // Interpreter::init's precomputation (int8 steps), or nullptr
   StepKind kind = StepKind::kCopy;
-  uint8_t binop = 0;                  // kernels::BinaryOp
-  bool per_channel = false;           // kFcI8
-  int16_t a = -1, b = -1, c = -1;     // tensor indices: input, weights/rhs, bias (-1 = none)
+  uint8_t binop = 0;               // kernels::BinaryOp
+  bool per_channel = false;        // kFcI8
+  int16_t a = -1, b = -1, c = -1;  // tensor indices: input, weights/rhs, bias (-1 = none)
   int16_t out = -1;
-  int16_t op = -1;                    // index of the (last) operator it implements
+  int16_t op = -1;  // index of the (last) operator it implements
   int32_t batches = 0, in_dim = 0, out_dim = 0;
-  uint32_t n = 0;                     // elements (elementwise ops) or bytes (kCopy)
-  float lo = 0, hi = 0;               // float activation range
-  int32_t qlo = 0, qhi = 0;           // int8 activation range
+  uint32_t n = 0;            // elements (elementwise ops) or bytes (kCopy)
+  float lo = 0, hi = 0;      // float activation range
+  int32_t qlo = 0, qhi = 0;  // int8 activation range
   int32_t in_offset = 0, out_offset = 0;
-  float scale = 0;                    // quantize/dequantize
+  float scale = 0;  // quantize/dequantize
   int32_t zero_point = 0;
-  uint32_t persistent = 0;            // kFcI8: byte offset of multipliers then shifts in the arena;
-                                      // kLutI8: of the 256-byte table (indexed by uint8_t(x));
-                                      // kBinaryI8: of its kernels::BinaryInt8Params
+  uint32_t persistent = 0;  // kFcI8: byte offset of multipliers then shifts in the arena;
+                            // kLutI8: of the 256-byte table (indexed by uint8_t(x));
+                            // kBinaryI8: of its kernels::BinaryInt8Params
 };
 StepFn step_run_fn(StepKind k);
 StepFn step_init_fn(StepKind k);
@@ -119,16 +127,16 @@ struct ModelState {
   int16_t inputs[kMaxIo] = {};
   int16_t outputs[kMaxIo] = {};
   uint32_t arena_bytes = 0, activation_bytes = 0, activation_bytes_no_reuse = 0;
-  uint32_t metadata_vec = 0;         // file offset of Model.metadata's first element (0 = none)
+  uint32_t metadata_vec = 0;  // file offset of Model.metadata's first element (0 = none)
   uint32_t num_metadata = 0;
-  uint32_t buffers_vec = 0;          // file offset of Model.buffers' first element
+  uint32_t buffers_vec = 0;  // file offset of Model.buffers' first element
   uint32_t num_buffers = 0;
 };
 }  // namespace detail
 
 struct MetadataInfo {
   const char* name = "";
-  const uint8_t* data = nullptr;      // the metadata buffer's bytes in the model (may be empty)
+  const uint8_t* data = nullptr;  // the metadata buffer's bytes in the model (may be empty)
   uint32_t size = 0;
 };
 
@@ -136,7 +144,7 @@ class ModelBase {
  public:
   // A model prepared at build time (nn/prepare/): constant, nothing to verify at run time.
   constexpr explicit ModelBase(const detail::ModelState& prepared) : s_(prepared) {}
-  ModelBase(const ModelBase&) = delete;             // the tables may belong to the derived object
+  ModelBase(const ModelBase&) = delete;  // the tables may belong to the derived object
   ModelBase& operator=(const ModelBase&) = delete;
 
   // Verifies the whole file. `data` must stay valid and unchanged while the Model is used, and be
@@ -145,10 +153,10 @@ class ModelBase {
   Status open(const void* data, size_t size, Error* error = nullptr);
   bool ok() const { return s_.ok; }
 
-  size_t max_tensors() const { return max_tensors_; }      // this object's capacity
+  size_t max_tensors() const { return max_tensors_; }  // this object's capacity
   size_t max_operators() const { return max_ops_; }
 
-  size_t arena_bytes() const { return s_.arena_bytes; }   // activations (with reuse) + persistent data
+  size_t arena_bytes() const { return s_.arena_bytes; }            // activations (with reuse) + persistent data
   size_t activation_bytes() const { return s_.activation_bytes; }  // the activation part alone
   size_t activation_bytes_without_reuse() const { return s_.activation_bytes_no_reuse; }
 
@@ -158,13 +166,13 @@ class ModelBase {
   const OperatorInfo& op(size_t i) const { return s_.ops[i]; }
   size_t num_inputs() const { return s_.num_inputs; }
   size_t num_outputs() const { return s_.num_outputs; }
-  int input_index(size_t i) const { return s_.inputs[i]; }     // tensor index of graph input i
+  int input_index(size_t i) const { return s_.inputs[i]; }  // tensor index of graph input i
   int output_index(size_t i) const { return s_.outputs[i]; }
   const TensorInfo& input(size_t i) const { return s_.tensors[s_.inputs[i]]; }
   const TensorInfo& output(size_t i) const { return s_.tensors[s_.outputs[i]]; }
 
   size_t num_metadata() const { return s_.num_metadata; }
-  MetadataInfo metadata(size_t i) const;   // i < num_metadata()
+  MetadataInfo metadata(size_t i) const;  // i < num_metadata()
   const char* description() const { return s_.description; }
   uint32_t schema_version() const { return s_.version; }
 

@@ -20,8 +20,7 @@ constexpr int kSubgraphTensors = 0, kSubgraphInputs = 1, kSubgraphOutputs = 2, k
               kSubgraphName = 4;
 constexpr int kTensorShape = 0, kTensorType = 1, kTensorBuffer = 2, kTensorName = 3, kTensorQuant = 4,
               kTensorIsVariable = 5, kTensorSparsity = 6, kTensorShapeSignature = 7;
-constexpr int kQuantMin = 0, kQuantMax = 1, kQuantScale = 2, kQuantZeroPoint = 3, kQuantDetailsType = 4,
-              kQuantDim = 6;
+constexpr int kQuantMin = 0, kQuantMax = 1, kQuantScale = 2, kQuantZeroPoint = 3, kQuantDetailsType = 4, kQuantDim = 6;
 constexpr int kOpOpcodeIndex = 0, kOpInputs = 1, kOpOutputs = 2, kOpOptionsType = 3, kOpOptions = 4,
               kOpCustomOptions = 5, kOpMutatingInputs = 7, kOpIntermediates = 8;
 constexpr int kBufferData = 0, kBufferOffset = 1, kBufferSize = 2;
@@ -41,10 +40,17 @@ struct OpSpec {
   uint8_t options;  // expected BuiltinOptions type (0: any/none)
 };
 constexpr OpSpec kOpSpecs[] = {
-    {BuiltinOp::kAdd, 5, kOptAdd},         {BuiltinOp::kDequantize, 6, 0}, {BuiltinOp::kFullyConnected, 13, kOptFullyConnected},
-    {BuiltinOp::kLogistic, 3, 0},          {BuiltinOp::kMul, 7, kOptMul},  {BuiltinOp::kRelu, 3, 0},
-    {BuiltinOp::kRelu6, 3, 0},             {BuiltinOp::kReshape, 2, kOptReshape}, {BuiltinOp::kTanh, 3, 0},
-    {BuiltinOp::kSub, 5, kOptSub},         {BuiltinOp::kQuantize, 3, 0},
+    {BuiltinOp::kAdd, 5, kOptAdd},
+    {BuiltinOp::kDequantize, 6, 0},
+    {BuiltinOp::kFullyConnected, 13, kOptFullyConnected},
+    {BuiltinOp::kLogistic, 3, 0},
+    {BuiltinOp::kMul, 7, kOptMul},
+    {BuiltinOp::kRelu, 3, 0},
+    {BuiltinOp::kRelu6, 3, 0},
+    {BuiltinOp::kReshape, 2, kOptReshape},
+    {BuiltinOp::kTanh, 3, 0},
+    {BuiltinOp::kSub, 5, kOptSub},
+    {BuiltinOp::kQuantize, 3, 0},
 };
 
 const OpSpec* find_spec(int32_t code) {
@@ -74,7 +80,9 @@ class ModelReader {
     }
     fb::Table model;
     uint32_t root = fb::rd32(p);
-    if (root >= n) return r_.fail(Status::kTruncated).s("root table offset ").u(root).s(" past end of file (").u(n).s(" bytes)"), false;
+    if (root >= n)
+      return r_.fail(Status::kTruncated).s("root table offset ").u(root).s(" past end of file (").u(n).s(" bytes)"),
+             false;
     if (!r_.table_at(root, &model, "Model")) return false;
     if (!r_.scalar<uint32_t>(model, f::kModelVersion, 0, &m_.s.version, "Model")) return false;
     if (m_.s.version != 3)
@@ -92,13 +100,15 @@ class ModelReader {
     fb::Vec subgraphs;
     if (!r_.vec(model, f::kModelSubgraphs, 4, &subgraphs, "Model.subgraphs")) return false;
     if (subgraphs.len != 1)
-      return r_.fail(Status::kUnsupportedVersion).s("model has ").u(subgraphs.len).s(" subgraphs, exactly 1 supported"), false;
+      return r_.fail(Status::kUnsupportedVersion).s("model has ").u(subgraphs.len).s(" subgraphs, exactly 1 supported"),
+             false;
     fb::Table sg;
     if (!r_.elem_table(subgraphs, 0, &sg, "SubGraph")) return false;
     const char* sg_name;
     if (!r_.str(sg, f::kSubgraphName, &sg_name, "SubGraph.name")) return false;
     return read_tensors(sg) && read_io(sg) && read_operators(sg) && check_order();
   }
+
  private:
   static void print_ident(Msg& msg, const uint8_t* id) {
     msg.s("\"");
@@ -128,7 +138,15 @@ class ModelReader {
           !r_.scalar<uint64_t>(b, f::kBufferSize, 0, &sz, "Buffer"))
         return false;
       if (off > 1 && (off > r_.size() || sz > r_.size() - off))
-        return r_.fail(Status::kBadBuffer).s("buffer ").u(i).s(": offset ").u(off).s(" + size ").u(sz).s(" past end of file"), false;
+        return r_.fail(Status::kBadBuffer)
+                   .s("buffer ")
+                   .u(i)
+                   .s(": offset ")
+                   .u(off)
+                   .s(" + size ")
+                   .u(sz)
+                   .s(" past end of file"),
+               false;
     }
     return true;
   }
@@ -172,7 +190,15 @@ class ModelReader {
           !r_.scalar<uint32_t>(t, f::kMetadataBuffer, 0, &buf, "Metadata"))
         return false;
       if (buf >= buffers_.len)
-        return r_.fail(Status::kBadBuffer).s("metadata ").name(name).s(": buffer ").u(buf).s(" out of range (").u(buffers_.len).s(" buffers)"), false;
+        return r_.fail(Status::kBadBuffer)
+                   .s("metadata ")
+                   .name(name)
+                   .s(": buffer ")
+                   .u(buf)
+                   .s(" out of range (")
+                   .u(buffers_.len)
+                   .s(" buffers)"),
+               false;
     }
     m_.s.metadata_vec = md.data;
     m_.s.num_metadata = md.len;
@@ -187,7 +213,8 @@ class ModelReader {
     *data = nullptr;
     *size = 0;
     if (!r_.elem_table(buffers_, buf, &b, "Buffer") || !r_.vec(b, f::kBufferData, 1, &v, "Buffer.data") ||
-        !r_.scalar<uint64_t>(b, f::kBufferOffset, 0, &off, "Buffer") || !r_.scalar<uint64_t>(b, f::kBufferSize, 0, &sz, "Buffer"))
+        !r_.scalar<uint64_t>(b, f::kBufferOffset, 0, &off, "Buffer") ||
+        !r_.scalar<uint64_t>(b, f::kBufferSize, 0, &sz, "Buffer"))
       return false;
     if (off > 1) {
       *data = r_.bytes() + off;
@@ -210,7 +237,12 @@ class ModelReader {
     fb::Vec tv;
     if (!r_.vec(sg, f::kSubgraphTensors, 4, &tv, "SubGraph.tensors")) return false;
     if (tv.len > m_.max_tensors)
-      return r_.fail(Status::kTooLarge).s("model has ").u(tv.len).s(" tensors, this model object's capacity is ").u(m_.max_tensors), false;
+      return r_.fail(Status::kTooLarge)
+                 .s("model has ")
+                 .u(tv.len)
+                 .s(" tensors, this model object's capacity is ")
+                 .u(m_.max_tensors),
+             false;
     m_.s.num_tensors = uint16_t(tv.len);
     for (uint32_t i = 0; i < tv.len; ++i) {
       TensorInfo& t = m_.tensors[i];
@@ -234,28 +266,41 @@ class ModelReader {
       if (!is_known_type(type))
         return tfail(Status::kBadTensor, i, t).s("type ").s(tensor_type_name_code(type)).s(" not supported"), false;
       t.type = TensorType(type);
-      if (shape.len > kMaxRank) return tfail(Status::kTooLarge, i, t).s("rank ").u(shape.len).s(" above ").u(kMaxRank), false;
+      if (shape.len > kMaxRank)
+        return tfail(Status::kTooLarge, i, t).s("rank ").u(shape.len).s(" above ").u(kMaxRank), false;
       t.rank = uint8_t(shape.len);
       uint64_t ne = 1;
       t.dims = shape.len ? reinterpret_cast<const int32_t*>(r_.bytes() + shape.data) : nullptr;
       for (uint32_t d = 0; d < shape.len; ++d) {
         int32_t dim = r_.i32_at(shape, d);
-        if (dim <= 0) return tfail(Status::kBadTensor, i, t).s("dimension ").u(d).s(" is ").i(dim).s(" (must be >= 1)"), false;
+        if (dim <= 0)
+          return tfail(Status::kBadTensor, i, t).s("dimension ").u(d).s(" is ").i(dim).s(" (must be >= 1)"), false;
         ne *= uint64_t(dim);
-        if (ne > kMaxElements) return tfail(Status::kTooLarge, i, t).s("more than ").u(kMaxElements).s(" elements"), false;
+        if (ne > kMaxElements)
+          return tfail(Status::kTooLarge, i, t).s("more than ").u(kMaxElements).s(" elements"), false;
       }
       t.num_elements = uint32_t(ne);
       t.bytes = uint32_t(ne * tensor_type_size(t.type));
       if (buf >= buffers_.len)
-        return tfail(Status::kBadBuffer, i, t).s("buffer ").u(buf).s(" out of range (").u(buffers_.len).s(" buffers)"), false;
+        return tfail(Status::kBadBuffer, i, t).s("buffer ").u(buf).s(" out of range (").u(buffers_.len).s(" buffers)"),
+               false;
       uint32_t size = 0;
       if (!buffer_data(buf, &t.data, &size)) return false;
       if (t.data) {
         if (size != t.bytes)
-          return tfail(Status::kBadBuffer, i, t).s("buffer ").u(buf).s(" has ").u(size).s(" bytes, shape and type need ").u(t.bytes), false;
+          return tfail(Status::kBadBuffer, i, t)
+                     .s("buffer ")
+                     .u(buf)
+                     .s(" has ")
+                     .u(size)
+                     .s(" bytes, shape and type need ")
+                     .u(t.bytes),
+                 false;
         size_t align = tensor_type_size(t.type);
         if (reinterpret_cast<uintptr_t>(t.data) % align != 0)
-          return tfail(Status::kMalformed, i, t).s("data misaligned in memory (load the model at a 16-byte aligned address)"), false;
+          return tfail(Status::kMalformed, i, t)
+                     .s("data misaligned in memory (load the model at a 16-byte aligned address)"),
+                 false;
       }
       if (!read_quant(tt, i, t)) return false;
     }
@@ -290,7 +335,8 @@ class ModelReader {
     for (uint32_t k = 0; k < sc.len; ++k) {
       float s;
       memcpy(&s, p + sc.data + 4 * k, 4);
-      if (!(s > 0.0f) || !isfinite(s)) return tfail(Status::kBadTensor, i, t).s("quantization scale ").u(k).s(" not a positive finite number"), false;
+      if (!(s > 0.0f) || !isfinite(s))
+        return tfail(Status::kBadTensor, i, t).s("quantization scale ").u(k).s(" not a positive finite number"), false;
     }
     for (uint32_t k = 0; k < zp.len; ++k) {
       int64_t z;
@@ -309,22 +355,45 @@ class ModelReader {
 
   bool read_io(const fb::Table& sg) {
     fb::Vec in, out;
-    if (!r_.vec(sg, f::kSubgraphInputs, 4, &in, "SubGraph.inputs") || !r_.vec(sg, f::kSubgraphOutputs, 4, &out, "SubGraph.outputs"))
+    if (!r_.vec(sg, f::kSubgraphInputs, 4, &in, "SubGraph.inputs") ||
+        !r_.vec(sg, f::kSubgraphOutputs, 4, &out, "SubGraph.outputs"))
       return false;
     if (in.len < 1 || in.len > kMaxIo || out.len < 1 || out.len > kMaxIo)
-      return r_.fail(Status::kBadGraph).s("graph has ").u(in.len).s(" inputs and ").u(out.len).s(" outputs (1 to ").u(kMaxIo).s(" each supported)"), false;
+      return r_.fail(Status::kBadGraph)
+                 .s("graph has ")
+                 .u(in.len)
+                 .s(" inputs and ")
+                 .u(out.len)
+                 .s(" outputs (1 to ")
+                 .u(kMaxIo)
+                 .s(" each supported)"),
+             false;
     for (int pass = 0; pass < 2; ++pass) {
       const fb::Vec& v = pass ? out : in;
       int16_t* dst = pass ? m_.s.outputs : m_.s.inputs;
       for (uint32_t k = 0; k < v.len; ++k) {
         int32_t t = r_.i32_at(v, k);
         if (t < 0 || uint32_t(t) >= m_.s.num_tensors)
-          return r_.fail(Status::kBadGraph).s(pass ? "graph output " : "graph input ").u(k).s(" is tensor ").i(t).s(", out of range (").u(m_.s.num_tensors).s(" tensors)"), false;
+          return r_.fail(Status::kBadGraph)
+                     .s(pass ? "graph output " : "graph input ")
+                     .u(k)
+                     .s(" is tensor ")
+                     .i(t)
+                     .s(", out of range (")
+                     .u(m_.s.num_tensors)
+                     .s(" tensors)"),
+                 false;
         if (m_.tensors[t].is_constant())
-          return r_.fail(Status::kBadGraph).s(pass ? "graph output " : "graph input ").u(k).s(" is constant tensor ").i(t), false;
+          return r_.fail(Status::kBadGraph)
+                     .s(pass ? "graph output " : "graph input ")
+                     .u(k)
+                     .s(" is constant tensor ")
+                     .i(t),
+                 false;
         if (pass == 0)
           for (uint32_t j = 0; j < k; ++j)
-            if (dst[j] == t) return r_.fail(Status::kBadGraph).s("tensor ").i(t).s(" listed twice as graph input"), false;
+            if (dst[j] == t)
+              return r_.fail(Status::kBadGraph).s("tensor ").i(t).s(" listed twice as graph input"), false;
         dst[k] = int16_t(t);
       }
     }
@@ -339,7 +408,12 @@ class ModelReader {
     fb::Vec ov;
     if (!r_.vec(sg, f::kSubgraphOperators, 4, &ov, "SubGraph.operators")) return false;
     if (ov.len > m_.max_ops)
-      return r_.fail(Status::kTooLarge).s("model has ").u(ov.len).s(" operators, this model object's capacity is ").u(m_.max_ops), false;
+      return r_.fail(Status::kTooLarge)
+                 .s("model has ")
+                 .u(ov.len)
+                 .s(" operators, this model object's capacity is ")
+                 .u(m_.max_ops),
+             false;
     if (ov.len == 0) return r_.fail(Status::kBadGraph).s("model has no operators"), false;
     for (uint32_t k = 0; k < ov.len; ++k) {
       OperatorInfo& op = m_.ops[k];
@@ -349,24 +423,43 @@ class ModelReader {
       uint8_t opt_type = 0;
       fb::Vec ins, outs, v;
       if (!r_.elem_table(ov, k, &ot, "Operator") || !r_.scalar<uint32_t>(ot, f::kOpOpcodeIndex, 0, &idx, "Operator") ||
-          !r_.vec(ot, f::kOpInputs, 4, &ins, "Operator.inputs") || !r_.vec(ot, f::kOpOutputs, 4, &outs, "Operator.outputs") ||
+          !r_.vec(ot, f::kOpInputs, 4, &ins, "Operator.inputs") ||
+          !r_.vec(ot, f::kOpOutputs, 4, &outs, "Operator.outputs") ||
           !r_.scalar<uint8_t>(ot, f::kOpOptionsType, 0, &opt_type, "Operator") ||
           !r_.vec(ot, f::kOpCustomOptions, 1, &v, "Operator.custom_options") ||
           !r_.vec(ot, f::kOpMutatingInputs, 1, &v, "Operator.mutating_variable_inputs") ||
           !r_.vec(ot, f::kOpIntermediates, 4, &v, "Operator.intermediates"))
         return false;
       if (idx >= opcodes_.len)
-        return r_.fail(Status::kBadGraph).s("operator ").u(k).s(": opcode_index ").u(idx).s(" out of range (").u(opcodes_.len).s(" operator codes)"), false;
+        return r_.fail(Status::kBadGraph)
+                   .s("operator ")
+                   .u(k)
+                   .s(": opcode_index ")
+                   .u(idx)
+                   .s(" out of range (")
+                   .u(opcodes_.len)
+                   .s(" operator codes)"),
+               false;
       int32_t code, version;
       const char* custom;
       if (!opcode(idx, &code, &version, &custom)) return false;
-      if (code == kCustomOp) return r_.fail(Status::kUnsupportedOp).s("operator ").u(k).s(": custom op ").name(custom).s(" not supported"), false;
+      if (code == kCustomOp)
+        return r_.fail(Status::kUnsupportedOp).s("operator ").u(k).s(": custom op ").name(custom).s(" not supported"),
+               false;
       const OpSpec* spec = find_spec(code);
-      if (!spec) return r_.fail(Status::kUnsupportedOp).s("operator ").u(k).s(": unsupported op ").s(builtin_op_name(code)), false;
+      if (!spec)
+        return r_.fail(Status::kUnsupportedOp).s("operator ").u(k).s(": unsupported op ").s(builtin_op_name(code)),
+               false;
       op.op = spec->op;
       m_.s.num_ops = uint16_t(k + 1);
       if (version < 1 || version > spec->max_version)
-        return ofail(Status::kUnsupportedOp, k).s("version ").i(version).s(" not supported (1 to ").i(spec->max_version).s(")"), false;
+        return ofail(Status::kUnsupportedOp, k)
+                   .s("version ")
+                   .i(version)
+                   .s(" not supported (1 to ")
+                   .i(spec->max_version)
+                   .s(")"),
+               false;
       op.version = uint8_t(version);
       if (ins.len > kMaxOpInputs || outs.len != 1)
         return ofail(Status::kBadGraph, k).u(ins.len).s(" inputs and ").u(outs.len).s(" outputs"), false;
@@ -376,9 +469,19 @@ class ModelReader {
         bool is_out = j == ins.len;
         int32_t t = is_out ? r_.i32_at(outs, 0) : r_.i32_at(ins, j);
         if (t < -1 || t >= int32_t(m_.s.num_tensors) || (is_out && t < 0))
-          return ofail(Status::kBadGraph, k).s(is_out ? "output " : "input ").u(is_out ? 0 : j).s(" is tensor ").i(t).s(", out of range (").u(m_.s.num_tensors).s(" tensors)"), false;
-        if (is_out) op.output = int16_t(t);
-        else op.inputs[j] = int16_t(t);
+          return ofail(Status::kBadGraph, k)
+                     .s(is_out ? "output " : "input ")
+                     .u(is_out ? 0 : j)
+                     .s(" is tensor ")
+                     .i(t)
+                     .s(", out of range (")
+                     .u(m_.s.num_tensors)
+                     .s(" tensors)"),
+                 false;
+        if (is_out)
+          op.output = int16_t(t);
+        else
+          op.inputs[j] = int16_t(t);
       }
       if (!read_options(ot, k, op, spec, opt_type)) return false;
     }
@@ -390,7 +493,8 @@ class ModelReader {
     bool present = false;
     if (!r_.sub_table(ot, f::kOpOptions, &opts, &present, "Operator.builtin_options")) return false;
     if (present && spec->options && opt_type != spec->options)
-      return ofail(Status::kMalformed, k).s("builtin_options type ").u(opt_type).s(", expected ").u(spec->options), false;
+      return ofail(Status::kMalformed, k).s("builtin_options type ").u(opt_type).s(", expected ").u(spec->options),
+             false;
     if (!present || !spec->options) return true;
     int8_t act = 0;
     if (op.op == BuiltinOp::kFullyConnected) {
@@ -426,11 +530,21 @@ class ModelReader {
         int t = op.inputs[j];
         if (t < 0 || m_.tensors[t].is_constant() || is_graph_input(t)) continue;
         if (producer_[t] < 0)
-          return ofail(Status::kBadGraph, k).s("reads tensor ").i(t).s(" that is neither constant, a graph input, nor written by an operator"), false;
+          return ofail(Status::kBadGraph, k)
+                     .s("reads tensor ")
+                     .i(t)
+                     .s(" that is neither constant, a graph input, nor written by an operator"),
+                 false;
         if (producer_[t] == int16_t(k))
           return ofail(Status::kBadGraph, k).s("cycle: reads its own output tensor ").i(t), false;
         if (producer_[t] > int16_t(k))
-          return ofail(Status::kBadGraph, k).s("reads tensor ").i(t).s(" before operator ").i(producer_[t]).s(" writes it (cycle or invalid order)"), false;
+          return ofail(Status::kBadGraph, k)
+                     .s("reads tensor ")
+                     .i(t)
+                     .s(" before operator ")
+                     .i(producer_[t])
+                     .s(" writes it (cycle or invalid order)"),
+                 false;
       }
     }
     for (size_t j = 0; j < m_.s.num_outputs; ++j) {

@@ -20,11 +20,24 @@ class StepBuilder {
 
   bool float_range(uint32_t k, Activation a, float* lo, float* hi) {
     switch (a) {
-      case Activation::kNone: *lo = -INFINITY; *hi = INFINITY; return true;
-      case Activation::kRelu: *lo = 0.0f; *hi = INFINITY; return true;
-      case Activation::kReluN1To1: *lo = -1.0f; *hi = 1.0f; return true;
-      case Activation::kRelu6: *lo = 0.0f; *hi = 6.0f; return true;
-      default: return ofail(Status::kUnsupportedOp, k).s("fused activation ").s(activation_name(a)).s(" not supported"), false;
+      case Activation::kNone:
+        *lo = -INFINITY;
+        *hi = INFINITY;
+        return true;
+      case Activation::kRelu:
+        *lo = 0.0f;
+        *hi = INFINITY;
+        return true;
+      case Activation::kReluN1To1:
+        *lo = -1.0f;
+        *hi = 1.0f;
+        return true;
+      case Activation::kRelu6:
+        *lo = 0.0f;
+        *hi = 6.0f;
+        return true;
+      default:
+        return ofail(Status::kUnsupportedOp, k).s("fused activation ").s(activation_name(a)).s(" not supported"), false;
     }
   }
 
@@ -53,16 +66,38 @@ class StepBuilder {
   bool check_type(uint32_t k, int t, TensorType want, const char* role) {
     const TensorInfo& ti = m_.tensors[t];
     if (ti.type != want)
-      return ofail(Status::kBadTensor, k).s(role).s(" tensor ").i(t).s(" is ").s(tensor_type_name(ti.type)).s(", expected ").s(tensor_type_name(want)), false;
+      return ofail(Status::kBadTensor, k)
+                 .s(role)
+                 .s(" tensor ")
+                 .i(t)
+                 .s(" is ")
+                 .s(tensor_type_name(ti.type))
+                 .s(", expected ")
+                 .s(tensor_type_name(want)),
+             false;
     return true;
   }
 
   bool check_quant_per_tensor(uint32_t k, int t, const char* role) {
     const TensorInfo& ti = m_.tensors[t];
     if (ti.num_scales != 1)
-      return ofail(Status::kBadTensor, k).s(role).s(" tensor ").i(t).s(" needs per-tensor quantization (has ").u(ti.num_scales).s(" scales)"), false;
+      return ofail(Status::kBadTensor, k)
+                 .s(role)
+                 .s(" tensor ")
+                 .i(t)
+                 .s(" needs per-tensor quantization (has ")
+                 .u(ti.num_scales)
+                 .s(" scales)"),
+             false;
     if (ti.zero_point < -128 || ti.zero_point > 127)
-      return ofail(Status::kBadTensor, k).s(role).s(" tensor ").i(t).s(" zero point ").i(ti.zero_point).s(" outside int8"), false;
+      return ofail(Status::kBadTensor, k)
+                 .s(role)
+                 .s(" tensor ")
+                 .i(t)
+                 .s(" zero point ")
+                 .i(ti.zero_point)
+                 .s(" outside int8"),
+             false;
     return true;
   }
 
@@ -77,7 +112,12 @@ class StepBuilder {
       const TensorInfo& out = m_.tensors[op.output];
       auto need_inputs = [&](int lo, int hi) {
         if (op.num_inputs < lo || op.num_inputs > hi)
-          return ofail(Status::kBadGraph, k).u(op.num_inputs).s(" inputs, expected ").i(lo).s(lo == hi ? "" : " or more"), false;
+          return ofail(Status::kBadGraph, k)
+                     .u(op.num_inputs)
+                     .s(" inputs, expected ")
+                     .i(lo)
+                     .s(lo == hi ? "" : " or more"),
+                 false;
         for (int j = 0; j < op.num_inputs; ++j)
           if (op.inputs[j] < 0 && !(op.op == BuiltinOp::kFullyConnected && j == 2))
             return ofail(Status::kBadGraph, k).s("required input ").i(j).s(" absent (-1)"), false;
@@ -111,8 +151,16 @@ class StepBuilder {
               !check_type(k, s.out, TensorType::kFloat32, "output") || !same_shape(k, s.a, s.out))
             return false;
           s.n = out.num_elements;
-          if (op.op == BuiltinOp::kRelu) { s.kind = detail::StepKind::kClampF32; s.lo = 0.0f; s.hi = INFINITY; }
-          if (op.op == BuiltinOp::kRelu6) { s.kind = detail::StepKind::kClampF32; s.lo = 0.0f; s.hi = 6.0f; }
+          if (op.op == BuiltinOp::kRelu) {
+            s.kind = detail::StepKind::kClampF32;
+            s.lo = 0.0f;
+            s.hi = INFINITY;
+          }
+          if (op.op == BuiltinOp::kRelu6) {
+            s.kind = detail::StepKind::kClampF32;
+            s.lo = 0.0f;
+            s.hi = 6.0f;
+          }
           if (op.op == BuiltinOp::kTanh) s.kind = detail::StepKind::kTanhF32;
           if (op.op == BuiltinOp::kLogistic) s.kind = detail::StepKind::kLogisticF32;
           break;
@@ -121,7 +169,17 @@ class StepBuilder {
           if (!need_inputs(1, 2)) return false;
           const TensorInfo& in = m_.tensors[s.a];
           if (in.type != out.type || in.num_elements != out.num_elements)
-            return ofail(Status::kBadTensor, k).s("input (").u(in.num_elements).s(" ").s(tensor_type_name(in.type)).s(") and output (").u(out.num_elements).s(" ").s(tensor_type_name(out.type)).s(") differ in size or type"), false;
+            return ofail(Status::kBadTensor, k)
+                       .s("input (")
+                       .u(in.num_elements)
+                       .s(" ")
+                       .s(tensor_type_name(in.type))
+                       .s(") and output (")
+                       .u(out.num_elements)
+                       .s(" ")
+                       .s(tensor_type_name(out.type))
+                       .s(") differ in size or type"),
+                   false;
           if (op.num_inputs == 2 && !check_type(k, op.inputs[1], TensorType::kInt32, "shape")) return false;
           s.kind = detail::StepKind::kCopy;
           s.n = out.bytes;
@@ -171,11 +229,23 @@ class StepBuilder {
     const TensorInfo& w = m_.tensors[s.b];
     const TensorInfo& out = m_.tensors[s.out];
     if (!w.is_constant()) return ofail(Status::kBadTensor, k).s("weights tensor ").i(s.b).s(" must be constant"), false;
-    if (w.rank != 2) return ofail(Status::kBadTensor, k).s("weights tensor ").i(s.b).s(" has rank ").u(w.rank).s(", expected 2 [out, in]"), false;
+    if (w.rank != 2)
+      return ofail(Status::kBadTensor, k)
+                 .s("weights tensor ")
+                 .i(s.b)
+                 .s(" has rank ")
+                 .u(w.rank)
+                 .s(", expected 2 [out, in]"),
+             false;
     s.out_dim = w.dims[0];
     s.in_dim = w.dims[1];
     if (in.rank < 1 || in.num_elements % uint32_t(s.in_dim) != 0)
-      return ofail(Status::kBadTensor, k).s("input has ").u(in.num_elements).s(" elements, not a multiple of the weights' ").i(s.in_dim), false;
+      return ofail(Status::kBadTensor, k)
+                 .s("input has ")
+                 .u(in.num_elements)
+                 .s(" elements, not a multiple of the weights' ")
+                 .i(s.in_dim),
+             false;
     s.batches = int32_t(in.num_elements / uint32_t(s.in_dim));
     bool shape_ok = out.rank >= 1 && out.dims[out.rank - 1] == s.out_dim &&
                     uint64_t(out.num_elements) == uint64_t(s.batches) * uint64_t(s.out_dim);
@@ -184,15 +254,25 @@ class StepBuilder {
       for (int d = 0; shape_ok && d + 1 < in.rank; ++d) shape_ok = in.dims[d] == out.dims[d];
     }
     if (!shape_ok)
-      return ofail(Status::kBadTensor, k).s("output tensor ").i(s.out).s(" shape does not match ").i(s.batches).s(" x ").i(s.out_dim).s(op.keep_num_dims ? " (keep_num_dims)" : ""), false;
+      return ofail(Status::kBadTensor, k)
+                 .s("output tensor ")
+                 .i(s.out)
+                 .s(" shape does not match ")
+                 .i(s.batches)
+                 .s(" x ")
+                 .i(s.out_dim)
+                 .s(op.keep_num_dims ? " (keep_num_dims)" : ""),
+             false;
     if (s.c >= 0) {
       const TensorInfo& b = m_.tensors[s.c];
       if (!b.is_constant()) return ofail(Status::kBadTensor, k).s("bias tensor ").i(s.c).s(" must be constant"), false;
       if (b.num_elements != uint32_t(s.out_dim))
-        return ofail(Status::kBadTensor, k).s("bias has ").u(b.num_elements).s(" elements, expected ").i(s.out_dim), false;
+        return ofail(Status::kBadTensor, k).s("bias has ").u(b.num_elements).s(" elements, expected ").i(s.out_dim),
+               false;
     }
     if (in.type == TensorType::kFloat32) {
-      if (!check_type(k, s.b, TensorType::kFloat32, "weights") || !check_type(k, s.out, TensorType::kFloat32, "output") ||
+      if (!check_type(k, s.b, TensorType::kFloat32, "weights") ||
+          !check_type(k, s.out, TensorType::kFloat32, "output") ||
           (s.c >= 0 && !check_type(k, s.c, TensorType::kFloat32, "bias")))
         return false;
       s.kind = detail::StepKind::kFcF32;
@@ -205,7 +285,13 @@ class StepBuilder {
         !check_quant_per_tensor(k, s.out, "output"))
       return false;
     if (w.num_scales != 1 && !(w.num_scales == uint32_t(s.out_dim) && w.quantized_dimension == 0))
-      return ofail(Status::kBadTensor, k).s("weights need 1 or ").i(s.out_dim).s(" scales along dimension 0 (have ").u(w.num_scales).s(")"), false;
+      return ofail(Status::kBadTensor, k)
+                 .s("weights need 1 or ")
+                 .i(s.out_dim)
+                 .s(" scales along dimension 0 (have ")
+                 .u(w.num_scales)
+                 .s(")"),
+             false;
     for (uint32_t c = 0; c < w.num_scales; ++c)
       if (w.zero_point_at(c) != 0) return ofail(Status::kBadTensor, k).s("int8 weights must have zero point 0"), false;
     if (s.in_dim > 65536)  // keeps the int32 accumulator of int8 products from overflowing
@@ -219,16 +305,25 @@ class StepBuilder {
 
   bool binary(uint32_t k, const OperatorInfo& op, detail::Step& s) {
     s.b = op.inputs[1];
-    s.binop = uint8_t(op.op == BuiltinOp::kAdd ? kernels::BinaryOp::kAdd
+    s.binop = uint8_t(op.op == BuiltinOp::kAdd   ? kernels::BinaryOp::kAdd
                       : op.op == BuiltinOp::kSub ? kernels::BinaryOp::kSub
                                                  : kernels::BinaryOp::kMul);
     const TensorInfo& a = m_.tensors[s.a];
     const TensorInfo& b = m_.tensors[s.b];
     const TensorInfo& out = m_.tensors[s.out];
-    const bool all_f32 = a.type == TensorType::kFloat32 && b.type == TensorType::kFloat32 && out.type == TensorType::kFloat32;
+    const bool all_f32 =
+        a.type == TensorType::kFloat32 && b.type == TensorType::kFloat32 && out.type == TensorType::kFloat32;
     const bool all_i8 = a.type == TensorType::kInt8 && b.type == TensorType::kInt8 && out.type == TensorType::kInt8;
     if (!all_f32 && !all_i8)
-      return ofail(Status::kUnsupportedOp, k).s("inputs and output must be all float32 or all int8 (have ").s(tensor_type_name(a.type)).s(", ").s(tensor_type_name(b.type)).s(" -> ").s(tensor_type_name(out.type)).s(")"), false;
+      return ofail(Status::kUnsupportedOp, k)
+                 .s("inputs and output must be all float32 or all int8 (have ")
+                 .s(tensor_type_name(a.type))
+                 .s(", ")
+                 .s(tensor_type_name(b.type))
+                 .s(" -> ")
+                 .s(tensor_type_name(out.type))
+                 .s(")"),
+             false;
     // Output shape must be the broadcast of the input shapes (aligned at the last dimension).
     int rank = a.rank > b.rank ? a.rank : b.rank;
     bool ok = out.rank == rank;
@@ -246,8 +341,9 @@ class StepBuilder {
       s.kind = detail::StepKind::kBinaryI8;
       return int8_range(k, op.activation, out, &s.qlo, &s.qhi);
     }
-    s.kind = (a.num_elements == out.num_elements && b.num_elements == out.num_elements) ? detail::StepKind::kBinaryF32
-                                                                                         : detail::StepKind::kBinaryBroadcastF32;
+    s.kind = (a.num_elements == out.num_elements && b.num_elements == out.num_elements)
+                 ? detail::StepKind::kBinaryF32
+                 : detail::StepKind::kBinaryBroadcastF32;
     return float_range(k, op.activation, &s.lo, &s.hi);
   }
 
@@ -275,7 +371,8 @@ class StepBuilder {
       if (m_.ops[q].op != BuiltinOp::kAdd || add.kind != detail::StepKind::kBinaryF32) continue;
       int bias = add.a == s.out ? add.b : add.a;
       const TensorInfo& bt = m_.tensors[bias];
-      if (!bt.is_constant() || bt.num_elements != uint32_t(s.out_dim) || bt.rank < 1 || bt.dims[bt.rank - 1] != s.out_dim)
+      if (!bt.is_constant() || bt.num_elements != uint32_t(s.out_dim) || bt.rank < 1 ||
+          bt.dims[bt.rank - 1] != s.out_dim)
         continue;
       if (m_.tensors[add.out].num_elements != m_.tensors[s.out].num_elements) continue;
       s.c = int16_t(bias);
@@ -294,7 +391,6 @@ class StepBuilder {
     }
     return true;
   }
-
 
   detail::OpenModel& m_;
   Error* e_;

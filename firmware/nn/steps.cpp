@@ -103,8 +103,8 @@ void init_lut_i8(const ModelBase& m, const Step& s, uint8_t* arena) {
   const bool tanh = m.op(size_t(s.op)).op == BuiltinOp::kTanh;
   const TensorInfo& in = m.tensor(size_t(s.a));
   const TensorInfo& out = m.tensor(size_t(s.out));
-  kernels::build_lut_i8(tanh ? kernels::LutFunction::kTanh : kernels::LutFunction::kLogistic, in.scale,
-                        in.zero_point, out.scale, out.zero_point, reinterpret_cast<int8_t*>(arena + s.persistent));
+  kernels::build_lut_i8(tanh ? kernels::LutFunction::kTanh : kernels::LutFunction::kLogistic, in.scale, in.zero_point,
+                        out.scale, out.zero_point, reinterpret_cast<int8_t*>(arena + s.persistent));
 }
 
 void run_binary_i8(const ModelBase& m, const Step& s, uint8_t* arena) {
@@ -127,28 +127,44 @@ void init_binary_i8(const ModelBase& m, const Step& s, uint8_t* arena) {
 
 StepFn step_run_fn(StepKind k) {
   switch (k) {
-    case StepKind::kFcF32: return run_fc_f32;
-    case StepKind::kFcI8: return run_fc_i8;
-    case StepKind::kBinaryF32: return run_binary_f32;
-    case StepKind::kBinaryBroadcastF32: return run_binary_broadcast_f32;
-    case StepKind::kClampF32: return run_clamp_f32;
-    case StepKind::kTanhF32: return run_tanh_f32;
-    case StepKind::kLogisticF32: return run_logistic_f32;
-    case StepKind::kCopy: return run_copy;
-    case StepKind::kQuantize: return run_quantize;
-    case StepKind::kDequantize: return run_dequantize;
-    case StepKind::kLutI8: return run_lut_i8;
-    case StepKind::kBinaryI8: return run_binary_i8;
+    case StepKind::kFcF32:
+      return run_fc_f32;
+    case StepKind::kFcI8:
+      return run_fc_i8;
+    case StepKind::kBinaryF32:
+      return run_binary_f32;
+    case StepKind::kBinaryBroadcastF32:
+      return run_binary_broadcast_f32;
+    case StepKind::kClampF32:
+      return run_clamp_f32;
+    case StepKind::kTanhF32:
+      return run_tanh_f32;
+    case StepKind::kLogisticF32:
+      return run_logistic_f32;
+    case StepKind::kCopy:
+      return run_copy;
+    case StepKind::kQuantize:
+      return run_quantize;
+    case StepKind::kDequantize:
+      return run_dequantize;
+    case StepKind::kLutI8:
+      return run_lut_i8;
+    case StepKind::kBinaryI8:
+      return run_binary_i8;
   }
   return run_copy;
 }
 
 StepFn step_init_fn(StepKind k) {
   switch (k) {
-    case StepKind::kFcI8: return init_fc_i8;
-    case StepKind::kLutI8: return init_lut_i8;
-    case StepKind::kBinaryI8: return init_binary_i8;
-    default: return nullptr;
+    case StepKind::kFcI8:
+      return init_fc_i8;
+    case StepKind::kLutI8:
+      return init_lut_i8;
+    case StepKind::kBinaryI8:
+      return init_binary_i8;
+    default:
+      return nullptr;
   }
 }
 

@@ -6,10 +6,10 @@ namespace nnfc::sim::detail {
 
 inline constexpr int kKernelBlock = 16;
 
-#define NNFC_DECLARE_KERNEL_VARIANT(ns)                                                                \
-  namespace ns {                                                                                       \
-  template <typename T>                                                                                \
-  void step_block_any(const KernelConstants<T>& c, const KernelLanes<T>& L, int motors, bool rk4);     \
+#define NNFC_DECLARE_KERNEL_VARIANT(ns)                                                            \
+  namespace ns {                                                                                   \
+  template <typename T>                                                                            \
+  void step_block_any(const KernelConstants<T>& c, const KernelLanes<T>& L, int motors, bool rk4); \
   }
 NNFC_DECLARE_KERNEL_VARIANT(generic)
 NNFC_DECLARE_KERNEL_VARIANT(avx2)

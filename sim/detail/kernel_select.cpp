@@ -22,12 +22,15 @@ template <typename T>
 StepBlockFn<T> select_kernel() {
   switch (best_isa()) {
 #if defined(NNFC_SIM_HAVE_AVX512)
-    case Isa::kAvx512: return &avx512::step_block_any<T>;
+    case Isa::kAvx512:
+      return &avx512::step_block_any<T>;
 #endif
 #if defined(NNFC_SIM_HAVE_AVX2)
-    case Isa::kAvx2: return &avx2::step_block_any<T>;
+    case Isa::kAvx2:
+      return &avx2::step_block_any<T>;
 #endif
-    default: return &generic::step_block_any<T>;
+    default:
+      return &generic::step_block_any<T>;
   }
 }
 template StepBlockFn<float> select_kernel<float>();

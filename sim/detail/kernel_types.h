@@ -25,10 +25,10 @@ template <typename T>
 struct KernelLanes {
   T* state[kStateSize];
   T* rotor[kMaxMotors];
-  const T* rotor_cmd[kMaxMotors];  // commanded rotor speed, rad/s
-  const T* k_thrust[kMaxMotors];   // N/(rad/s)^2, scaled
-  const T* lag_up_half[kMaxMotors];   // 1 - exp(-dt / (2 tau_up)), scaled
-  const T* lag_up_full[kMaxMotors];   // 1 - exp(-dt / tau_up)
+  const T* rotor_cmd[kMaxMotors];    // commanded rotor speed, rad/s
+  const T* k_thrust[kMaxMotors];     // N/(rad/s)^2, scaled
+  const T* lag_up_half[kMaxMotors];  // 1 - exp(-dt / (2 tau_up)), scaled
+  const T* lag_up_full[kMaxMotors];  // 1 - exp(-dt / tau_up)
   const T* lag_down_half[kMaxMotors];
   const T* lag_down_full[kMaxMotors];
   const T* inv_mass;

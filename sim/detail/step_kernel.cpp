@@ -12,9 +12,15 @@ static void run_m(const KernelConstants<T>& c, const KernelLanes<T>& L, int moto
   constexpr int W = NNFC_KERNEL_VECTOR_BYTES / static_cast<int>(sizeof(T));
   // The batch pads its motor count to 4, 6 or 8 with motors that never thrust.
   switch (motors) {
-    case 4: step_block<T, W, 4, kRk4>(c, L); break;
-    case 6: step_block<T, W, 6, kRk4>(c, L); break;
-    default: step_block<T, W, 8, kRk4>(c, L); break;
+    case 4:
+      step_block<T, W, 4, kRk4>(c, L);
+      break;
+    case 6:
+      step_block<T, W, 6, kRk4>(c, L);
+      break;
+    default:
+      step_block<T, W, 8, kRk4>(c, L);
+      break;
   }
 }
 

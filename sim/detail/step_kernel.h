@@ -96,7 +96,8 @@ NNFC_INLINE void motor_wrench(const KernelConstants<T>& c, const V* thrust, V* f
 
 // Time derivative of the rigid body given the motors' body wrench (fb, tb).
 template <typename T, typename V>
-NNFC_INLINE void derivative(const KernelConstants<T>& c, const LaneParams<V>& lp, const Rigid<V>& s, const V* fb, const V* tb, Rigid<V>& d) {
+NNFC_INLINE void derivative(const KernelConstants<T>& c, const LaneParams<V>& lp, const Rigid<V>& s, const V* fb,
+                            const V* tb, Rigid<V>& d) {
   using I = typename VecOf<T, kWidth<V>>::I;
   V vb[3];
   rotate(s.q, s.v, vb, T(-1));

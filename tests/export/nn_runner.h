@@ -36,8 +36,10 @@ inline std::vector<std::vector<double>> run_nn(std::span<const uint8_t> model,
   for (const auto& x : inputs) {
     if (x.size() != in.num_elements) throw std::runtime_error("run_nn: input size mismatch");
     for (size_t i = 0; i < x.size(); ++i) {
-      if (in.type == nn::TensorType::kFloat32) interp.input_f32(0)[i] = static_cast<float>(x[i]);
-      else interp.input_i8(0)[i] = static_cast<int8_t>(x[i]);
+      if (in.type == nn::TensorType::kFloat32)
+        interp.input_f32(0)[i] = static_cast<float>(x[i]);
+      else
+        interp.input_i8(0)[i] = static_cast<int8_t>(x[i]);
     }
     if (interp.invoke() != nn::Status::kOk) throw std::runtime_error("nn::Interpreter::invoke failed");
     std::vector<double> y(out.num_elements);

@@ -61,8 +61,8 @@ std::vector<std::vector<double>> run_tflite_oracle(const std::string& model_path
     }
   }
   std::string out, err;
-  const int rc = run_command("'" + node + "' '" + script + "' '" + model_path + "' --inputs '" + d.path("inputs.txt") + "'",
-                             &out, &err);
+  const int rc = run_command(
+      "'" + node + "' '" + script + "' '" + model_path + "' --inputs '" + d.path("inputs.txt") + "'", &out, &err);
   if (rc != 0) throw std::runtime_error("tflite_run.js failed (exit " + std::to_string(rc) + "): " + err);
   std::vector<std::vector<double>> rows;
   std::istringstream lines(out);

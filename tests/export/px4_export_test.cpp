@@ -30,7 +30,8 @@ TEST(Px4Export, ShippedPolicyUsesOnlyTheModulesOps) {
 
 TEST(Px4Export, RefusesWhatTheModuleCannotRun) {
   // A tanh layer (TANH is not registered) and an int8 model (QUANTIZE, int8 tensors).
-  exporter::Network net = test::random_network(15, {{8, exporter::Activation::Tanh}, {4, exporter::Activation::None}}, 7);
+  exporter::Network net =
+      test::random_network(15, {{8, exporter::Activation::Tanh}, {4, exporter::Activation::None}}, 7);
   const auto why = exporter::px4_incompatibilities(exporter::write_tflite(net));
   ASSERT_EQ(why.size(), 1u);
   EXPECT_NE(why[0].find("TANH"), std::string::npos) << why[0];

@@ -14,7 +14,8 @@ struct LayerSpec {
 };
 
 // Weights ~ U(-1, 1) / sqrt(in) * gain, biases ~ U(-0.2, 0.2): activations stay O(1).
-inline exporter::Network random_network(int in, const std::vector<LayerSpec>& layers, unsigned seed, double gain = 1.5) {
+inline exporter::Network random_network(int in, const std::vector<LayerSpec>& layers, unsigned seed,
+                                        double gain = 1.5) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   exporter::Network net;

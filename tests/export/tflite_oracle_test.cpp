@@ -41,7 +41,6 @@ std::vector<EngineRun> run_engines(const std::vector<uint8_t>& model, const std:
   return runs;
 }
 
-
 TEST(TfliteOracle, HelloWorldFloatGivesTflmValues) {
   const std::string m = kTestdata + "hello_world_float.tflite";
   const auto out = test::run_tflite_oracle(m, {{0.0}, {1.0}, {3.0}, {5.0}});
@@ -212,7 +211,8 @@ TEST(ExportOracle, Int8LayersAgreeToOneLsb) {
               if (!table) continue;
               bool near = false;
               for (int k = -1; k <= 1; ++k)
-                near |= std::fabs(runs[e].out[s][i] - table_activation(layer, std::clamp(want_fc[i] + k, -128, 127))) <= 1;
+                near |=
+                    std::fabs(runs[e].out[s][i] - table_activation(layer, std::clamp(want_fc[i] + k, -128, 127))) <= 1;
               EXPECT_TRUE(near) << runs[e].name << " " << what << " sample " << s << " output " << i << ": "
                                 << runs[e].out[s][i] << ", FC output " << int(want_fc[i]);
             }
@@ -270,8 +270,9 @@ TEST(ExportOracle, Int8NetworksAgreeWithIntegerReference) {
     EXPECT_GE(within1, 0.98 * total) << c.name;
     EXPECT_LE(worst_lsb, 4.0001) << c.name;
     EXPECT_LE(worst_vs_float, 0.05 * std::max(out_range, 1.0)) << c.name;
-    std::printf("  %-28s %d of %d outputs within 1 LSB, worst %.0f LSB; int8 vs float worst %.4f (|y| <= %.2f, LSB %.4g)\n",
-                c.name, within1, total, worst_lsb, worst_vs_float, out_range, lsb);
+    std::printf(
+        "  %-28s %d of %d outputs within 1 LSB, worst %.0f LSB; int8 vs float worst %.4f (|y| <= %.2f, LSB %.4g)\n",
+        c.name, within1, total, worst_lsb, worst_vs_float, out_range, lsb);
   }
 }
 

@@ -17,8 +17,8 @@ namespace {
 using exporter::Activation;
 
 exporter::Network sample_network() {
-  exporter::Network net = test::random_network(
-      3, {{5, Activation::Relu}, {4, Activation::Tanh}, {2, Activation::None}}, 11);
+  exporter::Network net =
+      test::random_network(3, {{5, Activation::Relu}, {4, Activation::Tanh}, {2, Activation::None}}, 11);
   net.input_norm = exporter::Affine{{0.1f, -0.2f, 0.3f}, {2.0f, 0.5f, 1.25f}};
   net.output_norm = exporter::Affine{{1.0f, -1.0f}, {0.5f, 4.0f}};
   net.policy = exporter::x500_policy_spec();
@@ -141,7 +141,8 @@ TEST(PolicySpec, JsonRoundTripAndErrors) {
   EXPECT_NE(err("{\"rate_hz\": 100, \"observation\": [], \"action\": []}").find("spec.json: missing key 'thrust'"),
             std::string::npos);
   EXPECT_NE(err("{\"nnfc_policy\": 2}").find("version 2 is not supported"), std::string::npos);
-  EXPECT_NE(err("{\"rate_hz\": 100, \"observation\": [{\"name\": \"a\", \"min\": 1}]}").find("observation[0]: missing key 'max'"),
+  EXPECT_NE(err("{\"rate_hz\": 100, \"observation\": [{\"name\": \"a\", \"min\": 1}]}")
+                .find("observation[0]: missing key 'max'"),
             std::string::npos);
   EXPECT_NE(err("[1, 2").find("not valid JSON"), std::string::npos);
 }

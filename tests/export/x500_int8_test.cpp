@@ -35,7 +35,7 @@ std::vector<std::vector<float>> observations(const exporter::PolicySpec& spec, i
     double w = n01(rng), a = n01(rng), b = n01(rng), c = n01(rng);
     const double norm = std::sqrt(w * w + a * a + b * b + c * c);
     w /= norm, a /= norm, b /= norm, c /= norm;
-    const double r[6] = {1 - 2 * (b * b + c * c), 2 * (a * b - w * c), 2 * (a * c + w * b),
+    const double r[6] = {1 - 2 * (b * b + c * c), 2 * (a * b - w * c),     2 * (a * c + w * b),
                          2 * (a * b + w * c),     1 - 2 * (a * a + c * c), 2 * (b * c - w * a)};
     for (int i = 0; i < 6; ++i) x[3 + i] = static_cast<float>(r[i]);
     out.push_back(x);
@@ -55,8 +55,10 @@ struct ErrorStats {
     ++n;
   }
   void print(const char* engine) const {
-    std::printf("  X500 int8 vs float, %-30s worst |da| %.4f, mean %.5f; clipped to [-1,1]: worst %.4f (%.3f N), mean %.5f; %zu actions\n",
-                engine, worst, sum / double(n), worst_clipped, worst_clipped * 4.0, sum_clipped / double(n), n);
+    std::printf(
+        "  X500 int8 vs float, %-30s worst |da| %.4f, mean %.5f; clipped to [-1,1]: worst %.4f (%.3f N), mean %.5f; "
+        "%zu actions\n",
+        engine, worst, sum / double(n), worst_clipped, worst_clipped * 4.0, sum_clipped / double(n), n);
   }
 };
 
@@ -104,9 +106,10 @@ TEST(X500Int8, WorstActionErrorOver10000Observations) {
 #if NNFC_TEST_HAVE_NN
   nn_err.print("nnfc engine:");
 #endif
-  std::printf("  X500: engines differ by at most %.0f LSB; float model in TFLite vs double %.2g\n", engines_lsb, float_diff);
-  EXPECT_LE(float_diff, 1e-5);      // our reader got the float weights right
-  EXPECT_LE(engines_lsb, 4.0001);   // same int8 model, same answer up to rounding
+  std::printf("  X500: engines differ by at most %.0f LSB; float model in TFLite vs double %.2g\n", engines_lsb,
+              float_diff);
+  EXPECT_LE(float_diff, 1e-5);     // our reader got the float weights right
+  EXPECT_LE(engines_lsb, 4.0001);  // same int8 model, same answer up to rounding
   // Measured: worst 0.18 (0.71 N) after clipping, mean 0.014; bounds leave room for rounding changes only.
   EXPECT_LT(tfl_err.worst_clipped, 0.25);
   EXPECT_LT(tfl_err.sum_clipped / double(tfl_err.n), 0.02);

@@ -74,9 +74,9 @@ TEST_P(Allocation, RollPitchKeptYawGivesWayWhenSaturated) {
   Wrench w = wrench_of(r, res.thrust);
   EXPECT_NEAR(w.torque.x(), tau.x, 1e-3 * hover * arm);
   EXPECT_NEAR(w.torque.y(), tau.y, 1e-3 * hover * arm);
-  EXPECT_GT(w.torque.z(), 0.0);           // yaw reduced, never reversed
+  EXPECT_GT(w.torque.z(), 0.0);  // yaw reduced, never reversed
   EXPECT_LT(w.torque.z(), tau.z * 0.5);
-  EXPECT_EQ(res.saturation[2], 1);        // the rate loop is told yaw fell short
+  EXPECT_EQ(res.saturation[2], 1);  // the rate loop is told yaw fell short
   for (size_t j = 0; j < r.motors.size(); ++j) {
     EXPECT_GE(res.thrust[j], 0.f);
     EXPECT_LE(res.thrust[j], r.motors[j].max_thrust + 1e-4);

@@ -83,9 +83,9 @@ TEST(Cascade, AttitudeStep10DegSettlesIn300msUnder20PercentOvershoot) {
     if (s.time() - t0 >= 0.3) worst_after_300ms = std::max<double>(worst_after_300ms, std::fabs(roll - 10.0));
   }
   RecordProperty("max_roll_deg", std::to_string(max_roll));
-  EXPECT_LT(max_roll, 12.0);           // < 20% overshoot
+  EXPECT_LT(max_roll, 12.0);  // < 20% overshoot
   EXPECT_GT(max_roll, 9.5);
-  EXPECT_LT(worst_after_300ms, 1.0);   // settled (10% band) from 0.3 s on
+  EXPECT_LT(worst_after_300ms, 1.0);  // settled (10% band) from 0.3 s on
 }
 
 // 1 m/s velocity step (north), altitude held. Bars from the loop design: MPC_XY_VEL_P_ACC = 3/s gives a

@@ -155,7 +155,7 @@ TEST(Commander, RegisteredModeSwitchingRefusalAndFailsafe) {
   ModelMode nn;
   const int id = b.cmdr.register_mode(nn);
   ASSERT_EQ(id, commander::Commander::kDescendMode + 1);  // after the built-in modes
-  EXPECT_EQ(b.cmdr.register_mode(nn), -1);  // one name once
+  EXPECT_EQ(b.cmdr.register_mode(nn), -1);                // one name once
   EXPECT_EQ(b.cmdr.mode_id("neural"), id);
   b.run(0.1);
   // Not armable in this mode, and unknown ids are refused.

@@ -43,7 +43,8 @@ void expect_off_every_step(Board& b, bool allocation) {
   for (int k = 0; k < 5; ++k) {
     const uint32_t before = b.topics.actuator_motors.generation();
     b.step(false, allocation);
-    ASSERT_EQ(b.topics.actuator_motors.generation(), before + 1) << "step " << k << ": no actuator_motors while disarmed";
+    ASSERT_EQ(b.topics.actuator_motors.generation(), before + 1)
+        << "step " << k << ": no actuator_motors while disarmed";
     for (int j = 0; j < msg::actuator_motors_s::kMaxMotors; ++j)
       EXPECT_TRUE(std::isnan(b.topics.actuator_motors.latest().control[j])) << "motor " << j;
   }

@@ -203,8 +203,8 @@ TEST(MessageFormats, EveryTopicStartsWithTimestampAndHasUniqueName) {
   EXPECT_EQ(n, 20);
   // Each topic's table lists every member of the struct the topic stores (a forgotten member of 4 bytes
   // or more leaves a gap no padding explains), and the topic stores exactly that struct.
-#define NNFC_X(member, type)                                                                   \
-  EXPECT_TRUE(core::covers_all_members(t.member.format(), alignof(msg::type))) << #member;      \
+#define NNFC_X(member, type)                                                               \
+  EXPECT_TRUE(core::covers_all_members(t.member.format(), alignof(msg::type))) << #member; \
   EXPECT_EQ(t.member.size(), sizeof(msg::type)) << #member;
   NNFC_TOPICS(NNFC_X)
 #undef NNFC_X

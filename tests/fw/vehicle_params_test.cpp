@@ -68,7 +68,8 @@ TEST(VehicleParams, AgreeingValuesAndTuningAreApplied) {
   for (const char* name : {"x500", "lmf", "hexa", "crazyflie"}) {
     const auto r = sim::load_robot_config(source(std::string("configs/robots/") + name + ".yaml"));
     sitl::Sitl t(r);
-    EXPECT_NO_THROW(sitl::load_param_file(source(std::string("configs/params/") + name + ".yaml"), t.params(), &r)) << name;
+    EXPECT_NO_THROW(sitl::load_param_file(source(std::string("configs/params/") + name + ".yaml"), t.params(), &r))
+        << name;
   }
 }
 

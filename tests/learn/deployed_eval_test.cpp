@@ -153,7 +153,7 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   for (const auto& st : low.per_start) {
     EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kPredictedGround));
     EXPECT_EQ(st.envelope_fault_step, 0);  // the first control step
-    EXPECT_LT(st.hover_error, 0.05);              // it flew on with the policy: the figures are the policy's
+    EXPECT_LT(st.hover_error, 0.05);       // it flew on with the policy: the figures are the policy's
   }
   // Without the envelope the same flights count.
   o.envelope = false;

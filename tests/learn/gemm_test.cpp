@@ -27,9 +27,9 @@ struct Shape {
 };
 // Rows/inner sizes around 1, 4, 8, 16 (vector widths) and the tile heights; batches around the tile widths
 // (6, 8) and the kernels' column chunks (48, 64).
-const Shape kShapes[] = {{1, 1, 1},  {1, 64, 37}, {1, 17, 9}, {2, 100, 21},  {3, 5, 7},    {4, 32, 65},  {5, 15, 130}, {7, 9, 48},
-                         {15, 17, 49}, {16, 16, 64}, {17, 3, 13}, {31, 33, 97}, {33, 64, 6}, {64, 15, 131},
-                         {64, 64, 200}, {65, 7, 9},   {100, 40, 23}};
+const Shape kShapes[] = {{1, 1, 1},    {1, 64, 37},   {1, 17, 9},    {2, 100, 21}, {3, 5, 7},    {4, 32, 65},
+                         {5, 15, 130}, {7, 9, 48},    {15, 17, 49},  {16, 16, 64}, {17, 3, 13},  {31, 33, 97},
+                         {33, 64, 6},  {64, 15, 131}, {64, 64, 200}, {65, 7, 9},   {100, 40, 23}};
 
 void check_dense(gemm::Isa isa, const Shape& s, bool trans, bool with_bias, bool relu, bool gated = false) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(s.m * 1000 + s.k * 10 + s.n));
@@ -75,7 +75,8 @@ void check_outer(gemm::Isa isa, const Shape& s) {
     for (int r = 0; r < s.m; ++r) {
       double ref = G0[static_cast<std::size_t>(p) * ldg + r], scale = std::abs(ref);
       for (int j = 0; j < s.n; ++j) {
-        const double t = static_cast<double>(D[static_cast<std::size_t>(j) * ldd + r]) * A[static_cast<std::size_t>(j) * lda + p];
+        const double t =
+            static_cast<double>(D[static_cast<std::size_t>(j) * ldd + r]) * A[static_cast<std::size_t>(j) * lda + p];
         ref += t;
         scale += std::abs(t);
       }

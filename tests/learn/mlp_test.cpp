@@ -58,7 +58,9 @@ void check_gradients(std::vector<int> sizes, Activation hidden, Activation out, 
 
 TEST(Mlp, GradientsReluMatchFiniteDifferences) { check_gradients({5, 7, 6, 3}, Activation::Relu, Activation::None, 4); }
 TEST(Mlp, GradientsTanhMatchFiniteDifferences) { check_gradients({4, 8, 2}, Activation::Tanh, Activation::Tanh, 5); }
-TEST(Mlp, GradientsEluMatchFiniteDifferences) { check_gradients({3, 6, 5, 4, 2}, Activation::Elu, Activation::None, 3); }
+TEST(Mlp, GradientsEluMatchFiniteDifferences) {
+  check_gradients({3, 6, 5, 4, 2}, Activation::Elu, Activation::None, 3);
+}
 TEST(Mlp, GradientsSingleLayer) { check_gradients({6, 2}, Activation::Relu, Activation::None, 3); }
 // Narrow outputs after wide layers (like the critic's value head) take the GEMM's dot-product path.
 TEST(Mlp, GradientsNarrowOutputAfterWideLayer) {

@@ -14,7 +14,7 @@ using namespace nnfc::learn;
 
 namespace {
 std::string robot_path() { return std::string(NNFC_SOURCE_DIR) + "/configs/robots/x500.yaml"; }
-}
+}  // namespace
 
 TEST(Observation, RotationMatchesPx4FormulaOnRandomAttitudes) {
   // PX4: R_ENU<-FLU = F P R_NED<-FRD F^T, v_ENU = F P v_NED (CONVENTIONS.md).
@@ -27,9 +27,11 @@ TEST(Observation, RotationMatchesPx4FormulaOnRandomAttitudes) {
     Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
     q.normalize();
     const Eigen::Matrix3d R_enu = F * P * q.toRotationMatrix() * F.transpose();
-    const Eigen::Vector3d p(n(rng), n(rng), n(rng)), v(n(rng), n(rng), n(rng)), w(n(rng), n(rng), n(rng)), tgt(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d p(n(rng), n(rng), n(rng)), v(n(rng), n(rng), n(rng)), w(n(rng), n(rng), n(rng)),
+        tgt(n(rng), n(rng), n(rng));
     const float pf[3] = {float(p.x()), float(p.y()), float(p.z())}, vf[3] = {float(v.x()), float(v.y()), float(v.z())};
-    const float wf[3] = {float(w.x()), float(w.y()), float(w.z())}, tf[3] = {float(tgt.x()), float(tgt.y()), float(tgt.z())};
+    const float wf[3] = {float(w.x()), float(w.y()), float(w.z())},
+                tf[3] = {float(tgt.x()), float(tgt.y()), float(tgt.z())};
     const float qf[4] = {float(q.w()), float(q.x()), float(q.y()), float(q.z())};
     float o[kObsSize];
     make_observation(tf, pf, vf, qf, wf, o);
@@ -70,8 +72,9 @@ TEST(Reward, HandComputedTerms) {
   EXPECT_NEAR(t.action_rate, 0.2 * (1 - std::exp(-0.5)), 1e-6);
   EXPECT_EQ(t.action_jump, 0.f);  // off by default
   EXPECT_NEAR(t.total(), t.position + t.orientation - t.lin_vel - t.ang_vel - t.action - t.action_rate, 1e-6);
-  EXPECT_NEAR(t.total(), std::exp(-0.5) + 2 * std::exp(-5.0) + 0.5 - 0.02 * (1 - std::exp(-9.0)) - 0.05 * (1 - std::exp(-0.25)) -
-                             0.05 * (1 - std::exp(-0.25)) - 0.2 * (1 - std::exp(-0.5)),
+  EXPECT_NEAR(t.total(),
+              std::exp(-0.5) + 2 * std::exp(-5.0) + 0.5 - 0.02 * (1 - std::exp(-9.0)) - 0.05 * (1 - std::exp(-0.25)) -
+                  0.05 * (1 - std::exp(-0.25)) - 0.2 * (1 - std::exp(-0.5)),
               1e-5);
   // Yawed 90 degrees: angle 90, 1 - cos = 1.
   const float o2[kObsSize] = {0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -114,7 +117,8 @@ TEST(Reward, TiltAndYawTermsHandComputed) {
   EXPECT_NEAR(reward_terms(r, roll60, a, a, 1.f).orientation, 0.5 * std::exp(-0.5 / 0.2) + 0.25, 1e-6);
   // Pitched straight up (body x along world z): no heading, counted as the worst (1 - cos = 2).
   const float nose_up[kObsSize] = {0, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 0};
-  EXPECT_NEAR(reward_terms(r, nose_up, a, a, 1.f).orientation, 0.5 * std::exp(-1.0 / 0.2) + 0.25 * std::exp(-2.0 / 0.5), 1e-6);
+  EXPECT_NEAR(reward_terms(r, nose_up, a, a, 1.f).orientation, 0.5 * std::exp(-1.0 / 0.2) + 0.25 * std::exp(-2.0 / 0.5),
+              1e-6);
 }
 
 TEST(PositionEnv, TiltBeyondLimitIsACrash) {

@@ -56,7 +56,8 @@ Batch make_batch(std::uint64_t seed) {
 }
 
 // The objective as written in the papers, in double: mean over the M samples of the minibatch.
-double reference_loss(const PpoConfig& cfg, int M, const Batch& b, const Mat& mu, const Mat& v, const std::vector<double>& ls) {
+double reference_loss(const PpoConfig& cfg, int M, const Batch& b, const Mat& mu, const Mat& v,
+                      const std::vector<double>& ls) {
   double total = 0;
   for (int s = 0; s < m; ++s) {
     const double r = std::exp(gauss_logp(b.act, mu, s, ls) - b.logp_old[s]);

@@ -43,8 +43,10 @@ class IntegratorEnv : public VecEnv {
       if (fail) r[i] -= 100.f;
       timeout[i] = !fail && t_[i] >= kSteps;
       done[i] = fail || timeout[i];
-      if (done[i]) start(i, obs);
-      else write(i, obs);
+      if (done[i])
+        start(i, obs);
+      else
+        write(i, obs);
     }
   }
 
@@ -103,7 +105,9 @@ TEST(Ppo, LearnsDoubleIntegrator) {
   const double pd = evaluate([](float x, float v) { return -3.f * x - 2.5f * v; });
   for (int it = 0; it < 60; ++it) {
     auto s = ppo.iterate();
-    if (getenv("NNFC_DEBUG")) std::printf("%ld ret %.2f len %.1f kl %.4f lr %.2e pg %.4f vl %.4f std %.3f\n", s.iteration, s.mean_return, s.mean_length, s.kl, s.lr, s.policy_loss, s.value_loss, s.mean_std);
+    if (getenv("NNFC_DEBUG"))
+      std::printf("%ld ret %.2f len %.1f kl %.4f lr %.2e pg %.4f vl %.4f std %.3f\n", s.iteration, s.mean_return,
+                  s.mean_length, s.kl, s.lr, s.policy_loss, s.value_loss, s.mean_std);
   }
   const DenseNet policy = ppo.export_policy();
   const double learned = evaluate([&](float x, float v) { return policy({x, v})[0]; });

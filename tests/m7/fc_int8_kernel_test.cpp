@@ -42,8 +42,8 @@ void reference_fc_i8(const int8_t* x, const int8_t* w, const int32_t* bias, int8
       for (int i = 0; i < in_dim; ++i) acc += uint32_t((x[b * in_dim + i] + p.input_offset) * w[o * in_dim + i]);
       if (bias) acc += uint32_t(bias[o]);
       const int c = p.per_channel ? o : 0;
-      const int64_t v = int64_t(k::multiply_by_quantized_multiplier(int32_t(acc), p.multiplier[c], p.shift[c])) +
-                        p.output_offset;
+      const int64_t v =
+          int64_t(k::multiply_by_quantized_multiplier(int32_t(acc), p.multiplier[c], p.shift[c])) + p.output_offset;
       y[b * out_dim + o] = int8_t(v < p.act_min ? p.act_min : (v > p.act_max ? p.act_max : v));
     }
 }

@@ -29,9 +29,9 @@ TEST(InsnCount, ParsesTheProgramCounter) {
 
 TEST(InsnCount, RegionsFromBeginToEndInAnyChunking) {
   // 2 instructions, begin (0x100) + 3 more, end (0x200) + 1, begin + 1, end + 1: 12, regions 4 and 2.
-  std::string log = trace(0x10) + trace(0x12) + trace(0x100) + trace(0x20) + trace(0x22) + trace(0x24) +
-                    trace(0x200) + trace(0x30) + "Linking TBs 0x1 index 0 -> 0x2\n" + trace(0x100) + trace(0x40) +
-                    trace(0x200) + trace(0x50);
+  std::string log = trace(0x10) + trace(0x12) + trace(0x100) + trace(0x20) + trace(0x22) + trace(0x24) + trace(0x200) +
+                    trace(0x30) + "Linking TBs 0x1 index 0 -> 0x2\n" + trace(0x100) + trace(0x40) + trace(0x200) +
+                    trace(0x50);
   for (size_t chunk : {size_t(1), size_t(7), size_t(64), log.size()}) {
     ExecLogCounter c(0x101, 0x201);  // Thumb bit set, as symbols of Thumb functions may have
     for (size_t i = 0; i < log.size(); i += chunk) c.feed(std::string_view(log).substr(i, chunk));

@@ -4,7 +4,7 @@
 namespace {
 alignas(8) unsigned char g_pool[64];
 int* volatile g_escape;  // keeps the compiler from eliding the new/delete pair
-}
+}  // namespace
 __attribute__((noinline, used)) void* operator new(size_t) { return g_pool; }
 __attribute__((noinline, used)) void operator delete(void*) noexcept {}
 __attribute__((noinline, used)) void operator delete(void*, size_t) noexcept {}

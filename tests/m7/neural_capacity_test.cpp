@@ -49,8 +49,8 @@ int main() {
 
   check(g_sized.open(st.base, st.size, &err) == nnfc::nn::Status::kOk, "SizedModel<10, 3> opens the file", err.message);
   const nnfc::nn::Status s = g_small.open(st.base, st.size, &err);
-  check(s == nnfc::nn::Status::kTooLarge && strstr(err.message, "capacity is 9"), "SizedModel<9, 3> refuses, naming the limit",
-        err.message);
+  check(s == nnfc::nn::Status::kTooLarge && strstr(err.message, "capacity is 9"),
+        "SizedModel<9, 3> refuses, naming the limit", err.message);
   con::write("neural_capacity: module object ");
   con::write_uint(sizeof(nc::NeuralControl));
   con::write(" B, SizedModel<10, 3> ");

@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
     if (model.open(storage.data(), raw.size(), &err) != nnfc::nn::Status::kOk ||
         interp.init(model, arena.data(), arena.size() * 8, &err) != nnfc::nn::Status::kOk)
       return fprintf(stderr, "policy_expected_gen: %s: %s\n", path.c_str(), err.message), 1;
-    const int nin = static_cast<int>(model.input(0).num_elements), nout = static_cast<int>(model.output(0).num_elements);
+    const int nin = static_cast<int>(model.input(0).num_elements),
+              nout = static_cast<int>(model.output(0).num_elements);
     if (nin != kPolicyInputs || nout != kPolicyOutputs)
       return fprintf(stderr, "policy_expected_gen: %s: not a 15 -> 4 policy\n", path.c_str()), 1;
     fprintf(out, "const PolicyCase k%s[kPolicyCases] = {\n", name.c_str());

@@ -105,8 +105,8 @@ int check_against_host(const PolicyCase* cases) {
 }  // namespace
 
 int main() {
-  int failures = check_model("px4_x500_e2e_15088.tflite", px4_x500_tflite, px4_x500_tflite_len,
-                             kGolden_px4_x500_e2e_15088);
+  int failures =
+      check_model("px4_x500_e2e_15088.tflite", px4_x500_tflite, px4_x500_tflite_len, kGolden_px4_x500_e2e_15088);
   failures += failures ? 0 : check_against_host(kX500);
   const int before = failures;
   failures += check_model("px4_fork_e2e_tanh_15248.tflite", px4_fork_tanh_tflite, px4_fork_tanh_tflite_len,

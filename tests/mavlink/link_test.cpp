@@ -62,7 +62,7 @@ struct Gcs {
   mav::Sender tx{kSys, kComp};
   mav::Parser rx;
   std::vector<mav::Frame> frames;  // received since the last clear()
-  mav::Signing* signer = nullptr;   // signs what send() sends
+  mav::Signing* signer = nullptr;  // signs what send() sends
 
   Gcs() {
     sim = std::make_unique<sitl::Sitl>(robot);
@@ -120,8 +120,10 @@ struct Gcs {
     uint16_t last_id = 0;
     for (const auto& s : all<mav::msg::Statustext>()) {
       const std::string t(s.text, strnlen(s.text, sizeof s.text));
-      if (s.id != 0 && s.id == last_id && s.chunk_seq > 0 && !v.empty()) v.back() += t;
-      else v.push_back(t);
+      if (s.id != 0 && s.id == last_id && s.chunk_seq > 0 && !v.empty())
+        v.back() += t;
+      else
+        v.push_back(t);
       last_id = s.id;
     }
     return v;
@@ -428,7 +430,8 @@ TEST(Link, GarbageDuringAFlightLeavesItTheSame) {
       }
       g.run(0.01);
       const auto& st = g.sim->vehicle().state();
-      track.insert(track.end(), {st.position.x(), st.position.y(), st.position.z(), double(g.sim->commander().current_mode())});
+      track.insert(track.end(),
+                   {st.position.x(), st.position.y(), st.position.z(), double(g.sim->commander().current_mode())});
     }
     EXPECT_EQ(g.link->stats().frames_in, 2u);  // the two commands, nothing from the garbage
     if (garbage) {
@@ -557,7 +560,8 @@ TEST(Link, UploadedPolicyIsVerifiedAndSwitchedTo) {
   ftp_upload(g, "/corrupt.tflite", bad);
   g.command(31010);
   EXPECT_EQ(g.ack(31010).result, 2);
-  EXPECT_EQ(g.texts().back().rfind("policy switch refused: corrupt.tflite: file identifier", 0), 0u) << g.texts().back();
+  EXPECT_EQ(g.texts().back().rfind("policy switch refused: corrupt.tflite: file identifier", 0), 0u)
+      << g.texts().back();
   EXPECT_EQ(&neural->module->model(), flying) << "the old policy stays";
   EXPECT_TRUE(neural->module->model_ok());
 
@@ -743,7 +747,7 @@ TEST(LinkSigning, NewStreamOverAMinuteBehindIsRefused) {
   mav::Signing now, old;
   now.set_key(key.data());
   old.set_key(key.data());
-  now.advance(100000000);          // 1000 s
+  now.advance(100000000);            // 1000 s
   old.advance(100000000 - 6000001);  // a minute and 10 us before
   g.run(0.5);
   g.signer = &now;

@@ -1,7 +1,8 @@
 // The link module on the emulated Cortex-M7 (QEMU mps2-an500): a Link on static storage with a memory
 // stream; one second of gyro publishes must send a HEARTBEAT with PX4's identity, a COMMAND_LONG it
 // does not know must be answered UNSUPPORTED with a STATUSTEXT, and a parameter list must come back
-// whole; with a signing key, every frame is signed with it and an unsigned command is denied. The image's link check proves the module pulls in no heap, exceptions or RTTI. Exits 0 or 1.
+// whole; with a signing key, every frame is signed with it and an unsigned command is denied. The image's link check
+// proves the module pulls in no heap, exceptions or RTTI. Exits 0 or 1.
 #include <string.h>
 
 #include "console.h"
@@ -40,8 +41,10 @@ struct MemoryStream final : mav::ByteStream {
       }
       if (f.is<mav::msg::CommandAck>()) acks_unsupported += f.as<mav::msg::CommandAck>().result == 3;
       if (f.is<mav::msg::CommandAck>()) acks_denied += f.as<mav::msg::CommandAck>().result == 2;
-      if (f.signature_check == mav::SignatureCheck::kValid) ++signed_ok;
-      else ++not_signed_ok;
+      if (f.signature_check == mav::SignatureCheck::kValid)
+        ++signed_ok;
+      else
+        ++not_signed_ok;
       if (f.is<mav::msg::Statustext>()) ++texts;
       if (f.is<mav::msg::ParamValue>()) ++params;
     });

@@ -55,26 +55,38 @@ std::string hex(const uint8_t* p, size_t n) {
 template <class T>
 std::string token(T v) {
   char b[40];
-  if constexpr (std::is_same_v<T, float>) std::snprintf(b, sizeof b, "%.9g", static_cast<double>(v));
-  else if constexpr (std::is_same_v<T, double>) std::snprintf(b, sizeof b, "%.17g", v);
-  else if constexpr (std::is_same_v<T, char>) std::snprintf(b, sizeof b, "%d", static_cast<unsigned char>(v));
-  else if constexpr (std::is_signed_v<T>) std::snprintf(b, sizeof b, "%" PRId64, static_cast<int64_t>(v));
-  else std::snprintf(b, sizeof b, "%" PRIu64, static_cast<uint64_t>(v));
+  if constexpr (std::is_same_v<T, float>)
+    std::snprintf(b, sizeof b, "%.9g", static_cast<double>(v));
+  else if constexpr (std::is_same_v<T, double>)
+    std::snprintf(b, sizeof b, "%.17g", v);
+  else if constexpr (std::is_same_v<T, char>)
+    std::snprintf(b, sizeof b, "%d", static_cast<unsigned char>(v));
+  else if constexpr (std::is_signed_v<T>)
+    std::snprintf(b, sizeof b, "%" PRId64, static_cast<int64_t>(v));
+  else
+    std::snprintf(b, sizeof b, "%" PRIu64, static_cast<uint64_t>(v));
   return b;
 }
 template <class T>
 bool same(T v, const std::string& tok) {
-  if constexpr (std::is_same_v<T, float>) return static_cast<float>(std::strtod(tok.c_str(), nullptr)) == v;
-  else if constexpr (std::is_same_v<T, double>) return std::strtod(tok.c_str(), nullptr) == v;
-  else if constexpr (std::is_same_v<T, char>) return std::strtoll(tok.c_str(), nullptr, 10) == static_cast<unsigned char>(v);
-  else if constexpr (std::is_signed_v<T>) return std::strtoll(tok.c_str(), nullptr, 10) == static_cast<int64_t>(v);
-  else return std::strtoull(tok.c_str(), nullptr, 10) == static_cast<uint64_t>(v);
+  if constexpr (std::is_same_v<T, float>)
+    return static_cast<float>(std::strtod(tok.c_str(), nullptr)) == v;
+  else if constexpr (std::is_same_v<T, double>)
+    return std::strtod(tok.c_str(), nullptr) == v;
+  else if constexpr (std::is_same_v<T, char>)
+    return std::strtoll(tok.c_str(), nullptr, 10) == static_cast<unsigned char>(v);
+  else if constexpr (std::is_signed_v<T>)
+    return std::strtoll(tok.c_str(), nullptr, 10) == static_cast<int64_t>(v);
+  else
+    return std::strtoull(tok.c_str(), nullptr, 10) == static_cast<uint64_t>(v);
 }
 
 struct Printer {
   std::ostream& out;
   template <class T>
-  void operator()(const char* name, const T& v) { out << name << ' ' << token(v) << '\n'; }
+  void operator()(const char* name, const T& v) {
+    out << name << ' ' << token(v) << '\n';
+  }
   template <class T, size_t N>
   void operator()(const char* name, const T (&v)[N]) {
     out << name;
@@ -94,13 +106,18 @@ struct Comparer {
       return;
     }
     for (size_t i = 0; i < n; ++i) {
-      if (!same(v[i], it->second[i])) error(where + "." + name + ": read " + token(v[i]) + ", node-mavlink wrote " + it->second[i]);
+      if (!same(v[i], it->second[i]))
+        error(where + "." + name + ": read " + token(v[i]) + ", node-mavlink wrote " + it->second[i]);
     }
   }
   template <class T>
-  void operator()(const char* name, const T& v) { check(name, &v, 1); }
+  void operator()(const char* name, const T& v) {
+    check(name, &v, 1);
+  }
   template <class T, size_t N>
-  void operator()(const char* name, const T (&v)[N]) { check(name, v, N); }
+  void operator()(const char* name, const T (&v)[N]) {
+    check(name, v, N);
+  }
 };
 
 std::vector<Expected> read_values(const std::string& path) {
@@ -193,28 +210,34 @@ int read(const std::string& dir) {
     });
     if (!known) error(where + ": id not generated");
   });
-  if (i != expected.size()) error("parsed " + std::to_string(i) + " frames, node-mavlink wrote " + std::to_string(expected.size()));
+  if (i != expected.size())
+    error("parsed " + std::to_string(i) + " frames, node-mavlink wrote " + std::to_string(expected.size()));
   // Each signed frame with one signature bit flipped, to a fresh record: refused.
   size_t tampered_refused = 0;
   for (size_t at = 0, k = 0; at < bytes.size() && k < expected.size(); ++k) {
-    const size_t size = kHeaderLength + bytes[at + 1] + kChecksumLength + (bytes[at + 2] & kIncompatSigned ? kSignatureLength : 0);
+    const size_t size =
+        kHeaderLength + bytes[at + 1] + kChecksumLength + (bytes[at + 2] & kIncompatSigned ? kSignatureLength : 0);
     if (bytes[at + 2] & kIncompatSigned) {
-      std::vector<uint8_t> bad(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + size));
+      std::vector<uint8_t> bad(bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                               bytes.begin() + static_cast<std::ptrdiff_t>(at + size));
       bad.back() ^= 0x10;
       Signing fresh;
       fresh.set_key(oracle_key().data());
       Parser p;
       p.set_signing(&fresh);
-      p.push(bad.data(), bad.size(), [&](const Frame& f) { tampered_refused += f.signature_check == SignatureCheck::kBadSignature; });
+      p.push(bad.data(), bad.size(),
+             [&](const Frame& f) { tampered_refused += f.signature_check == SignatureCheck::kBadSignature; });
     }
     at += size;
   }
   if (tampered_refused != signed_frames) error("a tampered signature was not refused");
   const auto& st = parser.stats();
-  if (st.crc_errors || st.unknown_ids || st.bad_flags || st.bytes_dropped || st.lost) error("parser counted errors or losses");
-  std::printf("nnfc parsed %zu frames of node-mavlink (%zu signed, %zu of them verified, %zu with an empty payload); "
-              "%zu re-encoded byte for byte; %zu tampered signatures refused\n", i, signed_frames, verified, zero_length,
-              same_bytes, tampered_refused);
+  if (st.crc_errors || st.unknown_ids || st.bad_flags || st.bytes_dropped || st.lost)
+    error("parser counted errors or losses");
+  std::printf(
+      "nnfc parsed %zu frames of node-mavlink (%zu signed, %zu of them verified, %zu with an empty payload); "
+      "%zu re-encoded byte for byte; %zu tampered signatures refused\n",
+      i, signed_frames, verified, zero_length, same_bytes, tampered_refused);
   return g_errors ? 1 : 0;
 }
 
@@ -236,14 +259,15 @@ struct Writer {
         m = M::unpack(p, M::kMaxLength / 2);
       }
       const uint8_t placeholder[kSignatureLength] = {};
-      const FrameHeader h{static_cast<uint8_t>(seq), static_cast<uint8_t>(1 + seq % 250), static_cast<uint8_t>(190 + seq % 7), 0};
+      const FrameHeader h{static_cast<uint8_t>(seq), static_cast<uint8_t>(1 + seq % 250),
+                          static_cast<uint8_t>(190 + seq % 7), 0};
       uint8_t out[kMaxFrameLength];
       const size_t n = encode(out, sizeof out, h, m, variant == 2 ? placeholder : nullptr);
       if (variant == 2) signing.sign(out, n);  // node-mavlink checks it with the key
       const uint8_t* sig = out + n - kSignatureLength;
       frames.insert(frames.end(), out, out + n);
-      values << "frame " << M::kName << ' ' << M::kId << ' ' << int(h.sysid) << ' ' << int(h.compid) << ' ' << int(h.seq)
-             << ' ' << (variant == 2 ? hex(sig, kSignatureLength) : "-") << '\n';
+      values << "frame " << M::kName << ' ' << M::kId << ' ' << int(h.sysid) << ' ' << int(h.compid) << ' '
+             << int(h.seq) << ' ' << (variant == 2 ? hex(sig, kSignatureLength) : "-") << '\n';
       m.visit(Printer{values});
       values << "end\n";
       seq = (seq + 1) % 256;
@@ -260,8 +284,8 @@ int write(const std::string& dir) {
   signing.set_key(oracle_key().data());
   signing.advance(28399680000000);  // 2024-01-01 in 10 us since 2015: the same bytes on every run
   for_each_message_type(Writer{rng, signing, values, frames, seq});
-  std::ofstream(dir + "/nnfc_frames.bin", std::ios::binary).write(reinterpret_cast<const char*>(frames.data()),
-                                                                     static_cast<std::streamsize>(frames.size()));
+  std::ofstream(dir + "/nnfc_frames.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(frames.data()), static_cast<std::streamsize>(frames.size()));
   std::printf("nnfc wrote %d frames of %zu messages\n", 4 * static_cast<int>(kMessageCount), kMessageCount);
   return values.good() ? 0 : 1;
 }

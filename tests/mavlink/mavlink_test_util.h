@@ -29,7 +29,9 @@ struct Filler {
     }
   }
   template <class T>
-  void operator()(const char*, T& v) { set(v); }
+  void operator()(const char*, T& v) {
+    set(v);
+  }
   template <class T, size_t N>
   void operator()(const char*, T (&v)[N]) {
     for (auto& x : v) set(x);

@@ -99,7 +99,7 @@ TEST(MavlinkTruncation, ReceiverZeroExtends) {
   std::mt19937_64 rng(3);
   msg::HilStateQuaternion m = random_message<msg::HilStateQuaternion>(rng);
   m.xacc = -1;  // 0xFFFF: where truncation must stop
-  m.zacc = 0;  // the last fields zero: truncated on the wire, zero again after unpack
+  m.zacc = 0;   // the last fields zero: truncated on the wire, zero again after unpack
   m.yacc = 0;
   const auto frame = frame_bytes(m);
   EXPECT_EQ(frame[1], msg::HilStateQuaternion::kMaxLength - 4);

@@ -118,18 +118,18 @@ std::vector<Case> adversarial_cases() {
   cases.push_back({"x500_ppo, NaN after 2 s", [] { return ex::read_file(source("models/x500_ppo.tflite")); }, 2.0});
   cases.push_back({"flip (left motors +1, right -1)", [] { return constant({-1, 1, 1, -1}); }});
   for (uint64_t seed = 1; seed <= 20; ++seed)
-    cases.push_back({"random 15-64-32-4, seed " + std::to_string(seed), [seed] { return random_network(seed); }, -1,
-                     false});
+    cases.push_back(
+        {"random 15-64-32-4, seed " + std::to_string(seed), [seed] { return random_network(seed); }, -1, false});
   return cases;
 }
 
 struct Outcome {
-  std::string reason;          // failsafe reason ("" none)
-  double handover_s = -1;      // from the fault's start to position mode
-  double min_height = 1e9;     // m above the ground, from the fault's start on
-  double max_distance = 0;     // m from the setpoint being flown, from the fault's start on
+  std::string reason;       // failsafe reason ("" none)
+  double handover_s = -1;   // from the fault's start to position mode
+  double min_height = 1e9;  // m above the ground, from the fault's start on
+  double max_distance = 0;  // m from the setpoint being flown, from the fault's start on
   bool crashed = false, ground = false;
-  double final_distance = 0;   // m, at the end
+  double final_distance = 0;  // m, at the end
   bool final_position_mode = false, armed = false;
 };
 
@@ -272,7 +272,8 @@ struct Usage {  // the largest fraction of each limit a flight used
 };
 
 // Flies the whole square; returns the summary and, through *u, how close the neural segment came to each
-// limit (1 = at the limit). Tilt: the predicted one where larger. Height: NN_MIN_HGT over the lowest predicted stop height (1 = at the floor).
+// limit (1 = at the limit). Tilt: the predicted one where larger. Height: NN_MIN_HGT over the lowest predicted stop
+// height (1 = at the floor).
 sitl::SquareSummary fly_square_with(const std::string& robot_file, const std::string& params_file,
                                     const std::string& policy, const Variant& var, Usage* u) {
   auto robot = nnfc::sim::load_robot_config(source(robot_file));
@@ -303,7 +304,8 @@ sitl::SquareSummary fly_square_with(const std::string& robot_file, const std::st
     u->yaw_rate = std::max(u->yaw_rate, f.rate_yaw * 180.0 / M_PI / param("NN_MAX_YAW_RATE"));
     u->speed = std::max(u->speed, std::sqrt(f.speed_sq) / param("NN_MAX_SPEED"));
     u->stop_error = std::max(u->stop_error, std::sqrt(f.stop_error_sq) / param("NN_MAX_POS_ERR"));
-    if (std::isfinite(f.stop_height)) u->height = std::max(u->height, param("NN_MIN_HGT") / std::max(f.stop_height, 1e-3f));
+    if (std::isfinite(f.stop_height))
+      u->height = std::max(u->height, param("NN_MIN_HGT") / std::max(f.stop_height, 1e-3f));
     u->thrust_hi = std::max(u->thrust_hi, f.thrust_ratio / param("NN_THR_MAX"));
     u->thrust_lo = std::max(u->thrust_lo, param("NN_THR_MIN") / std::max(f.thrust_ratio, 1e-3f));
   });
@@ -315,8 +317,10 @@ sitl::SquareSummary fly_square_with(const std::string& robot_file, const std::st
 void expect_no_false_alarm(const std::string& label, const std::string& robot_file, const std::string& params_file,
                            const std::string& policy) {
   std::printf("%s: share of each limit used in the neural segment (1.00 = at the limit)\n", label.c_str());
-  std::printf("| vehicle | failsafes | RMSE (m) | tilt | rate | yaw rate | speed | stop error | floor | thrust high | thrust low |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| vehicle | failsafes | RMSE (m) | tilt | rate | yaw rate | speed | stop error | floor | thrust high | thrust "
+      "low |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Variant& v : vehicle_variants()) {
     Usage u;
     const sitl::SquareSummary s = fly_square_with(robot_file, params_file, policy, v, &u);
@@ -340,7 +344,8 @@ TEST(EnvelopeSitl, ShippedX500PolicyNoFalseAlarm) {
 }
 
 TEST(EnvelopeSitl, ShippedLmfPolicyNoFalseAlarm) {
-  expect_no_false_alarm("lmf_ppo", "configs/robots/lmf.yaml", "configs/params/lmf.yaml", source("models/lmf_ppo.tflite"));
+  expect_no_false_alarm("lmf_ppo", "configs/robots/lmf.yaml", "configs/params/lmf.yaml",
+                        source("models/lmf_ppo.tflite"));
 }
 
 #ifdef NNFC_HAVE_PX4_POLICY

@@ -88,7 +88,7 @@ TEST(Envelope, HoverAtTheSetpointIsInside) {
 TEST(Envelope, RollPitchRate) {
   Rig r;
   r.set("NN_MAX_RATE", 300.f);
-  r.set("NN_ANG_BRAKE", 100000.f);  // level: the predicted tilt is 5-6 deg
+  r.set("NN_ANG_BRAKE", 100000.f);               // level: the predicted tilt is 5-6 deg
   r.rates[0] = deg(200), r.rates[1] = deg(220);  // |.| = 297 deg/s
   EXPECT_EQ(r.state(), nc::Fault::kNone);
   r.rates[1] = deg(230);  // 305 deg/s: neither axis alone is over
@@ -155,7 +155,7 @@ TEST(Envelope, PredictedTilt) {
   r.q[0] = std::cos(deg(30) / 2), r.q[1] = std::sin(deg(30) / 2);  // rolled 30 deg right
   // w t + w^2 / (2 alpha) = 20 deg
   const float w_edge = (-t + std::sqrt(t * t + 2.f * 20.f / alpha)) * alpha;  // deg/s
-  r.rates[0] = deg(0.97f * w_edge);  // rolling further right
+  r.rates[0] = deg(0.97f * w_edge);                                           // rolling further right
   EXPECT_EQ(r.state(), nc::Fault::kNone);
   const float pred = 30.f + 0.97f * w_edge * t + std::pow(0.97f * w_edge, 2.f) / (2 * alpha);
   EXPECT_NEAR(std::acos(r.env.figures().cos_tilt_pred) / deg(1), pred, 0.2f);
@@ -296,7 +296,7 @@ TEST(Envelope, TiltedThrustMovesThePredictedStop) {
     Rig r;
     r.set("NN_MAX_POS_ERR", limit);
     const float tilt = deg(tilt_deg);
-    r.q[0] = std::cos(tilt / 2), r.q[1] = std::sin(tilt / 2);  // roll right: thrust pushes east
+    r.q[0] = std::cos(tilt / 2), r.q[1] = std::sin(tilt / 2);                  // roll right: thrust pushes east
     ASSERT_EQ(r.env.check_state(r.q, r.vel, r.rates, kDt), nc::Fault::kNone);  // the attitude, no rotation
     const nc::Fault f = r.command(r.hover());
     EXPECT_NEAR(std::sqrt(r.env.figures().stop_error_sq), predicted(tilt), 2e-3f) << tilt_deg;

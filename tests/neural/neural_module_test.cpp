@@ -193,9 +193,9 @@ TEST(NeuralModule, NetworkSeesTheObservation) {
   b->step();
   msg::neural_control_s r;
   ASSERT_TRUE(b->report.update(r));
-  EXPECT_FLOAT_EQ(r.observation[0], 0.25f);          // east error
-  EXPECT_FLOAT_EQ(r.observation[1], 0.5f - 0.1f);    // north error
-  EXPECT_FLOAT_EQ(r.observation[2], 0.5f);           // up error: -1.5 set vs -1 -> 0.5 m higher
+  EXPECT_FLOAT_EQ(r.observation[0], 0.25f);        // east error
+  EXPECT_FLOAT_EQ(r.observation[1], 0.5f - 0.1f);  // north error
+  EXPECT_FLOAT_EQ(r.observation[2], 0.5f);         // up error: -1.5 set vs -1 -> 0.5 m higher
   EXPECT_NEAR(r.observation[3], 1.f, 1e-6f);
   EXPECT_NEAR(r.observation[7], 1.f, 1e-6f);
   EXPECT_FLOAT_EQ(r.observation[9], -0.2f);

@@ -116,10 +116,11 @@ TEST(NeuralSitl, AerialGymX500PolicyFliesTheSquare) {
   o.flight_mode = "offboard";
   sitl::SquareFlight cf = sitl::fly_square(*classical_flight.sim, o);
 
-  std::printf("square RMSE: neural (PX4 X500 policy) %.3f m (max %.3f), classical cascade %.3f m (max %.3f); "
-              "neural inference %d us (last step)\n",
-              nf.summary.rmse, nf.summary.max_error, cf.summary.rmse, cf.summary.max_error,
-              neural_flight.neural->module->last_report().inference_time);
+  std::printf(
+      "square RMSE: neural (PX4 X500 policy) %.3f m (max %.3f), classical cascade %.3f m (max %.3f); "
+      "neural inference %d us (last step)\n",
+      nf.summary.rmse, nf.summary.max_error, cf.summary.rmse, cf.summary.max_error,
+      neural_flight.neural->module->last_report().inference_time);
   EXPECT_TRUE(nf.summary.completed) << nf.summary.failure;
   EXPECT_FALSE(nf.summary.crashed);
   EXPECT_EQ(nf.summary.failsafes, 0);

@@ -59,9 +59,9 @@ TEST(NeuralObservation, PitchedUpFacingNorth) {
 
 TEST(NeuralObservation, PositionVelocityRatesHandComputed) {
   const float q[4] = {1, 0, 0, 0};
-  const float pos[3] = {1, 2, -3};    // NED
-  const float sp[3] = {0, 0, -1};     // NED: error (-1, -2, 2) NED = (-2, -1, -2) ENU
-  const float vel[3] = {1, 2, 3};     // NED -> ENU (2, 1, -3)
+  const float pos[3] = {1, 2, -3};            // NED
+  const float sp[3] = {0, 0, -1};             // NED: error (-1, -2, 2) NED = (-2, -1, -2) ENU
+  const float vel[3] = {1, 2, 3};             // NED -> ENU (2, 1, -3)
   const float rates[3] = {0.1f, 0.2f, 0.3f};  // FRD -> FLU (0.1, -0.2, -0.3)
   Obs o = build(q, pos, vel, rates, sp);
   const float want_pos[3] = {-2, -1, -2}, want_vel[3] = {2, 1, -3}, want_rates[3] = {0.1f, -0.2f, -0.3f};

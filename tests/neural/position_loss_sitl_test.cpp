@@ -68,7 +68,8 @@ struct DescentWatch {
         if (f.neural) neural_steps = f.neural->module->steps();
         return;
       }
-      const double tilt = std::acos(std::clamp(1.0 - 2.0 * (st.attitude.x() * st.attitude.x() + st.attitude.y() * st.attitude.y()), -1.0, 1.0));
+      const double tilt = std::acos(
+          std::clamp(1.0 - 2.0 * (st.attitude.x() * st.attitude.x() + st.attitude.y() * st.attitude.y()), -1.0, 1.0));
       max_tilt_deg = std::max(max_tilt_deg, tilt * 180 / M_PI);
       if (touchdown_at < 0) {
         if (s.vehicle().on_ground()) touchdown_at = t, touchdown_speed = last_vz;  // the contact zeroes it
@@ -83,9 +84,10 @@ struct DescentWatch {
 };
 
 void expect_soft_descent(Flight& f, DescentWatch& w, double drift_bar) {
-  std::printf("estimate lost at %.3f s: descend at %.3f, touchdown %.3f at %.2f m/s (max sink %.2f m/s, max tilt "
-              "%.1f deg), disarmed %.3f\n",
-              w.outage_at, w.descend_at, w.touchdown_at, w.touchdown_speed, w.max_sink, w.max_tilt_deg, w.disarm_at);
+  std::printf(
+      "estimate lost at %.3f s: descend at %.3f, touchdown %.3f at %.2f m/s (max sink %.2f m/s, max tilt "
+      "%.1f deg), disarmed %.3f\n",
+      w.outage_at, w.descend_at, w.touchdown_at, w.touchdown_speed, w.max_sink, w.max_tilt_deg, w.disarm_at);
   ASSERT_GE(w.descend_at, 0) << "no descend failsafe";
   // The estimate is stale 100 ms after the last one; the commander acts on the next control step.
   EXPECT_LT(w.descend_at - w.outage_at, 0.1 + 0.012 + 0.01);

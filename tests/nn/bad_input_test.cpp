@@ -47,9 +47,12 @@ TEST(NnBadInput, TenThousandMutationsNeverCrash) {
     for (int k = 0; k < edits; ++k) {
       size_t pos;
       uint32_t r = rng() % 4;
-      if (r == 0) pos = rng() % v.size();
-      else if (r == 1) pos = rng() % 1024;
-      else pos = v.size() - 1 - rng() % 2048;
+      if (r == 0)
+        pos = rng() % v.size();
+      else if (r == 1)
+        pos = rng() % 1024;
+      else
+        pos = v.size() - 1 - rng() % 2048;
       if (rng() % 3 == 0 && pos + 4 <= v.size()) {
         uint32_t val = rng() % 2 ? rng() : rng() % 64;  // small values make in-range-looking offsets
         std::memcpy(&v[pos & ~size_t(3)], &val, 4);
@@ -227,7 +230,7 @@ TEST(NnBadInput, TypesAndShapes) {
   EXPECT_EQ(open_model(m, &msg), Status::kOk) << msg;
   m.tensors[1].buffer = 0;  // weights without data: read before anything writes them
   EXPECT_EQ(open_model(m, &msg), Status::kBadGraph) << msg;
-  m.inputs = {0, 1};        // weights fed as a graph input: not constant, refused
+  m.inputs = {0, 1};  // weights fed as a graph input: not constant, refused
   EXPECT_EQ(open_model(m, &msg), Status::kBadTensor);
   EXPECT_NE(msg.find("constant"), std::string::npos) << msg;
 }

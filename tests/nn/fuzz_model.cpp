@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   if (model.arena_bytes() > (1u << 22)) return 0;
-  std::unique_ptr<uint8_t, decltype(&free)> arena(static_cast<uint8_t*>(aligned_alloc(16, (model.arena_bytes() + 16) & ~size_t(15))), &free);
+  std::unique_ptr<uint8_t, decltype(&free)> arena(
+      static_cast<uint8_t*>(aligned_alloc(16, (model.arena_bytes() + 16) & ~size_t(15))), &free);
   nnfc::nn::Interpreter interp;
   if (interp.init(model, arena.get(), model.arena_bytes(), &err) != nnfc::nn::Status::kOk) __builtin_trap();
   interp.invoke();

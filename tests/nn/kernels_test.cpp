@@ -54,7 +54,7 @@ TEST(NnFixedPoint, MultiplyByQuantizedMultiplier) {
 }
 
 TEST(NnFullyConnected, FloatWithBiasAndClamp) {
-  const float x[] = {1, 2, 3, -1, 0, 1};    // 2 batches of 3
+  const float x[] = {1, 2, 3, -1, 0, 1};           // 2 batches of 3
   const float w[] = {1, 0, -1, 0.5f, 0.5f, 0.5f};  // [2 out][3 in]
   const float bias[] = {10, -1};
   float y[4];
@@ -64,9 +64,9 @@ TEST(NnFullyConnected, FloatWithBiasAndClamp) {
   EXPECT_FLOAT_EQ(y[2], -1 - 1 + 10.0f);
   EXPECT_FLOAT_EQ(y[3], 0 - 1.0f);
   fully_connected_f32(x, w, nullptr, y, 2, 3, 2, 0.0f, 6.0f);  // RELU6, no bias
-  EXPECT_FLOAT_EQ(y[0], 0.0f);   // -2 -> 0
+  EXPECT_FLOAT_EQ(y[0], 0.0f);                                 // -2 -> 0
   EXPECT_FLOAT_EQ(y[1], 3.0f);
-  EXPECT_FLOAT_EQ(y[2], 0.0f);   // -2 -> 0
+  EXPECT_FLOAT_EQ(y[2], 0.0f);  // -2 -> 0
   EXPECT_FLOAT_EQ(y[3], 0.0f);
 }
 
@@ -96,8 +96,8 @@ TEST(NnFullyConnected, Int8PerTensorAndPerChannel) {
 }
 
 TEST(NnBinary, BroadcastAddSubMul) {
-  const float a[] = {1, 2};          // [2, 1]
-  const float b[] = {10, 20, 30};    // [1, 3]
+  const float a[] = {1, 2};        // [2, 1]
+  const float b[] = {10, 20, 30};  // [1, 3]
   const int32_t da[] = {1, 1, 1, 1, 2, 1}, db[] = {1, 1, 1, 1, 1, 3}, dy[] = {1, 1, 1, 1, 2, 3};
   float y[6];
   binary_broadcast_f32(BinaryOp::kAdd, a, da, b, db, y, dy, -INFINITY, INFINITY);

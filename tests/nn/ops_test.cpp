@@ -7,8 +7,8 @@
 namespace nnfc::nn::test {
 namespace {
 
-constexpr int32_t kAdd = 0, kDequantize = 6, kFc = 9, kLogistic = 14, kMul = 18, kRelu = 19, kRelu6 = 21,
-                  kReshape = 22, kTanh = 28, kSub = 41, kQuantize = 114;
+constexpr int32_t kAdd = 0, kDequantize = 6, kFc = 9, kLogistic = 14, kMul = 18, kRelu = 19, kRelu6 = 21, kReshape = 22,
+                  kTanh = 28, kSub = 41, kQuantize = 114;
 constexpr uint8_t kFcOpts = 8, kAddOpts = 11, kMulOpts = 21, kSubOpts = 28;
 
 TTensor f32(std::vector<int32_t> shape, uint32_t buffer = 0) { return TTensor{shape, 0, buffer, "f", {}, {}, 0}; }
@@ -44,9 +44,9 @@ TEST(NnOps, FullyConnectedKeepNumDims) {
   ASSERT_EQ(b.open(fc_model(true, true, {2, 1, 3}, {2, 1, 2}, 0)), Status::kOk) << b.r.error.message;
   auto y = b.r.run_f32({1, 2, 3, -1, 0, 1});
   ASSERT_EQ(y.size(), 4u);
-  EXPECT_FLOAT_EQ(y[0], 8.0f);   // 1 - 3 + 10
-  EXPECT_FLOAT_EQ(y[1], 2.0f);   // 3 - 1
-  EXPECT_FLOAT_EQ(y[2], 8.0f);   // -1 - 1 + 10
+  EXPECT_FLOAT_EQ(y[0], 8.0f);  // 1 - 3 + 10
+  EXPECT_FLOAT_EQ(y[1], 2.0f);  // 3 - 1
+  EXPECT_FLOAT_EQ(y[2], 8.0f);  // -1 - 1 + 10
   EXPECT_FLOAT_EQ(y[3], -1.0f);
   // keep_num_dims with a flattened output shape is inconsistent.
   EXPECT_EQ(b.open(fc_model(true, true, {2, 1, 3}, {2, 2}, 0)), Status::kBadTensor);
@@ -105,8 +105,8 @@ TEST(NnOps, Int8AddSubMulWithBroadcasting) {
   // a [2,1] scale 0.5 zp -1: q {9, 1} = {5, 1}; b [3] scale 0.25 zp 2: q {10, 6, -2} = {2, 1, -1};
   // output scale 1 zp 3. Real results are integers, so any correct requantization gives them exactly.
   const std::pair<int32_t, uint8_t> ops[] = {{kAdd, kAddOpts}, {kSub, kSubOpts}, {kMul, kMulOpts}};
-  const int want[3][6] = {{10, 9, 7, 6, 5, 3},   // a + b: 7 6 4 / 3 2 0
-                          {6, 7, 9, 3, 3, 5},    // a - b: 3 4 6 / -1 0 2, fused RELU clamps -1 to 0 (q 3)
+  const int want[3][6] = {{10, 9, 7, 6, 5, 3},    // a + b: 7 6 4 / 3 2 0
+                          {6, 7, 9, 3, 3, 5},     // a - b: 3 4 6 / -1 0 2, fused RELU clamps -1 to 0 (q 3)
                           {13, 8, -2, 5, 4, 2}};  // a * b: 10 5 -5 / 2 1 -1
   for (int k = 0; k < 3; ++k) {
     TModel m;
@@ -125,7 +125,8 @@ TEST(NnOps, Int8AddSubMulWithBroadcasting) {
     b.r.interp.input_i8(0)[0] = 9;
     b.r.interp.input_i8(0)[1] = 1;
     ASSERT_EQ(b.r.interp.invoke(), Status::kOk);
-    for (int i = 0; i < 6; ++i) EXPECT_EQ(int(b.r.interp.output_i8(0)[i]), want[k][i]) << "op " << k << " element " << i;
+    for (int i = 0; i < 6; ++i)
+      EXPECT_EQ(int(b.r.interp.output_i8(0)[i]), want[k][i]) << "op " << k << " element " << i;
   }
 }
 
@@ -194,7 +195,8 @@ TEST(NnOps, Int8FullyConnectedPerChannel) {
   // effective multipliers 0.5 and 0.25 (hand values as in the kernel test): outputs -8 and 29.
   TModel m;
   int x = m.add_tensor(TTensor{{1, 2}, 9, 0, "x", {1.0f}, {-1}, 0});
-  int w = m.add_tensor(TTensor{{2, 2}, 9, m.add_buffer(std::vector<int8_t>{1, 2, 3, -4}), "w", {1.0f, 0.5f}, {0, 0}, 0});
+  int w =
+      m.add_tensor(TTensor{{2, 2}, 9, m.add_buffer(std::vector<int8_t>{1, 2, 3, -4}), "w", {1.0f, 0.5f}, {0, 0}, 0});
   int bias = m.add_tensor(TTensor{{2}, 2, m.add_buffer(std::vector<int32_t>{5, -6}), "b", {1.0f, 0.5f}, {0, 0}, 0});
   int y = m.add_tensor(TTensor{{1, 2}, 9, 0, "y", {2.0f}, {3}, 0});
   TOp op{kFc, {x, w, bias}, {y}};
@@ -235,7 +237,8 @@ TEST(NnOps, Int8TanhAndLogisticByTable) {
     for (int i = 0; i < 5; ++i) b.r.interp.input_i8(0)[i] = in[i];
     ASSERT_EQ(b.r.interp.invoke(), Status::kOk);
     // tanh: -6.55 -> -128 (saturated), 0 -> 0, 0.5 -> 59.15 -> 59, -0.5 -> -59, 1.0 -> 97.48 -> 97
-    // logistic: -6.55 -> 0.37 -> -128, 0 -> 128 - 128 = 0, 0.5 -> 159.35 -> 31, -0.5 -> 96.65 -> -31, 1.0 -> 187.15 -> 59
+    // logistic: -6.55 -> 0.37 -> -128, 0 -> 128 - 128 = 0, 0.5 -> 159.35 -> 31, -0.5 -> 96.65 -> -31, 1.0 -> 187.15 ->
+    // 59
     const int want_tanh[5] = {-128, 0, 59, -59, 97}, want_logistic[5] = {-128, 0, 31, -31, 59};
     for (int i = 0; i < 5; ++i)
       EXPECT_EQ(int(b.r.interp.output_i8(0)[i]), code == kTanh ? want_tanh[i] : want_logistic[i]) << code << " " << i;
@@ -244,12 +247,12 @@ TEST(NnOps, Int8TanhAndLogisticByTable) {
 
 TEST(NnOps, EffectiveOpCodeIsMaxOfBothFields) {
   TModel m = fc_model(true, false, {1, 3}, {1, 2}, 0);
-  m.ops[0].code = 0;              // builtin_code says ADD ...
+  m.ops[0].code = 0;               // builtin_code says ADD ...
   m.ops[0].deprecated_code = kFc;  // ... deprecated_builtin_code says FULLY_CONNECTED: max wins
   Built b;
   ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
   EXPECT_EQ(b.r.model.op(0).op, BuiltinOp::kFullyConnected);
-  m.ops[0].code = 150;            // GELU, written with the placeholder 127 in the old field
+  m.ops[0].code = 150;  // GELU, written with the placeholder 127 in the old field
   m.ops[0].deprecated_code = 127;
   EXPECT_EQ(b.open(m), Status::kUnsupportedOp);
   EXPECT_NE(std::string(b.r.error.message).find("GELU"), std::string::npos) << b.r.error.message;

@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   auto save = [&](const std::string& name, const TModel& m) {
     auto bytes = build(m);
-    std::ofstream(dir + "/" + name + ".tflite", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                                       std::streamsize(bytes.size()));
+    std::ofstream(dir + "/" + name + ".tflite", std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   };
   const int32_t codes[] = {0, 41, 18};
   const uint8_t opts[] = {11, 28, 21};

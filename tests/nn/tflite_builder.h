@@ -21,13 +21,14 @@ struct TTensor {
 };
 
 struct TOp {
-  TOp(int32_t c, std::vector<int32_t> in, std::vector<int32_t> out) : code(c), inputs(std::move(in)), outputs(std::move(out)) {}
-  int32_t code = 0;              // BuiltinOperator
+  TOp(int32_t c, std::vector<int32_t> in, std::vector<int32_t> out)
+      : code(c), inputs(std::move(in)), outputs(std::move(out)) {}
+  int32_t code = 0;  // BuiltinOperator
   std::vector<int32_t> inputs, outputs;
   int32_t version = 1;
-  int deprecated_code = -1;      // -1: min(code, 127) as converters write it
+  int deprecated_code = -1;  // -1: min(code, 127) as converters write it
   std::string custom;
-  uint8_t options_type = 0;      // BuiltinOptions type; 0: none written
+  uint8_t options_type = 0;  // BuiltinOptions type; 0: none written
   int8_t activation = 0;
   bool keep_num_dims = false;
 };

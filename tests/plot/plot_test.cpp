@@ -77,7 +77,8 @@ std::string xml_problem(const std::string& s) {
       continue;
     }
     if (s[i] != '<') {
-      if (open.empty() && !std::isspace(static_cast<unsigned char>(s[i]))) return "text outside the root at " + std::to_string(i);
+      if (open.empty() && !std::isspace(static_cast<unsigned char>(s[i])))
+        return "text outside the root at " + std::to_string(i);
       ++i;
       continue;
     }
@@ -98,8 +99,10 @@ std::string xml_problem(const std::string& s) {
     char quote = 0;
     for (; j < s.size(); ++j) {
       if (quote) {
-        if (s[j] == quote) quote = 0;
-        else if (s[j] == '<') return "'<' inside an attribute at " + std::to_string(j);
+        if (s[j] == quote)
+          quote = 0;
+        else if (s[j] == '<')
+          return "'<' inside an attribute at " + std::to_string(j);
       } else if (s[j] == '"' || s[j] == '\'') {
         quote = s[j];
       } else if (s[j] == '>') {
@@ -115,7 +118,8 @@ std::string xml_problem(const std::string& s) {
     const std::string name = tag.substr(closing, tag.find_first_of(" \t\n/>", closing) - closing);
     if (name.empty()) return "tag without a name at " + std::to_string(i);
     if (closing) {
-      if (open.empty() || open.back() != name) return "</" + name + "> closes " + (open.empty() ? "nothing" : "<" + open.back() + ">");
+      if (open.empty() || open.back() != name)
+        return "</" + name + "> closes " + (open.empty() ? "nothing" : "<" + open.back() + ">");
       open.pop_back();
     } else if (!empty) {
       if (open.empty() && root_seen) return "a second root element <" + name + ">";
@@ -243,7 +247,8 @@ TEST(Png, DecodesToTheFigureWithTheLineAndBandWhereTheDataSays) {
   for (int yq = 0; yq < img.height; ++yq)
     for (int xq = 0; xq < img.width; ++xq) {
       const Color c = img.at(xq, yq);
-      const bool inside = xq >= f.plot.left - 2 && xq < f.plot.right + 2 && yq >= f.plot.top - 2 && yq < f.plot.bottom + 2;
+      const bool inside =
+          xq >= f.plot.left - 2 && xq < f.plot.right + 2 && yq >= f.plot.top - 2 && yq < f.plot.bottom + 2;
       if (!inside && near(c, kRed, 60)) ++red_outside;
       if (dark(c) && xq < f.plot.left - 4) ++dark_left;
       if (dark(c) && yq < f.plot.top - 4) ++dark_above;
@@ -294,8 +299,8 @@ TEST(Svg, IsWellFormedXmlWithTheLabelsAsText) {
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("width=\"800"), std::string::npos);
-  for (const char* label : {">A line &amp; a band</text>", ">line &lt;y = x&gt;</text>", ">time [s]</text>", ">height [m]</text>",
-                            ">y=x</text>", ">two</text>", ">seven</text>", ">10</text>"})
+  for (const char* label : {">A line &amp; a band</text>", ">line &lt;y = x&gt;</text>", ">time [s]</text>",
+                            ">height [m]</text>", ">y=x</text>", ">two</text>", ">seven</text>", ">10</text>"})
     EXPECT_NE(svg.find(label), std::string::npos) << label;
   // The checker itself catches what it must.
   EXPECT_NE(xml_problem("<svg><g></svg>"), "");
@@ -376,7 +381,7 @@ TEST(FlightFigure, ShadesTheNeuralSegmentOfALog) {
   EXPECT_TRUE(mode_intervals(log, "offboard").empty());
 
   Figure fig = flight_figure({{"a", &log}});
-  ASSERT_EQ(fig.axes.size(), 7u);  // x, y, z, velocity, motors, attitude, rates
+  ASSERT_EQ(fig.axes.size(), 7u);            // x, y, z, velocity, motors, attitude, rates
   EXPECT_EQ(fig.axes[0].series.size(), 2u);  // x and its setpoint
   EXPECT_EQ(fig.axes[3].series.size(), 3u);  // vx vy vz
   EXPECT_EQ(fig.axes[4].series.size(), 4u);  // four motors used of eight slots
@@ -397,7 +402,8 @@ TEST(FlightFigure, ShadesTheNeuralSegmentOfALog) {
   EXPECT_EQ(two.axes[0].series[2].label, "b");
   EXPECT_EQ(two.axes[0].series[3].label, "");
   EXPECT_TRUE(two.axes[0].series[2].dashed);
-  nnfc::ulog::Log empty = nnfc::ulog::Log::parse(std::vector<uint8_t>(flight.bytes.begin(), flight.bytes.begin() + 16), "empty.ulg");
+  nnfc::ulog::Log empty =
+      nnfc::ulog::Log::parse(std::vector<uint8_t>(flight.bytes.begin(), flight.bytes.begin() + 16), "empty.ulg");
   try {
     flight_figure({{"empty.ulg", &empty}});
     FAIL();

@@ -24,11 +24,15 @@ RobotConfig noisy_x500() {
 Batch::State initial(int i) {
   Rng rng(99, static_cast<uint64_t>(i));
   Batch::State s;
-  s.position = {static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-3, -0.05))};
-  s.velocity = {static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1))};
-  s.attitude = Eigen::Quaternionf(static_cast<float>(rng.uniform(0.5, 1)), static_cast<float>(rng.uniform(-0.3, 0.3)),
-                                  static_cast<float>(rng.uniform(-0.3, 0.3)), static_cast<float>(rng.uniform(-0.3, 0.3)));
-  s.angular_velocity = {static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2))};
+  s.position = {static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2)),
+                static_cast<float>(rng.uniform(-3, -0.05))};
+  s.velocity = {static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1)),
+                static_cast<float>(rng.uniform(-1, 1))};
+  s.attitude =
+      Eigen::Quaternionf(static_cast<float>(rng.uniform(0.5, 1)), static_cast<float>(rng.uniform(-0.3, 0.3)),
+                         static_cast<float>(rng.uniform(-0.3, 0.3)), static_cast<float>(rng.uniform(-0.3, 0.3)));
+  s.angular_velocity = {static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2)),
+                        static_cast<float>(rng.uniform(-2, 2))};
   for (int j = 0; j < 4; ++j) s.rotor_speed[static_cast<size_t>(j)] = static_cast<float>(rng.uniform(300, 900));
   return s;
 }
@@ -42,7 +46,8 @@ bool same_bits(const Batch::State& a, const Batch::State& b) {
          std::memcmp(a.rotor_speed.data(), b.rotor_speed.data(), sizeof(float) * kMaxMotors) == 0;
 }
 
-std::vector<Batch::State> run_batch(const RobotConfig& r, const SimOptions& o, int n, int threads, int steps, std::vector<uint8_t>* flags) {
+std::vector<Batch::State> run_batch(const RobotConfig& r, const SimOptions& o, int n, int threads, int steps,
+                                    std::vector<uint8_t>* flags) {
   Batch b(r, n, o, threads);
   ScaleRanges ranges{0.2, 0.2, 0.15, 0.3};
   b.randomize_scales(ranges, 7);
@@ -165,7 +170,8 @@ TEST(SimBatch, HeavierVehicleSinksUnderNominalHoverThrust) {
   for (int i = 0; i < 2; ++i) {
     Batch::State s;
     s.position = {0, 0, -10};
-    for (int j = 0; j < 4; ++j) s.rotor_speed[static_cast<size_t>(j)] = static_cast<float>(std::sqrt(t / thrust_coefficient(r.motors[0])));
+    for (int j = 0; j < 4; ++j)
+      s.rotor_speed[static_cast<size_t>(j)] = static_cast<float>(std::sqrt(t / thrust_coefficient(r.motors[0])));
     b.reset(i, s);
     for (int j = 0; j < 4; ++j) b.set_thrust(i, j, t);
   }

@@ -97,28 +97,32 @@ TEST_P(SimRobotConfigErrors, NameFileAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimRobotConfigErrors,
-    ::testing::Values(BadCase{"missing mass", "mass: 1.656[^\n]*\n", "", "mass"},
-                      BadCase{"unknown key", "mass: 1.656", "mass: 1.656\nmas: 2.0", "mas"},
-                      BadCase{"zero mass", "mass: 1.656", "mass: 0.0", "mass"},
-                      BadCase{"negative mass", "mass: 1.656", "mass: -1.0", "mass"},
-                      BadCase{"mass not a number", "mass: 1.656", "mass: heavy", "mass"},
-                      BadCase{"inertia not positive definite", "\\[0.0, 0.0, 0.0246\\]", "[0.0, 0.0, -0.0246]", "inertia"},
-                      BadCase{"inertia not symmetric", "\\[\\[0.0139, 0.0, 0.0\\]", "[[0.0139, 0.001, 0.0]", "inertia"},
-                      BadCase{"inertia wrong shape", "\\[0.0, 0.0, 0.0246\\]", "[0.0, 0.0246]", "inertia[2]"},
-                      BadCase{"no motors", "motors:\n(  - [^\n]*\n)+", "motors: []\n", "motors"},
-                      BadCase{"motor missing axis", "axis: \\[0.0, 0.0, -1.0\\], ", "", "motors[0].axis"},
-                      BadCase{"motor axis not unit", "axis: \\[0.0, 0.0, -1.0\\]", "axis: [0.0, 0.0, -2.0]", "motors[0].axis"},
-                      BadCase{"motor bad direction", "direction: 1\\}", "direction: 2}", "motors[0].direction"},
-                      BadCase{"motor unknown key", "direction: 1\\}", "direction: 1, spin: 3}", "motors[0].spin"},
-                      BadCase{"motor override non-physical", "direction: 1\\}", "direction: 1, max_thrust: -5}", "motors[0].max_thrust"},
-                      BadCase{"missing motor model key", "  time_constant_up: 0.0125\n", "", "motor_model.time_constant_up"},
-                      BadCase{"zero time constant", "time_constant_down: 0.025", "time_constant_down: 0", "motor_model.time_constant_down"},
-                      BadCase{"thrust curve out of range", "thrust_curve_factor: 1.0", "thrust_curve_factor: 1.5", "motor_model.thrust_curve_factor"},
-                      BadCase{"negative drag", "linear: \\[0.10", "linear: [-0.10", "drag.linear"},
-                      BadCase{"missing gyro", "gyro: [^\n]*\n", "", "gyro"},
-                      BadCase{"zero gyro rate", "gyro: \\{rate_hz: 650.0", "gyro: {rate_hz: 0.0", "gyro.rate_hz"},
-                      BadCase{"negative latency", "latency_ms: 10.0", "latency_ms: -1", "estimate.latency_ms"},
-                      BadCase{"bad yaml", "mass: 1.656", "mass: [1.656", "(yaml)"}),
+    ::testing::Values(
+        BadCase{"missing mass", "mass: 1.656[^\n]*\n", "", "mass"},
+        BadCase{"unknown key", "mass: 1.656", "mass: 1.656\nmas: 2.0", "mas"},
+        BadCase{"zero mass", "mass: 1.656", "mass: 0.0", "mass"},
+        BadCase{"negative mass", "mass: 1.656", "mass: -1.0", "mass"},
+        BadCase{"mass not a number", "mass: 1.656", "mass: heavy", "mass"},
+        BadCase{"inertia not positive definite", "\\[0.0, 0.0, 0.0246\\]", "[0.0, 0.0, -0.0246]", "inertia"},
+        BadCase{"inertia not symmetric", "\\[\\[0.0139, 0.0, 0.0\\]", "[[0.0139, 0.001, 0.0]", "inertia"},
+        BadCase{"inertia wrong shape", "\\[0.0, 0.0, 0.0246\\]", "[0.0, 0.0246]", "inertia[2]"},
+        BadCase{"no motors", "motors:\n(  - [^\n]*\n)+", "motors: []\n", "motors"},
+        BadCase{"motor missing axis", "axis: \\[0.0, 0.0, -1.0\\], ", "", "motors[0].axis"},
+        BadCase{"motor axis not unit", "axis: \\[0.0, 0.0, -1.0\\]", "axis: [0.0, 0.0, -2.0]", "motors[0].axis"},
+        BadCase{"motor bad direction", "direction: 1\\}", "direction: 2}", "motors[0].direction"},
+        BadCase{"motor unknown key", "direction: 1\\}", "direction: 1, spin: 3}", "motors[0].spin"},
+        BadCase{"motor override non-physical", "direction: 1\\}", "direction: 1, max_thrust: -5}",
+                "motors[0].max_thrust"},
+        BadCase{"missing motor model key", "  time_constant_up: 0.0125\n", "", "motor_model.time_constant_up"},
+        BadCase{"zero time constant", "time_constant_down: 0.025", "time_constant_down: 0",
+                "motor_model.time_constant_down"},
+        BadCase{"thrust curve out of range", "thrust_curve_factor: 1.0", "thrust_curve_factor: 1.5",
+                "motor_model.thrust_curve_factor"},
+        BadCase{"negative drag", "linear: \\[0.10", "linear: [-0.10", "drag.linear"},
+        BadCase{"missing gyro", "gyro: [^\n]*\n", "", "gyro"},
+        BadCase{"zero gyro rate", "gyro: \\{rate_hz: 650.0", "gyro: {rate_hz: 0.0", "gyro.rate_hz"},
+        BadCase{"negative latency", "latency_ms: 10.0", "latency_ms: -1", "estimate.latency_ms"},
+        BadCase{"bad yaml", "mass: 1.656", "mass: [1.656", "(yaml)"}),
     [](const auto& info) {
       std::string n = info.param.what;
       for (auto& ch : n)
@@ -140,15 +144,16 @@ TEST(SimThrustCurve, KnownValuesAndInverse) {
   EXPECT_DOUBLE_EQ(thrust_curve(0.5, 0.5), 0.375);  // 0.5*0.5 + 0.5*0.25
   EXPECT_DOUBLE_EQ(thrust_curve(0.0, 0.3), 0.3);
   EXPECT_DOUBLE_EQ(thrust_curve(1.0, 0.3), 0.09);
-  EXPECT_DOUBLE_EQ(thrust_curve(0.5, 2.0), 1.0);   // clamped
+  EXPECT_DOUBLE_EQ(thrust_curve(0.5, 2.0), 1.0);  // clamped
   EXPECT_DOUBLE_EQ(thrust_curve(0.5, -1.0), 0.0);
   for (double f : {0.0, 1e-12, 0.3, 0.5, 1.0})
-    for (double c = 0; c <= 1.0; c += 0.05) EXPECT_NEAR(inverse_thrust_curve(f, thrust_curve(f, c)), c, 1e-12) << f << " " << c;
+    for (double c = 0; c <= 1.0; c += 0.05)
+      EXPECT_NEAR(inverse_thrust_curve(f, thrust_curve(f, c)), c, 1e-12) << f << " " << c;
   MotorConfig m;
   m.max_thrust = 20;
   m.thrust_curve_factor = 1.0;
-  EXPECT_DOUBLE_EQ(thrust_to_command(m, 5.0), 0.5);  // 20 * 0.5^2 = 5 N
-  EXPECT_DOUBLE_EQ(thrust_to_command(m, 30.0), 1.0); // clamped, unlike PX4 issue #28417
+  EXPECT_DOUBLE_EQ(thrust_to_command(m, 5.0), 0.5);   // 20 * 0.5^2 = 5 N
+  EXPECT_DOUBLE_EQ(thrust_to_command(m, 30.0), 1.0);  // clamped, unlike PX4 issue #28417
   EXPECT_DOUBLE_EQ(thrust_to_command(m, -1.0), 0.0);
 }
 

@@ -45,7 +45,9 @@ TEST(CpuDispatch, CapFromTheEnvironment) {
 
 TEST(CpuDispatch, PicksTheWidestTheCpuRunsWithinTheBuild) {
   unsetenv(kVar);
-  const Isa widest = sim::cpu_runs(Isa::kAvx512) ? Isa::kAvx512 : sim::cpu_runs(Isa::kAvx2) ? Isa::kAvx2 : Isa::kGeneric;
+  const Isa widest = sim::cpu_runs(Isa::kAvx512) ? Isa::kAvx512
+                     : sim::cpu_runs(Isa::kAvx2) ? Isa::kAvx2
+                                                 : Isa::kGeneric;
   EXPECT_EQ(sim::pick_isa(kVar, Isa::kAvx512), widest);
   EXPECT_EQ(sim::pick_isa(kVar, Isa::kGeneric), Isa::kGeneric);  // a build with the generic variant only
   EXPECT_TRUE(sim::cpu_runs(Isa::kGeneric));
@@ -60,7 +62,8 @@ TEST(CpuDispatch, BadValueIsAnErrorNamingVariableAndValue) {
     sim::pick_isa(kVar, Isa::kAvx512);
     FAIL() << "no error";
   } catch (const std::invalid_argument& ex) {
-    EXPECT_EQ(std::string(ex.what()), std::string(kVar) + "='avx9000': unknown value (expected generic, avx2 or avx512)");
+    EXPECT_EQ(std::string(ex.what()),
+              std::string(kVar) + "='avx9000': unknown value (expected generic, avx2 or avx512)");
   }
 }
 

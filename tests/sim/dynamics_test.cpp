@@ -27,7 +27,8 @@ void hold_thrusts(VehicleT<T>& v, const std::vector<double>& thrust, typename Ve
   for (int j = 0; j < v.motor_count(); ++j) {
     const MotorConfig& m = v.robot().motors[static_cast<size_t>(j)];
     v.set_thrust(j, static_cast<T>(thrust[static_cast<size_t>(j)]));
-    s.rotor_speed[static_cast<size_t>(j)] = static_cast<T>(std::sqrt(thrust[static_cast<size_t>(j)] / thrust_coefficient(m)));
+    s.rotor_speed[static_cast<size_t>(j)] =
+        static_cast<T>(std::sqrt(thrust[static_cast<size_t>(j)] / thrust_coefficient(m)));
   }
   v.reset(s);
 }
@@ -154,8 +155,8 @@ VehicleD::State tumble(double dt, double t_end, Integrator integ) {
   return v.state();
 }
 double state_error(const VehicleD::State& a, const VehicleD::State& b) {
-  return (a.position - b.position).norm() + (a.velocity - b.velocity).norm() + (a.angular_velocity - b.angular_velocity).norm() +
-         (a.attitude.coeffs() - b.attitude.coeffs()).norm();
+  return (a.position - b.position).norm() + (a.velocity - b.velocity).norm() +
+         (a.angular_velocity - b.angular_velocity).norm() + (a.attitude.coeffs() - b.attitude.coeffs()).norm();
 }
 
 TEST(SimDynamics, Rk4ErrorFallsSixteenfoldWhenTheStepHalves) {
@@ -186,7 +187,9 @@ TEST(SimDynamics, TorqueFreeRotationConservesEnergyAndAngularMomentum) {
   s.angular_velocity = {1.0, 2.0, 3.0};
   v.reset(s);  // motors off
   auto energy = [&](const VehicleD::State& x) { return 0.5 * x.angular_velocity.dot(r.inertia * x.angular_velocity); };
-  auto momentum = [&](const VehicleD::State& x) -> Eigen::Vector3d { return x.attitude * (r.inertia * x.angular_velocity); };
+  auto momentum = [&](const VehicleD::State& x) -> Eigen::Vector3d {
+    return x.attitude * (r.inertia * x.angular_velocity);
+  };
   const double e0 = energy(s);
   const Eigen::Vector3d l0 = momentum(s);
   double worst_e = 0, worst_l = 0;

@@ -43,7 +43,8 @@ TEST_P(SimMotorLag, EachMotorReaches63PercentAtItsUpAndDownTimeConstant) {
       EXPECT_NEAR(w, kOneTau, 1e-4) << "motor " << j + 1 << " up, scale " << scale;
     }
     // Down: from full speed to zero command.
-    for (int j = 0; j < v.motor_count(); ++j) s.rotor_speed[static_cast<size_t>(j)] = static_cast<float>(r.motors[static_cast<size_t>(j)].max_rotor_speed);
+    for (int j = 0; j < v.motor_count(); ++j)
+      s.rotor_speed[static_cast<size_t>(j)] = static_cast<float>(r.motors[static_cast<size_t>(j)].max_rotor_speed);
     v.reset(s);
     for (int j = 0; j < v.motor_count(); ++j) v.set_command(j, 0.0f);
     const double tau_down = r.motors[0].time_constant_down * scale;

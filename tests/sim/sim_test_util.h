@@ -5,7 +5,9 @@
 
 namespace nnfc::sim::test {
 
-inline std::string robot_path(const std::string& name) { return std::string(NNFC_SOURCE_DIR) + "/configs/robots/" + name + ".yaml"; }
+inline std::string robot_path(const std::string& name) {
+  return std::string(NNFC_SOURCE_DIR) + "/configs/robots/" + name + ".yaml";
+}
 
 // The config with drag, sensor noise and disturbances removed: the ideal rigid body the physics tests check.
 inline RobotConfig ideal(const std::string& name) {

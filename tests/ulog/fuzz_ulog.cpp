@@ -14,8 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (i >= t.size()) continue;
         sink += static_cast<double>(t.timestamp_us(i));
         for (const auto& leaf : t.leaves()) {
-          if (leaf.string_len != 0) sink += static_cast<double>(t.string_value(i, leaf).size());
-          else sink += t.value(i, leaf);
+          if (leaf.string_len != 0)
+            sink += static_cast<double>(t.string_value(i, leaf).size());
+          else
+            sink += t.value(i, leaf);
         }
       }
     }

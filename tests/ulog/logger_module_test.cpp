@@ -35,7 +35,8 @@ struct Board : boards::BareBoard {
   }
 };
 
-msg::vehicle_status_s status(uint64_t t, uint8_t nav, const char* name, uint8_t arming, bool failsafe, const char* reason) {
+msg::vehicle_status_s status(uint64_t t, uint8_t nav, const char* name, uint8_t arming, bool failsafe,
+                             const char* reason) {
   msg::vehicle_status_s s{};
   s.timestamp = t;
   s.nav_state = nav;
@@ -53,7 +54,8 @@ TEST(LoggerModule, LogsTheTopicsParametersAndCommanderStrings) {
   VectorSink sink;
   logger::Logger log(b.ctx, sink, "sitl");
   ASSERT_TRUE(log.init()) << log.error();
-  const uint8_t armed = msg::vehicle_status_s::kArmingStateArmed, disarmed = msg::vehicle_status_s::kArmingStateDisarmed;
+  const uint8_t armed = msg::vehicle_status_s::kArmingStateArmed,
+                disarmed = msg::vehicle_status_s::kArmingStateDisarmed;
   int n_rate = 0, n_att = 0, n_pos = 0, n_sp = 0, n_nc = 0, n_status = 0;
   for (int k = 0; k < 800; ++k) {
     b.clock.advance_us(2500);

@@ -28,7 +28,8 @@ void check(logger::WriteStatus s, const char* what) {
   if (s != logger::WriteStatus::Ok) throw std::runtime_error(std::string("sample flight: writer refused ") + what);
 }
 
-template <class T> std::vector<uint8_t> bytes_of(const T& v) {
+template <class T>
+std::vector<uint8_t> bytes_of(const T& v) {
   std::vector<uint8_t> b(sizeof(T));
   std::memcpy(b.data(), &v, sizeof(T));
   return b;
@@ -67,18 +68,30 @@ double field_value(const core::Field& fd, const uint8_t* msg, uint32_t index) {
   };
   using core::FieldType;
   switch (fd.type) {
-    case FieldType::Int8: return ld(int8_t{});
-    case FieldType::UInt8: return ld(uint8_t{});
-    case FieldType::Int16: return ld(int16_t{});
-    case FieldType::UInt16: return ld(uint16_t{});
-    case FieldType::Int32: return ld(int32_t{});
-    case FieldType::UInt32: return ld(uint32_t{});
-    case FieldType::Int64: return ld(int64_t{});
-    case FieldType::UInt64: return ld(uint64_t{});
-    case FieldType::Float: return ld(float{});
-    case FieldType::Double: return ld(double{});
-    case FieldType::Bool: return *p != 0 ? 1.0 : 0.0;
-    case FieldType::Char: return *p;
+    case FieldType::Int8:
+      return ld(int8_t{});
+    case FieldType::UInt8:
+      return ld(uint8_t{});
+    case FieldType::Int16:
+      return ld(int16_t{});
+    case FieldType::UInt16:
+      return ld(uint16_t{});
+    case FieldType::Int32:
+      return ld(int32_t{});
+    case FieldType::UInt32:
+      return ld(uint32_t{});
+    case FieldType::Int64:
+      return ld(int64_t{});
+    case FieldType::UInt64:
+      return ld(uint64_t{});
+    case FieldType::Float:
+      return ld(float{});
+    case FieldType::Double:
+      return ld(double{});
+    case FieldType::Bool:
+      return *p != 0 ? 1.0 : 0.0;
+    case FieldType::Char:
+      return *p;
   }
   return 0;
 }
@@ -90,11 +103,13 @@ SampleFlight write_sample_flight(double seconds) {
   logger::UlogWriter w(sink);
   check(w.header(f.start_us), "header");
 
-  const core::MessageFormat* formats[] = {
-      &core::format_of<msg::vehicle_angular_velocity_s>(), &core::format_of<msg::vehicle_attitude_s>(),
-      &core::format_of<msg::vehicle_local_position_s>(),   &core::format_of<msg::trajectory_setpoint_s>(),
-      &core::format_of<msg::actuator_motors_s>(),          &core::format_of<msg::vehicle_status_s>(),
-      &core::format_of<msg::neural_control_s>()};
+  const core::MessageFormat* formats[] = {&core::format_of<msg::vehicle_angular_velocity_s>(),
+                                          &core::format_of<msg::vehicle_attitude_s>(),
+                                          &core::format_of<msg::vehicle_local_position_s>(),
+                                          &core::format_of<msg::trajectory_setpoint_s>(),
+                                          &core::format_of<msg::actuator_motors_s>(),
+                                          &core::format_of<msg::vehicle_status_s>(),
+                                          &core::format_of<msg::neural_control_s>()};
   for (const auto* fmt : formats) check(w.format(*fmt), fmt->name);
 
   f.info_strings = {{"sys_name", "nnfc"}, {"ver_hw", "SITL"}, {"sys_toolchain", "GNU GCC"}};
@@ -198,7 +213,8 @@ SampleFlight write_sample_flight(double seconds) {
     if (neural) {
       msg::neural_control_s nc{};
       nc.timestamp = t;
-      for (int i = 0; i < 15; ++i) nc.observation[i] = static_cast<float>(0.01 * i + 0.001 * static_cast<double>(k % 100));
+      for (int i = 0; i < 15; ++i)
+        nc.observation[i] = static_cast<float>(0.01 * i + 0.001 * static_cast<double>(k % 100));
       for (int i = 0; i < 4; ++i) nc.network_output[i] = static_cast<float>(-0.1 + 0.05 * i);
       nc.controller_time = 130 + static_cast<int32_t>(k % 9);
       nc.inference_time = 90 + static_cast<int32_t>(k % 5);
@@ -307,7 +323,8 @@ SampleFlight run_logger_module(double seconds) {
       pub(b->topics.neural_control, nc);
     }
     if (k == steps / 2) {
-      if (b->params.set("NN_ENABLE", 1.f) != core::ParamResult::Ok) throw std::runtime_error("sample flight: param set");
+      if (b->params.set("NN_ENABLE", 1.f) != core::ParamResult::Ok)
+        throw std::runtime_error("sample flight: param set");
     }
     msg::actuator_motors_s m{};
     m.timestamp = t;

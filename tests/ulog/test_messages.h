@@ -15,16 +15,17 @@ struct padded_s {
   float value;
   uint16_t arr[3];
 };
-inline constexpr nnfc::core::Field padded_fields[] = {
-    NNFC_MSG_FIELD(padded_s, timestamp), NNFC_MSG_FIELD(padded_s, flag), NNFC_MSG_FIELD(padded_s, value),
-    NNFC_MSG_FIELD(padded_s, arr)};
+inline constexpr nnfc::core::Field padded_fields[] = {NNFC_MSG_FIELD(padded_s, timestamp),
+                                                      NNFC_MSG_FIELD(padded_s, flag), NNFC_MSG_FIELD(padded_s, value),
+                                                      NNFC_MSG_FIELD(padded_s, arr)};
 inline constexpr nnfc::core::MessageFormat padded_format = nnfc::core::make_format<padded_s>("padded", padded_fields);
 
 struct attitude_s {
   uint64_t timestamp;
   float q[4];
 };
-inline constexpr nnfc::core::Field attitude_fields[] = {NNFC_MSG_FIELD(attitude_s, timestamp), NNFC_MSG_FIELD(attitude_s, q)};
+inline constexpr nnfc::core::Field attitude_fields[] = {NNFC_MSG_FIELD(attitude_s, timestamp),
+                                                        NNFC_MSG_FIELD(attitude_s, q)};
 inline constexpr nnfc::core::MessageFormat attitude_format =
     nnfc::core::make_format<attitude_s>("vehicle_attitude", attitude_fields);
 

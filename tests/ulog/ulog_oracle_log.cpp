@@ -16,14 +16,14 @@ int main(int argc, char** argv) {
   try {
     const std::string dir = argv[1];
     const auto f = nnfc::test::write_sample_flight(3.0);
-    std::ofstream(dir + "/flight.ulg", std::ios::binary).write(reinterpret_cast<const char*>(f.bytes.data()),
-                                                              static_cast<std::streamsize>(f.bytes.size()));
+    std::ofstream(dir + "/flight.ulg", std::ios::binary)
+        .write(reinterpret_cast<const char*>(f.bytes.data()), static_cast<std::streamsize>(f.bytes.size()));
     std::ofstream(dir + "/flight.json") << nnfc::test::expectation_json(f, dir + "/flight.ulg", 7);
     std::printf("wrote %s/flight.ulg (%zu bytes) and flight.json\n", dir.c_str(), f.bytes.size());
     // The logger module's own log of a similar flight.
     const auto m = nnfc::test::run_logger_module(2.0);
-    std::ofstream(dir + "/logger.ulg", std::ios::binary).write(reinterpret_cast<const char*>(m.bytes.data()),
-                                                               static_cast<std::streamsize>(m.bytes.size()));
+    std::ofstream(dir + "/logger.ulg", std::ios::binary)
+        .write(reinterpret_cast<const char*>(m.bytes.data()), static_cast<std::streamsize>(m.bytes.size()));
     std::ofstream(dir + "/logger.json") << nnfc::test::expectation_json(m, dir + "/logger.ulg", 5);
     std::printf("wrote %s/logger.ulg (%zu bytes) and logger.json\n", dir.c_str(), m.bytes.size());
   } catch (const std::exception& e) {

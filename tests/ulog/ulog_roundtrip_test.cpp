@@ -54,7 +54,8 @@ TEST(UlogRoundTrip, EverythingWrittenIsReadBack) {
       for (uint16_t fi = 0; fi < t.format->field_count; ++fi) {
         const auto& fd = t.format->fields[fi];
         if (fd.type == nnfc::core::FieldType::Char && fd.count > 1) {
-          const std::string want(reinterpret_cast<const char*>(m + fd.offset), strnlen(reinterpret_cast<const char*>(m + fd.offset), fd.count));
+          const std::string want(reinterpret_cast<const char*>(m + fd.offset),
+                                 strnlen(reinterpret_cast<const char*>(m + fd.offset), fd.count));
           EXPECT_EQ(rt.string_value(i, rt.leaf(fd.name)), want);
           continue;
         }
@@ -62,8 +63,10 @@ TEST(UlogRoundTrip, EverythingWrittenIsReadBack) {
           const std::string path = fd.count > 1 ? std::string(fd.name) + "[" + std::to_string(e) + "]" : fd.name;
           const double want = nnfc::test::field_value(fd, m, e);
           const double got = rt.value(i, rt.leaf(path));
-          if (std::isnan(want)) EXPECT_TRUE(std::isnan(got)) << t.format->name << "." << path;
-          else ASSERT_EQ(got, want) << t.format->name << "." << path << " #" << i;
+          if (std::isnan(want))
+            EXPECT_TRUE(std::isnan(got)) << t.format->name << "." << path;
+          else
+            ASSERT_EQ(got, want) << t.format->name << "." << path << " #" << i;
         }
       }
     }

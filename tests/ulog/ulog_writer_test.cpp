@@ -70,7 +70,8 @@ TEST(UlogWriter, FormatDescribesAlignmentHolesAsPadding) {
   auto m = f.messages();
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[1].type, 'F');
-  EXPECT_EQ(text(m[1].payload), "padded:uint64_t timestamp;uint8_t flag;uint8_t[3] _padding0;float value;uint16_t[3] arr;");
+  EXPECT_EQ(text(m[1].payload),
+            "padded:uint64_t timestamp;uint8_t flag;uint8_t[3] _padding0;float value;uint16_t[3] arr;");
 }
 
 TEST(UlogWriter, DataIsTheStructBytesWithoutTrailingPadding) {
@@ -95,8 +96,8 @@ TEST(UlogWriter, DataIsTheStructBytesWithoutTrailingPadding) {
   ASSERT_EQ(m[3].payload.size(), 2u + 22u);
   EXPECT_EQ(m[3].payload[0] | (m[3].payload[1] << 8), 7);
   EXPECT_EQ(std::memcmp(m[3].payload.data() + 2, &s, 22), 0);
-  EXPECT_EQ(m[3].payload[2 + 8], 1);            // flag
-  EXPECT_EQ(m[3].payload[2 + 20], 0xEF);        // arr[2], little endian
+  EXPECT_EQ(m[3].payload[2 + 8], 1);      // flag
+  EXPECT_EQ(m[3].payload[2 + 20], 0xEF);  // arr[2], little endian
   EXPECT_EQ(m[3].payload[2 + 21], 0xBE);
 }
 
@@ -152,8 +153,8 @@ TEST(UlogWriter, RefusesWhatTheFormatForbids) {
   EXPECT_EQ(f.w.add_logged(attitude_format, 0), WriteStatus::BadArgument);  // msg id taken
   EXPECT_EQ(f.w.format(padded_format), WriteStatus::OutOfOrder);            // data section started
   EXPECT_EQ(f.w.info("late", "x"), WriteStatus::OutOfOrder);
-  EXPECT_EQ(f.w.data(9, &a), WriteStatus::BadArgument);                     // unknown msg id
-  EXPECT_EQ(f.w.parameter("P_CHANGED", 1.0f), WriteStatus::Ok);              // parameter changes are fine
+  EXPECT_EQ(f.w.data(9, &a), WriteStatus::BadArgument);          // unknown msg id
+  EXPECT_EQ(f.w.parameter("P_CHANGED", 1.0f), WriteStatus::Ok);  // parameter changes are fine
   std::string big(2000, 'x');
   EXPECT_EQ(f.w.logged_string(LogLevel::Info, 1, big.c_str()), WriteStatus::TooLong);
 }

@@ -57,6 +57,4 @@ uint64_t clock_micros() {
 
 }  // namespace nnfc::m7
 
-extern "C" void SysTick_Handler() {
-  nnfc::m7::g_millis = nnfc::m7::g_millis + 1;
-}
+extern "C" void SysTick_Handler() { nnfc::m7::g_millis = nnfc::m7::g_millis + 1; }

@@ -32,8 +32,14 @@ size_t format_float(char* buf, size_t size, float value, int digits) {
   // Scale into [1, 10) in double precision (exact enough for 9 digits of a float), then round.
   int exp10 = 0;
   if (v != 0) {
-    while (v >= 10.0) { v /= 10.0; ++exp10; }
-    while (v < 1.0) { v *= 10.0; --exp10; }
+    while (v >= 10.0) {
+      v /= 10.0;
+      ++exp10;
+    }
+    while (v < 1.0) {
+      v *= 10.0;
+      --exp10;
+    }
   }
   uint64_t scale = 1;
   for (int i = 1; i < digits; ++i) scale *= 10;

@@ -9,7 +9,7 @@ namespace nnfc::m7::console {
 void write(const char* text);
 void write_int(int64_t value);
 void write_uint(uint64_t value);
-void write_hex(uint32_t value);          // 0x followed by 8 digits
+void write_hex(uint32_t value);  // 0x followed by 8 digits
 // Float in scientific notation with `digits` significant digits (1..9), e.g. -1.02538919e+00;
 // nan/inf spelled out. Good to the last printed digit for display and JSON.
 void write_float(float value, int digits = 9);

@@ -37,7 +37,8 @@ int32_t semihost_read_file(const char* path, void* buf, uint32_t capacity) {
   const int32_t size = static_cast<int32_t>(semihost_call(kSysFlen, fd_block));
   int32_t result = -1;
   if (size >= 0 && static_cast<uint32_t>(size) <= capacity) {
-    const uint32_t read_block[3] = {static_cast<uint32_t>(fd), reinterpret_cast<uintptr_t>(buf), static_cast<uint32_t>(size)};
+    const uint32_t read_block[3] = {static_cast<uint32_t>(fd), reinterpret_cast<uintptr_t>(buf),
+                                    static_cast<uint32_t>(size)};
     if (semihost_call(kSysRead, read_block) == 0) result = size;  // returns the bytes NOT read
   }
   semihost_call(kSysClose, fd_block);

@@ -42,7 +42,7 @@ constexpr uintptr_t kHfsr = 0xE000ED2C;
 [[noreturn]] __attribute__((naked)) void fault_entry() {
   asm volatile(
       "mrs r0, ipsr\n"
-      "tst lr, #4\n"        // EXC_RETURN bit 2: which stack holds the frame
+      "tst lr, #4\n"  // EXC_RETURN bit 2: which stack holds the frame
       "ite eq\n"
       "mrseq r1, msp\n"
       "mrsne r1, psp\n"
@@ -61,7 +61,10 @@ __attribute__((section(".isr_vector"), used)) extern const Handler nnfc_m7_vecto
     fault_entry,  // MemManage
     fault_entry,  // BusFault
     fault_entry,  // UsageFault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     fault_entry,  // SVCall
     fault_entry,  // DebugMonitor
     nullptr,
@@ -96,9 +99,8 @@ extern "C" [[noreturn]] void nnfc_m7_reset_continue() {
 
 extern "C" [[noreturn]] void nnfc_m7_fault(uint32_t exception, const uint32_t* frame) {
   namespace con = nnfc::m7::console;
-  static const char* const names[] = {"?",          "Reset",    "NMI",    "HardFault", "MemManage",
-                                      "BusFault",   "UsageFault", "?",    "?",         "?",
-                                      "?",          "SVCall",   "DebugMonitor", "?",   "PendSV"};
+  static const char* const names[] = {"?", "Reset", "NMI", "HardFault", "MemManage",    "BusFault", "UsageFault", "?",
+                                      "?", "?",     "?",   "SVCall",    "DebugMonitor", "?",        "PendSV"};
   exception &= 0x1FF;
   con::write("FATAL: ");
   con::write(exception < 15 ? names[exception] : "IRQ");

@@ -31,14 +31,38 @@ int _write(int fd, const char* buf, int len) {
 }
 
 int _read(int fd, char* buf, int len) {
-  (void)fd; (void)buf; (void)len;
+  (void)fd;
+  (void)buf;
+  (void)len;
   errno = EBADF;
   return -1;
 }
-int _close(int fd) { (void)fd; errno = EBADF; return -1; }
-int _lseek(int fd, int off, int whence) { (void)fd; (void)off; (void)whence; errno = ESPIPE; return -1; }
-int _fstat(int fd, struct stat* st) { (void)fd; st->st_mode = S_IFCHR; return 0; }
+int _close(int fd) {
+  (void)fd;
+  errno = EBADF;
+  return -1;
+}
+int _lseek(int fd, int off, int whence) {
+  (void)fd;
+  (void)off;
+  (void)whence;
+  errno = ESPIPE;
+  return -1;
+}
+int _fstat(int fd, struct stat* st) {
+  (void)fd;
+  st->st_mode = S_IFCHR;
+  return 0;
+}
 int _isatty(int fd) { return fd <= 2; }
 int _getpid(void) { return 1; }
-int _kill(int pid, int sig) { (void)pid; (void)sig; nnfc_m7_semihost_exit(128 + sig); }
-void* _sbrk(ptrdiff_t incr) { (void)incr; errno = ENOMEM; return (void*)-1; }
+int _kill(int pid, int sig) {
+  (void)pid;
+  (void)sig;
+  nnfc_m7_semihost_exit(128 + sig);
+}
+void* _sbrk(ptrdiff_t incr) {
+  (void)incr;
+  errno = ENOMEM;
+  return (void*)-1;
+}

@@ -15,8 +15,8 @@ class CmsdkUart final : public mavlink::ByteStream {
   explicit CmsdkUart(uintptr_t base = 0x40004000u) : base_(base) {}
   void init();  // TX and RX on, the RX interrupt enabled in the NVIC and masked (PRIMASK)
   void wait();  // until a byte is there
-  size_t read(uint8_t* buf, size_t capacity) override;           // what is there now, never waits
-  size_t write(const uint8_t* data, size_t size) override;       // waits for room byte by byte
+  size_t read(uint8_t* buf, size_t capacity) override;      // what is there now, never waits
+  size_t write(const uint8_t* data, size_t size) override;  // waits for room byte by byte
 
  private:
   volatile uint32_t* reg(uint32_t offset) const { return reinterpret_cast<volatile uint32_t*>(base_ + offset); }

@@ -12,7 +12,11 @@ namespace nnfc::commander {
 class PositionMode final : public FlightMode {
  public:
   const char* name() const override { return "position"; }
-  ModeFlags flags() const override { ModeFlags f; f.allow_arming = true; return f; }
+  ModeFlags flags() const override {
+    ModeFlags f;
+    f.allow_arming = true;
+    return f;
+  }
   void on_enter(const ModeInputs& in) override;
   void update(const ModeInputs& in, ModeOutput& out) override;
 
@@ -27,7 +31,11 @@ class TakeoffMode final : public FlightMode {
  public:
   explicit TakeoffMode(const Settings& settings) : settings_(settings) {}
   const char* name() const override { return "takeoff"; }
-  ModeFlags flags() const override { ModeFlags f; f.allow_arming = true; return f; }
+  ModeFlags flags() const override {
+    ModeFlags f;
+    f.allow_arming = true;
+    return f;
+  }
   void on_enter(const ModeInputs& in) override;
   void update(const ModeInputs& in, ModeOutput& out) override;
 
@@ -57,7 +65,11 @@ class OffboardMode final : public FlightMode {
  public:
   explicit OffboardMode(const Settings& settings) : settings_(settings) {}
   const char* name() const override { return "offboard"; }
-  ModeFlags flags() const override { ModeFlags f; f.external_setpoint = true; return f; }
+  ModeFlags flags() const override {
+    ModeFlags f;
+    f.external_setpoint = true;
+    return f;
+  }
   void update(const ModeInputs& in, ModeOutput& out) override;
 
  private:

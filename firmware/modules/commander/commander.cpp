@@ -71,7 +71,8 @@ bool Commander::init() {
   traj_sub_.subscribe(t.trajectory_setpoint);
   thrust_sub_.subscribe(t.vehicle_thrust_setpoint);
   float total = 0;
-  for (int j = 0; j < ctx_.airframe.num_motors; ++j) total += ctx_.airframe.motors[j].max_thrust * -ctx_.airframe.motors[j].axis[2];
+  for (int j = 0; j < ctx_.airframe.num_motors; ++j)
+    total += ctx_.airframe.motors[j].max_thrust * -ctx_.airframe.motors[j].axis[2];
   if (total > 0) hover_thrust_ = ctx_.airframe.mass * core::kGravity / total;
   return t.vehicle_command.register_callback(inbox_) && t.mode_status.register_callback(status_inbox_) &&
          trigger_on(t.vehicle_angular_velocity);
@@ -114,8 +115,8 @@ void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
   in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
                             lpos_.xy_valid && lpos_.z_valid;
   in.attitude_fresh = att_.timestamp && now - att_.timestamp <= msg::vehicle_attitude_s::kStaleAfterUs;
-  in.vertical_velocity_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
-                               lpos_.v_z_valid;
+  in.vertical_velocity_fresh =
+      lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs && lpos_.v_z_valid;
   in.angular_velocity_fresh =
       angvel_.timestamp && now - angvel_.timestamp <= msg::vehicle_angular_velocity_s::kStaleAfterUs;
   in.setpoint = &traj_;
@@ -325,8 +326,10 @@ void Commander::run() {
     fill_inputs(in, now);
   }
   // The estimate back (fresh for kPositionBackUs) in the air: hold there in position mode.
-  if (!in.local_position_fresh) position_fresh_since_ = 0;
-  else if (!position_fresh_since_) position_fresh_since_ = now;
+  if (!in.local_position_fresh)
+    position_fresh_since_ = 0;
+  else if (!position_fresh_since_)
+    position_fresh_since_ = now;
   if (armed_ && current_ == kDescendMode && descending_for_position_ && !landed_ && position_fresh_since_ &&
       now - position_fresh_since_ >= kPositionBackUs) {
     switch_mode(kPositionMode, true, "local position back: holding");

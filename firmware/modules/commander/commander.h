@@ -1,8 +1,9 @@
 // The commander: arming (pre-arm checks: fresh estimates, and whatever the mode's entry_check demands,
 // e.g. a loaded and verified model), flight modes from a registry, mode switching at any time, failsafe
 // to position mode (land where position is refused, descend where land is too), descend whenever a mode
-// that needs a position loses it (position mode again when it is back), land detection and auto-disarm. vehicle_command in (every one answered with a
-// vehicle_command_ack: accepted, or refused with the reason), vehicle_status and vehicle_control_mode out.
+// that needs a position loses it (position mode again when it is back), land detection and auto-disarm. vehicle_command
+// in (every one answered with a vehicle_command_ack: accepted, or refused with the reason), vehicle_status and
+// vehicle_control_mode out.
 //
 // Adding a flight mode: implement FlightMode and call register_mode() before the flight; its id is the
 // registry index (nav_state) and DO_SET_MODE takes it in param1. Nothing else in the commander changes.

@@ -6,7 +6,8 @@ namespace nnfc::commander {
 using core::ParamType;
 inline constexpr core::ParamDef kParams[] = {
     {"COM_DISARM_LAND", ParamType::Float, 2.f, 0.f, 20.f, "s", "disarm this long after landing (0: never)"},
-    {"COM_DISARM_PRFLT", ParamType::Float, 10.f, 0.f, 60.f, "s", "disarm if no takeoff this long after arming (0: never)"},
+    {"COM_DISARM_PRFLT", ParamType::Float, 10.f, 0.f, 60.f, "s",
+     "disarm if no takeoff this long after arming (0: never)"},
     {"COM_OF_LOSS_T", ParamType::Float, 1.f, 0.f, 60.f, "s", "offboard setpoint timeout before failsafe"},
     {"MIS_TAKEOFF_ALT", ParamType::Float, 2.5f, 0.2f, 100.f, "m", "takeoff altitude when the command gives none"},
     {"MPC_TKO_SPEED", ParamType::Float, 1.5f, 0.1f, 5.f, "m/s", "takeoff climb rate"},
@@ -16,11 +17,11 @@ inline constexpr core::ParamDef kParams[] = {
 // The values of kParams as the commander and its modes use them: read from the store when it changed
 // (Commander::update_params), never looked up by name on a run.
 struct Settings {
-  float disarm_land = 0;        // COM_DISARM_LAND, s
-  float disarm_preflight = 0;   // COM_DISARM_PRFLT, s
-  float offboard_loss_t = 0;    // COM_OF_LOSS_T, s
-  float takeoff_altitude = 0;   // MIS_TAKEOFF_ALT, m
-  float takeoff_speed = 0;      // MPC_TKO_SPEED, m/s
-  float land_speed = 0;         // MPC_LAND_SPEED, m/s
+  float disarm_land = 0;       // COM_DISARM_LAND, s
+  float disarm_preflight = 0;  // COM_DISARM_PRFLT, s
+  float offboard_loss_t = 0;   // COM_OF_LOSS_T, s
+  float takeoff_altitude = 0;  // MIS_TAKEOFF_ALT, m
+  float takeoff_speed = 0;     // MPC_TKO_SPEED, m/s
+  float land_speed = 0;        // MPC_LAND_SPEED, m/s
 };
 }  // namespace nnfc::commander

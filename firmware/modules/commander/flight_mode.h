@@ -41,8 +41,8 @@ struct ModeFlags {
 
 // What a mode sees; built by the commander on each run.
 struct ModeInputs {
-  uint64_t now = 0;             // us
-  uint64_t entered_at = 0;      // us, when this mode was entered (0 in entry_check)
+  uint64_t now = 0;         // us
+  uint64_t entered_at = 0;  // us, when this mode was entered (0 in entry_check)
   bool armed = false;
   bool landed = true;
   bool local_position_fresh = false, attitude_fresh = false, angular_velocity_fresh = false;
@@ -53,14 +53,14 @@ struct ModeInputs {
   // Latest trajectory_setpoint on the bus (ours or a mission's) and whether it is recent (< 0.2 s).
   const msg::trajectory_setpoint_s* setpoint = nullptr;
   bool setpoint_recent = false;
-  float home[3] = {0, 0, 0};    // NED position at arming
-  float takeoff_altitude = 0;   // m above home, from the last takeoff command
+  float home[3] = {0, 0, 0};             // NED position at arming
+  float takeoff_altitude = 0;            // m above home, from the last takeoff command
   const core::Params* params = nullptr;  // for modes with parameters of their own
-  float hover_thrust = 0.5f;    // normalized collective thrust that holds the airframe's mass
+  float hover_thrust = 0.5f;             // normalized collective thrust that holds the airframe's mass
 };
 
 struct ModeOutput {
-  bool publish_setpoint = false;   // publish `setpoint` (timestamp filled in by the commander)
+  bool publish_setpoint = false;  // publish `setpoint` (timestamp filled in by the commander)
   msg::trajectory_setpoint_s setpoint{};
   // A mode flying on attitude alone (no position loop: descend) publishes vehicle_attitude_setpoint.
   bool publish_attitude_setpoint = false;

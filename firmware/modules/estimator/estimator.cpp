@@ -42,7 +42,10 @@ void Estimator::run() {
     filter_->predict(gyro, accel);
     Vec3 raw{gyro.x, gyro.y, gyro.z};
     if (!filters_started_) {
-      for (int i = 0; i < 3; ++i) { gyro_lpf_[i].reset(raw[i]); dgyro_lpf_[i].reset(0.f); }
+      for (int i = 0; i < 3; ++i) {
+        gyro_lpf_[i].reset(raw[i]);
+        dgyro_lpf_[i].reset(0.f);
+      }
       last_rate_ = raw;
       filters_started_ = true;
     }

@@ -15,11 +15,13 @@ void ExternalPoseFilter::predict(const msg::sensor_gyro_s& g, const msg::sensor_
   hist_[head_] = GyroSample{g.timestamp_sample, w, dt};
   head_ = (head_ + 1) % kHistory;
   if (count_ < kHistory) ++count_;
-  if (out_.attitude_valid && dt > 0.f) out_.attitude = (out_.attitude * Quat::from_rotation_vector(w * dt)).normalized();
+  if (out_.attitude_valid && dt > 0.f)
+    out_.attitude = (out_.attitude * Quat::from_rotation_vector(w * dt)).normalized();
   out_.timestamp_sample = g.timestamp_sample;
   out_.acceleration = out_.attitude.rotate(Vec3{a.x, a.y, a.z}) + Vec3{0, 0, core::kGravity};
   if (out_.attitude_valid) vz_dead_reckoned_ += out_.acceleration.z * dt;
-  const uint64_t since = odom_arrival_t_ && g.timestamp_sample > odom_arrival_t_ ? g.timestamp_sample - odom_arrival_t_ : 0;
+  const uint64_t since =
+      odom_arrival_t_ && g.timestamp_sample > odom_arrival_t_ ? g.timestamp_sample - odom_arrival_t_ : 0;
   if (since > FilterOutput::kOdometryLostUs) {
     out_.odometry_lost = true;
     out_.position_valid = out_.velocity_valid = false;

@@ -9,8 +9,8 @@
 namespace nnfc::estimator {
 
 struct FilterOutput {
-  uint64_t timestamp_sample = 0;  // us, the time the estimate is for
-  core::Quat attitude;            // body FRD -> NED
+  uint64_t timestamp_sample = 0;                // us, the time the estimate is for
+  core::Quat attitude;                          // body FRD -> NED
   core::Vec3 position, velocity, acceleration;  // NED
   bool attitude_valid = false, position_valid = false, velocity_valid = false;
   // The external estimate stopped (none for kOdometryLostUs after one came): position and velocity are
@@ -47,7 +47,11 @@ class ExternalPoseFilter final : public StateFilter {
 
  private:
   static constexpr int kHistory = 128;  // gyro samples kept for latency compensation (~200 ms at 650 Hz)
-  struct GyroSample { uint64_t t; core::Vec3 w; float dt; };
+  struct GyroSample {
+    uint64_t t;
+    core::Vec3 w;
+    float dt;
+  };
   GyroSample hist_[kHistory] = {};
   int head_ = 0, count_ = 0;
   uint64_t last_gyro_t_ = 0;

@@ -63,8 +63,10 @@ bool Logger::init(const LoggedTopic* topics, int count) {
 
 void Logger::write_parameter(int index) {
   const core::ParamDef& d = ctx_.params.def(index);
-  if (d.type == core::ParamType::Int32) writer_.parameter(d.name, ctx_.params.get_int(index));
-  else writer_.parameter(d.name, ctx_.params.get(index));
+  if (d.type == core::ParamType::Int32)
+    writer_.parameter(d.name, ctx_.params.get_int(index));
+  else
+    writer_.parameter(d.name, ctx_.params.get(index));
 }
 
 void Logger::log_string(LogLevel level, const char* text) {
@@ -82,8 +84,9 @@ void Logger::commander_strings(uint64_t now) {
       writer_.logged_string(s.failsafe ? LogLevel::Warning : LogLevel::Info, now, text);
     }
     if (have_status_ && s.arming_state != status_.arming_state) {
-      writer_.logged_string(LogLevel::Info, now,
-                            s.arming_state == msg::vehicle_status_s::kArmingStateArmed ? "[commander] armed" : "[commander] disarmed");
+      writer_.logged_string(
+          LogLevel::Info, now,
+          s.arming_state == msg::vehicle_status_s::kArmingStateArmed ? "[commander] armed" : "[commander] disarmed");
     }
     status_ = s;
     have_status_ = true;

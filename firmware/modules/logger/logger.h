@@ -24,17 +24,24 @@ struct LoggedTopic {
 
 // What issue 6 asks for, each at the rate it is published.
 inline constexpr LoggedTopic kDefaultTopics[] = {
-    {"vehicle_local_position", 0}, {"vehicle_attitude", 0}, {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},    {"actuator_motors", 0},  {"vehicle_status", 0},
+    {"vehicle_local_position", 0}, {"vehicle_attitude", 0},     {"vehicle_angular_velocity", 0},
+    {"trajectory_setpoint", 0},    {"actuator_motors", 0},      {"vehicle_status", 0},
     {"neural_control", 0},         {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
 };
 // SITL logs (`nnfc fly --ulog`) add the raw IMU samples at the gyro rate: system identification (issue 15)
 // needs them with the motor commands (the board's RAM log keeps the default set).
 inline constexpr LoggedTopic kSitlTopics[] = {
-    {"vehicle_local_position", 0}, {"vehicle_attitude", 0}, {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},    {"actuator_motors", 0},  {"vehicle_status", 0},
-    {"neural_control", 0},         {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
-    {"sensor_gyro", 0},            {"sensor_accel", 0},
+    {"vehicle_local_position", 0},
+    {"vehicle_attitude", 0},
+    {"vehicle_angular_velocity", 0},
+    {"trajectory_setpoint", 0},
+    {"actuator_motors", 0},
+    {"vehicle_status", 0},
+    {"neural_control", 0},
+    {"vehicle_control_mode", 0},
+    {"vehicle_command_ack", 0},
+    {"sensor_gyro", 0},
+    {"sensor_accel", 0},
 };
 
 class Logger final : public core::WorkItem {
@@ -45,7 +52,10 @@ class Logger final : public core::WorkItem {
   // Writes the definitions and subscribes. `topics`: the table of topics to log (kept by pointer).
   // False if the sink refused the definitions or a topic name is unknown (see error()).
   bool init(const LoggedTopic* topics, int count);
-  template <int N> bool init(const LoggedTopic (&topics)[N]) { return init(topics, N); }
+  template <int N>
+  bool init(const LoggedTopic (&topics)[N]) {
+    return init(topics, N);
+  }
   bool init() { return init(kDefaultTopics); }
   void run() override;
 
@@ -61,7 +71,7 @@ class Logger final : public core::WorkItem {
   struct Slot {
     core::TopicBase* topic;
     uint32_t interval_us;
-    uint32_t seen;          // generation last looked at
+    uint32_t seen;  // generation last looked at
     uint64_t last_logged_us;
     bool ever_logged;
   };

@@ -11,24 +11,36 @@
 namespace nnfc::logger {
 
 using core::Field;
+using core::field_type_size;
 using core::FieldType;
 using core::MessageFormat;
-using core::field_type_size;
 
 constexpr const char* ulog_type_name(FieldType t) {
   switch (t) {
-    case FieldType::Int8: return "int8_t";
-    case FieldType::UInt8: return "uint8_t";
-    case FieldType::Int16: return "int16_t";
-    case FieldType::UInt16: return "uint16_t";
-    case FieldType::Int32: return "int32_t";
-    case FieldType::UInt32: return "uint32_t";
-    case FieldType::Int64: return "int64_t";
-    case FieldType::UInt64: return "uint64_t";
-    case FieldType::Float: return "float";
-    case FieldType::Double: return "double";
-    case FieldType::Bool: return "bool";
-    case FieldType::Char: return "char";
+    case FieldType::Int8:
+      return "int8_t";
+    case FieldType::UInt8:
+      return "uint8_t";
+    case FieldType::Int16:
+      return "int16_t";
+    case FieldType::UInt16:
+      return "uint16_t";
+    case FieldType::Int32:
+      return "int32_t";
+    case FieldType::UInt32:
+      return "uint32_t";
+    case FieldType::Int64:
+      return "int64_t";
+    case FieldType::UInt64:
+      return "uint64_t";
+    case FieldType::Float:
+      return "float";
+    case FieldType::Double:
+      return "double";
+    case FieldType::Bool:
+      return "bool";
+    case FieldType::Char:
+      return "char";
   }
   return "";
 }

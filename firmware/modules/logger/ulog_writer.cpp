@@ -114,8 +114,8 @@ WriteStatus UlogWriter::header(uint64_t timestamp_us) {
   // Flag bits: no compatible or incompatible flags, no appended data.
   begin('B');
   const uint8_t zeros[8] = {};
-  put(zeros, 8);  // compat_flags
-  put(zeros, 8);  // incompat_flags
+  put(zeros, 8);                           // compat_flags
+  put(zeros, 8);                           // incompat_flags
   for (int i = 0; i < 3; ++i) put_u64(0);  // appended_offsets
   const WriteStatus s = finish();
   if (s == WriteStatus::Ok) section_ = Section::Definitions;

@@ -96,7 +96,7 @@ class UlogWriter {
   void put_u16(uint16_t v);
   void put_u64(uint64_t v);
   void put_str(const char* s);
-  void put_decimal(uint32_t v);  // as text, e.g. the 4 of "float[4]"
+  void put_decimal(uint32_t v);                                          // as text, e.g. the 4 of "float[4]"
   void put_key(const char* type, uint32_t array_len, const char* name);  // "type[len] name" with its length byte
   WriteStatus finish(uint64_t timestamp_us = 0, bool is_data = false);
   WriteStatus key_value(uint8_t msg_type, const char* type, uint32_t array_len, const char* name, const void* value,
@@ -108,7 +108,7 @@ class UlogWriter {
   Section section_ = Section::None;
   bool overflow_ = false;  // the message being assembled did not fit buf_
   static constexpr size_t kDropoutLen = 5;
-  uint8_t buf_[kDropoutLen + kMaxMessageSize];  // room for an owed dropout message in front
+  uint8_t buf_[kDropoutLen + kMaxMessageSize];   // room for an owed dropout message in front
   uint8_t* msg() { return buf_ + kDropoutLen; }  // the message being assembled
   UlogWriter(const UlogWriter&) = delete;
   UlogWriter& operator=(const UlogWriter&) = delete;

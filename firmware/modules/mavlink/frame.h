@@ -41,9 +41,13 @@ struct Frame {
   SignatureCheck signature_check = SignatureCheck::kUnsigned;
 
   template <class M>
-  bool is() const { return msgid == M::kId; }
+  bool is() const {
+    return msgid == M::kId;
+  }
   template <class M>
-  M as() const { return M::unpack(payload, length); }
+  M as() const {
+    return M::unpack(payload, length);
+  }
 };
 
 struct FrameHeader {

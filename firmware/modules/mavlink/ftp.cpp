@@ -94,16 +94,29 @@ void Server::handle(const uint8_t request[kPayloadBytes], uint8_t response[kPayl
   r.opcode = kOpAck;
   r.req_opcode = q.opcode;
   switch (q.opcode) {
-    case kOpNone: break;
-    case kOpCreateFile: open_file(q, r, true); break;
-    case kOpOpenFileWO: open_file(q, r, false); break;
-    case kOpWriteFile: write(q, r); break;
-    case kOpTerminateSession:
-      if (!open_ || q.session != session_) nak(r, kErrInvalidSession);
-      else open_ = false;
+    case kOpNone:
       break;
-    case kOpResetSessions: open_ = false; break;
-    default: nak(r, kErrUnknownCommand); break;
+    case kOpCreateFile:
+      open_file(q, r, true);
+      break;
+    case kOpOpenFileWO:
+      open_file(q, r, false);
+      break;
+    case kOpWriteFile:
+      write(q, r);
+      break;
+    case kOpTerminateSession:
+      if (!open_ || q.session != session_)
+        nak(r, kErrInvalidSession);
+      else
+        open_ = false;
+      break;
+    case kOpResetSessions:
+      open_ = false;
+      break;
+    default:
+      nak(r, kErrUnknownCommand);
+      break;
   }
   r.encode(response);
   memcpy(last_, response, kPayloadBytes);

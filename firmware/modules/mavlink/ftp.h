@@ -13,12 +13,29 @@ namespace nnfc::mavlink::ftp {
 
 // Opcodes and error codes (MAV_FTP_OPCODE, MAV_FTP_ERR in common.xml).
 enum Opcode : uint8_t {
-  kOpNone = 0, kOpTerminateSession = 1, kOpResetSessions = 2, kOpListDirectory = 3, kOpOpenFileRO = 4,
-  kOpReadFile = 5, kOpCreateFile = 6, kOpWriteFile = 7, kOpOpenFileWO = 11, kOpAck = 128, kOpNak = 129,
+  kOpNone = 0,
+  kOpTerminateSession = 1,
+  kOpResetSessions = 2,
+  kOpListDirectory = 3,
+  kOpOpenFileRO = 4,
+  kOpReadFile = 5,
+  kOpCreateFile = 6,
+  kOpWriteFile = 7,
+  kOpOpenFileWO = 11,
+  kOpAck = 128,
+  kOpNak = 129,
 };
 enum Error : uint8_t {
-  kErrNone = 0, kErrFail = 1, kErrFailErrno = 2, kErrInvalidDataSize = 3, kErrInvalidSession = 4,
-  kErrNoSessionsAvailable = 5, kErrEof = 6, kErrUnknownCommand = 7, kErrFileExists = 8, kErrFileProtected = 9,
+  kErrNone = 0,
+  kErrFail = 1,
+  kErrFailErrno = 2,
+  kErrInvalidDataSize = 3,
+  kErrInvalidSession = 4,
+  kErrNoSessionsAvailable = 5,
+  kErrEof = 6,
+  kErrUnknownCommand = 7,
+  kErrFileExists = 8,
+  kErrFileProtected = 9,
   kErrFileNotFound = 10,
 };
 
@@ -74,12 +91,12 @@ class Server {
 
   UploadSlot slot_;
   bool open_ = false, have_file_ = false, told_no_space_ = false;
-  uint8_t session_ = 0;      // id of the open session
+  uint8_t session_ = 0;  // id of the open session
   uint8_t next_session_ = 0;
-  size_t size_ = 0;          // one past the last byte written
-  size_t covered_ = 0;       // distinct bytes written
+  size_t size_ = 0;     // one past the last byte written
+  size_t covered_ = 0;  // distinct bytes written
   char name_[kMaxName] = {};
-  bool answered_ = false;    // last_ holds the last response (for a resent request)
+  bool answered_ = false;  // last_ holds the last response (for a resent request)
   uint16_t last_seq_ = 0;
   uint8_t last_[kPayloadBytes] = {};
 };

@@ -18,8 +18,8 @@
 
 namespace nnfc::mavlink {
 
-inline constexpr uint32_t kHilFieldsAccel = 0x7;   // HIL_SENSOR fields_updated: xacc, yacc, zacc
-inline constexpr uint32_t kHilFieldsGyro = 0x38;   // xgyro, ygyro, zgyro
+inline constexpr uint32_t kHilFieldsAccel = 0x7;  // HIL_SENSOR fields_updated: xacc, yacc, zacc
+inline constexpr uint32_t kHilFieldsGyro = 0x38;  // xgyro, ygyro, zgyro
 inline constexpr uint64_t kHilFlagLockstep = 1;
 inline constexpr uint64_t kHilFlagMotorsPublished = 1ull << 32;
 inline constexpr int kHilNavStateShift = 40;

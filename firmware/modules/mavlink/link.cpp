@@ -20,8 +20,7 @@ constexpr uint8_t kParamTypeInt32 = 6, kParamTypeReal32 = 9;
 constexpr uint8_t kFrameLocalNed = 1;
 constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdArmDisarm = 400,
                    kCmdRequestProtocolVersion = 519, kCmdRequestAutopilotCapabilities = 520;
-constexpr uint16_t kIgnorePos = 0x7, kIgnoreVel = 0x38, kIgnoreAcc = 0x1C0, kIgnoreYaw = 0x400,
-                   kIgnoreYawRate = 0x800;
+constexpr uint16_t kIgnorePos = 0x7, kIgnoreVel = 0x38, kIgnoreAcc = 0x1C0, kIgnoreYaw = 0x400, kIgnoreYawRate = 0x800;
 constexpr uint32_t kSensorGyro = 0x1, kSensorAccel = 0x2, kSensorAttitude = 0x400, kSensorXyControl = 0x2000,
                    kSensorMotorOutputs = 0x8000;
 constexpr double kEarthRadius = 6371000.0;  // m, spherical (small offsets from the fixed home)
@@ -204,12 +203,23 @@ bool Link::refused_by_signing(const Frame& f) {
   if (!signing_.enabled() || f.signature_check == SignatureCheck::kValid) return false;
   const char* what = nullptr;
   switch (f.msgid) {
-    case msg::CommandLong::kId: what = "COMMAND_LONG"; break;
-    case msg::ParamSet::kId: what = "PARAM_SET"; break;
-    case msg::FileTransferProtocol::kId: what = "FTP"; break;
-    case msg::SetPositionTargetLocalNed::kId: what = "SET_POSITION_TARGET"; break;
-    case msg::SetupSigning::kId: what = "SETUP_SIGNING"; break;
-    default: return false;
+    case msg::CommandLong::kId:
+      what = "COMMAND_LONG";
+      break;
+    case msg::ParamSet::kId:
+      what = "PARAM_SET";
+      break;
+    case msg::FileTransferProtocol::kId:
+      what = "FTP";
+      break;
+    case msg::SetPositionTargetLocalNed::kId:
+      what = "SET_POSITION_TARGET";
+      break;
+    case msg::SetupSigning::kId:
+      what = "SETUP_SIGNING";
+      break;
+    default:
+      return false;
   }
   ++stats_.unsigned_refused;
   if (f.msgid == msg::CommandLong::kId) {
@@ -272,8 +282,7 @@ void Link::publish_command(uint16_t command, const float p[7], uint8_t sysid, ui
   ::nnfc::msg::vehicle_command_s v{};
   v.timestamp = ctx_.clock.now_us();
   v.command = command;
-  v.param1 = p[0], v.param2 = p[1], v.param3 = p[2], v.param4 = p[3], v.param5 = p[4], v.param6 = p[5],
-  v.param7 = p[6];
+  v.param1 = p[0], v.param2 = p[1], v.param3 = p[2], v.param4 = p[3], v.param5 = p[4], v.param6 = p[5], v.param7 = p[6];
   v.source = kCommandSource;
   ctx_.topics.vehicle_command.publish(v);
 }
@@ -295,18 +304,19 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
     }
     case kCmdDoSetMode: {
       // param1: MAV_MODE_FLAG bits (custom mode enabled), param2: PX4 main mode, param3: sub mode.
-      if (!(isfinite(c.param1) && c.param1 >= 0 && c.param1 < 256) ||
-          !(static_cast<int>(c.param1) & kModeFlagCustom))
+      if (!(isfinite(c.param1) && c.param1 >= 0 && c.param1 < 256) || !(static_cast<int>(c.param1) & kModeFlagCustom))
         return refuse(c.command, kResultUnsupported, f.sysid, f.compid, "DO_SET_MODE: only custom (PX4) modes");
       if (!(c.param2 >= 0 && c.param2 < 256 && c.param3 >= 0 && c.param3 < 256)) {
         return refuse(c.command, kResultDenied, f.sysid, f.compid, "DO_SET_MODE: mode numbers out of range");
       }
-      const uint32_t custom =
-          px4::custom_mode(static_cast<uint8_t>(c.param2), static_cast<uint8_t>(c.param3));
+      const uint32_t custom = px4::custom_mode(static_cast<uint8_t>(c.param2), static_cast<uint8_t>(c.param3));
       const ModeEntry* m = mode_by_custom(custom);
       if (!m) {
-        core::TextBuilder(why, sizeof why).put("DO_SET_MODE: no mode ").put_int(static_cast<int>(c.param2))
-            .put(".").put_int(static_cast<int>(c.param3));
+        core::TextBuilder(why, sizeof why)
+            .put("DO_SET_MODE: no mode ")
+            .put_int(static_cast<int>(c.param2))
+            .put(".")
+            .put_int(static_cast<int>(c.param3));
         return refuse(c.command, kResultDenied, f.sysid, f.compid, why);
       }
       float q[7] = {static_cast<float>(m->nav_state), 0, 0, 0, 0, 0, 0};
@@ -356,8 +366,7 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
       accept();
       return send_modes_monitor();
     default:
-      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id)
-          .put(" not sent by this vehicle");
+      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
   }
 }
@@ -486,10 +495,15 @@ void Link::send_heartbeat() {
   h.custom_mode = custom;
   uint8_t base = kModeFlagCustom;
   switch (px4::main_mode(custom)) {
-    case px4::kMainPosctl: base |= kModeFlagManualInput | kModeFlagStabilize | kModeFlagGuided; break;
+    case px4::kMainPosctl:
+      base |= kModeFlagManualInput | kModeFlagStabilize | kModeFlagGuided;
+      break;
     case px4::kMainAuto:
-    case px4::kMainOffboard: base |= kModeFlagAuto | kModeFlagGuided | kModeFlagStabilize; break;
-    default: break;
+    case px4::kMainOffboard:
+      base |= kModeFlagAuto | kModeFlagGuided | kModeFlagStabilize;
+      break;
+    default:
+      break;
   }
   const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
   if (armed) base |= kModeFlagSafetyArmed;
@@ -572,8 +586,12 @@ void Link::drain_inboxes() {
   if (status_.failsafe && status_.nav_state_timestamp != failsafe_reported_) {
     failsafe_reported_ = status_.nav_state_timestamp;
     char text[96];
-    core::TextBuilder(text, sizeof text).put("Failsafe: ").put(status_.nav_state_name).put(" mode (")
-        .put(status_.failsafe_reason).put(")");
+    core::TextBuilder(text, sizeof text)
+        .put("Failsafe: ")
+        .put(status_.nav_state_name)
+        .put(" mode (")
+        .put(status_.failsafe_reason)
+        .put(")");
     send_statustext(kSeverityCritical, text);
   }
   if (current_custom_mode() != last_custom_mode_) send_current_mode();
@@ -605,7 +623,7 @@ void Link::send_telemetry(uint64_t now) {
   const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
   if (heartbeat_gate_.due(now, 1000000)) {
     send_heartbeat();
-    send_current_mode();  // also on every change (drain_inboxes)
+    send_current_mode();   // also on every change (drain_inboxes)
     send_modes_monitor();  // a ground station asks for AVAILABLE_MODES again when its seq changes
   }
   if (sys_status_gate_.due(now, 1000000)) {
@@ -678,8 +696,9 @@ void Link::send_telemetry(uint64_t now) {
     motors_sub_.copy(motors_);
     msg::ActuatorOutputStatus o;
     o.time_usec = now;
-    const int n = ctx_.airframe.num_motors < ::nnfc::msg::actuator_motors_s::kMaxMotors ? ctx_.airframe.num_motors
-                                                                              : ::nnfc::msg::actuator_motors_s::kMaxMotors;
+    const int n = ctx_.airframe.num_motors < ::nnfc::msg::actuator_motors_s::kMaxMotors
+                      ? ctx_.airframe.num_motors
+                      : ::nnfc::msg::actuator_motors_s::kMaxMotors;
     o.active = (1u << n) - 1u;
     for (int i = 0; i < n; ++i) o.actuator[i] = isfinite(motors_.control[i]) ? motors_.control[i] : 0.f;  // NaN: off
     send(o);

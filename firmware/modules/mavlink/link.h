@@ -43,17 +43,17 @@ struct LinkConfig {
   // Signing's timestamp at boot (10 us since 2015-01-01 UTC; SITL: the host's clock). 0 without a wall
   // clock: the timestamps then rise from SETUP_SIGNING's initial_timestamp and what the link hears.
   uint64_t signing_epoch = 0;
-  uint8_t signing_link_id = 0;   // the link id in the frames this link signs
+  uint8_t signing_link_id = 0;  // the link id in the frames this link signs
 };
 
 struct LinkStats {
   uint32_t frames_in = 0;
   uint32_t frames_out = 0;
-  uint32_t write_short = 0;      // frames the stream did not take whole
+  uint32_t write_short = 0;  // frames the stream did not take whole
   uint32_t commands_in = 0;
   uint32_t acks_out = 0;
   uint32_t statustexts_out = 0;
-  uint32_t setpoints_in = 0;     // SET_POSITION_TARGET_LOCAL_NED published to trajectory_setpoint
+  uint32_t setpoints_in = 0;  // SET_POSITION_TARGET_LOCAL_NED published to trajectory_setpoint
   uint32_t setpoints_ignored = 0;
   uint32_t inbox_dropped = 0;
   uint32_t unsigned_refused = 0;  // commands, parameter writes, setpoints, FTP and SETUP_SIGNING refused by signing
@@ -62,13 +62,13 @@ struct LinkStats {
 class Link final : public core::WorkItem {
  public:
   static constexpr int kMaxModes = 12;
-  static constexpr uint8_t kCommandSource = 0x4D;  // vehicle_command.source of the link's commands
+  static constexpr uint8_t kCommandSource = 0x4D;   // vehicle_command.source of the link's commands
   static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
   static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
   static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
-  static constexpr uint64_t kCapabilityFtp = 32;  // with a policy target (set_policy_target)
+  static constexpr uint64_t kCapabilityFtp = 32;                // with a policy target (set_policy_target)
   static constexpr uint8_t kModePropertyNotUserSelectable = 2;  // MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
   static constexpr uint16_t kCmdSwitchPolicy = ::nnfc::mavlink::kCmdSwitchPolicy;

@@ -1,5 +1,5 @@
-// Board wiring of policy uploads (policy_upload.h's PolicyTarget, served by link.h and hil.h) to the neural module: two fixed-size upload
-// slots of N bytes (a policy flies from one, read in place, while the next upload fills the other),
+// Board wiring of policy uploads (policy_upload.h's PolicyTarget, served by link.h and hil.h) to the neural module: two
+// fixed-size upload slots of N bytes (a policy flies from one, read in place, while the next upload fills the other),
 // verified and switched by NeuralControl::switch_model (the model loader's checks: 15 -> 4 float I/O or
 // what the metadata declares, operators the engine runs, the arena fits; a file too big never gets in,
 // FTP refuses it). Each switch is written to the ULog (when a logger is given) with the file's SHA-256
@@ -43,7 +43,11 @@ class NeuralPolicyUpload final : public PolicyTarget {
       core::TextBuilder(why, why_size).put(name).put(": ").put(e.message);
       if (log_) {
         char text[200];
-        core::TextBuilder(text, sizeof text).put("[neural] uploaded policy ").put(name).put(" refused: ").put(e.message);
+        core::TextBuilder(text, sizeof text)
+            .put("[neural] uploaded policy ")
+            .put(name)
+            .put(" refused: ")
+            .put(e.message);
         log_->log_string(logger::LogLevel::Warning, text);
       }
       return false;

@@ -7,8 +7,10 @@ const MessageInfo* Parser::find(uint32_t msgid) const {
   while (lo < hi) {
     const size_t mid = lo + (hi - lo) / 2;
     if (messages_[mid].id == msgid) return &messages_[mid];
-    if (messages_[mid].id < msgid) lo = mid + 1;
-    else hi = mid;
+    if (messages_[mid].id < msgid)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return nullptr;
 }
@@ -26,8 +28,8 @@ Parser::Step Parser::step() {
     return Step::kFail;
   }
   if (len_ < kHeaderLength) return Step::kMore;
-  const uint32_t msgid = static_cast<uint32_t>(buf_[7]) | (static_cast<uint32_t>(buf_[8]) << 8) |
-                         (static_cast<uint32_t>(buf_[9]) << 16);
+  const uint32_t msgid =
+      static_cast<uint32_t>(buf_[7]) | (static_cast<uint32_t>(buf_[8]) << 8) | (static_cast<uint32_t>(buf_[9]) << 16);
   const MessageInfo* info = find(msgid);
   if (!info) {
     ++stats_.unknown_ids;

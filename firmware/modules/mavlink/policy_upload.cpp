@@ -16,8 +16,10 @@ void PolicyUploadServer::handle_ftp(const uint8_t request[ftp::kPayloadBytes], u
   const ftp::Packet a = ftp::Packet::decode(response);
   if (a.opcode == ftp::kOpNak && a.data[0] == ftp::kErrFailErrno && a.data[1] == ftp::kErrnoNoSpace &&
       a.req_opcode == ftp::kOpWriteFile && !ftp_.told_no_space()) {
-    core::TextBuilder(text, text_size).put("FTP upload refused: the file does not fit the upload slot (")
-        .put_uint(ftp_.capacity()).put(" bytes)");
+    core::TextBuilder(text, text_size)
+        .put("FTP upload refused: the file does not fit the upload slot (")
+        .put_uint(ftp_.capacity())
+        .put(" bytes)");
     *severity = kMavSeverityWarning;
     ftp_.set_told_no_space();
   }

@@ -37,8 +37,8 @@ class PolicyUploadServer {
 
   // Answers one FTP request into `response`. When the ground station must also be told something (the
   // file does not fit the slot: once per session), *severity and `text` say it; else text is "".
-  void handle_ftp(const uint8_t request[ftp::kPayloadBytes], uint8_t response[ftp::kPayloadBytes],
-                  uint8_t* severity, char* text, size_t text_size);
+  void handle_ftp(const uint8_t request[ftp::kPayloadBytes], uint8_t response[ftp::kPayloadBytes], uint8_t* severity,
+                  char* text, size_t text_size);
   // MAV_CMD_USER_1: verifies the uploaded file and switches. The MAV_RESULT, with `text` (the
   // STATUSTEXT: why it was refused, or which policy flies now) and its *severity.
   uint8_t switch_policy(uint8_t* severity, char* text, size_t text_size);

@@ -10,11 +10,21 @@
 namespace nnfc::mavlink::px4 {
 
 enum MainMode : uint8_t {
-  kMainManual = 1, kMainAltctl = 2, kMainPosctl = 3, kMainAuto = 4, kMainAcro = 5, kMainOffboard = 6,
+  kMainManual = 1,
+  kMainAltctl = 2,
+  kMainPosctl = 3,
+  kMainAuto = 4,
+  kMainAcro = 5,
+  kMainOffboard = 6,
   kMainStabilized = 7,
 };
 enum AutoSubMode : uint8_t {
-  kAutoReady = 1, kAutoTakeoff = 2, kAutoLoiter = 3, kAutoMission = 4, kAutoRtl = 5, kAutoLand = 6,
+  kAutoReady = 1,
+  kAutoTakeoff = 2,
+  kAutoLoiter = 3,
+  kAutoMission = 4,
+  kAutoRtl = 5,
+  kAutoLand = 6,
   kAutoExternal1 = 11,  // .. EXTERNAL8 = 18
 };
 inline constexpr int kMaxExternalModes = 8;

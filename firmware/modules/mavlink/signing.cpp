@@ -16,11 +16,16 @@ uint64_t read48(const uint8_t* p) {
 
 const char* to_string(SignatureCheck c) {
   switch (c) {
-    case SignatureCheck::kUnsigned: return "unsigned";
-    case SignatureCheck::kUnchecked: return "signed, no key";
-    case SignatureCheck::kValid: return "signed";
-    case SignatureCheck::kBadSignature: return "wrong signature";
-    case SignatureCheck::kReplayed: return "replayed or old timestamp";
+    case SignatureCheck::kUnsigned:
+      return "unsigned";
+    case SignatureCheck::kUnchecked:
+      return "signed, no key";
+    case SignatureCheck::kValid:
+      return "signed";
+    case SignatureCheck::kBadSignature:
+      return "wrong signature";
+    case SignatureCheck::kReplayed:
+      return "replayed or old timestamp";
   }
   return "?";
 }

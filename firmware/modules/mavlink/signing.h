@@ -21,7 +21,7 @@ const char* to_string(SignatureCheck c);
 class Signing {
  public:
   static constexpr size_t kKeyLength = 32;
-  static constexpr size_t kMaxStreams = 16;  // beyond: the stream with the oldest timestamp is forgotten
+  static constexpr size_t kMaxStreams = 16;              // beyond: the stream with the oldest timestamp is forgotten
   static constexpr uint64_t kMaxAgeNewStream = 6000000;  // 1 minute in 10 us
 
   // An all-zero key turns signing off (as SETUP_SIGNING does it).

@@ -23,7 +23,7 @@ Vec3 AttitudeControl::update(const Quat& q_in, const Quat& qd_in, float yaw_rate
   Vec3 eq = qe.imag() * 2.f;
   Vec3 rate_sp = eq.emult(g_.p);
   // Yaw-rate feed-forward, expressed in body axes.
-  if (isfinite(yaw_rate_ff)) rate_sp += q.rotate_inverse(Vec3{0, 0, yaw_rate_ff}) ;
+  if (isfinite(yaw_rate_ff)) rate_sp += q.rotate_inverse(Vec3{0, 0, yaw_rate_ff});
   for (int i = 0; i < 3; ++i) rate_sp[i] = core::clamp(rate_sp[i], -g_.rate_max[i], g_.rate_max[i]);
   return rate_sp;
 }

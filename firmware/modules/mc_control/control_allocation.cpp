@@ -19,15 +19,25 @@ bool invert4(float a[4][4], float inv[4][4]) {
       if (fabsf(a[r][c]) > fabsf(a[p][c])) p = r;
     if (fabsf(a[p][c]) < 1e-9f) return false;
     for (int j = 0; j < 4; ++j) {
-      float t = a[c][j]; a[c][j] = a[p][j]; a[p][j] = t;
-      t = inv[c][j]; inv[c][j] = inv[p][j]; inv[p][j] = t;
+      float t = a[c][j];
+      a[c][j] = a[p][j];
+      a[p][j] = t;
+      t = inv[c][j];
+      inv[c][j] = inv[p][j];
+      inv[p][j] = t;
     }
     float d = 1.f / a[c][c];
-    for (int j = 0; j < 4; ++j) { a[c][j] *= d; inv[c][j] *= d; }
+    for (int j = 0; j < 4; ++j) {
+      a[c][j] *= d;
+      inv[c][j] *= d;
+    }
     for (int r = 0; r < 4; ++r) {
       if (r == c) continue;
       float f = a[r][c];
-      for (int j = 0; j < 4; ++j) { a[r][j] -= f * a[c][j]; inv[r][j] -= f * inv[c][j]; }
+      for (int j = 0; j < 4; ++j) {
+        a[r][j] -= f * a[c][j];
+        inv[r][j] -= f * inv[c][j];
+      }
     }
   }
   return true;
@@ -79,9 +89,12 @@ void ControlAllocation::desaturate(float* u, const float* d, float lo_gain, floa
     for (int j = 0; j < n_; ++j) {
       if (fabsf(d[j]) < 1e-9f) continue;
       float k = 0;
-      if (v[j] < 0.f) k = -v[j] / d[j];
-      else if (v[j] > max_[j]) k = (max_[j] - v[j]) / d[j];
-      else continue;
+      if (v[j] < 0.f)
+        k = -v[j] / d[j];
+      else if (v[j] > max_[j])
+        k = (max_[j] - v[j]) / d[j];
+      else
+        continue;
       kmin = k < kmin ? k : kmin;
       kmax = k > kmax ? k : kmax;
     }
@@ -131,8 +144,10 @@ AllocationResult ControlAllocation::allocate(const Vec3& torque, float thrust, f
   for (int i = 0; i < 3; ++i) {
     float want = torque[i], got = tau[i];
     float tol = 1e-4f + 1e-3f * fabsf(want);
-    if (want > 0 && got < want - tol) r.saturation[i] = 1;
-    else if (want < 0 && got > want + tol) r.saturation[i] = -1;
+    if (want > 0 && got < want - tol)
+      r.saturation[i] = 1;
+    else if (want < 0 && got > want + tol)
+      r.saturation[i] = -1;
   }
   return r;
 }

@@ -13,8 +13,8 @@ namespace nnfc::mc_control {
 struct AllocationResult {
   float thrust[core::Airframe::kMaxMotors] = {};   // N per motor, within [0, max_thrust]
   float command[core::Airframe::kMaxMotors] = {};  // normalized [0, 1]
-  core::Vec3 torque_achieved;  // N m, B * thrust
-  float thrust_achieved = 0;   // N
+  core::Vec3 torque_achieved;                      // N m, B * thrust
+  float thrust_achieved = 0;                       // N
   // Per axis: +1 the achieved torque fell short of a positive demand, -1 of a negative one, 0 met.
   // The rate loop stops integrating in that direction (anti-windup).
   int saturation[3] = {0, 0, 0};

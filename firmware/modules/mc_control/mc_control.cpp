@@ -216,7 +216,8 @@ void McControl::run() {
   msg::actuator_motors_s m{};
   m.timestamp = now;
   m.timestamp_sample = angvel.timestamp_sample;
-  for (int j = 0; j < msg::actuator_motors_s::kMaxMotors; ++j) m.control[j] = j < allocation_.motor_count() ? a.command[j] : nan();
+  for (int j = 0; j < msg::actuator_motors_s::kMaxMotors; ++j)
+    m.control[j] = j < allocation_.motor_count() ? a.command[j] : nan();
   ctx_.topics.actuator_motors.publish(m);
 }
 

@@ -44,8 +44,8 @@ class McControl final : public core::WorkItem {
   core::Subscription<msg::trajectory_setpoint_s> traj_sub_;
   core::Subscription<msg::vehicle_control_mode_s> mode_sub_;
   core::Subscription<msg::vehicle_status_s> status_sub_;
-  core::Subscription<msg::vehicle_attitude_setpoint_s> att_sp_sub_;    // input when velocity control is off
-  core::Subscription<msg::vehicle_rates_setpoint_s> rates_sp_sub_;     // input when attitude control is off
+  core::Subscription<msg::vehicle_attitude_setpoint_s> att_sp_sub_;  // input when velocity control is off
+  core::Subscription<msg::vehicle_rates_setpoint_s> rates_sp_sub_;   // input when attitude control is off
 
   uint32_t param_generation_ = 0;
   int p_base_ = -1;

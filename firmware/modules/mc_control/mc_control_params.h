@@ -19,7 +19,8 @@ inline constexpr ParamDef kParams[] = {
     {"MPC_Z_VEL_MAX_UP", F, 3.f, 0.f, 8.f, "m/s", "climb rate limit"},
     {"MPC_Z_VEL_MAX_DN", F, 1.5f, 0.f, 4.f, "m/s", "descent rate limit"},
     // velocity loop
-    {"MPC_XY_VEL_P_ACC", F, 3.0f, 0.f, 15.f, "1/s", "horizontal velocity P (m/s^2 per m/s); 3 damps the 1.4 m square steps (PX4: 1.8)"},
+    {"MPC_XY_VEL_P_ACC", F, 3.0f, 0.f, 15.f, "1/s",
+     "horizontal velocity P (m/s^2 per m/s); 3 damps the 1.4 m square steps (PX4: 1.8)"},
     {"MPC_XY_VEL_I_ACC", F, 0.4f, 0.f, 60.f, "1/s^2", "horizontal velocity I"},
     {"MPC_XY_VEL_D_ACC", F, 0.2f, 0.f, 2.f, "", "horizontal velocity D (on measured acceleration)"},
     {"MPC_Z_VEL_P_ACC", F, 4.0f, 0.f, 15.f, "1/s", "vertical velocity P"},

@@ -12,7 +12,7 @@ struct PositionGains {
   float vel_xy_max = 5.f, vel_up_max = 3.f, vel_down_max = 1.5f;
   float vel_xy_p = 1.8f, vel_xy_i = 0.4f, vel_xy_d = 0.2f;
   float vel_z_p = 4.f, vel_z_i = 2.f, vel_z_d = 0.f;
-  float tilt_max = 0.785f;  // rad
+  float tilt_max = 0.785f;                                     // rad
   float thr_min = 0.08f, thr_max = 1.f, thr_xy_margin = 0.3f;  // fractions of the total thrust
 };
 
@@ -40,7 +40,10 @@ class PositionControl {
  public:
   void set_gains(const PositionGains& g) { g_ = g; }
   // mass (kg) and the total thrust available (N) come from the airframe.
-  void set_vehicle(float mass, float max_total_thrust) { mass_ = mass; max_thrust_ = max_total_thrust; }
+  void set_vehicle(float mass, float max_total_thrust) {
+    mass_ = mass;
+    max_thrust_ = max_total_thrust;
+  }
   void reset() { vel_int_ = core::Vec3{}; }
   AttitudeSetpoint update(const PositionState& s, const PositionSetpoint& sp, float heading, float dt);
   const core::Vec3& velocity_integral() const { return vel_int_; }

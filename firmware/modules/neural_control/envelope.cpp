@@ -29,7 +29,7 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   half_att_react_t2_ = 0.5f * att_react_t_ * att_react_t_;
   inv_2ang_brake_ = 0.5f / (v("NN_ANG_BRAKE") * kDeg);
   inv_level_rate_ = 1.f / (v("NN_LEVEL_RATE") * kDeg);
-  level_a_ = 0.5f * g * inv_level_rate_ * 0.5f;     // (g / w_l) / 2 times the Pade's 1/2 and 1/20
+  level_a_ = 0.5f * g * inv_level_rate_ * 0.5f;  // (g / w_l) / 2 times the Pade's 1/2 and 1/20
   level_b_ = 0.5f * g * inv_level_rate_ * (1.f / 20.f);
   const float rate = v("NN_MAX_RATE") * kDeg;
   max_rate_sq_ = rate * rate;
@@ -117,7 +117,7 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   const float n = x * x + y * y;  // sin^2(tilt / 2)
   const float c = 1.f - 2.f * n;
   const float xz = x * z, wy = w * y, yz = y * z, wx = w * x;
-  const float h20 = xz - wy, h21 = yz + wx;  // (R20, R21) / 2
+  const float h20 = xz - wy, h21 = yz + wx;           // (R20, R21) / 2
   const float s_half = sqrtf(h20 * h20 + h21 * h21);  // sin(tilt) / 2
   const float inv_s_half = 1.f / fmaxf(s_half, 5e-4f);
   const float tilt = tilt_series(n);

@@ -87,8 +87,7 @@ class Envelope {
   // The command checks, in the attitude check_state of the same step was given (before it: level).
   // thrust: the policy's thrust per motor this step (N, motors in the airframe's order, 4 of them); pos,
   // vel, setpoint NED; dt as above.
-  Fault check_command(const float pos[3], const float vel[3], const float setpoint[3], const float thrust[4],
-                      float dt);
+  Fault check_command(const float pos[3], const float vel[3], const float setpoint[3], const float thrust[4], float dt);
 
   // Made up from the state the checks keep (the hot path stores no figure it already has).
   EnvelopeFigures figures() const;
@@ -99,10 +98,10 @@ class Envelope {
   // Limits (precomputed from the parameters).
   float max_tilt_ = 1.f;  // rad, on check_state's series of the tilt (envelope.cpp)
   float att_react_t_ = 0, half_att_react_t2_ = 0, inv_2ang_brake_ = 0;  // s, s^2 / 2, 1 / (2 alpha)
-  float inv_level_rate_ = 0, level_a_ = 0, level_b_ = 0;  // 1 / w_l; g / (2 w_l) x 1/2, x 1/20
+  float inv_level_rate_ = 0, level_a_ = 0, level_b_ = 0;                // 1 / w_l; g / (2 w_l) x 1/2, x 1/20
   float max_rate_sq_ = 0, max_yaw_rate_ = 0, max_speed_sq_ = 0, max_stop_err_sq_ = 0;
   float min_height_ = 0, react_t_ = 0, half_react_t_ = 0, half_react_t2_ = 0;  // m, s, s, s^2
-  float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, neg_inv_2brake_down_ = 0;  // 1 / (2 b); descent negated
+  float inv_2brake_xy_ = 0, inv_2brake_up_ = 0, neg_inv_2brake_down_ = 0;      // 1 / (2 b); descent negated
   float thr_mid_n_ = 0, thr_half_n_ = 0, thr_time_ = 0;  // the band's middle and half width (N), s
   float inv_mass_ = 0, two_inv_mass_ = 0, hover_n_ = 0;
   float roll_acc_[4] = {}, pitch_acc_[4] = {};  // rad/s^2 per N of each motor: -y_i / Ixx, x_i / Iyy
@@ -110,16 +109,16 @@ class Envelope {
   float home_z_ = 0;
   float floor_z_ = INFINITY;  // NED z of the floor: home_z - NN_MIN_HGT; +infinity without a takeoff point
   bool has_home_ = false;
-  float thrust_f_ = 0;             // N, low-passed total thrust command
-  float rates_f_[3] = {0, 0, 0};   // rad/s, low-passed body rates
-  float ang_acc_f_[2] = {0, 0};    // rad/s^2, low-passed roll and pitch acceleration of the command
-  float outside_time_ = 0;         // s the filtered thrust has been outside the band
+  float thrust_f_ = 0;            // N, low-passed total thrust command
+  float rates_f_[3] = {0, 0, 0};  // rad/s, low-passed body rates
+  float ang_acc_f_[2] = {0, 0};   // rad/s^2, low-passed roll and pitch acceleration of the command
+  float outside_time_ = 0;        // s the filtered thrust has been outside the band
   // From check_state for check_command: (R02, R12) / 2 (body z in world, horizontal), 2 / sin(tilt now)
   // (capped near level; for the levelling's direction).
   float lean_[2] = {0, 0}, two_inv_sin_tilt_ = 0;
   // Figures the checks do not keep otherwise.
   float cos_tilt_ = 1, tilt_pred_ = 0, speed_sq_ = 0, stop_error_sq_ = 0;  // tilt_pred_: rad
-  float low_z_ = 0;  // NED z of the lowest predicted point
+  float low_z_ = 0;                                                        // NED z of the lowest predicted point
 };
 
 }  // namespace nnfc::neural_control

@@ -14,11 +14,11 @@
 
 namespace nnfc::neural_control {
 
-inline constexpr float kTargetCoreMhz = 460.f;        // STM32H743 as on the Pixracer Pro (CONVENTIONS.md)
-inline constexpr float kInstructionsPerMac = 1.25f;   // measured: see README.md (inference cost model)
+inline constexpr float kTargetCoreMhz = 460.f;       // STM32H743 as on the Pixracer Pro (CONVENTIONS.md)
+inline constexpr float kInstructionsPerMac = 1.25f;  // measured: see README.md (inference cost model)
 inline constexpr float kInstructionsPerStep = 150.f;
 inline constexpr float kInstructionsPerInvoke = 300.f;
-inline constexpr float kCyclesPerInstruction = 2.f;   // conservative; the M7 dual-issues at best 0.5
+inline constexpr float kCyclesPerInstruction = 2.f;  // conservative; the M7 dual-issues at best 0.5
 
 inline uint32_t modeled_inference_us(uint64_t macs, uint64_t steps) {
   const float instructions = kInstructionsPerMac * static_cast<float>(macs) +

@@ -187,8 +187,8 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   lpos_sub_.copy(lpos);
   att_sub_.copy(att);
   traj_sub_.copy(traj);
-  if (!lpos.timestamp || now - lpos.timestamp > msg::vehicle_local_position_s::kStaleAfterUs || !lpos.xy_valid || !lpos.z_valid ||
-      !lpos.v_xy_valid || !lpos.v_z_valid)
+  if (!lpos.timestamp || now - lpos.timestamp > msg::vehicle_local_position_s::kStaleAfterUs || !lpos.xy_valid ||
+      !lpos.z_valid || !lpos.v_xy_valid || !lpos.v_z_valid)
     return Fault::kStalePosition;
   if (!att.timestamp || now - att.timestamp > msg::vehicle_attitude_s::kStaleAfterUs) return Fault::kStaleAttitude;
   if (!angvel.timestamp || now - angvel.timestamp > msg::vehicle_angular_velocity_s::kStaleAfterUs)

@@ -155,7 +155,7 @@ class NeuralControl final : public core::WorkItem {
   bool mode_left_ = false;  // the control mode left the neural mode since the last run (ModeWatch)
   uint64_t entered_at_ = 0;
   uint64_t last_step_at_ = 0;
-  float home_z_ = NAN;  // NED z of home_position at entry; NAN without one (no floor check)
+  float home_z_ = NAN;         // NED z of home_position at entry; NAN without one (no floor check)
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
   float hold_yaw_ = 0;         // rad, NED heading: at entry, then toward the setpoint yaw (NN_YAW_SLEW)
   float yaw_slew_ = 0;         // rad/s

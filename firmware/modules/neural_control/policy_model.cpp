@@ -53,7 +53,8 @@ bool json_number(const char* json, size_t size, const char* key, float* out) {
     while (j < size && json[j] >= '0' && json[j] <= '9') v = v * 10 + (json[j++] - '0'), digits = true;
     if (j < size && json[j] == '.') {
       double scale = 0.1;
-      for (++j; j < size && json[j] >= '0' && json[j] <= '9'; ++j, scale *= 0.1) v += (json[j] - '0') * scale, digits = true;
+      for (++j; j < size && json[j] >= '0' && json[j] <= '9'; ++j, scale *= 0.1)
+        v += (json[j] - '0') * scale, digits = true;
     }
     if (!digits) return false;
     if (j < size && (json[j] == 'e' || json[j] == 'E')) {

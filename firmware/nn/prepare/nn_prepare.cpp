@@ -30,8 +30,10 @@ std::string flt(float v) {
 std::string cstr(const char* s) {
   std::string o = "\"";
   for (const unsigned char* p = reinterpret_cast<const unsigned char*>(s); *p; ++p) {
-    if (*p == '"' || *p == '\\') o += '\\', o += char(*p);
-    else if (*p >= 32 && *p < 127 && *p != '?') o += char(*p);
+    if (*p == '"' || *p == '\\')
+      o += '\\', o += char(*p);
+    else if (*p >= 32 && *p < 127 && *p != '?')
+      o += char(*p);
     else {
       char b[8];
       snprintf(b, sizeof b, "\\%03o", *p);
@@ -47,14 +49,21 @@ const char* fn_name(d::StepFn f) {
     const char* name;
   };
   static const Named kFns[] = {
-      {d::run_fc_f32, "run_fc_f32"},         {d::run_fc_i8, "run_fc_i8"},
-      {d::init_fc_i8, "init_fc_i8"},         {d::run_binary_f32, "run_binary_f32"},
+      {d::run_fc_f32, "run_fc_f32"},
+      {d::run_fc_i8, "run_fc_i8"},
+      {d::init_fc_i8, "init_fc_i8"},
+      {d::run_binary_f32, "run_binary_f32"},
       {d::run_binary_broadcast_f32, "run_binary_broadcast_f32"},
-      {d::run_clamp_f32, "run_clamp_f32"},   {d::run_tanh_f32, "run_tanh_f32"},
-      {d::run_logistic_f32, "run_logistic_f32"}, {d::run_copy, "run_copy"},
-      {d::run_quantize, "run_quantize"},     {d::run_dequantize, "run_dequantize"},
-      {d::run_lut_i8, "run_lut_i8"},         {d::init_lut_i8, "init_lut_i8"},
-      {d::run_binary_i8, "run_binary_i8"},   {d::init_binary_i8, "init_binary_i8"},
+      {d::run_clamp_f32, "run_clamp_f32"},
+      {d::run_tanh_f32, "run_tanh_f32"},
+      {d::run_logistic_f32, "run_logistic_f32"},
+      {d::run_copy, "run_copy"},
+      {d::run_quantize, "run_quantize"},
+      {d::run_dequantize, "run_dequantize"},
+      {d::run_lut_i8, "run_lut_i8"},
+      {d::init_lut_i8, "init_lut_i8"},
+      {d::run_binary_i8, "run_binary_i8"},
+      {d::init_binary_i8, "init_binary_i8"},
   };
   if (!f) return nullptr;
   for (const auto& n : kFns)
@@ -161,13 +170,16 @@ int main(int argc, char** argv) {
          "; x.s[" + std::to_string(i) + "].c = " + std::to_string(s.c) + ";\n";
     o += p + "out = " + std::to_string(s.out) + "; x.s[" + std::to_string(i) + "].op = " + std::to_string(s.op) + ";\n";
     o += p + "batches = " + std::to_string(s.batches) + "; x.s[" + std::to_string(i) +
-         "].in_dim = " + std::to_string(s.in_dim) + "; x.s[" + std::to_string(i) + "].out_dim = " + std::to_string(s.out_dim) + ";\n";
+         "].in_dim = " + std::to_string(s.in_dim) + "; x.s[" + std::to_string(i) +
+         "].out_dim = " + std::to_string(s.out_dim) + ";\n";
     o += p + "n = " + std::to_string(s.n) + "u;\n";
     o += p + "lo = " + flt(s.lo) + "; x.s[" + std::to_string(i) + "].hi = " + flt(s.hi) + ";\n";
-    o += p + "qlo = " + std::to_string(s.qlo) + "; x.s[" + std::to_string(i) + "].qhi = " + std::to_string(s.qhi) + ";\n";
+    o += p + "qlo = " + std::to_string(s.qlo) + "; x.s[" + std::to_string(i) + "].qhi = " + std::to_string(s.qhi) +
+         ";\n";
     o += p + "in_offset = " + std::to_string(s.in_offset) + "; x.s[" + std::to_string(i) +
          "].out_offset = " + std::to_string(s.out_offset) + ";\n";
-    o += p + "scale = " + flt(s.scale) + "; x.s[" + std::to_string(i) + "].zero_point = " + std::to_string(s.zero_point) + ";\n";
+    o += p + "scale = " + flt(s.scale) + "; x.s[" + std::to_string(i) +
+         "].zero_point = " + std::to_string(s.zero_point) + ";\n";
     o += p + "persistent = " + std::to_string(s.persistent) + "u;\n";
   }
   o += "  return x;\n}\nconstexpr Tables kTables = make_tables();\n\n";
@@ -177,14 +189,19 @@ int main(int argc, char** argv) {
   o += "  s.tensors = kTables.t;\n  s.ops = kTables.o;\n  s.steps = kTables.s;\n";
   o += "  s.num_tensors = " + std::to_string(st.num_tensors) + ";\n  s.num_ops = " + std::to_string(st.num_ops) +
        ";\n  s.num_steps = " + std::to_string(st.num_steps) + ";\n";
-  o += "  s.num_inputs = " + std::to_string(st.num_inputs) + ";\n  s.num_outputs = " + std::to_string(st.num_outputs) + ";\n";
-  for (int k = 0; k < st.num_inputs; ++k) o += "  s.inputs[" + std::to_string(k) + "] = " + std::to_string(st.inputs[k]) + ";\n";
-  for (int k = 0; k < st.num_outputs; ++k) o += "  s.outputs[" + std::to_string(k) + "] = " + std::to_string(st.outputs[k]) + ";\n";
-  o += "  s.arena_bytes = " + std::to_string(st.arena_bytes) + "u;\n  s.activation_bytes = " +
-       std::to_string(st.activation_bytes) + "u;\n  s.activation_bytes_no_reuse = " +
-       std::to_string(st.activation_bytes_no_reuse) + "u;\n";
-  o += "  s.metadata_vec = " + std::to_string(st.metadata_vec) + "u;\n  s.num_metadata = " + std::to_string(st.num_metadata) +
-       "u;\n  s.buffers_vec = " + std::to_string(st.buffers_vec) + "u;\n  s.num_buffers = " + std::to_string(st.num_buffers) + "u;\n";
+  o += "  s.num_inputs = " + std::to_string(st.num_inputs) + ";\n  s.num_outputs = " + std::to_string(st.num_outputs) +
+       ";\n";
+  for (int k = 0; k < st.num_inputs; ++k)
+    o += "  s.inputs[" + std::to_string(k) + "] = " + std::to_string(st.inputs[k]) + ";\n";
+  for (int k = 0; k < st.num_outputs; ++k)
+    o += "  s.outputs[" + std::to_string(k) + "] = " + std::to_string(st.outputs[k]) + ";\n";
+  o += "  s.arena_bytes = " + std::to_string(st.arena_bytes) +
+       "u;\n  s.activation_bytes = " + std::to_string(st.activation_bytes) +
+       "u;\n  s.activation_bytes_no_reuse = " + std::to_string(st.activation_bytes_no_reuse) + "u;\n";
+  o += "  s.metadata_vec = " + std::to_string(st.metadata_vec) +
+       "u;\n  s.num_metadata = " + std::to_string(st.num_metadata) +
+       "u;\n  s.buffers_vec = " + std::to_string(st.buffers_vec) +
+       "u;\n  s.num_buffers = " + std::to_string(st.num_buffers) + "u;\n";
   o += "  return s;\n}\n}  // namespace\n\n";
   o += "// Constant-initialized (constexpr constructor): the whole model, tables included, lives in flash.\n";
   o += "extern const nn::ModelBase " + std::string(argv[3]) + ";\nconst nn::ModelBase " + std::string(argv[3]) +

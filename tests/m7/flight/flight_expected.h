@@ -11,7 +11,7 @@ struct ExpectedStep {
   float motors[4];
 };
 extern const ExpectedStep kExpected[];
-extern const unsigned kExpectedSteps;        // records of the sequence the host replayed
+extern const unsigned kExpectedSteps;  // records of the sequence the host replayed
 extern const unsigned kExpectedNeuralSteps;
 
 }  // namespace nnfc::m7_flight

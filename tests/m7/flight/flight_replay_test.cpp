@@ -46,8 +46,8 @@ bool g_failed = false;  // a record could not be read
 
 void compare(uint32_t i, const fl::StepResult& r) {
   const fl::ExpectedStep& e = fl::kExpected[i];
-  bool ok = (r.motors_published ? 1 : 0) == e.motors_published && r.nav_state == e.nav_state &&
-            (r.armed ? 1 : 0) == e.armed;
+  bool ok =
+      (r.motors_published ? 1 : 0) == e.motors_published && r.nav_state == e.nav_state && (r.armed ? 1 : 0) == e.armed;
   if (ok && r.motors_published) {
     ++g_compared;
     if (int(r.nav_state) == fl::neural_mode_id()) ++g_neural_compared;

@@ -112,13 +112,19 @@ HoldFlight fly_neural_hold(const HitlOptions* hitl, const std::string& policy, d
     f.hitl->start();
   }
   using C = msg::vehicle_command_s;
-  const auto accepted = [](const msg::vehicle_command_ack_s& a) { return a.result == msg::vehicle_command_ack_s::kAccepted; };
+  const auto accepted = [](const msg::vehicle_command_ack_s& a) {
+    return a.result == msg::vehicle_command_ack_s::kAccepted;
+  };
   sitl.run_for(0.5);
-  if (!accepted(sitl.command(C::kComponentArmDisarm, 1.f))) f.failure = "arming refused";
-  else if (!accepted(sitl.command(C::kNavTakeoff, 0, 0, 1.f))) f.failure = "takeoff refused";
-  else if (!sitl.run_until([&] { return sitl.commander().current_mode() == commander::Commander::kPositionMode; }, 20.0))
+  if (!accepted(sitl.command(C::kComponentArmDisarm, 1.f)))
+    f.failure = "arming refused";
+  else if (!accepted(sitl.command(C::kNavTakeoff, 0, 0, 1.f)))
+    f.failure = "takeoff refused";
+  else if (!sitl.run_until([&] { return sitl.commander().current_mode() == commander::Commander::kPositionMode; },
+                           20.0))
     f.failure = "takeoff did not end within 20 s";
-  else if (sitl.run_for(0.3), !accepted(sitl.set_mode(prepared.flight_mode))) f.failure = "the neural mode refused entry";
+  else if (sitl.run_for(0.3), !accepted(sitl.set_mode(prepared.flight_mode)))
+    f.failure = "the neural mode refused entry";
   else if (sitl.run_for(hold_s), sitl.topics().vehicle_status.latest().nav_state != neural)
     f.failure = "the neural mode did not hold (a failsafe?)";
   if (hitl) f.report = f.hitl->finish();
@@ -244,10 +250,11 @@ TEST_F(HitlTest, FliesTheSquareWithSitlsMotorCommandsStepByStep) {
     }
   EXPECT_LT(worst, 1e-5) << "at step " << worst_step;
   RecordProperty("max_thrust_diff_vs_sitl", std::to_string(worst));
-  std::printf("HITL: %llu control steps, max thrust difference %.3g vs SITL, %.3g vs the board beside it; "
-              "%.0f instructions per step (min %llu, max %llu); %.1f s wall\n",
-              static_cast<unsigned long long>(r.control_steps), worst, r.max_thrust_diff, r.step.mean,
-              static_cast<unsigned long long>(r.step.min), static_cast<unsigned long long>(r.step.max), r.wall_s);
+  std::printf(
+      "HITL: %llu control steps, max thrust difference %.3g vs SITL, %.3g vs the board beside it; "
+      "%.0f instructions per step (min %llu, max %llu); %.1f s wall\n",
+      static_cast<unsigned long long>(r.control_steps), worst, r.max_thrust_diff, r.step.mean,
+      static_cast<unsigned long long>(r.step.min), static_cast<unsigned long long>(r.step.max), r.wall_s);
   // Counts: every control step counted, the neural module in them.
   EXPECT_EQ(r.step.n, r.control_steps);
   ASSERT_FALSE(r.modules.empty());
@@ -271,8 +278,10 @@ TEST_F(HitlTest, FliesTheSquareWithSitlsMotorCommandsStepByStep) {
   EXPECT_EQ(j["dropouts"].size(), 0u);
   // It says which policy flew, and what it refused.
   const std::string strings = logged_strings(o.log_file);
-  EXPECT_NE(strings.find("[neural] policy compiled-in: sha256 " + sha256_hex(read_bytes(source("models/x500_ppo.tflite")))),
-            std::string::npos) << strings;
+  EXPECT_NE(
+      strings.find("[neural] policy compiled-in: sha256 " + sha256_hex(read_bytes(source("models/x500_ppo.tflite")))),
+      std::string::npos)
+      << strings;
   EXPECT_NE(strings.find("[neural] uploaded policy corrupted.tflite refused: "), std::string::npos) << strings;
 }
 
@@ -283,10 +292,12 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "nnfc_hitl_x500_perturbed.tflite";
   const std::vector<uint8_t> policy = perturbed_policy(0.02f);
   ASSERT_FALSE(policy.empty()) << "no float bias in models/x500_ppo.tflite's last layer";
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(policy.data()), std::streamsize(policy.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(policy.data()), std::streamsize(policy.size()));
   // The file changes the flight: SITL with it against SITL with the compiled-in policy.
   const double hold_s = 1.5;
-  const HoldFlight built_in = fly_neural_hold(nullptr, "", hold_s), twin = fly_neural_hold(nullptr, file.string(), hold_s);
+  const HoldFlight built_in = fly_neural_hold(nullptr, "", hold_s),
+                   twin = fly_neural_hold(nullptr, file.string(), hold_s);
   ASSERT_EQ(twin.failure, "");
   const double changed = worst_thrust_diff(built_in, twin);
   EXPECT_GT(changed, 1e-3) << "the perturbed policy flies like the compiled-in one: the test would prove nothing";
@@ -297,7 +308,9 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   const HoldFlight hitl = fly_neural_hold(&o, file.string(), hold_s);
   const HitlReport& r = hitl.report;
   EXPECT_NE(r.policy_switch.find("policy switched: nnfc_hitl_x500_perturbed.tflite, sha256 " +
-                                 sha256_hex(policy).substr(0, 16)), std::string::npos) << r.policy_switch;
+                                 sha256_hex(policy).substr(0, 16)),
+            std::string::npos)
+      << r.policy_switch;
   EXPECT_EQ(hitl.failure, "");
   EXPECT_GT(hitl.neural_steps, 1000u);  // 1.5 s at the simulator's rate: the uploaded policy flew
   EXPECT_EQ(r.mode_mismatches, 0u);
@@ -312,18 +325,21 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   const std::string strings = logged_strings(o.log_file);
   EXPECT_NE(strings.find("[neural] policy nnfc_hitl_x500_perturbed.tflite: sha256 " + sha256_hex(policy) + ", " +
                          std::to_string(policy.size()) + " bytes, metadata {"),
-            std::string::npos) << strings;
+            std::string::npos)
+      << strings;
   const size_t stack_at = r.console.find("flight_stack_bytes=");
   ASSERT_NE(stack_at, std::string::npos) << r.console;
   const unsigned long stack = std::strtoul(r.console.c_str() + stack_at + 19, nullptr, 10);
   EXPECT_LT(stack, 16u * 1024);  // the verifier's scratch fits the image's stack, with room left
   EXPECT_EQ(r.policy_switch_insn.n, 1u);
   EXPECT_GT(r.policy_switch_insn.max, 1000u);  // the image did verify a file
-  std::printf("HITL with an uploaded policy: upload %.1f s wall, verified and switched in %llu instructions, %llu control steps (%llu simulator steps in the neural "
-              "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); stack %lu B; %.1f s wall\n",
-              r.policy_upload_wall_s, static_cast<unsigned long long>(r.policy_switch_insn.max),
-              static_cast<unsigned long long>(r.control_steps),
-              static_cast<unsigned long long>(hitl.neural_steps), worst, changed, stack, r.wall_s);
+  std::printf(
+      "HITL with an uploaded policy: upload %.1f s wall, verified and switched in %llu instructions, %llu control "
+      "steps (%llu simulator steps in the neural "
+      "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); stack %lu B; %.1f s wall\n",
+      r.policy_upload_wall_s, static_cast<unsigned long long>(r.policy_switch_insn.max),
+      static_cast<unsigned long long>(r.control_steps), static_cast<unsigned long long>(hitl.neural_steps), worst,
+      changed, stack, r.wall_s);
 }
 
 TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {
@@ -362,7 +378,8 @@ TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {
 TEST_F(HitlTest, AnImageThatStopsAnsweringIsAClearErrorNotAHang) {
   // An image that is no HITL image: it exits at once, so QEMU closes the link.
   HitlOptions o;
-  o.image = std::filesystem::path(image()).parent_path().parent_path().parent_path().parent_path() / "tests/m7/m7_selftest.elf";
+  o.image = std::filesystem::path(image()).parent_path().parent_path().parent_path().parent_path() /
+            "tests/m7/m7_selftest.elf";
   o.reply_timeout_s = 5;
   const sim::RobotConfig robot = sim::load_robot_config(source("configs/robots/x500.yaml"));
   Sitl sitl(robot);

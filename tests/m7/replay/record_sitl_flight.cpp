@@ -28,9 +28,13 @@ struct Writer {
     out.insert(out.end(), b, b + n);
   }
   template <class T>
-  void put(T v) { raw(&v, sizeof v); }
+  void put(T v) {
+    raw(&v, sizeof v);
+  }
   void u16(uint64_t v, const char* what) {
-    if (v > 0xffff) throw std::runtime_error(std::string("record_sitl_flight: ") + what + " " + std::to_string(v) + " does not fit 16 bits");
+    if (v > 0xffff)
+      throw std::runtime_error(std::string("record_sitl_flight: ") + what + " " + std::to_string(v) +
+                               " does not fit 16 bits");
     put(uint16_t(v));
   }
 };

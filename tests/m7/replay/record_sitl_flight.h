@@ -16,9 +16,9 @@ struct RecordedMotors {
 };
 
 struct Recording {
-  std::vector<uint8_t> bytes;             // the .nnfcseq file
-  std::vector<RecordedMotors> motors;     // per record
-  uint32_t neural_steps = 0;              // motor commands the neural module published
+  std::vector<uint8_t> bytes;          // the .nnfcseq file
+  std::vector<RecordedMotors> motors;  // per record
+  uint32_t neural_steps = 0;           // motor commands the neural module published
   double flight_seconds = 0;
 };
 

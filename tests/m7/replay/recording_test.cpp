@@ -106,10 +106,11 @@ TEST(M7Recording, CommittedFileEqualsAFreshRecording) {
   const auto& r = fresh();
   size_t first = 0;
   while (first < committed.size() && first < r.bytes.size() && committed[first] == r.bytes[first]) ++first;
-  EXPECT_TRUE(committed == r.bytes)
-      << kCommitted << " (" << committed.size() << " bytes) differs from a fresh recording (" << r.bytes.size()
-      << " bytes) from byte " << first << ": the flight changed (policy, parameters, modules, simulator); re-record "
-      << "with build/release/tests/m7/m7_record_sitl_flight " << kCommitted;
+  EXPECT_TRUE(committed == r.bytes) << kCommitted << " (" << committed.size()
+                                    << " bytes) differs from a fresh recording (" << r.bytes.size()
+                                    << " bytes) from byte " << first
+                                    << ": the flight changed (policy, parameters, modules, simulator); re-record "
+                                    << "with build/release/tests/m7/m7_record_sitl_flight " << kCommitted;
 }
 #endif
 

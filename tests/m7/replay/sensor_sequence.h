@@ -111,12 +111,34 @@ class SequenceReader {
     pos_ += k;
     return true;
   }
-  uint8_t u8() { uint8_t v = 0; take(&v, 1); return v; }
-  uint16_t u16() { uint16_t v = 0; take(&v, 2); return v; }
-  uint32_t u32() { uint32_t v = 0; take(&v, 4); return v; }
-  uint64_t u64() { uint64_t v = 0; take(&v, 8); return v; }
-  float f32() { float v = 0; take(&v, 4); return v; }
-  void f32s(float* v, int k) { for (int i = 0; i < k; ++i) v[i] = f32(); }
+  uint8_t u8() {
+    uint8_t v = 0;
+    take(&v, 1);
+    return v;
+  }
+  uint16_t u16() {
+    uint16_t v = 0;
+    take(&v, 2);
+    return v;
+  }
+  uint32_t u32() {
+    uint32_t v = 0;
+    take(&v, 4);
+    return v;
+  }
+  uint64_t u64() {
+    uint64_t v = 0;
+    take(&v, 8);
+    return v;
+  }
+  float f32() {
+    float v = 0;
+    take(&v, 4);
+    return v;
+  }
+  void f32s(float* v, int k) {
+    for (int i = 0; i < k; ++i) v[i] = f32();
+  }
 
   const uint8_t* p_;
   size_t n_;

@@ -147,7 +147,9 @@ bool next() {
   mavlink::HilEvent e;
   while (!g_port.poll(&e)) g_uart.wait();
   switch (e.kind) {
-    case mavlink::HilEvent::kSensor: step(e); return true;
+    case mavlink::HilEvent::kSensor:
+      step(e);
+      return true;
     case mavlink::HilEvent::kParamSet: {
       const bool ok = set_param(e.param_id, e.param_value);
       g_port.send_param(e.param_id, e.param_value, ok);
@@ -162,7 +164,8 @@ bool next() {
         g_port.send_ack(e, r < 0 ? 3 /* MAV_RESULT_UNSUPPORTED */ : static_cast<uint8_t>(r));
       }
       return true;
-    case mavlink::HilEvent::kNone: return true;
+    case mavlink::HilEvent::kNone:
+      return true;
   }
   return true;
 }
