@@ -275,6 +275,60 @@ TEST(Envelope, PredictedStopAgainstTheSetpoint) {
   EXPECT_EQ(r.command(r.hover()), nc::Fault::kNone);
 }
 
+// A setpoint farther than NN_MAX_POS_ERR (an eval start 3 m out, an offboard step) is no fault while the
+// vehicle closes in; the bound follows the closest approach plus 0.5 m (Envelope::kFarSetpointSlack), so
+// turning away trips, and once near the bound is NN_MAX_POS_ERR again. At rest and at hover thrust the
+// predicted stop is the position itself (no acceleration, no speed).
+TEST(Envelope, FarSetpointBoundFollowsTheClosestApproach) {
+  Rig r;  // NN_MAX_POS_ERR default 2.5 m
+  r.pos[0] = 3.2f;
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kNone) << "3.2 m out on entry";
+  r.pos[0] = 3.6f;
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kNone) << "0.4 m past the closest approach";
+  r.pos[0] = 3.8f;
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kPositionErrorLimit) << "0.6 m past it";
+
+  Rig s;
+  s.pos[0] = 3.2f;
+  for (float x = 3.2f; x > 2.4f; x -= 0.01f) {  // closing in to 2.4 m: the bound comes down with it
+    s.pos[0] = x;
+    ASSERT_EQ(s.command(s.hover()), nc::Fault::kNone) << x;
+  }
+  s.pos[0] = 2.85f;
+  EXPECT_EQ(s.command(s.hover()), nc::Fault::kNone) << "within NN_MAX_POS_ERR + slack of the best (2.4 m)";
+  s.pos[0] = 2.95f;
+  EXPECT_EQ(s.command(s.hover()), nc::Fault::kPositionErrorLimit);
+  // Once within NN_MAX_POS_ERR - slack (2 m), the bound is NN_MAX_POS_ERR itself.
+  Rig n;
+  n.pos[0] = 1.9f;
+  EXPECT_EQ(n.command(n.hover()), nc::Fault::kNone);
+  n.pos[0] = 2.55f;
+  EXPECT_EQ(n.command(n.hover()), nc::Fault::kPositionErrorLimit);
+}
+
+// Only a jump of the setpoint (>= 0.5 m in one step) re-anchors the bound; a setpoint that creeps away
+// (a trajectory) is held to NN_MAX_POS_ERR.
+TEST(Envelope, OnlyASetpointJumpReanchorsTheFarBound) {
+  Rig r;
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kNone);
+  r.sp[0] = 3.f;  // a 3 m step
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kNone);
+  Rig c;
+  nc::Fault f = nc::Fault::kNone;
+  float sp = 0;
+  for (; sp < 3.f && f == nc::Fault::kNone; sp += 0.01f) {
+    c.sp[0] = sp;
+    f = c.command(c.hover());
+  }
+  EXPECT_EQ(f, nc::Fault::kPositionErrorLimit);
+  EXPECT_NEAR(sp, 2.5f, 0.02f) << "tripped at NN_MAX_POS_ERR";
+  // The predicted stop still counts from a far start: 3.2 m out flying away at 3 m/s is beyond the bound.
+  Rig m;
+  m.pos[0] = 3.2f;
+  m.vel[0] = 3.f;
+  EXPECT_EQ(m.command(m.hover()), nc::Fault::kPositionErrorLimit);
+}
+
 // Tilted at hover thrust, the thrust's horizontal part accelerates the vehicle during the reaction time:
 // a = g sin(tilt) sideways, g (1 - cos(tilt)) down; displacement a t^2 / 2 + (a t)^2 / (2 b) each way.
 // Sideways the cascade first levels from the tilt (not rotating: the predicted tilt is the tilt now) at

@@ -38,6 +38,8 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   max_speed_sq_ = speed * speed;
   const float err = v("NN_MAX_POS_ERR");
   max_stop_err_sq_ = err * err;
+  const float near = fmaxf(err - kFarSetpointSlack, 0.f);
+  far_dist_sq_ = near * near;
   min_height_ = v("NN_MIN_HGT");
   react_t_ = v("NN_REACT_T");
   half_react_t_ = 0.5f * react_t_;
@@ -91,6 +93,7 @@ void Envelope::reset(float home_z) {
   cos_tilt_ = 1;
   tilt_pred_ = 0;
   speed_sq_ = stop_error_sq_ = 0;
+  anchor_ = true;  // the far-setpoint bound starts from the distance at the first command check
 }
 
 EnvelopeFigures Envelope::figures() const {
@@ -212,6 +215,20 @@ Fault Envelope::check_command(const float pos[3], const float vel[3], const floa
   const float ex = spx - sx, ey = spy - sy, ez = spz - sz;
   const float err_sq = ex * ex + ey * ey + ez * ez;
   stop_error_sq_ = err_sq;
+  // The bound on it: NN_MAX_POS_ERR, or for a setpoint farther than that (on entry, or after it jumped
+  // by kSetpointJump in one step) the closest distance to it since, plus kFarSetpointSlack.
+  const float jx = spx - last_sp_[0], jy = spy - last_sp_[1], jz = spz - last_sp_[2];
+  last_sp_[0] = spx, last_sp_[1] = spy, last_sp_[2] = spz;
+  const float dx = spx - px, dy = spy - py, dz = spz - pz;
+  const float dist_sq = dx * dx + dy * dy + dz * dz;
+  if (anchor_ || jx * jx + jy * jy + jz * jz > kSetpointJump * kSetpointJump || dist_sq < min_dist_sq_)
+    min_dist_sq_ = dist_sq;
+  anchor_ = false;
+  float stop_err_limit_sq = max_stop_err_sq_;
+  if (min_dist_sq_ > far_dist_sq_) {  // only then can the closest distance plus the slack exceed the limit
+    const float far = sqrtf(min_dist_sq_) + kFarSetpointSlack;
+    stop_err_limit_sq = fmaxf(far * far, max_stop_err_sq_);
+  }
 
   // Lowest point: the stop point, or the turn during the reaction time when descending and the command
   // already reverses it; that turn is at most v t_r / 2 below (v t* / 2, turning at t* < t_r), which is
@@ -220,7 +237,7 @@ Fault Envelope::check_command(const float pos[3], const float vel[3], const floa
   const float z_low = fmaxf(sz, pz + fmaxf(vz, 0.f) * half_react_t_);
   low_z_ = z_low;
   if (z_low > floor_z_) return Fault::kPredictedGround;
-  if (err_sq > max_stop_err_sq_) return Fault::kPositionErrorLimit;
+  if (err_sq > stop_err_limit_sq) return Fault::kPositionErrorLimit;
   if (fabsf(thrust_f - thr_mid_n_) > thr_half_n_) {  // outside [NN_THR_MIN, NN_THR_MAX] x hover
     outside_time_ += dt;
     if (outside_time_ > thr_time_) return Fault::kThrustEnvelope;
