@@ -371,9 +371,29 @@ TEST(NeuralModule, PositionErrorLimit) {
   b->publish_setpoint(1.f, 1.5f, -1.f);  // 1.80 m away
   b->step();
   EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
-  b->publish_setpoint(1.f, 1.5f, -2.f);  // 2.06 m away
-  b->step();
+  // A setpoint that moves away 0.1 m per step (no jump, so no far-setpoint bound; the envelope's own
+  // tests have that): the fault comes with the first one past the bound, min distance 1.8 m + 0.5 m.
+  float z = -1.f;
+  while (b->neural.fault() == nc::Fault::kNone && z > -3.f) {
+    z -= 0.1f;
+    b->publish_setpoint(1.f, 1.5f, z);
+    b->step();
+  }
   EXPECT_EQ(b->neural.fault(), nc::Fault::kPositionErrorLimit);
+  EXPECT_NEAR(z, -2.5f, 0.01f) << "the first setpoint over 2.3 m away (2.35 m)";
+  // Without the jump to 1.8 m the bound is NN_MAX_POS_ERR itself.
+  auto c = flying(nt::constant_policy({0, 0, 0, 0}));
+  ASSERT_EQ(c->params.set("NN_MAX_POS_ERR", 2.f), core::ParamResult::Ok);
+  c->step();
+  float x = 0;
+  while (c->neural.fault() == nc::Fault::kNone && x < 3.f) {
+    x += 0.1f;
+    c->publish_setpoint(x, 0.f, -1.f);
+    c->step();
+  }
+  EXPECT_EQ(c->neural.fault(), nc::Fault::kPositionErrorLimit);
+  EXPECT_GT(x, 1.95f) << "not before NN_MAX_POS_ERR = 2 m";
+  EXPECT_LT(x, 2.15f) << "at the first setpoint past it";
 }
 
 TEST(NeuralModule, InferenceOverBudgetAndTimings) {
