@@ -1,5 +1,5 @@
 // Instructions of the neural mode's safety envelope alone (firmware/modules/neural_control/envelope.h)
-// on the emulated M7 (../shared/tools/m7count): one control step's check_state (before inference) and
+// on the emulated M7 (bench/m7/insn_count.h): one control step's check_state (before inference) and
 // check_command (after), as neural_control calls them. Regions: 0 = empty pair; 1..3 = steps on a flying
 // state (1 m up, moving, tilted, rotating) so that every check runs; 4..6 = steps on the slowest path
 // (as 1..3, plus a descent the command already reverses, and the thrust outside the band, timing).

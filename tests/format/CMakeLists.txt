@@ -1,7 +1,11 @@
 # The source style as a test: every C/C++ file under the project's folders is as clang-format (with the
 # repository's .clang-format) would write it. Host release build only (one run is enough).
 find_program(NNFC_CLANG_FORMAT NAMES clang-format-14 clang-format)
-if(NOT NNFC_CLANG_FORMAT OR NNFC_FUZZ)
+if(NNFC_FUZZ)
+  return()
+endif()
+if(NOT NNFC_CLANG_FORMAT)
+  message(WARNING "clang-format not found (scripts/setup.sh installs it): the format test is not registered")
   return()
 endif()
 set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)

@@ -56,7 +56,7 @@ TEST(SquareFlight, SlowerMotorsStillFly) {
 }
 
 // The estimate dropping out for 1 s in the middle of the square (SitlOptions::estimate_outage_*): the
-// summary names each failsafe with its time and reason; the vehicle lands, it does not crash.
+// summary names each failsafe with its time and reason; the vehicle does not crash.
 TEST(SquareFlight, EstimateOutageFailsafesAreNamed) {
   sitl::SitlOptions o;
   o.estimate_outage_at_s = 15;

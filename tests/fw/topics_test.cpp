@@ -192,20 +192,12 @@ TEST(MessageFormats, EveryTopicStartsWithTimestampAndHasUniqueName) {
     EXPECT_STREQ(f.fields[0].name, "timestamp") << f.name;
     EXPECT_EQ(f.fields[0].type, core::FieldType::UInt64) << f.name;
     EXPECT_EQ(f.fields[0].offset, 0) << f.name;
-    // The bytes the topic copies against its field table (offsets and sizes, not struct_size): the last
-    // field ends inside them, at most trailing padding after it.
-    const core::Field& last = f.fields[f.field_count - 1];
-    const size_t end = last.offset + last.size();
-    EXPECT_GE(topic.size(), end) << f.name;
-    EXPECT_LT(topic.size() - end, 8u) << f.name;
     EXPECT_EQ(t.find(f.name), &topic);
   });
   EXPECT_EQ(n, 20);
-  // Each topic's table lists every member of the struct the topic stores (a forgotten member of 4 bytes
-  // or more leaves a gap no padding explains), and the topic stores exactly that struct.
-#define NNFC_X(member, type)                                                               \
-  EXPECT_TRUE(core::covers_all_members(t.member.format(), alignof(msg::type))) << #member; \
-  EXPECT_EQ(t.member.size(), sizeof(msg::type)) << #member;
+  // Each topic stores exactly the struct its table describes (that the table lists every member is
+  // NNFC_MSG_FORMAT's static_assert, at compile time).
+#define NNFC_X(member, type) EXPECT_EQ(t.member.size(), sizeof(msg::type)) << #member;
   NNFC_TOPICS(NNFC_X)
 #undef NNFC_X
   EXPECT_EQ(t.find("no_such_topic"), nullptr);

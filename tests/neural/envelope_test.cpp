@@ -329,6 +329,30 @@ TEST(Envelope, OnlyASetpointJumpReanchorsTheFarBound) {
   EXPECT_EQ(m.command(m.hover()), nc::Fault::kPositionErrorLimit);
 }
 
+// The far bound is capped at 2 NN_MAX_POS_ERR (a setpoint typed 100 m off faults at once), and a target
+// that keeps jumping ahead of a vehicle that does not follow re-anchors it only while the vehicle was
+// tracking: at rest at the origin, a setpoint stepping 0.6 m per control step faults at 3.6 m (anchored
+// at 3.0 m, the last step the vehicle was within 2.5 m of its predicted stop; 3.0 + 0.5 < 3.6).
+TEST(Envelope, FarSetpointBoundIsCappedAndNeedsTracking) {
+  Rig r;
+  r.sp[0] = 100.f;
+  EXPECT_EQ(r.command(r.hover()), nc::Fault::kPositionErrorLimit);
+  Rig c;
+  c.sp[0] = 4.9f;  // just under the 5 m cap
+  EXPECT_EQ(c.command(c.hover()), nc::Fault::kNone);
+  Rig j;
+  j.sp[0] = j.pos[0];
+  nc::Fault f = j.command(j.hover());
+  float sp = 0;
+  while (f == nc::Fault::kNone && sp < 6.f) {
+    sp += 0.6f;
+    j.sp[0] = sp;
+    f = j.command(j.hover());
+  }
+  EXPECT_EQ(f, nc::Fault::kPositionErrorLimit);
+  EXPECT_NEAR(sp, 3.6f, 0.01f);
+}
+
 // Tilted at hover thrust, the thrust's horizontal part accelerates the vehicle during the reaction time:
 // a = g sin(tilt) sideways, g (1 - cos(tilt)) down; displacement a t^2 / 2 + (a t)^2 / (2 b) each way.
 // Sideways the cascade first levels from the tilt (not rotating: the predicted tilt is the tilt now) at

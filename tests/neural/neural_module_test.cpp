@@ -371,8 +371,8 @@ TEST(NeuralModule, PositionErrorLimit) {
   b->publish_setpoint(1.f, 1.5f, -1.f);  // 1.80 m away
   b->step();
   EXPECT_EQ(b->neural.fault(), nc::Fault::kNone);
-  // A setpoint that moves away 0.1 m per step (no jump, so no far-setpoint bound; the envelope's own
-  // tests have that): the fault comes with the first one past the bound, min distance 1.8 m + 0.5 m.
+  // The jump to 1.8 m anchored the far-setpoint bound there (1.8 > NN_MAX_POS_ERR - 0.5); moved away
+  // 0.1 m per step (no more jumps) the fault comes with the first setpoint past 1.8 + 0.5 m.
   float z = -1.f;
   while (b->neural.fault() == nc::Fault::kNone && z > -3.f) {
     z -= 0.1f;

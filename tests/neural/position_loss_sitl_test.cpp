@@ -30,16 +30,19 @@ bool ok(const msg::vehicle_command_ack_s& a) { return a.result == msg::vehicle_c
 struct Flight {
   std::unique_ptr<sitl::Sitl> sim;
   std::shared_ptr<nc::NeuralSitl> neural;
-  Flight() {
-    sim = std::make_unique<sitl::Sitl>(nnfc::sim::load_robot_config(source("configs/robots/x500.yaml")));
+  // accel_bias_std: the accelerometer's bias (robot config; x500 0.05 m/s^2 per axis).
+  explicit Flight(double accel_bias_std = -1) {
+    auto robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+    if (accel_bias_std >= 0) robot.accel.bias_std = accel_bias_std;
+    sim = std::make_unique<sitl::Sitl>(robot);
     sitl::load_param_file(source("configs/params/x500.yaml"), sim->params());
     sitl::load_param_file(source("configs/missions/square.yaml"), sim->params());
     neural = nc::add_neural_controller(*sim, "");  // the compiled-in shipped policy
   }
-  void take_off() {  // at t = 0.5 s; in position mode at 1 m by about t = 4 s
+  void take_off(float altitude = 1.f) {  // at t = 0.5 s; in position mode at 1 m by about t = 4 s
     sim->run_for(0.5);
     ASSERT_TRUE(ok(sim->command(msg::vehicle_command_s::kComponentArmDisarm, 1)));
-    ASSERT_TRUE(ok(sim->command(msg::vehicle_command_s::kNavTakeoff, 0, 0, 1.f)));
+    ASSERT_TRUE(ok(sim->command(msg::vehicle_command_s::kNavTakeoff, 0, 0, altitude)));
     ASSERT_TRUE(sim->run_until([&] { return sim->commander().current_mode() == Commander::kPositionMode; }, 10));
   }
   double altitude() const { return -sim->vehicle().state().position.z(); }
@@ -120,6 +123,22 @@ TEST(PositionLoss, PositionModeDescendsAndDisarms) {
   expect_soft_descent(f, w, 0.5);
   // Touchdown from 1 m at 0.7 m/s: about 1.5 s after the failsafe.
   EXPECT_LT(w.touchdown_at - w.descend_at, 3.0);
+}
+
+// From 3 m with an accelerometer bias of 0.3 m/s^2 per axis (6 sigma of the x500's): the estimator learned
+// the vertical bias against the estimate before it was lost, so the dead-reckoned vz stays good over the
+// ~4 s descent (unlearned, it would drift by ~1.2 m/s: no touchdown at 0.7 m/s, no land detection).
+TEST(PositionLoss, BiasedAccelerometerFromThreeMetres) {
+  Flight f(0.3);
+  f.take_off(3.f);
+  f.sim->run_for(4.0);
+  ASSERT_NEAR(f.altitude(), 3.0, 0.2);
+  const double outage = f.sim->time();
+  f.sim->set_estimate_outage(outage, 60.0);
+  DescentWatch w;
+  w.attach(f, outage);
+  f.sim->run_until([&] { return !f.sim->commander().armed(); }, 20.0);
+  expect_soft_descent(f, w, 1.0);
 }
 
 TEST(PositionLoss, NeuralModeMidManoeuvreDescends) {

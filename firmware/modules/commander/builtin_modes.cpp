@@ -90,6 +90,7 @@ void DescendMode::on_enter(const ModeInputs& in) {
   yaw_ = core::Quat::from(in.attitude->q).yaw();
   integral_ = 0;
   last_ = in.now;
+  open_loop_since_ = 0;
 }
 
 void DescendMode::update(const ModeInputs& in, ModeOutput& out) {
@@ -102,8 +103,10 @@ void DescendMode::update(const ModeInputs& in, ModeOutput& out) {
       integral_ = core::clamp(integral_ + error * dt, -2.f, 4.f);
       const float accel_down = kVelocityGain * error + kIntegralGain * integral_;
       thrust = in.hover_thrust * core::clamp(1.f - accel_down / core::kGravity, 0.2f, 1.5f);
-    } else {
-      thrust = in.hover_thrust * kOpenLoopThrust;
+    } else {  // no vertical velocity left: open loop, easing off so the land detector ends it on the ground
+      if (!open_loop_since_) open_loop_since_ = in.now;
+      const float t = (in.now - open_loop_since_) * 1e-6f;
+      thrust = in.hover_thrust * fmaxf(kOpenLoopThrust - kOpenLoopEase * t, 0.5f);
     }
   }
   msg::vehicle_attitude_setpoint_s& a = out.attitude_setpoint;

@@ -79,8 +79,8 @@ class OffboardMode final : public FlightMode {
 // The failsafe when the position estimate is gone (PX4's Descend): level attitude at the heading it was
 // entered with, collective thrust from the hover thrust and the vertical velocity (dead-reckoned by the
 // estimator) descending at MPC_LAND_SPEED, an integral term carrying the hover-thrust error; open loop
-// at 85% of hover thrust once no vertical velocity is left. Needs no position: the mode of last resort.
-// On the ground the integral pushes the thrust down, so the land detector ends it as it ends land mode.
+// from 85% of hover thrust, easing to 50%, once no vertical velocity is left. Needs no position: the mode of last
+// resort. On the ground the integral pushes the thrust down, so the land detector ends it as it ends land mode.
 class DescendMode final : public FlightMode {
  public:
   explicit DescendMode(const Settings& settings) : settings_(settings) {}
@@ -98,12 +98,13 @@ class DescendMode final : public FlightMode {
   // integral brings the thrust under the land detector's 0.6 x hover within about 0.5 s.
   static constexpr float kVelocityGain = 4.f;      // 1/s
   static constexpr float kIntegralGain = 3.f;      // 1/s^2
-  static constexpr float kOpenLoopThrust = 0.85f;  // of hover thrust, without a vertical velocity
+  static constexpr float kOpenLoopThrust = 0.85f;  // of hover thrust, without a vertical velocity,
+  static constexpr float kOpenLoopEase = 0.05f;    // less by this per second, down to 0.5
 
  private:
   const Settings& settings_;
   float yaw_ = 0, integral_ = 0;  // integral_: m/s, the velocity error integrated
-  uint64_t last_ = 0;
+  uint64_t last_ = 0, open_loop_since_ = 0;
 };
 
 }  // namespace nnfc::commander

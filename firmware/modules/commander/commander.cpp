@@ -4,20 +4,13 @@
 #include <string.h>
 
 #include "core/math.h"
+#include "core/text_builder.h"
 #include "modules/commander/commander_params.h"
 
 namespace nnfc::commander {
 
 using msg::vehicle_command_ack_s;
 using msg::vehicle_command_s;
-
-namespace {
-void copy_str(char* dst, size_t n, const char* src) {
-  size_t i = 0;
-  for (; src && src[i] && i + 1 < n; ++i) dst[i] = src[i];
-  dst[i] = '\0';
-}
-}  // namespace
 
 void Commander::CommandInbox::on_publish() {
   // Copy every command as it is published (none is lost when several come before the commander runs).
@@ -160,7 +153,7 @@ const char* Commander::switch_mode(int id, bool failsafe, const char* reason) {
     setpoint_gate_.reset();
   }
   failsafe_ = failsafe;
-  if (failsafe) copy_str(failsafe_reason_, sizeof failsafe_reason_, reason);
+  if (failsafe) core::TextBuilder(failsafe_reason_, sizeof failsafe_reason_).put(reason ? reason : "");
   status_dirty_ = true;
   return nullptr;
 }
@@ -171,12 +164,13 @@ void Commander::ack(const vehicle_command_s& cmd, uint8_t result, const char* re
   a.command = cmd.command;
   a.result = result;
   a.source = cmd.source;
-  copy_str(a.reason, sizeof a.reason, reason ? reason : "");
+  core::TextBuilder(a.reason, sizeof a.reason).put(reason ? reason : "");
   ctx_.topics.vehicle_command_ack.publish(a);
 }
 
 void Commander::disarm(uint64_t) {
   armed_ = false;
+  descending_for_position_ = false;
   armed_time_ = 0;
   landed_ = true;
   took_off_ = false;
@@ -250,7 +244,8 @@ void Commander::update_land_detector(uint64_t now) {
   // Without a horizontal velocity (descend after the position was lost) stillness is judged vertically.
   const float speed_xy = lpos_.v_xy_valid ? sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy) : 0.f;
   if (landed_) {
-    if ((lpos_.z_valid && alt > 0.15f) || (lpos_.v_z_valid && lpos_.vz < -0.5f)) {
+    // Only on a real estimate: a dead-reckoned vz (descend without position) drifts.
+    if (lpos_.z_valid && (alt > 0.15f || (lpos_.v_z_valid && lpos_.vz < -0.5f))) {
       landed_ = false;
       took_off_ = true;
       landed_candidate_since_ = 0;
@@ -263,7 +258,8 @@ void Commander::update_land_detector(uint64_t now) {
   msg::vehicle_thrust_setpoint_s th{};
   thrust_sub_.copy(th);
   const bool low_thrust = classical && -th.xyz[2] < 0.6f * hover_thrust_;
-  const bool still = fabsf(lpos_.vz) < 0.15f && speed_xy < 0.25f;
+  // Without a vertical velocity (descend after its dead reckoning ran out) low thrust decides alone.
+  const bool still = (!lpos_.v_z_valid || fabsf(lpos_.vz) < 0.15f) && speed_xy < 0.25f;
   if (low_thrust && still) {
     if (!landed_candidate_since_) landed_candidate_since_ = now;
     if (now - landed_candidate_since_ > 400000) {
@@ -299,8 +295,8 @@ void Commander::publish_status(uint64_t now) {
   s.failsafe = failsafe_;
   s.pre_flight_checks_pass = armed_ || prearm_check() == nullptr;
   s.landed = landed_;
-  copy_str(s.nav_state_name, sizeof s.nav_state_name, modes_[current_]->name());
-  copy_str(s.failsafe_reason, sizeof s.failsafe_reason, failsafe_reason_);
+  core::TextBuilder(s.nav_state_name, sizeof s.nav_state_name).put(modes_[current_]->name());
+  core::TextBuilder(s.failsafe_reason, sizeof s.failsafe_reason).put(failsafe_reason_);
   ctx_.topics.vehicle_status.publish(s);
   status_dirty_ = false;
 }
@@ -339,8 +335,10 @@ void Commander::run() {
     ModeOutput out;
     modes_[current_]->update(in, out);
     if (out.failsafe_reason) {
-      if (switch_mode(kPositionMode, true, out.failsafe_reason) && switch_mode(kLandMode, true, out.failsafe_reason))
+      if (switch_mode(kPositionMode, true, out.failsafe_reason) && switch_mode(kLandMode, true, out.failsafe_reason)) {
         switch_mode(kDescendMode, true, out.failsafe_reason);
+        descending_for_position_ = true;  // position was refused: back to it once the estimate is
+      }
     } else if (out.next_mode) {
       switch_mode(mode_id(out.next_mode), false, nullptr);
     } else if (out.publish_setpoint && !modes_[current_]->flags().external_setpoint &&

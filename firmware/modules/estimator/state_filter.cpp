@@ -19,13 +19,13 @@ void ExternalPoseFilter::predict(const msg::sensor_gyro_s& g, const msg::sensor_
     out_.attitude = (out_.attitude * Quat::from_rotation_vector(w * dt)).normalized();
   out_.timestamp_sample = g.timestamp_sample;
   out_.acceleration = out_.attitude.rotate(Vec3{a.x, a.y, a.z}) + Vec3{0, 0, core::kGravity};
-  if (out_.attitude_valid) vz_dead_reckoned_ += out_.acceleration.z * dt;
+  if (out_.attitude_valid) vz_dead_reckoned_ += (out_.acceleration.z - accel_bias_z_) * dt;
   const uint64_t since =
       odom_arrival_t_ && g.timestamp_sample > odom_arrival_t_ ? g.timestamp_sample - odom_arrival_t_ : 0;
   if (since > FilterOutput::kOdometryLostUs) {
     out_.odometry_lost = true;
     out_.position_valid = out_.velocity_valid = false;
-    out_.vertical_velocity_valid = out_.attitude_valid && since < FilterOutput::kDeadReckonUs;
+    out_.vertical_velocity_valid = out_.attitude_valid && vz_seeded_ && since < FilterOutput::kDeadReckonUs;
     out_.velocity.z = vz_dead_reckoned_;
   }
   if (out_.position_valid) {
@@ -47,13 +47,26 @@ void ExternalPoseFilter::correct(const msg::vehicle_odometry_s& o) {
     out_.attitude_valid = true;
   }
   Vec3 p = Vec3::from(o.position), v = Vec3::from(o.velocity);
+  const float since_last =
+      odom_arrival_t_ && last_gyro_t_ > odom_arrival_t_ ? (last_gyro_t_ - odom_arrival_t_) * 1e-6f : 0.f;
   odom_arrival_t_ = last_gyro_t_ ? last_gyro_t_ : 1;
   out_.odometry_lost = false;
   out_.velocity_valid = out_.vertical_velocity_valid = v.finite();
   if (v.finite()) {
     ext_vel_ = v;
     out_.velocity = v;
-    vz_dead_reckoned_ = v.z;
+    // The dead-reckoned vz follows the estimate (complementary filter, 0.2 s) and learns the
+    // accelerometer's vertical bias from it (2.5 s), so that it drifts little once the estimate is gone.
+    if (!vz_seeded_ || since_last <= 0.f || since_last > 0.05f) {
+      vz_dead_reckoned_ = v.z;
+      vz_seeded_ = true;
+    } else {
+      const float e = v.z - vz_dead_reckoned_;
+      vz_dead_reckoned_ += kVzGain * since_last * e;
+      accel_bias_z_ = core::clamp(accel_bias_z_ - kAccelBiasGain * since_last * e, -1.f, 1.f);
+    }
+  } else {
+    vz_seeded_ = false;  // a pose-only source: nothing to dead-reckon from
   }
   if (p.finite()) {
     ext_pos_ = p;

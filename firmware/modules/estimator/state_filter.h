@@ -59,7 +59,10 @@ class ExternalPoseFilter final : public StateFilter {
   core::Vec3 ext_pos_, ext_vel_;
   uint64_t ext_t_ = 0;
   uint64_t odom_arrival_t_ = 0;  // gyro sample time when the last external estimate arrived (0: never)
-  float vz_dead_reckoned_ = 0;   // m/s NED, the last estimate's vz integrated with the accelerometer
+  float vz_dead_reckoned_ = 0;   // m/s NED, the estimate's vz carried on with the accelerometer
+  bool vz_seeded_ = false;       // the last estimate had a velocity
+  float accel_bias_z_ = 0;       // m/s^2, the accelerometer's vertical bias learned against the estimate
+  static constexpr float kVzGain = 5.f, kAccelBiasGain = 2.f;  // 1/s, 1/s^2
 };
 
 }  // namespace nnfc::estimator

@@ -26,11 +26,6 @@ constexpr uint32_t kSensorGyro = 0x1, kSensorAccel = 0x2, kSensorAttitude = 0x40
 constexpr double kEarthRadius = 6371000.0;  // m, spherical (small offsets from the fixed home)
 constexpr double kPi = 3.14159265358979323846;
 
-void copy_str(char* dst, size_t n, const char* src) {
-  size_t i = 0;
-  for (; src && src[i] && i + 1 < n; ++i) dst[i] = src[i];
-  dst[i] = '\0';
-}
 float nan_f() { return __builtin_nanf(""); }
 bool targets(uint8_t sys, uint8_t comp, const LinkConfig& c) {
   return (sys == 0 || sys == c.sysid) && (comp == 0 || comp == c.compid);
@@ -87,7 +82,7 @@ bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   m.selectable = selectable;
   m.nav_state = nav_state;
   m.custom_mode = custom_mode;
-  copy_str(m.name, sizeof m.name, name);
+  core::TextBuilder(m.name, sizeof m.name).put(name);
   ++modes_seq_;
   return true;
 }
@@ -522,7 +517,7 @@ void Link::send_available_modes(int index) {
     a.standard_mode = px4::standard_mode(modes_[i].custom_mode);
     a.custom_mode = modes_[i].custom_mode;
     a.properties = modes_[i].selectable ? 0 : kModePropertyNotUserSelectable;
-    copy_str(a.mode_name, sizeof a.mode_name, modes_[i].name);
+    core::TextBuilder(a.mode_name, sizeof a.mode_name).put(modes_[i].name);
     send(a);
   }
 }

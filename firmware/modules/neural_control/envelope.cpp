@@ -40,6 +40,7 @@ void Envelope::configure(const core::Params& p, const core::Airframe& airframe) 
   max_stop_err_sq_ = err * err;
   const float near = fmaxf(err - kFarSetpointSlack, 0.f);
   far_dist_sq_ = near * near;
+  far_cap_sq_ = 4.f * err * err;
   min_height_ = v("NN_MIN_HGT");
   react_t_ = v("NN_REACT_T");
   half_react_t_ = 0.5f * react_t_;
@@ -94,6 +95,7 @@ void Envelope::reset(float home_z) {
   tilt_pred_ = 0;
   speed_sq_ = stop_error_sq_ = 0;
   anchor_ = true;  // the far-setpoint bound starts from the distance at the first command check
+  prev_stop_err_sq_ = 0;
 }
 
 EnvelopeFigures Envelope::figures() const {
@@ -221,13 +223,17 @@ Fault Envelope::check_command(const float pos[3], const float vel[3], const floa
   last_sp_[0] = spx, last_sp_[1] = spy, last_sp_[2] = spz;
   const float dx = spx - px, dy = spy - py, dz = spz - pz;
   const float dist_sq = dx * dx + dy * dy + dz * dz;
-  if (anchor_ || jx * jx + jy * jy + jz * jz > kSetpointJump * kSetpointJump || dist_sq < min_dist_sq_)
+  // A jump re-anchors only while the vehicle was tracking (the previous step's predicted stop within
+  // NN_MAX_POS_ERR): a target that keeps jumping ahead of a lagging policy does not.
+  const bool tracking = prev_stop_err_sq_ <= max_stop_err_sq_;
+  prev_stop_err_sq_ = err_sq;
+  if (anchor_ || (tracking && jx * jx + jy * jy + jz * jz > kSetpointJump * kSetpointJump) || dist_sq < min_dist_sq_)
     min_dist_sq_ = dist_sq;
   anchor_ = false;
   float stop_err_limit_sq = max_stop_err_sq_;
   if (min_dist_sq_ > far_dist_sq_) {  // only then can the closest distance plus the slack exceed the limit
     const float far = sqrtf(min_dist_sq_) + kFarSetpointSlack;
-    stop_err_limit_sq = fmaxf(far * far, max_stop_err_sq_);
+    stop_err_limit_sq = fminf(fmaxf(far * far, max_stop_err_sq_), far_cap_sq_);
   }
 
   // Lowest point: the stop point, or the turn during the reaction time when descending and the command

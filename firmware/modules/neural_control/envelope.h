@@ -16,11 +16,13 @@
 // After inference (the command the policy gives, before it reaches the motors):
 //   predicted stop  the point where the cascade would stop the vehicle if it took over now is more than
 //                   NN_MAX_POS_ERR from the setpoint, or lower than NN_MIN_HGT above the takeoff point.
-//                   A setpoint farther than that (on entry, or one that jumped by kSetpointJump in a
-//                   step: an offboard step, a far eval start) is not a fault in itself: the bound is
-//                   then the closest the vehicle has come to it since, plus kFarSetpointSlack, never
-//                   below NN_MAX_POS_ERR; a policy that turns away trips once it is that much past its
-//                   best, and once within NN_MAX_POS_ERR - kFarSetpointSlack the bound is NN_MAX_POS_ERR.
+//                   A setpoint farther than that (on entry, or one that jumped by more than
+//                   kSetpointJump in a step while the vehicle was tracking: predicted stop within
+//                   NN_MAX_POS_ERR the step before; an offboard step, a far eval start) is not a fault in
+//                   itself: the bound is then the closest the vehicle has come to it since, plus
+//                   kFarSetpointSlack, never below NN_MAX_POS_ERR nor above 2 NN_MAX_POS_ERR; a policy
+//                   that turns away trips once it is that much past its best, and once within
+//                   NN_MAX_POS_ERR - kFarSetpointSlack the bound is NN_MAX_POS_ERR.
 //   thrust          the total thrust command (low-passed) stays outside [NN_THR_MIN, NN_THR_MAX] x hover
 //                   for longer than NN_THR_TIME
 //
@@ -125,12 +127,12 @@ class Envelope {
   float lean_[2] = {0, 0}, two_inv_sin_tilt_ = 0;
   // Figures the checks do not keep otherwise.
   float cos_tilt_ = 1, tilt_pred_ = 0, speed_sq_ = 0, stop_error_sq_ = 0;  // tilt_pred_: rad
-  float low_z_ =
-      0;  // The far-setpoint bound: the closest squared distance to the setpoint since entry or its last jump;
-  // anchor_: take the next distance as it (after reset()); far_dist_sq_: (NN_MAX_POS_ERR - slack)^2.
-  float min_dist_sq_ = 0, far_dist_sq_ = 0, last_sp_[3] = {0, 0, 0};
+  float low_z_ = 0;                                                        // NED z of the lowest predicted point
+  // The far-setpoint bound: the closest squared distance to the setpoint since entry or its last jump;
+  // anchor_: take the next distance as it (after reset()); far_dist_sq_: (NN_MAX_POS_ERR - slack)^2,
+  // far_cap_sq_: (2 NN_MAX_POS_ERR)^2, the most the bound grows to.
+  float min_dist_sq_ = 0, far_dist_sq_ = 0, far_cap_sq_ = 0, last_sp_[3] = {0, 0, 0}, prev_stop_err_sq_ = 0;
   bool anchor_ = true;
-  // NED z of the lowest predicted point
 };
 
 }  // namespace nnfc::neural_control

@@ -45,9 +45,7 @@ void NeuralControl::publish_status() {
   s.fault = fault_ != Fault::kNone;
   s.min_height = envelope_.min_height();
   const char* reason = s.fault ? fault_reason(fault_) : why ? why : "";
-  size_t i = 0;
-  for (; reason[i] && i + 1 < sizeof s.reason; ++i) s.reason[i] = reason[i];
-  s.reason[i] = '\0';
+  core::TextBuilder(s.reason, sizeof s.reason).put(reason);
   ctx_.topics.mode_status.publish(s);
 }
 
