@@ -86,15 +86,20 @@ struct DescentWatch {
   }
 };
 
-void expect_soft_descent(Flight& f, DescentWatch& w, double drift_bar) {
+// delay: COM_POS_FS_DELAY for a classical mode (0.3 s), 0 for the neural mode (its own fault at once);
+// reason: the failsafe's.
+void expect_soft_descent(Flight& f, DescentWatch& w, double drift_bar, double delay = 0.3,
+                         const char* reason = "local position lost") {
   std::printf(
       "estimate lost at %.3f s: descend at %.3f, touchdown %.3f at %.2f m/s (max sink %.2f m/s, max tilt "
       "%.1f deg), disarmed %.3f\n",
       w.outage_at, w.descend_at, w.touchdown_at, w.touchdown_speed, w.max_sink, w.max_tilt_deg, w.disarm_at);
   ASSERT_GE(w.descend_at, 0) << "no descend failsafe";
-  // The estimate is stale 100 ms after the last one; the commander acts on the next control step.
-  EXPECT_LT(w.descend_at - w.outage_at, 0.1 + 0.012 + 0.01);
-  EXPECT_EQ(w.reason, "local position lost");
+  // The estimate is stale 100 ms after the last one, lost `delay` later; the commander acts on the next
+  // control step.
+  EXPECT_GT(w.descend_at - w.outage_at, 0.1 + delay - 0.012);
+  EXPECT_LT(w.descend_at - w.outage_at, 0.1 + delay + 0.012 + 0.01);
+  EXPECT_EQ(w.reason, reason);
   EXPECT_TRUE(f.sim->topics().vehicle_status.latest().failsafe);
   ASSERT_GE(w.touchdown_at, 0) << "never reached the ground";
   EXPECT_FALSE(f.sim->vehicle().crashed());
@@ -156,21 +161,21 @@ TEST(PositionLoss, NeuralModeMidManoeuvreDescends) {
   DescentWatch w;
   w.attach(f, outage);
   f.sim->run_until([&] { return !f.sim->commander().armed(); }, 15.0);
-  expect_soft_descent(f, w, 3.0);
+  expect_soft_descent(f, w, 3.0, 0.0, "neural: local position stale");
 }
 
 TEST(PositionLoss, ShortOutageBackToPositionWhenTheEstimateReturns) {
   Flight f;
   f.take_off();
   f.sim->run_for(2.0);
-  f.sim->set_estimate_outage(f.sim->time(), 0.4);
-  f.sim->run_for(0.3);
+  f.sim->set_estimate_outage(f.sim->time(), 0.8);
+  f.sim->run_for(0.6);  // stale at 0.1 s, lost (COM_POS_FS_DELAY 0.3 s) at 0.4 s
   ASSERT_EQ(f.sim->commander().current_mode(), Commander::kDescendMode);
   const auto refused = f.sim->set_mode("position");
   EXPECT_FALSE(ok(refused)) << "position mode without a position";
   EXPECT_NE(std::string(refused.reason).find("local position"), std::string::npos) << refused.reason;
-  // The estimate is back at 0.4 s; position mode once it has been fresh for 0.2 s.
-  f.sim->run_for(0.15);
+  // The estimate is back at 0.8 s; position mode once it has been fresh for 0.2 s.
+  f.sim->run_for(0.25);
   EXPECT_EQ(f.sim->commander().current_mode(), Commander::kDescendMode) << "not on the first sample back";
   const double back = f.sim->time();
   ASSERT_TRUE(f.sim->run_until([&] { return f.sim->commander().current_mode() == Commander::kPositionMode; }, 0.3));
@@ -182,4 +187,23 @@ TEST(PositionLoss, ShortOutageBackToPositionWhenTheEstimateReturns) {
   EXPECT_FALSE(f.sim->vehicle().on_ground());
   EXPECT_GT(f.altitude(), 0.4) << "position mode holds where it took over";
   EXPECT_LT(f.sim->vehicle().state().velocity.norm(), 0.2);
+}
+
+// A motion-capture dropout shorter than 100 ms + COM_POS_FS_DELAY: position mode rides through it.
+TEST(PositionLoss, PositionModeRidesThroughAShortDropout) {
+  Flight f;
+  f.take_off();
+  f.sim->run_for(2.0);
+  const double z0 = f.altitude();
+  f.sim->set_estimate_outage(f.sim->time(), 0.3);
+  bool failsafe = false;
+  double worst = 0;
+  f.sim->add_step_observer([&](const sitl::Sitl& s) {
+    failsafe = failsafe || f.sim->topics().vehicle_status.latest().failsafe;
+    worst = std::max(worst, std::abs(-double(s.vehicle().state().position.z()) - z0));
+  });
+  f.sim->run_for(2.0);
+  EXPECT_FALSE(failsafe);
+  EXPECT_EQ(f.sim->commander().current_mode(), Commander::kPositionMode);
+  EXPECT_LT(worst, 0.1) << "m of height lost or gained";
 }

@@ -45,11 +45,12 @@ void Commander::update_params() {
   settings_.takeoff_altitude = v(3);
   settings_.takeoff_speed = v(4);
   settings_.land_speed = v(5);
+  settings_.pos_fs_delay = v(6);
 }
 
 bool Commander::init() {
   if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
-  static_assert(sizeof kParams / sizeof kParams[0] == 6, "update_params() reads kParams by position");
+  static_assert(sizeof kParams / sizeof kParams[0] == 7, "update_params() reads kParams by position");
   // Names resolved once; values read again only when the store changes.
   for (size_t i = 0; i < sizeof kParams / sizeof kParams[0]; ++i) param_index_[i] = ctx_.params.find(kParams[i].name);
   update_params();
@@ -315,7 +316,15 @@ void Commander::run() {
   update_land_detector(now);
   in.landed = landed_;
 
-  if (armed_ && modes_[current_]->flags().needs_position && !in.local_position_fresh) {
+  // A classical mode rides through a short gap of the estimate (COM_POS_FS_DELAY: a motion-capture
+  // dropout); the neural module faults on a stale estimate at once (its failsafe goes the same way).
+  if (in.local_position_fresh)
+    position_stale_since_ = 0;
+  else if (!position_stale_since_)
+    position_stale_since_ = now;
+  const bool position_lost =
+      !in.local_position_fresh && (now - position_stale_since_) * 1e-6f >= settings_.pos_fs_delay;
+  if (armed_ && modes_[current_]->flags().needs_position && position_lost) {
     // No mode that flies on position can go on: descend on attitude and vertical velocity.
     switch_mode(kDescendMode, true, "local position lost");
     descending_for_position_ = true;
