@@ -2,13 +2,13 @@
 // in position mode and in the neural mode mid-manoeuvre. Position and land mode both need a position, so
 // the commander's failsafe of last resort, descend, takes over: level attitude, the estimator's
 // dead-reckoned vertical velocity, a soft touchdown, disarm; or position mode again where the estimate
-// comes back in the air. Before it existed the neural mode latched,
-// position and land were refused and the motors held the policy's last command until the pose returned.
+// comes back in the air. Before it existed the neural mode latched, position and land were refused and
+// the motors held the policy's last command until the pose returned.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
