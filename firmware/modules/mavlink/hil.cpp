@@ -3,6 +3,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "modules/mavlink/statustext.h"
+
 namespace nnfc::mavlink {
 
 bool HilPort::poll(HilEvent* e) {
@@ -120,16 +122,7 @@ void HilPort::send_ack(const HilEvent& command, uint8_t result) {
 }
 
 void HilPort::send_statustext(uint8_t severity, const char* text) {
-  msg::Statustext s;
-  static_assert(sizeof s.text == 50, "STATUSTEXT.text: 50 characters a chunk");
-  s.severity = severity;
-  statustext_chunks(text, strlen(text), &statustext_id_, [&](uint8_t seq, uint16_t id, const char* chunk, size_t n) {
-    memset(s.text, 0, sizeof s.text);
-    memcpy(s.text, chunk, n);
-    s.id = id;
-    s.chunk_seq = seq;
-    send(s);
-  });
+  send_statustext_chunks(severity, text, &statustext_id_, [&](const msg::Statustext& s) { send(s); });
 }
 
 void HilPort::send_param(const char* id, float value, bool accepted) {

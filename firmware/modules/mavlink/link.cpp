@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/text_builder.h"
+#include "modules/mavlink/statustext.h"
 
 namespace nnfc::mavlink {
 
@@ -255,13 +256,7 @@ void Link::refuse(uint16_t command, uint8_t result, uint8_t sysid, uint8_t compi
 }
 
 void Link::send_statustext(uint8_t severity, const char* text) {
-  msg::Statustext s;
-  s.severity = severity;
-  statustext_chunks(text, strlen(text), &statustext_id_, [&](uint8_t seq, uint16_t id, const char* chunk, size_t n) {
-    memset(s.text, 0, sizeof s.text);
-    memcpy(s.text, chunk, n);
-    s.id = id;
-    s.chunk_seq = seq;
+  send_statustext_chunks(severity, text, &statustext_id_, [&](const msg::Statustext& s) {
     send(s);
     ++stats_.statustexts_out;
   });

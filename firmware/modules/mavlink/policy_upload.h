@@ -48,21 +48,4 @@ class PolicyUploadServer {
   ftp::Server ftp_;
 };
 
-// STATUSTEXT's chunks (50 characters each; a longer text gets a nonzero id, *id advanced): calls
-// send(chunk_seq, id, pointer, length) for each.
-template <class Send>
-void statustext_chunks(const char* text, size_t len, uint16_t* id, Send&& send) {
-  constexpr size_t kChunk = 50;
-  uint16_t this_id = 0;
-  if (len > kChunk) {
-    if (++*id == 0) *id = 1;
-    this_id = *id;
-  }
-  for (size_t off = 0, seq = 0; off < len || off == 0; off += kChunk, ++seq) {
-    const size_t n = len - off < kChunk ? len - off : kChunk;
-    send(static_cast<uint8_t>(seq), this_id, text + off, n);
-    if (len == 0) break;
-  }
-}
-
 }  // namespace nnfc::mavlink
