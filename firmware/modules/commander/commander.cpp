@@ -106,11 +106,10 @@ void Commander::fill_inputs(ModeInputs& in, uint64_t now) {
   in.local_position = &lpos_;
   in.attitude = &att_;
   in.angular_velocity = &angvel_;
-  in.local_position_fresh = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs &&
-                            lpos_.xy_valid && lpos_.z_valid;
+  const bool lpos_recent = lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs;
+  in.local_position_fresh = lpos_recent && lpos_.xy_valid && lpos_.z_valid;
+  in.vertical_velocity_fresh = lpos_recent && lpos_.v_z_valid;
   in.attitude_fresh = att_.timestamp && now - att_.timestamp <= msg::vehicle_attitude_s::kStaleAfterUs;
-  in.vertical_velocity_fresh =
-      lpos_.timestamp && now - lpos_.timestamp <= msg::vehicle_local_position_s::kStaleAfterUs && lpos_.v_z_valid;
   in.angular_velocity_fresh =
       angvel_.timestamp && now - angvel_.timestamp <= msg::vehicle_angular_velocity_s::kStaleAfterUs;
   in.setpoint = &traj_;
@@ -318,12 +317,12 @@ void Commander::run() {
 
   // A classical mode rides through a short gap of the estimate (COM_POS_FS_DELAY: a motion-capture
   // dropout); the neural module faults on a stale estimate at once (its failsafe goes the same way).
-  if (in.local_position_fresh)
-    position_stale_since_ = 0;
-  else if (!position_stale_since_)
-    position_stale_since_ = now;
-  const bool position_lost =
-      !in.local_position_fresh && (now - position_stale_since_) * 1e-6f >= settings_.pos_fs_delay;
+  if (!position_changed_at_ || in.local_position_fresh != position_was_fresh_) {
+    position_changed_at_ = now;
+    position_was_fresh_ = in.local_position_fresh;
+  }
+  const uint64_t position_for = now - position_changed_at_;  // us fresh, or stale, as it is now
+  const bool position_lost = !in.local_position_fresh && position_for * 1e-6f >= settings_.pos_fs_delay;
   if (armed_ && modes_[current_]->flags().needs_position && position_lost) {
     // No mode that flies on position can go on: descend on attitude and vertical velocity.
     switch_mode(kDescendMode, true, "local position lost");
@@ -331,12 +330,8 @@ void Commander::run() {
     fill_inputs(in, now);
   }
   // The estimate back (fresh for kPositionBackUs) in the air: hold there in position mode.
-  if (!in.local_position_fresh)
-    position_fresh_since_ = 0;
-  else if (!position_fresh_since_)
-    position_fresh_since_ = now;
-  if (armed_ && current_ == kDescendMode && descending_for_position_ && !landed_ && position_fresh_since_ &&
-      now - position_fresh_since_ >= kPositionBackUs) {
+  if (armed_ && current_ == kDescendMode && descending_for_position_ && !landed_ && in.local_position_fresh &&
+      position_for >= kPositionBackUs) {
     switch_mode(kPositionMode, true, "local position back: holding");
     fill_inputs(in, now);
   }

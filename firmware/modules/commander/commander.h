@@ -110,7 +110,8 @@ class Commander final : public core::WorkItem {
   // kPositionBackUs (not on one stray sample).
   static constexpr uint64_t kPositionBackUs = 200000;  // 20 estimates at 100 Hz
   bool descending_for_position_ = false;
-  uint64_t position_fresh_since_ = 0, position_stale_since_ = 0;
+  uint64_t position_changed_at_ = 0;  // when local_position_fresh last changed (0: not seen yet)
+  bool position_was_fresh_ = false;
   char failsafe_reason_[48] = "";
   core::IntervalGate setpoint_gate_, status_gate_;
 };
