@@ -229,20 +229,15 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.board->vehicle().set_command(j, u[j]);
       }
       const double t = d.board->time() - d.t0;
-      // The envelope's command checks, after inference (the module's order: a non-finite output first).
-      if (d.fault != neural_control::Fault::kNone && r.per_start[i].envelope_fault == 0) {  // a state check's
+      // The envelope's command checks, after inference (the module's order: a non-finite output first),
+      // unless a state check of this step faulted already; the first fault is recorded, at this step.
+      if (opt.envelope && d.fault == neural_control::Fault::kNone)
+        d.fault = !finite ? neural_control::Fault::kNonFiniteOutput
+                          : d.envelope.check_command(d.pos, d.vel, target_a, thrust, d.dt);
+      if (d.fault != neural_control::Fault::kNone && r.per_start[i].envelope_fault == 0) {
         r.per_start[i].envelope_fault = static_cast<int>(d.fault);
         r.per_start[i].envelope_fault_s = t;
         r.per_start[i].envelope_fault_step = d.controls;
-      }
-      if (opt.envelope && d.fault == neural_control::Fault::kNone) {
-        d.fault = !finite ? neural_control::Fault::kNonFiniteOutput
-                          : d.envelope.check_command(d.pos, d.vel, target_a, thrust, d.dt);
-        if (d.fault != neural_control::Fault::kNone) {
-          r.per_start[i].envelope_fault = static_cast<int>(d.fault);
-          r.per_start[i].envelope_fault_s = t;
-          r.per_start[i].envelope_fault_step = d.controls;
-        }
       }
       if (i == opt.trace_start) {
         std::array<float, 20> row{};
