@@ -6,7 +6,9 @@
 
 #include "firmware/core/thrust_curve.h"
 #include "firmware/modules/neural_control/observation.h"
+#include "firmware/modules/neural_control/neural_control_params.h"
 #include "sim/motor_model.h"
+#include "sitl/sitl.h"
 
 namespace nnfc::learn {
 
@@ -106,6 +108,17 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   history_len_ = task.randomization.obs_latency_max_steps + 1;
   history_.assign(static_cast<std::size_t>(n_) * history_len_ * 6, 0.f);
   episode_index_.assign(n_, 0);
+  hold_heading_.assign(n_, 0.f);
+  judged_.assign(n_, 0);
+  tripped_.assign(n_, 0);
+  if (task.envelope_termination) {
+    core::Params params;
+    if (params.add(neural_control::kParams) != core::ParamResult::Ok)
+      throw std::logic_error("position task: the neural module's parameters do not fit a parameter store");
+    const core::Airframe airframe = sitl::airframe_from_robot(robot_);
+    envelope_.resize(n_);
+    for (auto& e : envelope_) e.configure(params, airframe);
+  }
   max_steps_ = static_cast<int>(std::lround(task.episode_s * task.policy_rate_hz));
 }
 
@@ -125,6 +138,15 @@ void PositionEnv::start_episode(int i) {
       static_cast<int>(rng.below(static_cast<std::uint64_t>(dr.obs_latency_max_steps - dr.obs_latency_min_steps) + 1));
   // The estimate before the start: as if the vehicle had been where it starts all along.
   for (int h = 0; h < history_len_; ++h) push_history(i);
+  {
+    using F = sim::Batch::Field;
+    const float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
+                        batch_->field(F::kQz)[i]};
+    hold_heading_[i] = neural_control::ned_heading(q);
+  }
+  if (!envelope_.empty()) envelope_[i].reset(NAN);  // free space: no floor
+  judged_[i] = 0;
+  tripped_[i] = 0;
   steps_[i] = 0;
   ++episode_index_[i];
   // Actions start at the hover thrust, so the first action-rate penalty is relative to hover.
@@ -148,6 +170,31 @@ void PositionEnv::push_history(int i) {
   for (int j = 0; j < 6; ++j) h[j] = batch_->field(f[j])[i];
 }
 
+// The target's heading: ENU yaw 0 (east), NED heading 90 deg.
+constexpr float kTargetHeadingNed = 1.5707963268f;
+
+void PositionEnv::hold_frame(int i, float* o) const {
+  if (task_.heading_slew_deg_s > 0)
+    neural_control::rotate_observation_heading(o, neural_control::enu_yaw_of_ned_heading(hold_heading_[i]));
+}
+
+// The module's order: the state checks on the state the policy saw, then the command it gave (the
+// thrusts about to be applied), both on the true state and the target at the origin.
+void PositionEnv::judge_envelope(int i, float dt) {
+  using F = sim::Batch::Field;
+  const float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
+                      batch_->field(F::kQz)[i]};
+  const float p[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
+  const float v[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
+  const float w[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
+  const float target[3] = {0, 0, 0};
+  neural_control::Fault f = envelope_[i].check_state(q, v, w, dt);
+  if (f == neural_control::Fault::kNone)
+    f = envelope_[i].check_command(p, v, target, thrust_.data() + static_cast<std::size_t>(i) * kActSize, dt);
+  if (f != neural_control::Fault::kNone && judged_[i]) tripped_[i] = 1;
+  judged_[i] = 1;
+}
+
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   using F = sim::Batch::Field;
   const float target[3] = {0, 0, 0};
@@ -160,6 +207,7 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
   if (!noisy) {
     make_observation(target, p, v, q, w, o);
+    hold_frame(i, o);
     return;
   }
   Rng& rng = rng_[i];
@@ -178,6 +226,7 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
   for (int j = 0; j < 3; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.position));
   for (int j = 9; j < 12; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.velocity));
   for (int j = 12; j < 15; ++j) o[j] += k * rng.normal(0.f, static_cast<float>(task_.noise.rates));
+  hold_frame(i, o);
 }
 
 void PositionEnv::reset(std::uint64_t seed, float* obs) {
@@ -196,11 +245,24 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   const float tmin = static_cast<float>(task_.thrust_min), tmax = static_cast<float>(task_.thrust_max);
   const int S = task_.sim_substeps;
   const float dt_scale = static_cast<float>(1.0 / (task_.policy_rate_hz * 0.01));
+  const float slew = static_cast<float>(task_.heading_slew_deg_s * 3.14159265358979 / 180);
+  const float policy_dt = static_cast<float>(1.0 / task_.policy_rate_hz);
   // Actions: clip, keep the previous one for the latency substeps.
   for (int i = 0; i < n_ * kActSize; ++i) {
     prev_action_[i] = cur_action_[i];
     const float a = actions[i];
     cur_action_[i] = a < -1.f ? -1.f : (a > 1.f ? 1.f : a);
+  }
+  if (!envelope_.empty()) {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < kActSize; ++j)
+        thrust_[static_cast<std::size_t>(i) * kActSize + j] =
+            core::action_to_thrust(cur_action_[static_cast<std::size_t>(i) * kActSize + j], tmin, tmax);
+    pool_.run(pool_.size(), [&](int p) {
+      int b, e;
+      split_range(n_, pool_.size(), p, b, e);
+      for (int i = b; i < e; ++i) judge_envelope(i, policy_dt);
+    });
   }
   const auto t0 = std::chrono::steady_clock::now();
   const int blocks = batch_->block_count();
@@ -224,7 +286,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
   const float cos_crash_tilt =
       task_.crash_tilt_deg >= 180 ? -2.f : static_cast<float>(std::cos(task_.crash_tilt_deg * 3.14159265358979 / 180));
   const int parts = pool_.size();
-  std::vector<long> fin(parts, 0), cr(parts, 0), near(parts, 0);
+  std::vector<long> fin(parts, 0), cr(parts, 0), near(parts, 0), trips(parts, 0);
   std::vector<double> fd(parts, 0.0);
   pool_.run(parts, [&](int p) {
     int b, e;
@@ -240,12 +302,15 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
                            batch_->field(F::kQz)[i]};
       const float ww[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
       make_observation(target, pp, vv, qq, ww, o);
+      if (slew > 0)
+        hold_heading_[i] = neural_control::slew_heading(hold_heading_[i], kTargetHeadingNed, slew, policy_dt);
+      hold_frame(i, o);
       const std::size_t ai = static_cast<std::size_t>(i) * kActSize;
       RewardTerms t = reward_terms(task_.reward, o, cur_action_.data() + ai, prev_action_.data() + ai, dt_scale);
       float r = t.total();
       const float d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
-      const float r22 = o[3] * o[7] - o[4] * o[6];                    // cos(tilt)
-      const bool crash = !(d2 < crash2) || !(r22 >= cos_crash_tilt);  // also catches NaN
+      const float r22 = o[3] * o[7] - o[4] * o[6];                                   // cos(tilt)
+      const bool crash = !(d2 < crash2) || !(r22 >= cos_crash_tilt) || tripped_[i];  // also catches NaN
       ++steps_[i];
       const bool tout = !crash && steps_[i] >= max_steps_;
       if (crash) r -= static_cast<float>(task_.reward.crash_penalty);
@@ -255,6 +320,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
       if (done[i]) {
         ++fin[p];
         if (crash) ++cr[p];
+        if (tripped_[i]) ++trips[p];
         const float d = std::sqrt(d2);
         if (!crash) {
           fd[p] += d;
@@ -272,6 +338,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
     crashed_ += cr[p];
     final_dist_sum_ += fd[p];
     near_count_ += near[p];
+    envelope_trips_ += trips[p];
   }
 }
 
@@ -282,8 +349,9 @@ std::vector<std::pair<std::string, double>> PositionEnv::take_episode_stats() {
     s.push_back({"crash_rate", static_cast<double>(crashed_) / finished_});
     s.push_back({"final_dist", ok ? final_dist_sum_ / ok : 0.0});
     s.push_back({"success", static_cast<double>(near_count_) / finished_});
+    if (!envelope_.empty()) s.push_back({"envelope_trip_rate", static_cast<double>(envelope_trips_) / finished_});
   }
-  finished_ = crashed_ = near_count_ = 0;
+  finished_ = crashed_ = near_count_ = envelope_trips_ = 0;
   final_dist_sum_ = 0;
   return s;
 }

@@ -12,6 +12,7 @@
 #include "learn/task_config.h"
 #include "learn/thread_pool.h"
 #include "learn/vec_env.h"
+#include "modules/neural_control/envelope.h"
 #include "sim/batch.h"
 
 namespace nnfc::learn {
@@ -67,6 +68,15 @@ class PositionEnv : public VecEnv {
   std::vector<float> history_;
   std::vector<int> obs_latency_;
   void push_history(int i);
+  // NED heading the policy holds per env (TaskConfig::heading_slew_deg_s > 0): the start's, then slewed
+  // toward the target's each policy step; observations and rewards are in its frame.
+  std::vector<float> hold_heading_;
+  void hold_frame(int i, float* o) const;
+  // TaskConfig::envelope_termination: one envelope per env; judged_: the episode's first step is past
+  // (a start the envelope refuses is the start's doing, not the policy's).
+  std::vector<neural_control::Envelope> envelope_;
+  std::vector<std::uint8_t> judged_, tripped_;
+  void judge_envelope(int i, float dt);
   std::vector<std::uint64_t> episode_index_;
   int max_steps_;
   double sim_seconds_ = 0;
@@ -74,6 +84,7 @@ class PositionEnv : public VecEnv {
   long finished_ = 0, crashed_ = 0;
   double final_dist_sum_ = 0;
   long near_count_ = 0;
+  long envelope_trips_ = 0;
 };
 
 }  // namespace nnfc::learn

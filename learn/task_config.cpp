@@ -96,6 +96,8 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("episode_s", c.episode_s, 0.1, 3600);
   top.get("crash_distance", c.crash_distance, 0.1, 1000);
   top.get("crash_tilt_deg", c.crash_tilt_deg, 1, 180);
+  top.get("heading_slew_deg_s", c.heading_slew_deg_s, 0, 3600);
+  top.get("envelope_termination", c.envelope_termination);
   {
     auto a = top.sub("action");
     a.get("thrust_min", c.thrust_min, 0, 1000);

@@ -68,6 +68,14 @@ struct TaskConfig {
   double thrust_min = 0, thrust_max = 8;  // action -1..1 -> newtons
   double crash_distance = 6.5;            // m from the target ends the episode as a failure
   double crash_tilt_deg = 180;            // tilting further ends it as a failure too (180: never)
+  // The heading the policy is asked to hold turns from the start's toward the target's at this rate, the
+  // observation in its frame, as the neural module does with NN_YAW_SLEW (its default 90); 0: the
+  // target's heading at once (the whole heading error in the first observation).
+  double heading_slew_deg_s = 0;
+  // The neural module's safety envelope (its own code, the NN_* defaults, the nominal airframe) judges
+  // every policy step on the true state from the episode's second step on; a fault ends the episode as a
+  // crash. The deployed eval counts such a start as failed; on the vehicle it is a failover.
+  bool envelope_termination = false;
   InitRanges init;
   ObsNoise noise;
   Randomization randomization;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <algorithm>
 #include <random>
 
 #include "learn/position_task.h"
@@ -228,4 +229,82 @@ TEST(Reward, ActionJumpCostsEachMotorsChangeBeyondTheLimitSquared) {
   // Not saturating: twice the excess costs four times as much (the action-rate term costs about the same).
   const float a2[4] = {0.2f + 0.4f, 0, 0, 0}, a1[4] = {0.2f + 0.2f, 0, 0, 0}, z[4] = {0, 0, 0, 0};
   EXPECT_NEAR(reward_terms(r, o, a2, z, 1.f).action_jump, 4 * reward_terms(r, o, a1, z, 1.f).action_jump, 1e-5);
+}
+
+namespace {
+// The heading error the policy sees: the body x axis in the observation's (held heading) frame.
+double seen_yaw_deg(const float* o) { return std::atan2(o[6], o[3]) * 180.0 / M_PI; }
+}  // namespace
+
+TEST(PositionEnv, HeadingSlewTurnsTheHeldFrameAtTheSlewRate) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.init = InitRanges{0, 0, 180, 0, 0};  // at the target, level, at rest, any heading
+  task.episode_s = 100;                     // no env's (staggered) episode ends within the run
+  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
+  task.noise = ObsNoise{0, 0, 0, 0};
+  const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+  auto run = [&](double slew, int steps) {
+    task.heading_slew_deg_s = slew;
+    PositionEnv env(robot, task, 8, 4, 2);
+    std::vector<float> obs(8 * kObsSize), rew(8);
+    std::vector<std::uint8_t> done(8), tout(8);
+    std::vector<float> act(8 * kActSize, hover_a);  // equal thrusts: the vehicle keeps its heading
+    env.reset(4, obs.data());
+    std::vector<std::vector<double>> seen(8);
+    for (int t = 0; t <= steps; ++t) {
+      for (int i = 0; i < 8; ++i) seen[i].push_back(seen_yaw_deg(obs.data() + i * kObsSize));
+      if (t < steps) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+    }
+    return seen;
+  };
+  const auto at_once = run(0, 0), slewed = run(90, 50);
+  for (int i = 0; i < 8; ++i) {
+    const double start_error = at_once[i][0];  // the whole heading error in the first observation
+    EXPECT_NEAR(slewed[i][0], 0.0, 1e-3) << "env " << i;
+    // 90 deg/s at 100 Hz: the frame turns 0.9 deg per step toward the target's heading, the vehicle stays.
+    for (int t : {10, 30, 50}) {
+      const double expect = std::min(std::abs(start_error), 0.9 * t);
+      EXPECT_NEAR(std::abs(slewed[i][t]), expect, 0.05) << "env " << i << " step " << t;
+      if (expect > 0.1) {
+        EXPECT_EQ(slewed[i][t] > 0, start_error > 0) << "env " << i << " step " << t;
+      }
+    }
+  }
+}
+
+TEST(PositionEnv, EnvelopeTerminationEndsTheEpisodeWhereTheModuleWouldFailOver) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.init = InitRanges{0, 0, 0, 0, 0};
+  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
+  task.noise = ObsNoise{0, 0, 0, 0};
+  task.crash_distance = 1000;  // only the envelope ends an episode here
+  // Motors 0 and 3 full, 1 and 2 off: a roll/pitch flip that passes NN_MAX_RATE (500 deg/s) within
+  // tenths of a second, long before the vehicle flies far.
+  std::vector<float> act(4 * kActSize);
+  for (int i = 0; i < 4; ++i) {
+    act[i * kActSize + 0] = act[i * kActSize + 3] = 1.f;
+    act[i * kActSize + 1] = act[i * kActSize + 2] = -1.f;
+  }
+  auto first_done = [&](bool envelope) {
+    task.envelope_termination = envelope;
+    PositionEnv env(robot, task, 4, 7, 2);
+    std::vector<float> obs(4 * kObsSize), rew(4);
+    std::vector<std::uint8_t> done(4), tout(4);
+    env.reset(7, obs.data());
+    for (int t = 0; t < 100; ++t) {
+      env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+      if (done[0]) {
+        EXPECT_FALSE(tout[0]);
+        EXPECT_LT(rew[0], -task.reward.crash_penalty + 3.0);
+        return t;
+      }
+    }
+    return -1;
+  };
+  const int with = first_done(true), without = first_done(false);
+  EXPECT_GT(with, 1);   // the first step, judged on the start itself, passes
+  EXPECT_LT(with, 40);  // and the flip trips within 0.4 s
+  EXPECT_EQ(without, -1);
 }
