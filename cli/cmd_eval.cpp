@@ -129,8 +129,11 @@ int run_eval(const EvalArgs& a) {
           "mode): %d\n",
           r.envelope_trips);
       for (const auto& t : envelope_trip_reasons(r))
-        std::printf("    %3d  %s (%d on the first control step: the start state itself)\n", t.count, t.reason.c_str(),
-                    t.at_entry);
+        std::printf("    %3d  %s (%d on the first control step)\n", t.count, t.reason.c_str(), t.at_entry);
+      std::printf(
+          "  starts drawn again: %d (the envelope refuses the start state with a hover command: not a start the "
+          "neural mode can be given)\n",
+          r.starts_redrawn);
     } else if (eo.deployed) {
       std::printf("  envelope: not run (--no-envelope)\n");
     }

@@ -79,6 +79,7 @@ inline Json eval_json(const learn::EvalResult& r) {
               {"success_rate", json_num(r.success_rate)},
               {"crashes", r.crashes},
               {"envelope_trips", r.envelope_trips},
+              {"starts_redrawn", r.starts_redrawn},
               {"envelope_trip_reasons",
                [&] {
                  Json o = Json::array();

@@ -127,15 +127,42 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
   // The heading of the target: ENU yaw 0 (east), the policies' own (CONVENTIONS.md).
   constexpr float kTargetHeading = 1.5707963268f;  // NED, rad
   const float yaw_slew = envelope_params.get(envelope_params.find("NN_YAW_SLEW")) * static_cast<float>(M_PI / 180);
+  // A start the envelope refuses as it stands (the vehicle hovering in the cascade's hands, switched to
+  // the neural mode: its state, a hover command) is not one the firmware would let a policy fly: such
+  // a start is drawn again. With --no-envelope every start is kept as drawn.
+  const core::Airframe airframe = sitl::airframe_from_robot(robot);
+  const float hover_thrust[neural_control::kActionSize] = {
+      static_cast<float>(hover_n_per_motor), static_cast<float>(hover_n_per_motor),
+      static_cast<float>(hover_n_per_motor), static_cast<float>(hover_n_per_motor)};
+  auto refused = [&](const sim::VehicleStateT<float>& s) {
+    neural_control::Envelope e;
+    e.configure(envelope_params, airframe);
+    e.reset(kHomeZ);
+    const float q[4] = {s.attitude.w(), s.attitude.x(), s.attitude.y(), s.attitude.z()};
+    const float p[3] = {s.position.x(), s.position.y(), s.position.z()};
+    const float v[3] = {s.velocity.x(), s.velocity.y(), s.velocity.z()};
+    const float w[3] = {s.angular_velocity.x(), s.angular_velocity.y(), s.angular_velocity.z()};
+    return e.check_state(q, v, w, 0.f) != neural_control::Fault::kNone ||
+           e.check_command(p, v, target_a, hover_thrust, 0.f) != neural_control::Fault::kNone;
+  };
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
-    auto s = sample_start(task, rng, hover_speed);
-    for (int k = 0; k < 3; ++k) s.position[k] = target[k] + rng.uniform(-1.f, 1.f) * static_cast<float>(opt.position);
-    Eigen::Vector3f dir;
-    do {
-      dir = {rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f)};
-    } while (dir.squaredNorm() > 1.f || dir.squaredNorm() < 1e-4f);
-    s.velocity = dir.normalized() * rng.uniform(0.f, static_cast<float>(opt.speed));
+    sim::VehicleStateT<float> s;
+    for (int draw = 0;; ++draw) {
+      s = sample_start(task, rng, hover_speed);
+      for (int k = 0; k < 3; ++k) s.position[k] = target[k] + rng.uniform(-1.f, 1.f) * static_cast<float>(opt.position);
+      Eigen::Vector3f dir;
+      do {
+        dir = {rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f)};
+      } while (dir.squaredNorm() > 1.f || dir.squaredNorm() < 1e-4f);
+      s.velocity = dir.normalized() * rng.uniform(0.f, static_cast<float>(opt.speed));
+      if (!opt.envelope || !refused(s)) break;
+      if (draw == 100)
+        throw std::invalid_argument(task.source +
+                                    ": deployed eval: the neural module's envelope refuses 100 starts in a row (are "
+                                    "eval.position, eval.speed and the init ranges within the NN_* limits?)");
+      ++r.starts_redrawn;
+    }
     sitl::SitlOptions so;
     so.seed = opt.seed * 7919 + static_cast<std::uint64_t>(i);
     so.disturbances = false;

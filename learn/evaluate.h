@@ -3,8 +3,9 @@
 // Deployed (the default): each start is flown as the firmware flies it, on the SITL board's IMU, estimate
 // and estimator models (noise, biases, latency) with the policy run on every gyro sample, the neural
 // module's held heading (from the start's toward the target's at NN_YAW_SLEW, the observation in its
-// frame) and its safety envelope (a start it fails over counts as failed); starts cover
-// the missions (task eval.position per axis, eval.speed, init tilt and heading). Ideal: the policy at
+// frame) and its safety envelope (a start it fails over counts as failed; a start it refuses as it
+// stands, with a hover command, is drawn again); starts cover the missions (task eval.position per
+// axis, eval.speed, init tilt and heading). Ideal: the policy at
 // rate_hz on the true state, starts exactly `distance` away (the training task's view).
 #pragma once
 #include <array>
@@ -51,6 +52,7 @@ EvalOptions eval_options(const TaskConfig& task);
 struct EvalResult {
   int starts = 0, successes = 0, crashes = 0;
   int envelope_trips = 0;  // deployed: starts the envelope failed over (not successes, even if they arrive)
+  int starts_redrawn = 0;  // deployed: drawn again because the envelope refuses the start state at entry
   double success_rate = 0;
   double hover_error_mean = 0;    // mean distance over the last second, averaged over starts that did not crash (m)
   double hover_error_max = 0;     // worst such start's mean distance over the last second

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "core/params.h"
 #include "learn/evaluate.h"
@@ -140,26 +141,60 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   const EvalResult ok = evaluate_position(s.robot, s.task, hover, o);
   EXPECT_EQ(ok.envelope_trips, 0);
   EXPECT_EQ(ok.successes, o.starts);
-  // The same flights under a floor 10 m above the takeoff point (the target is 4 m up): the envelope
-  // faults on the first control step, and a start it fails over is no success however well it flies.
+  // Motors off from the first step, under a floor 3 m above the takeoff point (the target is 4 m up): the
+  // start itself is fine (hovering there stops above the floor), the policy's command is not: the
+  // envelope faults within tenths of a second, and a start it fails over is no success.
   nnfc::core::Params p;
   ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
-  ASSERT_EQ(p.set("NN_MIN_HGT", 10.f), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(p.set("NN_MIN_HGT", 3.f), nnfc::core::ParamResult::Ok);
   o.envelope_params = &p;
-  const EvalResult low = evaluate_position(s.robot, s.task, hover, o);
+  const BatchPolicy off_motors = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n * kActSize; ++i) act[i] = -1.f;
+  };
+  const EvalResult low = evaluate_position(s.robot, s.task, off_motors, o);
   EXPECT_EQ(low.envelope_trips, o.starts);
+  EXPECT_EQ(low.starts_redrawn, 0);
   EXPECT_EQ(low.successes, 0);
-  EXPECT_EQ(low.crashes, 0);
   for (const auto& st : low.per_start) {
     EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kPredictedGround));
-    EXPECT_EQ(st.envelope_fault_step, 0);  // the first control step
-    EXPECT_LT(st.hover_error, 0.05);       // it flew on with the policy: the figures are the policy's
+    EXPECT_LT(st.envelope_fault_s, 0.3);
   }
-  // Without the envelope the same flights count.
+  // The hover policy under that floor is no fault; without the envelope the falling flights trip nothing.
+  EXPECT_EQ(evaluate_position(s.robot, s.task, hover, o).envelope_trips, 0);
   o.envelope = false;
-  const EvalResult off = evaluate_position(s.robot, s.task, hover, o);
+  const EvalResult off = evaluate_position(s.robot, s.task, off_motors, o);
   EXPECT_EQ(off.envelope_trips, 0);
-  EXPECT_EQ(off.successes, o.starts);
+}
+
+TEST(DeployedEval, StartsTheEnvelopeRefusesAreDrawnAgain) {
+  // NN_MAX_SPEED 0.5 m/s under starts up to 1 m/s: about half the draws are refused as they stand (a
+  // hover command in that state already faults); those are drawn again, so every start flown is one
+  // the neural mode accepts. A floor above every start refuses all: a clear error, not a hang.
+  X500Task s;
+  EvalOptions o = eval_options(s.task);
+  o.starts = 20;
+  o.duration_s = 0.05;
+  nnfc::core::Params p;
+  ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(p.set("NN_MAX_SPEED", 0.5f), nnfc::core::ParamResult::Ok);
+  o.envelope_params = &p;
+  const float a = s.hover_action();
+  const BatchPolicy hover = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n * kActSize; ++i) act[i] = a;
+  };
+  const EvalResult kept = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_GT(kept.starts_redrawn, 5);
+  EXPECT_EQ(kept.starts, o.starts);
+  for (const auto& st : kept.per_start) EXPECT_LE(st.speed, 0.5f);
+  o.envelope = false;  // every draw kept as drawn
+  const EvalResult all = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_EQ(all.starts_redrawn, 0);
+  int fast = 0;
+  for (const auto& st : all.per_start) fast += st.speed > 0.5f;
+  EXPECT_GT(fast, 5);
+  o.envelope = true;
+  ASSERT_EQ(p.set("NN_MIN_HGT", 10.f), nnfc::core::ParamResult::Ok);  // the target is 4 m up
+  EXPECT_THROW(evaluate_position(s.robot, s.task, hover, o), std::invalid_argument);
 }
 
 TEST(DeployedEval, TheHeldHeadingSlewsAsTheModulesDoes) {
