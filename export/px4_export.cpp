@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/thrust_curve.h"
 #include "export/c_array.h"
 #include "export/tflite_reader.h"
 #include "nn/types.h"
@@ -52,8 +53,7 @@ double px4_motor_command(double action, double thrust_coef, double min_rpm, doub
 }
 
 double motor_thrust(const Px4Motor& m, double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return m.max_thrust_n * (m.thrust_curve * c * c + (1 - m.thrust_curve) * c);
+  return m.max_thrust_n * core::command_to_thrust_fraction(c, m.thrust_curve);
 }
 
 Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& m) {

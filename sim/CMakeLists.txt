@@ -7,7 +7,7 @@ add_library(nnfc_sim
   sensors.cpp
   detail/kernel_select.cpp)
 target_include_directories(nnfc_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(nnfc_sim PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
+target_link_libraries(nnfc_sim PUBLIC nnfc_fw_core Eigen3::Eigen yaml-cpp Threads::Threads)  # core/thrust_curve.h
 
 # The step kernel, once per instruction set (same arithmetic: no FMA contraction, so every variant and
 # every lane gives bitwise the same numbers); the widest one the CPU supports is chosen at run time.

@@ -345,7 +345,8 @@ void BatchT<T>::set_command(int i, int motor, T command) {
   const MotorConfig& mc = robot_.motors[static_cast<size_t>(motor)];
   const double c = std::isnan(static_cast<double>(command)) ? 0.0 : std::clamp(static_cast<double>(command), 0.0, 1.0);
   d.cmd[motor][u] = static_cast<T>(c);
-  d.rotor_cmd[motor][u] = static_cast<T>(mc.max_rotor_speed * std::sqrt(thrust_curve(mc.thrust_curve_factor, c)));
+  d.rotor_cmd[motor][u] =
+      static_cast<T>(mc.max_rotor_speed * std::sqrt(core::command_to_thrust_fraction(c, mc.thrust_curve_factor)));
 }
 template <typename T>
 void BatchT<T>::set_commands(std::span<const T> row_major) {

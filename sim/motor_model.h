@@ -1,5 +1,5 @@
 // Motor model pieces shared by the simulator, the trainer and the flight stack.
-// normalized command c in [0,1] --thrust curve--> commanded thrust --> commanded rotor speed
+// normalized command c in [0,1] --thrust curve (core/thrust_curve.h)--> commanded thrust --> commanded rotor speed
 // w_c = max_rotor_speed * sqrt(curve(c)); the rotor speed w lags w_c (time_constant_up while w < w_c,
 // time_constant_down otherwise, solved exactly over each step), and the thrust is k w^2,
 // k = max_thrust / max_rotor_speed^2 (times the vehicle's thrust-coefficient scale).
@@ -7,29 +7,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/thrust_curve.h"
 #include "sim/robot_config.h"
 
 namespace nnfc::sim {
 
-// Thrust curve (PX4 THR_MDL_FAC form): fraction of max thrust at normalized command c (clamped to [0,1]).
-inline double thrust_curve(double f, double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return (1.0 - f) * c + f * c * c;
-}
-// Inverse: the command that gives thrust fraction u (clamped to [0,1]).
-inline double inverse_thrust_curve(double f, double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  if (f < 1e-9 || u <= 0.0) return u;
-  const double b = 1.0 - f;
-  // Root of f c^2 + b c - u = 0 written without cancellation for small f.
-  return std::clamp(2.0 * u / (b + std::sqrt(b * b + 4.0 * f * u)), 0.0, 1.0);
-}
-// Newtons <-> normalized command for one motor, through its nominal thrust curve; clamped to [0,1].
+// Newtons <-> normalized command for one motor, through its nominal thrust curve (core/thrust_curve.h, the
+// project's one curve, in double here); clamped to [0,1].
 inline double thrust_to_command(const MotorConfig& m, double newtons) {
-  return inverse_thrust_curve(m.thrust_curve_factor, newtons / m.max_thrust);
+  return core::thrust_to_command(newtons, m.max_thrust, m.thrust_curve_factor);
 }
 inline double command_to_thrust(const MotorConfig& m, double command) {
-  return thrust_curve(m.thrust_curve_factor, command) * m.max_thrust;
+  return core::command_to_thrust_fraction(command, m.thrust_curve_factor) * m.max_thrust;
 }
 inline double thrust_coefficient(const MotorConfig& m) {
   return m.max_thrust / (m.max_rotor_speed * m.max_rotor_speed);

@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "core/thrust_curve.h"
 #include "sim/motor_model.h"
 #include "sim/state.h"
 #include "sysid/filter.h"
@@ -192,14 +193,14 @@ class Problem {
     const double up = -std::expm1(-d_.dt / phi.tau_up), down = -std::expm1(-d_.dt / phi.tau_down);
     for (int j = 0; j < m_; ++j) {
       const auto& c = d_.command[static_cast<size_t>(j)];
-      double r = std::sqrt(sim::thrust_curve(phi.curve, c[0]));
+      double r = std::sqrt(core::command_to_thrust_fraction(c[0], phi.curve));
       for (size_t k = 0; k < n_; ++k) {
         const double s = r * r;
         U[0][k] += lift_[j] * s;
         U[1][k] += gx_[j] * s;
         U[2][k] += gy_[j] * s;
         U[3][k] += yaw_[j] * s;
-        const double rc = std::sqrt(sim::thrust_curve(phi.curve, c[k]));
+        const double rc = std::sqrt(core::command_to_thrust_fraction(c[k], phi.curve));
         r += (rc - r) * (rc > r ? up : down);
       }
     }

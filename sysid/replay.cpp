@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/thrust_curve.h"
 #include "sim/motor_model.h"
 #include "sim/vehicle.h"
 #include "sysid/filter.h"
@@ -27,10 +28,10 @@ Replay replay(const FlightData& d, const sim::RobotConfig& robot, double window_
   for (size_t j = 0; j < m; ++j) {
     const auto& mc = robot.motors[j];
     const double up = -std::expm1(-d.dt / mc.time_constant_up), down = -std::expm1(-d.dt / mc.time_constant_down);
-    double r = std::sqrt(sim::thrust_curve(mc.thrust_curve_factor, d.command[j][0]));
+    double r = std::sqrt(core::command_to_thrust_fraction(d.command[j][0], mc.thrust_curve_factor));
     for (size_t k = 0; k < n; ++k) {
       rotor[j][k] = r * mc.max_rotor_speed;
-      const double rc = std::sqrt(sim::thrust_curve(mc.thrust_curve_factor, d.command[j][k]));
+      const double rc = std::sqrt(core::command_to_thrust_fraction(d.command[j][k], mc.thrust_curve_factor));
       r += (rc - r) * (rc > r ? up : down);
     }
   }

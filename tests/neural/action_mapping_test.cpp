@@ -1,5 +1,6 @@
 // The policy's action spec (ThrustSpec) on the thrust curve, and the firmware's curve (core/thrust_curve.h,
-// tested on its own in tests/fw/thrust_curve_test.cpp) against the simulator's own inverse thrust curve.
+// tested on its own in tests/fw/thrust_curve_test.cpp) in float against the simulator's motor model, which
+// uses the same curve in double (sim/motor_model.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,13 +34,22 @@ TEST(NeuralActionMapping, FullActionOnAWeakerMotorIsCommandOne) {
   EXPECT_EQ(nnfc::core::thrust_to_command(nc::action_to_thrust(1.f, {0.f, 8.f}), 6.f, 0.f), 1.f);
 }
 
+namespace {
+nnfc::sim::MotorConfig motor(double thrust_curve_factor) {
+  nnfc::sim::MotorConfig m;
+  m.max_thrust = 20;
+  m.thrust_curve_factor = thrust_curve_factor;
+  return m;
+}
+}  // namespace
+
 TEST(NeuralActionMapping, MatchesSimulatorInverseAndRoundTrips) {
   for (double f : {0.0, 1e-4, 0.2, 0.5, 0.8, 1.0}) {
     for (int i = 0; i <= 200; ++i) {
       const double thrust = 20.0 * i / 200.0;
       const float c = nnfc::core::thrust_to_command(float(thrust), 20.f, float(f));
-      EXPECT_NEAR(c, nnfc::sim::inverse_thrust_curve(f, thrust / 20.0), 2e-6) << "f " << f << " T " << thrust;
-      EXPECT_NEAR(nnfc::sim::thrust_curve(f, c) * 20.0, thrust, 2e-5 * 20) << "f " << f << " T " << thrust;
+      EXPECT_NEAR(c, nnfc::sim::thrust_to_command(motor(f), thrust), 2e-6) << "f " << f << " T " << thrust;
+      EXPECT_NEAR(nnfc::sim::command_to_thrust(motor(f), c), thrust, 2e-5 * 20) << "f " << f << " T " << thrust;
     }
   }
 }

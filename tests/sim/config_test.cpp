@@ -141,14 +141,16 @@ TEST(SimRobotConfig, UnreadableFileNamesTheFile) {
 }
 
 TEST(SimThrustCurve, KnownValuesAndInverse) {
-  EXPECT_DOUBLE_EQ(thrust_curve(0.5, 0.5), 0.375);  // 0.5*0.5 + 0.5*0.25
-  EXPECT_DOUBLE_EQ(thrust_curve(0.0, 0.3), 0.3);
-  EXPECT_DOUBLE_EQ(thrust_curve(1.0, 0.3), 0.09);
-  EXPECT_DOUBLE_EQ(thrust_curve(0.5, 2.0), 1.0);  // clamped
-  EXPECT_DOUBLE_EQ(thrust_curve(0.5, -1.0), 0.0);
+  // The simulator's curve is core/thrust_curve.h's, in double.
+  using core::command_to_thrust_fraction, core::thrust_fraction_to_command;
+  EXPECT_DOUBLE_EQ(command_to_thrust_fraction(0.5, 0.5), 0.375);  // 0.5*0.5 + 0.5*0.25
+  EXPECT_DOUBLE_EQ(command_to_thrust_fraction(0.3, 0.0), 0.3);
+  EXPECT_DOUBLE_EQ(command_to_thrust_fraction(0.3, 1.0), 0.09);
+  EXPECT_DOUBLE_EQ(command_to_thrust_fraction(2.0, 0.5), 1.0);  // clamped
+  EXPECT_DOUBLE_EQ(command_to_thrust_fraction(-1.0, 0.5), 0.0);
   for (double f : {0.0, 1e-12, 0.3, 0.5, 1.0})
     for (double c = 0; c <= 1.0; c += 0.05)
-      EXPECT_NEAR(inverse_thrust_curve(f, thrust_curve(f, c)), c, 1e-12) << f << " " << c;
+      EXPECT_NEAR(thrust_fraction_to_command(command_to_thrust_fraction(c, f), f), c, 1e-12) << f << " " << c;
   MotorConfig m;
   m.max_thrust = 20;
   m.thrust_curve_factor = 1.0;
