@@ -12,7 +12,6 @@ add_custom_command(
 
 add_library(nnfc_export STATIC
   c_array.cpp
-  json_text.cpp
   network.cpp
   policy_spec.cpp
   px4_export.cpp
@@ -23,4 +22,4 @@ add_library(nnfc_export STATIC
   weights_file.cpp
   ${NNFC_EXPORT_GENERATED})
 target_include_directories(nnfc_export PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(nnfc_export PUBLIC nnfc_nn PRIVATE yaml-cpp)
+target_link_libraries(nnfc_export PUBLIC nnfc_nn PRIVATE yaml-cpp nlohmann_json::nlohmann_json)

@@ -2,24 +2,27 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <stdexcept>
-
-#include "export/json_text.h"
 
 namespace nnfc::exporter {
 
 namespace {
 
-void append_channels(std::string& s, const std::vector<Channel>& cs) {
-  s += '[';
-  for (size_t i = 0; i < cs.size(); ++i) {
-    if (i) s += ", ";
-    s += "{\"name\": " + json_string(cs[i].name) + ", \"min\": " + json_number(cs[i].min) +
-         ", \"max\": " + json_number(cs[i].max) + "}";
-  }
-  s += ']';
+using Json = nlohmann::ordered_json;  // keys in the order of the spec (policy_spec.h)
+
+double finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string("policy spec: ") + what + " is not finite");
+  return v;
+}
+
+Json channels_json(const std::vector<Channel>& cs, const char* what) {
+  Json a = Json::array();
+  for (const Channel& c : cs)
+    a.push_back({{"name", c.name}, {"min", finite(c.min, what)}, {"max", finite(c.max, what)}});
+  return a;
 }
 
 double get_number(const YAML::Node& n, const char* key, const std::string& where) {
@@ -54,17 +57,17 @@ std::vector<Channel> get_channels(const YAML::Node& n, const char* key, const st
 
 }  // namespace
 
+// nlohmann's number output is the shortest text that reads back to the same double, so the spec round-trips.
 std::string to_json(const PolicySpec& spec) {
-  std::string s = "{\"nnfc_policy\": " + std::to_string(kPolicySpecVersion);
-  s += ", \"rate_hz\": " + json_number(spec.rate_hz);
-  s += ", \"frames\": " + json_string(spec.frames);
-  s += ", \"observation\": ";
-  append_channels(s, spec.observation);
-  s += ", \"action\": ";
-  append_channels(s, spec.action);
-  s += ", \"thrust\": {\"t_min_n\": " + json_number(spec.thrust_min_n) +
-       ", \"t_max_n\": " + json_number(spec.thrust_max_n) + "}}";
-  return s;
+  const Json j = {{"nnfc_policy", kPolicySpecVersion},
+                  {"rate_hz", finite(spec.rate_hz, "rate_hz")},
+                  {"frames", spec.frames},
+                  {"observation", channels_json(spec.observation, "an observation range")},
+                  {"action", channels_json(spec.action, "an action range")},
+                  {"thrust",
+                   {{"t_min_n", finite(spec.thrust_min_n, "thrust.t_min_n")},
+                    {"t_max_n", finite(spec.thrust_max_n, "thrust.t_max_n")}}}};
+  return j.dump();
 }
 
 PolicySpec policy_spec_from_yaml(const YAML::Node& n, const std::string& where) {
@@ -72,8 +75,8 @@ PolicySpec policy_spec_from_yaml(const YAML::Node& n, const std::string& where) 
   if (n["nnfc_policy"]) {
     const double v = get_number(n, "nnfc_policy", where);
     if (v != kPolicySpecVersion)
-      throw std::invalid_argument(where + ".nnfc_policy: version " + json_number(v) + " is not supported (expected " +
-                                  std::to_string(kPolicySpecVersion) + ")");
+      throw std::invalid_argument(where + ".nnfc_policy: version " + n["nnfc_policy"].Scalar() +
+                                  " is not supported (expected " + std::to_string(kPolicySpecVersion) + ")");
   }
   PolicySpec s;
   s.rate_hz = get_number(n, "rate_hz", where);

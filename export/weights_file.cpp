@@ -6,7 +6,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "export/json_text.h"
 #include "export/tflite_reader.h"
 
 namespace nnfc::exporter {

@@ -147,6 +147,25 @@ TEST(PolicySpec, JsonRoundTripAndErrors) {
   EXPECT_NE(err("[1, 2").find("not valid JSON"), std::string::npos);
 }
 
+// The spec's text (nlohmann-json) gives back every double and string exactly: numbers that are no short
+// decimal, a float widened to double, escapes.
+TEST(PolicySpec, JsonNumbersAndStringsRoundTripExactly) {
+  exporter::PolicySpec s = exporter::x500_policy_spec();
+  s.rate_hz = 650.0 / 3.0;
+  s.observation[0].min = -0.1;
+  s.observation[0].max = 1e-7;
+  s.observation[1].max = static_cast<double>(0.1f);
+  s.thrust_min_n = 0.30000000000000004;
+  s.thrust_max_n = 8.000000000000002;
+  s.frames = "quote \" backslash \\ tab \t newline \n";
+  s.action[0].name = "m\"1";
+  const std::string json = exporter::to_json(s);
+  EXPECT_EQ(exporter::parse_policy_spec(json, "x"), s) << json;
+  exporter::PolicySpec bad = s;
+  bad.thrust_max_n = NAN;
+  EXPECT_THROW(exporter::to_json(bad), std::invalid_argument);
+}
+
 TEST(Reader, RejectsBadFilesWithAMessage) {
   auto bytes = exporter::write_tflite(sample_network());
   auto msg = [](std::vector<uint8_t> b) {
