@@ -20,6 +20,7 @@ add_compile_options(-Wall -Wextra -Werror)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(nnfc_firmware)   # nnfc_firmware_library(): the freestanding flags for firmware targets
+include(nnfc_mavlink_messages)  # the MAVLink message header, generated on the host for firmware/
 
 include(nnfc_testdata)   # NNFC_TESTDATA (../shared/testdata), NNFC_HAVE_TESTDATA, nnfc_skip_without_testdata()
 

@@ -1,8 +1,9 @@
 # The firmware boundary (ARCHITECTURE.md): nothing under firmware/ includes host code. Scans every file
 # under ROOT and fails naming each file and line that includes one of the host folders (sim/, learn/,
 # export/, ulog/, plot/, cli/, sitl/, metrics/, tests/, bench/), CLI11, yaml-cpp, Eigen or the
-# iostreams, or whose CMake pulls in a host folder; and no core/, msg/, nn/ or modules/ file may include
-# a board (a module runs on every board; a board wires the modules, not the reverse).
+# iostreams, or whose CMake names a path into a host folder (add_subdirectory, include, a generator's input
+# such as the registry under tests/oracles; comment lines aside); and no core/, msg/, nn/ or modules/ file
+# may include a board (a module runs on every board; a board wires the modules, not the reverse).
 # usage: cmake -DROOT=<firmware dir> -P check_firmware_includes.cmake
 if(NOT ROOT)
   message(FATAL_ERROR "check_firmware_includes: pass -DROOT=<firmware dir>")
@@ -12,8 +13,9 @@ set(inc "^[ \t]*#[ \t]*include[ \t]*[<\"](\\.\\./)*")
 # A C/C++ include of a host folder (also through ../), of a host-only library, or of an iostream.
 set(cxx_bad "${inc}((${host_dirs})/|CLI/|CLI11|yaml-cpp/|Eigen/|unsupported/Eigen|(iostream|istream|ostream|fstream|sstream|iomanip)[>\"])")
 set(board_bad "${inc}boards/")
-# CMake that adds or includes a host folder of the repository.
-set(cmake_bad "(add_subdirectory|include)[ \t]*\\([ \t]*\"?\\$\\{(PROJECT_SOURCE_DIR|CMAKE_SOURCE_DIR)\\}/(${host_dirs})/")
+# CMake that names a host folder of the repository: from the top (${PROJECT_SOURCE_DIR}/tests/...) or
+# climbing out of firmware/ (../../tests/...).
+set(cmake_bad "\\$\\{(PROJECT_SOURCE_DIR|CMAKE_SOURCE_DIR)\\}/(${host_dirs})/|\\.\\./(${host_dirs})/")
 file(GLOB_RECURSE files LIST_DIRECTORIES false "${ROOT}/*")
 list(SORT files)
 set(found 0)
@@ -21,6 +23,7 @@ set(scanned 0)
 foreach(f IN LISTS files)
   file(RELATIVE_PATH rel "${ROOT}" "${f}")
   set(patterns "")
+  set(comment "")
   if(f MATCHES "\\.(h|hpp|c|cc|cpp|inc|S)$")
     list(APPEND patterns cxx_bad)
     if(rel MATCHES "^(core|msg|nn|modules)/")
@@ -28,6 +31,7 @@ foreach(f IN LISTS files)
     endif()
   elseif(f MATCHES "(CMakeLists\\.txt|\\.cmake)$")
     list(APPEND patterns cmake_bad)
+    set(comment "^[ \t]*#")
   else()
     continue()
   endif()
@@ -36,10 +40,17 @@ foreach(f IN LISTS files)
   set(n 0)
   foreach(line IN LISTS lines)
     math(EXPR n "${n} + 1")
+    if(comment AND line MATCHES "${comment}")
+      continue()
+    endif()
     foreach(p IN LISTS patterns)
       if(line MATCHES "${${p}}")
         string(STRIP "${line}" text)
-        message("firmware/${rel}:${n}: includes host code: ${text}")
+        if(p MATCHES "^cmake_")
+          message("firmware/${rel}:${n}: names a host folder: ${text}")
+        else()
+          message("firmware/${rel}:${n}: includes host code: ${text}")
+        endif()
         math(EXPR found "${found} + 1")
       endif()
     endforeach()
@@ -49,6 +60,6 @@ if(scanned EQUAL 0)
   message(FATAL_ERROR "check_firmware_includes: no source files under ${ROOT}")
 endif()
 if(found GREATER 0)
-  message(FATAL_ERROR "firmware boundary: ${found} include(s) of host code under ${ROOT}")
+  message(FATAL_ERROR "firmware boundary: ${found} reference(s) to host code under ${ROOT}")
 endif()
 message("firmware boundary: ok (${scanned} files under ${ROOT})")

@@ -28,9 +28,9 @@ for (const d of [minimal, standard, common]) {
     if (!byName.has(cls.MSG_NAME)) { byName.set(cls.MSG_NAME, cls); byId.set(cls.MSG_ID, cls); }
   }
 }
-// The messages nnfc generates (firmware/modules/mavlink/generate_messages.js), read from the header
+// The messages nnfc generates (tools/mavlink/generate_messages.js), read from the header
 // line list there so the two lists cannot drift apart.
-const genSource = fs.readFileSync(path.join(__dirname, '../../firmware/modules/mavlink/generate_messages.js'), 'utf8');
+const genSource = fs.readFileSync(path.join(__dirname, '../../tools/mavlink/generate_messages.js'), 'utf8');
 // Messages node-mavlink lacks (the generator's SUPPLEMENT, e.g. PROTOCOL_VERSION) it cannot write or
 // read; mavlink_gcs.js checks those against the spec's CRC_EXTRA.
 const NAMES = JSON.parse(genSource.match(/const WANTED = (\[[^\]]*\]);/)[1].replace(/'/g, '"').replace(/,\s*\]/, ']'))

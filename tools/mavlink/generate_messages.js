@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Writes the C++ header of the MAVLink messages the firmware speaks (ids, CRC_EXTRA, payload lengths,
 // typed structs with pack/unpack) from node-mavlink's registry, so no layout or CRC_EXTRA is typed by
-// hand. Run by CMake at build time:
+// hand. Run on the build host by CMake (cmake/nnfc_mavlink_messages.cmake) at build time:
 //   node generate_messages.js <node_modules dir> <output header>
 'use strict';
 const fs = require('fs');
@@ -110,7 +110,7 @@ messages.sort((a, b) => a.id - b.id);
 
 const out = [];
 const w = (s = '') => out.push(s);
-w(`// Generated at build time by firmware/modules/mavlink/generate_messages.js from node-mavlink`);
+w(`// Generated at build time by tools/mavlink/generate_messages.js from node-mavlink`);
 w(`// ${version('node-mavlink')} (mavlink-mappings ${version('mavlink-mappings')}). Do not edit.`);
 w('#pragma once');
 w('#include <stddef.h>');
