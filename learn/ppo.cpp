@@ -14,6 +14,17 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr float kLog2Pi = 1.8378770664093453f;
 
+// fn(p, b, e) on the pool for each part p's share [b, e) of n items (a fixed split: the same on every run).
+template <class Fn>
+void for_parts(ThreadPool& pool, int n, Fn&& fn) {
+  const int parts = pool.size();
+  pool.run(parts, [&](int p) {
+    int b, e;
+    split_range(n, parts, p, b, e);
+    if (b < e) fn(p, b, e);
+  });
+}
+
 std::vector<int> layer_sizes(int in, const std::vector<int>& hidden, int out) {
   std::vector<int> s{in};
   s.insert(s.end(), hidden.begin(), hidden.end());
@@ -81,99 +92,114 @@ void Ppo::normalize_obs(const float* raw, float* out, int n) const {
       out[static_cast<std::size_t>(i) * O_ + k] = (raw[static_cast<std::size_t>(i) * O_ + k] - m[k]) * is[k];
 }
 
+// One iteration: the rollout (T_ steps of every env with sampled actions), the value of the state after
+// it, the advantages, the update (train()), then the observation statistics and the iteration's figures.
 IterationStats Ppo::iterate() {
   IterationStats st;
   const auto t_iter = Clock::now();
+  Rollout r = begin_rollout();
+  for (int t = 0; t < T_; ++t) rollout_step(t, r, st);
+  bootstrap_values(r, st);
+  advantages();
+  env_steps_ += static_cast<long>(N_) * T_;
+  st.episodes = r.episodes;
+  st.mean_return = r.episodes ? r.ret_sum / r.episodes : 0;
+  st.mean_length = r.episodes ? r.len_sum / r.episodes : 0;
+  st.env_stats = env_.take_episode_stats();
+
+  train(st);
+  if (cfg_.normalize_obs) obs_stats_.update(obs_raw_.data(), static_cast<long>(N_) * T_);
+  ++iteration_;
+  finish_stats(st, t_iter);
+  return st;
+}
+
+// The exploration noise of this iteration (log_std on its schedule unless learned) and the critic's scale.
+Ppo::Rollout Ppo::begin_rollout() {
   if (!cfg_.learn_log_std) {
     const float f = std::min(1.f, static_cast<float>(iteration_) / std::max(1, cfg_.log_std_schedule_iters));
     for (float& v : log_std_) v = cfg_.init_log_std + f * (cfg_.final_log_std - cfg_.init_log_std);
   }
-  std::vector<float> sigma(A_);
-  float sum_log_std = 0;
+  Rollout r;
+  r.sigma.resize(A_);
   for (int j = 0; j < A_; ++j) {
-    sigma[j] = std::exp(log_std_[j]);
-    sum_log_std += log_std_[j];
+    r.sigma[j] = std::exp(log_std_[j]);
+    r.sum_log_std += log_std_[j];
   }
-  const float vstd = cfg_.normalize_value ? value_stats_.stddev(0) : 1.f;
-  const float vmean = cfg_.normalize_value ? value_stats_.mean(0) : 0.f;
-  double ret_sum = 0, len_sum = 0;
-  int episodes = 0;
+  r.vstd = cfg_.normalize_value ? value_stats_.stddev(0) : 1.f;
+  r.vmean = cfg_.normalize_value ? value_stats_.mean(0) : 0.f;
+  return r;
+}
 
-  auto policy_step = [&](int t, bool sample) {
-    // Forward actor and critic on the current observations; sample actions (fixed split per part).
-    const std::size_t base = static_cast<std::size_t>(t) * N_;
-    float* obs = obs_.data() + base * O_;
-    std::copy(cur_obs_raw_.begin(), cur_obs_raw_.end(), obs_raw_.begin() + base * O_);
-    normalize_obs(cur_obs_raw_.data(), obs, N_);
-    const int parts = pool_.size();
-    pool_.run(parts, [&](int p) {
-      int b, e;
-      split_range(N_, parts, p, b, e);
-      if (b >= e) return;
-      Eigen::Map<const Mat> X(obs + static_cast<std::size_t>(b) * O_, O_, e - b);
-      const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
-      if (!sample) {
-        for (int i = b; i < e; ++i) next_value_[i] = v(0, i - b) * vstd + vmean;
-        return;
-      }
-      const Mat& mu = actor_.forward(X, caches_[2 * p]);
-      Rng rng(cfg_.seed, static_cast<std::uint64_t>(iteration_) * 1000003ull + t, static_cast<std::uint64_t>(p) + 1);
-      for (int i = b; i < e; ++i) {
-        const std::size_t s = base + i;
-        float lp = 0;
-        for (int j = 0; j < A_; ++j) {
-          const float z = static_cast<float>(rng.normal());
-          const float m = mu(j, i - b);
-          mu_[s * A_ + j] = m;
-          act_[s * A_ + j] = m + sigma[j] * z;
-          lp += -0.5f * z * z;
-        }
-        logp_[s] = lp - sum_log_std - 0.5f * A_ * kLog2Pi;
-        val_[s] = v(0, i - b) * vstd + vmean;
-      }
-    });
-  };
-
-  for (int t = 0; t < T_; ++t) {
-    auto t0 = Clock::now();
-    policy_step(t, true);
-    st.t_rollout_forward += seconds_since(t0);
-    const std::size_t base = static_cast<std::size_t>(t) * N_;
-    t0 = Clock::now();
-    env_.step(act_.data() + base * A_, cur_obs_raw_.data(), rew_.data() + base, done_.data() + base,
-              timeout_.data() + base);
-    st.t_sim += seconds_since(t0);
-    for (int i = 0; i < N_; ++i) {
-      const std::size_t s = base + i;
-      ep_return_[i] += rew_[s];
-      ep_length_[i] += 1;
-      if (done_[s]) {
-        ret_sum += ep_return_[i];
-        len_sum += ep_length_[i];
-        ++episodes;
-        ep_return_[i] = 0;
-        ep_length_[i] = 0;
-      }
-      if (cfg_.value_bootstrap && timeout_[s]) rew_[s] += cfg_.gamma * val_[s];
+// Rollout step t: the actions, one step of every env, the episodes that ended, the timeout bootstrap.
+void Ppo::rollout_step(int t, Rollout& r, IterationStats& st) {
+  auto t0 = Clock::now();
+  sample_actions(t, r);
+  st.t_rollout_forward += seconds_since(t0);
+  const std::size_t base = static_cast<std::size_t>(t) * N_;
+  t0 = Clock::now();
+  env_.step(act_.data() + base * A_, cur_obs_raw_.data(), rew_.data() + base, done_.data() + base,
+            timeout_.data() + base);
+  st.t_sim += seconds_since(t0);
+  for (int i = 0; i < N_; ++i) {
+    const std::size_t s = base + i;
+    ep_return_[i] += rew_[s];
+    ep_length_[i] += 1;
+    if (done_[s]) {
+      r.ret_sum += ep_return_[i];
+      r.len_sum += ep_length_[i];
+      ++r.episodes;
+      ep_return_[i] = 0;
+      ep_length_[i] = 0;
     }
+    if (cfg_.value_bootstrap && timeout_[s]) rew_[s] += cfg_.gamma * val_[s];
   }
-  {
-    auto t0 = Clock::now();
-    // Value of the state after the last step (normalized into the spare column block of obs_ scratch).
-    std::vector<float> tmp(static_cast<std::size_t>(N_) * O_);
-    normalize_obs(cur_obs_raw_.data(), tmp.data(), N_);
-    const int parts = pool_.size();
-    pool_.run(parts, [&](int p) {
-      int b, e;
-      split_range(N_, parts, p, b, e);
-      if (b >= e) return;
-      Eigen::Map<const Mat> X(tmp.data() + static_cast<std::size_t>(b) * O_, O_, e - b);
-      const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
-      for (int i = b; i < e; ++i) next_value_[i] = v(0, i - b) * vstd + vmean;
-    });
-    st.t_rollout_forward += seconds_since(t0);
-  }
-  // GAE(lambda), backwards in time.
+}
+
+// Actor and critic on the current observations (stored raw and normalized at step t); the actions sampled
+// around the actor's mean (a fixed split per part, each part its own random stream), their log-probability
+// and the value.
+void Ppo::sample_actions(int t, const Rollout& r) {
+  const std::size_t base = static_cast<std::size_t>(t) * N_;
+  float* obs = obs_.data() + base * O_;
+  std::copy(cur_obs_raw_.begin(), cur_obs_raw_.end(), obs_raw_.begin() + base * O_);
+  normalize_obs(cur_obs_raw_.data(), obs, N_);
+  for_parts(pool_, N_, [&](int p, int b, int e) {
+    Eigen::Map<const Mat> X(obs + static_cast<std::size_t>(b) * O_, O_, e - b);
+    const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
+    const Mat& mu = actor_.forward(X, caches_[2 * p]);
+    Rng rng(cfg_.seed, static_cast<std::uint64_t>(iteration_) * 1000003ull + t, static_cast<std::uint64_t>(p) + 1);
+    for (int i = b; i < e; ++i) {
+      const std::size_t s = base + i;
+      float lp = 0;
+      for (int j = 0; j < A_; ++j) {
+        const float z = static_cast<float>(rng.normal());
+        const float m = mu(j, i - b);
+        mu_[s * A_ + j] = m;
+        act_[s * A_ + j] = m + r.sigma[j] * z;
+        lp += -0.5f * z * z;
+      }
+      logp_[s] = lp - r.sum_log_std - 0.5f * A_ * kLog2Pi;
+      val_[s] = v(0, i - b) * r.vstd + r.vmean;
+    }
+  });
+}
+
+// The value of the state after the last step (next_value_), where GAE starts.
+void Ppo::bootstrap_values(const Rollout& r, IterationStats& st) {
+  auto t0 = Clock::now();
+  std::vector<float> tmp(static_cast<std::size_t>(N_) * O_);
+  normalize_obs(cur_obs_raw_.data(), tmp.data(), N_);
+  for_parts(pool_, N_, [&](int p, int b, int e) {
+    Eigen::Map<const Mat> X(tmp.data() + static_cast<std::size_t>(b) * O_, O_, e - b);
+    const Mat& v = critic_.forward(X, caches_[2 * p + 1]);
+    for (int i = b; i < e; ++i) next_value_[i] = v(0, i - b) * r.vstd + r.vmean;
+  });
+  st.t_rollout_forward += seconds_since(t0);
+}
+
+// GAE(lambda), backwards in time: adv_ and the value targets ret_.
+void Ppo::advantages() {
   for (int i = 0; i < N_; ++i) {
     float last = 0, next_v = next_value_[i];
     for (int t = T_ - 1; t >= 0; --t) {
@@ -186,15 +212,10 @@ IterationStats Ppo::iterate() {
       next_v = val_[s];
     }
   }
-  env_steps_ += static_cast<long>(N_) * T_;
-  st.episodes = episodes;
-  st.mean_return = episodes ? ret_sum / episodes : 0;
-  st.mean_length = episodes ? len_sum / episodes : 0;
-  st.env_stats = env_.take_episode_stats();
+}
 
-  train(st);
-  if (cfg_.normalize_obs) obs_stats_.update(obs_raw_.data(), static_cast<long>(N_) * T_);
-  ++iteration_;
+// The iteration's counters, learning rate, mean exploration std, and the time not in the other phases.
+void Ppo::finish_stats(IterationStats& st, Clock::time_point t_iter) const {
   st.iteration = iteration_;
   st.env_steps = env_steps_;
   st.lr = lr_;
@@ -202,7 +223,6 @@ IterationStats Ppo::iterate() {
   for (float v : log_std_) ms += std::exp(v);
   st.mean_std = ms / A_;
   st.t_other = seconds_since(t_iter) - st.t_sim - st.t_rollout_forward - st.t_train_forward - st.t_train_backward;
-  return st;
 }
 
 void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std,

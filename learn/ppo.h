@@ -3,6 +3,7 @@
 // loss on normalized values, entropy and soft action-bound losses, KL-adaptive learning rate, running
 // observation normalization (folded into the exported first layer).
 #pragma once
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -96,6 +97,20 @@ class Ppo {
  private:
   void normalize_obs(const float* raw, float* out, int n) const;
   void train(IterationStats& st);
+  // iterate()'s phases (ppo.cpp): the rollout, the bootstrap value, the advantages; then train().
+  struct Rollout {
+    std::vector<float> sigma;         // exploration std per action
+    float sum_log_std = 0;            // of the Gaussian's log-probability
+    float vstd = 1, vmean = 0;        // critic output -> value
+    double ret_sum = 0, len_sum = 0;  // over the episodes that ended in the rollout
+    int episodes = 0;
+  };
+  Rollout begin_rollout();                                      // log_std's schedule, the noise, the value scale
+  void rollout_step(int t, Rollout& r, IterationStats& st);     // actions, env step, episode ends
+  void sample_actions(int t, const Rollout& r);                 // actor and critic at step t, sampled actions
+  void bootstrap_values(const Rollout& r, IterationStats& st);  // next_value_: V of the state after the rollout
+  void advantages();                                            // GAE(lambda): adv_, ret_
+  void finish_stats(IterationStats& st, std::chrono::steady_clock::time_point t_iter) const;
   // train()'s pieces (ppo.cpp).
   struct Minibatch;
   void value_targets(std::vector<float>& ret_n, std::vector<float>& val_n);  // normalized
