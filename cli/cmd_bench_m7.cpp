@@ -21,6 +21,7 @@
 #include "../bench/m7/insn_count.h"
 #include "../bench/m7/map_sizes.h"
 #include "command.h"
+#include "data_files.h"
 #include "json_out.h"
 #include "export/quantize.h"
 #include "export/tflite_reader.h"
@@ -48,13 +49,35 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+// The m7 preset's images and map files this command reads, relative to its build directory.
+constexpr const char* kM7Files[] = {
+    "bench/m7/m7_policy_bench_m7.elf",   "bench/m7/m7_policy_bench_portable.elf",
+    "bench/m7/m7_fc_layers_bench.elf",   "bench/m7/m7_neural_step_bench_qemu.elf",
+    "bench/m7/m7_model_file_bench.elf",  "tests/m7/m7_flight_replay.elf",
+    "bench/m7/m7_policy_bench_h743.map", "bench/m7/m7_neural_step_bench_stm32h743.map",
+    "tests/m7/m7_flight_image_h743.map",
+};
+
+// Before any run: every file above under `build`, else one error naming the folder, what is missing there
+// and how to make it.
+void check_m7_build(const fs::path& build) {
+  std::string missing;
+  int n = 0;
+  for (const char* f : kM7Files)
+    if (!fs::exists(build / f)) missing += std::string(n++ ? ", " : "") + f;
+  if (!n) return;
+  const std::string what = fs::is_directory(build)
+                               ? "is missing " + std::to_string(n) + " of the " + std::to_string(std::size(kM7Files)) +
+                                     " files it needs (" + missing + ")"
+                               : "does not exist";
+  throw std::runtime_error("bench m7: the Cortex-M7 build " + build.string() + " " + what +
+                           ": build the m7 preset in the source tree (cmake --preset m7 && cmake --build --preset "
+                           "m7, in " NNFC_SOURCE_DIR ") or give its folder with --build-dir");
+}
+
 // Runs the image under QEMU; `count`: with the instruction counter (slow: every instruction is logged),
 // else plain (for the firmware's own "bench:" lines only).
 Run run_m7(const m7::CountOptions& base, const fs::path& elf, const std::string& qemu_args = "", bool count = true) {
-  if (!fs::exists(elf))
-    throw std::runtime_error(elf.string() +
-                             " not found: build the Cortex-M7 images first "
-                             "(cmake --preset m7 && cmake --build --preset m7)");
   m7::CountOptions o = base;
   o.extra_args = qemu_args;
   const m7::CountResult c = count ? m7::count_instructions(elf.string(), o) : m7::run_image(elf.string(), o);
@@ -264,14 +287,21 @@ void print_text(const Report& r) {
 RegisterBench reg{
     "m7", "Cortex-M7: X500 inference instructions (QEMU) and STM32H743 sizes", [](CLI::App& sub) -> RunFn {
       auto json = std::make_shared<bool>(false);
+      // The images come from the m7 preset's build of the source tree (an installed nnfc has none); the X500
+      // policy from the data folder, as every command finds its default files (data_files.h).
       auto build = std::make_shared<std::string>(std::string(NNFC_SOURCE_DIR) + "/build/m7");
+      auto x500_policy = std::make_shared<std::string>(data_file("models/x500_ppo.tflite"));
       auto qemu = std::make_shared<m7::CountOptions>();
       sub.add_flag("--json", *json, "Print JSON");
       sub.add_option("--build-dir", *build, "The m7 preset's build directory")->capture_default_str();
+      sub.add_option("--policy", *x500_policy, "the X500 policy (.tflite) quantized to int8 and loaded from file")
+          ->capture_default_str()
+          ->check(CLI::ExistingFile);
       sub.add_option("--qemu", qemu->qemu, "QEMU for Arm (Debian's qemu-system-arm)")->capture_default_str();
       sub.add_option("--nm", qemu->nm, "nm for the images' symbols (binutils-arm-none-eabi)")->capture_default_str();
       return [=]() {
         const m7::CountOptions& q = *qemu;
+        check_m7_build(*build);
         const fs::path dir = fs::path(*build) / "bench" / "m7";
         Report r;
         const Run fast = run_m7(q, dir / "m7_policy_bench_m7.elf");
@@ -290,7 +320,7 @@ RegisterBench reg{
         r.step = per_pass(step, dir / "m7_neural_step_bench_qemu.elf");
         for (const auto& [k, v] : step.values) r.values[k] = v;
         // nnfc's X500 policy in int8, made here by export/, read by the M7 image at run time (semihosting).
-        const fs::path x500 = fs::path(NNFC_SOURCE_DIR) / "models" / "x500_ppo.tflite";
+        const fs::path x500 = *x500_policy;
         const fs::path int8_file =
             fs::temp_directory_path() / ("nnfc_bench_m7_x500_int8_" + std::to_string(getpid()) + ".tflite");
         write_int8_x500(x500, int8_file);

@@ -41,6 +41,11 @@ expect_error fly_alt "--takeoff-alt" -- fly --takeoff-alt -1
 expect_error fly_mass "--mass-scale" -- fly --mass-scale 0
 expect_error fly_latency "--latency-s" -- fly --latency-s -1
 
+# bench m7 without the m7 build: the error names the folder it looked in and how to make it.
+expect_error bench_m7_nobuild "the Cortex-M7 build $tmp/no_m7 does not exist.*cmake --preset m7.*--build-dir" -- bench m7 --build-dir "$tmp/no_m7"
+mkdir -p part_m7/bench/m7
+expect_error bench_m7_partial "part_m7 is missing 9 of the 9 files it needs \\(bench/m7/m7_policy_bench_m7.elf, " -- bench m7 --build-dir part_m7
+
 # export: every option is checked before any file is written.
 expect_error export_cdir "--c-array" -- export "$policy" -o m.tflite --c-array nodir/m.c
 expect_error export_robot "missing.yaml" -- export "$policy" -o m.tflite --px4 px4 --robot missing.yaml
