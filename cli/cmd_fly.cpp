@@ -15,6 +15,7 @@
 #include "sitl/controllers.h"
 #include "sitl/square_flight.h"
 #include "json_out.h"
+#include "output_files.h"
 #include "square_run.h"
 #ifdef NNFC_HAVE_HITL
 #include "sitl/hitl.h"
@@ -193,8 +194,7 @@ int run_fly(const FlyArgs& a) {
     if (addon.after_flight) addon.after_flight(sitl, flight);
 
   if (!a.csv.empty()) {
-    auto dir = std::filesystem::path(a.csv).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
+    make_parent(a.csv);
     sitl::write_flight_csv(flight, a.csv);
   }
   const auto& s = flight.summary;

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "modules/logger/logger.h"
+#include "output_files.h"
 #include "plot/flight_figure.h"
 #include "sitl/controllers.h"
 #include "sitl/sitl.h"
@@ -29,11 +30,6 @@ struct FlyLog {
 FlyLog& state() {
   static FlyLog s;
   return s;
-}
-
-void make_parent(const std::string& path) {
-  const auto dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
 }
 
 void write_figure(const FlyLog& s, const sitl::SquareFlight& flight) {

@@ -3,8 +3,9 @@
 // default (QGroundControl listens there), --mavlink udp:HOST:PORT for another, answering from the port
 // it sends from. The vehicle is the board's modules plus every registered controller (the neural mode
 // among them), with the robot's parameter file: the parameters `nnfc params` lists. A policy uploaded by
-// MAVLink FTP flies after MAV_CMD_USER_1 (modules/mavlink/link_policy.h); --ulog FILE logs the flight,
-// with the SHA-256 and metadata of every policy the neural mode flew.
+// MAVLink FTP flies after MAV_CMD_USER_1 (modules/mavlink/link_policy.h); -o BASE logs the flight to
+// BASE.ulg (or --ulog FILE, as `nnfc fly` names its outputs), with the SHA-256 and metadata of every policy
+// the neural mode flew.
 #ifdef NNFC_HAVE_MAVLINK_LINK
 #include <atomic>
 #include <chrono>
@@ -17,6 +18,7 @@
 
 #include "command.h"
 #include "data_files.h"
+#include "output_files.h"
 #include "modules/logger/logger.h"
 #include "modules/mavlink/link_policy.h"
 #include "sim/robot_config.h"
@@ -37,6 +39,7 @@ struct SitlArgs {
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string params;
   std::string policy;
+  std::string out;   // -o: BASE.ulg unless --ulog; "": none
   std::string ulog;  // "": none
   std::string mavlink = "udp:127.0.0.1:14550";
   int local_port = 0;
@@ -67,6 +70,7 @@ int run_sitl(const SitlArgs& a) {
   std::unique_ptr<ulog::FileSink> sink;
   std::unique_ptr<logger::Logger> log;
   if (!a.ulog.empty()) {  // after the modules, so it logs their outputs of each step
+    make_parent(a.ulog);
     sink = std::make_unique<ulog::FileSink>(a.ulog);
     log = std::make_unique<logger::Logger>(sitl.context(), *sink, "sitl");
     if (!log->init(logger::kSitlTopics)) throw std::runtime_error(a.ulog + ": " + log->error());
@@ -140,10 +144,15 @@ RegisterCommand reg{
       sub.add_option("--speed", a->speed, "times real time (0: as fast as possible)")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--ulog", a->ulog, "ULog of the flight (with every policy the neural mode flew)");
+      sub.add_option("-o,--out", a->out, "base of the output file: BASE.ulg (overridden by --ulog; default none)");
+      CLI::Option* ulog = sub.add_option(
+          "--ulog", a->ulog, "ULog of the flight, with every policy the neural mode flew (default BASE.ulg)");
       sub.add_option("--seed", a->seed, "sensor noise and disturbance seed")->capture_default_str();
       sub.add_flag("--quiet", a->quiet, "no summary at the end");
-      return [a]() { return run_sitl(*a); };
+      return [a, ulog]() {
+        if (!ulog->count()) a->ulog = a->out.empty() ? "" : a->out + ".ulg";
+        return run_sitl(*a);
+      };
     }};
 
 }  // namespace

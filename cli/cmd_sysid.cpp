@@ -13,6 +13,7 @@
 
 #include "command.h"
 #include "data_files.h"
+#include "output_files.h"
 #include "plot/figure.h"
 #include "sim/robot_config.h"
 #include "sysid/flight_data.h"
@@ -42,11 +43,6 @@ std::string value_text(double v, const std::string& unit) {
   char b[64];
   std::snprintf(b, sizeof b, "%.5g%s%s", v, unit.empty() ? "" : " ", unit.c_str());
   return b;
-}
-
-void make_parent(const std::string& path) {
-  const auto dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
 }
 
 int run_sysid(const SysidArgs& a) {
