@@ -37,6 +37,22 @@ std::string image() {
   return e ? e : source("build/m7/firmware/boards/cortex_m7/nnfc_m7_hitl.elf");
 }
 
+// The SITL twin of both flights below, as `nnfc fly` sets it up: the x500 (seed 1) in *sitl, the neural
+// controller flying `policy` ("" the board's default) prepared on it, the robot's parameter file loaded.
+// The returned PreparedController holds the controller's resources: keep it for the flight.
+PreparedController make_twin(std::unique_ptr<Sitl>& sitl, const std::string& policy) {
+  const std::string robot_file = source("configs/robots/x500.yaml");
+  const sim::RobotConfig robot = sim::load_robot_config(robot_file);
+  SitlOptions so;
+  so.seed = 1;
+  sitl = std::make_unique<Sitl>(robot, so);
+  ControllerOptions co;
+  co.policy = policy;
+  PreparedController prepared = find_controller("neural")->prepare(*sitl, co);
+  load_param_file(default_param_file(robot_file, robot.name), sitl->params(), &robot);
+  return prepared;
+}
+
 // One flight as `nnfc fly` sets it up (neural controller, the robot's parameter file, the square
 // mission), shortened; `hitl` attached when given options.
 struct Flight {
@@ -52,17 +68,9 @@ struct Flight {
 Flight fly(const HitlOptions* hitl, double test_time = 0.4, const std::string& policy = "",
            const std::function<void(Hitl&)>& before = {}) {
   Flight f;
-  const std::string robot_file = source("configs/robots/x500.yaml");
-  const sim::RobotConfig robot = sim::load_robot_config(robot_file);
-  SitlOptions so;
-  so.seed = 1;
-  f.sitl = std::make_unique<Sitl>(robot, so);
+  const PreparedController prepared = make_twin(f.sitl, policy);
   Sitl& sitl = *f.sitl;
-  ControllerOptions co;
-  co.policy = policy;
-  const PreparedController prepared = find_controller("neural")->prepare(sitl, co);
-  load_param_file(default_param_file(robot_file, robot.name), sitl.params(), &robot);
-  load_param_file(source("configs/missions/square.yaml"), sitl.params(), &robot);
+  load_param_file(source("configs/missions/square.yaml"), sitl.params(), &sitl.robot());
   apply_param_override("NN_TEST_TIME=" + std::to_string(test_time), sitl.params(), "test");
   sitl.add_step_observer([&f](const Sitl& s) { f.applied.push_back(s.applied_commands()); });
   if (hitl) {
@@ -92,16 +100,8 @@ struct HoldFlight {
 
 HoldFlight fly_neural_hold(const HitlOptions* hitl, const std::string& policy, double hold_s) {
   HoldFlight f;
-  const std::string robot_file = source("configs/robots/x500.yaml");
-  const sim::RobotConfig robot = sim::load_robot_config(robot_file);
-  SitlOptions so;
-  so.seed = 1;
-  f.sitl = std::make_unique<Sitl>(robot, so);
+  const PreparedController prepared = make_twin(f.sitl, policy);
   Sitl& sitl = *f.sitl;
-  ControllerOptions co;
-  co.policy = policy;
-  const PreparedController prepared = find_controller("neural")->prepare(sitl, co);
-  load_param_file(default_param_file(robot_file, robot.name), sitl.params(), &robot);
   const int neural = sitl.commander().mode_id(prepared.flight_mode.c_str());
   sitl.add_step_observer([&f, &sitl, neural](const Sitl& s) {
     f.applied.push_back(s.applied_commands());
