@@ -4,6 +4,11 @@ policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
 episode_s: 5
 crash_distance: 6.5          # m from the target
+# As the neural module flies (NN_YAW_SLEW, its safety envelope): the heading asked for turns from the
+# start's toward the target's at 90 deg/s, and an envelope fault ends the episode as a crash. Deployed
+# eval 56% -> 76% (slew) -> 86% (and the envelope), square overshoot 0.12 -> 0.03 m.
+heading_slew_deg_s: 90
+envelope_termination: true
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
   position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
@@ -35,6 +40,8 @@ reward:
   pos_far_scale: 1.0
   pos_near_weight: 2.0
   pos_near_scale: 0.1
+  # Minus 0.3 x distance: far starts keep a slope the exponentials lose (eval 86% -> 92%).
+  pos_linear_weight: 0.3
   # Orientation split into tilt and heading (reward.ori_* stays available, off here): heading counts for
   # half of staying level, so a large yaw error never pays for flipping over.
   ori_weight: 0.0
@@ -48,7 +55,7 @@ reward:
   lin_vel_weight: 0.02
   ang_vel_weight: 0.01
   action_weight: 0.01
-  action_rate_weight: 0.015
+  action_rate_weight: 0.03     # 0.015: hold std 0.0092-0.0100 in SITL, 0.03: 0.0075-0.0082
   # Plus 3 per step within 4 cm: the eval's own success test (5 cm by 2 s and after), 1 cm inside it.
   # Eval 57% -> 77% (weight 1) -> 84% (weight 3).
   pos_arrive_weight: 3.0
@@ -56,7 +63,9 @@ reward:
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  max_env_steps: 80740352    # 616 iterations (the shipped x500_ppo); about 3 min on a quiet 2-core machine
+  # 320 iterations (the shipped x500_ppo), about 2 min on a 2-core machine: the eval's bar is first met at
+  # 26.2M steps; longer runs drift rougher (hold std 0.0076 here, 0.0087 at 616 iterations).
+  max_env_steps: 41943040
   max_minutes: 30
   checkpoint_every: 50
 ppo:

@@ -5,6 +5,9 @@ policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
 episode_s: 5
 crash_distance: 6.5          # m from the target
+# The deployed heading slew and safety envelope in training, as position.yaml (deployed eval 69% -> 93%).
+heading_slew_deg_s: 90
+envelope_termination: true
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
   position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
@@ -34,6 +37,7 @@ reward:
   pos_far_scale: 2.0
   pos_near_weight: 2.0
   pos_near_scale: 0.1
+  pos_linear_weight: 0.3      # as position.yaml
   # Orientation split into tilt and heading (reward.ori_* stays available, off here): heading counts for
   # half of staying level, so a large yaw error never pays for flipping over.
   ori_weight: 0.0
@@ -47,13 +51,13 @@ reward:
   lin_vel_weight: 0.01
   ang_vel_weight: 0.01
   action_weight: 0.01
-  action_rate_weight: 0.015
+  action_rate_weight: 0.05     # 0.03: hold std 0.0125, 0.05: 0.0109, 0.1: 0.0089 but eval 86%
   pos_arrive_weight: 3.0       # as position.yaml: +3 per step within 4 cm
   pos_arrive_radius: 0.04
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  max_env_steps: 72220672    # 551 iterations (the shipped lmf_ppo); about 3 min on a quiet 2-core machine
+  max_env_steps: 41943040    # 320 iterations (the shipped lmf_ppo): 551 reached 93% too, rougher (0.0115)
   max_minutes: 30
   checkpoint_every: 50
 ppo:
