@@ -145,6 +145,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     return e.check_state(q, v, w, 0.f) != neural_control::Fault::kNone ||
            e.check_command(p, v, target_a, hover_thrust, 0.f) != neural_control::Fault::kNone;
   };
+  const float hover_command = core::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
   for (int i = 0; i < n; ++i) {
     Rng rng(opt.seed, 0xE7A2ull, static_cast<std::uint64_t>(i));
     sim::VehicleStateT<float> s;
@@ -176,8 +177,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     d.att.subscribe(t.vehicle_attitude);
     d.lpos.subscribe(t.vehicle_local_position);
     // Until the estimator has a full state the motors hold the start's hover thrust.
-    const float c = core::thrust_to_command(static_cast<float>(hover_n_per_motor), max_thrust[0], thr_fac[0]);
-    for (int j = 0; j < M; ++j) d.board->vehicle().set_command(j, c);
+    for (int j = 0; j < M; ++j) d.board->vehicle().set_command(j, hover_command);
     d.envelope.configure(envelope_params, d.board->airframe());
     d.envelope.reset(kHomeZ);
     auto& ps = r.per_start[i];
@@ -319,6 +319,12 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         break;
       }
     ps.actuation = metrics::actuation_quality(d.commands, rate_hz, {hold});
+    // The largest one-step change also counts the step from the hover command before the start to the
+    // policy's first (in flight: the cascade's last command, or the policy's own before a setpoint jump).
+    if (!d.commands.empty())
+      for (const float u : d.commands.front())
+        ps.actuation.max_abs_change =
+            std::max(ps.actuation.max_abs_change, std::abs(static_cast<double>(u) - hover_command));
     if (ps.envelope_fault) ++r.envelope_trips;  // crashed or not
     if (d.crashed) {
       ++r.crashes;

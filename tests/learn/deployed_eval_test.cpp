@@ -155,9 +155,13 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   EXPECT_EQ(low.envelope_trips, o.starts);
   EXPECT_EQ(low.starts_redrawn, 0);
   EXPECT_EQ(low.successes, 0);
+  // Motors off all along: the one change is the step from the hover command before the start to 0.
+  const double hover_command =
+      std::sqrt(nnfc::sim::hover_thrust_per_motor(s.robot, nnfc::sim::kStandardGravity) / s.robot.motors[0].max_thrust);
   for (const auto& st : low.per_start) {
     EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kPredictedGround));
     EXPECT_LT(st.envelope_fault_s, 0.3);
+    EXPECT_NEAR(st.actuation.max_abs_change, hover_command, 1e-6);
   }
   // The hover policy under that floor is no fault; without the envelope the falling flights trip nothing.
   EXPECT_EQ(evaluate_position(s.robot, s.task, hover, o).envelope_trips, 0);
