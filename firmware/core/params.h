@@ -9,6 +9,18 @@ namespace nnfc::core {
 
 enum class ParamType : uint8_t { Float, Int32 };
 
+// A parameter's one-line description is read on the host only (`nnfc params`, the docs; MAVLink's
+// parameter protocol and the ULog carry names and values): the Cortex-M7 build sets
+// NNFC_PARAM_DESCRIPTIONS 0 and keeps the tables without them (1.1 KB of the neural module's flash).
+#ifndef NNFC_PARAM_DESCRIPTIONS
+#define NNFC_PARAM_DESCRIPTIONS 1
+#endif
+#if NNFC_PARAM_DESCRIPTIONS
+#define NNFC_PARAM_TEXT(text) text
+#else
+#define NNFC_PARAM_TEXT(text) ""
+#endif
+
 struct ParamDef {
   const char* name;
   ParamType type;
@@ -16,7 +28,7 @@ struct ParamDef {
   float min;
   float max;
   const char* unit;         // "m/s", "1/s", "" ...
-  const char* description;  // one line
+  const char* description;  // one line, NNFC_PARAM_TEXT("...") ("" on the target)
 };
 
 enum class ParamResult : uint8_t {

@@ -5,15 +5,18 @@
 namespace nnfc::commander {
 using core::ParamType;
 inline constexpr core::ParamDef kParams[] = {
-    {"COM_DISARM_LAND", ParamType::Float, 2.f, 0.f, 20.f, "s", "disarm this long after landing (0: never)"},
+    {"COM_DISARM_LAND", ParamType::Float, 2.f, 0.f, 20.f, "s",
+     NNFC_PARAM_TEXT("disarm this long after landing (0: never)")},
     {"COM_DISARM_PRFLT", ParamType::Float, 10.f, 0.f, 60.f, "s",
-     "disarm if no takeoff this long after arming (0: never)"},
-    {"COM_OF_LOSS_T", ParamType::Float, 1.f, 0.f, 60.f, "s", "offboard setpoint timeout before failsafe"},
-    {"MIS_TAKEOFF_ALT", ParamType::Float, 2.5f, 0.2f, 100.f, "m", "takeoff altitude when the command gives none"},
-    {"MPC_TKO_SPEED", ParamType::Float, 1.5f, 0.1f, 5.f, "m/s", "takeoff climb rate"},
-    {"MPC_LAND_SPEED", ParamType::Float, 0.7f, 0.1f, 3.f, "m/s", "landing descent rate"},
+     NNFC_PARAM_TEXT("disarm if no takeoff this long after arming (0: never)")},
+    {"COM_OF_LOSS_T", ParamType::Float, 1.f, 0.f, 60.f, "s",
+     NNFC_PARAM_TEXT("offboard setpoint timeout before failsafe")},
+    {"MIS_TAKEOFF_ALT", ParamType::Float, 2.5f, 0.2f, 100.f, "m",
+     NNFC_PARAM_TEXT("takeoff altitude when the command gives none")},
+    {"MPC_TKO_SPEED", ParamType::Float, 1.5f, 0.1f, 5.f, "m/s", NNFC_PARAM_TEXT("takeoff climb rate")},
+    {"MPC_LAND_SPEED", ParamType::Float, 0.7f, 0.1f, 3.f, "m/s", NNFC_PARAM_TEXT("landing descent rate")},
     {"COM_POS_FS_DELAY", ParamType::Float, 0.3f, 0.f, 2.f, "s",
-     "position estimate stale this long (beyond its 100 ms) before a classical mode descends"},
+     NNFC_PARAM_TEXT("position estimate stale this long (beyond its 100 ms) before a classical mode descends")},
 };
 
 // The values of kParams as the commander and its modes use them: read from the store when it changed

@@ -7,16 +7,18 @@ namespace nnfc::setpoint_square {
 namespace {
 using core::ParamType;
 inline constexpr core::ParamDef kParams[] = {
-    {"NN_TEST_DIST", ParamType::Float, 0.7f, 0.f, 10.f, "m", "half side of the test square"},
-    {"NN_TEST_TIME", ParamType::Float, 5.f, 0.1f, 60.f, "s", "time at each setpoint"},
-    {"NN_TEST_CLK", ParamType::Int32, 1.f, 0.f, 1.f, "", "1: corners (d,d) (d,-d) (-d,-d) (-d,d); 0: reverse"},
-    {"NN_TEST_ALT", ParamType::Float, 1.f, 0.f, 100.f, "m", "altitude of the square (z = -alt NED)"},
-    {"NN_TEST_YAW", ParamType::Float, 0.f, -180.f, 180.f, "deg", "heading of the mission's setpoints (NED, 0 north)"},
-    {"NN_TEST_SHAPE", ParamType::Int32, 0.f, 0.f, 1.f, "", "0: the square; 1: a figure-eight"},
-    {"NN_F8_X", ParamType::Float, 1.5f, 0.f, 10.f, "m", "figure-eight: x amplitude (x = X sin(wt))"},
-    {"NN_F8_Y", ParamType::Float, 0.75f, 0.f, 10.f, "m", "figure-eight: y amplitude (y = Y sin(2wt))"},
-    {"NN_F8_PERIOD", ParamType::Float, 6.7f, 1.f, 120.f, "s", "figure-eight: time of one loop"},
-    {"NN_F8_LOOPS", ParamType::Int32, 2.f, 1.f, 20.f, "", "figure-eight: loops flown"},
+    {"NN_TEST_DIST", ParamType::Float, 0.7f, 0.f, 10.f, "m", NNFC_PARAM_TEXT("half side of the test square")},
+    {"NN_TEST_TIME", ParamType::Float, 5.f, 0.1f, 60.f, "s", NNFC_PARAM_TEXT("time at each setpoint")},
+    {"NN_TEST_CLK", ParamType::Int32, 1.f, 0.f, 1.f, "",
+     NNFC_PARAM_TEXT("1: corners (d,d) (d,-d) (-d,-d) (-d,d); 0: reverse")},
+    {"NN_TEST_ALT", ParamType::Float, 1.f, 0.f, 100.f, "m", NNFC_PARAM_TEXT("altitude of the square (z = -alt NED)")},
+    {"NN_TEST_YAW", ParamType::Float, 0.f, -180.f, 180.f, "deg",
+     NNFC_PARAM_TEXT("heading of the mission's setpoints (NED, 0 north)")},
+    {"NN_TEST_SHAPE", ParamType::Int32, 0.f, 0.f, 1.f, "", NNFC_PARAM_TEXT("0: the square; 1: a figure-eight")},
+    {"NN_F8_X", ParamType::Float, 1.5f, 0.f, 10.f, "m", NNFC_PARAM_TEXT("figure-eight: x amplitude (x = X sin(wt))")},
+    {"NN_F8_Y", ParamType::Float, 0.75f, 0.f, 10.f, "m", NNFC_PARAM_TEXT("figure-eight: y amplitude (y = Y sin(2wt))")},
+    {"NN_F8_PERIOD", ParamType::Float, 6.7f, 1.f, 120.f, "s", NNFC_PARAM_TEXT("figure-eight: time of one loop")},
+    {"NN_F8_LOOPS", ParamType::Int32, 2.f, 1.f, 20.f, "", NNFC_PARAM_TEXT("figure-eight: loops flown")},
 };
 }  // namespace
 
