@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "modules/neural_control/default_policy.h"
-#include "modules/neural_control/inference_cost.h"
 
 namespace nnfc::neural_control {
 
@@ -40,7 +39,7 @@ std::shared_ptr<NeuralSitl> add_neural_controller(sitl::Sitl& sitl, const std::s
   r->module->set_mode_id(r->mode_id);
   r->module->set_timing_clock(r->cpu_clock);
   // The budget is judged on the target's modeled time, not the host's (inference_cost.h).
-  r->module->set_modeled_inference_us(modeled_inference_us(r->module->model()));
+  r->module->model_inference_time();
   return r;
 }
 

@@ -10,13 +10,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-# The inference budget is judged on host timing in SITL for now (a rare failsafe on a slow moment would
-# change the flight): out of the way here, this test is about everything else being deterministic.
-budget="--param NN_INF_BUDGET_US=100000"
-
-# The main job's flight, twice, from another folder.
-"$nnfc" fly $budget --csv a.csv >out_a.txt 2>&1 || fail "nnfc fly from $tmp: $(cat out_a.txt)"
-"$nnfc" fly $budget --csv b.csv >out_b.txt 2>&1 || fail "second nnfc fly: $(cat out_b.txt)"
+# The main job's flight, twice, from another folder (its inference budget judged on the modeled target
+# time, so host timing cannot change it).
+"$nnfc" fly --csv a.csv >out_a.txt 2>&1 || fail "nnfc fly from $tmp: $(cat out_a.txt)"
+"$nnfc" fly --csv b.csv >out_b.txt 2>&1 || fail "second nnfc fly: $(cat out_b.txt)"
 [ "$(wc -l <a.csv)" -gt 1000 ] || fail "a.csv has $(wc -l <a.csv) lines"
 cmp a.csv b.csv || fail "the same nnfc fly command gave two different flight CSVs"
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "modules/neural_control/inference_cost.h"
 #include "policies.h"
 #include "sim/robot_config.h"
 #include "sitl/neural_controller.h"
@@ -282,6 +283,19 @@ TEST(NeuralSitl, InferenceBudgetIgnoresHostTiming) {
   EXPECT_EQ(f.mode(), f.neural->mode_id);
   EXPECT_GE(f.neural->module->last_report().inference_time, 1500) << "the report still shows the measured time";
   f.neural->module->set_timing_clock(f.neural->cpu_clock);
+}
+
+// A policy switched in (the MAVLink upload) is judged on its own modeled time, not its predecessor's:
+// a 15-4 network models far cheaper than the shipped 15-64-32-4.
+TEST(NeuralSitl, ModeledInferenceTimeFollowsASwitchedPolicy) {
+  const nt::AlignedBlob small = nt::constant_policy({0.f, 0.f, 0.f, 0.f});
+  Flight f;
+  const uint32_t shipped = f.neural->module->modeled_inference_us();
+  ASSERT_EQ(shipped, nc::modeled_inference_us(f.neural->module->model()));
+  nnfc::nn::Error e;
+  ASSERT_TRUE(f.neural->module->switch_model(small.data, small.size, &e)) << e.message;
+  EXPECT_EQ(f.neural->module->modeled_inference_us(), nc::modeled_inference_us(f.neural->module->model()));
+  EXPECT_LT(f.neural->module->modeled_inference_us(), shipped / 2);
 }
 
 TEST(NeuralSitl, FailsafeInferenceOverModeledBudget) {

@@ -6,6 +6,7 @@
 #include "core/math.h"
 #include "core/text_builder.h"
 #include "modules/neural_control/action_mapping.h"
+#include "modules/neural_control/inference_cost.h"
 #include "modules/neural_control/neural_control_params.h"
 
 namespace nnfc::neural_control {
@@ -94,9 +95,15 @@ bool NeuralControl::use_model(const nn::ModelBase& model, nn::Error* error) {
   if (fits(model, &policy_, err) && interp_.init(model, arena_, sizeof arena_, err) == nn::Status::kOk) {
     model_ = &model;
     model_ok_ = true;
+    if (model_time_) modeled_inference_us_ = neural_control::modeled_inference_us(model);
   }
   publish_status();  // ready or not: the commander's entry check follows
   return model_ok_;
+}
+
+void NeuralControl::model_inference_time() {
+  model_time_ = true;
+  if (model_ok_) modeled_inference_us_ = neural_control::modeled_inference_us(*model_);
 }
 
 bool NeuralControl::switch_model(const void* data, size_t size, nn::Error* error) {

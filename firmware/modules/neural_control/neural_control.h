@@ -101,6 +101,9 @@ class NeuralControl final : public core::WorkItem {
   // inference_time stays the measured one.
   void set_modeled_inference_us(uint32_t us) { modeled_inference_us_ = us; }
   uint32_t modeled_inference_us() const { return modeled_inference_us_; }
+  // The modeled time of inference_cost.h for the policy flying now, kept up to date on every switch
+  // (an uploaded policy of another size gets its own figure).
+  void model_inference_time();
 
   Fault fault() const { return fault_; }
   bool active() const { return active_; }
@@ -148,6 +151,7 @@ class NeuralControl final : public core::WorkItem {
   Envelope envelope_;
   uint32_t inference_budget_us_ = 1000;
   uint32_t modeled_inference_us_ = 0;
+  bool model_time_ = false;  // model_inference_time(): recompute modeled_inference_us_ per policy
   float thr_mdl_fac_ = 0.f;
 
   int mode_id_ = -1;
