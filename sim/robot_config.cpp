@@ -267,7 +267,10 @@ RobotConfig load_robot_config(const std::string& path) {
   try {
     text = read_config_file(path, "robot config");
   } catch (const std::runtime_error& e) {
-    throw ConfigError(path, "(file)", std::string(e.what()).substr(path.size() + 2));
+    // "PATH: robot config file: PROBLEM" from the reader: keep its key and problem as they are.
+    const std::string rest = std::string(e.what()).substr(path.size() + 2);
+    const auto colon = rest.find(": ");
+    throw ConfigError(path, rest.substr(0, colon), colon == std::string::npos ? rest : rest.substr(colon + 2));
   }
   return parse_robot_config(text, path);
 }

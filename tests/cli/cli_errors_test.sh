@@ -37,6 +37,18 @@ expect_error eval_starts0 "--starts" -- eval --policy "$policy" --starts 0
 expect_error eval_policy_dir "--policy" -- eval --policy "$src/models"
 expect_error eval_task_dir "$src/configs" -- eval --policy "$policy" --task "$src/configs"
 
+# Files that are folders, missing or empty: the error names the file and what it is for.
+mkdir -p adir
+: >empty.yaml
+for opt in mission robot params; do
+  case $opt in mission) what="mission file" ;; robot) what="robot config file" ;; params) what="parameter file" ;; esac
+  expect_error "fly_${opt}_dir" "^nnfc: error: adir: $what: is a directory\$" -- fly --$opt adir -o ""
+  expect_error "fly_${opt}_missing" "^nnfc: error: nope.yaml: $what: does not exist\$" -- fly --$opt nope.yaml -o ""
+done
+expect_error fly_mission_empty "empty.yaml: mission file: is empty" -- fly --mission empty.yaml -o ""
+expect_error fly_robot_empty "empty.yaml: robot config file: is empty" -- fly --robot empty.yaml -o ""
+expect_error eval_task_missing "nope.yaml: task config file: does not exist" -- eval --policy "$policy" --task nope.yaml
+
 expect_error fly_alt "--takeoff-alt" -- fly --takeoff-alt -1
 expect_error fly_mass "--mass-scale" -- fly --mass-scale 0
 expect_error fly_latency "--latency-s" -- fly --latency-s -1
