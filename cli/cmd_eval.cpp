@@ -1,6 +1,6 @@
-// `nnfc eval`: flies a policy (.tflite through the firmware nn engine, or a training checkpoint) over
-// seeded start states (learn/evaluate.h: as deployed on SITL's sensors and estimator, under the neural
-// module's safety envelope; or --ideal); success rate, envelope trips, hover error, time to reach.
+// `nnfc eval`: flies a policy (--policy: a .tflite through the firmware nn engine; --checkpoint: a training checkpoint)
+// over seeded start states (learn/evaluate.h: as deployed on SITL's sensors and estimator, under the neural module's
+// safety envelope; or --ideal); success rate, envelope trips, hover error, time to reach.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,7 +29,7 @@ namespace {
 struct EvalArgs {
   // The shipped x500 and its task by default, as `nnfc fly` flies the x500 (README: `nnfc eval --policy F`).
   std::string robot = data_file("configs/robots/x500.yaml"), task = data_file("configs/tasks/position.yaml");
-  std::string policy, starts_csv, trace_csv, observations_csv;
+  std::string policy, checkpoint, starts_csv, trace_csv, observations_csv;
   int trace_start = 0;
   std::optional<double> rate;
   std::optional<int> substeps, starts;
@@ -38,10 +38,6 @@ struct EvalArgs {
   bool ideal = false;
   bool no_envelope = false;
 };
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 int run_eval(const EvalArgs& a) {
   const auto robot = sim::load_robot_config(a.robot);
@@ -57,8 +53,9 @@ int run_eval(const EvalArgs& a) {
   if (a.starts) eo.starts = *a.starts;
   if (a.seed) eo.seed = *a.seed;
   if (!a.trace_csv.empty()) eo.trace_start = a.trace_start;
-  const learn::BatchPolicy policy = ends_with(a.policy, ".tflite") ? tflite_batch_policy(a.policy)
-                                                                   : learn::dense_policy(learn::load_policy(a.policy));
+  const learn::BatchPolicy policy =
+      a.checkpoint.empty() ? tflite_batch_policy(a.policy) : learn::dense_policy(learn::load_policy(a.checkpoint));
+  const std::string& label = a.checkpoint.empty() ? a.policy : a.checkpoint;
   eo.observations_every = a.observations_csv.empty() ? 0 : 10;
   const auto r = learn::evaluate_position(robot, task, policy, eo);
   if (!a.observations_csv.empty()) {
@@ -116,9 +113,9 @@ int run_eval(const EvalArgs& a) {
       std::printf(
           "%s on %s, as deployed (SITL sensors and estimator, policy at %.0f Hz): %d starts up to %g m per axis "
           "and %g m/s from the target\n",
-          a.policy.c_str(), robot.name.c_str(), r.control_rate_hz, r.starts, eo.position, eo.speed);
+          label.c_str(), robot.name.c_str(), r.control_rate_hz, r.starts, eo.position, eo.speed);
     else
-      std::printf("%s on %s, ideal (true state) at %g Hz: %d starts %g m from the target\n", a.policy.c_str(),
+      std::printf("%s on %s, ideal (true state) at %g Hz: %d starts %g m from the target\n", label.c_str(),
                   robot.name.c_str(), eo.rate_hz, r.starts, eo.distance);
     std::printf("  success (within %g m by %g s and after%s): %d/%d = %.1f%%, crashes %d\n", eo.tolerance, eo.reach_s,
                 eo.deployed && eo.envelope ? ", no envelope fault" : "", r.successes, r.starts, 100 * r.success_rate,
@@ -180,19 +177,21 @@ int run_eval(const EvalArgs& a) {
   std::fprintf(
       stderr,
       "nnfc eval: %s: below the quality bar: success %d/%d = %.1f%% (needs >= 95%%), hold std %s (needs <= %g)%s\n",
-      a.policy.c_str(), r.successes, r.starts, 100 * r.success_rate, text_num(r.actuation.hold_std, 4).c_str(),
+      label.c_str(), r.successes, r.starts, 100 * r.success_rate, text_num(r.actuation.hold_std, 4).c_str(),
       task.eval_hold_std_max, r.crashes == r.starts ? "; every start crashed" : "");
   return 2;
 }
 
 RegisterCommand reg{
-    "eval", "Fly a policy (.tflite or checkpoint) over seeded starts: success rate, hover error, time to reach",
+    "eval", "Fly a policy (.tflite, or a checkpoint) over seeded starts: success rate, hover error, time to reach",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<EvalArgs>();
       sub.add_option("--robot", a->robot, "robot config (configs/robots/*.yaml)")->capture_default_str();
       sub.add_option("--task", a->task, "task config (configs/tasks/*.yaml)")->capture_default_str();
-      sub.add_option("--policy", a->policy, ".tflite (run by the firmware nn engine) or a training checkpoint")
-          ->required();
+      auto* pol = sub.add_option("--policy", a->policy, "policy to fly (.tflite, run by the firmware nn engine)");
+      auto* ckpt = sub.add_option("--checkpoint", a->checkpoint, "a training checkpoint instead (nnfc train's .ckpt)");
+      pol->excludes(ckpt);
+      ckpt->excludes(pol);
       sub.add_flag("--ideal", a->ideal,
                    "the policy on the true state at the task's rate, starts --distance away (the training view)");
       sub.add_flag("--no-envelope", a->no_envelope,
@@ -217,10 +216,13 @@ RegisterCommand reg{
           "--starts-csv", a->starts_csv,
           "write one row per start (initial tilt, yaw, speed; time to reach, hover error, crash, envelope fault)");
       return [a] {
-        if (std::filesystem::is_directory(a->policy))
-          throw std::invalid_argument("--policy " + a->policy + ": is a folder, not a .tflite or checkpoint");
-        if (!std::filesystem::exists(a->policy))
-          throw std::invalid_argument("--policy " + a->policy + ": no such file");
+        if (a->policy.empty() && a->checkpoint.empty())
+          throw std::invalid_argument("--policy F.tflite (or --checkpoint F.ckpt) is required");
+        const std::string opt = a->checkpoint.empty() ? "--policy" : "--checkpoint";
+        const std::string& file = a->checkpoint.empty() ? a->policy : a->checkpoint;
+        if (std::filesystem::is_directory(file))
+          throw std::invalid_argument(opt + " " + file + ": is a folder, not a file");
+        if (!std::filesystem::exists(file)) throw std::invalid_argument(opt + " " + file + ": no such file");
         if (a->rate && !a->ideal)
           throw std::invalid_argument("--rate: only with --ideal (the deployed eval runs at the firmware's rate)");
         if (a->no_envelope && a->ideal)

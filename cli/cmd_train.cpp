@@ -260,7 +260,10 @@ int run_train(const TrainArgs& a) {
   std::printf("final eval: %s\n", eval_json(final_eval).dump().c_str());
   std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, %s, %s, summary.json}\n",
               out.string().c_str(), a.name.c_str(), a.name.c_str(), curve.c_str(), ttq_name.c_str());
-  return 0;
+  // As eval's: a policy below the quality bar is written, and the run did not reach its purpose.
+  if (learn::meets_quality_bar(final_eval, task)) return 0;
+  if (time_to_quality >= 0) std::printf("the final policy is below the quality bar\n");
+  return 2;
 }
 
 RegisterCommand reg{

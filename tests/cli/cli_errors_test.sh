@@ -35,6 +35,9 @@ expect_error eval_rate_deployed "--rate" -- eval --policy "$policy" --rate 50
 expect_error eval_no_envelope_ideal "--no-envelope" -- eval --policy "$policy" --ideal --no-envelope
 expect_error eval_starts0 "--starts" -- eval --policy "$policy" --starts 0
 expect_error eval_policy_dir "--policy" -- eval --policy "$src/models"
+expect_error eval_no_policy "--policy F.tflite \\(or --checkpoint F.ckpt\\) is required" -- eval
+expect_error eval_both "excludes" -- eval --policy "$policy" --checkpoint "$policy"
+expect_error eval_checkpoint_missing "--checkpoint nope.ckpt: no such file" -- eval --checkpoint nope.ckpt
 expect_error eval_task_dir "$src/configs" -- eval --policy "$policy" --task "$src/configs"
 
 # Files that are folders, missing or empty: the error names the file and what it is for.

@@ -2,7 +2,7 @@
 # Exit status of `nnfc fly`: 0 a flown mission, 2 a failed flight (here a takeoff that never reaches its
 # altitude), non-zero with the reason for a garbage policy (its `nnfc eval`: 2, below the quality bar); the
 # figures of a flight that was never scored are null in JSON and "n/a" in text, never 0.000. `nnfc train`
-# off a terminal logs lines, not a bar.
+# off a terminal logs lines, not a bar, and exits 2 below the quality bar (its files written).
 # usage: cli_flight_status_test.sh NNFC SOURCE_DIR
 set -eu
 nnfc=$1 src=$2
@@ -66,8 +66,15 @@ grep -Eq '"rmse_m": ?0\.[0-9]' ok.out || fail "classical: rmse_m: $(cat ok.out)"
 
 # train off a terminal: no carriage-return bar, a line per evaluation.
 run train train --robot "$src/configs/robots/x500.yaml" --task "$src/configs/tasks/position.yaml" -o train --steps 1 --eval-every 1
-[ "$(cat train.rc)" = 0 ] || fail "train --steps 1: exit status $(cat train.rc): $(cat train.err)"
+# One iteration trains nothing: the files are written, and the run exits 2 (below the quality bar).
+[ "$(cat train.rc)" = 2 ] || fail "train --steps 1: exit status $(cat train.rc), want 2: $(cat train.err)"
+grep -q "not reached" train.out || fail "train --steps 1: no 'not reached': $(cat train.out)"
+[ -n "$(ls train/*.tflite 2>/dev/null)" ] || fail "train --steps 1 wrote no .tflite"
 if tr '\r' '@' <train.err | grep -q @; then fail "train drew its progress bar into a file: $(cat train.err)"; fi
 grep -q "^nnfc train: .*eval success" train.err || fail "train: no progress line: $(cat train.err)"
 grep -Eq '"final_eval": ?\{"starts"' train/summary.json || fail "train: summary.json: $(cat train/summary.json)"
+# Its checkpoint flies in eval (--checkpoint; --policy is the deployed .tflite), below the bar: 2.
+run ckpt eval --checkpoint train/checkpoint.ckpt --starts 2
+[ "$(cat ckpt.rc)" = 2 ] || fail "eval --checkpoint: exit status $(cat ckpt.rc): $(cat ckpt.err)"
+grep -q "train/checkpoint.ckpt on x500" ckpt.out || fail "eval --checkpoint: $(cat ckpt.out)"
 echo "cli_flight_status_test: ok"
