@@ -13,16 +13,13 @@ if(NOT NNFC_FIRMWARE_ONLY)
 endif()
 
 # Default policy: NNFC_DEFAULT_POLICY if given, else nnfc's shipped x500 policy (models/x500_ppo.tflite,
-# trained by `nnfc train`), else PX4's X500 policy from the shared test data.
+# trained by `nnfc train`).
 set(NNFC_DEFAULT_POLICY "" CACHE FILEPATH "Policy (.tflite) compiled into the firmware as the default")
 set(_policy "${NNFC_DEFAULT_POLICY}")
 if(NOT _policy)
-  foreach(candidate ${PROJECT_SOURCE_DIR}/models/x500_ppo.tflite ${NNFC_TESTDATA}/tflite/px4_x500_e2e_15088.tflite)
-    if(EXISTS ${candidate})
-      set(_policy ${candidate})
-      break()
-    endif()
-  endforeach()
+  if(EXISTS ${PROJECT_SOURCE_DIR}/models/x500_ppo.tflite)
+    set(_policy ${PROJECT_SOURCE_DIR}/models/x500_ppo.tflite)
+  endif()
 endif()
 if(_policy AND NOT EXISTS ${_policy})
   message(FATAL_ERROR "NNFC_DEFAULT_POLICY: no such file: ${_policy}")
