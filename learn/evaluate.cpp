@@ -124,8 +124,6 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       throw std::invalid_argument(std::string("deployed eval: envelope parameters lack ") + p.name);
   // The takeoff point the envelope's floor is measured from: the ground under the target (NED z 0).
   constexpr float kHomeZ = 0.f;
-  // The heading of the target: ENU yaw 0 (east), the policies' own (CONVENTIONS.md).
-  constexpr float kTargetHeading = 1.5707963268f;  // NED, rad
   const float yaw_slew = envelope_params.get(envelope_params.find("NN_YAW_SLEW")) * static_cast<float>(M_PI / 180);
   // A start the envelope refuses as it stands (the vehicle hovering in the cascade's hands, switched to
   // the neural mode: its state, a hover command) is not one the firmware would let a policy fly: such
@@ -219,7 +217,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.
         if (!d.controls) d.hold_yaw = neural_control::ned_heading(att.q);
-        d.hold_yaw = neural_control::slew_heading(d.hold_yaw, kTargetHeading, yaw_slew, d.dt);
+        d.hold_yaw = neural_control::slew_heading(d.hold_yaw, kTargetHeadingNed, yaw_slew, d.dt);
         neural_control::rotate_observation_heading(o, neural_control::enu_yaw_of_ned_heading(d.hold_yaw));
         d.ready = true;
         // The envelope's state checks, before inference, on what the module reads (neural_control.cpp's
@@ -393,14 +391,10 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
   std::vector<metrics::CommandSeries> commands(n);
   const int reach_step = static_cast<int>(std::lround(opt.reach_s * opt.rate_hz)) - 1;
   const float target[3] = {0, 0, 0};
-  using F = sim::Batch::Field;
   auto observe_all = [&] {
     for (int i = 0; i < n; ++i) {
-      const float p[3] = {batch.field(F::kPx)[i], batch.field(F::kPy)[i], batch.field(F::kPz)[i]};
-      const float v[3] = {batch.field(F::kVx)[i], batch.field(F::kVy)[i], batch.field(F::kVz)[i]};
-      const float q[4] = {batch.field(F::kQw)[i], batch.field(F::kQx)[i], batch.field(F::kQy)[i],
-                          batch.field(F::kQz)[i]};
-      const float w[3] = {batch.field(F::kWx)[i], batch.field(F::kWy)[i], batch.field(F::kWz)[i]};
+      float p[3], v[3], q[4], w[3];
+      batch_state(batch, i, p, v, q, w);
       make_observation(target, p, v, q, w, obs.data() + static_cast<std::size_t>(i) * kObsSize);
     }
   };

@@ -62,6 +62,15 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   return t;
 }
 
+void batch_state(const sim::Batch& batch, int i, float p[3], float v[3], float q[4], float w[3]) {
+  using F = sim::Batch::Field;
+  auto at = [&](F f) { return batch.field(f)[i]; };
+  p[0] = at(F::kPx), p[1] = at(F::kPy), p[2] = at(F::kPz);
+  v[0] = at(F::kVx), v[1] = at(F::kVy), v[2] = at(F::kVz);
+  q[0] = at(F::kQw), q[1] = at(F::kQx), q[2] = at(F::kQy), q[3] = at(F::kQz);
+  w[0] = at(F::kWx), w[1] = at(F::kWy), w[2] = at(F::kWz);
+}
+
 sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed) {
   sim::VehicleStateT<float> s;
   const auto& in = task.init;
@@ -139,9 +148,8 @@ void PositionEnv::start_episode(int i) {
   // The estimate before the start: as if the vehicle had been where it starts all along.
   for (int h = 0; h < history_len_; ++h) push_history(i);
   {
-    using F = sim::Batch::Field;
-    const float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
-                        batch_->field(F::kQz)[i]};
+    float p[3], v[3], q[4], w[3];
+    batch_state(*batch_, i, p, v, q, w);
     hold_heading_[i] = neural_control::ned_heading(q);
   }
   if (!envelope_.empty()) envelope_[i].reset(NAN);  // free space: no floor
@@ -170,9 +178,6 @@ void PositionEnv::push_history(int i) {
   for (int j = 0; j < 6; ++j) h[j] = batch_->field(f[j])[i];
 }
 
-// The target's heading: ENU yaw 0 (east), NED heading 90 deg.
-constexpr float kTargetHeadingNed = 1.5707963268f;
-
 void PositionEnv::hold_frame(int i, float* o) const {
   if (task_.heading_slew_deg_s > 0)
     neural_control::rotate_observation_heading(o, neural_control::enu_yaw_of_ned_heading(hold_heading_[i]));
@@ -181,12 +186,8 @@ void PositionEnv::hold_frame(int i, float* o) const {
 // The module's order: the state checks on the state the policy saw, then the command it gave (the
 // thrusts about to be applied), both on the true state and the target at the origin.
 void PositionEnv::judge_envelope(int i, float dt) {
-  using F = sim::Batch::Field;
-  const float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
-                      batch_->field(F::kQz)[i]};
-  const float p[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
-  const float v[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
-  const float w[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
+  float p[3], v[3], q[4], w[3];
+  batch_state(*batch_, i, p, v, q, w);
   const float target[3] = {0, 0, 0};
   neural_control::Fault f = envelope_[i].check_state(q, v, w, dt);
   if (f == neural_control::Fault::kNone)
@@ -196,14 +197,13 @@ void PositionEnv::judge_envelope(int i, float dt) {
 }
 
 void PositionEnv::observe(int i, float* obs, bool noisy) {
-  using F = sim::Batch::Field;
   const float target[3] = {0, 0, 0};
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
+  float p_now[3], v_now[3], q[4], w[3];
+  batch_state(*batch_, i, p_now, v_now, q, w);
   const float* h = history_.data() + (static_cast<std::size_t>(i) * history_len_ + obs_latency_[i]) * 6;
   const float p[3] = {h[0], h[1], h[2]};
   const float v[3] = {h[3], h[4], h[5]};
-  float q[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i], batch_->field(F::kQz)[i]};
-  const float w[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
   if (!noisy) {
     make_observation(target, p, v, q, w, o);
@@ -294,13 +294,9 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
     for (int i = b; i < e; ++i) {
       float o[kObsSize];
       // Noise-free observation for the reward and termination.
-      using F = sim::Batch::Field;
       const float target[3] = {0, 0, 0};
-      const float pp[3] = {batch_->field(F::kPx)[i], batch_->field(F::kPy)[i], batch_->field(F::kPz)[i]};
-      const float vv[3] = {batch_->field(F::kVx)[i], batch_->field(F::kVy)[i], batch_->field(F::kVz)[i]};
-      const float qq[4] = {batch_->field(F::kQw)[i], batch_->field(F::kQx)[i], batch_->field(F::kQy)[i],
-                           batch_->field(F::kQz)[i]};
-      const float ww[3] = {batch_->field(F::kWx)[i], batch_->field(F::kWy)[i], batch_->field(F::kWz)[i]};
+      float pp[3], vv[3], qq[4], ww[3];
+      batch_state(*batch_, i, pp, vv, qq, ww);
       make_observation(target, pp, vv, qq, ww, o);
       if (slew > 0)
         hold_heading_[i] = neural_control::slew_heading(hold_heading_[i], kTargetHeadingNed, slew, policy_dt);

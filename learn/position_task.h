@@ -19,6 +19,9 @@ namespace nnfc::learn {
 
 inline constexpr int kObsSize = 15;
 inline constexpr int kActSize = 4;
+// The target's heading in the task and its deployed eval: ENU yaw 0 (east), the policies' own
+// (CONVENTIONS.md), as a NED heading in rad.
+inline constexpr float kTargetHeadingNed = 1.5707963268f;
 
 // The policy's observation from the simulator's NED/FRD state (CONVENTIONS.md table).
 // q = (w, x, y, z) rotates body FRD into world NED.
@@ -32,6 +35,10 @@ struct RewardTerms {
 // From a noise-free observation and clipped actions; dt_scale = dt / 0.01 s.
 RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const float a[kActSize],
                          const float a_prev[kActSize], float dt_scale);
+
+// Vehicle i's state in a batch: position and velocity (world NED), attitude (w, x, y, z; body FRD ->
+// world NED), body rates (FRD), as make_observation takes them.
+void batch_state(const sim::Batch& batch, int i, float p[3], float v[3], float q[4], float w[3]);
 
 // Random start (world NED relative to the target at the origin) per the task's init ranges.
 sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed);
