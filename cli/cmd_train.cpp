@@ -176,7 +176,8 @@ int run_train(const TrainArgs& a) {
   write_policy_files(policy, task, out, a.name);
   // The exported policy is what ships: when it meets the bar and no periodic eval did, the bar is met now.
   const long final_steps = xs.empty() ? 0 : static_cast<long>(xs.back());
-  if (time_to_quality < 0 && learn::meets_quality_bar(final_eval, task)) {
+  const bool final_meets_bar = learn::meets_quality_bar(final_eval, task);
+  if (time_to_quality < 0 && final_meets_bar) {
     time_to_quality = wall;
     steps_to_quality = final_steps;
   }
@@ -261,7 +262,7 @@ int run_train(const TrainArgs& a) {
   std::printf("wrote %s/{%s.tflite, %s_tflite.{c,h}, checkpoint.ckpt, curve.csv, %s, %s, summary.json}\n",
               out.string().c_str(), a.name.c_str(), a.name.c_str(), curve.c_str(), ttq_name.c_str());
   // As eval's: a policy below the quality bar is written, and the run did not reach its purpose.
-  if (learn::meets_quality_bar(final_eval, task)) return 0;
+  if (final_meets_bar) return 0;
   if (time_to_quality >= 0) std::printf("the final policy is below the quality bar\n");
   return 2;
 }
