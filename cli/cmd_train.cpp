@@ -95,7 +95,7 @@ int run_train(const TrainArgs& a) {
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
          "eval_success,eval_hover_error_m,eval_time_to_reach_s,eval_hold_std,t_sim,t_rollout_forward,t_train_forward,t_"
-         "train_backward,t_other\n";
+         "train_backward,t_other,spatial_loss\n";
   std::vector<double> xs, rets, ev_x, ev_s, ev_h, ev_std, ev_min;  // ev_min: wall minutes of each eval
   double tot_sim = 0, tot_fwd = 0, tot_tf = 0, tot_tb = 0, tot_other = 0, tot_eval = 0;
   double time_to_quality = -1;
@@ -135,14 +135,14 @@ int run_train(const TrainArgs& a) {
     rets.push_back(st.mean_return);
     char line[512];
     std::snprintf(line, sizeof line,
-                  "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                  "%ld,%ld,%.3f,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%s,%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.5g\n",
                   st.iteration, st.env_steps, now, st.mean_return, st.mean_length, stat(st, "success"),
                   stat(st, "crash_rate"), stat(st, "final_dist"), st.kl, st.lr, st.mean_std,
                   ev ? std::to_string(ev->success_rate).c_str() : "",
                   ev ? std::to_string(ev->hover_error_mean).c_str() : "",
                   ev ? std::to_string(ev->time_to_reach_mean).c_str() : "",
                   ev ? std::to_string(ev->actuation.hold_std).c_str() : "", st.t_sim, st.t_rollout_forward,
-                  st.t_train_forward, st.t_train_backward, st.t_other);
+                  st.t_train_forward, st.t_train_backward, st.t_other, st.spatial_loss);
     csv << line;
     csv.flush();
     if (st.iteration % task.checkpoint_every == 0) ppo.save((out / "checkpoint.ckpt").string());

@@ -52,6 +52,8 @@ Ppo::Ppo(VecEnv& env, const PpoConfig& cfg)
       T_(cfg.horizon) {
   if (T_ <= 0 || cfg.mini_epochs <= 0 || cfg.minibatch_size <= 0)
     throw std::invalid_argument("ppo: horizon, mini_epochs and minibatch_size must be positive");
+  if (cfg.spatial_weight > 0 && static_cast<int>(cfg.spatial_std.size()) != O_)
+    throw std::invalid_argument("ppo: spatial_std needs one standard deviation per observation");
   std::mt19937_64 init_rng(cfg.seed);
   actor_.init(init_rng, 0.01f);  // near-zero initial actions: start from the middle of the action range
   critic_.init(init_rng, 1.f);
@@ -71,7 +73,7 @@ Ppo::Ppo(VecEnv& env, const PpoConfig& cfg)
   next_value_.resize(N_);
   ep_return_.assign(N_, 0.0);
   ep_length_.assign(N_, 0);
-  caches_.resize(pool_.size() * 2);
+  caches_.resize(pool_.size() * 3);  // per part: actor, critic, perturbed actor
   env_.reset(cfg.seed, cur_obs_raw_.data());
 }
 
@@ -328,7 +330,7 @@ void clip_gradient_norm(double max_norm, bool with_log_std, std::vector<float>& 
 // sums, and their fixed-order reduction.
 struct Ppo::Minibatch {
   struct PartSums {
-    double pg = 0, vl = 0, kl = 0;
+    double pg = 0, vl = 0, kl = 0, spatial = 0;
     double t_fwd = 0, t_bwd = 0;
   };
   Minibatch(int B, int O, int A, int M, int parts, std::size_t actor_params, std::size_t critic_params)
@@ -357,6 +359,8 @@ struct Ppo::Minibatch {
   std::vector<std::vector<double>> gls;
   std::vector<PartSums> sums;
   std::vector<float> g_actor, g_critic, g_ls;  // reduced
+  std::vector<float> spatial_sigma;            // the CAPS perturbation's std per (normalized) observation
+  long update = 0;                             // minibatch update index: seeds the perturbations
 };
 
 void Ppo::value_targets(std::vector<float>& ret_n, std::vector<float>& val_n) {
@@ -418,11 +422,32 @@ void Ppo::part_gradients(int p, int parts, const std::vector<int>& perm, int mb,
     b.sums[p].pg += ls.pg;
     b.sums[p].vl += ls.vl;
     b.sums[p].kl += ls.kl;
+    if (cfg_.spatial_weight > 0) spatial_smoothness(p, parts, c0, mu, dmu, b);
     t0 = Clock::now();
     actor_.backward(caches_[2 * p], dmu, b.ga[p].data());
     critic_.backward(caches_[2 * p + 1], dv, b.gc[p].data());
     b.sums[p].t_bwd += seconds_since(t0);
   }
+}
+
+double spatial_smoothness_loss(const Mlp& actor, const Mat& mu, const MatRef& Xp, float weight, int M,
+                               Mlp::Cache& cache, Mat& dmu, float* grad) {
+  const Mat diff = mu - actor.forward(Xp, cache);
+  const float k = 2.f * weight / static_cast<float>(M);
+  dmu += k * diff;
+  actor.backward(cache, -k * diff, grad);
+  return diff.squaredNorm();
+}
+
+void Ppo::spatial_smoothness(int p, int parts, int c0, const Mat& mu, Mat& dmu, Minibatch& b) {
+  const int m = static_cast<int>(mu.cols());
+  Mat Xp = b.X.middleCols(c0, m);
+  // Seeded by (run, update, column): the same perturbations however the columns fall to threads.
+  Rng rng(cfg_.seed ^ 0xCA95ull, static_cast<std::uint64_t>(b.update), static_cast<std::uint64_t>(c0));
+  for (int c = 0; c < m; ++c)
+    for (int k = 0; k < O_; ++k) Xp(k, c) += b.spatial_sigma[k] * static_cast<float>(rng.normal());
+  b.sums[p].spatial +=
+      spatial_smoothness_loss(actor_, mu, Xp, cfg_.spatial_weight, b.M, caches_[2 * parts + p], dmu, b.ga[p].data());
 }
 
 PpoLossSums Ppo::reduce_parts(Minibatch& b, IterationStats& st) const {
@@ -437,6 +462,7 @@ PpoLossSums Ppo::reduce_parts(Minibatch& b, IterationStats& st) const {
     total.pg += b.sums[p].pg;
     total.vl += b.sums[p].vl;
     total.kl += b.sums[p].kl;
+    total.spatial += b.sums[p].spatial;
     if (p == 0) {
       st.t_train_forward += b.sums[p].t_fwd;
       st.t_train_backward += b.sums[p].t_bwd;
@@ -468,12 +494,18 @@ void Ppo::train(IterationStats& st) {
   value_targets(b.ret_n, b.val_n);
   if (cfg_.normalize_advantage) normalize_advantages(adv_);
   const std::vector<float> old_log_std = log_std_;
+  if (cfg_.spatial_weight > 0) {
+    b.spatial_sigma = cfg_.spatial_std;
+    if (cfg_.normalize_obs)
+      for (int k = 0; k < O_; ++k) b.spatial_sigma[k] *= obs_stats_.inv_std(k);
+  }
   std::vector<int> perm(B);
-  double pg_tot = 0, vl_tot = 0, kl_tot = 0;
+  double pg_tot = 0, vl_tot = 0, kl_tot = 0, sp_tot = 0;
   int steps = 0;
   for (int epoch = 0; epoch < cfg_.mini_epochs; ++epoch) {
     shuffle_samples(perm, cfg_.seed, iteration_, epoch);
     for (int mb = 0; mb < num_mb; ++mb) {
+      b.update = (iteration_ * cfg_.mini_epochs + epoch) * num_mb + mb;
       pool_.run(parts, [&](int p) { part_gradients(p, parts, perm, mb, old_log_std, b); });
       const PpoLossSums s = reduce_parts(b, st);  // fixed order
       const double kl = s.kl / M;
@@ -481,12 +513,14 @@ void Ppo::train(IterationStats& st) {
       pg_tot += s.pg / M;
       vl_tot += s.vl / M;
       kl_tot += kl;
+      sp_tot += s.spatial / M;
       ++steps;
     }
   }
   st.policy_loss = pg_tot / steps;
   st.value_loss = vl_tot / steps;
   st.kl = kl_tot / steps;
+  st.spatial_loss = sp_tot / steps;
   double ent = 0;
   for (float v : log_std_) ent += v + 0.5 * (1.0 + kLog2Pi);
   st.entropy = ent;

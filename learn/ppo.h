@@ -46,6 +46,11 @@ struct PpoConfig {
   bool value_bootstrap = true;  // on timeouts, add gamma * V(s) to the reward
   int threads = 0;              // 0: hardware concurrency
   std::uint64_t seed = 1;
+  // CAPS's spatial smoothness (Mysore et al. 2021): spatial_weight * mean ||mu(s) - mu(s + e)||^2 joins the
+  // loss, e ~ N(0, diag(spatial_std^2)) in raw observation units (one std per observation): the mean action
+  // should not follow sensor noise. Off at weight 0.
+  float spatial_weight = 0.f;
+  std::vector<float> spatial_std;
 };
 
 struct IterationStats {
@@ -54,6 +59,7 @@ struct IterationStats {
   int episodes = 0;    // finished in this iteration
   double mean_return = 0, mean_length = 0;
   double kl = 0, lr = 0, policy_loss = 0, value_loss = 0, entropy = 0, mean_std = 0;
+  double spatial_loss = 0;  // mean ||mu(s) - mu(s + e)||^2 (PpoConfig::spatial_weight), before the weight
   std::vector<std::pair<std::string, double>> env_stats;
   // Wall time of this iteration, by phase (seconds).
   double t_sim = 0, t_rollout_forward = 0, t_train_forward = 0, t_train_backward = 0, t_other = 0;
@@ -69,11 +75,17 @@ struct PpoChunk {
   const float *logp_old, *adv, *ret, *v_old;     // m each (ret and v_old normalized)
 };
 struct PpoLossSums {
-  double pg = 0, vl = 0, kl = 0;  // sums over the chunk (not divided by M)
+  double pg = 0, vl = 0, kl = 0, spatial = 0;  // sums over the chunk (not divided by M)
 };
 void ppo_chunk_loss(const PpoConfig& cfg, int M, const std::vector<float>& log_std,
                     const std::vector<float>& old_log_std, const PpoChunk& c, Mat& dmu, Mat& dv, double* dlog_std,
                     PpoLossSums& sums);
+
+// CAPS's spatial term over one chunk: weight / M * sum over columns of ||mu - actor(Xp)||^2, where mu = actor(X)
+// of the same columns and Xp their perturbed inputs. Adds d term / d mu to dmu (the caller backpropagates it
+// through X's cache) and the perturbed branch's parameter gradient to grad; returns the sum of squares.
+double spatial_smoothness_loss(const Mlp& actor, const Mat& mu, const MatRef& Xp, float weight, int M,
+                               Mlp::Cache& cache, Mat& dmu, float* grad);
 
 class Ppo {
  public:
@@ -116,6 +128,8 @@ class Ppo {
   void value_targets(std::vector<float>& ret_n, std::vector<float>& val_n);  // normalized
   void part_gradients(int part, int parts, const std::vector<int>& perm, int mb, const std::vector<float>& old_log_std,
                       Minibatch& b);  // one thread's share of a minibatch: forward, loss, backward
+  // CAPS spatial term of one chunk (columns c0.. of the minibatch, means mu): adds to dmu and the actor gradient.
+  void spatial_smoothness(int part, int parts, int c0, const Mat& mu, Mat& dmu, Minibatch& b);
   PpoLossSums reduce_parts(Minibatch& b, IterationStats& st) const;  // fixed order
   void apply_gradients(Minibatch& b, double kl);                     // clip, optimizer steps, KL-adaptive learning rate
 

@@ -98,6 +98,7 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("crash_tilt_deg", c.crash_tilt_deg, 1, 180);
   top.get("heading_slew_deg_s", c.heading_slew_deg_s, 0, 3600);
   top.get("envelope_termination", c.envelope_termination);
+  top.get("envelope_margin", c.envelope_margin, 0.1, 1);
   {
     auto a = top.sub("action");
     a.get("thrust_min", c.thrust_min, 0, 1000);
@@ -206,6 +207,13 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("value_bootstrap", p.value_bootstrap);
     s.get("threads", p.threads, 0, 256);
     s.get("seed", p.seed, 0, 1.8e19);
+    double spatial_weight = 0, spatial_noise = 1;
+    s.get("spatial_smoothness_weight", spatial_weight, 0, 1e6);
+    s.get("spatial_smoothness_noise", spatial_noise, 0, 1e3);
+    p.spatial_weight = static_cast<float>(spatial_weight);
+    p.spatial_std.clear();
+    if (spatial_weight > 0)
+      for (float v : observation_noise_std(c.noise)) p.spatial_std.push_back(static_cast<float>(spatial_noise) * v);
   }
   {
     auto s = top.sub("eval");
@@ -219,6 +227,15 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("seed", c.eval_seed, 0, 1.8e19);
   }
   return c;
+}
+
+std::vector<float> observation_noise_std(const ObsNoise& n) {
+  std::vector<float> s;
+  for (int j = 0; j < 3; ++j) s.push_back(static_cast<float>(n.position));
+  for (int j = 0; j < 6; ++j) s.push_back(static_cast<float>(n.euler));  // a small rotation e moves each entry by ~e
+  for (int j = 0; j < 3; ++j) s.push_back(static_cast<float>(n.velocity));
+  for (int j = 0; j < 3; ++j) s.push_back(static_cast<float>(n.rates));
+  return s;
 }
 
 TaskConfig load_task_config(const std::string& path) {

@@ -76,6 +76,9 @@ struct TaskConfig {
   // every policy step on the true state from the episode's second step on; a fault ends the episode as a
   // crash. The deployed eval counts such a start as failed; on the vehicle it is a failover.
   bool envelope_termination = false;
+  // That envelope tighter than the vehicle's by this factor (limits x margin; the thrust band about hover
+  // narrowed alike), so a policy that keeps it in training keeps the real one on a noisy estimate. 1: as deployed.
+  double envelope_margin = 1.0;
   InitRanges init;
   ObsNoise noise;
   Randomization randomization;
@@ -97,6 +100,10 @@ struct TaskConfig {
   double eval_tolerance = 0.05;
   std::uint64_t eval_seed = 1000;
 };
+
+// The observation noise model's standard deviation per observation, in the 15-value layout (CONVENTIONS.md:
+// position error, rotation matrix entries, velocity, rates): the CAPS term's perturbation (ppo.spatial_*).
+std::vector<float> observation_noise_std(const ObsNoise& noise);
 
 TaskConfig load_task_config(const std::string& path);
 TaskConfig parse_task_config(const std::string& yaml_text, const std::string& source);

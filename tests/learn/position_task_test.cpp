@@ -191,6 +191,21 @@ TEST(TaskConfig, ShippedConfigLoads) {
   EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{64, 32}));
 }
 
+// The CAPS perturbation is the observation noise model times a factor, in the 15-value layout.
+TEST(TaskConfig, SpatialSmoothnessPerturbsLikeTheObservationNoise) {
+  const auto c = parse_task_config(
+      "observation_noise: {position: 0.001, euler: 0.002, velocity: 0.005, rates: 0.003}\n"
+      "ppo: {spatial_smoothness_weight: 2, spatial_smoothness_noise: 10}\n",
+      "t.yaml");
+  EXPECT_FLOAT_EQ(c.ppo.spatial_weight, 2.f);
+  ASSERT_EQ(c.ppo.spatial_std.size(), 15u);
+  for (int k = 0; k < 15; ++k) {
+    const float expected = k < 3 ? 0.01f : k < 9 ? 0.02f : k < 12 ? 0.05f : 0.03f;
+    EXPECT_FLOAT_EQ(c.ppo.spatial_std[k], expected) << "observation " << k;
+  }
+  EXPECT_TRUE(parse_task_config("ppo: {spatial_smoothness_noise: 10}\n", "t.yaml").ppo.spatial_std.empty());
+}
+
 TEST(TaskConfig, ErrorsNameFileAndKey) {
   try {
     parse_task_config("reward:\n  pos_far_wieght: 1\n", "t.yaml");
@@ -307,4 +322,9 @@ TEST(PositionEnv, EnvelopeTerminationEndsTheEpisodeWhereTheModuleWouldFailOver) 
   EXPECT_GT(with, 1);   // the first step, judged on the start itself, passes
   EXPECT_LT(with, 40);  // and the flip trips within 0.4 s
   EXPECT_EQ(without, -1);
+  // A training margin trips the same flip earlier (NN_MAX_RATE x 0.5).
+  task.envelope_margin = 0.5;
+  const int tight = first_done(true);
+  EXPECT_GT(tight, 1);
+  EXPECT_LT(tight, with);
 }

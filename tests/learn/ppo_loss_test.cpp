@@ -165,6 +165,42 @@ TEST(PpoLoss, GradientMatchesFiniteDifferences) {
   }
 }
 
+// The CAPS spatial term's parameter gradient (both branches through the shared actor) against central
+// differences of w / M sum ||actor(X) - actor(Xp)||^2 in double.
+TEST(PpoLoss, SpatialSmoothnessGradientMatchesFiniteDifferences) {
+  std::mt19937_64 rng(5);
+  Mlp actor({3, 8, 2}, Activation::Tanh, Activation::None);
+  actor.init(rng, 1.f);
+  std::normal_distribution<float> n(0.f, 1.f);
+  Mat X(3, 6), Xp(3, 6);
+  for (int c = 0; c < 6; ++c)
+    for (int k = 0; k < 3; ++k) {
+      X(k, c) = n(rng);
+      Xp(k, c) = X(k, c) + 0.3f * n(rng);
+    }
+  const float w = 0.7f;
+  const int M = 10;
+  auto loss = [&](const Mlp& a) {
+    Mlp::Cache c1, c2;
+    const Mat d = a.forward(X, c1) - a.forward(Xp, c2);
+    return static_cast<double>(w) / M * d.cast<double>().squaredNorm();
+  };
+  Mlp::Cache cx, cp;
+  const Mat mu = actor.forward(X, cx);
+  Mat dmu = Mat::Zero(2, 6);
+  std::vector<float> grad(actor.num_params(), 0.f);
+  const double sum = spatial_smoothness_loss(actor, mu, Xp, w, M, cp, dmu, grad.data());
+  actor.backward(cx, dmu, grad.data());
+  EXPECT_NEAR(w / M * sum, loss(actor), 1e-6);
+  const double h = 1e-3;
+  for (std::size_t i = 0; i < actor.num_params(); ++i) {
+    Mlp up = actor, dn = actor;
+    up.params()[i] += static_cast<float>(h);
+    dn.params()[i] -= static_cast<float>(h);
+    EXPECT_NEAR(grad[i], (loss(up) - loss(dn)) / (2 * h), 2e-3) << "parameter " << i;
+  }
+}
+
 TEST(PpoLoss, ClipChangesTheGradient) {
   // The same batch with a wider clip: samples whose ratio lies in (1.2, 3) now pull on the policy.
   PpoConfig cfg = config();

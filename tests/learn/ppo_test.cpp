@@ -136,4 +136,39 @@ TEST(Ppo, RejectsBadConfig) {
   PpoConfig c = small_config();
   c.horizon = 0;
   EXPECT_THROW(Ppo(env, c), std::invalid_argument);
+  c = small_config();
+  c.spatial_weight = 1.f;
+  c.spatial_std = {0.1f};  // one std for two observations
+  EXPECT_THROW(Ppo(env, c), std::invalid_argument);
+}
+
+// CAPS's spatial term makes the mean action follow small input changes less: the policy's slope over the
+// region the starts cover is a fraction of the one trained without it, from the same seed.
+TEST(Ppo, SpatialSmoothnessFlattensThePolicy) {
+  auto train = [](float weight, double* spatial_loss) {
+    IntegratorEnv env(128);
+    PpoConfig c = small_config();
+    c.spatial_weight = weight;
+    c.spatial_std = {0.2f, 0.2f};
+    Ppo ppo(env, c);
+    for (int it = 0; it < 30; ++it) *spatial_loss = ppo.iterate().spatial_loss;
+    return ppo.export_policy();
+  };
+  auto slope = [](const DenseNet& p) {  // mean |d mu| over a grid for a 0.05 step in x and in v
+    double sum = 0;
+    int n = 0;
+    for (float x = -0.8f; x <= 0.8f; x += 0.2f)
+      for (float v = -0.8f; v <= 0.8f; v += 0.2f) {
+        const float mu = p({x, v})[0];
+        sum += std::abs(p({x + 0.05f, v})[0] - mu) + std::abs(p({x, v + 0.05f})[0] - mu);
+        n += 2;
+      }
+    return sum / n;
+  };
+  double loss_off = -1, loss_on = -1;
+  const double off = slope(train(0.f, &loss_off)), on = slope(train(20.f, &loss_on));
+  std::printf("slope per 0.05: without %.4f, with the spatial term %.4f (its loss %.5f)\n", off, on, loss_on);
+  EXPECT_EQ(loss_off, 0.0);
+  EXPECT_GT(loss_on, 0.0);
+  EXPECT_LT(on, 0.5 * off);
 }
