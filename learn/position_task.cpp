@@ -1,6 +1,7 @@
 #include "learn/position_task.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -52,7 +53,8 @@ RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const f
   const float h = std::sqrt(o[3] * o[3] + o[6] * o[6]);
   const float cos_yaw = h > 1e-6f ? o[3] / h : -1.f;
   t.orientation += static_cast<float>(r.tilt_weight * std::exp(-(1.f - r22) / r.tilt_scale) +
-                                      r.yaw_weight * std::exp(-(1.f - cos_yaw) / r.yaw_scale));
+                                      r.yaw_weight * std::exp(-(1.f - cos_yaw) / r.yaw_scale) -
+                                      r.yaw_linear_weight * std::acos(std::clamp(cos_yaw, -1.f, 1.f)));
   // Penalties saturate (w (1 - exp(-x))): bounded below, so ending an episode early never pays.
   auto sat = [](double w, float x) { return static_cast<float>(w * (1.0 - std::exp(-static_cast<double>(x)))); };
   t.lin_vel = sat(r.lin_vel_weight, o[9] * o[9] + o[10] * o[10] + o[11] * o[11]);

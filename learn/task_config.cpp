@@ -154,6 +154,7 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("tilt_scale", r.tilt_scale, 1e-4, 1e3);
     s.get("yaw_weight", r.yaw_weight, 0, 1e3);
     s.get("yaw_scale", r.yaw_scale, 1e-4, 1e3);
+    s.get("yaw_linear_weight", r.yaw_linear_weight, 0, 1e3);
     s.get("lin_vel_weight", r.lin_vel_weight, 0, 1e3);
     s.get("ang_vel_weight", r.ang_vel_weight, 0, 1e3);
     s.get("action_weight", r.action_weight, 0, 1e3);

@@ -30,6 +30,8 @@ struct RewardConfig {
   // and the heading error of the body x axis, each w * exp(-(1 - cos(angle)) / scale).
   double tilt_weight = 0.0, tilt_scale = 0.2;
   double yaw_weight = 0.0, yaw_scale = 0.5;
+  // Minus w x the heading error (rad): the exponential is flat near zero, where a few degrees cost nothing.
+  double yaw_linear_weight = 0.0;
   // Penalties w (1 - exp(-x)) (per step at 100 Hz; every term is scaled by dt / 0.01 so returns are
   // rate-independent).
   double lin_vel_weight = 0.02;     // x = |v|^2

@@ -120,6 +120,15 @@ TEST(Reward, TiltAndYawTermsHandComputed) {
   const float nose_up[kObsSize] = {0, 0, 0, 0, 0, -1, 0, 1, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_NEAR(reward_terms(r, nose_up, a, a, 1.f).orientation, 0.5 * std::exp(-1.0 / 0.2) + 0.25 * std::exp(-2.0 / 0.5),
               1e-6);
+  // The linear heading term: minus w x the angle, pi at 180 deg, 0 when level at yaw 0.
+  r.yaw_linear_weight = 0.1;
+  EXPECT_NEAR(reward_terms(r, level, a, a, 1.f).orientation, 0.75, 1e-6);
+  EXPECT_NEAR(reward_terms(r, yaw180, a, a, 1.f).orientation, 0.5 + 0.25 * std::exp(-2.0 / 0.5) - 0.1 * M_PI, 1e-6);
+  // Yawed 30 deg: R00 = cos 30, R10 = sin 30.
+  const float c30 = std::cos(0.5236f), s30 = std::sin(0.5236f);
+  const float yaw30[kObsSize] = {0, 0, 0, c30, -s30, 0, s30, c30, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NEAR(reward_terms(r, yaw30, a, a, 1.f).orientation,
+              0.75 - 0.25 * (1 - std::exp(-(1 - c30) / 0.5)) - 0.1 * 0.5236, 1e-5);
 }
 
 TEST(PositionEnv, TiltBeyondLimitIsACrash) {
