@@ -208,13 +208,22 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("value_bootstrap", p.value_bootstrap);
     s.get("threads", p.threads, 0, 256);
     s.get("seed", p.seed, 0, 1.8e19);
-    double spatial_weight = 0, spatial_noise = 1;
+    double spatial_weight = 0;
     s.get("spatial_smoothness_weight", spatial_weight, 0, 1e6);
-    s.get("spatial_smoothness_noise", spatial_noise, 0, 1e3);
+    // The perturbation: the observation noise model with each group's std times its factor here.
+    ObsNoise f{1, 1, 1, 1};
+    {
+      auto n = s.sub("spatial_smoothness_noise");
+      n.get("position", f.position, 0, 1e3);
+      n.get("euler", f.euler, 0, 1e3);
+      n.get("velocity", f.velocity, 0, 1e3);
+      n.get("rates", f.rates, 0, 1e3);
+    }
     p.spatial_weight = static_cast<float>(spatial_weight);
     p.spatial_std.clear();
     if (spatial_weight > 0)
-      for (float v : observation_noise_std(c.noise)) p.spatial_std.push_back(static_cast<float>(spatial_noise) * v);
+      p.spatial_std = observation_noise_std(ObsNoise{c.noise.position * f.position, c.noise.euler * f.euler,
+                                                     c.noise.velocity * f.velocity, c.noise.rates * f.rates});
   }
   {
     auto s = top.sub("eval");

@@ -204,15 +204,17 @@ TEST(TaskConfig, ShippedConfigLoads) {
 TEST(TaskConfig, SpatialSmoothnessPerturbsLikeTheObservationNoise) {
   const auto c = parse_task_config(
       "observation_noise: {position: 0.001, euler: 0.002, velocity: 0.005, rates: 0.003}\n"
-      "ppo: {spatial_smoothness_weight: 2, spatial_smoothness_noise: 10}\n",
+      "ppo: {spatial_smoothness_weight: 2,\n"
+      "      spatial_smoothness_noise: {position: 10, euler: 10, velocity: 10, rates: 2}}\n",
       "t.yaml");
   EXPECT_FLOAT_EQ(c.ppo.spatial_weight, 2.f);
   ASSERT_EQ(c.ppo.spatial_std.size(), 15u);
   for (int k = 0; k < 15; ++k) {
-    const float expected = k < 3 ? 0.01f : k < 9 ? 0.02f : k < 12 ? 0.05f : 0.03f;
+    const float expected = k < 3 ? 0.01f : k < 9 ? 0.02f : k < 12 ? 0.05f : 0.006f;
     EXPECT_FLOAT_EQ(c.ppo.spatial_std[k], expected) << "observation " << k;
   }
-  EXPECT_TRUE(parse_task_config("ppo: {spatial_smoothness_noise: 10}\n", "t.yaml").ppo.spatial_std.empty());
+  EXPECT_TRUE(parse_task_config("ppo: {spatial_smoothness_noise: {rates: 10}}\n", "t.yaml").ppo.spatial_std.empty());
+  EXPECT_THROW(parse_task_config("ppo: {spatial_smoothness_noise: {gyro: 1}}\n", "t.yaml"), TaskConfigError);
 }
 
 TEST(TaskConfig, ErrorsNameFileAndKey) {
