@@ -221,9 +221,11 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     }
     p.spatial_weight = static_cast<float>(spatial_weight);
     p.spatial_std.clear();
-    if (spatial_weight > 0)
-      p.spatial_std = observation_noise_std(ObsNoise{c.noise.position * f.position, c.noise.euler * f.euler,
-                                                     c.noise.velocity * f.velocity, c.noise.rates * f.rates});
+    if (spatial_weight > 0) {
+      p.spatial_std = observation_noise_std(c.noise);
+      const std::vector<float> factor = observation_noise_std(f);  // the factors laid out alike
+      for (std::size_t k = 0; k < factor.size(); ++k) p.spatial_std[k] *= factor[k];
+    }
   }
   {
     auto s = top.sub("eval");
