@@ -9,6 +9,7 @@
 #include "command.h"
 #include "export/tflite_file.h"
 #include "nn/nn.h"
+#include "nn/steps.h"
 
 namespace nnfc::cli {
 namespace {
@@ -141,7 +142,9 @@ RegisterCommand reg{
         s += "):\n";
         for (size_t k = 0; k < m.num_steps(); ++k) {
           const nn::detail::Step& st = m.step(k);
-          s += "  " + std::to_string(k) + " " + step_name(st.kind) + " -> tensor " + std::to_string(st.out);
+          s += "  " + std::to_string(k) + " " + step_name(st.kind) +
+               (st.run == nn::detail::run_fc_f32_reference ? " (portable order: quantized later)" : "") +
+               " -> tensor " + std::to_string(st.out);
           if (st.kind == nn::detail::StepKind::kFcF32 || st.kind == nn::detail::StepKind::kFcI8)
             s += " (" + std::to_string(st.batches) + " x " + std::to_string(st.in_dim) + " -> " +
                  std::to_string(st.out_dim) + (st.c >= 0 ? ", bias" : ", no bias") + ")";

@@ -5,7 +5,8 @@
 // Target-specific implementations: the kernels marked [M7] have a Cortex-M7 version in kernels_m7.cpp,
 // chosen at compile time by kernels_m7.h (NNFC_NN_KERNELS_M7); the portable ones are in
 // kernels_float.cpp (sum from 0 in input order, + bias, clamp). The M7 one starts from the bias and
-// uses FMA, so results agree to float rounding, not bit for bit.
+// uses FMA, so results agree to float rounding, not bit for bit; fully_connected_f32_reference is the
+// portable order on every target (bit for bit the same on the host and the M7).
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -16,6 +17,12 @@ namespace nnfc::nn::kernels {
 // [M7] y[b*out+o] = clamp(sum_i x[b*in+i]*w[o*in+i] (+ bias[o]), lo, hi); bias may be nullptr.
 void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
                          int out_dim, float lo, float hi);
+// The same in the portable kernel's order (sum from 0 in input order, then + bias, no fused multiply-add:
+// firmware is built with -ffp-contract=off), on every target. For a layer whose result is quantized
+// later (an int8 model's float layers): there one rounding step of difference can move a value by a
+// whole quantum, so the M7 and its SITL twin must compute it bit for bit alike.
+void fully_connected_f32_reference(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
+                                   int out_dim, float lo, float hi);
 
 enum class BinaryOp : uint8_t { kAdd, kSub, kMul };
 

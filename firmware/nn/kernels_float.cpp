@@ -11,11 +11,10 @@ namespace {
 inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 }  // namespace
 
-#if !NNFC_NN_KERNELS_M7  // else kernels_m7.cpp defines it
 // Four output rows at a time: four independent accumulator chains (each still summed in input
 // order, so results are bit-identical to the one-row loop) instead of one latency-bound chain.
-void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
-                         int out_dim, float lo, float hi) {
+void fully_connected_f32_reference(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
+                                   int out_dim, float lo, float hi) {
   for (int b = 0; b < batches; ++b) {
     const float* xb = x + b * in_dim;
     float* yb = y + b * out_dim;
@@ -52,6 +51,12 @@ void fully_connected_f32(const float* x, const float* w, const float* bias, floa
       yb[o] = clampf(acc, lo, hi);
     }
   }
+}
+
+#if !NNFC_NN_KERNELS_M7  // else kernels_m7.cpp defines it
+void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
+                         int out_dim, float lo, float hi) {
+  fully_connected_f32_reference(x, w, bias, y, batches, in_dim, out_dim, lo, hi);
 }
 #endif
 

@@ -5,7 +5,8 @@
 // VLDM into s16-s23 / s24-s31, then one VFMA per multiply-accumulate. Per 32 MACs that is 5 loads and 32
 // FMAs; the clamp is VMAXNM/VMINNM, the four results leave with one VSTM. Weights are read in place,
 // row-major [out][in] as TFLite stores them. The sum order differs from the portable kernel (bias first,
-// fused multiply-add), so results agree to float rounding, not bit for bit.
+// fused multiply-add), so results agree to float rounding, not bit for bit. Layers whose results are
+// quantized later do not come here (model_steps.cpp: fully_connected_f32_reference).
 #include "nn/kernels_m7.h"
 
 #if NNFC_NN_KERNELS_M7

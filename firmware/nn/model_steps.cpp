@@ -4,6 +4,7 @@
 
 #include "nn/kernels.h"
 #include "nn/model_open.h"
+#include "nn/steps.h"
 
 namespace nnfc::nn {
 
@@ -385,9 +386,18 @@ class StepBuilder {
     for (uint32_t k = 0; k < m_.s.num_ops; ++k)
       if (!drop[k]) m_.steps[w++] = m_.steps[k];
     m_.s.num_steps = uint16_t(w);
+    // Float FULLY_CONNECTED steps before the last QUANTIZE (an int8 model's float layers, whose results
+    // are quantized on the way) run in the portable order on every target: an M7 result one rounding
+    // step off its SITL twin's could round to the other quantum there. Steps after it keep the target's
+    // fastest kernel (a difference stays one rounding step).
+    size_t last_quantize = 0;
+    for (size_t k = 0; k < w; ++k)
+      if (m_.steps[k].kind == detail::StepKind::kQuantize) last_quantize = k + 1;
     for (size_t k = 0; k < w; ++k) {
-      m_.steps[k].run = detail::step_run_fn(m_.steps[k].kind);
-      m_.steps[k].init = detail::step_init_fn(m_.steps[k].kind);
+      detail::Step& s = m_.steps[k];
+      s.run = s.kind == detail::StepKind::kFcF32 && k < last_quantize ? detail::run_fc_f32_reference
+                                                                      : detail::step_run_fn(s.kind);
+      s.init = detail::step_init_fn(s.kind);
     }
     return true;
   }

@@ -36,6 +36,12 @@ void run_fc_f32(const ModelBase& m, const Step& s, uint8_t* arena) {
                                static_cast<float*>(out_ptr(m, s, arena)), s.batches, s.in_dim, s.out_dim, s.lo, s.hi);
 }
 
+void run_fc_f32_reference(const ModelBase& m, const Step& s, uint8_t* arena) {
+  kernels::fully_connected_f32_reference(
+      fptr(m, s.a, arena), fptr(m, s.b, arena), s.c >= 0 ? fptr(m, s.c, arena) : nullptr,
+      static_cast<float*>(out_ptr(m, s, arena)), s.batches, s.in_dim, s.out_dim, s.lo, s.hi);
+}
+
 void run_fc_i8(const ModelBase& m, const Step& s, uint8_t* arena) {
   const uint32_t n = s.per_channel ? uint32_t(s.out_dim) : 1u;
   const int32_t* mult = reinterpret_cast<const int32_t*>(arena + s.persistent);

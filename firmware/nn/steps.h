@@ -6,6 +6,9 @@
 namespace nnfc::nn::detail {
 
 void run_fc_f32(const ModelBase& m, const Step& s, uint8_t* arena);
+// kFcF32 in the portable sum order on every target (kernels::fully_connected_f32_reference): the plan's
+// float FULLY_CONNECTED steps before a QUANTIZE step use it (model_steps.cpp).
+void run_fc_f32_reference(const ModelBase& m, const Step& s, uint8_t* arena);
 void run_fc_i8(const ModelBase& m, const Step& s, uint8_t* arena);
 void init_fc_i8(const ModelBase& m, const Step& s, uint8_t* arena);
 void run_binary_f32(const ModelBase& m, const Step& s, uint8_t* arena);

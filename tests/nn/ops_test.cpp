@@ -1,6 +1,7 @@
 // Each supported op in a small model written with the test builder, values worked out by hand.
 #include <cmath>
 
+#include "nn/steps.h"
 #include "test_util.h"
 #include "tflite_builder.h"
 
@@ -188,6 +189,43 @@ TEST(NnOps, QuantizeDequantizeRoundTrip) {
   EXPECT_FLOAT_EQ(out[1], -0.5f);
   EXPECT_FLOAT_EQ(out[2], 63.0f);
   EXPECT_FLOAT_EQ(out[3], 0.0f);
+}
+
+// A float FULLY_CONNECTED whose result is quantized later (nnfc export --int8's float first layer) runs
+// the portable sum order on every target, so that the M7 rounds it as its SITL twin does; one after the
+// last QUANTIZE, and every layer of a float model, keeps the target's fast kernel (kernels_m7.cpp).
+TEST(NnOps, FloatLayersBeforeAQuantizeRunInThePortableOrder) {
+  TModel m;
+  int x = m.add_tensor(f32({1, 3}));
+  int w0 = m.add_tensor(f32({2, 3}, m.add_buffer(std::vector<float>{1, 0, -1, 0.5f, 0.5f, 0.5f})));
+  int b0 = m.add_tensor(f32({2}, m.add_buffer(std::vector<float>{10, -1})));
+  int h = m.add_tensor(f32({1, 2}));
+  int q = m.add_tensor(TTensor{{1, 2}, 9, 0, "q", {0.5f}, {1}, 0});
+  int d = m.add_tensor(f32({1, 2}));
+  int w1 = m.add_tensor(f32({2, 2}, m.add_buffer(std::vector<float>{1, 0, 0, -1})));
+  int y = m.add_tensor(f32({1, 2}));
+  TOp fc0{kFc, {x, w0, b0}, {h}};
+  fc0.options_type = kFcOpts;
+  m.ops.push_back(fc0);
+  m.ops.push_back(TOp{kQuantize, {h}, {q}});
+  m.ops.push_back(TOp{kDequantize, {q}, {d}});
+  TOp fc1{kFc, {d, w1, -1}, {y}};
+  fc1.options_type = kFcOpts;
+  m.ops.push_back(fc1);
+  m.inputs = {x};
+  m.outputs = {y};
+  Built b;
+  ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
+  ASSERT_EQ(b.r.model.num_steps(), 4u);
+  EXPECT_EQ(b.r.model.step(0).run, detail::run_fc_f32_reference);
+  EXPECT_EQ(b.r.model.step(3).run, detail::run_fc_f32);
+  auto out = b.r.run_f32({1, 2, 3});
+  EXPECT_FLOAT_EQ(out[0], 8.0f);   // 1 - 3 + 10, quantized exactly (q = 17)
+  EXPECT_FLOAT_EQ(out[1], -2.0f);  // -(3 - 1)
+
+  Built f;
+  ASSERT_EQ(f.open(fc_model(true, false, {1, 3}, {1, 2}, 0)), Status::kOk) << f.r.error.message;
+  EXPECT_EQ(f.r.model.step(0).run, detail::run_fc_f32);
 }
 
 TEST(NnOps, Int8FullyConnectedPerChannel) {

@@ -5,8 +5,14 @@ add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp policy
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
 # The envelope's square roots never see a negative argument: no errno path (a compare and a branch per
-# call on the Cortex-M7, against its 300-instruction budget).
-set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# call on the Cortex-M7, against its 300-instruction budget). On the microcontroller -Os: with the
+# firmware's -ffp-contract=off (cmake/nnfc_firmware.cmake) -O2 made it 168 B larger and the neural flash
+# went over its 32 KiB bar; -Os is smaller and, here, also fewer instructions per step.
+if(NNFC_FIRMWARE_ONLY)
+  set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")
+else()
+  set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+endif()
 if(NOT NNFC_FIRMWARE_ONLY)
   target_compile_definitions(nnfc_fw_neural_control PUBLIC NNFC_NEURAL_ARENA_BYTES=65536 NNFC_NEURAL_MAX_TENSORS=64
                              NNFC_NEURAL_MAX_OPERATORS=32)

@@ -50,6 +50,7 @@ const char* fn_name(d::StepFn f) {
   };
   static const Named kFns[] = {
       {d::run_fc_f32, "run_fc_f32"},
+      {d::run_fc_f32_reference, "run_fc_f32_reference"},
       {d::run_fc_i8, "run_fc_i8"},
       {d::init_fc_i8, "init_fc_i8"},
       {d::run_binary_f32, "run_binary_f32"},
