@@ -162,8 +162,9 @@ uint64_t flash_of(const Sizes& s, std::initializer_list<const char*> parts) {
 }
 
 // The X500 policy quantized to int8 by export/ (TFLite's post-training scheme, per-channel weights,
-// float input and output), calibrated on observations in a flight's ranges; written to `out`.
-void write_int8_x500(const fs::path& x500, const fs::path& out) {
+// float input and output; `hybrid`: `nnfc export --int8`'s default, the first layer in float), calibrated
+// on observations in a flight's ranges; written to `out`.
+void write_int8_x500(const fs::path& x500, const fs::path& out, bool hybrid = false) {
   const auto net = nnfc::exporter::network_from_tflite(nnfc::exporter::read_file(x500.string()), x500.string());
   std::mt19937 rng(7);
   std::vector<std::vector<float>> calibration(1000, std::vector<float>(15));
@@ -172,14 +173,15 @@ void write_int8_x500(const fs::path& x500, const fs::path& out) {
       const float r = i < 3 ? 2.f : i < 9 ? 1.f : i < 12 ? 3.f : 4.f;  // pos err, rotation, vel, rates
       obs[i] = std::uniform_real_distribution<float>(-r, r)(rng);
     }
-  const auto q = nnfc::exporter::quantize(net, calibration);
+  const auto q = nnfc::exporter::quantize(
+      net, calibration, hybrid ? nnfc::exporter::QuantizeOptions::flight_quality() : nnfc::exporter::QuantizeOptions{});
   nnfc::exporter::WriteOptions options;
   options.description = "X500 policy, int8 (nnfc bench m7)";
   nnfc::exporter::write_file(out.string(), nnfc::exporter::write_tflite(q, options));
 }
 
 struct Report {
-  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0, int8 = 0, float_file = 0;
+  uint64_t m7 = 0, portable = 0, layers_m7 = 0, layers_plain = 0, step = 0, int8 = 0, int8_hybrid = 0, float_file = 0;
   uint64_t layers_i8_portable = 0, layers_i8_m7 = 0;
   std::map<std::string, std::string> values;
   Sizes inference, neural, flight;
@@ -233,6 +235,7 @@ void print_json(const Report& r) {
                                         {"int8_m7_kernel", r.layers_i8_m7}};
   j["neural_step_instructions"] = r.step;
   j["x500_int8_inference_instructions"] = r.int8;
+  j["x500_int8_hybrid_inference_instructions"] = r.int8_hybrid;
   j["x500_float_from_file_instructions"] = r.float_file;
   j["bars"] = {{"inference", kBarInstructions},
                {"inference_met", r.m7 <= kBarInstructions},
@@ -262,8 +265,10 @@ void print_text(const Report& r) {
   std::printf("  X500 policy inference: %llu (M7 kernel), %llu (portable kernel), %.2fx; bar %llu: %s\n",
               (unsigned long long)r.m7, (unsigned long long)r.portable, double(r.portable) / double(r.m7),
               (unsigned long long)kBarInstructions, r.m7 <= kBarInstructions ? "met" : "NOT met");
-  std::printf("  X500 policy int8 (export/ PTQ, float I/O): %llu; float, same file-loading image: %llu\n",
-              (unsigned long long)r.int8, (unsigned long long)r.float_file);
+  std::printf(
+      "  X500 policy int8 (export/ PTQ, float I/O): %llu; hybrid (nnfc export --int8, first layer float in the "
+      "portable order): %llu; float, same file-loading image: %llu\n",
+      (unsigned long long)r.int8, (unsigned long long)r.int8_hybrid, (unsigned long long)r.float_file);
   std::printf("  whole neural control step: %llu; bar %llu: %s\n", (unsigned long long)r.step,
               (unsigned long long)kBarStepInstructions, r.step <= kBarStepInstructions ? "met" : "NOT met");
   std::printf(
@@ -326,8 +331,10 @@ RegisterBench reg{
         write_int8_x500(x500, int8_file);
         const fs::path file_elf = dir / "m7_model_file_bench.elf";
         const Run int8_run = run_m7(q, file_elf, "-append " + shell_quote(int8_file.string()));
-        fs::remove(int8_file);
         r.int8 = per_pass(int8_run, file_elf);
+        write_int8_x500(x500, int8_file, true);
+        r.int8_hybrid = per_pass(run_m7(q, file_elf, "-append " + shell_quote(int8_file.string())), file_elf);
+        fs::remove(int8_file);
         r.values["x500_int8_file_bytes"] =
             int8_run.values.count("file_model_bytes") ? int8_run.values.at("file_model_bytes") : "0";
         r.values["x500_int8_arena_bytes"] =
