@@ -29,10 +29,11 @@ if(NOT NNFC_FIRMWARE_ONLY)
   endif()
   # Hardware in the loop (sitl/hitl.h) against the image: built here, run by the m7 preset's CTest
   # (m7.hitl_flight below), which names the image it built.
-  if(TARGET nnfc_hitl AND TARGET nnfc_neural_sitl AND TARGET nnfc_ulog)
+  # nnfc_export: the upload test's int8 policy, quantized as `nnfc export --int8` does.
+  if(TARGET nnfc_hitl AND TARGET nnfc_neural_sitl AND TARGET nnfc_ulog AND TARGET nnfc_export)
     add_executable(m7_hitl_test hitl/hitl_test.cpp)
-    target_link_libraries(m7_hitl_test PRIVATE nnfc_hitl nnfc_neural_sitl nnfc_ulog nlohmann_json::nlohmann_json
-                          GTest::gtest_main Threads::Threads)
+    target_link_libraries(m7_hitl_test PRIVATE nnfc_hitl nnfc_neural_sitl nnfc_ulog nnfc_export
+                          nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads)
     target_compile_definitions(m7_hitl_test PRIVATE NNFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
   return()

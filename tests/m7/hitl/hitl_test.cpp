@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -18,7 +20,11 @@
 
 #include "core/sha256.h"
 #include "core/thrust_curve.h"
+#include "export/quantize.h"
+#include "export/tflite_reader.h"
+#include "export/tflite_writer.h"
 #include "nn/nn.h"
+#include "nn/steps.h"
 #include "sim/config_file.h"
 #include "sim/robot_config.h"
 #include "sitl/controllers.h"
@@ -93,7 +99,8 @@ struct HoldFlight {
   std::unique_ptr<Sitl> sitl;
   std::unique_ptr<Hitl> hitl;
   std::vector<std::vector<float>> applied;
-  uint64_t neural_steps = 0;  // simulator steps flown in the neural mode
+  uint64_t neural_steps = 0;                        // simulator steps flown in the neural mode
+  std::vector<std::array<float, 15>> observations;  // the board's neural module: each step's observation
   std::string failure;
   HitlReport report;
 };
@@ -103,9 +110,16 @@ HoldFlight fly_neural_hold(const HitlOptions* hitl, const std::string& policy, d
   const PreparedController prepared = make_twin(f.sitl, policy);
   Sitl& sitl = *f.sitl;
   const int neural = sitl.commander().mode_id(prepared.flight_mode.c_str());
-  sitl.add_step_observer([&f, &sitl, neural](const Sitl& s) {
+  uint32_t seen = 0;
+  sitl.add_step_observer([&f, &sitl, neural, seen](const Sitl& s) mutable {
     f.applied.push_back(s.applied_commands());
     if (sitl.topics().vehicle_status.latest().nav_state == neural) ++f.neural_steps;
+    const auto& nc = sitl.topics().neural_control;
+    if (nc.generation() == seen) return;
+    seen = nc.generation();
+    std::array<float, 15> obs;
+    std::memcpy(obs.data(), nc.latest().observation, sizeof nc.latest().observation);
+    f.observations.push_back(obs);
   });
   if (hitl) {
     f.hitl = std::make_unique<Hitl>(sitl, *hitl);
@@ -169,28 +183,67 @@ std::string logged_strings(const std::string& ulog_file) {
   return all;
 }
 
-// nnfc's x500 policy with its last layer's bias moved by `delta`: a policy the image was not built with
-// that still flies the square.
-std::vector<uint8_t> perturbed_policy(float delta) {
-  std::vector<uint8_t> file = read_bytes(source("models/x500_ppo.tflite"));
-  alignas(16) static uint8_t copy[64 * 1024];
-  if (file.size() > sizeof copy) return {};
-  std::memcpy(copy, file.data(), file.size());
-  nn::Model m;
-  if (m.open(copy, file.size()) != nn::Status::kOk) return {};
-  int bias = -1;
-  for (size_t i = 0; i < m.num_operators(); ++i)
-    if (m.op(i).op == nn::BuiltinOp::kFullyConnected && m.op(i).num_inputs > 2 && m.op(i).inputs[2] >= 0)
-      bias = m.op(i).inputs[2];
-  if (bias < 0 || !m.tensor(bias).is_constant() || m.tensor(bias).type != nn::TensorType::kFloat32) return {};
-  const size_t at = static_cast<size_t>(m.tensor(bias).data - copy);
-  for (uint32_t k = 0; k < m.tensor(bias).num_elements; ++k) {
-    float v;
-    std::memcpy(&v, &file[at + 4 * k], 4);
-    v += delta;
-    std::memcpy(&file[at + 4 * k], &v, 4);
+// nnfc's x500 policy quantized to int8 as `nnfc export --int8` does (the hybrid scheme: first layer float,
+// QUANTIZE, int8 layers), calibrated on `observations`: a policy the image was not built with that flies.
+// Activation ranges from the 0.92 quantile instead of the export's 0.999: finer steps, so that a short
+// hold passes near more rounding boundaries (fused_order_changes below).
+std::vector<uint8_t> int8_policy(const std::vector<std::array<float, 15>>& observations) {
+  const std::vector<uint8_t> file = read_bytes(source("models/x500_ppo.tflite"));
+  const exporter::Network net = exporter::network_from_tflite(file, "models/x500_ppo.tflite");
+  std::vector<std::vector<float>> calibration;
+  for (const auto& o : observations) calibration.emplace_back(o.begin(), o.end());
+  exporter::QuantizeOptions options = exporter::QuantizeOptions::flight_quality();
+  options.activation_range_quantile = 0.92;
+  return exporter::write_tflite(exporter::quantize(net, calibration, options));
+}
+
+// Observations on which the policy's output changes when its float layers before a QUANTIZE (the
+// int8 export's first layer) are summed as the Cortex-M7's float kernel sums (from the bias, one fused
+// multiply-add per weight; kernels_m7.cpp) instead of in the portable order the SITL board uses: the
+// steps where an image running those layers with its fast kernel would leave its SITL twin. The rest of
+// the plan runs the engine's own steps.
+size_t fused_order_changes(const std::vector<uint8_t>& policy, const std::vector<std::array<float, 15>>& observations) {
+  struct alignas(nn::kArenaAlign) Block {
+    uint8_t b[nn::kArenaAlign];
+  };
+  std::vector<Block> copy(policy.size() / sizeof(Block) + 1), arena_storage(1024);
+  std::memcpy(copy.data(), policy.data(), policy.size());
+  uint8_t* arena = arena_storage.data()->b;
+  const auto m_storage = std::make_unique<nn::Model>();
+  nn::Model& m = *m_storage;
+  nn::Interpreter interp;
+  if (m.open(copy.data(), policy.size()) != nn::Status::kOk ||
+      interp.init(m, arena, arena_storage.size() * sizeof(Block)) != nn::Status::kOk || m.input(0).num_elements != 15)
+    return 0;
+  const auto at = [&](int16_t t) -> float* {
+    const nn::TensorInfo& ti = m.tensor(size_t(t));
+    return ti.data ? reinterpret_cast<float*>(const_cast<uint8_t*>(ti.data))
+                   : reinterpret_cast<float*>(arena + ti.arena_offset);
+  };
+  size_t changes = 0;
+  for (const auto& x : observations) {
+    std::memcpy(interp.input_f32(0), x.data(), sizeof(float) * 15);
+    interp.invoke();
+    std::vector<float> portable(interp.output_f32(0), interp.output_f32(0) + m.output(0).num_elements);
+    std::memcpy(interp.input_f32(0), x.data(), sizeof(float) * 15);
+    for (size_t k = 0; k < m.num_steps(); ++k) {
+      const nn::detail::Step& st = m.step(k);
+      if (st.run != nn::detail::run_fc_f32_reference) {
+        st.run(m, st, arena);
+        continue;
+      }
+      const float *in = at(st.a), *w = at(st.b), *bias = st.c >= 0 ? at(st.c) : nullptr;
+      float* y = at(st.out);
+      for (int b = 0; b < st.batches; ++b)
+        for (int o = 0; o < st.out_dim; ++o) {
+          float acc = bias ? bias[o] : 0.f;
+          for (int i = 0; i < st.in_dim; ++i) acc = std::fma(in[b * st.in_dim + i], w[o * st.in_dim + i], acc);
+          y[b * st.out_dim + o] = acc < st.lo ? st.lo : (acc > st.hi ? st.hi : acc);
+        }
+    }
+    changes += std::memcmp(portable.data(), interp.output_f32(0), portable.size() * sizeof(float)) != 0;
   }
-  return file;
+  return changes;
 }
 
 class HitlTest : public ::testing::Test {
@@ -287,29 +340,35 @@ TEST_F(HitlTest, FliesTheSquareWithSitlsMotorCommandsStepByStep) {
 
 TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   // A policy the image was not built with, uploaded over its UART before the flight (as `nnfc fly --hitl
-  // --policy F`); the SITL board beside it flies the same file. A short flight: take off, 1.5 s in the
+  // --policy F`); the SITL board beside it flies the same file. An int8 one (float first layer, then
+  // QUANTIZE): there the M7 must compute what its twin does bit for bit, as one rounding step of
+  // difference before the QUANTIZE is a whole quantum after it. A short flight: take off, 1.5 s in the
   // neural mode.
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "nnfc_hitl_x500_perturbed.tflite";
-  const std::vector<uint8_t> policy = perturbed_policy(0.02f);
-  ASSERT_FALSE(policy.empty()) << "no float bias in models/x500_ppo.tflite's last layer";
+  const double hold_s = 1.5;
+  const HoldFlight built_in = fly_neural_hold(nullptr, "", hold_s);
+  ASSERT_EQ(built_in.failure, "");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "nnfc_hitl_x500_int8.tflite";
+  const std::vector<uint8_t> policy = int8_policy(built_in.observations);
   std::ofstream(file, std::ios::binary)
       .write(reinterpret_cast<const char*>(policy.data()), std::streamsize(policy.size()));
   // The file changes the flight: SITL with it against SITL with the compiled-in policy.
-  const double hold_s = 1.5;
-  const HoldFlight built_in = fly_neural_hold(nullptr, "", hold_s),
-                   twin = fly_neural_hold(nullptr, file.string(), hold_s);
+  const HoldFlight twin = fly_neural_hold(nullptr, file.string(), hold_s);
   ASSERT_EQ(twin.failure, "");
   const double changed = worst_thrust_diff(built_in, twin);
-  EXPECT_GT(changed, 1e-3) << "the perturbed policy flies like the compiled-in one: the test would prove nothing";
+  EXPECT_GT(changed, 1e-3) << "the int8 policy flies like the compiled-in one: the test would prove nothing";
+  // ... and it comes close enough to the int8 rounding boundaries that on some steps a first layer summed
+  // in another order (the M7 kernel's fused multiply-adds) changes the policy's output.
+  const size_t changes = fused_order_changes(policy, twin.observations);
+  EXPECT_GT(changes, 0u) << "no step where the first layer's sum order matters: the test would not see it";
   HitlOptions o;
   o.image = image();
   o.policy = file.string();
   o.log_file = (std::filesystem::temp_directory_path() / "nnfc_hitl_upload_test.ulg").string();
   const HoldFlight hitl = fly_neural_hold(&o, file.string(), hold_s);
   const HitlReport& r = hitl.report;
-  EXPECT_NE(r.policy_switch.find("policy switched: nnfc_hitl_x500_perturbed.tflite, sha256 " +
-                                 sha256_hex(policy).substr(0, 16)),
-            std::string::npos)
+  EXPECT_NE(
+      r.policy_switch.find("policy switched: nnfc_hitl_x500_int8.tflite, sha256 " + sha256_hex(policy).substr(0, 16)),
+      std::string::npos)
       << r.policy_switch;
   EXPECT_EQ(hitl.failure, "");
   EXPECT_GT(hitl.neural_steps, 1000u);  // 1.5 s at the simulator's rate: the uploaded policy flew
@@ -323,7 +382,7 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   EXPECT_LT(worst, 1e-5) << "at step " << worst_step;
   // The image's ULog names the policy that flew: the uploaded file's SHA-256 and its metadata.
   const std::string strings = logged_strings(o.log_file);
-  EXPECT_NE(strings.find("[neural] policy nnfc_hitl_x500_perturbed.tflite: sha256 " + sha256_hex(policy) + ", " +
+  EXPECT_NE(strings.find("[neural] policy nnfc_hitl_x500_int8.tflite: sha256 " + sha256_hex(policy) + ", " +
                          std::to_string(policy.size()) + " bytes, metadata {"),
             std::string::npos)
       << strings;
@@ -336,10 +395,11 @@ TEST_F(HitlTest, FliesAnUploadedPolicyStepByStepWithItsSitlTwin) {
   std::printf(
       "HITL with an uploaded policy: upload %.1f s wall, verified and switched in %llu instructions, %llu control "
       "steps (%llu simulator steps in the neural "
-      "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy); stack %lu B; %.1f s wall\n",
+      "mode), max thrust difference %.3g vs its SITL twin (%.3g vs the compiled-in policy; %zu of its %zu steps "
+      "where a fused-multiply-add first layer would change the output); stack %lu B; %.1f s wall\n",
       r.policy_upload_wall_s, static_cast<unsigned long long>(r.policy_switch_insn.max),
       static_cast<unsigned long long>(r.control_steps), static_cast<unsigned long long>(hitl.neural_steps), worst,
-      changed, stack, r.wall_s);
+      changed, changes, twin.observations.size(), stack, r.wall_s);
 }
 
 TEST_F(HitlTest, LinkFaultsLeadToTheStaleInputFailsafeNotAHang) {
