@@ -9,6 +9,9 @@ crash_distance: 6.5          # m from the target
 # eval 56% -> 76% (slew) -> 86% (and the envelope), square overshoot 0.12 -> 0.03 m.
 heading_slew_deg_s: 90
 envelope_termination: true
+# That envelope 20% tighter in training (limits x 0.8): the deployed eval's failures were trips of the real
+# one on starts the policy reached in time (with the CAPS term: lmf 92% -> 96%, square RMSE +0.01 m).
+envelope_margin: 0.8
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
   position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
@@ -55,7 +58,7 @@ reward:
   lin_vel_weight: 0.02
   ang_vel_weight: 0.01
   action_weight: 0.01
-  action_rate_weight: 0.03     # 0.015: hold std 0.0092-0.0100 in SITL, 0.03: 0.0075-0.0082
+  action_rate_weight: 0.02     # with the CAPS term below; alone 0.015: hold std 0.0092-0.0100 in SITL, 0.03: 0.0075-0.0082
   # Plus 3 per step within 4 cm: the eval's own success test (5 cm by 2 s and after), 1 cm inside it.
   # Eval 57% -> 77% (weight 1) -> 84% (weight 3).
   pos_arrive_weight: 3.0
@@ -91,6 +94,11 @@ ppo:
   init_log_std: -0.5
   learn_log_std: true
   seed: 1
+  # CAPS's spatial smoothness (Mysore et al. 2021): the mean action may not change when the observation moves
+  # by 5x the sensor noise model (observation_noise). SITL hold std x500 0.0078 -> 0.0034, lmf 0.0113 ->
+  # 0.0034, without the RMSE the action-rate term cost; about 10% more wall time per iteration.
+  spatial_smoothness_weight: 1
+  spatial_smoothness_noise: {position: 5, euler: 5, velocity: 5, rates: 5}
 eval:
   starts: 100
   distance: 1.0
