@@ -442,7 +442,7 @@ double spatial_smoothness_loss(const Mlp& actor, const Mat& mu, const MatRef& Xp
 void Ppo::spatial_smoothness(int p, int parts, int c0, const Mat& mu, Mat& dmu, Minibatch& b) {
   const int m = static_cast<int>(mu.cols());
   Mat Xp = b.X.middleCols(c0, m);
-  // Seeded by (run, update, column): the same perturbations however the columns fall to threads.
+  // Seeded by (run, minibatch update, chunk start): a seeded run draws the same ones again.
   Rng rng(cfg_.seed ^ 0xCA95ull, static_cast<std::uint64_t>(b.update), static_cast<std::uint64_t>(c0));
   for (int c = 0; c < m; ++c)
     for (int k = 0; k < O_; ++k) Xp(k, c) += b.spatial_sigma[k] * static_cast<float>(rng.normal());
