@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <random>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -255,13 +256,42 @@ TEST(Link, AvailableModesNameTheNeuralMode) {
   g.command(512, 435);  // MAV_CMD_REQUEST_MESSAGE AVAILABLE_MODES, all
   EXPECT_EQ(g.ack(512).result, 0);
   const auto modes = g.all<mav::msg::AvailableModes>();
-  ASSERT_EQ(int(modes.size()), g.sim->commander().mode_count());
+  ASSERT_EQ(int(modes.size()), g.sim->commander().mode_count() - 1);  // all but descend (below)
   bool neural = false;
   for (const auto& m : modes) {
     EXPECT_EQ(m.number_modes, modes.size());
     if (std::string(m.mode_name) == "neural") neural = m.custom_mode == kNeural;
   }
   EXPECT_TRUE(neural);
+}
+
+// AVAILABLE_MODES' standard_mode in MAVLink's numbers (common.xml MAV_STANDARD_MODE: POSITION_HOLD 1,
+// LAND 7, TAKEOFF 8; typed here, not taken from the generated header, so a wrong generator fails too);
+// every listed custom_mode once: descend, which reports AUTO.LAND as PX4's Descend does, is not listed
+// (PX4 lists no Descend either), so a ground station's mode list has one "land".
+TEST(Link, AvailableModesStandardModesAreMavlinks) {
+  Gcs g;
+  g.run(0.1);
+  g.command(512, 435);
+  EXPECT_EQ(g.ack(512).result, 0);
+  std::map<std::string, mav::msg::AvailableModes> by_name;
+  std::set<uint32_t> customs;
+  for (const auto& m : g.all<mav::msg::AvailableModes>()) {
+    by_name[m.mode_name] = m;
+    EXPECT_TRUE(customs.insert(m.custom_mode).second) << m.mode_name << " repeats a custom_mode";
+  }
+  EXPECT_EQ(by_name.count("descend"), 0u);
+  ASSERT_EQ(by_name.count("land"), 1u);
+  EXPECT_EQ(by_name["land"].standard_mode, 7);
+  EXPECT_EQ(by_name["takeoff"].standard_mode, 8);
+  EXPECT_EQ(by_name["position"].standard_mode, 1);
+  EXPECT_EQ(by_name["offboard"].standard_mode, 0);
+  EXPECT_EQ(by_name["neural"].standard_mode, 0);
+  for (const auto& [name, m] : by_name) {
+    EXPECT_EQ(m.properties, 0u) << name;
+    EXPECT_EQ(m.standard_mode, mav::px4::standard_mode(m.custom_mode)) << name;
+  }
+  EXPECT_EQ(mav::enums::mav_standard_mode::kLand, 7);  // the generated header agrees with the spec
 }
 
 // What QGroundControl asks a PX4 vehicle on connection (its InitialConnectStateMachine): the autopilot's

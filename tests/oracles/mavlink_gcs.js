@@ -320,6 +320,18 @@ async function flight() {
   const modes = [...availableModes.values()];
   const neural = modes.find((m) => m.modeName.replace(/\0.*$/, '') === 'neural');
   if (!neural || (neural.customMode >>> 0) !== NEURAL) fail('AVAILABLE_MODES: no "neural" as AUTO.EXTERNAL1');
+  // standard_mode as node-mavlink's MAV_STANDARD_MODE names it; each custom_mode listed once (descend,
+  // reported as AUTO.LAND like PX4's Descend, is not listed, as PX4 lists none).
+  const byName = new Map(modes.map((m) => [m.modeName.replace(/\0.*$/, ''), m]));
+  const wantStandard = { position: 'POSITION_HOLD', takeoff: 'TAKEOFF', land: 'LAND', neural: 'NON_STANDARD' };
+  for (const [name, std] of Object.entries(wantStandard)) {
+    const m = byName.get(name);
+    if (!m || m.standardMode !== common.MavStandardMode[std]) {
+      fail(`AVAILABLE_MODES ${name}: standard_mode ${m && m.standardMode}, MAVLink's ${std} is ${common.MavStandardMode[std]}`);
+    }
+  }
+  if (byName.has('descend')) fail('AVAILABLE_MODES lists descend (AUTO.LAND twice)');
+  if (new Set(modes.map((m) => m.customMode >>> 0)).size !== modes.length) fail('AVAILABLE_MODES: a custom_mode twice');
 
   // A refusal: the neural mode while disarmed.
   const ntext = texts.length;

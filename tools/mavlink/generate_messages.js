@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // Writes the C++ header of the MAVLink messages the firmware speaks (ids, CRC_EXTRA, payload lengths,
-// typed structs with pack/unpack) from node-mavlink's registry, so no layout or CRC_EXTRA is typed by
+// typed structs with pack/unpack, and the few enum values it uses) from node-mavlink's registry, so no layout or CRC_EXTRA is typed by
 // hand. Run on the build host by CMake (cmake/nnfc_mavlink_messages.cmake) at build time:
 //   node generate_messages.js <node_modules dir> <output header>
 'use strict';
@@ -108,6 +108,42 @@ const messages = WANTED.map((name) => {
 });
 messages.sort((a, b) => a.id - b.id);
 
+// The enum values the firmware uses, from the same registry (so none is typed by hand): the MAVLink enum
+// name, node-mavlink's name for it, the C++ type, and the members (null: all of them), emitted as
+// enums::<mav_name lower case>::k<Member> constants.
+const ENUMS = [
+  ['MAV_TYPE', 'MavType', 'uint8_t', ['QUADROTOR']],
+  ['MAV_AUTOPILOT', 'MavAutopilot', 'uint8_t', ['PX4']],
+  ['MAV_MODE_FLAG', 'MavModeFlag', 'uint8_t', null],
+  ['MAV_STATE', 'MavState', 'uint8_t', null],
+  ['MAV_RESULT', 'MavResult', 'uint8_t', null],
+  ['MAV_SEVERITY', 'MavSeverity', 'uint8_t', null],
+  ['MAV_PARAM_TYPE', 'MavParamType', 'uint8_t', ['INT32', 'REAL32']],
+  ['MAV_FRAME', 'MavFrame', 'uint8_t', ['LOCAL_NED']],
+  ['MAV_STANDARD_MODE', 'MavStandardMode', 'uint8_t', null],
+  ['MAV_MODE_PROPERTY', 'MavModeProperty', 'uint32_t', null],
+  ['MAV_CMD', 'MavCmd', 'uint16_t', ['NAV_LAND', 'NAV_TAKEOFF', 'DO_SET_MODE', 'COMPONENT_ARM_DISARM',
+    'REQUEST_MESSAGE', 'REQUEST_PROTOCOL_VERSION', 'REQUEST_AUTOPILOT_CAPABILITIES']],
+  ['POSITION_TARGET_TYPEMASK', 'PositionTargetTypemask', 'uint16_t', null],
+  ['MAV_SYS_STATUS_SENSOR', 'MavSysStatusSensor', 'uint32_t', ['SENSOR_3D_GYRO', 'SENSOR_3D_ACCEL',
+    'SENSOR_ANGULAR_RATE_CONTROL', 'SENSOR_ATTITUDE_STABILIZATION', 'SENSOR_Z_ALTITUDE_CONTROL',
+    'SENSOR_XY_POSITION_CONTROL', 'SENSOR_MOTOR_OUTPUTS']],
+];
+const CTYPE_MAX = { uint8_t: 0xff, uint16_t: 0xffff, uint32_t: 0xffffffff };
+const enums = ENUMS.map(([mavName, jsName, ctype, wanted]) => {
+  const table = [mavlink.minimal, mavlink.standard, mavlink.common].map((d) => d[jsName]).find((t) => t);
+  if (!table) fail(`${mavName}: no ${jsName} in node-mavlink's registry`);
+  const all = Object.entries(table).filter(([k, v]) => typeof v === 'number' && Number.isNaN(Number(k)));
+  const members = (wanted || all.map(([k]) => k)).map((k) => {
+    const v = table[k];
+    if (typeof v !== 'number') fail(`${mavName}: no member ${k}`);
+    if (v < 0 || v > CTYPE_MAX[ctype]) fail(`${mavName}_${k} = ${v} does not fit ${ctype}`);
+    const cname = `k${k.toLowerCase().split('_').filter((x) => x).map((x) => x[0].toUpperCase() + x.slice(1)).join('')}`;
+    return { name: k, cname, value: v };
+  });
+  return { mavName, jsName, ctype, members };
+});
+
 const out = [];
 const w = (s = '') => out.push(s);
 w(`// Generated at build time by tools/mavlink/generate_messages.js from node-mavlink`);
@@ -171,6 +207,15 @@ for (const m of messages) {
 }
 w('');
 w('}  // namespace msg');
+w('');
+w('// MAVLink enum values (those the generator lists), one namespace per enum, named as MAVLink names it.');
+w('namespace enums {');
+for (const e of enums) {
+  w(`namespace ${e.mavName.toLowerCase()} {`);
+  for (const m of e.members) w(`inline constexpr ${e.ctype} ${m.cname} = ${m.value};  // ${e.jsName}.${m.name}`);
+  w(`}  // namespace ${e.mavName.toLowerCase()}`);
+}
+w('}  // namespace enums');
 w('');
 w('// Sorted by id for find_message().');
 w('inline constexpr MessageInfo kMessages[] = {');

@@ -9,21 +9,37 @@
 namespace nnfc::mavlink {
 
 namespace {
-// MAVLink enum values (common.xml).
-constexpr uint8_t kMavTypeQuadrotor = 2;
-constexpr uint8_t kMavAutopilotPx4 = 12;
-constexpr uint8_t kModeFlagCustom = 1, kModeFlagAuto = 4, kModeFlagGuided = 8, kModeFlagStabilize = 16,
-                  kModeFlagManualInput = 64, kModeFlagSafetyArmed = 128;
-constexpr uint8_t kStateStandby = 3, kStateActive = 4, kStateCritical = 5;
-constexpr uint8_t kResultAccepted = 0, kResultDenied = 2, kResultUnsupported = 3;
-constexpr uint8_t kSeverityCritical = 2, kSeverityWarning = 4, kSeverityNotice = 5, kSeverityInfo = 6;
-constexpr uint8_t kParamTypeInt32 = 6, kParamTypeReal32 = 9;
-constexpr uint8_t kFrameLocalNed = 1;
-constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdArmDisarm = 400,
-                   kCmdRequestProtocolVersion = 519, kCmdRequestAutopilotCapabilities = 520;
-constexpr uint16_t kIgnorePos = 0x7, kIgnoreVel = 0x38, kIgnoreAcc = 0x1C0, kIgnoreYaw = 0x400, kIgnoreYawRate = 0x800;
-constexpr uint32_t kSensorGyro = 0x1, kSensorAccel = 0x2, kSensorAttitude = 0x400, kSensorXyControl = 0x2000,
-                   kSensorMotorOutputs = 0x8000;
+// MAVLink enum values, from the generated header (node-mavlink's registry; none typed by hand).
+namespace e = enums;
+constexpr uint8_t kMavTypeQuadrotor = e::mav_type::kQuadrotor;
+constexpr uint8_t kMavAutopilotPx4 = e::mav_autopilot::kPx4;
+constexpr uint8_t kModeFlagCustom = e::mav_mode_flag::kCustomModeEnabled,
+                  kModeFlagAuto = e::mav_mode_flag::kAutoEnabled, kModeFlagGuided = e::mav_mode_flag::kGuidedEnabled,
+                  kModeFlagStabilize = e::mav_mode_flag::kStabilizeEnabled,
+                  kModeFlagManualInput = e::mav_mode_flag::kManualInputEnabled,
+                  kModeFlagSafetyArmed = e::mav_mode_flag::kSafetyArmed;
+constexpr uint8_t kStateStandby = e::mav_state::kStandby, kStateActive = e::mav_state::kActive,
+                  kStateCritical = e::mav_state::kCritical;
+constexpr uint8_t kResultAccepted = e::mav_result::kAccepted, kResultDenied = e::mav_result::kDenied,
+                  kResultUnsupported = e::mav_result::kUnsupported;
+constexpr uint8_t kSeverityCritical = e::mav_severity::kCritical, kSeverityWarning = e::mav_severity::kWarning,
+                  kSeverityNotice = e::mav_severity::kNotice, kSeverityInfo = e::mav_severity::kInfo;
+constexpr uint8_t kParamTypeInt32 = e::mav_param_type::kInt32, kParamTypeReal32 = e::mav_param_type::kReal32;
+constexpr uint8_t kFrameLocalNed = e::mav_frame::kLocalNed;
+constexpr uint16_t kCmdNavLand = e::mav_cmd::kNavLand, kCmdNavTakeoff = e::mav_cmd::kNavTakeoff,
+                   kCmdDoSetMode = e::mav_cmd::kDoSetMode, kCmdArmDisarm = e::mav_cmd::kComponentArmDisarm,
+                   kCmdRequestProtocolVersion = e::mav_cmd::kRequestProtocolVersion,
+                   kCmdRequestAutopilotCapabilities = e::mav_cmd::kRequestAutopilotCapabilities;
+namespace tm = e::position_target_typemask;
+constexpr uint16_t kIgnorePos = tm::kXIgnore | tm::kYIgnore | tm::kZIgnore,
+                   kIgnoreVel = tm::kVxIgnore | tm::kVyIgnore | tm::kVzIgnore,
+                   kIgnoreAcc = tm::kAxIgnore | tm::kAyIgnore | tm::kAzIgnore, kIgnoreYaw = tm::kYawIgnore,
+                   kIgnoreYawRate = tm::kYawRateIgnore;
+// SYS_STATUS: the sensors and the controllers the firmware runs (rate, attitude, altitude, position).
+namespace ss = e::mav_sys_status_sensor;
+constexpr uint32_t kSensors = ss::kSensor3dGyro | ss::kSensor3dAccel | ss::kSensorAngularRateControl |
+                              ss::kSensorAttitudeStabilization | ss::kSensorZAltitudeControl |
+                              ss::kSensorXyPositionControl | ss::kSensorMotorOutputs;
 constexpr double kEarthRadius = 6371000.0;  // m, spherical (small offsets from the fixed home)
 constexpr double kPi = 3.14159265358979323846;
 
@@ -78,14 +94,21 @@ bool Link::init() {
 
 bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
   if (mode_count_ >= kMaxModes || custom_mode == 0) return false;
-  const bool selectable = mode_by_custom(custom_mode) == nullptr;  // DO_SET_MODE finds the first one
+  const bool listed = mode_by_custom(custom_mode) == nullptr;  // DO_SET_MODE finds the first one
   ModeEntry& m = modes_[mode_count_++];
-  m.selectable = selectable;
+  m.listed = listed;
+  m.standard_mode = listed ? px4::standard_mode(custom_mode) : enums::mav_standard_mode::kNonStandard;
   m.nav_state = nav_state;
   m.custom_mode = custom_mode;
   core::TextBuilder(m.name, sizeof m.name).put(name);
   ++modes_seq_;
   return true;
+}
+
+int Link::listed_mode_count() const {
+  int n = 0;
+  for (int i = 0; i < mode_count_; ++i) n += modes_[i].listed;
+  return n;
 }
 
 const Link::ModeEntry* Link::mode_by_nav_state(uint8_t nav_state) const {
@@ -504,14 +527,18 @@ void Link::send_heartbeat() {
 }
 
 void Link::send_available_modes(int index) {
+  const int count = listed_mode_count();
+  int k = 0;
   for (int i = 0; i < mode_count_; ++i) {
-    if (index != 0 && index != i + 1) continue;
+    if (!modes_[i].listed) continue;
+    ++k;
+    if (index != 0 && index != k) continue;
     msg::AvailableModes a;
-    a.number_modes = static_cast<uint8_t>(mode_count_);
-    a.mode_index = static_cast<uint8_t>(i + 1);
-    a.standard_mode = px4::standard_mode(modes_[i].custom_mode);
+    a.number_modes = static_cast<uint8_t>(count);
+    a.mode_index = static_cast<uint8_t>(k);
+    a.standard_mode = modes_[i].standard_mode;
     a.custom_mode = modes_[i].custom_mode;
-    a.properties = modes_[i].selectable ? 0 : kModePropertyNotUserSelectable;
+    a.properties = 0;
     core::TextBuilder(a.mode_name, sizeof a.mode_name).put(modes_[i].name);
     send(a);
   }
@@ -541,9 +568,10 @@ void Link::send_modes_monitor() {
 
 void Link::send_current_mode() {
   msg::CurrentMode c;
-  c.custom_mode = current_custom_mode();
+  const ModeEntry* m = mode_by_nav_state(status_.nav_state);
+  c.custom_mode = m ? m->custom_mode : 0;
   c.intended_custom_mode = c.custom_mode;
-  c.standard_mode = px4::standard_mode(c.custom_mode);
+  c.standard_mode = m ? m->standard_mode : enums::mav_standard_mode::kNonStandard;
   send(c);
   last_custom_mode_ = c.custom_mode;
 }
@@ -618,8 +646,7 @@ void Link::send_telemetry(uint64_t now) {
   }
   if (sys_status_gate_.due(now, 1000000)) {
     msg::SysStatus s;
-    const uint32_t sensors = kSensorGyro | kSensorAccel | kSensorAttitude | kSensorXyControl | kSensorMotorOutputs;
-    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health = sensors;
+    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health = kSensors;
     s.voltage_battery = 0xFFFF;  // unknown
     s.current_battery = -1;
     s.battery_remaining = -1;

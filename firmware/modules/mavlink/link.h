@@ -64,12 +64,11 @@ class Link final : public core::WorkItem {
   static constexpr int kMaxModes = 12;
   static constexpr uint8_t kCommandSource = 0x4D;   // vehicle_command.source of the link's commands
   static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
-  static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
+  static constexpr uint32_t kRequestMessage = enums::mav_cmd::kRequestMessage;
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
   static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
-  static constexpr uint64_t kCapabilityFtp = 32;                // with a policy target (set_policy_target)
-  static constexpr uint8_t kModePropertyNotUserSelectable = 2;  // MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
+  static constexpr uint64_t kCapabilityFtp = 32;  // with a policy target (set_policy_target)
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
   static constexpr uint16_t kCmdSwitchPolicy = ::nnfc::mavlink::kCmdSwitchPolicy;
   // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,
@@ -83,6 +82,7 @@ class Link final : public core::WorkItem {
   // A commander mode: its id (nav_state), name (AVAILABLE_MODES) and PX4 custom_mode. False when full.
   bool add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode);
   int mode_count() const { return mode_count_; }
+  int listed_mode_count() const;  // those AVAILABLE_MODES lists
   // Enables FTP uploads and the policy switch (AUTOPILOT_VERSION then says FTP; policy_upload.h).
   void set_policy_target(PolicyTarget* target) { uploads_.set_target(target); }
   const ftp::Server& ftp() const { return uploads_.ftp(); }
@@ -100,7 +100,11 @@ class Link final : public core::WorkItem {
     uint8_t nav_state;
     uint32_t custom_mode;
     char name[16];
-    bool selectable;  // false: a second mode under an earlier one's custom_mode (descend under land)
+    uint8_t standard_mode;  // MAV_STANDARD_MODE; NON_STANDARD for an unlisted mode
+    // false: a second mode under an earlier one's custom_mode (descend under land). As PX4 (its Descend
+    // reports AUTO.LAND but is not among the modes it lists): not in AVAILABLE_MODES, CURRENT_MODE's
+    // standard_mode NON_STANDARD, DO_SET_MODE selects the first one.
+    bool listed;
   };
   template <class T, int N>
   struct Inbox final : core::PublishCallback {

@@ -1,11 +1,13 @@
 // PX4's flight-mode encoding in HEARTBEAT.custom_mode (numbers from PX4's px4_custom_mode.h, facts
 // only): the main mode in bits 16..23, the sub mode (AUTO's) in bits 24..31. nnfc's modes map by name:
 // position -> POSCTL, offboard -> OFFBOARD, takeoff -> AUTO.TAKEOFF, land and descend (the failsafe without
-// position) -> AUTO.LAND, and the k-th
-// external mode (the neural mode first) -> AUTO.EXTERNAL1 + k, as PX4 announces external modes.
+// position) -> AUTO.LAND (as PX4 reports its Descend), and the k-th external mode (the neural mode
+// first) -> AUTO.EXTERNAL1 + k, as PX4 announces external modes.
 #pragma once
 #include <stdint.h>
 #include <string.h>
+
+#include "modules/mavlink/messages.h"  // enums::mav_standard_mode (MAVLink's numbers, generated)
 
 namespace nnfc::mavlink::px4 {
 
@@ -35,9 +37,6 @@ constexpr uint32_t custom_mode(uint8_t main, uint8_t sub = 0) {
 constexpr uint8_t main_mode(uint32_t custom) { return static_cast<uint8_t>(custom >> 16); }
 constexpr uint8_t sub_mode(uint32_t custom) { return static_cast<uint8_t>(custom >> 24); }
 
-// MAVLink's MAV_STANDARD_MODE for AVAILABLE_MODES / CURRENT_MODE (0: not a standard mode).
-enum StandardMode : uint8_t { kStandardNone = 0, kStandardPositionHold = 1, kStandardTakeoff = 8, kStandardLand = 9 };
-
 // The custom_mode of a built-in nnfc mode by name; 0 if it has no PX4 counterpart.
 inline uint32_t builtin_custom_mode(const char* name) {
   if (strcmp(name, "position") == 0) return custom_mode(kMainPosctl);
@@ -51,11 +50,13 @@ inline uint32_t builtin_custom_mode(const char* name) {
 constexpr uint32_t external_custom_mode(int k) {
   return k >= 0 && k < kMaxExternalModes ? custom_mode(kMainAuto, static_cast<uint8_t>(kAutoExternal1 + k)) : 0;
 }
+// MAVLink's MAV_STANDARD_MODE of a PX4 custom_mode, for AVAILABLE_MODES / CURRENT_MODE (NON_STANDARD: none).
 inline uint8_t standard_mode(uint32_t custom) {
-  if (custom == custom_mode(kMainPosctl)) return kStandardPositionHold;
-  if (custom == custom_mode(kMainAuto, kAutoTakeoff)) return kStandardTakeoff;
-  if (custom == custom_mode(kMainAuto, kAutoLand)) return kStandardLand;
-  return kStandardNone;
+  namespace sm = enums::mav_standard_mode;
+  if (custom == custom_mode(kMainPosctl)) return sm::kPositionHold;
+  if (custom == custom_mode(kMainAuto, kAutoTakeoff)) return sm::kTakeoff;
+  if (custom == custom_mode(kMainAuto, kAutoLand)) return sm::kLand;
+  return sm::kNonStandard;
 }
 
 }  // namespace nnfc::mavlink::px4
