@@ -184,12 +184,13 @@ int run_export(const ExportArgs& a) {
                          robot->mass * 9.80665 / static_cast<double>(robot->motors.size())};
     const Px4ActionMapping p = fit_px4_action_mapping(*net.policy, motor);
     write_px4_export(a.px4, model, p,
-                     robot->name + " policy from " + std::filesystem::path(a.weights).filename().string());
+                     robot->name + " policy from " + std::filesystem::path(a.weights).filename().string(),
+                     mc.thrust_curve_factor);
     std::printf(
         "wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
-        "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d; thrust within %.3f N of nnfc's mapping (%.1f%% of the %.1f N range), "
-        "%+.3f N at hover\n",
-        a.px4.c_str(), p.thrust_coef, p.min_rpm, p.max_rpm, p.worst_error_n,
+        "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d, THR_MDL_FAC %.4f; thrust within %.3f N of nnfc's mapping (%.1f%% of "
+        "the %.1f N range), %+.4f N at hover\n",
+        a.px4.c_str(), p.thrust_coef, p.min_rpm, p.max_rpm, p.thr_mdl_fac, p.worst_error_n,
         100 * p.worst_error_n / (net.policy->thrust_max_n - net.policy->thrust_min_n),
         net.policy->thrust_max_n - net.policy->thrust_min_n, p.hover_error_n);
   }

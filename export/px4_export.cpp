@@ -23,23 +23,77 @@ double nnfc_thrust(const PolicySpec& spec, double a) {
 
 constexpr int kFitPoints = 401;  // actions over [-1, 1]
 
-double thrust_error(const PolicySpec& spec, const Px4Motor& m, double alpha, double beta, double a) {
-  const double x = std::clamp(alpha * std::sqrt(std::clamp(a, -1.0, 1.0) + 1) - beta, 0.0, 1.0);
-  return motor_thrust(m, 0.8 * x * x + 0.2 * x) - nnfc_thrust(spec, a);
-}
-
 double hover_action(const PolicySpec& spec, const Px4Motor& m) {
   return 2 * (m.hover_thrust_n - spec.thrust_min_n) / (spec.thrust_max_n - spec.thrust_min_n) - 1;
 }
 
-// x = alpha sqrt(a + 1) - beta is what the three parameters amount to. The objective: the worst thrust
-// error over the action range. (Weighting the hover point more was tried: on the x500, holding hover
-// within 0.65 N costs 3.1 N at full thrust; the module's fixed 0.8 x^2 + 0.2 x does not fit a motor
-// whose rotor speed follows the command, so there is no setting that is right at both.)
-double objective(const PolicySpec& spec, const Px4Motor& m, double alpha, double beta) {
+// The module's polynomial and its inverse on [0, 1].
+double module_poly(double x) { return 0.8 * x * x + 0.2 * x; }
+double module_poly_inverse(double u) { return (-0.2 + std::sqrt(0.04 + 3.2 * std::clamp(u, 0.0, 1.0))) / 1.6; }
+
+// x = alpha sqrt(a + 1) - beta is what MC_NN_THRST_COEF and the rpm limits amount to; f is THR_MDL_FAC.
+double chain_thrust(const Px4Motor& m, double alpha, double beta, double f, double a) {
+  const double x = std::clamp(alpha * std::sqrt(std::clamp(a, -1.0, 1.0) + 1) - beta, 0.0, 1.0);
+  return motor_thrust(m, px4_output_command(module_poly(x), f));
+}
+
+struct Shape {
+  double alpha = 0, beta = 0, f = 0, sse = 1e300;
+};
+
+// For (beta, f): the alpha that makes hover exact (the fit's weight sits there), and the squared thrust
+// error summed over the action range. Hover exact: thrust_fraction(hover) -> the output command c_h ->
+// the module command u_h = f c_h^2 + (1 - f) c_h (what PX4's output inverts back to c_h) -> x_h.
+Shape shape_at(const PolicySpec& spec, const Px4Motor& m, double beta, double f) {
+  Shape sh;
+  const double c_h = core::thrust_fraction_to_command(m.hover_thrust_n / m.max_thrust_n, m.thrust_curve);
+  const double x_h = module_poly_inverse(core::command_to_thrust_fraction(c_h, f));
+  const double s_h = std::sqrt(hover_action(spec, m) + 1);
+  if (!(s_h > 0)) return sh;
+  sh.alpha = (x_h + beta) / s_h, sh.beta = beta, sh.f = f, sh.sse = 0;
+  for (int i = 0; i < kFitPoints; ++i) {
+    const double a = -1 + 2.0 * i / (kFitPoints - 1);
+    const double e = chain_thrust(m, sh.alpha, beta, f, a) - nnfc_thrust(spec, a);
+    sh.sse += e * e;
+  }
+  return sh;
+}
+
+// The least-squares shape: over beta and THR_MDL_FAC (fixed_f < 0), or over beta with THR_MDL_FAC fixed.
+// A grid first, then a shrinking pattern search from its best.
+Shape best_shape(const PolicySpec& spec, const Px4Motor& m, double fixed_f) {
+  const bool free_f = fixed_f < 0;
+  Shape best;
+  for (int i = 0; i <= 50; ++i)
+    for (int j = 0; j <= (free_f ? 20 : 0); ++j) {
+      const Shape sh = shape_at(spec, m, 0.01 * i, free_f ? 0.05 * j : fixed_f);
+      if (sh.sse < best.sse) best = sh;
+    }
+  for (double span = 0.02; span > 1e-9; span *= 0.5) {
+    bool improved = true;
+    while (improved) {
+      improved = false;
+      for (int db = -1; db <= 1; ++db)
+        for (int df = free_f ? -1 : 0; df <= (free_f ? 1 : 0); ++df) {
+          const double beta = best.beta + db * span, f = best.f + df * span;
+          if (beta < 0 || beta >= 0.99 || f < 0 || f > 1) continue;  // MC_NN_MIN_RPM >= 0; THR_MDL_FAC in [0, 1]
+          const Shape sh = shape_at(spec, m, beta, f);
+          if (sh.sse < best.sse - 1e-15) {
+            best = sh;
+            improved = true;
+          }
+        }
+    }
+  }
+  return best;
+}
+
+double worst_error(const PolicySpec& spec, const Px4Motor& m, const Shape& sh) {
   double worst = 0;
-  for (int i = 0; i < kFitPoints; ++i)
-    worst = std::max(worst, std::fabs(thrust_error(spec, m, alpha, beta, -1 + 2.0 * i / (kFitPoints - 1))));
+  for (int i = 0; i < kFitPoints; ++i) {
+    const double a = -1 + 2.0 * i / (kFitPoints - 1);
+    worst = std::max(worst, std::fabs(chain_thrust(m, sh.alpha, sh.beta, sh.f, a) - nnfc_thrust(spec, a)));
+  }
   return worst;
 }
 
@@ -49,11 +103,21 @@ double px4_motor_command(double action, double thrust_coef, double min_rpm, doub
   const double k = thrust_coef / 1e5;
   const double rpm = 60 * std::sqrt((std::clamp(action, -1.0, 1.0) + 1) / k);
   const double x = std::clamp((rpm - min_rpm) / (max_rpm - min_rpm), 0.0, 1.0);
-  return 0.8 * x * x + 0.2 * x;
+  return module_poly(x);
+}
+
+double px4_output_command(double u, double thr_mdl_fac) {
+  if (!(thr_mdl_fac > 1.1920929e-07)) return u;  // PX4 skips the inversion for a factor of (about) 0
+  return core::thrust_fraction_to_command(u, thr_mdl_fac);
 }
 
 double motor_thrust(const Px4Motor& m, double c) {
   return m.max_thrust_n * core::command_to_thrust_fraction(c, m.thrust_curve);
+}
+
+double px4_thrust(const Px4Motor& m, const Px4ActionMapping& p, double action) {
+  return motor_thrust(
+      m, px4_output_command(px4_motor_command(action, p.thrust_coef, p.min_rpm, p.max_rpm), p.thr_mdl_fac));
 }
 
 Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& m) {
@@ -65,58 +129,41 @@ Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& 
   if (!(m.max_thrust_n > 0) || !(m.max_rpm > 0) || !(m.thrust_curve >= 0 && m.thrust_curve <= 1))
     throw std::invalid_argument(
         "robot motor model: max_thrust, max_rotor_speed > 0 and thrust_curve_factor in [0, 1] needed");
-  // A grid first (the objective has several valleys), then a shrinking pattern search from its best.
-  double best_alpha = 0, best_beta = 0, best = 1e300;
-  for (int i = 1; i <= 120; ++i)
-    for (int j = 0; j < 50; ++j) {
-      const double alpha = 0.0125 * i, beta = 0.02 * j;
-      const double e = objective(spec, m, alpha, beta);
-      if (e < best) best = e, best_alpha = alpha, best_beta = beta;
-    }
-  for (double span = 0.05; span > 1e-7; span *= 0.5) {
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      for (int da = -1; da <= 1; ++da)
-        for (int db = -1; db <= 1; ++db) {
-          const double alpha = best_alpha * (1 + da * span), beta = best_beta + db * span;
-          if (alpha <= 0 || beta < 0 || beta >= 0.99) continue;  // MC_NN_MIN_RPM >= 0
-          const double e = objective(spec, m, alpha, beta);
-          if (e < best - 1e-12) {
-            best = e, best_alpha = alpha, best_beta = beta;
-            improved = true;
-          }
-        }
-    }
-  }
+  if (!(m.hover_thrust_n > 0 && m.hover_thrust_n < std::min(m.max_thrust_n, spec.thrust_max_n)))
+    throw std::invalid_argument("the hover thrust per motor must lie inside the policy's and the motor's range");
+  // Least squares over the action range with hover held exact, over beta (MC_NN_MIN_RPM's share of the
+  // rpm span) and THR_MDL_FAC: a grid, then a shrinking pattern search from its best.
+  const Shape best = best_shape(spec, m, -1);
   // Back to the module's parameters: alpha = 60 / (sqrt(k) (max - min)) and beta = min / (max - min). One of
-  // the three is free: take the motor's own max rpm, unless that puts MC_NN_THRST_COEF outside the range
-  // its metadata allows (0.01 to 5); then the coefficient is clamped and the rpm limits follow (the
-  // commands are the same, the rpm values are then only a scale).
+  // the three is a free scale: take the motor's own max rpm when that puts MC_NN_THRST_COEF well inside the
+  // range its metadata allows (0.01 to 5), else the module's default coefficient 1.2 (the rpm limits then
+  // follow; only their ratio and the coefficient's product with them matter).
   Px4ActionMapping p;
+  p.thr_mdl_fac = std::round(best.f * 1e4) / 1e4;
   auto set_from_span = [&](double span_rpm) {
-    p.min_rpm = static_cast<int32_t>(std::lround(best_beta * span_rpm));
-    p.max_rpm = static_cast<int32_t>(std::lround(best_beta * span_rpm + span_rpm));
-    const double sqrt_k = 60 / (best_alpha * (p.max_rpm - p.min_rpm));
-    p.thrust_coef = sqrt_k * sqrt_k * 1e5;
+    p.min_rpm = static_cast<int32_t>(std::lround(best.beta * span_rpm));
+    p.max_rpm = static_cast<int32_t>(std::lround(best.beta * span_rpm + span_rpm));
+    const double sqrt_k = 60 / (best.alpha * (p.max_rpm - p.min_rpm));
+    p.thrust_coef = std::round(sqrt_k * sqrt_k * 1e11) / 1e6;  // as the parameter file writes it
   };
-  set_from_span(m.max_rpm / (1 + best_beta));
-  if (p.thrust_coef < kPx4ThrustCoefMin || p.thrust_coef > kPx4ThrustCoefMax) {
-    const double coef = std::clamp(p.thrust_coef, kPx4ThrustCoefMin, kPx4ThrustCoefMax);
-    set_from_span(60 / (best_alpha * std::sqrt(coef / 1e5)));
-  }
+  set_from_span(m.max_rpm / (1 + best.beta));
+  if (p.thrust_coef < 2 * kPx4ThrustCoefMin || p.thrust_coef > 0.9 * kPx4ThrustCoefMax)
+    set_from_span(60 / (best.alpha * std::sqrt(kPx4ThrustCoefDefault / 1e5)));
   if (p.max_rpm > kPx4RpmMax)
     throw std::invalid_argument("the fitted MC_NN_MAX_RPM " + std::to_string(p.max_rpm) + " exceeds the module's " +
                                 std::to_string(kPx4RpmMax));
-  // The error as the module computes it, with the rounded integers.
+  // The errors as PX4 computes the thrust, with the written (rounded) values.
+  double sse = 0;
   for (int i = 0; i < kFitPoints; ++i) {
     const double a = -1 + 2.0 * i / (kFitPoints - 1);
-    const double e =
-        std::fabs(motor_thrust(m, px4_motor_command(a, p.thrust_coef, p.min_rpm, p.max_rpm)) - nnfc_thrust(spec, a));
-    if (e > p.worst_error_n) p.worst_error_n = e, p.worst_at_action = a;
+    const double e = px4_thrust(m, p, a) - nnfc_thrust(spec, a);
+    sse += e * e;
+    if (std::fabs(e) > p.worst_error_n) p.worst_error_n = std::fabs(e), p.worst_at_action = a;
   }
-  const double ah = hover_action(spec, m);
-  p.hover_error_n = motor_thrust(m, px4_motor_command(ah, p.thrust_coef, p.min_rpm, p.max_rpm)) - nnfc_thrust(spec, ah);
+  p.rms_error_n = std::sqrt(sse / kFitPoints);
+  p.hover_error_n = px4_thrust(m, p, hover_action(spec, m)) - m.hover_thrust_n;
+  // For comparison: THR_MDL_FAC left at the motor's own curve (what PX4's own controllers assume).
+  p.own_curve_worst_error_n = worst_error(spec, m, best_shape(spec, m, m.thrust_curve));
   return p;
 }
 
@@ -136,7 +183,7 @@ std::vector<std::string> px4_incompatibilities(std::span<const uint8_t> model) {
 }
 
 void write_px4_export(const std::string& dir, std::span<const uint8_t> model, const Px4ActionMapping& p,
-                      const std::string& description) {
+                      const std::string& description, double own_curve) {
   const auto why = px4_incompatibilities(model);
   if (!why.empty()) {
     std::string msg = "mc_nn_control cannot run this model:";
@@ -154,17 +201,31 @@ void write_px4_export(const std::string& dir, std::span<const uint8_t> model, co
   write_file((d / kPx4ModelSource).string(),
              std::string("// ") + description + " (written by nnfc export --px4)\n#include \"" + kPx4ModelHeader +
                  "\"\n\nalignas(16) const unsigned char control_net_tflite[] = {\n" + xxd_array_body(model) + "};\n");
-  char params[512];
+  char params[768];
   std::snprintf(params, sizeof params,
                 "# mc_nn_control action mapping for %s (nnfc export --px4)\n"
-                "# Reproduces nnfc's newton mapping within %.3f N per motor (worst at action %.2f), %+.3f N at hover.\n"
+                "# Reproduces nnfc's newton mapping within %.3f N per motor (worst at action %.2f, rms %.3f N), "
+                "%+.3f N at hover.\n"
+                "# THR_MDL_FAC: PX4's output module inverts it on the module's commands (and on its own\n"
+                "# controllers'); the mapping holds with this value.\n"
                 "# Vehicle-Id\tComponent-Id\tName\tValue\tType\n"
                 "1\t1\tMC_NN_THRST_COEF\t%.6f\t9\n"
                 "1\t1\tMC_NN_MIN_RPM\t%d\t6\n"
-                "1\t1\tMC_NN_MAX_RPM\t%d\t6\n",
-                description.c_str(), p.worst_error_n, p.worst_at_action, p.hover_error_n, p.thrust_coef, p.min_rpm,
-                p.max_rpm);
+                "1\t1\tMC_NN_MAX_RPM\t%d\t6\n"
+                "1\t1\tTHR_MDL_FAC\t%.4f\t9\n",
+                description.c_str(), p.worst_error_n, p.worst_at_action, p.rms_error_n, p.hover_error_n, p.thrust_coef,
+                p.min_rpm, p.max_rpm, p.thr_mdl_fac);
   write_file((d / "nnfc_policy.params").string(), std::string(params));
+  char residual[1024];
+  std::snprintf(residual, sizeof residual,
+                "MC_NN_THRST_COEF %.6f, MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d and THR_MDL_FAC %.4f reproduce\n"
+                "nnfc's newtons on this vehicle's motor model within %.4f N per motor at worst (action %.2f),\n"
+                "%.4f N rms over the action range and %+.4f N at hover (hover held exact, the rest a least-squares\n"
+                "fit). THR_MDL_FAC also shapes PX4's own controllers' outputs, whose thrust feedback absorbs a value\n"
+                "other than the motor's own curve; left at that curve (%.4f), the best the three MC_NN_ parameters\n"
+                "do is %.3f N at worst.\n",
+                p.thrust_coef, p.min_rpm, p.max_rpm, p.thr_mdl_fac, p.worst_error_n, p.worst_at_action, p.rms_error_n,
+                p.hover_error_n, own_curve, p.own_curve_worst_error_n);
   write_file(
       (d / "README.md").string(),
       "# " + description +
@@ -172,15 +233,17 @@ void write_px4_export(const std::string& dir, std::span<const uint8_t> model, co
           "1. Copy control_net.cpp and control_net.hpp over the module's files in\n"
           "   src/modules/mc_nn_control/ and build PX4 as usual.\n"
           "2. Load nnfc_policy.params (QGroundControl: Vehicle Setup > Parameters > Tools > Load from file),\n"
-          "   or `param set` the three values it holds.\n\n"
+          "   or `param set` the four values it holds.\n\n"
           "The model uses only FULLY_CONNECTED, RELU and ADD (what the module's op resolver registers), float32\n"
           "[1,15] -> [1,4]. The module does not rotate the observation into the setpoint's heading as nnfc's\n"
           "neural mode does: the policy holds the yaw it was trained around.\n\n"
-          "Thrust: the module turns an action into an rpm fraction x and commands 0.8 x^2 + 0.2 x. On this\n"
-          "vehicle's motor model that reproduces nnfc's newtons within " +
-          std::to_string(p.worst_error_n).substr(0, 5) + " N per motor at worst and " +
-          std::to_string(p.hover_error_n).substr(0, 6) +
-          " N at hover; the policy's feedback has to absorb the rest.\n");
+          "Thrust: the module turns an action a into an rpm fraction x = clamp((60 sqrt((a + 1) / k) - min) /\n"
+          "(max - min), 0, 1) and publishes u = 0.8 x^2 + 0.2 x; PX4's output stage inverts THR_MDL_FAC on u\n"
+          "before the motor.\n\n" +
+          residual +
+          (p.min_rpm > 0 ? "\nMC_NN_MIN_RPM is above 0: this needs a module that clamps x at 0 (actions_rescale.hpp); "
+                           "older\nversions command below zero under it, which PX4's output treats as disarmed.\n"
+                         : ""));
 }
 
 }  // namespace nnfc::exporter

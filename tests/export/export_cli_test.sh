@@ -30,6 +30,23 @@ q=$(run "$tmp/x500_int8.tflite" --input $obs)
 printf '%s\n%s\n' "$f" "$q" | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) f[i] = $i }
   NR == 2 { for (i = 1; i <= NF; i++) { d = $i - f[i]; if (d < 0) d = -d; if (d > 0.25) exit 1 } }' || fail "int8: $f vs $q"
 
+# --px4: the files PX4's mc_nn_control takes, named as it expects, and the action-mapping parameters.
+"$nnfc" export "$data/tflite/px4_x500_e2e_15088.tflite" --policy-spec x500 --px4 "$tmp/px4" \
+  --robot "$src/configs/robots/x500.yaml" > "$tmp/px4.out"
+[ "$(LC_ALL=C ls "$tmp/px4" | tr '\n' ' ')" = "README.md control_net.cpp control_net.hpp nnfc_policy.params " ] ||
+  fail "--px4 wrote: $(ls "$tmp/px4")"
+grep -q "^wrote $tmp/px4/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: " "$tmp/px4.out" ||
+  fail "--px4 summary: $(cat "$tmp/px4.out")"
+grep -q '^alignas(16) const unsigned char control_net_tflite\[\] = {' "$tmp/px4/control_net.cpp" || fail "control_net.cpp"
+size=$(grep -o '0x[0-9a-f][0-9a-f]' "$tmp/px4/control_net.cpp" | wc -l | tr -d ' ')  # the array's bytes
+grep -q "^constexpr unsigned int control_net_tflite_size = $size;" "$tmp/px4/control_net.hpp" || fail "control_net.hpp: $size"
+for p in MC_NN_THRST_COEF MC_NN_MIN_RPM MC_NN_MAX_RPM THR_MDL_FAC; do
+  grep -q "^1	1	$p	[0-9.]*	[69]\$" "$tmp/px4/nnfc_policy.params" || fail "nnfc_policy.params: no $p"
+done
+grep -q "^1	1	THR_MDL_FAC	0.8000	9\$" "$tmp/px4/nnfc_policy.params" || fail "THR_MDL_FAC: $(cat "$tmp/px4/nnfc_policy.params")"
+grep -q 'THR_MDL_FAC 0.8000 reproduce$' "$tmp/px4/README.md" && grep -q 'within 0.0000 N per motor at worst' "$tmp/px4/README.md" ||
+  fail "README.md: no residual"
+
 # Bad input: a clear message naming the file, non-zero exit.
 printf 'format: nnfc-weights\nversion: 1\nlayers: []\n' > "$tmp/bad.yaml"
 if "$nnfc" export "$tmp/bad.yaml" --out "$tmp/bad.tflite" 2>"$tmp/err"; then fail "accepted an empty layer list"; fi
