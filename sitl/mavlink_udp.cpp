@@ -66,8 +66,12 @@ UdpStream::~UdpStream() {
 }
 
 size_t UdpStream::read(uint8_t* buf, size_t capacity) {
-  const ssize_t n = ::recv(fd_, buf, capacity, MSG_TRUNC);
+  sockaddr_in from{};
+  socklen_t len = sizeof from;
+  const ssize_t n = ::recvfrom(fd_, buf, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &len);
   if (n <= 0) return 0;  // nothing (EAGAIN), or an empty datagram
+  have_source_ = len >= sizeof from && from.sin_family == AF_INET;
+  if (have_source_) std::memcpy(source_, &from, sizeof from);
   ++datagrams_in_;
   return static_cast<size_t>(n) < capacity ? static_cast<size_t>(n) : capacity;
 }
@@ -75,6 +79,12 @@ size_t UdpStream::read(uint8_t* buf, size_t capacity) {
 size_t UdpStream::write(const uint8_t* data, size_t size) {
   const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(remote_), sizeof(sockaddr_in));
   return n < 0 ? 0 : static_cast<size_t>(n);  // nobody listening (ECONNREFUSED) is not an error here
+}
+
+size_t UdpStream::reply(const uint8_t* data, size_t size) {
+  if (!have_source_) return write(data, size);
+  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(source_), sizeof(sockaddr_in));
+  return n < 0 ? 0 : static_cast<size_t>(n);
 }
 
 std::array<uint8_t, 32> parse_signing_key(const std::string& hex) {

@@ -1,8 +1,10 @@
 // Host side of the MAVLink link in SITL: a UDP socket as the link module's byte stream, the way PX4's
 // SITL speaks to a ground station. One socket, bound to a local port (0: any free one) on loopback
-// when the remote is loopback (else on all interfaces); every frame goes to the remote (by default
-// QGroundControl's 127.0.0.1:14550) as one datagram, from that socket, so a ground station answers to
-// the port we send from. Datagrams from anyone are read (the parser drops what is not MAVLink).
+// when the remote is loopback (else on all interfaces); each frame is one datagram from that socket, so
+// a ground station answers to the port we send from. Telemetry (write()) goes to the remote (by default
+// QGroundControl's 127.0.0.1:14550); an answer to a request (reply()) goes to the address the request
+// came from, as PX4's SITL answers its sender. Datagrams from anyone are read (the parser drops what is
+// not MAVLink).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -30,6 +32,7 @@ class UdpStream final : public mavlink::ByteStream {
   UdpStream& operator=(const UdpStream&) = delete;
   size_t read(uint8_t* buf, size_t capacity) override;  // one datagram (cut to capacity), 0 if none
   size_t write(const uint8_t* data, size_t size) override;
+  size_t reply(const uint8_t* data, size_t size) override;  // to the last datagram's sender
   uint16_t local_port() const { return local_port_; }
   uint64_t datagrams_in() const { return datagrams_in_; }
 
@@ -37,6 +40,8 @@ class UdpStream final : public mavlink::ByteStream {
   int fd_ = -1;
   uint16_t local_port_ = 0;
   unsigned char remote_[16] = {};  // sockaddr_in
+  unsigned char source_[16] = {};  // sockaddr_in of the last datagram read
+  bool have_source_ = false;
   uint64_t datagrams_in_ = 0;
 };
 

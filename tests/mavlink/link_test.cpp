@@ -4,6 +4,9 @@
 // protocol against the same store `nnfc params` lists, setpoints only where a mode takes them, and
 // garbage that changes nothing.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -144,6 +147,76 @@ struct Gcs {
     run(1.0);
   }
 };
+
+// A loopback UDP socket on a free port, non-blocking reads: a ground station in the UDP test.
+struct UdpPeer {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  uint16_t port = 0;
+  mav::Parser rx;
+  std::vector<mav::Frame> frames;
+  UdpPeer() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    socklen_t len = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~UdpPeer() { ::close(fd); }
+  void send_to(uint16_t to, const uint8_t* d, size_t n) const {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(to);
+    EXPECT_EQ(::sendto(fd, d, n, 0, reinterpret_cast<sockaddr*>(&a), sizeof a), ssize_t(n));
+  }
+  void drain() {
+    uint8_t buf[2048];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT)) > 0;)
+      rx.push(buf, size_t(n), [&](const mav::Frame& f) { frames.push_back(f); });
+  }
+  template <class M>
+  int count() const {
+    int n = 0;
+    for (const auto& f : frames) n += f.is<M>();
+    return n;
+  }
+};
+
+// `nnfc sitl` over UDP: telemetry streams to the configured ground station; an answer to a request goes
+// to the address the request came from (PX4's SITL answers its sender), here a second ground station.
+TEST(LinkUdp, RepliesGoToTheRequestsSender) {
+  UdpPeer gcs, other;
+  const auto robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+  sitl::Sitl sim(robot);
+  sitl::UdpStream stream({"127.0.0.1", gcs.port});
+  auto link = sitl::add_mavlink_link(sim, stream);
+  sim.run_for(0.1);
+  mav::msg::ParamRequestRead r;
+  r.target_system = 1;
+  r.target_component = 1;
+  r.param_index = -1;
+  std::strncpy(r.param_id, "COM_OF_LOSS_T", sizeof r.param_id);
+  uint8_t buf[mav::kMaxFrameLength];
+  mav::Sender tx{254, 190};
+  const size_t n = tx.send(r, buf, sizeof buf, nullptr);
+  gcs.drain();
+  gcs.frames.clear();
+  other.send_to(stream.local_port(), buf, n);
+  sim.run_for(1.1);
+  gcs.drain();
+  other.drain();
+  ASSERT_EQ(other.count<mav::msg::ParamValue>(), 1);
+  for (const auto& f : other.frames) {
+    if (f.is<mav::msg::ParamValue>()) {
+      EXPECT_EQ(std::string(f.as<mav::msg::ParamValue>().param_id, 13), "COM_OF_LOSS_T");
+    }
+  }
+  EXPECT_EQ(other.count<mav::msg::Heartbeat>(), 0);  // streams stay with the configured remote
+  EXPECT_GE(gcs.count<mav::msg::Heartbeat>(), 1);
+  EXPECT_EQ(gcs.count<mav::msg::ParamValue>(), 0);
+}
 
 constexpr uint32_t kPosctl = 3u << 16;
 constexpr uint32_t kAutoTakeoff = 4u << 16 | 2u << 24;

@@ -136,7 +136,7 @@ void Link::send(const M& m) {
   if (n == 0) return;
   signing_.sign(buf, n);
   ++stats_.frames_out;
-  if (stream_.write(buf, n) != n) ++stats_.write_short;
+  if ((replying_ ? stream_.reply(buf, n) : stream_.write(buf, n)) != n) ++stats_.write_short;
 }
 
 void Link::run() {
@@ -158,7 +158,10 @@ void Link::receive() {
   for (int reads = 0; reads < 32; ++reads) {
     const size_t n = stream_.read(buf, sizeof buf);
     if (n == 0) break;
+    // What handle() sends now answers this read's sender (ByteStream::reply); the rest streams.
+    replying_ = true;
     parser_.push(buf, n, [this](const Frame& f) { handle(f); });
+    replying_ = false;
   }
 }
 

@@ -23,10 +23,13 @@ namespace nnfc::mavlink {
 
 // The board's byte stream. read() returns what is available now (0 if nothing; never blocks); write()
 // takes one whole frame per call (a datagram on UDP) and returns the bytes taken (short: dropped).
+// reply() is write() for an answer to what the last read() returned, while the link handles it (a
+// datagram stream sends it back to that datagram's sender; a serial line has one peer: write()).
 class ByteStream {
  public:
   virtual size_t read(uint8_t* buf, size_t capacity) = 0;
   virtual size_t write(const uint8_t* data, size_t size) = 0;
+  virtual size_t reply(const uint8_t* data, size_t size) { return write(data, size); }
 
  protected:
   ~ByteStream() = default;
@@ -158,6 +161,7 @@ class Link final : public core::WorkItem {
   Signing signing_;
   Sender sender_;
   LinkStats stats_;
+  bool replying_ = false;  // inside receive(): send() answers through ByteStream::reply
   ModeEntry modes_[kMaxModes] = {};
   int mode_count_ = 0;
   uint8_t modes_seq_ = 0;  // AVAILABLE_MODES_MONITOR.seq: changes with the set of modes
