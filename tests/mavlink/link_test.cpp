@@ -736,12 +736,12 @@ TEST(LinkSigning, SignedCommandsAcceptedUnsignedWrongKeyAndReplayRefused) {
     EXPECT_GT(ts, last_ts);
     last_ts = ts;
   }
-  // Unsigned: refused with an ack and one STATUSTEXT a second.
+  // Unsigned: refused, each time with an ack and a STATUSTEXT.
   g.command(400, 1);
   g.command(400, 1);
   EXPECT_EQ(g.ack(400).result, 2);
   EXPECT_FALSE(g.sim->commander().armed());
-  EXPECT_EQ(g.texts(), std::vector<std::string>{"COMMAND_LONG refused: unsigned"});
+  EXPECT_EQ(g.texts(), std::vector<std::string>(2, "COMMAND_LONG refused: unsigned"));
   EXPECT_EQ(g.all<mav::msg::CommandAck>().size(), 2u);
   g.run(1.0);
   // Another key: refused.
@@ -797,6 +797,7 @@ TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {
   g.frames.clear();
   g.run(0.05);
   EXPECT_TRUE(g.all<mav::msg::FileTransferProtocol>().empty());
+  EXPECT_EQ(g.texts(), std::vector<std::string>{"FTP refused: unsigned"});  // right after the PARAM_SET's
   EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
   g.signer = &sign;
   g.send(s);
@@ -809,6 +810,38 @@ TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {
   g.run(0.05);
   EXPECT_EQ(g.all<mav::msg::FileTransferProtocol>().size(), 1u);
   EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
+}
+
+// Every refused frame gets its STATUSTEXT (no answer at all leaves a ground station guessing), up to a
+// flood limit: a burst of 10, then 10 a second.
+TEST(LinkSigning, EveryRefusalSaysSoUpToAFloodLimit) {
+  Gcs g;
+  const auto key = signing_key(4);
+  g.link->set_signing_key(key.data());
+  g.run(0.5);
+  mav::msg::ParamSet s;
+  s.target_system = 1;
+  s.target_component = 1;
+  std::memcpy(s.param_id, "MIS_TAKEOFF_ALT", 15);
+  s.param_type = 9;
+  for (int i = 0; i < 3; ++i) {  // one at a time: each answered
+    g.send(s);
+    g.frames.clear();
+    g.run(0.02);
+    EXPECT_EQ(g.texts(), std::vector<std::string>{"PARAM_SET refused: unsigned"}) << i;
+  }
+  g.run(2.0);
+  for (int i = 0; i < 25; ++i) g.send(s);  // a flood in one go
+  g.frames.clear();
+  g.run(0.02);
+  EXPECT_EQ(g.texts().size(), 10u);
+  EXPECT_EQ(g.link->stats().refusal_texts_dropped, 15u);
+  g.run(1.0);
+  for (int i = 0; i < 25; ++i) g.send(s);  // a second later: 10 more
+  g.frames.clear();
+  g.run(0.02);
+  EXPECT_EQ(g.texts().size(), 10u);
+  EXPECT_EQ(g.link->stats().unsigned_refused, 53u);
 }
 
 TEST(LinkSigning, SetupSigningOnlyUnsignedWithoutKeyOrSignedWithTheKey) {

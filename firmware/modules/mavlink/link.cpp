@@ -220,7 +220,8 @@ void Link::handle(const Frame& f) {
 }
 
 // With a key, what changes the vehicle needs the key's signature; telemetry requests and heartbeats
-// do not (the answers are signed anyway).
+// do not (the answers are signed anyway). Every refusal is answered: a COMMAND_ACK DENIED for a command,
+// and a STATUSTEXT saying what was refused and why, to the sender (limited only against floods).
 bool Link::refused_by_signing(const Frame& f) {
   if (!signing_.enabled() || f.signature_check == SignatureCheck::kValid) return false;
   const char* what = nullptr;
@@ -248,11 +249,21 @@ bool Link::refused_by_signing(const Frame& f) {
     const auto c = f.as<msg::CommandLong>();
     if (targets(c.target_system, c.target_component, config_)) send_ack(c.command, kResultDenied, f.sysid, f.compid);
   }
-  if (signing_text_gate_.due(ctx_.clock.now_us(), 1000000)) {
+  if (refusal_text_due(ctx_.clock.now_us())) {
     char why[50];
     core::TextBuilder(why, sizeof why).put(what).put(" refused: ").put(to_string(f.signature_check));
     send_statustext(kSeverityWarning, why);
   }
+  return true;
+}
+
+bool Link::refusal_text_due(uint64_t now_us) {
+  if (refusal_text_tat_us_ < now_us) refusal_text_tat_us_ = now_us;
+  if (refusal_text_tat_us_ - now_us > (kRefusalTextBurst - 1) * kRefusalTextIntervalUs) {
+    ++stats_.refusal_texts_dropped;
+    return false;
+  }
+  refusal_text_tat_us_ += kRefusalTextIntervalUs;
   return true;
 }
 

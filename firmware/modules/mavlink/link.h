@@ -60,6 +60,7 @@ struct LinkStats {
   uint32_t setpoints_ignored = 0;
   uint32_t inbox_dropped = 0;
   uint32_t unsigned_refused = 0;  // commands, parameter writes, setpoints, FTP and SETUP_SIGNING refused by signing
+  uint32_t refusal_texts_dropped = 0;  // refusals past the STATUSTEXT flood limit (kRefusalTextBurst)
 };
 
 class Link final : public core::WorkItem {
@@ -194,7 +195,12 @@ class Link final : public core::WorkItem {
   int loss_param_ = -1;
   int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
   uint16_t statustext_id_ = 0;
-  core::IntervalGate signing_text_gate_;  // one STATUSTEXT a second about refused unsigned frames
+  // STATUSTEXTs about refused frames: one per refusal, at most kRefusalTextBurst at once and
+  // kRefusalTextsPerSecond on average (a flood of unsigned frames does not flood the link back).
+  static constexpr int kRefusalTextBurst = 10;
+  static constexpr uint64_t kRefusalTextIntervalUs = 100000;  // 10 a second
+  uint64_t refusal_text_tat_us_ = 0;                          // when the next text would be on schedule (GCRA)
+  bool refusal_text_due(uint64_t now_us);
   core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
 };
 
