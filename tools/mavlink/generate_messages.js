@@ -122,14 +122,20 @@ const ENUMS = [
   ['MAV_FRAME', 'MavFrame', 'uint8_t', ['LOCAL_NED']],
   ['MAV_STANDARD_MODE', 'MavStandardMode', 'uint8_t', null],
   ['MAV_MODE_PROPERTY', 'MavModeProperty', 'uint32_t', null],
+  ['MAV_PROTOCOL_CAPABILITY', 'MavProtocolCapability', 'uint64_t', ['MAVLINK2', 'PARAM_FLOAT',
+    'PARAM_ENCODE_BYTEWISE', 'SET_POSITION_TARGET_LOCAL_NED', 'FTP']],
   ['MAV_CMD', 'MavCmd', 'uint16_t', ['NAV_LAND', 'NAV_TAKEOFF', 'DO_SET_MODE', 'COMPONENT_ARM_DISARM',
-    'REQUEST_MESSAGE', 'REQUEST_PROTOCOL_VERSION', 'REQUEST_AUTOPILOT_CAPABILITIES']],
+    'REQUEST_MESSAGE', 'REQUEST_PROTOCOL_VERSION', 'REQUEST_AUTOPILOT_CAPABILITIES', 'PREFLIGHT_REBOOT_SHUTDOWN',
+    'USER_1']],
+  ['HIL_SENSOR_UPDATED_FLAGS', 'HilSensorUpdatedFlags', 'uint32_t', ['XACC', 'YACC', 'ZACC', 'XGYRO', 'YGYRO',
+    'ZGYRO']],
+  ['HIL_ACTUATOR_CONTROLS_FLAGS', 'HilActuatorControlsFlags', 'uint64_t', null],
   ['POSITION_TARGET_TYPEMASK', 'PositionTargetTypemask', 'uint16_t', null],
   ['MAV_SYS_STATUS_SENSOR', 'MavSysStatusSensor', 'uint32_t', ['SENSOR_3D_GYRO', 'SENSOR_3D_ACCEL',
     'SENSOR_ANGULAR_RATE_CONTROL', 'SENSOR_ATTITUDE_STABILIZATION', 'SENSOR_Z_ALTITUDE_CONTROL',
     'SENSOR_XY_POSITION_CONTROL', 'SENSOR_MOTOR_OUTPUTS']],
 ];
-const CTYPE_MAX = { uint8_t: 0xff, uint16_t: 0xffff, uint32_t: 0xffffffff };
+const CTYPE_MAX = { uint8_t: 0xff, uint16_t: 0xffff, uint32_t: 0xffffffff, uint64_t: Number.MAX_SAFE_INTEGER };
 const enums = ENUMS.map(([mavName, jsName, ctype, wanted]) => {
   const table = [mavlink.minimal, mavlink.standard, mavlink.common].map((d) => d[jsName]).find((t) => t);
   if (!table) fail(`${mavName}: no ${jsName} in node-mavlink's registry`);

@@ -15,7 +15,7 @@ nnfc_firmware_target(nnfc_fw_mavlink)
 # the switch command), served by both the link module and the HIL module. Freestanding; host and Cortex-M7.
 add_library(nnfc_fw_mavlink_upload STATIC ftp.cpp policy_upload.cpp)
 target_include_directories(nnfc_fw_mavlink_upload PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(nnfc_fw_mavlink_upload PUBLIC nnfc_fw_core)
+target_link_libraries(nnfc_fw_mavlink_upload PUBLIC nnfc_mavlink_messages nnfc_fw_core)  # enums:: values
 nnfc_firmware_target(nnfc_fw_mavlink_upload)
 
 # nnfc_fw_mavlink_link: the link module (telemetry, commands, parameters, setpoints, policy uploads) over a

@@ -18,13 +18,16 @@
 
 namespace nnfc::mavlink {
 
-inline constexpr uint32_t kHilFieldsAccel = 0x7;  // HIL_SENSOR fields_updated: xacc, yacc, zacc
-inline constexpr uint32_t kHilFieldsGyro = 0x38;  // xgyro, ygyro, zgyro
-inline constexpr uint64_t kHilFlagLockstep = 1;
+namespace hsf = enums::hil_sensor_updated_flags;
+inline constexpr uint32_t kHilFieldsAccel = hsf::kXacc | hsf::kYacc | hsf::kZacc;  // HIL_SENSOR fields_updated
+inline constexpr uint32_t kHilFieldsGyro = hsf::kXgyro | hsf::kYgyro | hsf::kZgyro;
+inline constexpr uint64_t kHilFlagLockstep = enums::hil_actuator_controls_flags::kLockstep;
 inline constexpr uint64_t kHilFlagMotorsPublished = 1ull << 32;
 inline constexpr int kHilNavStateShift = 40;
-inline constexpr uint8_t kMavModeFlagHilEnabled = 32, kMavModeFlagSafetyArmed = 128;
-inline constexpr uint16_t kMavCmdRebootShutdown = 246;  // param1 = 2: shut down (the end of a HITL run)
+inline constexpr uint8_t kMavModeFlagHilEnabled = enums::mav_mode_flag::kHilEnabled,
+                         kMavModeFlagSafetyArmed = enums::mav_mode_flag::kSafetyArmed;
+// param1 = 2: shut down (the end of a HITL run).
+inline constexpr uint16_t kMavCmdRebootShutdown = enums::mav_cmd::kPreflightRebootShutdown;
 
 struct HilEvent {
   enum Kind : uint8_t { kNone, kSensor, kCommand, kParamSet };

@@ -71,8 +71,11 @@ class Link final : public core::WorkItem {
   static constexpr uint32_t kRequestMessage = enums::mav_cmd::kRequestMessage;
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
-  static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
-  static constexpr uint64_t kCapabilityFtp = 32;  // with a policy target (set_policy_target)
+  static constexpr uint64_t kCapabilities =
+      enums::mav_protocol_capability::kMavlink2 | enums::mav_protocol_capability::kParamFloat |
+      enums::mav_protocol_capability::kParamEncodeBytewise | enums::mav_protocol_capability::kSetPositionTargetLocalNed;
+  // With a policy target (set_policy_target).
+  static constexpr uint64_t kCapabilityFtp = enums::mav_protocol_capability::kFtp;
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
   static constexpr uint16_t kCmdSwitchPolicy = ::nnfc::mavlink::kCmdSwitchPolicy;
   // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,

@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "modules/mavlink/ftp.h"
+#include "modules/mavlink/messages.h"  // enums:: (generated)
 
 namespace nnfc::mavlink {
 
@@ -25,9 +26,12 @@ class PolicyTarget {
   ~PolicyTarget() = default;
 };
 
-inline constexpr uint16_t kCmdSwitchPolicy = 31010;  // MAV_CMD_USER_1
-inline constexpr uint8_t kMavResultAccepted = 0, kMavResultDenied = 2, kMavResultUnsupported = 3;
-inline constexpr uint8_t kMavSeverityWarning = 4, kMavSeverityInfo = 6;
+inline constexpr uint16_t kCmdSwitchPolicy = enums::mav_cmd::kUser1;
+inline constexpr uint8_t kMavResultAccepted = enums::mav_result::kAccepted,
+                         kMavResultDenied = enums::mav_result::kDenied,
+                         kMavResultUnsupported = enums::mav_result::kUnsupported;
+inline constexpr uint8_t kMavSeverityWarning = enums::mav_severity::kWarning,
+                         kMavSeverityInfo = enums::mav_severity::kInfo;
 
 class PolicyUploadServer {
  public:
