@@ -70,8 +70,22 @@ size_t UdpStream::read(uint8_t* buf, size_t capacity) {
   socklen_t len = sizeof from;
   const ssize_t n = ::recvfrom(fd_, buf, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &len);
   if (n <= 0) return 0;  // nothing (EAGAIN), or an empty datagram
-  have_source_ = len >= sizeof from && from.sin_family == AF_INET;
-  if (have_source_) std::memcpy(source_, &from, sizeof from);
+  last_peer_ = 0;
+  if (len >= sizeof from && from.sin_family == AF_INET) {
+    for (const Peer& p : peers_) {
+      sockaddr_in a;
+      std::memcpy(&a, p.addr, sizeof a);
+      if (p.id != 0 && a.sin_addr.s_addr == from.sin_addr.s_addr && a.sin_port == from.sin_port) last_peer_ = p.id;
+    }
+    if (last_peer_ == 0) {
+      Peer& p = peers_[next_slot_];
+      next_slot_ = (next_slot_ + 1) % kPeers;
+      std::memcpy(p.addr, &from, sizeof from);
+      p.id = next_id_++;
+      if (next_id_ == 0) next_id_ = 1;
+      last_peer_ = p.id;
+    }
+  }
   ++datagrams_in_;
   return static_cast<size_t>(n) < capacity ? static_cast<size_t>(n) : capacity;
 }
@@ -81,10 +95,13 @@ size_t UdpStream::write(const uint8_t* data, size_t size) {
   return n < 0 ? 0 : static_cast<size_t>(n);  // nobody listening (ECONNREFUSED) is not an error here
 }
 
-size_t UdpStream::reply(const uint8_t* data, size_t size) {
-  if (!have_source_) return write(data, size);
-  const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(source_), sizeof(sockaddr_in));
-  return n < 0 ? 0 : static_cast<size_t>(n);
+size_t UdpStream::write_to(uint32_t peer, const uint8_t* data, size_t size) {
+  for (const Peer& p : peers_) {
+    if (peer == 0 || p.id != peer) continue;
+    const ssize_t n = ::sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(p.addr), sizeof(sockaddr_in));
+    return n < 0 ? 0 : static_cast<size_t>(n);
+  }
+  return write(data, size);  // not one of the last kPeers senders any more: the remote
 }
 
 std::array<uint8_t, 32> parse_signing_key(const std::string& hex) {

@@ -2,9 +2,9 @@
 // SITL speaks to a ground station. One socket, bound to a local port (0: any free one) on loopback
 // when the remote is loopback (else on all interfaces); each frame is one datagram from that socket, so
 // a ground station answers to the port we send from. Telemetry (write()) goes to the remote (by default
-// QGroundControl's 127.0.0.1:14550); an answer to a request (reply()) goes to the address the request
-// came from, as PX4's SITL answers its sender. Datagrams from anyone are read (the parser drops what is
-// not MAVLink).
+// QGroundControl's 127.0.0.1:14550); an answer to a request (write_to() the request's last_peer()) goes
+// to the address the request came from, as PX4's SITL answers its sender: the last kPeers senders are
+// remembered. Datagrams from anyone are read (the parser drops what is not MAVLink).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -32,7 +32,8 @@ class UdpStream final : public mavlink::ByteStream {
   UdpStream& operator=(const UdpStream&) = delete;
   size_t read(uint8_t* buf, size_t capacity) override;  // one datagram (cut to capacity), 0 if none
   size_t write(const uint8_t* data, size_t size) override;
-  size_t reply(const uint8_t* data, size_t size) override;  // to the last datagram's sender
+  uint32_t last_peer() const override { return last_peer_; }
+  size_t write_to(uint32_t peer, const uint8_t* data, size_t size) override;
   uint16_t local_port() const { return local_port_; }
   uint64_t datagrams_in() const { return datagrams_in_; }
 
@@ -40,8 +41,15 @@ class UdpStream final : public mavlink::ByteStream {
   int fd_ = -1;
   uint16_t local_port_ = 0;
   unsigned char remote_[16] = {};  // sockaddr_in
-  unsigned char source_[16] = {};  // sockaddr_in of the last datagram read
-  bool have_source_ = false;
+  static constexpr int kPeers = 8;
+  struct Peer {
+    unsigned char addr[16] = {};  // sockaddr_in
+    uint32_t id = 0;              // 0: free
+  };
+  Peer peers_[kPeers];
+  int next_slot_ = 0;     // the one replaced next (round robin)
+  uint32_t next_id_ = 1;  // ids are never reused (0 skipped)
+  uint32_t last_peer_ = 0;
   uint64_t datagrams_in_ = 0;
 };
 

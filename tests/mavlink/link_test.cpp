@@ -185,7 +185,8 @@ struct UdpPeer {
 };
 
 // `nnfc sitl` over UDP: telemetry streams to the configured ground station; an answer to a request goes
-// to the address the request came from (PX4's SITL answers its sender), here a second ground station.
+// to the address the request came from (PX4's SITL answers its sender), here a second ground station:
+// PARAM_VALUE for a read, the commander's later COMMAND_ACK, the whole parameter list.
 TEST(LinkUdp, RepliesGoToTheRequestsSender) {
   UdpPeer gcs, other;
   const auto robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
@@ -216,6 +217,30 @@ TEST(LinkUdp, RepliesGoToTheRequestsSender) {
   EXPECT_EQ(other.count<mav::msg::Heartbeat>(), 0);  // streams stay with the configured remote
   EXPECT_GE(gcs.count<mav::msg::Heartbeat>(), 1);
   EXPECT_EQ(gcs.count<mav::msg::ParamValue>(), 0);
+  // The commander's COMMAND_ACK comes later, and the parameter list over several runs: to the requester too.
+  mav::msg::CommandLong arm;
+  arm.target_system = 1;
+  arm.target_component = 1;
+  arm.command = 400;
+  arm.param1 = 1;
+  other.send_to(stream.local_port(), buf, tx.send(arm, buf, sizeof buf, nullptr));
+  mav::msg::ParamRequestList list;
+  list.target_system = 1;
+  list.target_component = 1;
+  other.send_to(stream.local_port(), buf, tx.send(list, buf, sizeof buf, nullptr));
+  gcs.frames.clear();
+  other.frames.clear();
+  sim.run_for(1.0);
+  gcs.drain();
+  other.drain();
+  int acks = 0;
+  for (const auto& f : other.frames)
+    acks += f.is<mav::msg::CommandAck>() && f.as<mav::msg::CommandAck>().command == 400;
+  EXPECT_EQ(acks, 1);
+  EXPECT_EQ(gcs.count<mav::msg::CommandAck>(), 0);
+  EXPECT_EQ(other.count<mav::msg::ParamValue>(), sim.params().count());
+  EXPECT_EQ(gcs.count<mav::msg::ParamValue>(), 0);
+  EXPECT_GE(gcs.count<mav::msg::Heartbeat>(), 1);
 }
 
 constexpr uint32_t kPosctl = 3u << 16;

@@ -136,7 +136,7 @@ void Link::send(const M& m) {
   if (n == 0) return;
   signing_.sign(buf, n);
   ++stats_.frames_out;
-  if ((replying_ ? stream_.reply(buf, n) : stream_.write(buf, n)) != n) ++stats_.write_short;
+  if ((reply_peer_ ? stream_.write_to(reply_peer_, buf, n) : stream_.write(buf, n)) != n) ++stats_.write_short;
 }
 
 void Link::run() {
@@ -147,10 +147,12 @@ void Link::run() {
   drain_inboxes();
   check_setpoint_loss(now);
   send_telemetry(now);
+  reply_peer_ = param_list_peer_;
   for (int i = 0; i < config_.params_per_run && param_next_ >= 0; ++i) {
     send_param(param_next_);
     if (++param_next_ >= ctx_.params.count()) param_next_ = -1;
   }
+  reply_peer_ = 0;
 }
 
 void Link::receive() {
@@ -158,10 +160,10 @@ void Link::receive() {
   for (int reads = 0; reads < 32; ++reads) {
     const size_t n = stream_.read(buf, sizeof buf);
     if (n == 0) break;
-    // What handle() sends now answers this read's sender (ByteStream::reply); the rest streams.
-    replying_ = true;
+    // What handle() sends now answers this read's sender (ByteStream::write_to); the rest streams.
+    reply_peer_ = stream_.last_peer();
     parser_.push(buf, n, [this](const Frame& f) { handle(f); });
-    replying_ = false;
+    reply_peer_ = 0;
   }
 }
 
@@ -180,7 +182,9 @@ void Link::handle(const Frame& f) {
     }
     case msg::ParamRequestList::kId: {
       const auto r = f.as<msg::ParamRequestList>();
-      if (targets(r.target_system, r.target_component, config_)) param_next_ = ctx_.params.count() > 0 ? 0 : -1;
+      if (!targets(r.target_system, r.target_component, config_)) break;
+      param_next_ = ctx_.params.count() > 0 ? 0 : -1;
+      param_list_peer_ = reply_peer_;
       break;
     }
     case msg::ParamRequestRead::kId: {
@@ -305,7 +309,7 @@ void Link::publish_command(uint16_t command, const float p[7], uint8_t sysid, ui
     memmove(&pending_[0], &pending_[1], sizeof pending_ - sizeof pending_[0]);
     --pending_count_;
   }
-  pending_[pending_count_++] = Pending{command, sysid, compid};
+  pending_[pending_count_++] = Pending{command, sysid, compid, reply_peer_};
   ::nnfc::msg::vehicle_command_s v{};
   v.timestamp = ctx_.clock.now_us();
   v.command = command;
@@ -598,6 +602,7 @@ void Link::drain_inboxes() {
       for (int i = 0; i < pending_count_; ++i) {
         if (pending_[i].command != a.command) continue;
         sys = pending_[i].sysid, comp = pending_[i].compid;
+        reply_peer_ = pending_[i].peer;  // the ack and its reason to the requester
         memmove(&pending_[i], &pending_[i + 1], (pending_count_ - i - 1) * sizeof pending_[0]);
         --pending_count_;
         break;
@@ -605,6 +610,7 @@ void Link::drain_inboxes() {
       send_ack(static_cast<uint16_t>(a.command), a.result, sys, comp);
     }
     if (a.result != kResultAccepted) send_statustext(kSeverityWarning, a.reason[0] ? a.reason : "command refused");
+    reply_peer_ = 0;
   }
   ::nnfc::msg::mode_status_s s;
   while (mode_statuses_.pop(s)) {

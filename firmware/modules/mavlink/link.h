@@ -23,13 +23,18 @@ namespace nnfc::mavlink {
 
 // The board's byte stream. read() returns what is available now (0 if nothing; never blocks); write()
 // takes one whole frame per call (a datagram on UDP) and returns the bytes taken (short: dropped).
-// reply() is write() for an answer to what the last read() returned, while the link handles it (a
-// datagram stream sends it back to that datagram's sender; a serial line has one peer: write()).
+// Answers: last_peer() names who sent what the last read() returned (0: unknown, or a line with one
+// peer), and write_to() sends to such a peer (0, or a peer no longer known: as write()). A datagram
+// stream answers a request's sender that way; a serial line has one peer: the defaults.
 class ByteStream {
  public:
   virtual size_t read(uint8_t* buf, size_t capacity) = 0;
   virtual size_t write(const uint8_t* data, size_t size) = 0;
-  virtual size_t reply(const uint8_t* data, size_t size) { return write(data, size); }
+  virtual uint32_t last_peer() const { return 0; }
+  virtual size_t write_to(uint32_t peer, const uint8_t* data, size_t size) {
+    (void)peer;
+    return write(data, size);
+  }
 
  protected:
   ~ByteStream() = default;
@@ -125,6 +130,7 @@ class Link final : public core::WorkItem {
   struct Pending {
     uint16_t command;
     uint8_t sysid, compid;
+    uint32_t peer;  // ByteStream::last_peer() of the request: where its COMMAND_ACK goes
   };
 
   void receive();
@@ -165,7 +171,7 @@ class Link final : public core::WorkItem {
   Signing signing_;
   Sender sender_;
   LinkStats stats_;
-  bool replying_ = false;  // inside receive(): send() answers through ByteStream::reply
+  uint32_t reply_peer_ = 0;  // non-zero: send() goes to this peer (ByteStream::write_to), an answer
   ModeEntry modes_[kMaxModes] = {};
   int mode_count_ = 0;
   uint8_t modes_seq_ = 0;  // AVAILABLE_MODES_MONITOR.seq: changes with the set of modes
@@ -196,7 +202,8 @@ class Link final : public core::WorkItem {
   uint64_t last_setpoint_us_ = 0;
   uint8_t setpoint_nav_state_ = 0xFF;
   int loss_param_ = -1;
-  int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
+  int param_next_ = -1;           // next index of a PARAM_REQUEST_LIST being answered; -1: none
+  uint32_t param_list_peer_ = 0;  // who asked for it
   uint16_t statustext_id_ = 0;
   // STATUSTEXTs about refused frames: one per refusal, at most kRefusalTextBurst at once and
   // kRefusalTextsPerSecond on average (a flood of unsigned frames does not flood the link back).
