@@ -4,6 +4,9 @@
 // protocol against the same store `nnfc params` lists, setpoints only where a mode takes them, and
 // garbage that changes nothing.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -14,6 +17,7 @@
 #include <functional>
 #include <memory>
 #include <random>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -144,6 +148,101 @@ struct Gcs {
   }
 };
 
+// A loopback UDP socket on a free port, non-blocking reads: a ground station in the UDP test.
+struct UdpPeer {
+  int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  uint16_t port = 0;
+  mav::Parser rx;
+  std::vector<mav::Frame> frames;
+  UdpPeer() {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    socklen_t len = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~UdpPeer() { ::close(fd); }
+  void send_to(uint16_t to, const uint8_t* d, size_t n) const {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(to);
+    EXPECT_EQ(::sendto(fd, d, n, 0, reinterpret_cast<sockaddr*>(&a), sizeof a), ssize_t(n));
+  }
+  void drain() {
+    uint8_t buf[2048];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT)) > 0;)
+      rx.push(buf, size_t(n), [&](const mav::Frame& f) { frames.push_back(f); });
+  }
+  template <class M>
+  int count() const {
+    int n = 0;
+    for (const auto& f : frames) n += f.is<M>();
+    return n;
+  }
+};
+
+// `nnfc sitl` over UDP: telemetry streams to the configured ground station; an answer to a request goes
+// to the address the request came from (PX4's SITL answers its sender), here a second ground station:
+// PARAM_VALUE for a read, the commander's later COMMAND_ACK, the whole parameter list.
+TEST(LinkUdp, RepliesGoToTheRequestsSender) {
+  UdpPeer gcs, other;
+  const auto robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+  sitl::Sitl sim(robot);
+  sitl::UdpStream stream({"127.0.0.1", gcs.port});
+  auto link = sitl::add_mavlink_link(sim, stream);
+  sim.run_for(0.1);
+  mav::msg::ParamRequestRead r;
+  r.target_system = 1;
+  r.target_component = 1;
+  r.param_index = -1;
+  std::strncpy(r.param_id, "COM_OF_LOSS_T", sizeof r.param_id);
+  uint8_t buf[mav::kMaxFrameLength];
+  mav::Sender tx{254, 190};
+  const size_t n = tx.send(r, buf, sizeof buf, nullptr);
+  gcs.drain();
+  gcs.frames.clear();
+  other.send_to(stream.local_port(), buf, n);
+  sim.run_for(1.1);
+  gcs.drain();
+  other.drain();
+  ASSERT_EQ(other.count<mav::msg::ParamValue>(), 1);
+  for (const auto& f : other.frames) {
+    if (f.is<mav::msg::ParamValue>()) {
+      EXPECT_EQ(std::string(f.as<mav::msg::ParamValue>().param_id, 13), "COM_OF_LOSS_T");
+    }
+  }
+  EXPECT_EQ(other.count<mav::msg::Heartbeat>(), 0);  // streams stay with the configured remote
+  EXPECT_GE(gcs.count<mav::msg::Heartbeat>(), 1);
+  EXPECT_EQ(gcs.count<mav::msg::ParamValue>(), 0);
+  // The commander's COMMAND_ACK comes later, and the parameter list over several runs: to the requester too.
+  mav::msg::CommandLong arm;
+  arm.target_system = 1;
+  arm.target_component = 1;
+  arm.command = 400;
+  arm.param1 = 1;
+  other.send_to(stream.local_port(), buf, tx.send(arm, buf, sizeof buf, nullptr));
+  mav::msg::ParamRequestList list;
+  list.target_system = 1;
+  list.target_component = 1;
+  other.send_to(stream.local_port(), buf, tx.send(list, buf, sizeof buf, nullptr));
+  gcs.frames.clear();
+  other.frames.clear();
+  sim.run_for(1.0);
+  gcs.drain();
+  other.drain();
+  int acks = 0;
+  for (const auto& f : other.frames)
+    acks += f.is<mav::msg::CommandAck>() && f.as<mav::msg::CommandAck>().command == 400;
+  EXPECT_EQ(acks, 1);
+  EXPECT_EQ(gcs.count<mav::msg::CommandAck>(), 0);
+  EXPECT_EQ(other.count<mav::msg::ParamValue>(), sim.params().count());
+  EXPECT_EQ(gcs.count<mav::msg::ParamValue>(), 0);
+  EXPECT_GE(gcs.count<mav::msg::Heartbeat>(), 1);
+}
+
 constexpr uint32_t kPosctl = 3u << 16;
 constexpr uint32_t kAutoTakeoff = 4u << 16 | 2u << 24;
 constexpr uint32_t kNeural = 4u << 16 | 11u << 24;  // AUTO.EXTERNAL1
@@ -255,13 +354,42 @@ TEST(Link, AvailableModesNameTheNeuralMode) {
   g.command(512, 435);  // MAV_CMD_REQUEST_MESSAGE AVAILABLE_MODES, all
   EXPECT_EQ(g.ack(512).result, 0);
   const auto modes = g.all<mav::msg::AvailableModes>();
-  ASSERT_EQ(int(modes.size()), g.sim->commander().mode_count());
+  ASSERT_EQ(int(modes.size()), g.sim->commander().mode_count() - 1);  // all but descend (below)
   bool neural = false;
   for (const auto& m : modes) {
     EXPECT_EQ(m.number_modes, modes.size());
     if (std::string(m.mode_name) == "neural") neural = m.custom_mode == kNeural;
   }
   EXPECT_TRUE(neural);
+}
+
+// AVAILABLE_MODES' standard_mode in MAVLink's numbers (common.xml MAV_STANDARD_MODE: POSITION_HOLD 1,
+// LAND 7, TAKEOFF 8; typed here, not taken from the generated header, so a wrong generator fails too);
+// every listed custom_mode once: descend, which reports AUTO.LAND as PX4's Descend does, is not listed
+// (PX4 lists no Descend either), so a ground station's mode list has one "land".
+TEST(Link, AvailableModesStandardModesAreMavlinks) {
+  Gcs g;
+  g.run(0.1);
+  g.command(512, 435);
+  EXPECT_EQ(g.ack(512).result, 0);
+  std::map<std::string, mav::msg::AvailableModes> by_name;
+  std::set<uint32_t> customs;
+  for (const auto& m : g.all<mav::msg::AvailableModes>()) {
+    by_name[m.mode_name] = m;
+    EXPECT_TRUE(customs.insert(m.custom_mode).second) << m.mode_name << " repeats a custom_mode";
+  }
+  EXPECT_EQ(by_name.count("descend"), 0u);
+  ASSERT_EQ(by_name.count("land"), 1u);
+  EXPECT_EQ(by_name["land"].standard_mode, 7);
+  EXPECT_EQ(by_name["takeoff"].standard_mode, 8);
+  EXPECT_EQ(by_name["position"].standard_mode, 1);
+  EXPECT_EQ(by_name["offboard"].standard_mode, 0);
+  EXPECT_EQ(by_name["neural"].standard_mode, 0);
+  for (const auto& [name, m] : by_name) {
+    EXPECT_EQ(m.properties, 0u) << name;
+    EXPECT_EQ(m.standard_mode, mav::px4::standard_mode(m.custom_mode)) << name;
+  }
+  EXPECT_EQ(mav::enums::mav_standard_mode::kLand, 7);  // the generated header agrees with the spec
 }
 
 // What QGroundControl asks a PX4 vehicle on connection (its InitialConnectStateMachine): the autopilot's
@@ -633,12 +761,12 @@ TEST(LinkSigning, SignedCommandsAcceptedUnsignedWrongKeyAndReplayRefused) {
     EXPECT_GT(ts, last_ts);
     last_ts = ts;
   }
-  // Unsigned: refused with an ack and one STATUSTEXT a second.
+  // Unsigned: refused, each time with an ack and a STATUSTEXT.
   g.command(400, 1);
   g.command(400, 1);
   EXPECT_EQ(g.ack(400).result, 2);
   EXPECT_FALSE(g.sim->commander().armed());
-  EXPECT_EQ(g.texts(), std::vector<std::string>{"COMMAND_LONG refused: unsigned"});
+  EXPECT_EQ(g.texts(), std::vector<std::string>(2, "COMMAND_LONG refused: unsigned"));
   EXPECT_EQ(g.all<mav::msg::CommandAck>().size(), 2u);
   g.run(1.0);
   // Another key: refused.
@@ -694,6 +822,7 @@ TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {
   g.frames.clear();
   g.run(0.05);
   EXPECT_TRUE(g.all<mav::msg::FileTransferProtocol>().empty());
+  EXPECT_EQ(g.texts(), std::vector<std::string>{"FTP refused: unsigned"});  // right after the PARAM_SET's
   EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
   g.signer = &sign;
   g.send(s);
@@ -706,6 +835,38 @@ TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {
   g.run(0.05);
   EXPECT_EQ(g.all<mav::msg::FileTransferProtocol>().size(), 1u);
   EXPECT_EQ(g.link->stats().unsigned_refused, 2u);
+}
+
+// Every refused frame gets its STATUSTEXT (no answer at all leaves a ground station guessing), up to a
+// flood limit: a burst of 10, then 10 a second.
+TEST(LinkSigning, EveryRefusalSaysSoUpToAFloodLimit) {
+  Gcs g;
+  const auto key = signing_key(4);
+  g.link->set_signing_key(key.data());
+  g.run(0.5);
+  mav::msg::ParamSet s;
+  s.target_system = 1;
+  s.target_component = 1;
+  std::memcpy(s.param_id, "MIS_TAKEOFF_ALT", 15);
+  s.param_type = 9;
+  for (int i = 0; i < 3; ++i) {  // one at a time: each answered
+    g.send(s);
+    g.frames.clear();
+    g.run(0.02);
+    EXPECT_EQ(g.texts(), std::vector<std::string>{"PARAM_SET refused: unsigned"}) << i;
+  }
+  g.run(2.0);
+  for (int i = 0; i < 25; ++i) g.send(s);  // a flood in one go
+  g.frames.clear();
+  g.run(0.02);
+  EXPECT_EQ(g.texts().size(), 10u);
+  EXPECT_EQ(g.link->stats().refusal_texts_dropped, 15u);
+  g.run(1.0);
+  for (int i = 0; i < 25; ++i) g.send(s);  // a second later: 10 more
+  g.frames.clear();
+  g.run(0.02);
+  EXPECT_EQ(g.texts().size(), 10u);
+  EXPECT_EQ(g.link->stats().unsigned_refused, 53u);
 }
 
 TEST(LinkSigning, SetupSigningOnlyUnsignedWithoutKeyOrSignedWithTheKey) {

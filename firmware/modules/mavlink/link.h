@@ -23,10 +23,18 @@ namespace nnfc::mavlink {
 
 // The board's byte stream. read() returns what is available now (0 if nothing; never blocks); write()
 // takes one whole frame per call (a datagram on UDP) and returns the bytes taken (short: dropped).
+// Answers: last_peer() names who sent what the last read() returned (0: unknown, or a line with one
+// peer), and write_to() sends to such a peer (0, or a peer no longer known: as write()). A datagram
+// stream answers a request's sender that way; a serial line has one peer: the defaults.
 class ByteStream {
  public:
   virtual size_t read(uint8_t* buf, size_t capacity) = 0;
   virtual size_t write(const uint8_t* data, size_t size) = 0;
+  virtual uint32_t last_peer() const { return 0; }
+  virtual size_t write_to(uint32_t peer, const uint8_t* data, size_t size) {
+    (void)peer;
+    return write(data, size);
+  }
 
  protected:
   ~ByteStream() = default;
@@ -57,6 +65,7 @@ struct LinkStats {
   uint32_t setpoints_ignored = 0;
   uint32_t inbox_dropped = 0;
   uint32_t unsigned_refused = 0;  // commands, parameter writes, setpoints, FTP and SETUP_SIGNING refused by signing
+  uint32_t refusal_texts_dropped = 0;  // refusals past the STATUSTEXT flood limit (kRefusalTextBurst)
 };
 
 class Link final : public core::WorkItem {
@@ -64,12 +73,14 @@ class Link final : public core::WorkItem {
   static constexpr int kMaxModes = 12;
   static constexpr uint8_t kCommandSource = 0x4D;   // vehicle_command.source of the link's commands
   static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
-  static constexpr uint32_t kRequestMessage = 512;  // MAV_CMD_REQUEST_MESSAGE
+  static constexpr uint32_t kRequestMessage = enums::mav_cmd::kRequestMessage;
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
-  static constexpr uint64_t kCapabilities = 8192 | 2 | 16 | 128;
-  static constexpr uint64_t kCapabilityFtp = 32;                // with a policy target (set_policy_target)
-  static constexpr uint8_t kModePropertyNotUserSelectable = 2;  // MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
+  static constexpr uint64_t kCapabilities =
+      enums::mav_protocol_capability::kMavlink2 | enums::mav_protocol_capability::kParamFloat |
+      enums::mav_protocol_capability::kParamEncodeBytewise | enums::mav_protocol_capability::kSetPositionTargetLocalNed;
+  // With a policy target (set_policy_target).
+  static constexpr uint64_t kCapabilityFtp = enums::mav_protocol_capability::kFtp;
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
   static constexpr uint16_t kCmdSwitchPolicy = ::nnfc::mavlink::kCmdSwitchPolicy;
   // AUTOPILOT_VERSION.flight_sw_version: the PX4 release whose conventions the link follows (1.15.0,
@@ -83,6 +94,7 @@ class Link final : public core::WorkItem {
   // A commander mode: its id (nav_state), name (AVAILABLE_MODES) and PX4 custom_mode. False when full.
   bool add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode);
   int mode_count() const { return mode_count_; }
+  int listed_mode_count() const;  // those AVAILABLE_MODES lists
   // Enables FTP uploads and the policy switch (AUTOPILOT_VERSION then says FTP; policy_upload.h).
   void set_policy_target(PolicyTarget* target) { uploads_.set_target(target); }
   const ftp::Server& ftp() const { return uploads_.ftp(); }
@@ -100,7 +112,11 @@ class Link final : public core::WorkItem {
     uint8_t nav_state;
     uint32_t custom_mode;
     char name[16];
-    bool selectable;  // false: a second mode under an earlier one's custom_mode (descend under land)
+    uint8_t standard_mode;  // MAV_STANDARD_MODE; NON_STANDARD for an unlisted mode
+    // false: a second mode under an earlier one's custom_mode (descend under land). As PX4 (its Descend
+    // reports AUTO.LAND but is not among the modes it lists): not in AVAILABLE_MODES, CURRENT_MODE's
+    // standard_mode NON_STANDARD, DO_SET_MODE selects the first one.
+    bool listed;
   };
   template <class T, int N>
   struct Inbox final : core::PublishCallback {
@@ -114,6 +130,7 @@ class Link final : public core::WorkItem {
   struct Pending {
     uint16_t command;
     uint8_t sysid, compid;
+    uint32_t peer;  // ByteStream::last_peer() of the request: where its COMMAND_ACK goes
   };
 
   void receive();
@@ -154,6 +171,7 @@ class Link final : public core::WorkItem {
   Signing signing_;
   Sender sender_;
   LinkStats stats_;
+  uint32_t reply_peer_ = 0;  // non-zero: send() goes to this peer (ByteStream::write_to), an answer
   ModeEntry modes_[kMaxModes] = {};
   int mode_count_ = 0;
   uint8_t modes_seq_ = 0;  // AVAILABLE_MODES_MONITOR.seq: changes with the set of modes
@@ -184,9 +202,15 @@ class Link final : public core::WorkItem {
   uint64_t last_setpoint_us_ = 0;
   uint8_t setpoint_nav_state_ = 0xFF;
   int loss_param_ = -1;
-  int param_next_ = -1;  // next index of a PARAM_REQUEST_LIST being answered; -1: none
+  int param_next_ = -1;           // next index of a PARAM_REQUEST_LIST being answered; -1: none
+  uint32_t param_list_peer_ = 0;  // who asked for it
   uint16_t statustext_id_ = 0;
-  core::IntervalGate signing_text_gate_;  // one STATUSTEXT a second about refused unsigned frames
+  // STATUSTEXTs about refused frames: one per refusal, at most kRefusalTextBurst at once and
+  // kRefusalTextsPerSecond on average (a flood of unsigned frames does not flood the link back).
+  static constexpr int kRefusalTextBurst = 10;
+  static constexpr uint64_t kRefusalTextIntervalUs = 100000;  // 10 a second
+  uint64_t refusal_text_tat_us_ = 0;                          // when the next text would be on schedule (GCRA)
+  bool refusal_text_due(uint64_t now_us);
   core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
 };
 
