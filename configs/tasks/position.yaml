@@ -96,8 +96,8 @@ ppo:
   seed: 1
   # CAPS's spatial smoothness (Mysore et al. 2021): the mean action may not change when the observation moves
   # by 5x the sensor noise model (observation_noise). SITL hold std x500 0.0078 -> 0.0034, lmf 0.0113 ->
-  # 0.0034, without the RMSE the action-rate term cost; 28% more wall time per env step, 20% fewer steps
-  # to the quality bar (x500: the same time to it).
+  # 0.0034, without the RMSE the action-rate term cost; 21-28% more wall time per env step, 20% fewer
+  # steps to the quality bar (x500: 50.2 s to it, 49.5 s before).
   spatial_smoothness_weight: 1
   spatial_smoothness_noise: {position: 5, euler: 5, velocity: 5, rates: 5}
 eval:
