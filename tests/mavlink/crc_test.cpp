@@ -42,7 +42,7 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
 }
 
 TEST(MavlinkMessages, TableIsSortedAndConsistent) {
-  ASSERT_EQ(kMessageCount, 28u);
+  ASSERT_EQ(kMessageCount, 32u);
   for (size_t i = 0; i < kMessageCount; ++i) {
     EXPECT_LE(kMessages[i].min_length, kMessages[i].max_length) << kMessages[i].name;
     if (i > 0) {

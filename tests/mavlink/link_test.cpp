@@ -313,6 +313,43 @@ TEST(Link, CommandsBecomeTopicsAndAcks) {
   EXPECT_EQ(g.sim->commander().current_mode(), Commander::kLandMode);
 }
 
+// EXTENDED_SYS_STATE (245) at 1 Hz, as PX4 reports it (QGroundControl's and MAVSDK's landed state):
+// MAV_LANDED_STATE typed here (common.xml: ON_GROUND 1, IN_AIR 2, TAKEOFF 3, LANDING 4), vtol_state
+// UNDEFINED (0) on a multicopter.
+TEST(Link, ExtendedSysStateReportsTheLandedState) {
+  Gcs g;
+  auto landed = [&] {  // asked for now (REQUEST_MESSAGE), not waiting for the next one
+    g.command(512, 245);
+    EXPECT_EQ(g.ack(512).result, 0);
+    const auto v = g.all<mav::msg::ExtendedSysState>();
+    EXPECT_FALSE(v.empty());
+    for (const auto& e : v) EXPECT_EQ(e.vtol_state, 0);
+    return v.empty() ? -1 : int(v.back().landed_state);
+  };
+  g.frames.clear();
+  g.run(2.05);
+  EXPECT_GE(g.all<mav::msg::ExtendedSysState>().size(), 2u);  // 1 Hz
+  EXPECT_LE(g.all<mav::msg::ExtendedSysState>().size(), 3u);
+  EXPECT_EQ(g.last<mav::msg::ExtendedSysState>().landed_state, 1);  // ON_GROUND, disarmed
+  g.command(512, 245);                                              // REQUEST_MESSAGE answers it at once
+  EXPECT_EQ(g.ack(512).result, 0);
+  EXPECT_EQ(g.all<mav::msg::ExtendedSysState>().size(), 1u);
+  g.command(400, 1);
+  ASSERT_EQ(g.ack(400).result, 0);
+  EXPECT_EQ(landed(), 1);  // armed on the ground
+  g.command(22, 0, 0, 0, 488.f + 3.f);
+  ASSERT_EQ(g.ack(22).result, 0);
+  ASSERT_TRUE(g.sim->run_until([&] { return !g.sim->commander().landed(); }, 5));
+  EXPECT_EQ(landed(), 3);  // TAKEOFF
+  ASSERT_TRUE(g.sim->run_until([&] { return g.sim->commander().current_mode() == Commander::kPositionMode; }, 15));
+  EXPECT_EQ(landed(), 2);  // IN_AIR
+  g.command(21);
+  ASSERT_EQ(g.ack(21).result, 0);
+  EXPECT_EQ(landed(), 4);  // LANDING
+  ASSERT_TRUE(g.sim->run_until([&] { return g.sim->commander().landed(); }, 30));
+  EXPECT_EQ(landed(), 1);  // ON_GROUND again
+}
+
 TEST(Link, RefusalsAnswerWithAckAndStatustext) {
   Gcs g;
   g.run(0.5);

@@ -15,14 +15,16 @@ if (!nodeModules || !output) {
 const mavlink = require(path.join(path.resolve(nodeModules), 'node-mavlink'));
 const version = (pkg) => JSON.parse(fs.readFileSync(path.join(nodeModules, pkg, 'package.json'))).version;
 
-// What a PX4 ground station and the rest of issue 14 need; ODOMETRY: the external pose in HITL (issue 16).
+// What a PX4 ground station and the rest of issue 14 need; ODOMETRY: the external pose in HITL (issue 16);
+// EXTENDED_SYS_STATE, HOME_POSITION, MESSAGE_INTERVAL, COMMAND_INT: what QGroundControl and MAVSDK expect.
 const WANTED = [
   'HEARTBEAT', 'SYS_STATUS', 'ATTITUDE_QUATERNION', 'LOCAL_POSITION_NED', 'GLOBAL_POSITION_INT', 'ALTITUDE',
   'ACTUATOR_OUTPUT_STATUS', 'STATUSTEXT', 'COMMAND_LONG', 'COMMAND_ACK', 'PARAM_REQUEST_LIST',
   'PARAM_REQUEST_READ', 'PARAM_SET', 'PARAM_VALUE', 'AVAILABLE_MODES', 'CURRENT_MODE',
   'SET_POSITION_TARGET_LOCAL_NED', 'FILE_TRANSFER_PROTOCOL', 'HIL_SENSOR', 'HIL_STATE_QUATERNION',
   'HIL_ACTUATOR_CONTROLS', 'AUTOPILOT_VERSION', 'PROTOCOL_VERSION', 'AVAILABLE_MODES_MONITOR',
-  'MISSION_REQUEST_LIST', 'MISSION_COUNT', 'ODOMETRY', 'SETUP_SIGNING',
+  'MISSION_REQUEST_LIST', 'MISSION_COUNT', 'ODOMETRY', 'SETUP_SIGNING', 'EXTENDED_SYS_STATE', 'HOME_POSITION',
+  'MESSAGE_INTERVAL', 'COMMAND_INT',
 ];
 
 // The dialects nest (common includes standard includes minimal); earlier ones win for names seen twice.
@@ -119,14 +121,17 @@ const ENUMS = [
   ['MAV_RESULT', 'MavResult', 'uint8_t', null],
   ['MAV_SEVERITY', 'MavSeverity', 'uint8_t', null],
   ['MAV_PARAM_TYPE', 'MavParamType', 'uint8_t', ['INT32', 'REAL32']],
-  ['MAV_FRAME', 'MavFrame', 'uint8_t', ['LOCAL_NED']],
+  ['MAV_FRAME', 'MavFrame', 'uint8_t', ['LOCAL_NED', 'GLOBAL', 'GLOBAL_RELATIVE_ALT', 'GLOBAL_INT',
+    'GLOBAL_RELATIVE_ALT_INT']],
+  ['MAV_LANDED_STATE', 'MavLandedState', 'uint8_t', null],
+  ['MAV_VTOL_STATE', 'MavVtolState', 'uint8_t', ['UNDEFINED']],
   ['MAV_STANDARD_MODE', 'MavStandardMode', 'uint8_t', null],
   ['MAV_MODE_PROPERTY', 'MavModeProperty', 'uint32_t', null],
   ['MAV_PROTOCOL_CAPABILITY', 'MavProtocolCapability', 'uint64_t', ['MAVLINK2', 'PARAM_FLOAT',
     'PARAM_ENCODE_BYTEWISE', 'SET_POSITION_TARGET_LOCAL_NED', 'FTP']],
   ['MAV_CMD', 'MavCmd', 'uint16_t', ['NAV_LAND', 'NAV_TAKEOFF', 'DO_SET_MODE', 'COMPONENT_ARM_DISARM',
     'REQUEST_MESSAGE', 'REQUEST_PROTOCOL_VERSION', 'REQUEST_AUTOPILOT_CAPABILITIES', 'PREFLIGHT_REBOOT_SHUTDOWN',
-    'USER_1']],
+    'USER_1', 'GET_HOME_POSITION', 'SET_MESSAGE_INTERVAL', 'GET_MESSAGE_INTERVAL']],
   ['HIL_SENSOR_UPDATED_FLAGS', 'HilSensorUpdatedFlags', 'uint32_t', ['XACC', 'YACC', 'ZACC', 'XGYRO', 'YGYRO',
     'ZGYRO']],
   ['HIL_ACTUATOR_CONTROLS_FLAGS', 'HilActuatorControlsFlags', 'uint64_t', null],

@@ -396,6 +396,9 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
     case msg::AvailableModesMonitor::kId:
       accept();
       return send_modes_monitor();
+    case msg::ExtendedSysState::kId:
+      accept();
+      return send_extended_sys_state();
     default:
       core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
@@ -594,6 +597,26 @@ void Link::send_current_mode() {
   last_custom_mode_ = c.custom_mode;
 }
 
+// As PX4 reports it: ON_GROUND while the land detector (the commander's) says landed, TAKEOFF and LANDING
+// while airborne in the takeoff and land modes (descend reports AUTO.LAND too), IN_AIR otherwise;
+// UNDEFINED before the commander's first vehicle_status.
+uint8_t Link::landed_state() const {
+  namespace ls = enums::mav_landed_state;
+  if (status_.timestamp == 0) return ls::kUndefined;
+  if (status_.landed) return ls::kOnGround;
+  const uint32_t custom = current_custom_mode();
+  if (custom == px4::custom_mode(px4::kMainAuto, px4::kAutoTakeoff)) return ls::kTakeoff;
+  if (custom == px4::custom_mode(px4::kMainAuto, px4::kAutoLand)) return ls::kLanding;
+  return ls::kInAir;
+}
+
+void Link::send_extended_sys_state() {
+  msg::ExtendedSysState e;
+  e.vtol_state = enums::mav_vtol_state::kUndefined;  // not a VTOL (PX4 sends UNDEFINED for multicopters)
+  e.landed_state = landed_state();
+  send(e);
+}
+
 void Link::drain_inboxes() {
   ::nnfc::msg::vehicle_command_ack_s a;
   while (acks_.pop(a)) {
@@ -676,6 +699,7 @@ void Link::send_telemetry(uint64_t now) {
     s.errors_comm = static_cast<uint16_t>(ps.crc_errors > 0xFFFF ? 0xFFFF : ps.crc_errors);
     send(s);
   }
+  if (ext_state_gate_.due(now, 1000000)) send_extended_sys_state();
   if (attitude_gate_.due(now, 20000)) {  // 50 Hz
     att_sub_.copy(att_);
     angvel_sub_.copy(angvel_);

@@ -155,6 +155,8 @@ class Link final : public core::WorkItem {
   void send_modes_monitor();
   void handle_request_message(const Frame& f, const msg::CommandLong& c);
   void send_current_mode();
+  void send_extended_sys_state();
+  uint8_t landed_state() const;  // MAV_LANDED_STATE
   void send_telemetry(uint64_t now);
   void drain_inboxes();
   void check_setpoint_loss(uint64_t now);
@@ -211,7 +213,8 @@ class Link final : public core::WorkItem {
   static constexpr uint64_t kRefusalTextIntervalUs = 100000;  // 10 a second
   uint64_t refusal_text_tat_us_ = 0;                          // when the next text would be on schedule (GCRA)
   bool refusal_text_due(uint64_t now_us);
-  core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_;
+  core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_,
+      ext_state_gate_;
 };
 
 }  // namespace nnfc::mavlink
