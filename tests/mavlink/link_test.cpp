@@ -350,6 +350,51 @@ TEST(Link, ExtendedSysStateReportsTheLandedState) {
   EXPECT_EQ(landed(), 1);  // ON_GROUND again
 }
 
+// HOME_POSITION (242): the fixed home (PX4 SITL's 47.397742, 8.545594, 488 m; lat/lon in 1e-7 degrees,
+// altitude in mm AMSL) with x/y/z 0 before arming, then the takeoff point the commander sets at arming,
+// sent at once; every 2 s; on REQUEST_MESSAGE 242 and GET_HOME_POSITION (410) after an ACCEPTED ack.
+TEST(Link, HomePositionIsTheFixedHomeThenTheTakeoffPoint) {
+  Gcs g;
+  g.run(0.1);
+  for (uint16_t cmd : {uint16_t{512}, uint16_t{410}}) {
+    g.command(cmd, cmd == 512 ? 242 : 0);
+    EXPECT_EQ(g.ack(cmd).result, 0) << cmd;
+    ASSERT_FALSE(g.all<mav::msg::HomePosition>().empty()) << cmd;
+    const auto h = g.last<mav::msg::HomePosition>();
+    EXPECT_EQ(h.latitude, 473977420);
+    EXPECT_EQ(h.longitude, 85455940);
+    EXPECT_EQ(h.altitude, 488000);
+    EXPECT_EQ(h.x, 0.f);
+    EXPECT_EQ(h.y, 0.f);
+    EXPECT_EQ(h.z, 0.f);
+    EXPECT_EQ(h.q[0], 1.f);
+    EXPECT_EQ(h.q[1], 0.f);
+    EXPECT_EQ(h.q[2], 0.f);
+    EXPECT_EQ(h.q[3], 0.f);
+    EXPECT_EQ(h.approach_x, 0.f);
+    EXPECT_EQ(h.approach_z, 0.f);
+  }
+  g.frames.clear();
+  g.run(4.05);
+  EXPECT_GE(g.all<mav::msg::HomePosition>().size(), 2u);  // every 2 s
+  EXPECT_LE(g.all<mav::msg::HomePosition>().size(), 3u);
+  g.command(400, 1);
+  EXPECT_EQ(g.ack(400, 0.1).result, 0);  // before the next 2 s one
+  const auto& home = g.sim->topics().home_position.latest();
+  ASSERT_NE(home.timestamp, 0u);
+  const auto hs = g.all<mav::msg::HomePosition>();
+  ASSERT_FALSE(hs.empty()) << "sent when home is set";
+  const auto h = hs.back();
+  EXPECT_EQ(h.x, home.x);
+  EXPECT_EQ(h.y, home.y);
+  EXPECT_EQ(h.z, home.z);
+  EXPECT_NEAR(h.altitude, 488000 - home.z * 1000, 1);
+  const auto gp = g.last<mav::msg::GlobalPositionInt>();  // standing at home: the same place
+  EXPECT_NEAR(h.latitude, gp.lat, 2);
+  EXPECT_NEAR(h.longitude, gp.lon, 2);
+  EXPECT_NEAR(h.altitude, gp.alt, 5);
+}
+
 TEST(Link, RefusalsAnswerWithAckAndStatustext) {
   Gcs g;
   g.run(0.5);

@@ -29,7 +29,8 @@ constexpr uint8_t kFrameLocalNed = e::mav_frame::kLocalNed;
 constexpr uint16_t kCmdNavLand = e::mav_cmd::kNavLand, kCmdNavTakeoff = e::mav_cmd::kNavTakeoff,
                    kCmdDoSetMode = e::mav_cmd::kDoSetMode, kCmdArmDisarm = e::mav_cmd::kComponentArmDisarm,
                    kCmdRequestProtocolVersion = e::mav_cmd::kRequestProtocolVersion,
-                   kCmdRequestAutopilotCapabilities = e::mav_cmd::kRequestAutopilotCapabilities;
+                   kCmdRequestAutopilotCapabilities = e::mav_cmd::kRequestAutopilotCapabilities,
+                   kCmdGetHomePosition = e::mav_cmd::kGetHomePosition;
 namespace tm = e::position_target_typemask;
 constexpr uint16_t kIgnorePos = tm::kXIgnore | tm::kYIgnore | tm::kZIgnore,
                    kIgnoreVel = tm::kVxIgnore | tm::kVyIgnore | tm::kVzIgnore,
@@ -363,6 +364,9 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
     case kCmdRequestProtocolVersion:
       send_ack(c.command, kResultAccepted, f.sysid, f.compid);
       return send_protocol_version();
+    case kCmdGetHomePosition:  // the older way to ask (REQUEST_MESSAGE 242)
+      send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+      return send_home_position();
     default:
       core::TextBuilder(why, sizeof why).put("command ").put_int(static_cast<int>(c.command)).put(" unsupported");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
@@ -399,6 +403,9 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
     case msg::ExtendedSysState::kId:
       accept();
       return send_extended_sys_state();
+    case msg::HomePosition::kId:
+      accept();
+      return send_home_position();
     default:
       core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
@@ -617,6 +624,29 @@ void Link::send_extended_sys_state() {
   send(e);
 }
 
+void Link::to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl) const {
+  const double lat = config_.home_lat_deg + (x / kEarthRadius) * 180.0 / kPi;
+  const double lon =
+      config_.home_lon_deg + (y / (kEarthRadius * cos(config_.home_lat_deg * kPi / 180.0))) * 180.0 / kPi;
+  *lat_e7 = static_cast<int32_t>(lrint(lat * 1e7));
+  *lon_e7 = static_cast<int32_t>(lrint(lon * 1e7));
+  *amsl = config_.home_alt_amsl - z;
+}
+
+// The takeoff point (home_position, published by the commander at arming) as PX4 reports it: local
+// x/y/z and the same point on the globe; before the first arming the local frame's origin at the fixed
+// home (x/y/z 0). q identity, approach 0 (PX4's multicopter values).
+void Link::send_home_position() {
+  msg::HomePosition h;
+  if (home_.timestamp) h.x = home_.x, h.y = home_.y, h.z = home_.z;
+  float amsl;
+  to_global(h.x, h.y, h.z, &h.latitude, &h.longitude, &amsl);
+  h.altitude = static_cast<int32_t>(lrintf(amsl * 1000.f));
+  h.q[0] = 1.f;
+  h.time_usec = ctx_.clock.now_us();
+  send(h);
+}
+
 void Link::drain_inboxes() {
   ::nnfc::msg::vehicle_command_ack_s a;
   while (acks_.pop(a)) {
@@ -700,6 +730,9 @@ void Link::send_telemetry(uint64_t now) {
     send(s);
   }
   if (ext_state_gate_.due(now, 1000000)) send_extended_sys_state();
+  // HOME_POSITION every 2 s (PX4's rate) and at once when the commander sets home (at arming).
+  const bool home_set = home_sub_.update(home_);
+  if (home_gate_.due(now, 2000000) || home_set) send_home_position();
   if (attitude_gate_.due(now, 20000)) {  // 50 Hz
     att_sub_.copy(att_);
     angvel_sub_.copy(angvel_);
@@ -722,17 +755,12 @@ void Link::send_telemetry(uint64_t now) {
     }
   }
   if (global_gate_.due(now, 100000)) {  // 10 Hz: the local frame placed at the fixed home
-    home_sub_.copy(home_);
     if (lpos_.timestamp) {
-      const double lat = config_.home_lat_deg + (lpos_.x / kEarthRadius) * 180.0 / kPi;
-      const double lon =
-          config_.home_lon_deg + (lpos_.y / (kEarthRadius * cos(config_.home_lat_deg * kPi / 180.0))) * 180.0 / kPi;
-      const float amsl = config_.home_alt_amsl - lpos_.z;
       const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
       msg::GlobalPositionInt g;
+      float amsl;
+      to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon, &amsl);
       g.time_boot_ms = t_ms;
-      g.lat = static_cast<int32_t>(lrint(lat * 1e7));
-      g.lon = static_cast<int32_t>(lrint(lon * 1e7));
       g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
       g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
       g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));

@@ -156,6 +156,9 @@ class Link final : public core::WorkItem {
   void handle_request_message(const Frame& f, const msg::CommandLong& c);
   void send_current_mode();
   void send_extended_sys_state();
+  void send_home_position();
+  // A point of the local frame on the globe: the frame's origin at the fixed home (LinkConfig).
+  void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl) const;
   uint8_t landed_state() const;  // MAV_LANDED_STATE
   void send_telemetry(uint64_t now);
   void drain_inboxes();
@@ -214,7 +217,7 @@ class Link final : public core::WorkItem {
   uint64_t refusal_text_tat_us_ = 0;                          // when the next text would be on schedule (GCRA)
   bool refusal_text_due(uint64_t now_us);
   core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_,
-      ext_state_gate_;
+      ext_state_gate_, home_gate_;
 };
 
 }  // namespace nnfc::mavlink
