@@ -395,6 +395,71 @@ TEST(Link, HomePositionIsTheFixedHomeThenTheTakeoffPoint) {
   EXPECT_NEAR(h.altitude, gp.alt, 5);
 }
 
+// MAV_CMD_SET_MESSAGE_INTERVAL (511) / GET_MESSAGE_INTERVAL (510), as MAVSDK's rate setters use them:
+// param1 the message id, param2 the interval in us (-1 off, 0 the default); MESSAGE_INTERVAL (244) says
+// -1 for a disabled stream, 0 for a message not streamed. The heartbeat stays at 1 Hz.
+TEST(Link, MessageIntervalsSetAndGet) {
+  Gcs g;
+  g.run(0.1);
+  auto count = [&](uint32_t id, double s) {
+    g.frames.clear();
+    g.run(s);
+    int n = 0;
+    for (const auto& f : g.frames) n += f.msgid == id;
+    return n;
+  };
+  auto interval = [&](uint32_t id) {
+    g.command(510, float(id));
+    EXPECT_EQ(g.ack(510).result, 0) << id;
+    const auto v = g.all<mav::msg::MessageInterval>();
+    EXPECT_EQ(v.size(), 1u) << id;
+    if (v.empty()) return -2;
+    EXPECT_EQ(v[0].message_id, id);
+    return int(v[0].interval_us);
+  };
+  EXPECT_EQ(interval(33), 100000);  // GLOBAL_POSITION_INT, 10 Hz
+  EXPECT_EQ(interval(245), 1000000);
+  EXPECT_EQ(interval(0), 1000000);  // HEARTBEAT
+  EXPECT_EQ(interval(148), 0);      // AUTOPILOT_VERSION: not streamed
+  g.command(511, 33, 500000);
+  EXPECT_EQ(g.ack(511).result, 0);
+  EXPECT_EQ(interval(33), 500000);
+  const int slow = count(33, 2.05);
+  EXPECT_GE(slow, 4);
+  EXPECT_LE(slow, 5);
+  g.command(511, 33, -1);
+  EXPECT_EQ(g.ack(511).result, 0);
+  EXPECT_EQ(interval(33), -1);
+  EXPECT_EQ(count(33, 1.0), 0);
+  const int altitude = count(141, 1.0);  // ALTITUDE keeps its own rate
+  EXPECT_GE(altitude, 9);
+  EXPECT_LE(altitude, 11);
+  g.command(511, 33, 0);
+  EXPECT_EQ(g.ack(511).result, 0);
+  EXPECT_EQ(interval(33), 100000);
+  const int back = count(33, 1.0);
+  EXPECT_GE(back, 9);
+  EXPECT_LE(back, 11);
+  g.command(511, 245, 200000);  // EXTENDED_SYS_STATE at 5 Hz
+  EXPECT_EQ(g.ack(511).result, 0);
+  const int fast = count(245, 1.0);
+  EXPECT_GE(fast, 4);
+  EXPECT_LE(fast, 6);
+  // Refused: the heartbeat, a message not streamed, an interval below -1.
+  g.command(511, 0, 100000);
+  EXPECT_EQ(g.ack(511).result, 2);  // DENIED
+  EXPECT_EQ(g.texts().back(), "SET_MESSAGE_INTERVAL: message 0 is fixed at 1 Hz");
+  g.command(511, 148, 100000);
+  EXPECT_EQ(g.ack(511).result, 2);
+  EXPECT_EQ(g.texts().back(), "SET_MESSAGE_INTERVAL: message 148 is not streamed");
+  g.command(511, 33, -5);
+  EXPECT_EQ(g.ack(511).result, 2);
+  EXPECT_EQ(interval(33), 100000);
+  const int heartbeats = count(0, 2.05);
+  EXPECT_GE(heartbeats, 2);
+  EXPECT_LE(heartbeats, 3);
+}
+
 TEST(Link, RefusalsAnswerWithAckAndStatustext) {
   Gcs g;
   g.run(0.5);

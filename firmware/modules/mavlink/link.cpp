@@ -30,7 +30,9 @@ constexpr uint16_t kCmdNavLand = e::mav_cmd::kNavLand, kCmdNavTakeoff = e::mav_c
                    kCmdDoSetMode = e::mav_cmd::kDoSetMode, kCmdArmDisarm = e::mav_cmd::kComponentArmDisarm,
                    kCmdRequestProtocolVersion = e::mav_cmd::kRequestProtocolVersion,
                    kCmdRequestAutopilotCapabilities = e::mav_cmd::kRequestAutopilotCapabilities,
-                   kCmdGetHomePosition = e::mav_cmd::kGetHomePosition;
+                   kCmdGetHomePosition = e::mav_cmd::kGetHomePosition,
+                   kCmdSetMessageInterval = e::mav_cmd::kSetMessageInterval,
+                   kCmdGetMessageInterval = e::mav_cmd::kGetMessageInterval;
 namespace tm = e::position_target_typemask;
 constexpr uint16_t kIgnorePos = tm::kXIgnore | tm::kYIgnore | tm::kZIgnore,
                    kIgnoreVel = tm::kVxIgnore | tm::kVyIgnore | tm::kVzIgnore,
@@ -76,6 +78,7 @@ Link::Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config)
   signing_.set_link_id(config.signing_link_id);
   acks_.owner = this;
   mode_statuses_.owner = this;
+  for (int i = 0; i < kStreamCount; ++i) streams_[i] = default_stream(i);
 }
 
 bool Link::init() {
@@ -91,6 +94,70 @@ bool Link::init() {
   loss_param_ = ctx_.params.find("COM_OF_LOSS_T");
   return t.vehicle_command_ack.register_callback(acks_) && t.mode_status.register_callback(mode_statuses_) &&
          trigger_on(t.vehicle_angular_velocity);
+}
+
+// The streamed messages and their default intervals (PX4's rates); SET_MESSAGE_INTERVAL changes them.
+Link::StreamRate Link::default_stream(int s) {
+  static constexpr uint32_t kIds[kStreamCount] = {msg::SysStatus::kId,        msg::AttitudeQuaternion::kId,
+                                                  msg::LocalPositionNed::kId, msg::GlobalPositionInt::kId,
+                                                  msg::Altitude::kId,         msg::ActuatorOutputStatus::kId,
+                                                  msg::CurrentMode::kId,      msg::AvailableModesMonitor::kId,
+                                                  msg::ExtendedSysState::kId, msg::HomePosition::kId};
+  static constexpr int32_t kDefaultUs[kStreamCount] = {1000000, 20000,   33333,   100000,  100000,
+                                                       100000,  1000000, 1000000, 1000000, 2000000};
+  StreamRate r;
+  r.msgid = kIds[s];
+  r.default_us = r.interval_us = kDefaultUs[s];
+  return r;
+}
+
+int Link::stream_index(uint32_t msgid) const {
+  for (int i = 0; i < kStreamCount; ++i)
+    if (streams_[i].msgid == msgid) return i;
+  return -1;
+}
+
+bool Link::stream_due(int s, uint64_t now) {
+  StreamRate& r = streams_[s];
+  return r.interval_us > 0 && r.gate.due(now, static_cast<uint64_t>(r.interval_us));
+}
+
+int32_t Link::message_interval_us(uint32_t msgid) const {
+  if (msgid == msg::Heartbeat::kId) return kHeartbeatIntervalUs;
+  const int s = stream_index(msgid);
+  return s < 0 ? 0 : streams_[s].interval_us;  // 0: not available; -1: disabled
+}
+
+// MAV_CMD_SET_MESSAGE_INTERVAL (511): param1 the message id, param2 the interval in us (-1 off, 0 the
+// default). Only the streamed messages; the heartbeat stays at 1 Hz (ground stations time out on it).
+void Link::handle_set_message_interval(const Frame& f, const msg::CommandLong& c) {
+  const uint32_t id =
+      isfinite(c.param1) && c.param1 >= 0 && c.param1 < 16777216.f ? static_cast<uint32_t>(c.param1) : 0xFFFFFFFFu;
+  const int s = stream_index(id);
+  char why[80];
+  if (s < 0) {
+    core::TextBuilder(why, sizeof why)
+        .put("SET_MESSAGE_INTERVAL: message ")
+        .put_uint(id)
+        .put(id == msg::Heartbeat::kId ? " is fixed at 1 Hz" : " is not streamed");
+    return refuse(c.command, kResultDenied, f.sysid, f.compid, why);
+  }
+  const float v = c.param2;
+  if (!(isfinite(v) && (v == -1.f || (v >= 0 && v <= 2147483647.f)))) {
+    return refuse(c.command, kResultDenied, f.sysid, f.compid, "SET_MESSAGE_INTERVAL: interval not -1, 0 or > 0 us");
+  }
+  StreamRate& r = streams_[s];
+  r.interval_us = v == 0 ? r.default_us : v < 0 ? -1 : static_cast<int32_t>(v);
+  if (r.interval_us == 0) r.interval_us = 1;  // under 1 us: as often as the link runs
+  r.gate.reset();                             // the new rate from now
+  send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+}
+
+void Link::send_message_interval(uint32_t msgid) {
+  msg::MessageInterval m;
+  m.message_id = static_cast<uint16_t>(msgid);
+  m.interval_us = message_interval_us(msgid);
+  send(m);
 }
 
 bool Link::add_mode(uint8_t nav_state, const char* name, uint32_t custom_mode) {
@@ -364,6 +431,15 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
     case kCmdRequestProtocolVersion:
       send_ack(c.command, kResultAccepted, f.sysid, f.compid);
       return send_protocol_version();
+    case kCmdSetMessageInterval:
+      return handle_set_message_interval(f, c);
+    case kCmdGetMessageInterval: {
+      const bool valid = isfinite(c.param1) && c.param1 >= 0 && c.param1 < 65536.f;
+      if (!valid)
+        return refuse(c.command, kResultDenied, f.sysid, f.compid, "GET_MESSAGE_INTERVAL: no such message id");
+      send_ack(c.command, kResultAccepted, f.sysid, f.compid);
+      return send_message_interval(static_cast<uint32_t>(c.param1));
+    }
     case kCmdGetHomePosition:  // the older way to ask (REQUEST_MESSAGE 242)
       send_ack(c.command, kResultAccepted, f.sysid, f.compid);
       return send_home_position();
@@ -712,12 +788,12 @@ void Link::check_setpoint_loss(uint64_t now) {
 
 void Link::send_telemetry(uint64_t now) {
   const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
-  if (heartbeat_gate_.due(now, 1000000)) {
-    send_heartbeat();
-    send_current_mode();   // also on every change (drain_inboxes)
-    send_modes_monitor();  // a ground station asks for AVAILABLE_MODES again when its seq changes
-  }
-  if (sys_status_gate_.due(now, 1000000)) {
+  lpos_sub_.copy(lpos_);
+  if (heartbeat_gate_.due(now, 1000000)) send_heartbeat();       // fixed: a ground station's link timeout
+  if (stream_due(kStreamCurrentMode, now)) send_current_mode();  // also on every change (drain_inboxes)
+  // A ground station asks for AVAILABLE_MODES again when its seq changes.
+  if (stream_due(kStreamModesMonitor, now)) send_modes_monitor();
+  if (stream_due(kStreamSysStatus, now)) {
     msg::SysStatus s;
     s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health = kSensors;
     s.voltage_battery = 0xFFFF;  // unknown
@@ -729,11 +805,11 @@ void Link::send_telemetry(uint64_t now) {
     s.errors_comm = static_cast<uint16_t>(ps.crc_errors > 0xFFFF ? 0xFFFF : ps.crc_errors);
     send(s);
   }
-  if (ext_state_gate_.due(now, 1000000)) send_extended_sys_state();
+  if (stream_due(kStreamExtendedSysState, now)) send_extended_sys_state();
   // HOME_POSITION every 2 s (PX4's rate) and at once when the commander sets home (at arming).
   const bool home_set = home_sub_.update(home_);
-  if (home_gate_.due(now, 2000000) || home_set) send_home_position();
-  if (attitude_gate_.due(now, 20000)) {  // 50 Hz
+  if (stream_due(kStreamHomePosition, now) || home_set) send_home_position();
+  if (stream_due(kStreamAttitude, now)) {
     att_sub_.copy(att_);
     angvel_sub_.copy(angvel_);
     if (att_.timestamp) {
@@ -744,8 +820,7 @@ void Link::send_telemetry(uint64_t now) {
       send(a);
     }
   }
-  if (lpos_gate_.due(now, 33333)) {  // 30 Hz
-    lpos_sub_.copy(lpos_);
+  if (stream_due(kStreamLocalPosition, now)) {
     if (lpos_.timestamp) {
       msg::LocalPositionNed l;
       l.time_boot_ms = t_ms;
@@ -754,34 +829,36 @@ void Link::send_telemetry(uint64_t now) {
       send(l);
     }
   }
-  if (global_gate_.due(now, 100000)) {  // 10 Hz: the local frame placed at the fixed home
-    if (lpos_.timestamp) {
-      const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
-      msg::GlobalPositionInt g;
-      float amsl;
-      to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon, &amsl);
-      g.time_boot_ms = t_ms;
-      g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
-      g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
-      g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
-      g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
-      g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
-      float hdg = lpos_.heading * 180.f / static_cast<float>(kPi);
-      if (!(hdg >= 0)) hdg = isfinite(hdg) ? hdg + 360.f : 0.f;
-      g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(hdg * 100.f)) % 36000u);
-      send(g);
-      msg::Altitude alt;
-      alt.time_usec = now;
-      alt.altitude_monotonic = amsl;
-      alt.altitude_amsl = amsl;
-      alt.altitude_local = -lpos_.z;
-      alt.altitude_relative = rel;
-      alt.altitude_terrain = nan_f();
-      alt.bottom_clearance = nan_f();
-      send(alt);
-    }
+  // GLOBAL_POSITION_INT, ALTITUDE: the local frame placed at the fixed home.
+  const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
+  if (stream_due(kStreamGlobalPosition, now) && lpos_.timestamp) {
+    msg::GlobalPositionInt g;
+    float amsl;
+    to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon, &amsl);
+    g.time_boot_ms = t_ms;
+    g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
+    g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
+    g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
+    g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
+    g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
+    float hdg = lpos_.heading * 180.f / static_cast<float>(kPi);
+    if (!(hdg >= 0)) hdg = isfinite(hdg) ? hdg + 360.f : 0.f;
+    g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(hdg * 100.f)) % 36000u);
+    send(g);
   }
-  if (actuator_gate_.due(now, 100000)) {  // 10 Hz
+  if (stream_due(kStreamAltitude, now) && lpos_.timestamp) {
+    const float amsl = config_.home_alt_amsl - lpos_.z;
+    msg::Altitude alt;
+    alt.time_usec = now;
+    alt.altitude_monotonic = amsl;
+    alt.altitude_amsl = amsl;
+    alt.altitude_local = -lpos_.z;
+    alt.altitude_relative = rel;
+    alt.altitude_terrain = nan_f();
+    alt.bottom_clearance = nan_f();
+    send(alt);
+  }
+  if (stream_due(kStreamActuators, now)) {
     motors_sub_.copy(motors_);
     msg::ActuatorOutputStatus o;
     o.time_usec = now;

@@ -157,6 +157,33 @@ class Link final : public core::WorkItem {
   void send_current_mode();
   void send_extended_sys_state();
   void send_home_position();
+  // Streamed messages: their intervals (SET_MESSAGE_INTERVAL / GET_MESSAGE_INTERVAL, MESSAGE_INTERVAL).
+  enum StreamIndex {
+    kStreamSysStatus,
+    kStreamAttitude,
+    kStreamLocalPosition,
+    kStreamGlobalPosition,
+    kStreamAltitude,
+    kStreamActuators,
+    kStreamCurrentMode,
+    kStreamModesMonitor,
+    kStreamExtendedSysState,
+    kStreamHomePosition,
+    kStreamCount
+  };
+  struct StreamRate {
+    uint32_t msgid = 0;
+    int32_t default_us = 0;
+    int32_t interval_us = 0;  // -1: disabled
+    core::IntervalGate gate;
+  };
+  static constexpr int32_t kHeartbeatIntervalUs = 1000000;
+  static StreamRate default_stream(int s);
+  int stream_index(uint32_t msgid) const;  // -1: not streamed
+  bool stream_due(int s, uint64_t now);
+  int32_t message_interval_us(uint32_t msgid) const;  // MESSAGE_INTERVAL's: -1 disabled, 0 not sent
+  void handle_set_message_interval(const Frame& f, const msg::CommandLong& c);
+  void send_message_interval(uint32_t msgid);
   // A point of the local frame on the globe: the frame's origin at the fixed home (LinkConfig).
   void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl) const;
   uint8_t landed_state() const;  // MAV_LANDED_STATE
@@ -216,8 +243,8 @@ class Link final : public core::WorkItem {
   static constexpr uint64_t kRefusalTextIntervalUs = 100000;  // 10 a second
   uint64_t refusal_text_tat_us_ = 0;                          // when the next text would be on schedule (GCRA)
   bool refusal_text_due(uint64_t now_us);
-  core::IntervalGate heartbeat_gate_, sys_status_gate_, attitude_gate_, lpos_gate_, global_gate_, actuator_gate_,
-      ext_state_gate_, home_gate_;
+  core::IntervalGate heartbeat_gate_;
+  StreamRate streams_[kStreamCount];
 };
 
 }  // namespace nnfc::mavlink
