@@ -460,6 +460,65 @@ TEST(Link, MessageIntervalsSetAndGet) {
   EXPECT_LE(heartbeats, 3);
 }
 
+// COMMAND_INT (75) handled as COMMAND_LONG, with its COMMAND_ACK: arm, takeoff (z in the frame's terms:
+// MAV_FRAME_GLOBAL_RELATIVE_ALT_INT 6 above home, GLOBAL_INT 5 AMSL; a local frame refused), DO_SET_MODE,
+// REQUEST_MESSAGE, land; another system's command unanswered.
+TEST(Link, CommandIntIsHandledAsCommandLong) {
+  auto cmd_int = [](Gcs& g, uint16_t cmd, uint8_t frame, float p1 = 0, float p2 = 0, float p3 = 0, float z = 0,
+                    uint8_t target = 1) {
+    mav::msg::CommandInt c;
+    c.command = cmd;
+    c.target_system = target;
+    c.target_component = 1;
+    c.frame = frame;
+    c.param1 = p1, c.param2 = p2, c.param3 = p3, c.z = z;
+    c.param4 = NAN;
+    c.x = 473977420, c.y = 85455940;
+    g.send(c);
+  };
+  Gcs g;
+  g.run(0.5);
+  cmd_int(g, 400, 2, 1);  // arm (MAV_FRAME_MISSION: no position)
+  const auto a = g.ack(400);
+  EXPECT_EQ(a.result, 0);
+  EXPECT_EQ(a.target_system, Gcs::kSys);
+  EXPECT_TRUE(g.sim->commander().armed());
+  cmd_int(g, 22, 1, 0, 0, 0, -2.f);  // takeoff in MAV_FRAME_LOCAL_NED: refused
+  EXPECT_EQ(g.ack(22).result, 2);
+  EXPECT_EQ(g.texts().back(), "COMMAND_INT NAV_TAKEOFF: frame not global");
+  cmd_int(g, 22, 6, 0, 0, 0, 2.5f);  // 2.5 m above home
+  EXPECT_EQ(g.ack(22).result, 0);
+  EXPECT_FLOAT_EQ(g.sim->topics().vehicle_command.latest().param7, 2.5f);
+  EXPECT_EQ(g.heartbeat_mode(), kAutoTakeoff);
+  ASSERT_TRUE(g.sim->run_until([&] { return g.sim->commander().current_mode() == Commander::kPositionMode; }, 15));
+  cmd_int(g, 176, 2, 1, 4, 11);  // DO_SET_MODE neural
+  EXPECT_EQ(g.ack(176).result, 0);
+  EXPECT_EQ(g.heartbeat_mode(), kNeural);
+  cmd_int(g, 512, 2, 242);  // REQUEST_MESSAGE HOME_POSITION
+  EXPECT_EQ(g.ack(512).result, 0);
+  EXPECT_FALSE(g.all<mav::msg::HomePosition>().empty());
+  cmd_int(g, 21, 2, 0, 0, 0, 0, 7);  // land, for system 7: not ours
+  g.frames.clear();
+  g.run(0.1);
+  EXPECT_TRUE(g.all<mav::msg::CommandAck>().empty());
+  cmd_int(g, 21, 6);
+  EXPECT_EQ(g.ack(21).result, 0);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kLandMode);
+  cmd_int(g, 31000, 2);
+  EXPECT_EQ(g.ack(31000).result, 3);  // UNSUPPORTED, as COMMAND_LONG
+  // GLOBAL_INT: z AMSL, as COMMAND_LONG's param7.
+  Gcs h;
+  h.run(0.5);
+  cmd_int(h, 400, 2, 1);
+  EXPECT_EQ(h.ack(400).result, 0);
+  cmd_int(h, 22, 5, 0, 0, 0, 488.f + 1.75f);
+  EXPECT_EQ(h.ack(22).result, 0);
+  EXPECT_FLOAT_EQ(h.sim->topics().vehicle_command.latest().param7, 1.75f);
+  h.command(512, 148);
+  EXPECT_EQ(h.ack(512).result, 0);
+  EXPECT_EQ(h.last<mav::msg::AutopilotVersion>().capabilities & 8, 8u) << "MAV_PROTOCOL_CAPABILITY_COMMAND_INT";
+}
+
 TEST(Link, RefusalsAnswerWithAckAndStatustext) {
   Gcs g;
   g.run(0.5);
@@ -922,6 +981,17 @@ TEST(LinkSigning, SignedCommandsAcceptedUnsignedWrongKeyAndReplayRefused) {
   EXPECT_EQ(g.ack(400).result, 2);
   EXPECT_FALSE(g.sim->commander().armed());
   EXPECT_EQ(g.texts().back(), "COMMAND_LONG refused: wrong signature");
+  {  // COMMAND_INT the same way
+    mav::msg::CommandInt c;
+    c.command = 400;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.param1 = 1;
+    g.send(c);
+    EXPECT_EQ(g.ack(400).result, 2);
+    EXPECT_FALSE(g.sim->commander().armed());
+    EXPECT_EQ(g.texts().back(), "COMMAND_INT refused: wrong signature");
+  }
   // The key: accepted. Keep the signed arm to replay it.
   g.signer = &sign;
   g.command(400, 1);
@@ -936,7 +1006,7 @@ TEST(LinkSigning, SignedCommandsAcceptedUnsignedWrongKeyAndReplayRefused) {
   EXPECT_EQ(g.ack(400).result, 2);
   EXPECT_FALSE(g.sim->commander().armed());
   EXPECT_EQ(g.texts().back(), "COMMAND_LONG refused: replayed or old timestamp");
-  EXPECT_EQ(g.link->stats().unsigned_refused, 4u);
+  EXPECT_EQ(g.link->stats().unsigned_refused, 5u);
 }
 
 TEST(LinkSigning, ParameterWritesAndFtpNeedTheKey) {

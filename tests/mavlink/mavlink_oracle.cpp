@@ -125,15 +125,18 @@ std::vector<Expected> read_values(const std::string& path) {
   std::vector<Expected> out;
   Expected cur;
   std::string line;
+  bool in_frame = false;  // inside a record "frame" is a field (COMMAND_INT.frame), not a new record
   while (std::getline(in, line)) {
     std::istringstream s(line);
     std::string key;
     s >> key;
-    if (key == "frame") {
+    if (!in_frame && key == "frame") {
       cur = Expected{};
       s >> cur.name >> cur.msgid >> cur.sysid >> cur.compid >> cur.seq >> cur.signature;
-    } else if (key == "end") {
+      in_frame = true;
+    } else if (in_frame && key == "end") {
       out.push_back(cur);
+      in_frame = false;
     } else if (!key.empty()) {
       std::vector<std::string> toks;
       for (std::string t; s >> t;) toks.push_back(t);

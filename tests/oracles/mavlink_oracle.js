@@ -6,7 +6,8 @@
 //   check DIR: parses DIR/nnfc_frames.bin (written by nnfc's encoder) with node-mavlink's splitter and
 //              parser; every frame must be accepted, its header and fields equal DIR/nnfc_values.txt,
 //              and node-mavlink serializing the same values must give the same bytes.
-// Values file: "frame NAME MSGID SYSID COMPID SEQ SIGNATURE_HEX|-" then "FIELD V..." lines, then "end";
+// Values file: "frame NAME MSGID SYSID COMPID SEQ SIGNATURE_HEX|-" then "FIELD V..." lines (a field may be
+// called "frame": COMMAND_INT's), then "end";
 // char arrays as byte codes padded to their length, 64-bit integers in decimal.
 'use strict';
 const fs = require('fs');
@@ -133,10 +134,12 @@ function readValues(file) {
   for (const line of fs.readFileSync(file, 'utf8').split('\n')) {
     if (!line) continue;
     const t = line.split(' ');
-    if (t[0] === 'frame') {
+    // Inside a record "frame" is a field (COMMAND_INT.frame), not a new record.
+    if (!cur && t[0] === 'frame') {
       cur = { name: t[1], msgid: +t[2], sysid: +t[3], compid: +t[4], seq: +t[5], sig: t[6], fields: new Map() };
-    } else if (t[0] === 'end') {
+    } else if (cur && t[0] === 'end') {
       out.push(cur);
+      cur = null;
     } else {
       cur.fields.set(t[0], t.slice(1));
     }

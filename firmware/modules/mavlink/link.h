@@ -75,10 +75,11 @@ class Link final : public core::WorkItem {
   static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
   static constexpr uint32_t kRequestMessage = enums::mav_cmd::kRequestMessage;
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
-  // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED.
+  // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED, COMMAND_INT.
   static constexpr uint64_t kCapabilities =
       enums::mav_protocol_capability::kMavlink2 | enums::mav_protocol_capability::kParamFloat |
-      enums::mav_protocol_capability::kParamEncodeBytewise | enums::mav_protocol_capability::kSetPositionTargetLocalNed;
+      enums::mav_protocol_capability::kParamEncodeBytewise |
+      enums::mav_protocol_capability::kSetPositionTargetLocalNed | enums::mav_protocol_capability::kCommandInt;
   // With a policy target (set_policy_target).
   static constexpr uint64_t kCapabilityFtp = enums::mav_protocol_capability::kFtp;
   // MAV_CMD_USER_1: verify the uploaded policy and switch the neural mode to it (policy_upload.h).
@@ -138,6 +139,7 @@ class Link final : public core::WorkItem {
   bool refused_by_signing(const Frame& f);
   void handle_setup_signing(const Frame& f);
   void handle_command(const Frame& f, const msg::CommandLong& c);
+  void handle_command_int(const Frame& f, const msg::CommandInt& c);
   void handle_setpoint(const msg::SetPositionTargetLocalNed& s);
   void handle_param_read(const Frame& f, const msg::ParamRequestRead& r);
   void handle_param_set(const msg::ParamSet& s);
