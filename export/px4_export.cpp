@@ -41,6 +41,22 @@ struct Shape {
   double alpha = 0, beta = 0, f = 0, sse = 1e300;
 };
 
+// A thrust mapping's error against nnfc's newtons over the fit's actions: the squared sum and the worst.
+struct ThrustErrors {
+  double sse = 0, worst = 0, worst_at = 0;
+};
+template <class Thrust>
+ThrustErrors thrust_errors(const PolicySpec& spec, Thrust&& thrust) {
+  ThrustErrors r;
+  for (int i = 0; i < kFitPoints; ++i) {
+    const double a = -1 + 2.0 * i / (kFitPoints - 1);
+    const double e = thrust(a) - nnfc_thrust(spec, a);
+    r.sse += e * e;
+    if (std::fabs(e) > r.worst) r.worst = std::fabs(e), r.worst_at = a;
+  }
+  return r;
+}
+
 // For (beta, f): the alpha that makes hover exact (the fit's weight sits there), and the squared thrust
 // error summed over the action range. Hover exact: thrust_fraction(hover) -> the output command c_h ->
 // the module command u_h = f c_h^2 + (1 - f) c_h (what PX4's output inverts back to c_h) -> x_h.
@@ -50,12 +66,8 @@ Shape shape_at(const PolicySpec& spec, const Px4Motor& m, double beta, double f)
   const double x_h = module_poly_inverse(core::command_to_thrust_fraction(c_h, f));
   const double s_h = std::sqrt(hover_action(spec, m) + 1);
   if (!(s_h > 0)) return sh;
-  sh.alpha = (x_h + beta) / s_h, sh.beta = beta, sh.f = f, sh.sse = 0;
-  for (int i = 0; i < kFitPoints; ++i) {
-    const double a = -1 + 2.0 * i / (kFitPoints - 1);
-    const double e = chain_thrust(m, sh.alpha, beta, f, a) - nnfc_thrust(spec, a);
-    sh.sse += e * e;
-  }
+  sh.alpha = (x_h + beta) / s_h, sh.beta = beta, sh.f = f;
+  sh.sse = thrust_errors(spec, [&](double a) { return chain_thrust(m, sh.alpha, beta, f, a); }).sse;
   return sh;
 }
 
@@ -86,15 +98,6 @@ Shape best_shape(const PolicySpec& spec, const Px4Motor& m, double fixed_f) {
     }
   }
   return best;
-}
-
-double worst_error(const PolicySpec& spec, const Px4Motor& m, const Shape& sh) {
-  double worst = 0;
-  for (int i = 0; i < kFitPoints; ++i) {
-    const double a = -1 + 2.0 * i / (kFitPoints - 1);
-    worst = std::max(worst, std::fabs(chain_thrust(m, sh.alpha, sh.beta, sh.f, a) - nnfc_thrust(spec, a)));
-  }
-  return worst;
 }
 
 }  // namespace
@@ -153,17 +156,14 @@ Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& 
     throw std::invalid_argument("the fitted MC_NN_MAX_RPM " + std::to_string(p.max_rpm) + " exceeds the module's " +
                                 std::to_string(kPx4RpmMax));
   // The errors as PX4 computes the thrust, with the written (rounded) values.
-  double sse = 0;
-  for (int i = 0; i < kFitPoints; ++i) {
-    const double a = -1 + 2.0 * i / (kFitPoints - 1);
-    const double e = px4_thrust(m, p, a) - nnfc_thrust(spec, a);
-    sse += e * e;
-    if (std::fabs(e) > p.worst_error_n) p.worst_error_n = std::fabs(e), p.worst_at_action = a;
-  }
-  p.rms_error_n = std::sqrt(sse / kFitPoints);
+  const ThrustErrors e = thrust_errors(spec, [&](double a) { return px4_thrust(m, p, a); });
+  p.worst_error_n = e.worst, p.worst_at_action = e.worst_at;
+  p.rms_error_n = std::sqrt(e.sse / kFitPoints);
   p.hover_error_n = px4_thrust(m, p, hover_action(spec, m)) - m.hover_thrust_n;
   // For comparison: THR_MDL_FAC left at the motor's own curve (what PX4's own controllers assume).
-  p.own_curve_worst_error_n = worst_error(spec, m, best_shape(spec, m, m.thrust_curve));
+  const Shape own = best_shape(spec, m, m.thrust_curve);
+  p.own_curve_worst_error_n =
+      thrust_errors(spec, [&](double a) { return chain_thrust(m, own.alpha, own.beta, own.f, a); }).worst;
   return p;
 }
 
