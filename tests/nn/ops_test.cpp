@@ -1,5 +1,7 @@
 // Each supported op in a small model written with the test builder, values worked out by hand.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "nn/steps.h"
 #include "test_util.h"
@@ -191,10 +193,8 @@ TEST(NnOps, QuantizeDequantizeRoundTrip) {
   EXPECT_FLOAT_EQ(out[3], 0.0f);
 }
 
-// A float FULLY_CONNECTED whose result is quantized later (nnfc export --int8's float first layer) runs
-// the portable sum order on every target, so that the M7 rounds it as its SITL twin does; one after the
-// last QUANTIZE, and every layer of a float model, keeps the target's fast kernel (kernels_m7.cpp).
-TEST(NnOps, FloatLayersBeforeAQuantizeRunInThePortableOrder) {
+// float FC, QUANTIZE, DEQUANTIZE, float FC: the shape of nnfc export --int8's hybrid scheme.
+TModel hybrid_model() {
   TModel m;
   int x = m.add_tensor(f32({1, 3}));
   int w0 = m.add_tensor(f32({2, 3}, m.add_buffer(std::vector<float>{1, 0, -1, 0.5f, 0.5f, 0.5f})));
@@ -214,6 +214,14 @@ TEST(NnOps, FloatLayersBeforeAQuantizeRunInThePortableOrder) {
   m.ops.push_back(fc1);
   m.inputs = {x};
   m.outputs = {y};
+  return m;
+}
+
+// A float FULLY_CONNECTED whose result is quantized later (nnfc export --int8's float first layer) runs
+// the portable sum order on every target, so that the M7 rounds it as its SITL twin does; one after the
+// last QUANTIZE, and every layer of a float model, keeps the target's fast kernel (kernels_m7.cpp).
+TEST(NnOps, FloatLayersBeforeAQuantizeRunInThePortableOrder) {
+  TModel m = hybrid_model();
   Built b;
   ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
   ASSERT_EQ(b.r.model.num_steps(), 4u);
@@ -228,9 +236,8 @@ TEST(NnOps, FloatLayersBeforeAQuantizeRunInThePortableOrder) {
   EXPECT_EQ(f.r.model.step(0).run, detail::run_fc_f32);
 }
 
-TEST(NnOps, Int8FullyConnectedPerChannel) {
-  // input scale 1, zero point -1; weight scales {1, 0.5} on dim 0; output scale 2, zero point 3:
-  // effective multipliers 0.5 and 0.25 (hand values as in the kernel test): outputs -8 and 29.
+// int8 FULLY_CONNECTED with per-channel weight scales (the values of Int8FullyConnectedPerChannel).
+TModel int8_fc_model() {
   TModel m;
   int x = m.add_tensor(TTensor{{1, 2}, 9, 0, "x", {1.0f}, {-1}, 0});
   int w =
@@ -242,6 +249,14 @@ TEST(NnOps, Int8FullyConnectedPerChannel) {
   m.ops.push_back(op);
   m.inputs = {x};
   m.outputs = {y};
+  return m;
+}
+
+TEST(NnOps, Int8FullyConnectedPerChannel) {
+  // input scale 1, zero point -1; weight scales {1, 0.5} on dim 0; output scale 2, zero point 3:
+  // effective multipliers 0.5 and 0.25 (hand values as in the kernel test): outputs -8 and 29.
+  TModel m = int8_fc_model();
+  const size_t w = 1;  // the weights tensor
   Built b;
   ASSERT_EQ(b.open(m), Status::kOk) << b.r.error.message;
   b.r.interp.input_i8(0)[0] = 10;
@@ -252,8 +267,72 @@ TEST(NnOps, Int8FullyConnectedPerChannel) {
   EXPECT_GT(b.r.model.arena_bytes(), b.r.model.activation_bytes());  // multipliers live in the arena
 
   // int8 weights with a non-zero zero point are refused.
-  m.tensors[size_t(w)].zero_point = {0, 1};
+  m.tensors[w].zero_point = {0, 1};
   EXPECT_EQ(b.open(m), Status::kBadTensor);
+}
+
+// One Model object opened again with another file (a policy upload, nnfc's tools) holds exactly what a
+// fresh one holds: nothing of the first file's plan, kernels, arena or quantization is left behind
+// (small models of each kind here, and the shipped policies).
+TEST(NnOps, ReopeningWithAnotherModelMatchesAFreshOpen) {
+  TModel lut;
+  {
+    int x = lut.add_tensor(TTensor{{5}, 9, 0, "x", {0.05f}, {3}, 0});
+    int y = lut.add_tensor(TTensor{{5}, 9, 0, "y", {1.0f / 128}, {0}, 0});
+    TOp op{kTanh, {x}, {y}};
+    op.version = 2;
+    lut.ops.push_back(op);
+    lut.inputs = {x};
+    lut.outputs = {y};
+  }
+  const std::vector<TModel> models = {hybrid_model(), fc_model(true, false, {1, 3}, {1, 2}, 0),
+                                      fc_model(false, true, {2, 3}, {2, 2}, 3), int8_fc_model(), lut};
+  std::vector<std::vector<uint8_t>> files;
+  for (const TModel& m : models) files.push_back(build(m));
+  for (const char* shipped : {"/models/x500_ppo.tflite", "/models/lmf_ppo.tflite"}) {
+    std::ifstream f(std::string(NNFC_SOURCE_DIR) + shipped, std::ios::binary);
+    files.emplace_back(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    ASSERT_GT(files.back().size(), 1000u) << shipped;
+  }
+  auto run = [](Runner& r) {
+    uint8_t* in = static_cast<uint8_t*>(r.interp.input(0));
+    const TensorInfo& ti = r.model.input(0);
+    if (ti.type == TensorType::kFloat32)
+      for (uint32_t i = 0; i < ti.num_elements; ++i) r.interp.input_f32(0)[i] = 0.75f * float(i) - 1.f;
+    else
+      for (uint32_t i = 0; i < ti.bytes; ++i) in[i] = uint8_t(37 * i + 11);
+    EXPECT_EQ(r.interp.invoke(), Status::kOk);
+    const uint8_t* out = static_cast<const uint8_t*>(r.interp.output(0));
+    return std::vector<uint8_t>(out, out + r.model.output(0).bytes);
+  };
+  for (size_t a = 0; a < files.size(); ++a)
+    for (size_t b = 0; b < files.size(); ++b) {
+      SCOPED_TRACE("first " + std::to_string(a) + ", then " + std::to_string(b));
+      Runner reused, fresh;
+      ASSERT_EQ(reused.open(files[a].data(), files[a].size()), Status::kOk) << reused.error.message;
+      run(reused);
+      ASSERT_EQ(reused.open(files[b].data(), files[b].size()), Status::kOk) << reused.error.message;
+      ASSERT_EQ(fresh.open(files[b].data(), files[b].size()), Status::kOk) << fresh.error.message;
+      ASSERT_EQ(reused.model.num_steps(), fresh.model.num_steps());
+      ASSERT_EQ(reused.model.num_tensors(), fresh.model.num_tensors());
+      EXPECT_EQ(reused.model.arena_bytes(), fresh.model.arena_bytes());
+      for (size_t k = 0; k < fresh.model.num_steps(); ++k) {
+        const detail::Step &x = reused.model.step(k), &y = fresh.model.step(k);
+        EXPECT_TRUE(x.run == y.run && x.init == y.init && x.kind == y.kind && x.per_channel == y.per_channel &&
+                    x.a == y.a && x.b == y.b && x.c == y.c && x.out == y.out && x.n == y.n && x.lo == y.lo &&
+                    x.hi == y.hi && x.qlo == y.qlo && x.qhi == y.qhi && x.scale == y.scale &&
+                    x.zero_point == y.zero_point && x.persistent == y.persistent)
+            << "step " << k;
+      }
+      for (size_t t = 0; t < fresh.model.num_tensors(); ++t) {
+        const TensorInfo &x = reused.model.tensor(t), &y = fresh.model.tensor(t);
+        EXPECT_TRUE(x.arena_offset == y.arena_offset && x.bytes == y.bytes && x.type == y.type &&
+                    x.num_scales == y.num_scales && x.scale == y.scale && x.zero_point == y.zero_point &&
+                    x.quantized_dimension == y.quantized_dimension)
+            << "tensor " << t;
+      }
+      EXPECT_EQ(run(reused), run(fresh));
+    }
 }
 
 TEST(NnOps, Int8TanhAndLogisticByTable) {
