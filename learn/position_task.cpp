@@ -117,6 +117,7 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   if (static_cast<int>(robot.motors.size()) != kActSize)
     throw std::invalid_argument(robot.source + ": the position task needs a 4-motor vehicle, this one has " +
                                 std::to_string(robot.motors.size()));
+  if (task.randomization.wind_force_std >= 0) robot_.disturbance.force_std = task.randomization.wind_force_std;
   sim::SimOptions opt;
   opt.dt = 1.0 / (task.policy_rate_hz * task.sim_substeps);
   opt.ground = false;  // the task flies in free space around the target

@@ -131,6 +131,7 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("latency_max_substeps", c.randomization.latency_max_substeps, 0, 100);
     s.get("obs_latency_min_steps", c.randomization.obs_latency_min_steps, 0, 16);
     s.get("obs_latency_max_steps", c.randomization.obs_latency_max_steps, 0, 16);
+    s.get("wind_force_std", c.randomization.wind_force_std, 0, 100);
     if (c.randomization.obs_latency_max_steps < c.randomization.obs_latency_min_steps)
       ctx.fail("randomization.obs_latency_max_steps", "must be >= obs_latency_min_steps");
     if (c.randomization.obs_noise_scale_max < c.randomization.obs_noise_scale_min)

@@ -56,6 +56,10 @@ struct Randomization {  // uniform multiplicative ranges [1 - x, 1 + x]
   // Estimate latency as SITL has it (EstimateConfig::latency_ms): the position and velocity the policy
   // sees are this many policy steps old, drawn per episode in [min, max].
   int obs_latency_min_steps = 0, obs_latency_max_steps = 0;
+  // Random external force in training (wind gusts: Gauss-Markov per world axis with the robot config's
+  // correlation time), N std; < 0: the robot config's disturbance. A policy that has felt pushes holds
+  // against them and against a vehicle heavier or weaker than its config (an unmodelled force too).
+  double wind_force_std = -1;
 };
 
 struct InitRanges {

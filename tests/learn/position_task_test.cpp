@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "learn/position_task.h"
@@ -192,6 +192,35 @@ TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
     EXPECT_NEAR(a[i * kObsSize + 2], 0.f, 0.01f);   // altitude error after 0.5 s of hover thrust
     EXPECT_NEAR(a[i * kObsSize + 11], 0.f, 0.02f);  // vertical velocity
   }
+}
+
+// randomization.wind_force_std replaces the robot config's random force in training: pushed with it, a
+// vehicle holding hover thrust drifts off the target; with 0 it stays even on a gusty robot config.
+TEST(PositionEnv, WindForceStdOverridesTheRobotsDisturbance) {
+  auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task;
+  task.init = InitRanges{0, 0, 0, 0, 0};
+  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
+  task.noise = ObsNoise{0, 0, 0, 0};
+  auto max_drift = [&](const nnfc::sim::RobotConfig& r, double wind) {
+    task.randomization.wind_force_std = wind;
+    PositionEnv env(r, task, 8, 3, 2);
+    std::vector<float> obs(8 * kObsSize), rew(8);
+    std::vector<std::uint8_t> done(8), tout(8);
+    const float hover_a = 2.f * static_cast<float>(r.mass * 9.80665 / 4.0) / 8.f - 1.f;
+    std::vector<float> act(8 * kActSize, hover_a);
+    env.reset(3, obs.data());
+    for (int t = 0; t < 100; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+    float d = 0;
+    for (int i = 0; i < 8; ++i) d = std::max({d, std::abs(obs[i * kObsSize]), std::abs(obs[i * kObsSize + 1])});
+    return d;
+  };
+  robot.disturbance.force_std = 0;
+  EXPECT_LT(max_drift(robot, -1), 1e-3f);  // the robot's: none
+  EXPECT_GT(max_drift(robot, 2), 0.05f);   // 2 N gusts for 1 s move a 1.7 kg vehicle by decimetres
+  robot.disturbance.force_std = 2;
+  EXPECT_GT(max_drift(robot, -1), 0.05f);
+  EXPECT_LT(max_drift(robot, 0), 1e-3f);
 }
 
 TEST(TaskConfig, ShippedConfigLoads) {
