@@ -40,7 +40,8 @@ struct FlyArgs {
   // The flown vehicle relative to its config (the firmware does not know): sim-to-real gaps.
   double motor_tau_scale = 1, mass_scale = 1, thrust_scale = 1, inertia_scale = 1;
   double noise_scale = 1, latency_s = -1, wind_std = -1, thrust_sag = 0;
-  double outage_at_s = -1, outage_s = 1;  // the external estimate drops out (sitl::SitlOptions)
+  // The external estimate drops out (sitl::SitlOptions); 2 s by default: past 100 ms + COM_POS_FS_DELAY (1 s).
+  double outage_at_s = -1, outage_s = 2;
   // --hitl: the Cortex-M7 flight image under QEMU flies (sitl/hitl.h); the SITL board runs beside it.
   bool hitl = false;
   std::string hitl_image = std::string(NNFC_SOURCE_DIR) + "/build/m7/firmware/boards/cortex_m7/nnfc_m7_hitl.elf";

@@ -55,12 +55,13 @@ TEST(SquareFlight, SlowerMotorsStillFly) {
   EXPECT_LT(f.summary.rmse, 0.5);
 }
 
-// The estimate dropping out for 1 s in the middle of the square (SitlOptions::estimate_outage_*): the
-// summary names each failsafe with its time and reason; the vehicle does not crash.
+// The estimate dropping out for 1.5 s in the middle of the square (SitlOptions::estimate_outage_*): lost
+// after 100 ms + COM_POS_FS_DELAY (1 s), back 0.4 s later; the summary names each failsafe with its time
+// and reason; the vehicle does not crash.
 TEST(SquareFlight, EstimateOutageFailsafesAreNamed) {
   sitl::SitlOptions o;
   o.estimate_outage_at_s = 15;
-  o.estimate_outage_s = 1;
+  o.estimate_outage_s = 1.5;
   auto f = fly("x500", o);
   EXPECT_FALSE(f.summary.crashed);
   ASSERT_EQ(f.summary.failsafe_events.size(), 2u);

@@ -86,9 +86,9 @@ struct DescentWatch {
   }
 };
 
-// delay: COM_POS_FS_DELAY for a classical mode (0.3 s), 0 for the neural mode (its own fault at once);
+// delay: COM_POS_FS_DELAY for a classical mode (1 s, PX4's default), 0 for the neural mode (its own fault at once);
 // reason: the failsafe's.
-void expect_soft_descent(Flight& f, DescentWatch& w, double drift_bar, double delay = 0.3,
+void expect_soft_descent(Flight& f, DescentWatch& w, double drift_bar, double delay = 1.0,
                          const char* reason = "local position lost") {
   std::printf(
       "estimate lost at %.3f s: descend at %.3f, touchdown %.3f at %.2f m/s (max sink %.2f m/s, max tilt "
@@ -168,13 +168,13 @@ TEST(PositionLoss, ShortOutageBackToPositionWhenTheEstimateReturns) {
   Flight f;
   f.take_off();
   f.sim->run_for(2.0);
-  f.sim->set_estimate_outage(f.sim->time(), 0.8);
-  f.sim->run_for(0.6);  // stale at 0.1 s, lost (COM_POS_FS_DELAY 0.3 s) at 0.4 s
+  f.sim->set_estimate_outage(f.sim->time(), 1.5);
+  f.sim->run_for(1.3);  // stale at 0.1 s, lost (COM_POS_FS_DELAY 1 s) at 1.1 s
   ASSERT_EQ(f.sim->commander().current_mode(), Commander::kDescendMode);
   const auto refused = f.sim->set_mode("position");
   EXPECT_FALSE(ok(refused)) << "position mode without a position";
   EXPECT_NE(std::string(refused.reason).find("local position"), std::string::npos) << refused.reason;
-  // The estimate is back at 0.8 s; position mode once it has been fresh for 0.2 s.
+  // The estimate is back at 1.5 s; position mode once it has been fresh for 0.2 s.
   f.sim->run_for(0.25);
   EXPECT_EQ(f.sim->commander().current_mode(), Commander::kDescendMode) << "not on the first sample back";
   const double back = f.sim->time();

@@ -15,8 +15,8 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("takeoff altitude when the command gives none")},
     {"MPC_TKO_SPEED", ParamType::Float, 1.5f, 0.1f, 5.f, "m/s", NNFC_PARAM_TEXT("takeoff climb rate")},
     {"MPC_LAND_SPEED", ParamType::Float, 0.7f, 0.1f, 3.f, "m/s", NNFC_PARAM_TEXT("landing descent rate")},
-    {"COM_POS_FS_DELAY", ParamType::Float, 0.3f, 0.f, 2.f, "s",
-     NNFC_PARAM_TEXT("position estimate stale this long (beyond its 100 ms) before a classical mode descends")},
+    {"COM_POS_FS_DELAY", ParamType::Int32, 1.f, 1.f, 100.f, "s",
+     NNFC_PARAM_TEXT("position estimate stale this many seconds (beyond its 100 ms) before a classical mode descends")},
 };
 
 // The values of kParams as the commander and its modes use them: read from the store when it changed
@@ -28,6 +28,6 @@ struct Settings {
   float takeoff_altitude = 0;  // MIS_TAKEOFF_ALT, m
   float takeoff_speed = 0;     // MPC_TKO_SPEED, m/s
   float land_speed = 0;        // MPC_LAND_SPEED, m/s
-  float pos_fs_delay = 0;      // COM_POS_FS_DELAY, s
+  float pos_fs_delay = 0;      // COM_POS_FS_DELAY, s (PX4's INT32: whole seconds, 1..100)
 };
 }  // namespace nnfc::commander
