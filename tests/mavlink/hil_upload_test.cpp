@@ -3,6 +3,7 @@
 // records what it is asked: FTP answers and the switch (STATUSTEXT before COMMAND_ACK), neither an event
 // for the board, the lockstep going on after them; refusals (verification, no upload, no target).
 // The verification itself is the neural module's (link_test.cpp and m7.hitl_flight fly it).
+// Also COMMAND_INT on the HIL port: the COMMAND_LONG it stands for (command_int.h, as the link takes it).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -173,6 +174,70 @@ TEST(HilUpload, WithoutATargetTheSwitchIsUnsupportedAndFtpProtected) {
   const auto c = s.ftp(mav::ftp::kOpCreateFile, 0, 0, "/p.tflite");
   EXPECT_EQ(c.opcode, mav::ftp::kOpNak);
   EXPECT_EQ(c.data[0], mav::ftp::kErrFileProtected);
+}
+
+// COMMAND_INT becomes the COMMAND_LONG it stands for, as on the link: the same event for the board (x/y in
+// degrees as param5/6, z as param7), NAV_TAKEOFF's z in the frame's terms (relative: above home, param7
+// z + home_alt_amsl; a local frame refused with a STATUSTEXT and COMMAND_ACK DENIED, no event), and
+// MAV_CMD_USER_1 switching the policy.
+TEST(HilCommands, CommandIntIsHandledAsCommandLong) {
+  Station s;
+  auto cmd_int = [&](uint16_t cmd, uint8_t frame, float p1, float z) {
+    mav::msg::CommandInt c;
+    c.command = cmd, c.frame = frame;
+    c.target_system = 1, c.target_component = 1;
+    c.param1 = p1, c.param2 = 2, c.param3 = 3, c.param4 = 4;
+    c.x = 473977420, c.y = 85455940, c.z = z;
+    s.frames.clear();
+    s.send(c);
+  };
+  mav::HilEvent e;
+  cmd_int(400, 2, 1, 0);  // arm, MAV_FRAME_MISSION
+  ASSERT_TRUE(s.pump(&e));
+  EXPECT_EQ(e.kind, mav::HilEvent::kCommand);
+  EXPECT_EQ(e.command, 400);
+  EXPECT_EQ(e.param[0], 1.f);
+  EXPECT_EQ(e.param[1], 2.f);
+  EXPECT_EQ(e.param[3], 4.f);
+  EXPECT_FLOAT_EQ(e.param[4], 47.397742f);
+  EXPECT_FLOAT_EQ(e.param[5], 8.545594f);
+  EXPECT_EQ(e.source_sysid, 255);
+  EXPECT_TRUE(s.frames.empty()) << "the board answers (send_ack), as for COMMAND_LONG";
+  cmd_int(22, 6, 0, 2.5f);  // NAV_TAKEOFF, GLOBAL_RELATIVE_ALT_INT: 2.5 m above home
+  ASSERT_TRUE(s.pump(&e));
+  EXPECT_EQ(e.command, 22);
+  EXPECT_FLOAT_EQ(e.param[6], 2.5f) << "home 0: the board's param7, metres above the arming point";
+  cmd_int(22, 1, 0, -2.f);  // MAV_FRAME_LOCAL_NED: refused
+  EXPECT_FALSE(s.pump(&e));
+  ASSERT_EQ(s.frames.size(), 2u);
+  ASSERT_TRUE(s.frames[0].is<mav::msg::Statustext>());
+  const auto t = s.frames[0].as<mav::msg::Statustext>();
+  EXPECT_EQ(std::string(t.text, strnlen(t.text, sizeof t.text)), "COMMAND_INT NAV_TAKEOFF: frame not global");
+  ASSERT_TRUE(s.frames[1].is<mav::msg::CommandAck>());
+  EXPECT_EQ(s.frames[1].as<mav::msg::CommandAck>().result, mav::kMavResultDenied);
+  EXPECT_EQ(s.frames[1].as<mav::msg::CommandAck>().command, 22);
+  // MAV_CMD_USER_1 as COMMAND_INT: the policy switch, served by the port.
+  Target target;
+  s.port.set_policy_target(&target);
+  s.upload("/p.tflite", "policy bytes");
+  cmd_int(mav::kCmdSwitchPolicy, 2, 0, 0);
+  EXPECT_FALSE(s.pump(&e));
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_TRUE(s.frames[0].is<mav::msg::Statustext>());
+  EXPECT_EQ(s.frames[1].as<mav::msg::CommandAck>().result, mav::kMavResultAccepted);
+  EXPECT_EQ(s.port.stats().policy_switches, 1u);
+  EXPECT_EQ(s.port.stats().commands_in, 4u);
+  // With a home altitude: a relative z becomes AMSL, as the link's COMMAND_LONG param7.
+  Loopback line;
+  mav::HilPort port(line, 1, 1, 488.f);
+  mav::msg::CommandInt c;
+  c.command = 22, c.frame = 3, c.z = 2.5f;  // GLOBAL_RELATIVE_ALT
+  c.target_system = 1, c.target_component = 1;
+  uint8_t buf[mav::kMaxFrameLength];
+  const size_t n = s.sender.send(c, buf, sizeof buf);
+  line.to_board.insert(line.to_board.end(), buf, buf + n);
+  ASSERT_TRUE(port.poll(&e));
+  EXPECT_FLOAT_EQ(e.param[6], 490.5f);
 }
 
 }  // namespace

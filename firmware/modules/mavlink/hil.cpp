@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "modules/mavlink/command_int.h"
 #include "modules/mavlink/statustext.h"
 
 namespace nnfc::mavlink {
@@ -56,28 +57,19 @@ bool HilPort::handle(const Frame& f, HilEvent* e) {
     send(r);
     return false;
   }
-  if (f.is<msg::CommandLong>() && f.as<msg::CommandLong>().command == kCmdSwitchPolicy) {
+  if (f.is<msg::CommandLong>()) return handle_command(f, f.as<msg::CommandLong>(), e);
+  if (f.is<msg::CommandInt>()) {
+    // As the link: COMMAND_INT becomes the COMMAND_LONG it stands for (command_int.h).
+    msg::CommandLong c;
+    const char* why = nullptr;
+    if (command_long_from_int(f.as<msg::CommandInt>(), home_alt_amsl_, &c, &why)) return handle_command(f, c, e);
     ++stats_.commands_in;
-    HilEvent c;
-    c.command = kCmdSwitchPolicy;
-    c.source_sysid = f.sysid, c.source_compid = f.compid;
-    uint8_t severity = kMavSeverityWarning;
-    char why[160];
-    const uint8_t result = uploads_.switch_policy(&severity, why, sizeof why);
-    ++(result == kMavResultAccepted ? stats_.policy_switches : stats_.policy_refusals);
-    send_statustext(severity, why);
-    send_ack(c, result);
+    HilEvent refused;
+    refused.command = f.as<msg::CommandInt>().command;
+    refused.source_sysid = f.sysid, refused.source_compid = f.compid;
+    send_statustext(kMavSeverityWarning, why);
+    send_ack(refused, kMavResultDenied);
     return false;
-  }
-  if (f.is<msg::CommandLong>()) {
-    const msg::CommandLong c = f.as<msg::CommandLong>();
-    ++stats_.commands_in;
-    e->kind = HilEvent::kCommand;
-    e->command = c.command;
-    const float p[7] = {c.param1, c.param2, c.param3, c.param4, c.param5, c.param6, c.param7};
-    for (int k = 0; k < 7; ++k) e->param[k] = p[k];
-    e->source_sysid = f.sysid, e->source_compid = f.compid;
-    return true;
   }
   if (f.is<msg::ParamSet>()) {
     const msg::ParamSet s = f.as<msg::ParamSet>();
@@ -90,6 +82,28 @@ bool HilPort::handle(const Frame& f, HilEvent* e) {
   }
   ++stats_.ignored_in;
   return false;
+}
+
+bool HilPort::handle_command(const Frame& f, const msg::CommandLong& c, HilEvent* e) {
+  ++stats_.commands_in;
+  if (c.command == kCmdSwitchPolicy) {
+    HilEvent s;
+    s.command = kCmdSwitchPolicy;
+    s.source_sysid = f.sysid, s.source_compid = f.compid;
+    uint8_t severity = kMavSeverityWarning;
+    char why[160];
+    const uint8_t result = uploads_.switch_policy(&severity, why, sizeof why);
+    ++(result == kMavResultAccepted ? stats_.policy_switches : stats_.policy_refusals);
+    send_statustext(severity, why);
+    send_ack(s, result);
+    return false;
+  }
+  e->kind = HilEvent::kCommand;
+  e->command = c.command;
+  const float p[7] = {c.param1, c.param2, c.param3, c.param4, c.param5, c.param6, c.param7};
+  for (int k = 0; k < 7; ++k) e->param[k] = p[k];
+  e->source_sysid = f.sysid, e->source_compid = f.compid;
+  return true;
 }
 
 template <class M>

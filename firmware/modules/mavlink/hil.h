@@ -2,8 +2,9 @@
 // link module and independent of it. In: HIL_SENSOR (the IMU: accel and gyro; time_usec is the step's
 // time, fields_updated says whether the sample is new: 0 = a time step without one), ODOMETRY (the
 // external pose, its time_usec the sample's time; applied with the next HIL_SENSOR), COMMAND_LONG and
-// PARAM_SET. Out: HIL_ACTUATOR_CONTROLS (one per HIL_SENSOR: the lockstep reply), COMMAND_ACK,
-// PARAM_VALUE. The board acts on the events (its clock, topics, work queue); this module only speaks.
+// COMMAND_INT (as COMMAND_LONG, command_int.h) and PARAM_SET. Out: HIL_ACTUATOR_CONTROLS (one per HIL_SENSOR: the
+// lockstep reply), COMMAND_ACK, PARAM_VALUE. The board acts on the events (its clock, topics, work queue); this module
+// only speaks.
 //
 // HIL_ACTUATOR_CONTROLS.flags: bit 0 HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP (always set); nnfc's own bits
 // above the defined ones: bit 32 = motor commands published this step (else controls hold the last
@@ -56,7 +57,11 @@ struct HilStats {
 
 class HilPort {
  public:
-  HilPort(ByteStream& stream, uint8_t sysid = 1, uint8_t compid = 1) : stream_(stream), sender_(sysid, compid) {}
+  // home_alt_amsl: the AMSL altitude of home for COMMAND_INT's NAV_TAKEOFF (command_int.h). The HIL
+  // board's vehicle_command param7 is metres above the arming point, as COMMAND_LONG carries it here;
+  // with the default 0 a GLOBAL_RELATIVE_ALT(_INT) z and a GLOBAL(_INT) z both arrive as param7 unchanged.
+  HilPort(ByteStream& stream, uint8_t sysid = 1, uint8_t compid = 1, float home_alt_amsl = 0)
+      : stream_(stream), sender_(sysid, compid), home_alt_amsl_(home_alt_amsl) {}
 
   // Reads what the stream has (never blocks) until one event is complete: true with *e filled.
   bool poll(HilEvent* e);
@@ -77,6 +82,9 @@ class HilPort {
 
  private:
   bool handle(const Frame& f, HilEvent* e);
+  // COMMAND_LONG, and COMMAND_INT as the COMMAND_LONG it stands for: the policy switch here, the rest
+  // an event for the board.
+  bool handle_command(const Frame& f, const msg::CommandLong& c, HilEvent* e);
   template <class M>
   void send(const M& m);
 
@@ -87,6 +95,7 @@ class HilPort {
   HilEvent pending_;  // the pose waiting for its step's HIL_SENSOR
   PolicyUploadServer uploads_;
   uint16_t statustext_id_ = 0;
+  float home_alt_amsl_ = 0;
 };
 
 }  // namespace nnfc::mavlink

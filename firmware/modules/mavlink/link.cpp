@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/text_builder.h"
+#include "modules/mavlink/command_int.h"
 #include "modules/mavlink/statustext.h"
 
 namespace nnfc::mavlink {
@@ -25,10 +26,7 @@ constexpr uint8_t kResultAccepted = e::mav_result::kAccepted, kResultDenied = e:
 constexpr uint8_t kSeverityCritical = e::mav_severity::kCritical, kSeverityWarning = e::mav_severity::kWarning,
                   kSeverityNotice = e::mav_severity::kNotice, kSeverityInfo = e::mav_severity::kInfo;
 constexpr uint8_t kParamTypeInt32 = e::mav_param_type::kInt32, kParamTypeReal32 = e::mav_param_type::kReal32;
-constexpr uint8_t kFrameLocalNed = e::mav_frame::kLocalNed, kFrameGlobal = e::mav_frame::kGlobal,
-                  kFrameGlobalInt = e::mav_frame::kGlobalInt,
-                  kFrameGlobalRelativeAlt = e::mav_frame::kGlobalRelativeAlt,
-                  kFrameGlobalRelativeAltInt = e::mav_frame::kGlobalRelativeAltInt;
+constexpr uint8_t kFrameLocalNed = e::mav_frame::kLocalNed;
 constexpr uint16_t kCmdNavLand = e::mav_cmd::kNavLand, kCmdNavTakeoff = e::mav_cmd::kNavTakeoff,
                    kCmdDoSetMode = e::mav_cmd::kDoSetMode, kCmdArmDisarm = e::mav_cmd::kComponentArmDisarm,
                    kCmdRequestProtocolVersion = e::mav_cmd::kRequestProtocolVersion,
@@ -464,26 +462,14 @@ void Link::handle_command(const Frame& f, const msg::CommandLong& c) {
   }
 }
 
-// COMMAND_INT (75): the same commands as COMMAND_LONG, the same answers. As PX4: x and y (1e-7 degrees in
-// the global frames) become param5/param6 in degrees, z param7. NAV_TAKEOFF's altitude is z in the
-// frame's terms: AMSL in MAV_FRAME_GLOBAL(_INT), above home in GLOBAL_RELATIVE_ALT(_INT); other frames
-// are refused.
+// COMMAND_INT (75): the same commands as COMMAND_LONG, the same answers (command_int.h, shared with the
+// HIL port); a NAV_TAKEOFF in a frame that is not global is refused.
 void Link::handle_command_int(const Frame& f, const msg::CommandInt& c) {
   msg::CommandLong l;
-  l.target_system = c.target_system;
-  l.target_component = c.target_component;
-  l.command = c.command;
-  l.param1 = c.param1, l.param2 = c.param2, l.param3 = c.param3, l.param4 = c.param4;
-  l.param5 = static_cast<float>(c.x * 1e-7), l.param6 = static_cast<float>(c.y * 1e-7);
-  l.param7 = c.z;
-  if (c.command == kCmdNavTakeoff) {
-    const bool amsl = c.frame == kFrameGlobal || c.frame == kFrameGlobalInt;
-    const bool relative = c.frame == kFrameGlobalRelativeAlt || c.frame == kFrameGlobalRelativeAltInt;
-    if (!amsl && !relative) {
-      ++stats_.commands_in;
-      return refuse(c.command, kResultDenied, f.sysid, f.compid, "COMMAND_INT NAV_TAKEOFF: frame not global");
-    }
-    if (relative) l.param7 = c.z + config_.home_alt_amsl;  // handle_command takes AMSL
+  const char* why = nullptr;
+  if (!command_long_from_int(c, config_.home_alt_amsl, &l, &why)) {
+    ++stats_.commands_in;
+    return refuse(c.command, kResultDenied, f.sysid, f.compid, why);
   }
   handle_command(f, l);
 }
