@@ -1,5 +1,6 @@
 # nnfc_sim: multirotor dynamics, motor model, sensors, batched environments (host only).
 add_library(nnfc_sim
+  battery.cpp
   config_file.cpp
   robot_config.cpp
   motor_model.cpp

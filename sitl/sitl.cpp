@@ -1,8 +1,10 @@
 #include "sitl/sitl.h"
 
+#include "sim/motor_model.h"
 #include "sitl/param_file.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -69,7 +71,9 @@ Sitl::Sitl(const sim::RobotConfig& robot, const SitlOptions& options)
       vehicle_(flown_robot(robot, options), sim_options(robot, options)),
       imu_(imu_config(robot.gyro, options), imu_config(robot.accel, options), options.seed, 1),
       estimate_(estimate_config(robot.estimate, options), options.seed, 2),
-      applied_(robot.motors.size(), 0.f) {
+      applied_(robot.motors.size(), 0.f),
+      battery_(options.battery),
+      thrusts_(robot.motors.size(), 0.0) {
   // Module order = run order within a step: estimator, commander, controller, mission.
   switch (board_.init(options.estimator_only)) {
     case boards::SitlBoard::InitError::kNone:
@@ -155,9 +159,36 @@ void Sitl::step() {
     board_.topics.sensor_gyro.publish(in.gyro);
   }
   if (in.odometry) board_.topics.vehicle_odometry.publish(in.odometry_msg);
+  publish_battery(t);
   board_.queue.run_pending();
   if (remote_) remote_->step(in);
   for (auto& f : observers_) f(*this);
+}
+
+// The battery drawn by the applied commands' thrust over the step; battery_status every 1/kBatteryRateHz.
+void Sitl::publish_battery(double t) {
+  if (battery_.config().cells <= 0) return;  // no battery: the board reports none
+  for (size_t j = 0; j < thrusts_.size(); ++j) thrusts_[j] = sim::command_to_thrust(robot_.motors[j], applied_[j]);
+  battery_.step(t - battery_time_, thrusts_);
+  battery_time_ = t;
+  const uint64_t slot = static_cast<uint64_t>(std::floor(t * kBatteryRateHz));
+  if (battery_published_ != 0 && slot < battery_published_) return;
+  battery_published_ = slot + 1;
+  msg::battery_status_s b{};
+  b.timestamp = board_.clock.now_us();
+  b.voltage_v = float(battery_.voltage());
+  b.current_a = float(battery_.current());
+  b.discharged_mah = float(battery_.discharged_mah());
+  b.remaining = float(battery_.charge());
+  b.cell_count = static_cast<uint8_t>(std::clamp(battery_.config().cells, 0, int(msg::battery_status_s::kMaxCells)));
+  for (int i = 0; i < b.cell_count; ++i) b.voltage_cell_v[i] = float(battery_.cell_voltage());
+  b.connected = true;
+  // PX4's default thresholds: BAT_LOW_THR 0.15, BAT_CRIT_THR 0.07, BAT_EMERGEN_THR 0.05.
+  b.warning = b.remaining < 0.05f   ? msg::battery_status_s::kWarningEmergency
+              : b.remaining < 0.07f ? msg::battery_status_s::kWarningCritical
+              : b.remaining < 0.15f ? msg::battery_status_s::kWarningLow
+                                    : msg::battery_status_s::kWarningNone;
+  board_.topics.battery_status.publish(b);
 }
 
 void Sitl::run_for(double seconds) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "boards/sitl/sitl_board.h"
+#include "sim/battery.h"
 #include "sim/robot_config.h"
 #include "sim/sensors.h"
 #include "sim/vehicle.h"
@@ -41,6 +42,10 @@ struct SitlOptions {
   // Only the estimator runs (no commander, cascade or mission): the caller drives the motors through
   // vehicle().set_command(), as `nnfc eval` flies a policy on the board's sensors and estimator.
   bool estimator_only = false;
+  // The flight battery the board reports (battery_status at kBatteryRateHz; sim/battery.h): telemetry
+  // only, the dynamics do not depend on it. cells 0: no battery (nothing published; the link then reports
+  // it unknown, as a board without a battery sensor).
+  sim::BatteryConfig battery;
 };
 
 // What the sensor models published into the firmware in one step (sensor_accel/sensor_gyro when imu,
@@ -116,6 +121,8 @@ class Sitl {
   RemoteFirmware* remote() const { return remote_; }
   // Last motor commands applied to the simulator (NaN -> 0).
   const std::vector<float>& applied_commands() const { return applied_; }
+  const sim::BatteryModel& battery() const { return battery_; }
+  static constexpr double kBatteryRateHz = 10;  // battery_status publications (PX4's battery is 10 Hz+)
 
  private:
   sim::RobotConfig robot_;
@@ -125,7 +132,12 @@ class Sitl {
   sim::ImuModel imu_;
   sim::EstimateModel estimate_;
   core::Subscription<msg::actuator_motors_s> motors_sub_;
+  void publish_battery(double t);
   std::vector<float> applied_;
+  sim::BatteryModel battery_;
+  std::vector<double> thrusts_;  // the applied commands' steady thrust, N (the battery's load)
+  double battery_time_ = 0;      // s, the battery model's time
+  uint64_t battery_published_ = 0;
   std::vector<std::function<void(const Sitl&)>> observers_;
   uint64_t steps_ = 0;
   RemoteFirmware* remote_ = nullptr;

@@ -6,6 +6,7 @@
 
 #include "core/topic.h"
 #include "msg/actuator_motors.h"
+#include "msg/battery_status.h"
 #include "msg/home_position.h"
 #include "msg/mission_status.h"
 #include "msg/mode_status.h"
@@ -47,7 +48,8 @@
   X(neural_control, neural_control_s)                       \
   X(mission_status, mission_status_s)                       \
   X(home_position, home_position_s)                         \
-  X(mode_status, mode_status_s)
+  X(mode_status, mode_status_s)                             \
+  X(battery_status, battery_status_s)
 
 namespace nnfc::msg {
 

@@ -35,6 +35,10 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
   EXPECT_EQ(msg::SetupSigning::kCrcExtra, 71);
   EXPECT_EQ(msg::SetupSigning::kId, 256u);
   EXPECT_EQ(msg::SetupSigning::kMaxLength, 42);
+  EXPECT_EQ(msg::ServoOutputRaw::kCrcExtra, 222);
+  EXPECT_EQ(msg::VfrHud::kCrcExtra, 20);
+  EXPECT_EQ(msg::BatteryStatus::kCrcExtra, 154);
+  EXPECT_EQ(msg::BatteryStatus::kMinLength, 36);  // without the extensions
   // Not in node-mavlink's registry: computed by the generator from the spec's fields.
   EXPECT_EQ(msg::ProtocolVersion::kCrcExtra, 217);
   EXPECT_EQ(msg::ProtocolVersion::kId, 300u);
@@ -42,7 +46,7 @@ TEST(MavlinkMessages, CrcExtraMatchesPublishedValues) {
 }
 
 TEST(MavlinkMessages, TableIsSortedAndConsistent) {
-  ASSERT_EQ(kMessageCount, 32u);
+  ASSERT_EQ(kMessageCount, 35u);
   for (size_t i = 0; i < kMessageCount; ++i) {
     EXPECT_LE(kMessages[i].min_length, kMessages[i].max_length) << kMessages[i].name;
     if (i > 0) {

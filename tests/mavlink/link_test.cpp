@@ -8,7 +8,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <climits>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -68,8 +71,8 @@ struct Gcs {
   std::vector<mav::Frame> frames;  // received since the last clear()
   mav::Signing* signer = nullptr;  // signs what send() sends
 
-  Gcs() {
-    sim = std::make_unique<sitl::Sitl>(robot);
+  explicit Gcs(const sitl::SitlOptions& options = {}) {
+    sim = std::make_unique<sitl::Sitl>(robot, options);
     // As `nnfc params` and `nnfc sitl` build the vehicle: every controller, then the robot's parameters.
     for (const auto& c : sitl::controller_registry()) prepared.push_back(c.prepare(*sim, {}));
     sitl::load_param_file(sitl::default_param_file(source("configs/robots/x500.yaml"), robot.name), sim->params(),
@@ -517,6 +520,247 @@ TEST(Link, CommandIntIsHandledAsCommandLong) {
   h.command(512, 148);
   EXPECT_EQ(h.ack(512).result, 0);
   EXPECT_EQ(h.last<mav::msg::AutopilotVersion>().capabilities & 8, 8u) << "MAV_PROTOCOL_CAPABILITY_COMMAND_INT";
+}
+
+// ACTUATOR_OUTPUT_STATUS and SERVO_OUTPUT_RAW carry what PX4 puts on its PWM outputs: PWM_MAIN_DISn (1000 us)
+// while disarmed, the motor command 0..1 mapped onto PWM_MAIN_MINn..MAXn (1000..2000 us) while armed;
+// active = the number of outputs (as PX4's noutputs); time_usec the motor command's; unused outputs 0.
+TEST(Link, ActuatorOutputsArePx4sPwmMicroseconds) {
+  Gcs g;
+  std::map<uint64_t, std::array<float, 8>> commands;  // actuator_motors by timestamp
+  g.sim->add_step_observer([&](const sitl::Sitl& s) {
+    const auto& m = g.sim->topics().actuator_motors.latest();
+    (void)s;
+    std::array<float, 8> c;
+    std::copy(std::begin(m.control), std::end(m.control), c.begin());
+    if (m.timestamp) commands[m.timestamp] = c;
+  });
+  g.frames.clear();
+  g.run(2.05);
+  auto outputs = g.all<mav::msg::ActuatorOutputStatus>();
+  ASSERT_GE(outputs.size(), 20u);  // 10 Hz
+  for (const auto& o : outputs) {
+    EXPECT_EQ(o.active, 4u);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(o.actuator[i], 1000.f) << "disarmed: PWM_MAIN_DIS";
+    for (int i = 4; i < 32; ++i) EXPECT_EQ(o.actuator[i], 0.f) << "unused";
+  }
+  auto servos = g.all<mav::msg::ServoOutputRaw>();
+  ASSERT_GE(servos.size(), 2u);  // 1 Hz (PX4's SERVO_OUTPUT_RAW_0 on a ground station link)
+  EXPECT_LE(servos.size(), 3u);
+  EXPECT_EQ(servos.back().port, 0);
+  EXPECT_EQ(servos.back().servo1_raw, 1000);
+  EXPECT_EQ(servos.back().servo4_raw, 1000);
+  EXPECT_EQ(servos.back().servo5_raw, 0);
+  g.arm_and_take_off();
+  g.frames.clear();
+  g.run(2.05);
+  outputs = g.all<mav::msg::ActuatorOutputStatus>();
+  ASSERT_GE(outputs.size(), 20u);
+  int matched = 0;
+  for (const auto& o : outputs) {
+    const auto it = commands.find(o.time_usec);
+    ASSERT_NE(it, commands.end()) << "time_usec is the motor command's";
+    for (int i = 0; i < 4; ++i) {
+      const float c = std::clamp(it->second[i], 0.f, 1.f);
+      EXPECT_EQ(o.actuator[i], std::lrint(1000.f + 1000.f * c)) << i;
+      EXPECT_GT(o.actuator[i], 1100.f) << "hovering";
+      EXPECT_LT(o.actuator[i], 1900.f);
+    }
+    ++matched;
+  }
+  EXPECT_EQ(matched, int(outputs.size()));
+  servos = g.all<mav::msg::ServoOutputRaw>();
+  ASSERT_FALSE(servos.empty());
+  const auto& sv = servos.back();
+  const auto it = commands.find(uint64_t(sv.time_usec));
+  ASSERT_NE(it, commands.end());
+  const uint16_t raw[4] = {sv.servo1_raw, sv.servo2_raw, sv.servo3_raw, sv.servo4_raw};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(raw[i], std::lrint(1000.f + 1000.f * std::clamp(it->second[i], 0.f, 1.f)));
+  // Disarmed again (landed): the disarmed value.
+  g.command(21);
+  ASSERT_EQ(g.ack(21).result, 0);
+  ASSERT_TRUE(g.sim->run_until([&] { return !g.sim->commander().armed(); }, 20));
+  g.frames.clear();
+  g.run(0.5);
+  EXPECT_EQ(g.last<mav::msg::ActuatorOutputStatus>().actuator[2], 1000.f);
+}
+
+// VFR_HUD at 4 Hz (PX4's rate on a ground station link) as PX4 fills it: airspeed NaN (no sensor), the
+// horizontal speed, heading in whole degrees 0..359, throttle 100 |thrust setpoint| while armed, altitude
+// AMSL, climb -vz; SET_MESSAGE_INTERVAL covers it.
+TEST(Link, VfrHudAsPx4FillsIt) {
+  Gcs g;
+  g.frames.clear();
+  g.run(2.05);
+  auto huds = g.all<mav::msg::VfrHud>();
+  EXPECT_GE(huds.size(), 8u);
+  EXPECT_LE(huds.size(), 9u);
+  ASSERT_FALSE(huds.empty());
+  EXPECT_TRUE(std::isnan(huds.back().airspeed));
+  EXPECT_EQ(huds.back().throttle, 0) << "disarmed";
+  EXPECT_NEAR(huds.back().alt, 488.f, 0.05f);
+  g.arm_and_take_off(2.0f);
+  // Offboard, 1.5 m north-east and yawed to -60 degrees (300 in VFR_HUD's 0..360).
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1;
+  s.type_mask = 0x09F8;  // position and yaw (velocity, acceleration, yaw rate ignored)
+  s.x = 1.5f, s.y = 1.5f, s.z = -2.0f, s.yaw = -60.f * float(M_PI) / 180.f;
+  g.send(s);
+  g.command(176, 1, 6, 0);
+  g.run(0.05);
+  // While it moves: each field within what the estimate and the thrust setpoint were during the 50 ms
+  // in which it was sent.
+  struct Range {
+    float lo = 1e9f, hi = -1e9f;
+    void add(float v) { lo = std::min(lo, v), hi = std::max(hi, v); }
+    bool holds(float v, float eps) const { return v >= lo - eps && v <= hi + eps; }
+  };
+  Range speed, climb, alt, throttle;
+  auto sample = [&] {
+    const auto& l = g.sim->topics().vehicle_local_position.latest();
+    speed.add(std::hypot(l.vx, l.vy)), climb.add(-l.vz), alt.add(488.f - l.z);
+    const auto& sp = g.sim->topics().vehicle_thrust_setpoint.latest();
+    throttle.add(100.f * std::sqrt(sp.xyz[0] * sp.xyz[0] + sp.xyz[1] * sp.xyz[1] + sp.xyz[2] * sp.xyz[2]));
+  };
+  g.sim->add_step_observer([&](const sitl::Sitl&) { sample(); });
+  bool moving = false;
+  int checked = 0;
+  mav::msg::VfrHud h{};
+  for (int i = 0; i < 120; ++i) {
+    g.send(s);
+    g.frames.clear();
+    speed = climb = alt = throttle = Range{};
+    sample();  // what the link may still read in the first step
+    g.run(0.05);
+    const auto v = g.all<mav::msg::VfrHud>();
+    if (v.empty()) continue;
+    ++checked;
+    EXPECT_TRUE(speed.holds(v.back().groundspeed, 1e-4f))
+        << v.back().groundspeed << " " << speed.lo << ".." << speed.hi;
+    EXPECT_TRUE(climb.holds(v.back().climb, 1e-4f)) << v.back().climb;
+    EXPECT_TRUE(alt.holds(v.back().alt, 1e-3f)) << v.back().alt;
+    EXPECT_TRUE(throttle.holds(v.back().throttle, 1.f))
+        << v.back().throttle << " " << throttle.lo << ".." << throttle.hi;
+    EXPECT_GT(v.back().throttle, 10);
+    moving = moving || v.back().groundspeed > 0.3f;
+    h = v.back();
+  }
+  EXPECT_GE(checked, 20);
+  EXPECT_TRUE(moving);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kOffboardMode);
+  EXPECT_GE(h.heading, 298);
+  EXPECT_LE(h.heading, 301);
+  EXPECT_NEAR(h.alt, 490.f, 0.1f);
+  EXPECT_LT(h.groundspeed, 0.1f);
+  // SET_MESSAGE_INTERVAL: 10 Hz, then off.
+  g.command(511, 74, 100000);
+  EXPECT_EQ(g.ack(511).result, 0);
+  g.frames.clear();
+  g.run(1.0);
+  EXPECT_GE(g.all<mav::msg::VfrHud>().size(), 9u);
+  g.command(511, 74, -1);
+  EXPECT_EQ(g.ack(511).result, 0);
+  g.frames.clear();
+  g.run(1.0);
+  EXPECT_TRUE(g.all<mav::msg::VfrHud>().empty());
+}
+
+// The simulator's battery model (sim/battery.h) as the SITL board reports it: SYS_STATUS's battery fields
+// and BATTERY_STATUS (0.5 Hz, PX4's rate) with PX4's conventions; the pack's voltage falls and the drawn
+// charge rises in flight.
+TEST(Link, BatteryFromTheSimulatorsModel) {
+  Gcs g;
+  g.frames.clear();
+  g.run(4.05);
+  const auto ss = g.last<mav::msg::SysStatus>();
+  constexpr uint32_t kBatterySensor = 1u << 25;  // MAV_SYS_STATUS_SENSOR_BATTERY
+  EXPECT_EQ(ss.onboard_control_sensors_present & kBatterySensor, kBatterySensor);
+  EXPECT_EQ(ss.onboard_control_sensors_health & kBatterySensor, kBatterySensor);
+  const auto& battery = g.sim->battery();
+  EXPECT_NEAR(ss.voltage_battery, battery.voltage() * 1000, 5);
+  EXPECT_NEAR(ss.current_battery, 50, 2) << "cA: the avionics' 0.5 A, motors off";
+  EXPECT_EQ(ss.battery_remaining, 100);
+  auto all = g.all<mav::msg::BatteryStatus>();
+  EXPECT_GE(all.size(), 2u);
+  EXPECT_LE(all.size(), 3u);
+  ASSERT_FALSE(all.empty());
+  auto b = all.back();
+  EXPECT_EQ(b.id, 0);
+  EXPECT_EQ(b.battery_function, 1);  // MAV_BATTERY_FUNCTION_ALL
+  EXPECT_EQ(b.type, 1);              // MAV_BATTERY_TYPE_LIPO
+  EXPECT_EQ(b.temperature, INT16_MAX) << "unknown";
+  EXPECT_EQ(b.energy_consumed, -1);
+  EXPECT_EQ(b.charge_state, 1);  // OK
+  EXPECT_EQ(b.battery_remaining, 100);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(b.voltages[i], 4200, 2) << "a full cell at rest";
+  for (int i = 4; i < 10; ++i) EXPECT_EQ(b.voltages[i], UINT16_MAX) << "no cell " << i;
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(b.voltages_ext[i], 0);
+  const int32_t consumed_idle = b.current_consumed;
+  g.arm_and_take_off();
+  g.frames.clear();
+  g.run(10.05);
+  b = g.last<mav::msg::BatteryStatus>();
+  EXPECT_GT(b.current_battery, 800) << "hover: 8 A and more";
+  EXPECT_LT(b.current_battery, 2000);
+  EXPECT_LT(b.voltages[0], 4170) << "sags under load";
+  EXPECT_GT(b.current_consumed, consumed_idle + 20) << "mAh drawn";
+  // Sent within the last 2 s (12 A: at most 7 mAh ago).
+  EXPECT_LE(b.current_consumed, std::lrint(g.sim->battery().discharged_mah()));
+  EXPECT_GE(b.current_consumed, std::lrint(g.sim->battery().discharged_mah()) - 8);
+  EXPECT_LE(b.battery_remaining, 100);
+  EXPECT_GE(b.battery_remaining, 98);
+  const auto s2 = g.last<mav::msg::SysStatus>();
+  EXPECT_NEAR(s2.voltage_battery, b.voltages[0] * 4, 60);
+  EXPECT_GT(s2.current_battery, 800);
+}
+
+// A board without a battery (here the simulator's switched off: cells 0): SYS_STATUS says unknown as the
+// MAVLink spec has it (UINT16_MAX mV, -1 cA, -1 %), no battery sensor bit, no BATTERY_STATUS.
+TEST(Link, NoBatteryReportedAsUnknown) {
+  sitl::SitlOptions o;
+  o.battery.cells = 0;
+  Gcs g(o);
+  g.frames.clear();
+  g.run(3.05);
+  const auto ss = g.last<mav::msg::SysStatus>();
+  EXPECT_EQ(ss.voltage_battery, UINT16_MAX);
+  EXPECT_EQ(ss.current_battery, -1);
+  EXPECT_EQ(ss.battery_remaining, -1);
+  EXPECT_EQ(ss.onboard_control_sensors_present & (1u << 25), 0u);
+  EXPECT_TRUE(g.all<mav::msg::BatteryStatus>().empty());
+}
+
+// COM_POS_FS_DELAY is PX4's INT32 (whole seconds): PARAM_VALUE type INT32, its bytes in the float field;
+// a bytewise PARAM_SET reaches the commander.
+TEST(Link, PositionFailsafeDelayIsInt32) {
+  Gcs g;
+  auto read = [&] {
+    mav::msg::ParamRequestRead r{};
+    r.target_system = 1, r.target_component = 1, r.param_index = -1;
+    std::memcpy(r.param_id, "COM_POS_FS_DELAY", 16);  // 16 characters: no terminator
+    g.send(r);
+    g.frames.clear();
+    g.run(0.01);
+    return g.last<mav::msg::ParamValue>();
+  };
+  auto v = read();
+  EXPECT_EQ(std::string(v.param_id, strnlen(v.param_id, 16)), "COM_POS_FS_DELAY");
+  EXPECT_EQ(v.param_type, 6);  // MAV_PARAM_TYPE_INT32
+  int32_t x;
+  std::memcpy(&x, &v.param_value, 4);
+  EXPECT_EQ(x, 1) << "PX4's default: 1 s";
+  mav::msg::ParamSet s{};
+  s.target_system = 1, s.target_component = 1, s.param_type = 6;
+  std::memcpy(s.param_id, "COM_POS_FS_DELAY", 16);
+  const int32_t three = 3;
+  std::memcpy(&s.param_value, &three, 4);
+  g.send(s);
+  g.frames.clear();
+  g.run(0.01);
+  EXPECT_EQ(g.sim->params().get_int(g.sim->params().find("COM_POS_FS_DELAY")), 3);
+  v = read();
+  std::memcpy(&x, &v.param_value, 4);
+  EXPECT_EQ(x, 3);
 }
 
 TEST(Link, RefusalsAnswerWithAckAndStatustext) {

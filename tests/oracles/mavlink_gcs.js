@@ -8,7 +8,8 @@
 // --json` (names, values, count), a set and read-back; AVAILABLE_MODES naming "neural" as
 // AUTO.EXTERNAL1; arm and takeoff acknowledged, AUTO.TAKEOFF reported, the altitude rising to the takeoff height; DO_SET_MODE into the
 // neural mode (custom_mode 4 << 16 | 11 << 24); offboard and a 1 m step reached within 5 cm; a refusal
-// answered with COMMAND_ACK and STATUSTEXT; land and disarm. Before the flight, what QGroundControl asks
+// answered with COMMAND_ACK and STATUSTEXT; land and disarm; PX4's telemetry in hover (VFR_HUD, PWM
+// outputs, BATTERY_STATUS, SYS_STATUS's battery). Before the flight, what QGroundControl asks
 // on connection: AUTOPILOT_VERSION (two ways), PROTOCOL_VERSION, AVAILABLE_MODES_MONITOR, empty mission,
 // fence and rally lists. Between takeoff and the neural mode, MAVLink FTP: a good policy
 // (models/x500_ppo.tflite) uploaded and switched to (MAV_CMD_USER_1: COMMAND_ACK accepted, a STATUSTEXT
@@ -117,6 +118,30 @@ let seq = 0;
 function send(msg) {
   sock.send(proto.serialize(msg, seq++ % 256), vehicle.port, vehicle.address);
 }
+// PX4's telemetry while hovering at 2 m, as node-mavlink decodes it: VFR_HUD (AMSL altitude, throttle,
+// heading 0..359, no airspeed), the PWM outputs in us (ACTUATOR_OUTPUT_STATUS: 4 active; SERVO_OUTPUT_RAW
+// port 0), BATTERY_STATUS from the simulated 4S pack and SYS_STATUS's battery fields.
+async function checkHoverTelemetry() {
+  const hud = await waitFor('VFR_HUD', () => true, 3, 'VFR_HUD');
+  if (!Number.isNaN(hud.airspeed) || Math.abs(hud.alt - (HOME_AMSL + 2)) > 0.3 || hud.throttle < 10 ||
+      hud.throttle > 90 || hud.heading < 0 || hud.heading > 359 || hud.groundspeed > 0.3)
+    fail(`VFR_HUD in hover: ${JSON.stringify(hud)}`);
+  const out = await waitFor('ACTUATOR_OUTPUT_STATUS', () => true, 3, 'ACTUATOR_OUTPUT_STATUS');
+  if (out.active !== 4 || out.actuator.slice(0, 4).some((v) => v < 1100 || v > 1900) || out.actuator[4] !== 0)
+    fail(`ACTUATOR_OUTPUT_STATUS in hover (PWM us): ${JSON.stringify(out.actuator.slice(0, 5))}, active ${out.active}`);
+  const raw = await waitFor('SERVO_OUTPUT_RAW', () => true, 3, 'SERVO_OUTPUT_RAW');
+  const pwm = [raw.servo1Raw, raw.servo2Raw, raw.servo3Raw, raw.servo4Raw];
+  if (raw.port !== 0 || pwm.some((v) => v < 1100 || v > 1900) || raw.servo5Raw !== 0)
+    fail(`SERVO_OUTPUT_RAW in hover: ${JSON.stringify(pwm)}, port ${raw.port}`);
+  const bat = await waitFor('BATTERY_STATUS', () => true, 3, 'BATTERY_STATUS');
+  if (bat.type !== 1 || bat.voltages.slice(0, 4).some((v) => v < 3600 || v > 4200) || bat.voltages[4] !== 65535 ||
+      bat.currentBattery < 500 || bat.batteryRemaining < 90 || bat.temperature !== 32767)
+    fail(`BATTERY_STATUS in hover: ${JSON.stringify({ v: bat.voltages, i: bat.currentBattery, r: bat.batteryRemaining })}`);
+  const sys = await waitFor('SYS_STATUS', () => true, 3, 'SYS_STATUS');
+  if (sys.voltageBattery < 14400 || sys.voltageBattery > 16800 || sys.currentBattery < 500 || sys.batteryRemaining < 90)
+    fail(`SYS_STATUS battery in hover: ${sys.voltageBattery} mV, ${sys.currentBattery} cA, ${sys.batteryRemaining} %`);
+}
+
 async function command(cmd, p = [], expect = 0, what = `command ${cmd}`) {
   const c = new common.CommandLong();
   c.targetSystem = 1;
@@ -345,6 +370,7 @@ async function flight() {
   await waitFor('GLOBAL_POSITION_INT', (g) => g.relativeAlt > 1800, 10, 'altitude rising to 2 m');
   if (!seenModes.has(AUTO_TAKEOFF)) fail('no heartbeat in AUTO.TAKEOFF');
   await waitFor('HEARTBEAT', (h) => (h.customMode >>> 0) === POSCTL, 10, 'back in position mode');
+  await checkHoverTelemetry();
   if (garbage) sendGarbage(100);
 
   // A new policy without a restart, and a corrupted one refused (the good one stays).

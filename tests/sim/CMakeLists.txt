@@ -1,5 +1,5 @@
 nnfc_gtest(sim_tests
-  SOURCES config_test.cpp dynamics_test.cpp motor_test.cpp batch_test.cpp contact_sensor_test.cpp cpu_dispatch_test.cpp
+  SOURCES config_test.cpp dynamics_test.cpp motor_test.cpp batch_test.cpp contact_sensor_test.cpp cpu_dispatch_test.cpp battery_test.cpp
   LIBS nnfc_sim)
 
 # libFuzzer target over the robot config parser, seeded with the shipped configs.

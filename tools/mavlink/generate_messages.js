@@ -24,7 +24,7 @@ const WANTED = [
   'SET_POSITION_TARGET_LOCAL_NED', 'FILE_TRANSFER_PROTOCOL', 'HIL_SENSOR', 'HIL_STATE_QUATERNION',
   'HIL_ACTUATOR_CONTROLS', 'AUTOPILOT_VERSION', 'PROTOCOL_VERSION', 'AVAILABLE_MODES_MONITOR',
   'MISSION_REQUEST_LIST', 'MISSION_COUNT', 'ODOMETRY', 'SETUP_SIGNING', 'EXTENDED_SYS_STATE', 'HOME_POSITION',
-  'MESSAGE_INTERVAL', 'COMMAND_INT',
+  'MESSAGE_INTERVAL', 'COMMAND_INT', 'SERVO_OUTPUT_RAW', 'VFR_HUD', 'BATTERY_STATUS',
 ];
 
 // The dialects nest (common includes standard includes minimal); earlier ones win for names seen twice.
@@ -138,7 +138,10 @@ const ENUMS = [
   ['POSITION_TARGET_TYPEMASK', 'PositionTargetTypemask', 'uint16_t', null],
   ['MAV_SYS_STATUS_SENSOR', 'MavSysStatusSensor', 'uint32_t', ['SENSOR_3D_GYRO', 'SENSOR_3D_ACCEL',
     'SENSOR_ANGULAR_RATE_CONTROL', 'SENSOR_ATTITUDE_STABILIZATION', 'SENSOR_Z_ALTITUDE_CONTROL',
-    'SENSOR_XY_POSITION_CONTROL', 'SENSOR_MOTOR_OUTPUTS']],
+    'SENSOR_XY_POSITION_CONTROL', 'SENSOR_MOTOR_OUTPUTS', 'SENSOR_BATTERY']],
+  ['MAV_BATTERY_FUNCTION', 'MavBatteryFunction', 'uint8_t', ['ALL']],
+  ['MAV_BATTERY_TYPE', 'MavBatteryType', 'uint8_t', ['LIPO']],
+  ['MAV_BATTERY_CHARGE_STATE', 'MavBatteryChargeState', 'uint8_t', null],
 ];
 const CTYPE_MAX = { uint8_t: 0xff, uint16_t: 0xffff, uint32_t: 0xffffffff, uint64_t: Number.MAX_SAFE_INTEGER };
 const enums = ENUMS.map(([mavName, jsName, ctype, wanted]) => {

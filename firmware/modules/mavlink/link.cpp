@@ -92,6 +92,8 @@ bool Link::init() {
   lpos_sub_.subscribe(t.vehicle_local_position);
   motors_sub_.subscribe(t.actuator_motors);
   home_sub_.subscribe(t.home_position);
+  thrust_sub_.subscribe(t.vehicle_thrust_setpoint);
+  battery_sub_.subscribe(t.battery_status);
   loss_param_ = ctx_.params.find("COM_OF_LOSS_T");
   return t.vehicle_command_ack.register_callback(acks_) && t.mode_status.register_callback(mode_statuses_) &&
          trigger_on(t.vehicle_angular_velocity);
@@ -99,13 +101,23 @@ bool Link::init() {
 
 // The streamed messages and their default intervals (PX4's rates); SET_MESSAGE_INTERVAL changes them.
 Link::StreamRate Link::default_stream(int s) {
-  static constexpr uint32_t kIds[kStreamCount] = {msg::SysStatus::kId,        msg::AttitudeQuaternion::kId,
-                                                  msg::LocalPositionNed::kId, msg::GlobalPositionInt::kId,
-                                                  msg::Altitude::kId,         msg::ActuatorOutputStatus::kId,
-                                                  msg::CurrentMode::kId,      msg::AvailableModesMonitor::kId,
-                                                  msg::ExtendedSysState::kId, msg::HomePosition::kId};
-  static constexpr int32_t kDefaultUs[kStreamCount] = {1000000, 20000,   33333,   100000,  100000,
-                                                       100000,  1000000, 1000000, 1000000, 2000000};
+  // SERVO_OUTPUT_RAW 1 Hz, VFR_HUD 4 Hz, BATTERY_STATUS 0.5 Hz: PX4's rates on a ground station link
+  // (its "normal" MAVLink mode).
+  static constexpr uint32_t kIds[kStreamCount] = {msg::SysStatus::kId,
+                                                  msg::AttitudeQuaternion::kId,
+                                                  msg::LocalPositionNed::kId,
+                                                  msg::GlobalPositionInt::kId,
+                                                  msg::Altitude::kId,
+                                                  msg::ActuatorOutputStatus::kId,
+                                                  msg::ServoOutputRaw::kId,
+                                                  msg::VfrHud::kId,
+                                                  msg::BatteryStatus::kId,
+                                                  msg::CurrentMode::kId,
+                                                  msg::AvailableModesMonitor::kId,
+                                                  msg::ExtendedSysState::kId,
+                                                  msg::HomePosition::kId};
+  static constexpr int32_t kDefaultUs[kStreamCount] = {1000000, 20000,   33333,   100000,  100000,  100000, 1000000,
+                                                       250000,  2000000, 1000000, 1000000, 1000000, 2000000};
   StreamRate r;
   r.msgid = kIds[s];
   r.default_us = r.interval_us = kDefaultUs[s];
@@ -820,10 +832,14 @@ void Link::send_telemetry(uint64_t now) {
   if (stream_due(kStreamModesMonitor, now)) send_modes_monitor();
   if (stream_due(kStreamSysStatus, now)) {
     msg::SysStatus s;
-    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health = kSensors;
-    s.voltage_battery = 0xFFFF;  // unknown
-    s.current_battery = -1;
-    s.battery_remaining = -1;
+    battery_sub_.update(battery_);
+    const bool battery = battery_.timestamp != 0 && battery_.connected;
+    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health =
+        kSensors | (battery ? ss::kSensorBattery : 0);
+    // The MAVLink spec's unknowns without a battery: UINT16_MAX mV, -1 cA, -1 %.
+    s.voltage_battery = battery ? static_cast<uint16_t>(lrintf(fminf(battery_.voltage_v * 1000.f, 65534.f))) : 0xFFFF;
+    s.current_battery = battery ? static_cast<int16_t>(lrintf(fminf(battery_.current_a * 100.f, 32767.f))) : -1;
+    s.battery_remaining = battery ? static_cast<int8_t>(lrintf(battery_.remaining * 100.f)) : -1;
     const ParserStats& ps = parser_.stats();
     const uint32_t total = ps.frames_ok + ps.lost;
     s.drop_rate_comm = static_cast<uint16_t>(total ? (10000ull * ps.lost) / total : 0);
@@ -883,17 +899,101 @@ void Link::send_telemetry(uint64_t now) {
     alt.bottom_clearance = nan_f();
     send(alt);
   }
-  if (stream_due(kStreamActuators, now)) {
-    motors_sub_.copy(motors_);
+  const bool actuators = stream_due(kStreamActuators, now), servos = stream_due(kStreamServoOutput, now);
+  if (actuators || servos) motors_sub_.copy(motors_);
+  const uint64_t outputs_us = motors_.timestamp ? motors_.timestamp : now;  // as PX4: the outputs' time
+  if (actuators) {
+    // As PX4 fills it from actuator_outputs: active = the number of outputs, the values in us.
     msg::ActuatorOutputStatus o;
-    o.time_usec = now;
-    const int n = ctx_.airframe.num_motors < ::nnfc::msg::actuator_motors_s::kMaxMotors
-                      ? ctx_.airframe.num_motors
-                      : ::nnfc::msg::actuator_motors_s::kMaxMotors;
-    o.active = (1u << n) - 1u;
-    for (int i = 0; i < n; ++i) o.actuator[i] = isfinite(motors_.control[i]) ? motors_.control[i] : 0.f;  // NaN: off
+    o.time_usec = outputs_us;
+    o.active = static_cast<uint32_t>(motor_outputs());
+    for (int i = 0; i < motor_outputs(); ++i) o.actuator[i] = motor_pwm(i);
     send(o);
   }
+  if (servos) {
+    // The same values (PX4's SERVO_OUTPUT_RAW_0 from the same actuator_outputs), port 0 (MAIN);
+    // outputs past the motors 0 (unused). time_usec is 32 bits here: it wraps as PX4's does.
+    msg::ServoOutputRaw o;
+    o.time_usec = static_cast<uint32_t>(outputs_us);
+    uint16_t pwm[16] = {};
+    for (int i = 0; i < motor_outputs(); ++i) pwm[i] = motor_pwm(i);
+    o.servo1_raw = pwm[0], o.servo2_raw = pwm[1], o.servo3_raw = pwm[2], o.servo4_raw = pwm[3];
+    o.servo5_raw = pwm[4], o.servo6_raw = pwm[5], o.servo7_raw = pwm[6], o.servo8_raw = pwm[7];
+    o.servo9_raw = pwm[8], o.servo10_raw = pwm[9], o.servo11_raw = pwm[10], o.servo12_raw = pwm[11];
+    o.servo13_raw = pwm[12], o.servo14_raw = pwm[13], o.servo15_raw = pwm[14], o.servo16_raw = pwm[15];
+    o.port = 0;
+    send(o);
+  }
+  if (stream_due(kStreamVfrHud, now) && lpos_.timestamp) {
+    // As PX4 fills it: no airspeed sensor (NaN), horizontal ground speed, heading in whole degrees
+    // 0..359, throttle = 100 x |thrust setpoint| while armed (0 disarmed), altitude AMSL, climb = -vz.
+    msg::VfrHud h;
+    h.airspeed = nan_f();
+    h.groundspeed = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
+    float hdg = isfinite(lpos_.heading) ? lpos_.heading * 180.f / static_cast<float>(kPi) : 0.f;  // -180..180
+    if (hdg < 0) hdg += 360.f;
+    h.heading = static_cast<int16_t>(static_cast<int>(hdg) % 360);  // whole degrees, truncated as PX4's
+    const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
+    ::nnfc::msg::vehicle_thrust_setpoint_s thrust{};
+    thrust_sub_.copy(thrust);
+    const float t =
+        sqrtf(thrust.xyz[0] * thrust.xyz[0] + thrust.xyz[1] * thrust.xyz[1] + thrust.xyz[2] * thrust.xyz[2]);
+    h.throttle = armed && isfinite(t) ? static_cast<uint16_t>(fminf(100.f * t, 65535.f)) : 0;
+    h.alt = config_.home_alt_amsl - lpos_.z;
+    h.climb = -lpos_.vz;
+    send(h);
+  }
+  if (stream_due(kStreamBattery, now)) send_battery_status();
+}
+
+int Link::motor_outputs() const {
+  return ctx_.airframe.num_motors < ::nnfc::msg::actuator_motors_s::kMaxMotors
+             ? ctx_.airframe.num_motors
+             : ::nnfc::msg::actuator_motors_s::kMaxMotors;
+}
+
+uint16_t Link::motor_pwm(int i) const {
+  const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
+  const float c = motors_.control[i];
+  if (!armed || motors_.timestamp == 0 || !isfinite(c)) return config_.pwm_disarmed;  // NaN: stopped
+  const float u = c < 0 ? 0.f : c > 1 ? 1.f : c;
+  return static_cast<uint16_t>(lrintf(config_.pwm_min + u * (config_.pwm_max - config_.pwm_min)));
+}
+
+// BATTERY_STATUS as PX4 fills it, from battery_status (the SITL board's battery model): not sent while
+// none was published (a board without a battery sensor; SYS_STATUS then says unknown).
+void Link::send_battery_status() {
+  battery_sub_.update(battery_);
+  if (battery_.timestamp == 0) return;
+  const bool on = battery_.connected;
+  msg::BatteryStatus b;
+  b.id = 0;
+  b.battery_function = enums::mav_battery_function::kAll;
+  b.type = enums::mav_battery_type::kLipo;
+  b.current_consumed = on ? static_cast<int32_t>(lrintf(battery_.discharged_mah)) : -1;
+  b.energy_consumed = -1;  // not estimated (as PX4)
+  b.temperature = 0x7FFF;  // INT16_MAX: unknown
+  b.current_battery = on ? static_cast<int16_t>(lrintf(fminf(battery_.current_a * 100.f, 32767.f))) : -1;
+  b.battery_remaining = on ? static_cast<int8_t>(lrintf(battery_.remaining * 100.f)) : -1;
+  for (int i = 0; i < 10; ++i) b.voltages[i] = 0xFFFF;  // unused cells; the extension's 0
+  const int cells = battery_.cell_count < ::nnfc::msg::battery_status_s::kMaxCells
+                        ? battery_.cell_count
+                        : ::nnfc::msg::battery_status_s::kMaxCells;
+  for (int i = 0; on && i < cells; ++i) {
+    const uint16_t mv = static_cast<uint16_t>(lrintf(fminf(battery_.voltage_cell_v[i] * 1000.f, 65534.f)));
+    if (i < 10)
+      b.voltages[i] = mv;
+    else
+      b.voltages_ext[i - 10] = mv;
+  }
+  namespace cs = enums::mav_battery_charge_state;
+  using W = ::nnfc::msg::battery_status_s;
+  b.charge_state = battery_.warning == W::kWarningNone       ? cs::kOk
+                   : battery_.warning == W::kWarningLow      ? cs::kLow
+                   : battery_.warning == W::kWarningCritical ? cs::kCritical
+                                                             : cs::kEmergency;
+  b.time_remaining = 0;  // not estimated (MAVLink: 0 unsupported)
+  send(b);
 }
 
 }  // namespace nnfc::mavlink

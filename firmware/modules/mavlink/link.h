@@ -48,6 +48,12 @@ struct LinkConfig {
   double home_lon_deg = 8.545594;
   float home_alt_amsl = 488.0f;  // m
   int params_per_run = 4;        // PARAM_VALUEs sent per run while a list is being sent
+  // ACTUATOR_OUTPUT_STATUS and SERVO_OUTPUT_RAW carry what PX4 puts on its PWM outputs, in us, with
+  // PX4's defaults (PWM_MAIN_DISn, PWM_MAIN_MINn, PWM_MAIN_MAXn): a motor command 0..1 maps linearly to
+  // min..max; a stopped motor (NaN) and every motor while disarmed get the disarmed value.
+  uint16_t pwm_disarmed = 1000;
+  uint16_t pwm_min = 1000;
+  uint16_t pwm_max = 2000;
   // Signing's timestamp at boot (10 us since 2015-01-01 UTC; SITL: the host's clock). 0 without a wall
   // clock: the timestamps then rise from SETUP_SIGNING's initial_timestamp and what the link hears.
   uint64_t signing_epoch = 0;
@@ -167,6 +173,9 @@ class Link final : public core::WorkItem {
     kStreamGlobalPosition,
     kStreamAltitude,
     kStreamActuators,
+    kStreamServoOutput,
+    kStreamVfrHud,
+    kStreamBattery,
     kStreamCurrentMode,
     kStreamModesMonitor,
     kStreamExtendedSysState,
@@ -190,6 +199,10 @@ class Link final : public core::WorkItem {
   void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl) const;
   uint8_t landed_state() const;  // MAV_LANDED_STATE
   void send_telemetry(uint64_t now);
+  // The PWM value (us) PX4 would output for motor i now (LinkConfig's pwm_*).
+  uint16_t motor_pwm(int i) const;
+  int motor_outputs() const;  // the airframe's motors, at most actuator_motors' kMaxMotors
+  void send_battery_status();
   void drain_inboxes();
   void check_setpoint_loss(uint64_t now);
   const ModeEntry* mode_by_nav_state(uint8_t nav_state) const;
@@ -222,13 +235,16 @@ class Link final : public core::WorkItem {
   core::Subscription<::nnfc::msg::vehicle_local_position_s> lpos_sub_;
   core::Subscription<::nnfc::msg::actuator_motors_s> motors_sub_;
   core::Subscription<::nnfc::msg::home_position_s> home_sub_;
+  core::Subscription<::nnfc::msg::vehicle_thrust_setpoint_s> thrust_sub_;
+  core::Subscription<::nnfc::msg::battery_status_s> battery_sub_;
   ::nnfc::msg::vehicle_status_s status_{};
   ::nnfc::msg::vehicle_attitude_s att_{};
   ::nnfc::msg::vehicle_angular_velocity_s angvel_{};
   ::nnfc::msg::vehicle_local_position_s lpos_{};
   ::nnfc::msg::actuator_motors_s motors_{};
   ::nnfc::msg::home_position_s home_{};
-  uint64_t failsafe_reported_ = 0;  // nav_state_timestamp of the failsafe last reported
+  ::nnfc::msg::battery_status_s battery_{};  // timestamp 0: no battery reported (unknown)
+  uint64_t failsafe_reported_ = 0;           // nav_state_timestamp of the failsafe last reported
   uint32_t last_custom_mode_ = 0xFFFFFFFFu;
 
   // Setpoints fed to an external mode: when they stop for COM_OF_LOSS_T (the offboard limit, if the
