@@ -38,10 +38,6 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   # (hold std 0.079 at 30 ms with 1-4, 0.008 with 1-6).
   obs_latency_min_steps: 1
   obs_latency_max_steps: 6
-  # Wind gusts in training, 0.5 N std per axis (1 s correlation): a policy that has been pushed holds closer
-  # against gusts (2 N gusts: square RMSE 0.438 -> 0.407, overshoot 0.32 -> 0.20). 1 N did more (0.380, and
-  # 0.360 with mass x1.2) but the stiffer policy limit-cycles with motors 2x slower (hold std 0.021-0.032).
-  wind_force_std: 0.5
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 1.0
@@ -56,10 +52,7 @@ reward:
   tilt_weight: 0.5
   tilt_scale: 1.0              # 0.2 made tilting for speed cost more than arriving paid (eval 77% -> 80%, faster learning)
   yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
-  # Sharp near the setpoint heading (1 - cos(e) over 0.02: half-weight at 11 deg), a linear slope beyond: with
-  # the wide 0.5 alone the heading held settled 7-12 deg off (seeds 1-3), now 0.4-2.4 deg.
-  yaw_scale: 0.02
-  yaw_linear_weight: 0.1
+  yaw_scale: 0.5
   # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
   # 0.2 the policy settled too slowly for 5 cm by 2 s (76% eval success after 200M steps).
   lin_vel_weight: 0.02

@@ -1,5 +1,5 @@
 # Aerial Gym's PX4 position-setpoint task (CONVENTIONS.md), trained by `nnfc train`: the shipped lmf_ppo's
-# variant of position.yaml (tilt scale 0.5, sharper yaw term 0.2, lighter velocity penalty 0.01, far scale 2 m).
+# variant of position.yaml (tilt scale 0.5, a sharp heading term, lighter velocity penalty 0.01, far scale 2 m).
 task: position
 policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
@@ -48,7 +48,10 @@ reward:
   tilt_weight: 0.5
   tilt_scale: 0.5
   yaw_weight: 0.25             # 0.1 and 0.5 learned slower (30% / 50% at 92M steps, with the earlier penalties)
-  yaw_scale: 0.2
+  # Sharp near the setpoint heading (1 - cos e over 0.02: half-weight at 11 deg) and a linear slope beyond:
+  # with 0.2 alone the heading held settled 8.4 deg off, now 3.4 (models/README.md).
+  yaw_scale: 0.02
+  yaw_linear_weight: 0.1
   # Penalties w (1 - exp(-x)): x = |v|^2, |omega|^2, |a|^2, |a - a_prev|^2. Light ones: with 0.05 / 0.05 /
   # 0.2 the policy settled too slowly for 5 cm by 2 s (76% eval success after 200M steps).
   lin_vel_weight: 0.01
