@@ -1,17 +1,20 @@
 // `nnfc sitl`: the vehicle in SITL until stopped (SIGINT) or for --duration, in real time or --speed
-// times faster, speaking MAVLink 2 on UDP as PX4's SITL does: to a ground station at 127.0.0.1:14550 by
-// default (QGroundControl listens there), --mavlink udp:HOST:PORT for another, answering from the port
-// it sends from. The vehicle is the board's modules plus every registered controller (the neural mode
-// among them), with the robot's parameter file: the parameters `nnfc params` lists. A policy uploaded by
-// MAVLink FTP flies after MAV_CMD_USER_1 (modules/mavlink/link_policy.h); -o BASE logs the flight to
-// BASE.ulg (or --ulog FILE, as `nnfc fly` names its outputs), with the SHA-256 and metadata of every policy
-// the neural mode flew.
+// times faster, speaking MAVLink 2 on UDP as PX4's SITL does, on two links by default: the ground
+// station's to 127.0.0.1:14550 from port 18570 (QGroundControl listens there) and the API/offboard link to
+// 127.0.0.1:14540 from port 14580 (MAVSDK's and MAVROS's default, PX4's onboard stream rates). --mavlink
+// udp:HOST:PORT[,local=PORT][,mode=normal|onboard], repeatable, names the links instead; --no-api-link
+// keeps only the ground station's. Each link answers from the port it sends from, to whoever asked;
+// the links share one vehicle (link.h). The vehicle is the board's modules plus every registered controller (the neural
+// mode among them), with the robot's parameter file: the parameters `nnfc params` lists. A policy uploaded by MAVLink
+// FTP flies after MAV_CMD_USER_1 (modules/mavlink/link_policy.h); -o BASE logs the flight to BASE.ulg (or --ulog FILE,
+// as `nnfc fly` names its outputs), with the SHA-256 and metadata of every policy the neural mode flew.
 #ifdef NNFC_HAVE_MAVLINK_LINK
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,10 +42,11 @@ struct SitlArgs {
   std::string robot = data_file("configs/robots/x500.yaml");
   std::string params;
   std::string policy;
-  std::string out;   // -o: BASE.ulg unless --ulog; "": none
-  std::string ulog;  // "": none
-  std::string mavlink = "udp:127.0.0.1:14550";
-  int local_port = 0;
+  std::string out;                   // -o: BASE.ulg unless --ulog; "": none
+  std::string ulog;                  // "": none
+  std::vector<std::string> mavlink;  // empty: sitl::kDefaultLinks
+  bool no_api_link = false;
+  int local_port = -1;      // the first link's local port where its spec has none (-1: the spec's, else any)
   std::string signing_key;  // "": unsigned (until a ground station sends SETUP_SIGNING)
   double duration = 0;      // s of simulated time; 0: until SIGINT
   double speed = 1;         // x real time; 0: as fast as the machine goes
@@ -51,9 +55,18 @@ struct SitlArgs {
 };
 
 int run_sitl(const SitlArgs& a) {
-  const sitl::UdpEndpoint remote = sitl::parse_udp_endpoint(a.mavlink);
-  mavlink::LinkConfig link_config;
-  link_config.signing_epoch = sitl::signing_timestamp_now();
+  std::vector<sitl::UdpLinkSpec> specs;
+  if (a.mavlink.empty()) {
+    for (const char* d : sitl::kDefaultLinks) specs.push_back(sitl::parse_udp_link(d));
+    if (a.no_api_link) specs.pop_back();
+  } else {
+    if (a.no_api_link) throw std::invalid_argument("--no-api-link: with --mavlink the links are the ones it names");
+    for (const auto& m : a.mavlink) specs.push_back(sitl::parse_udp_link(m));
+  }
+  if (specs.size() > static_cast<size_t>(mavlink::Link::kMaxInstances))
+    throw std::invalid_argument("--mavlink: at most " + std::to_string(mavlink::Link::kMaxInstances) + " links");
+  if (a.local_port >= 0) specs[0].local_port = a.local_port;
+  const uint64_t signing_epoch = sitl::signing_timestamp_now();
   std::array<uint8_t, 32> key{};
   if (!a.signing_key.empty()) key = sitl::parse_signing_key(a.signing_key);
   const sim::RobotConfig robot = sim::load_robot_config(a.robot);
@@ -86,10 +99,27 @@ int run_sitl(const SitlArgs& a) {
                          neural->policy_source.c_str());
   }
 
-  sitl::UdpStream stream(remote, static_cast<uint16_t>(a.local_port));
-  auto link = sitl::add_mavlink_link(sitl, stream, link_config);
-  link->set_signing_key(key.data());
-  if (upload) link->set_policy_target(upload.get());
+  // One Link per UDP socket, one vehicle (link.h): each its own sequence numbers, streams and FTP session.
+  std::vector<std::unique_ptr<sitl::UdpStream>> streams;
+  std::vector<std::unique_ptr<mavlink::Link>> links;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    const sitl::UdpLinkSpec& spec = specs[i];
+    try {
+      streams.push_back(std::make_unique<sitl::UdpStream>(
+          spec.remote, static_cast<uint16_t>(spec.local_port < 0 ? 0 : spec.local_port)));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (another SITL running? --mavlink ... ,local=0 for any port)");
+    }
+    mavlink::LinkConfig c;
+    c.signing_epoch = signing_epoch;
+    c.signing_link_id = static_cast<uint8_t>(i);
+    c.instance = static_cast<uint8_t>(i);
+    c.mode = spec.mode;
+    links.push_back(sitl::add_mavlink_link(sitl, *streams.back(), c));
+    if (i > 0) links.back()->share_vehicle(*links.front());
+    if (upload) links.back()->set_policy_target(upload.get());
+  }
+  links.front()->set_signing_key(key.data());  // the vehicle's: every link's
   char pace[64], until[64];
   if (a.speed > 0)
     std::snprintf(pace, sizeof pace, "%gx real time", a.speed);
@@ -99,8 +129,13 @@ int run_sitl(const SitlArgs& a) {
     std::snprintf(until, sizeof until, "for %g s", a.duration);
   else
     std::snprintf(until, sizeof until, "until Ctrl-C");
-  std::fprintf(stderr, "nnfc sitl: %s, MAVLink sysid 1 from udp port %u to %s:%u, %s, %s\n", robot.name.c_str(),
-               stream.local_port(), remote.host.c_str(), remote.port, pace, until);
+  std::string where;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    where += (i ? "; " : "") + std::string(specs[i].mode == mavlink::LinkMode::kOnboard ? "onboard" : "normal") +
+             " link from udp port " + std::to_string(streams[i]->local_port()) + " to " + specs[i].remote.host + ":" +
+             std::to_string(specs[i].remote.port);
+  }
+  std::fprintf(stderr, "nnfc sitl: %s, MAVLink sysid 1: %s; %s, %s\n", robot.name.c_str(), where.c_str(), pace, until);
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
 
@@ -116,14 +151,18 @@ int run_sitl(const SitlArgs& a) {
           start + std::chrono::duration_cast<clk::duration>(std::chrono::duration<double>(sitl.time() / a.speed)));
     }
   }
-  const auto& s = link->stats();
-  const auto& p = link->parser_stats();
-  if (!a.quiet)
-    std::fprintf(stderr,
-                 "nnfc sitl: stopped at t = %.2f s; MAVLink out %u frames, in %u frames (%llu datagrams, %u CRC "
-                 "errors, %u unknown ids, %u bytes dropped), %u commands, %u setpoints, %u refused unsigned\n",
-                 sitl.time(), s.frames_out, s.frames_in, static_cast<unsigned long long>(stream.datagrams_in()),
-                 p.crc_errors, p.unknown_ids, p.bytes_dropped, s.commands_in, s.setpoints_in, s.unsigned_refused);
+  if (!a.quiet) std::fprintf(stderr, "nnfc sitl: stopped at t = %.2f s\n", sitl.time());
+  for (size_t i = 0; i < links.size() && !a.quiet; ++i) {
+    const auto& s = links[i]->stats();
+    const auto& p = links[i]->parser_stats();
+    std::fprintf(
+        stderr,
+        "  link %zu (to %s:%u): MAVLink out %u frames, in %u frames (%llu datagrams, %u CRC errors, %u unknown "
+        "ids, %u bytes dropped), %u commands, %u setpoints, %u refused unsigned\n",
+        i, specs[i].remote.host.c_str(), specs[i].remote.port, s.frames_out, s.frames_in,
+        static_cast<unsigned long long>(streams[i]->datagrams_in()), p.crc_errors, p.unknown_ids, p.bytes_dropped,
+        s.commands_in, s.setpoints_in, s.unsigned_refused);
+  }
   if (log) log->stop_triggers();
   return 0;
 }
@@ -134,10 +173,15 @@ RegisterCommand reg{
       sub.add_option("--robot", a->robot, "robot config")->capture_default_str();
       sub.add_option("--params", a->params, "parameter file (default configs/params/<robot>.yaml)");
       sub.add_option("--policy", a->policy, "neural mode's policy (.tflite; default: the compiled-in one)");
-      sub.add_option("--mavlink", a->mavlink, "ground station to send to, udp:HOST:PORT")->capture_default_str();
+      sub.add_option("--mavlink", a->mavlink,
+                     "a MAVLink link, udp:HOST:PORT[,local=PORT][,mode=normal|onboard]; repeatable (default: "
+                     "udp:127.0.0.1:14550,local=18570 for a ground station and "
+                     "udp:127.0.0.1:14540,local=14580,mode=onboard for MAVSDK/MAVROS, as PX4's SITL)");
+      sub.add_flag("--no-api-link", a->no_api_link, "only the default ground-station link (no 14540 API link)");
       sub.add_option("--signing-key", a->signing_key,
                      "MAVLink 2 signing key, 64 hex digits: commands, parameter writes and uploads must be signed");
-      sub.add_option("--mavlink-local-port", a->local_port, "local UDP port to send from (0: any free one)")
+      sub.add_option("--mavlink-local-port", a->local_port,
+                     "local UDP port the first link sends from (0: any free one; default: its spec's local=, else any)")
           ->check(CLI::Range(0, 65535));
       sub.add_option("--duration-s", a->duration, "simulated seconds to run (0: until Ctrl-C)")
           ->check(CLI::NonNegativeNumber);

@@ -35,6 +35,34 @@ UdpEndpoint parse_udp_endpoint(const std::string& spec) {
   return e;
 }
 
+UdpLinkSpec parse_udp_link(const std::string& spec) {
+  UdpLinkSpec l;
+  const auto comma = spec.find(',');
+  l.remote = parse_udp_endpoint(spec.substr(0, comma));
+  for (size_t at = comma; at != std::string::npos;) {
+    const auto next = spec.find(',', at + 1);
+    const std::string opt = spec.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+    at = next;
+    const auto bad = [&](const std::string& why) {
+      return std::invalid_argument("--mavlink " + spec + ": " + why +
+                                   " (expected udp:HOST:PORT[,local=PORT][,mode=normal|onboard])");
+    };
+    if (opt.rfind("local=", 0) == 0) {
+      const std::string p = opt.substr(6);
+      if (p.empty() || p.size() > 5 || p.find_first_not_of("0123456789") != std::string::npos || std::stoul(p) > 65535)
+        throw bad("local port '" + p + "' is not 0..65535");
+      l.local_port = static_cast<int>(std::stoul(p));
+    } else if (opt == "mode=normal") {
+      l.mode = mavlink::LinkMode::kNormal;
+    } else if (opt == "mode=onboard") {
+      l.mode = mavlink::LinkMode::kOnboard;
+    } else {
+      throw bad("unknown option '" + opt + "'");
+    }
+  }
+  return l;
+}
+
 UdpStream::UdpStream(const UdpEndpoint& remote, uint16_t local_port) {
   static_assert(sizeof remote_ >= sizeof(sockaddr_in), "room for the remote address");
   sockaddr_in r{};

@@ -23,6 +23,20 @@ struct UdpEndpoint {
 // "udp:HOST:PORT" (HOST a dotted IPv4 address or "localhost"); throws std::invalid_argument otherwise.
 UdpEndpoint parse_udp_endpoint(const std::string& spec);
 
+// One MAVLink link of `nnfc sitl` (its --mavlink): the remote, the local port (0: any free one; -1: not
+// given) and PX4's link mode. PX4's SITL opens two, and so does `nnfc sitl` by default (kDefaultLinks):
+// the ground-station link to 14550 from 18570 (normal mode: QGroundControl) and the API/offboard link
+// to 14540 from 14580 (onboard mode: MAVSDK, MAVROS).
+struct UdpLinkSpec {
+  UdpEndpoint remote;
+  int local_port = -1;
+  mavlink::LinkMode mode = mavlink::LinkMode::kNormal;
+};
+inline constexpr const char* kDefaultLinks[] = {"udp:127.0.0.1:14550,local=18570",
+                                                "udp:127.0.0.1:14540,local=14580,mode=onboard"};
+// "udp:HOST:PORT[,local=PORT][,mode=normal|onboard]"; throws std::invalid_argument naming what is wrong.
+UdpLinkSpec parse_udp_link(const std::string& spec);
+
 class UdpStream final : public mavlink::ByteStream {
  public:
   // Throws std::runtime_error when the socket cannot be made or bound.

@@ -51,4 +51,8 @@ if(TARGET nnfc_mavlink_udp)
   add_test(NAME mavlink_signing_sitl COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_signing.js
            $<TARGET_FILE:nnfc>)
   set_tests_properties(mavlink_signing_sitl PROPERTIES TIMEOUT 60)
+  # Two ground stations on one vehicle (the ground-station and API links, tests/oracles/mavlink_two_links.js).
+  add_test(NAME mavlink_two_links_sitl COMMAND ${NNFC_NODE_EXE} ${PROJECT_SOURCE_DIR}/tests/oracles/mavlink_two_links.js
+           $<TARGET_FILE:nnfc>)
+  set_tests_properties(mavlink_two_links_sitl PROPERTIES TIMEOUT 120)
 endif()

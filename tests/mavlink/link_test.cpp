@@ -1141,3 +1141,271 @@ TEST(LinkSigning, NewStreamOverAMinuteBehindIsRefused) {
 }
 
 }  // namespace
+
+// Two links, one vehicle (`nnfc sitl`'s ground-station and API links, link.h): each its own sequence
+// numbers and stream rates (PX4's onboard mode on the API link), every reply on the link and to the
+// ground station that asked, parameters, commands, setpoints and the signing key the vehicle's.
+namespace {
+
+struct ApiLink {  // the second link of a Gcs's vehicle, with a second ground station on it
+  MemoryStream stream;
+  std::unique_ptr<mav::Link> link;
+  mav::Sender tx{245, 190};  // MAVSDK's default system id
+  mav::Parser rx;
+  std::vector<mav::Frame> frames;
+  explicit ApiLink(Gcs& g) {
+    mav::LinkConfig c;
+    c.instance = 1;
+    c.mode = mav::LinkMode::kOnboard;
+    c.signing_link_id = 1;
+    link = sitl::add_mavlink_link(*g.sim, stream, c);
+    link->share_vehicle(*g.link);
+  }
+  void collect() {
+    rx.push(stream.out.data(), stream.out.size(), [&](const mav::Frame& f) { frames.push_back(f); });
+    stream.out.clear();
+  }
+  template <class M>
+  void send(const M& m) {
+    uint8_t buf[mav::kMaxFrameLength];
+    const size_t n = tx.send(m, buf, sizeof buf);
+    stream.in.emplace_back(buf, buf + n);
+  }
+  void command(uint16_t cmd, float p1 = 0, float p2 = 0, float p3 = 0, float p7 = 0) {
+    mav::msg::CommandLong c;
+    c.command = cmd;
+    c.target_system = 1, c.target_component = 1;
+    c.param1 = p1, c.param2 = p2, c.param3 = p3, c.param7 = p7;
+    send(c);
+  }
+  template <class M>
+  std::vector<M> all() const {
+    std::vector<M> v;
+    for (const auto& f : frames)
+      if (f.is<M>()) v.push_back(f.as<M>());
+    return v;
+  }
+  // Both links' frames for `s` seconds: g's in g.frames, ours in frames (both cleared first).
+  void run(Gcs& g, double s) {
+    g.frames.clear();
+    frames.clear();
+    g.run(s);
+    collect();
+  }
+  std::string texts() const {  // chunks of one text joined, texts separated by '|'
+    std::string joined;
+    uint16_t last_id = 0;
+    for (const auto& t : all<mav::msg::Statustext>()) {
+      if (!(t.id != 0 && t.id == last_id && t.chunk_seq > 0) && !joined.empty()) joined += "|";
+      joined += std::string(t.text, strnlen(t.text, sizeof t.text));
+      last_id = t.id;
+    }
+    return joined;
+  }
+};
+
+template <class M>
+int count(const std::vector<mav::Frame>& frames) {
+  int n = 0;
+  for (const auto& f : frames) n += f.is<M>();
+  return n;
+}
+
+// Every frame of one link after the first follows its predecessor's sequence number.
+void expect_consecutive(const std::vector<mav::Frame>& frames, const char* which) {
+  ASSERT_GT(frames.size(), 10u) << which;
+  for (size_t i = 1; i < frames.size(); ++i)
+    ASSERT_EQ(uint8_t(frames[i - 1].seq + 1), frames[i].seq) << which << " frame " << i;
+}
+
+void set_param(Gcs& g, const char* name, float value, bool int32) {
+  mav::msg::ParamSet s{};
+  s.target_system = 1, s.target_component = 1, s.param_type = int32 ? 6 : 9;
+  std::strncpy(s.param_id, name, 16);
+  if (int32) {
+    const int32_t i = static_cast<int32_t>(value);
+    std::memcpy(&s.param_value, &i, 4);
+  } else {
+    s.param_value = value;
+  }
+  g.send(s);
+}
+
+TEST(LinkTwoLinks, OneVehicleTwoGroundStations) {
+  Gcs g;
+  ApiLink api(g);
+  api.run(g, 2.0);
+  // Heartbeats on both; each link numbers its own frames; the API link streams at PX4's onboard rates.
+  EXPECT_GE(count<mav::msg::Heartbeat>(g.frames), 2);
+  EXPECT_GE(count<mav::msg::Heartbeat>(api.frames), 2);
+  expect_consecutive(g.frames, "ground-station link");
+  expect_consecutive(api.frames, "API link");
+  EXPECT_LE(count<mav::msg::SysStatus>(g.frames), 3);             // 1 Hz
+  EXPECT_GE(count<mav::msg::SysStatus>(api.frames), 9);           // 5 Hz
+  EXPECT_LE(count<mav::msg::GlobalPositionInt>(g.frames), 22);    // 10 Hz
+  EXPECT_GE(count<mav::msg::GlobalPositionInt>(api.frames), 95);  // 50 Hz
+
+  // A parameter set from the ground station, read from the API link (the answer only there).
+  set_param(g, "MIS_TAKEOFF_ALT", 1.75f, false);
+  api.run(g, 0.02);
+  mav::msg::ParamRequestRead r{};
+  r.target_system = 1, r.target_component = 1, r.param_index = -1;
+  std::strncpy(r.param_id, "MIS_TAKEOFF_ALT", 16);
+  api.send(r);
+  api.run(g, 0.02);
+  ASSERT_EQ(api.all<mav::msg::ParamValue>().size(), 1u);
+  EXPECT_EQ(api.all<mav::msg::ParamValue>()[0].param_value, 1.75f);
+  EXPECT_TRUE(g.all<mav::msg::ParamValue>().empty());
+
+  // Commands from the API link: acknowledged there, to its ground station, not on the other link.
+  api.command(400, 1);
+  api.run(g, 0.05);
+  ASSERT_EQ(api.all<mav::msg::CommandAck>().size(), 1u);
+  EXPECT_EQ(api.all<mav::msg::CommandAck>()[0].result, 0);
+  EXPECT_EQ(api.all<mav::msg::CommandAck>()[0].target_system, 245);
+  EXPECT_TRUE(g.all<mav::msg::CommandAck>().empty());
+  EXPECT_EQ(g.sim->topics().vehicle_command.latest().source, mav::Link::command_source(1));
+  api.command(22, 0, 0, 0, 488.f + 1.5f);
+  api.run(g, 0.05);
+  ASSERT_TRUE(g.sim->run_until([&] { return g.sim->commander().current_mode() == Commander::kPositionMode; }, 15));
+  // Offboard setpoints from the API link while the ground station watches: its heartbeat says offboard
+  // and its LOCAL_POSITION_NED reaches the setpoint.
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1, s.type_mask = 0x0DF8;
+  s.x = 1.0f, s.y = 0.5f, s.z = -1.5f, s.yaw = 0.f;
+  api.send(s);
+  api.command(176, 1, 6, 0);
+  api.run(g, 0.05);
+  ASSERT_EQ(api.all<mav::msg::CommandAck>().size(), 1u);
+  EXPECT_EQ(api.all<mav::msg::CommandAck>()[0].result, 0);
+  for (int i = 0; i < 100; ++i) {  // 20 Hz for 5 s
+    api.send(s);
+    api.run(g, 0.05);
+  }
+  EXPECT_EQ(api.link->stats().setpoints_in, 100u);  // the first one came in position mode: ignored
+  EXPECT_EQ(g.link->stats().setpoints_in, 0u);
+  api.run(g, 1.1);
+  EXPECT_EQ(g.last<mav::msg::Heartbeat>().custom_mode, kOffboard);
+  const auto l = g.last<mav::msg::LocalPositionNed>();
+  EXPECT_NEAR(l.x, 1.0, 0.05);
+  EXPECT_NEAR(l.y, 0.5, 0.05);
+  EXPECT_NEAR(l.z, -1.5, 0.05);
+
+  // SETUP_SIGNING on the ground station's link: the key is the vehicle's, the API link refuses unsigned
+  // commands too (and signs what it sends, with its own link id).
+  const auto key = signing_key(9);
+  mav::msg::SetupSigning k;
+  k.target_system = 1, k.target_component = 1;
+  std::memcpy(k.secret_key, key.data(), 32);
+  k.initial_timestamp = 5000000000ull;
+  g.send(k);
+  api.run(g, 0.05);
+  EXPECT_TRUE(api.link->signing().enabled());
+  EXPECT_TRUE(api.link->signing().key_is(key.data()));
+  api.command(21);
+  api.run(g, 0.1);
+  ASSERT_EQ(api.all<mav::msg::CommandAck>().size(), 1u);
+  EXPECT_EQ(api.all<mav::msg::CommandAck>()[0].result, 2);
+  EXPECT_NE(g.sim->commander().current_mode(), Commander::kLandMode);
+  ASSERT_FALSE(api.frames.empty());
+  EXPECT_TRUE(api.frames.back().is_signed);
+}
+
+// The neural mode fed from either link stays fed; when neither sends for COM_OF_LOSS_T, one switch
+// (COM_OBL_RC_ACT: position by default), said on both links.
+TEST(LinkTwoLinks, SetpointsFromEitherLinkFeedTheExternalMode) {
+  Gcs g;
+  ApiLink api(g);
+  g.arm_and_take_off();
+  g.command(176, 1, 4, 11);
+  ASSERT_EQ(g.ack(176).result, 0);
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1, s.type_mask = 0x0DF8;
+  const auto st = g.sim->vehicle().state();
+  s.x = float(st.position.x()), s.y = float(st.position.y()), s.z = float(st.position.z()), s.yaw = 0.f;
+  for (int i = 0; i < 30; ++i) {  // the API link for 1.5 s, then the ground station's for 1.5 s
+    api.send(s);
+    api.run(g, 0.05);
+  }
+  for (int i = 0; i < 30; ++i) {
+    g.send(s);
+    api.run(g, 0.05);
+  }
+  EXPECT_EQ(g.sim->commander().mode(g.sim->commander().current_mode()).name(), std::string("neural"));
+  int switches = 0;
+  const uint32_t gen = g.sim->topics().vehicle_command.generation();
+  api.run(g, 1.5);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kPositionMode);
+  switches = int(g.sim->topics().vehicle_command.generation() - gen);
+  EXPECT_EQ(switches, 1);
+  EXPECT_NE(api.texts().find("Setpoints over MAVLink lost (COM_OF_LOSS_T): position mode (COM_OBL_RC_ACT 0)"),
+            std::string::npos)
+      << api.texts();
+  bool said = false;
+  for (const auto& t : g.texts()) said = said || t.find("lost (COM_OF_LOSS_T): position") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+// COM_OBL_RC_ACT (PX4's numbers) chooses what follows lost setpoints, offboard and external mode alike:
+// 0 position (PX4's default), 4 land; 6 and 7 (terminate, disarm) refused as out of range.
+TEST(LinkOffboardLoss, ComOblRcActChoosesTheAction) {
+  Gcs g;
+  const auto& p = g.sim->params();
+  const int act = p.find("COM_OBL_RC_ACT");
+  ASSERT_GE(act, 0);
+  EXPECT_EQ(p.get_int(act), 0);
+  EXPECT_EQ(p.def(act).type, nnfc::core::ParamType::Int32);
+  set_param(g, "COM_OBL_RC_ACT", 6, true);
+  g.frames.clear();
+  g.run(0.02);
+  EXPECT_EQ(p.get_int(act), 0);
+  ASSERT_FALSE(g.texts().empty());
+  EXPECT_EQ(g.texts().back(), "PARAM_SET COM_OBL_RC_ACT: value out of range");
+  set_param(g, "COM_OBL_RC_ACT", 4, true);
+  g.frames.clear();
+  g.run(0.02);
+  ASSERT_EQ(p.get_int(act), 4);
+  int32_t echoed;
+  const float v = g.last<mav::msg::ParamValue>().param_value;
+  std::memcpy(&echoed, &v, 4);
+  EXPECT_EQ(echoed, 4);
+
+  // Offboard (the commander's own loss check): setpoints, then none: land, not position.
+  g.arm_and_take_off();
+  mav::msg::SetPositionTargetLocalNed s{};
+  s.target_system = 1, s.target_component = 1, s.coordinate_frame = 1, s.type_mask = 0x0DF8;
+  s.x = 0.5f, s.y = 0.f, s.z = -1.5f, s.yaw = 0.f;
+  g.send(s);
+  g.command(176, 1, 6, 0);
+  ASSERT_EQ(g.ack(176).result, 0);
+  for (int i = 0; i < 40; ++i) {
+    g.send(s);
+    g.run(0.05);
+  }
+  ASSERT_EQ(g.sim->commander().current_mode(), Commander::kOffboardMode);
+  g.run(1.2);
+  EXPECT_EQ(g.sim->commander().current_mode(), Commander::kLandMode);
+  EXPECT_TRUE(g.sim->topics().vehicle_status.latest().failsafe);
+
+  // The external mode (the link's loss check) on a vehicle with COM_OBL_RC_ACT 4: land too.
+  Gcs n;
+  ASSERT_EQ(n.sim->params().set("COM_OBL_RC_ACT", 4), nnfc::core::ParamResult::Ok);
+  n.arm_and_take_off();
+  n.command(176, 1, 4, 11);
+  ASSERT_EQ(n.ack(176).result, 0);
+  const auto st = n.sim->vehicle().state();
+  s.x = float(st.position.x()), s.y = float(st.position.y()), s.z = float(st.position.z());
+  for (int i = 0; i < 20; ++i) {
+    n.send(s);
+    n.run(0.05);
+  }
+  n.frames.clear();
+  n.run(1.5);
+  EXPECT_EQ(n.sim->commander().current_mode(), Commander::kLandMode);
+  bool said = false;
+  for (const auto& t : n.texts())
+    said = said || t == "Setpoints over MAVLink lost (COM_OF_LOSS_T): land mode (COM_OBL_RC_ACT 4)";
+  EXPECT_TRUE(said);
+}
+
+}  // namespace

@@ -46,11 +46,12 @@ void Commander::update_params() {
   settings_.takeoff_speed = v(4);
   settings_.land_speed = v(5);
   settings_.pos_fs_delay = v(6);
+  settings_.offboard_loss_action = p.get_int(param_index_[7]);
 }
 
 bool Commander::init() {
   if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
-  static_assert(sizeof kParams / sizeof kParams[0] == 7, "update_params() reads kParams by position");
+  static_assert(sizeof kParams / sizeof kParams[0] == 8, "update_params() reads kParams by position");
   // Names resolved once; values read again only when the store changes.
   for (size_t i = 0; i < sizeof kParams / sizeof kParams[0]; ++i) param_index_[i] = ctx_.params.find(kParams[i].name);
   update_params();
@@ -339,7 +340,10 @@ void Commander::run() {
     ModeOutput out;
     modes_[current_]->update(in, out);
     if (out.failsafe_reason) {
-      if (switch_mode(kPositionMode, true, out.failsafe_reason) && switch_mode(kLandMode, true, out.failsafe_reason)) {
+      // Offboard's setpoints lost: COM_OBL_RC_ACT's mode first (position or land); any other failsafe: position.
+      const bool land_first = current_ == kOffboardMode && offboard_loss_lands(settings_.offboard_loss_action);
+      if ((land_first || switch_mode(kPositionMode, true, out.failsafe_reason)) &&
+          switch_mode(kLandMode, true, out.failsafe_reason)) {
         switch_mode(kDescendMode, true, out.failsafe_reason);
         descending_for_position_ = true;  // position was refused: back to it once the estimate is
       }

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/text_builder.h"
+#include "modules/commander/commander_params.h"
 #include "modules/mavlink/statustext.h"
 
 namespace nnfc::mavlink {
@@ -81,7 +82,46 @@ Link::Link(core::Context& ctx, ByteStream& stream, const LinkConfig& config)
   signing_.set_link_id(config.signing_link_id);
   acks_.owner = this;
   mode_statuses_.owner = this;
-  for (int i = 0; i < kStreamCount; ++i) streams_[i] = default_stream(i);
+  command_source_ = command_source(config.instance);
+  for (int i = 0; i < kStreamCount; ++i) {
+    streams_[i] = default_stream(i);
+    const int32_t onboard = config.mode == LinkMode::kOnboard ? onboard_interval_us(streams_[i].msgid) : 0;
+    if (onboard) streams_[i].default_us = streams_[i].interval_us = onboard;
+  }
+}
+
+// PX4's onboard mode where it streams faster than a ground station's link (PX4's SITL GCS link already
+// has 50 Hz attitude and local position, as kNormal here).
+int32_t Link::onboard_interval_us(uint32_t msgid) {
+  switch (msgid) {
+    case msg::SysStatus::kId:
+    case msg::ExtendedSysState::kId:
+      return 200000;  // 5 Hz
+    case msg::GlobalPositionInt::kId:
+      return 20000;   // 50 Hz
+    case 74:          // VFR_HUD
+      return 100000;  // 10 Hz
+    default:
+      return 0;
+  }
+}
+
+void Link::set_signing_key(const uint8_t key[Signing::kKeyLength]) {
+  Link* l = this;
+  do {
+    l->signing_.set_key(key);
+    l = l->next_link_;
+  } while (l != this);
+}
+
+void Link::share_vehicle(Link& other) {
+  if (&other == this) return;
+  for (Link* l = other.next_link_; l != &other; l = l->next_link_)
+    if (l == this) return;  // already one vehicle
+  // Splice this ring after `other`: both rings become one.
+  Link* after = other.next_link_;
+  other.next_link_ = next_link_;
+  next_link_ = after;
 }
 
 bool Link::init() {
@@ -95,6 +135,7 @@ bool Link::init() {
   motors_sub_.subscribe(t.actuator_motors);
   home_sub_.subscribe(t.home_position);
   loss_param_ = ctx_.params.find("COM_OF_LOSS_T");
+  loss_action_param_ = ctx_.params.find("COM_OBL_RC_ACT");
   return t.vehicle_command_ack.register_callback(acks_) && t.mode_status.register_callback(mode_statuses_) &&
          trigger_on(t.vehicle_angular_velocity);
 }
@@ -359,8 +400,12 @@ bool Link::refusal_text_due(uint64_t now_us) {
 void Link::handle_setup_signing(const Frame& f) {
   const auto m = f.as<msg::SetupSigning>();
   if (!targets(m.target_system, m.target_component, config_)) return;
-  signing_.set_key(m.secret_key);
-  signing_.advance(m.initial_timestamp);
+  Link* l = this;
+  do {  // the vehicle's key: every link's
+    l->signing_.set_key(m.secret_key);
+    l->signing_.advance(m.initial_timestamp);
+    l = l->next_link_;
+  } while (l != this);
   send_statustext(kSeverityNotice, signing_.enabled() ? "MAVLink signing on" : "MAVLink signing off");
 }
 
@@ -397,7 +442,7 @@ void Link::publish_command(uint16_t command, const float p[7], uint8_t sysid, ui
   v.timestamp = ctx_.clock.now_us();
   v.command = command;
   v.param1 = p[0], v.param2 = p[1], v.param3 = p[2], v.param4 = p[3], v.param5 = p[4], v.param6 = p[5], v.param7 = p[6];
-  v.source = kCommandSource;
+  v.source = command_source_;
   ctx_.topics.vehicle_command.publish(v);
 }
 
@@ -765,7 +810,7 @@ void Link::send_home_position() {
 void Link::drain_inboxes() {
   ::nnfc::msg::vehicle_command_ack_s a;
   while (acks_.pop(a)) {
-    if (a.source == kCommandSource) {
+    if (a.source == command_source_) {
       uint8_t sys = 0, comp = 0;
       for (int i = 0; i < pending_count_; ++i) {
         if (pending_[i].command != a.command) continue;
@@ -811,18 +856,40 @@ void Link::check_setpoint_loss(uint64_t now) {
   if (!external || last_setpoint_us_ == 0 || setpoint_nav_state_ != status_.nav_state ||
       last_setpoint_us_ < status_.nav_state_timestamp || loss_param_ < 0)
     return;
+  // The vehicle's latest: setpoints on another of its links keep the mode fed.
+  uint64_t last = last_setpoint_us_;
+  for (const Link* l = next_link_; l != this; l = l->next_link_)
+    if (l->setpoint_nav_state_ == status_.nav_state && l->last_setpoint_us_ > last) last = l->last_setpoint_us_;
   const float loss_t = ctx_.params.get(loss_param_);
-  if (!(loss_t > 0) || static_cast<float>(now - last_setpoint_us_) * 1e-6f <= loss_t) return;
-  last_setpoint_us_ = 0;
-  const ModeEntry* position = mode_by_custom(px4::custom_mode(px4::kMainPosctl));
-  if (!position) return;
+  if (!(loss_t > 0) || static_cast<float>(now - last) * 1e-6f <= loss_t) return;
+  Link* l = this;
+  do {  // one switch for the vehicle, not one per link
+    l->last_setpoint_us_ = 0;
+    l = l->next_link_;
+  } while (l != this);
+  // COM_OBL_RC_ACT (commander_params.h): land, or position mode (PX4's default).
+  const int32_t action = loss_action_param_ >= 0 ? ctx_.params.get_int(loss_action_param_) : 0;
+  const bool land = commander::offboard_loss_lands(action);
+  const ModeEntry* target =
+      mode_by_custom(land ? px4::custom_mode(px4::kMainAuto, px4::kAutoLand) : px4::custom_mode(px4::kMainPosctl));
+  if (!target) return;
   ::nnfc::msg::vehicle_command_s v{};
   v.timestamp = now;
   v.command = kCmdDoSetMode;
-  v.param1 = position->nav_state;
+  v.param1 = target->nav_state;
   v.source = kFailoverSource;
   ctx_.topics.vehicle_command.publish(v);
-  send_statustext(kSeverityCritical, "Setpoints over MAVLink lost (COM_OF_LOSS_T): position mode");
+  char text[96];
+  core::TextBuilder(text, sizeof text)
+      .put("Setpoints over MAVLink lost (COM_OF_LOSS_T): ")
+      .put(target->name)
+      .put(" mode (COM_OBL_RC_ACT ")
+      .put_int(action)
+      .put(")");
+  do {  // every ground station hears it
+    l->send_statustext(kSeverityCritical, text);
+    l = l->next_link_;
+  } while (l != this);
 }
 
 void Link::send_telemetry(uint64_t now) {

@@ -3,8 +3,17 @@
 // telemetry; it turns COMMAND_LONG into vehicle_command (the commander answers on vehicle_command_ack,
 // which becomes COMMAND_ACK); it serves the parameter protocol from the board's Params; it feeds
 // SET_POSITION_TARGET_LOCAL_NED into trajectory_setpoint while offboard or an external mode flies
-// (the neural mode holds the last one; when they stop for COM_OF_LOSS_T the link switches to position).
+// (the neural mode holds the last one; when they stop for COM_OF_LOSS_T the link switches to the mode
+// COM_OBL_RC_ACT names: position or land, commander_params.h).
 // Freestanding, heap-free: fixed-size inboxes, frames written through one stack buffer.
+//
+// Several links, one vehicle (PX4's SITL: a ground-station link and an onboard/API link): one Link per
+// byte stream, each with its own sequence numbers, parser and loss counts, stream intervals, parameter
+// list in progress, FTP session and signing timestamps; join them with share_vehicle() so that what
+// belongs to the vehicle is shared: the signing key (set on one, set on all), and the setpoint stream
+// (setpoints from any of them keep an external mode fed). Commands are told apart by their
+// vehicle_command.source (command_source(LinkConfig::instance)): each COMMAND_ACK goes back on the link
+// and to the peer its command came from.
 //
 // Modes: the board tells the link which commander mode ids exist and their PX4 custom_mode
 // (add_mode(); link_modes.h does it from the commander's registry). custom_mode = main << 16 | sub << 24,
@@ -40,6 +49,12 @@ class ByteStream {
   ~ByteStream() = default;
 };
 
+// PX4's link modes (`mavlink start -m`): the default stream rates. kNormal: a ground station's (PX4's
+// SITL GCS link, with its 50 Hz position and attitude); kOnboard: a companion computer's or an API's
+// (MAVSDK, MAVROS; PX4's SITL API link): SYS_STATUS and EXTENDED_SYS_STATE at 5 Hz, GLOBAL_POSITION_INT
+// at 50 Hz, VFR_HUD at 10 Hz (Link::onboard_interval_us()).
+enum class LinkMode : uint8_t { kNormal, kOnboard };
+
 struct LinkConfig {
   uint8_t sysid = 1;
   uint8_t compid = 1;  // MAV_COMP_ID_AUTOPILOT1
@@ -52,6 +67,8 @@ struct LinkConfig {
   // clock: the timestamps then rise from SETUP_SIGNING's initial_timestamp and what the link hears.
   uint64_t signing_epoch = 0;
   uint8_t signing_link_id = 0;  // the link id in the frames this link signs
+  LinkMode mode = LinkMode::kNormal;
+  uint8_t instance = 0;  // which of the vehicle's links (0 .. Link::kMaxInstances - 1): its commands' source
 };
 
 struct LinkStats {
@@ -71,8 +88,13 @@ struct LinkStats {
 class Link final : public core::WorkItem {
  public:
   static constexpr int kMaxModes = 12;
-  static constexpr uint8_t kCommandSource = 0x4D;   // vehicle_command.source of the link's commands
-  static constexpr uint8_t kFailoverSource = 0x4E;  // its own switch to position mode (not acknowledged)
+  static constexpr uint8_t kCommandSource = 0x4D;   // vehicle_command.source of the first link's commands
+  static constexpr uint8_t kFailoverSource = 0x4E;  // a link's own switch on setpoint loss (not acknowledged)
+  static constexpr int kMaxInstances = 8;
+  // vehicle_command.source of the commands of link `instance` (LinkConfig::instance): 0x4D, 0x50, 0x51, ...
+  static constexpr uint8_t command_source(uint8_t instance) {
+    return instance == 0 ? kCommandSource : static_cast<uint8_t>(0x4F + instance);
+  }
   static constexpr uint32_t kRequestMessage = enums::mav_cmd::kRequestMessage;
   // AUTOPILOT_VERSION.capabilities (MAV_PROTOCOL_CAPABILITY): MAVLINK2, PARAM_FLOAT, PARAM_ENCODE_BYTEWISE
   // (int32 parameters' bytes in the float, as PX4), SET_POSITION_TARGET_LOCAL_NED, COMMAND_INT.
@@ -101,7 +123,11 @@ class Link final : public core::WorkItem {
   const ftp::Server& ftp() const { return uploads_.ftp(); }
   // MAVLink 2 signing: with a key (32 bytes; all zero: off) commands, parameter writes, setpoints, FTP
   // and SETUP_SIGNING must carry its valid signature; every frame sent is signed.
-  void set_signing_key(const uint8_t key[Signing::kKeyLength]) { signing_.set_key(key); }
+  // The key is the vehicle's: set on every link share_vehicle() joined (so is SETUP_SIGNING's).
+  void set_signing_key(const uint8_t key[Signing::kKeyLength]);
+  // Joins `other`'s vehicle: from then on they share the signing key and the setpoint stream (link.h's
+  // top). Both must outlive the flight; give each a different LinkConfig::instance.
+  void share_vehicle(Link& other);
   const Signing& signing() const { return signing_; }
   void run() override;
 
@@ -192,6 +218,7 @@ class Link final : public core::WorkItem {
   void send_telemetry(uint64_t now);
   void drain_inboxes();
   void check_setpoint_loss(uint64_t now);
+  static int32_t onboard_interval_us(uint32_t msgid);  // kOnboard's default; 0: as kNormal
   const ModeEntry* mode_by_nav_state(uint8_t nav_state) const;
   const ModeEntry* mode_by_custom(uint32_t custom_mode) const;
   uint32_t current_custom_mode() const;
@@ -232,10 +259,13 @@ class Link final : public core::WorkItem {
   uint32_t last_custom_mode_ = 0xFFFFFFFFu;
 
   // Setpoints fed to an external mode: when they stop for COM_OF_LOSS_T (the offboard limit, if the
-  // store has it), the link switches to position mode.
+  // store has it) on every link of the vehicle, the link switches to COM_OBL_RC_ACT's mode.
   uint64_t last_setpoint_us_ = 0;
   uint8_t setpoint_nav_state_ = 0xFF;
   int loss_param_ = -1;
+  int loss_action_param_ = -1;  // COM_OBL_RC_ACT
+  uint8_t command_source_ = kCommandSource;
+  Link* next_link_ = this;        // the vehicle's links, a ring (share_vehicle)
   int param_next_ = -1;           // next index of a PARAM_REQUEST_LIST being answered; -1: none
   uint32_t param_list_peer_ = 0;  // who asked for it
   uint16_t statustext_id_ = 0;
