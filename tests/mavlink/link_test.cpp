@@ -1360,7 +1360,7 @@ TEST(LinkOffboardLoss, ComOblRcActChoosesTheAction) {
   g.run(0.02);
   EXPECT_EQ(p.get_int(act), 0);
   ASSERT_FALSE(g.texts().empty());
-  EXPECT_EQ(g.texts().back(), "PARAM_SET COM_OBL_RC_ACT: value out of range");
+  EXPECT_EQ(g.texts().back(), "PARAM_SET COM_OBL_RC_ACT: value out of range (0 .. 5)");
   set_param(g, "COM_OBL_RC_ACT", 4, true);
   g.frames.clear();
   g.run(0.02);

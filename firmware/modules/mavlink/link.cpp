@@ -682,7 +682,11 @@ void Link::handle_param_set(const msg::ParamSet& s) {
   }
   const core::ParamResult r = ctx_.params.set(index, value);
   if (r != core::ParamResult::Ok) {
-    core::TextBuilder(why, sizeof why).put("PARAM_SET ").put(name).put(": ").put(core::to_string(r));
+    core::TextBuilder t(why, sizeof why);
+    t.put("PARAM_SET ").put(name).put(": ").put(core::to_string(r));
+    const core::ParamDef& d = ctx_.params.def(index);
+    if (r == core::ParamResult::OutOfRange && d.type == core::ParamType::Int32)  // e.g. COM_OBL_RC_ACT's 0 .. 5
+      t.put(" (").put_int(static_cast<int32_t>(d.min)).put(" .. ").put_int(static_cast<int32_t>(d.max)).put(")");
     send_statustext(kSeverityWarning, why);
   }
   send_param(index);  // the value now in force (the old one when refused)
