@@ -108,7 +108,10 @@ int run_sitl(const SitlArgs& a) {
       streams.push_back(std::make_unique<sitl::UdpStream>(
           spec.remote, static_cast<uint16_t>(spec.local_port < 0 ? 0 : spec.local_port)));
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string(e.what()) + " (another SITL running? --mavlink ... ,local=0 for any port)");
+      if (spec.local_port <= 0) throw;
+      throw std::runtime_error(std::string(e.what()) +
+                               " (another SITL on this port? --mavlink udp:" + spec.remote.host + ":" +
+                               std::to_string(spec.remote.port) + ",local=0 takes any free one)");
     }
     mavlink::LinkConfig c;
     c.signing_epoch = signing_epoch;

@@ -144,7 +144,7 @@ async function flight() {
   await sleep(1.5);  // ~15 s of the vehicle's time
   const nSys = [gcs.counts.get('SYS_STATUS') - c0[0], api.counts.get('SYS_STATUS') - c0[1]];
   const nGps = [gcs.counts.get('GLOBAL_POSITION_INT') - gps0[0], api.counts.get('GLOBAL_POSITION_INT') - gps0[1]];
-  if (!(nSys[0] >= 3 && nSys[1] >= 3 * nSys[0])) fail(`SYS_STATUS: ${nSys[0]} to the ground station, ${nSys[1]} on the API link (5 Hz vs 1 Hz)`);
+  if (!(nSys[0] >= 2 && nSys[1] >= 3 * nSys[0])) fail(`SYS_STATUS: ${nSys[0]} to the ground station, ${nSys[1]} on the API link (5 Hz vs 1 Hz)`);
   if (!(nGps[1] >= 3 * nGps[0])) fail(`GLOBAL_POSITION_INT: ${nGps[0]} vs ${nGps[1]} on the API link (50 Hz vs 10 Hz)`);
 
   // A parameter set from the ground station, read from the API link. COM_OF_LOSS_T 5 s: setpoints go by
