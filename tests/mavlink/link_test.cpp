@@ -59,28 +59,17 @@ struct MemoryStream final : mav::ByteStream {
   }
 };
 
-struct Gcs {
-  static constexpr uint8_t kSys = 255, kComp = 190;
-  nnfc::sim::RobotConfig robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
-  std::unique_ptr<sitl::Sitl> sim;
-  std::vector<sitl::PreparedController> prepared;
+// One ground station on one link of the vehicle: what it sends goes in, what the link sends is collected.
+struct Station {
   MemoryStream stream;
   std::unique_ptr<mav::Link> link;
-  mav::Sender tx{kSys, kComp};
+  mav::Sender tx;
   mav::Parser rx;
   std::vector<mav::Frame> frames;  // received since the last clear()
   mav::Signing* signer = nullptr;  // signs what send() sends
 
-  explicit Gcs(const sitl::SitlOptions& options = {}) {
-    sim = std::make_unique<sitl::Sitl>(robot, options);
-    // As `nnfc params` and `nnfc sitl` build the vehicle: every controller, then the robot's parameters.
-    for (const auto& c : sitl::controller_registry()) prepared.push_back(c.prepare(*sim, {}));
-    sitl::load_param_file(sitl::default_param_file(source("configs/robots/x500.yaml"), robot.name), sim->params(),
-                          &robot);
-    link = sitl::add_mavlink_link(*sim, stream);
-  }
-  void run(double s) {
-    sim->run_for(s);
+  explicit Station(mav::Sender sender) : tx(sender) {}
+  void collect() {
     rx.push(stream.out.data(), stream.out.size(), [&](const mav::Frame& f) { frames.push_back(f); });
     stream.out.clear();
   }
@@ -106,6 +95,26 @@ struct Gcs {
     for (const auto& f : frames)
       if (f.is<M>()) v.push_back(f.as<M>());
     return v;
+  }
+};
+
+struct Gcs : Station {
+  static constexpr uint8_t kSys = 255, kComp = 190;
+  nnfc::sim::RobotConfig robot = nnfc::sim::load_robot_config(source("configs/robots/x500.yaml"));
+  std::unique_ptr<sitl::Sitl> sim;
+  std::vector<sitl::PreparedController> prepared;
+
+  explicit Gcs(const sitl::SitlOptions& options = {}) : Station(mav::Sender(kSys, kComp)) {
+    sim = std::make_unique<sitl::Sitl>(robot, options);
+    // As `nnfc params` and `nnfc sitl` build the vehicle: every controller, then the robot's parameters.
+    for (const auto& c : sitl::controller_registry()) prepared.push_back(c.prepare(*sim, {}));
+    sitl::load_param_file(sitl::default_param_file(source("configs/robots/x500.yaml"), robot.name), sim->params(),
+                          &robot);
+    link = sitl::add_mavlink_link(*sim, stream);
+  }
+  void run(double s) {
+    sim->run_for(s);
+    collect();
   }
   template <class M>
   M last() const {
@@ -1391,43 +1400,14 @@ TEST(LinkSigning, NewStreamOverAMinuteBehindIsRefused) {
 // ground station that asked, parameters, commands, setpoints and the signing key the vehicle's.
 namespace {
 
-struct ApiLink {  // the second link of a Gcs's vehicle, with a second ground station on it
-  MemoryStream stream;
-  std::unique_ptr<mav::Link> link;
-  mav::Sender tx{245, 190};  // MAVSDK's default system id
-  mav::Parser rx;
-  std::vector<mav::Frame> frames;
-  explicit ApiLink(Gcs& g) {
+struct ApiLink : Station {  // the second link of a Gcs's vehicle, with a second ground station on it
+  explicit ApiLink(Gcs& g) : Station(mav::Sender(245, 190)) {  // MAVSDK's default system id
     mav::LinkConfig c;
     c.instance = 1;
     c.mode = mav::LinkMode::kOnboard;
     c.signing_link_id = 1;
     link = sitl::add_mavlink_link(*g.sim, stream, c);
     link->share_vehicle(*g.link);
-  }
-  void collect() {
-    rx.push(stream.out.data(), stream.out.size(), [&](const mav::Frame& f) { frames.push_back(f); });
-    stream.out.clear();
-  }
-  template <class M>
-  void send(const M& m) {
-    uint8_t buf[mav::kMaxFrameLength];
-    const size_t n = tx.send(m, buf, sizeof buf);
-    stream.in.emplace_back(buf, buf + n);
-  }
-  void command(uint16_t cmd, float p1 = 0, float p2 = 0, float p3 = 0, float p7 = 0) {
-    mav::msg::CommandLong c;
-    c.command = cmd;
-    c.target_system = 1, c.target_component = 1;
-    c.param1 = p1, c.param2 = p2, c.param3 = p3, c.param7 = p7;
-    send(c);
-  }
-  template <class M>
-  std::vector<M> all() const {
-    std::vector<M> v;
-    for (const auto& f : frames)
-      if (f.is<M>()) v.push_back(f.as<M>());
-    return v;
   }
   // Both links' frames for `s` seconds: g's in g.frames, ours in frames (both cleared first).
   void run(Gcs& g, double s) {
