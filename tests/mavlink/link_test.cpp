@@ -721,6 +721,10 @@ TEST(Link, BatteryFromTheSimulatorsModel) {
   const auto s2 = g.last<mav::msg::SysStatus>();
   EXPECT_NEAR(s2.voltage_battery, b.voltages[0] * 4, 60);
   EXPECT_GT(s2.current_battery, 800);
+  // REQUEST_MESSAGE BATTERY_STATUS answers at once.
+  g.command(512, 147);
+  EXPECT_EQ(g.ack(512).result, 0);
+  EXPECT_FALSE(g.all<mav::msg::BatteryStatus>().empty());
 }
 
 // A board without a battery (here the simulator's switched off: cells 0): SYS_STATUS says unknown as the
@@ -737,6 +741,10 @@ TEST(Link, NoBatteryReportedAsUnknown) {
   EXPECT_EQ(ss.battery_remaining, -1);
   EXPECT_EQ(ss.onboard_control_sensors_present & (1u << 25), 0u);
   EXPECT_TRUE(g.all<mav::msg::BatteryStatus>().empty());
+  g.command(512, 147);              // REQUEST_MESSAGE BATTERY_STATUS: refused, nothing to report
+  EXPECT_EQ(g.ack(512).result, 3);  // MAV_RESULT_UNSUPPORTED
+  EXPECT_TRUE(g.all<mav::msg::BatteryStatus>().empty());
+  EXPECT_EQ(g.texts().back(), "REQUEST_MESSAGE: this vehicle has no battery");
 }
 
 // COM_POS_FS_DELAY is PX4's INT32 (whole seconds): PARAM_VALUE type INT32, its bytes in the float field;
@@ -1469,9 +1477,17 @@ TEST(LinkTwoLinks, OneVehicleTwoGroundStations) {
   EXPECT_LE(count<mav::msg::GlobalPositionInt>(g.frames), 22);    // 10 Hz
   EXPECT_GE(count<mav::msg::GlobalPositionInt>(api.frames), 95);  // 50 Hz
 
-  // A parameter set from the ground station, read from the API link (the answer only there).
+  // A parameter set from the ground station is announced on the API link too (as PX4 does), a refused
+  // one is not; read from the API link, the answer comes only there.
   set_param(g, "MIS_TAKEOFF_ALT", 1.75f, false);
   api.run(g, 0.02);
+  ASSERT_EQ(api.all<mav::msg::ParamValue>().size(), 1u);
+  EXPECT_EQ(api.all<mav::msg::ParamValue>()[0].param_value, 1.75f);
+  ASSERT_EQ(g.all<mav::msg::ParamValue>().size(), 1u);  // the setter's own echo
+  set_param(g, "MIS_TAKEOFF_ALT", -5.f, false);         // out of range: refused, nothing changed
+  api.run(g, 0.02);
+  EXPECT_TRUE(api.all<mav::msg::ParamValue>().empty());
+  EXPECT_EQ(g.all<mav::msg::ParamValue>().size(), 1u);
   mav::msg::ParamRequestRead r{};
   r.target_system = 1, r.target_component = 1, r.param_index = -1;
   std::strncpy(r.param_id, "MIS_TAKEOFF_ALT", 16);

@@ -564,6 +564,12 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
     case msg::HomePosition::kId:
       accept();
       return send_home_position();
+    case msg::BatteryStatus::kId:
+      battery_sub_.update(battery_);
+      if (battery_.timestamp == 0)
+        return refuse(c.command, kResultUnsupported, f.sysid, f.compid, "REQUEST_MESSAGE: this vehicle has no battery");
+      accept();
+      return send_battery_status();
     default:
       core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" not sent by this vehicle");
       return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
@@ -688,6 +694,9 @@ void Link::handle_param_set(const msg::ParamSet& s) {
     send_statustext(kSeverityWarning, why);
   }
   send_param(index);  // the value now in force (the old one when refused)
+  // A change is announced on the vehicle's other links too, as PX4 does, so their stations' lists stay true.
+  if (r == core::ParamResult::Ok)
+    for (Link* l = next_link_; l != this; l = l->next_link_) l->send_param(index);
 }
 
 void Link::send_heartbeat() {
