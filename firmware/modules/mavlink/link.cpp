@@ -49,6 +49,19 @@ constexpr double kEarthRadius = 6371000.0;  // m, spherical (small offsets from 
 constexpr double kPi = 3.14159265358979323846;
 
 float nan_f() { return __builtin_nanf(""); }
+// The estimate's heading (rad, -pi..pi) in degrees 0..360, 0 when it has none (NaN).
+float heading_deg(float rad) {
+  if (!isfinite(rad)) return 0;
+  const float d = rad * 180.f / static_cast<float>(kPi);
+  return d < 0 ? d + 360.f : d;
+}
+// SYS_STATUS's and BATTERY_STATUS's battery fields: cA and %.
+int16_t current_ca(const ::nnfc::msg::battery_status_s& b) {
+  return static_cast<int16_t>(lrintf(fminf(b.current_a * 100.f, 32767.f)));
+}
+int8_t remaining_pct(const ::nnfc::msg::battery_status_s& b) {
+  return static_cast<int8_t>(lrintf(b.remaining * 100.f));
+}
 bool targets(uint8_t sys, uint8_t comp, const LinkConfig& c) {
   return (sys == 0 || sys == c.sysid) && (comp == 0 || comp == c.compid);
 }
@@ -105,11 +118,7 @@ int32_t Link::onboard_interval_us(uint32_t msgid) {
 }
 
 void Link::set_signing_key(const uint8_t key[Signing::kKeyLength]) {
-  Link* l = this;
-  do {
-    l->signing_.set_key(key);
-    l = l->next_link_;
-  } while (l != this);
+  each_link([&](Link& l) { l.signing_.set_key(key); });
 }
 
 void Link::share_vehicle(Link& other) {
@@ -410,12 +419,8 @@ bool Link::refusal_text_due(uint64_t now_us) {
 void Link::handle_setup_signing(const Frame& f) {
   const auto m = f.as<msg::SetupSigning>();
   if (!targets(m.target_system, m.target_component, config_)) return;
-  Link* l = this;
-  do {  // the vehicle's key: every link's
-    l->signing_.set_key(m.secret_key);
-    l->signing_.advance(m.initial_timestamp);
-    l = l->next_link_;
-  } while (l != this);
+  set_signing_key(m.secret_key);  // the vehicle's key: every link's
+  each_link([&](Link& l) { l.signing_.advance(m.initial_timestamp); });
   send_statustext(kSeverityNotice, signing_.enabled() ? "MAVLink signing on" : "MAVLink signing off");
 }
 
@@ -696,7 +701,9 @@ void Link::handle_param_set(const msg::ParamSet& s) {
   send_param(index);  // the value now in force (the old one when refused)
   // A change is announced on the vehicle's other links too, as PX4 does, so their stations' lists stay true.
   if (r == core::ParamResult::Ok)
-    for (Link* l = next_link_; l != this; l = l->next_link_) l->send_param(index);
+    each_link([&](Link& l) {
+      if (&l != this) l.send_param(index);
+    });
 }
 
 void Link::send_heartbeat() {
@@ -801,7 +808,7 @@ void Link::to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7
       config_.home_lon_deg + (y / (kEarthRadius * cos(config_.home_lat_deg * kPi / 180.0))) * 180.0 / kPi;
   *lat_e7 = static_cast<int32_t>(lrint(lat * 1e7));
   *lon_e7 = static_cast<int32_t>(lrint(lon * 1e7));
-  *amsl = config_.home_alt_amsl - z;
+  if (amsl) *amsl = config_.home_alt_amsl - z;
 }
 
 // The takeoff point (home_position, published by the commander at arming) as PX4 reports it: local
@@ -869,15 +876,12 @@ void Link::check_setpoint_loss(uint64_t now) {
     return;
   // The vehicle's latest: setpoints on another of its links keep the mode fed.
   uint64_t last = last_setpoint_us_;
-  for (const Link* l = next_link_; l != this; l = l->next_link_)
-    if (l->setpoint_nav_state_ == status_.nav_state && l->last_setpoint_us_ > last) last = l->last_setpoint_us_;
+  each_link([&](const Link& l) {
+    if (l.setpoint_nav_state_ == status_.nav_state && l.last_setpoint_us_ > last) last = l.last_setpoint_us_;
+  });
   const float loss_t = ctx_.params.get(loss_param_);
   if (!(loss_t > 0) || static_cast<float>(now - last) * 1e-6f <= loss_t) return;
-  Link* l = this;
-  do {  // one switch for the vehicle, not one per link
-    l->last_setpoint_us_ = 0;
-    l = l->next_link_;
-  } while (l != this);
+  each_link([](Link& l) { l.last_setpoint_us_ = 0; });  // one switch for the vehicle, not one per link
   // COM_OBL_RC_ACT (commander_params.h): land, or position mode (PX4's default).
   const int32_t action = loss_action_param_ >= 0 ? ctx_.params.get_int(loss_action_param_) : 0;
   const bool land = commander::offboard_loss_lands(action);
@@ -897,10 +901,7 @@ void Link::check_setpoint_loss(uint64_t now) {
       .put(" mode (COM_OBL_RC_ACT ")
       .put_int(action)
       .put(")");
-  do {  // every ground station hears it
-    l->send_statustext(kSeverityCritical, text);
-    l = l->next_link_;
-  } while (l != this);
+  each_link([&](Link& l) { l.send_statustext(kSeverityCritical, text); });  // every ground station hears it
 }
 
 void Link::send_telemetry(uint64_t now) {
@@ -918,8 +919,8 @@ void Link::send_telemetry(uint64_t now) {
         kSensors | (battery ? ss::kSensorBattery : 0);
     // The MAVLink spec's unknowns without a battery: UINT16_MAX mV, -1 cA, -1 %.
     s.voltage_battery = battery ? static_cast<uint16_t>(lrintf(fminf(battery_.voltage_v * 1000.f, 65534.f))) : 0xFFFF;
-    s.current_battery = battery ? static_cast<int16_t>(lrintf(fminf(battery_.current_a * 100.f, 32767.f))) : -1;
-    s.battery_remaining = battery ? static_cast<int8_t>(lrintf(battery_.remaining * 100.f)) : -1;
+    s.current_battery = battery ? current_ca(battery_) : -1;
+    s.battery_remaining = battery ? remaining_pct(battery_) : -1;
     const ParserStats& ps = parser_.stats();
     const uint32_t total = ps.frames_ok + ps.lost;
     s.drop_rate_comm = static_cast<uint16_t>(total ? (10000ull * ps.lost) / total : 0);
@@ -950,25 +951,22 @@ void Link::send_telemetry(uint64_t now) {
       send(l);
     }
   }
-  // GLOBAL_POSITION_INT, ALTITUDE: the local frame placed at the fixed home.
+  // GLOBAL_POSITION_INT, ALTITUDE, VFR_HUD: the local frame placed at the fixed home.
   const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
+  const float amsl = config_.home_alt_amsl - lpos_.z;
   if (stream_due(kStreamGlobalPosition, now) && lpos_.timestamp) {
     msg::GlobalPositionInt g;
-    float amsl;
-    to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon, &amsl);
+    to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon);
     g.time_boot_ms = t_ms;
     g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
     g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
     g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
     g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
     g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
-    float hdg = lpos_.heading * 180.f / static_cast<float>(kPi);
-    if (!(hdg >= 0)) hdg = isfinite(hdg) ? hdg + 360.f : 0.f;
-    g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(hdg * 100.f)) % 36000u);
+    g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(heading_deg(lpos_.heading) * 100.f)) % 36000u);
     send(g);
   }
   if (stream_due(kStreamAltitude, now) && lpos_.timestamp) {
-    const float amsl = config_.home_alt_amsl - lpos_.z;
     msg::Altitude alt;
     alt.time_usec = now;
     alt.altitude_monotonic = amsl;
@@ -1010,16 +1008,14 @@ void Link::send_telemetry(uint64_t now) {
     msg::VfrHud h;
     h.airspeed = nan_f();
     h.groundspeed = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
-    float hdg = isfinite(lpos_.heading) ? lpos_.heading * 180.f / static_cast<float>(kPi) : 0.f;  // -180..180
-    if (hdg < 0) hdg += 360.f;
-    h.heading = static_cast<int16_t>(static_cast<int>(hdg) % 360);  // whole degrees, truncated as PX4's
+    h.heading = static_cast<int16_t>(static_cast<int>(heading_deg(lpos_.heading)) % 360);  // whole, truncated as PX4
     const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
     ::nnfc::msg::vehicle_thrust_setpoint_s thrust{};
     thrust_sub_.copy(thrust);
     const float t =
         sqrtf(thrust.xyz[0] * thrust.xyz[0] + thrust.xyz[1] * thrust.xyz[1] + thrust.xyz[2] * thrust.xyz[2]);
     h.throttle = armed && isfinite(t) ? static_cast<uint16_t>(fminf(100.f * t, 65535.f)) : 0;
-    h.alt = config_.home_alt_amsl - lpos_.z;
+    h.alt = amsl;
     h.climb = -lpos_.vz;
     send(h);
   }
@@ -1053,8 +1049,8 @@ void Link::send_battery_status() {
   b.current_consumed = on ? static_cast<int32_t>(lrintf(battery_.discharged_mah)) : -1;
   b.energy_consumed = -1;  // not estimated (as PX4)
   b.temperature = 0x7FFF;  // INT16_MAX: unknown
-  b.current_battery = on ? static_cast<int16_t>(lrintf(fminf(battery_.current_a * 100.f, 32767.f))) : -1;
-  b.battery_remaining = on ? static_cast<int8_t>(lrintf(battery_.remaining * 100.f)) : -1;
+  b.current_battery = on ? current_ca(battery_) : -1;
+  b.battery_remaining = on ? remaining_pct(battery_) : -1;
   for (int i = 0; i < 10; ++i) b.voltages[i] = 0xFFFF;  // unused cells; the extension's 0
   const int cells = battery_.cell_count < ::nnfc::msg::battery_status_s::kMaxCells
                         ? battery_.cell_count

@@ -222,7 +222,7 @@ class Link final : public core::WorkItem {
   void handle_set_message_interval(const Frame& f, const msg::CommandLong& c);
   void send_message_interval(uint32_t msgid);
   // A point of the local frame on the globe: the frame's origin at the fixed home (LinkConfig).
-  void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl) const;
+  void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl = nullptr) const;
   uint8_t landed_state() const;  // MAV_LANDED_STATE
   void send_telemetry(uint64_t now);
   // The PWM value (us) PX4 would output for motor i now (LinkConfig's pwm_*).
@@ -230,6 +230,15 @@ class Link final : public core::WorkItem {
   int motor_outputs() const;  // the airframe's motors, at most actuator_motors' kMaxMotors
   void send_battery_status();
   void drain_inboxes();
+  // f(link) for every link of the vehicle (share_vehicle's ring), this one first.
+  template <class F>
+  void each_link(F f) {
+    Link* l = this;
+    do {
+      f(*l);
+      l = l->next_link_;
+    } while (l != this);
+  }
   void check_setpoint_loss(uint64_t now);
   static int32_t onboard_interval_us(uint32_t msgid);  // kOnboard's default; 0: as kNormal
   const ModeEntry* mode_by_nav_state(uint8_t nav_state) const;
