@@ -169,24 +169,35 @@ TEST(PositionEnv, CrashEndsEpisodeWithoutTimeout) {
   }
 }
 
-TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
-  const auto robot = nnfc::sim::load_robot_config(robot_path());
+namespace {
+// A task that starts exactly at the target, level, at rest, without noise or randomization.
+TaskConfig still_start_task() {
   TaskConfig task;
-  task.init = InitRanges{0, 0, 0, 0, 0};  // start exactly at the target, level, at rest
+  task.init = InitRanges{0, 0, 0, 0, 0};
   task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
   task.noise = ObsNoise{0, 0, 0, 0};
-  auto run = [&](std::uint64_t seed) {
-    PositionEnv env(robot, task, 4, seed, 2);
-    std::vector<float> obs(4 * kObsSize), rew(4);
-    std::vector<std::uint8_t> done(4), tout(4);
-    // Hover: each motor carries m g / 4; a = 2 T / 8 - 1.
-    const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
-    std::vector<float> act(4 * kActSize, hover_a);
-    env.reset(seed, obs.data());
-    for (int t = 0; t < 50; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
-    return obs;
-  };
-  const auto a = run(5), b = run(5);
+  return task;
+}
+
+// n vehicles holding hover thrust (each motor m g / 4; a = 2 T / 8 - 1) for `steps` policy steps: the
+// last observations.
+std::vector<float> hover_flight(const nnfc::sim::RobotConfig& robot, const TaskConfig& task, int n, std::uint64_t seed,
+                                int steps) {
+  PositionEnv env(robot, task, n, seed, 2);
+  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), rew(n);
+  std::vector<std::uint8_t> done(n), tout(n);
+  const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+  std::vector<float> act(static_cast<std::size_t>(n) * kActSize, hover_a);
+  env.reset(seed, obs.data());
+  for (int t = 0; t < steps; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+  return obs;
+}
+}  // namespace
+
+TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
+  const auto robot = nnfc::sim::load_robot_config(robot_path());
+  const TaskConfig task = still_start_task();
+  const auto a = hover_flight(robot, task, 4, 5, 50), b = hover_flight(robot, task, 4, 5, 50);
   EXPECT_EQ(a, b);
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(a[i * kObsSize + 2], 0.f, 0.01f);   // altitude error after 0.5 s of hover thrust
@@ -198,19 +209,10 @@ TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
 // vehicle holding hover thrust drifts off the target; with 0 it stays even on a gusty robot config.
 TEST(PositionEnv, WindForceStdOverridesTheRobotsDisturbance) {
   auto robot = nnfc::sim::load_robot_config(robot_path());
-  TaskConfig task;
-  task.init = InitRanges{0, 0, 0, 0, 0};
-  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
-  task.noise = ObsNoise{0, 0, 0, 0};
+  TaskConfig task = still_start_task();
   auto max_drift = [&](const nnfc::sim::RobotConfig& r, double wind) {
     task.randomization.wind_force_std = wind;
-    PositionEnv env(r, task, 8, 3, 2);
-    std::vector<float> obs(8 * kObsSize), rew(8);
-    std::vector<std::uint8_t> done(8), tout(8);
-    const float hover_a = 2.f * static_cast<float>(r.mass * 9.80665 / 4.0) / 8.f - 1.f;
-    std::vector<float> act(8 * kActSize, hover_a);
-    env.reset(3, obs.data());
-    for (int t = 0; t < 100; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+    const auto obs = hover_flight(r, task, 8, 3, 100);
     float d = 0;
     for (int i = 0; i < 8; ++i) d = std::max({d, std::abs(obs[i * kObsSize]), std::abs(obs[i * kObsSize + 1])});
     return d;
