@@ -727,6 +727,52 @@ TEST(Link, BatteryFromTheSimulatorsModel) {
   EXPECT_FALSE(g.all<mav::msg::BatteryStatus>().empty());
 }
 
+// REQUEST_MESSAGE (512) answers every streamed message at once, also with its stream switched off
+// (QGroundControl and MAVSDK ask for some of them on connection), each exactly once, ACCEPTED first.
+TEST(Link, RequestMessageAnswersEveryStreamedMessage) {
+  Gcs g;
+  g.run(1.0);
+  const uint32_t streamed[] = {mav::msg::SysStatus::kId,
+                               mav::msg::AttitudeQuaternion::kId,
+                               mav::msg::LocalPositionNed::kId,
+                               mav::msg::GlobalPositionInt::kId,
+                               mav::msg::Altitude::kId,
+                               mav::msg::ActuatorOutputStatus::kId,
+                               mav::msg::ServoOutputRaw::kId,
+                               mav::msg::VfrHud::kId,
+                               mav::msg::BatteryStatus::kId,
+                               mav::msg::CurrentMode::kId,
+                               mav::msg::AvailableModesMonitor::kId,
+                               mav::msg::ExtendedSysState::kId,
+                               mav::msg::HomePosition::kId};
+  for (uint32_t id : streamed) {
+    g.command(511, static_cast<float>(id), -1);  // SET_MESSAGE_INTERVAL: off
+    ASSERT_EQ(g.ack(511).result, 0) << id;
+  }
+  g.frames.clear();
+  g.run(2.5);
+  auto count = [&](uint32_t id) {
+    return std::count_if(g.frames.begin(), g.frames.end(), [&](const mav::Frame& f) { return f.msgid == id; });
+  };
+  for (uint32_t id : streamed) EXPECT_EQ(count(id), 0) << id << " switched off";
+  for (uint32_t id : streamed) {
+    g.command(512, static_cast<float>(id));
+    const auto a = g.ack(512);  // clears frames, runs 50 ms
+    EXPECT_EQ(a.result, 0) << id;
+    EXPECT_EQ(count(id), 1) << id;
+  }
+  // What the answers say is the vehicle now: on the ground at the local origin, 488 m AMSL.
+  g.command(512, mav::msg::LocalPositionNed::kId);
+  g.ack(512);
+  EXPECT_NEAR(g.last<mav::msg::LocalPositionNed>().z, g.sim->topics().vehicle_local_position.latest().z, 0.05);
+  g.command(512, mav::msg::VfrHud::kId);
+  g.ack(512);
+  EXPECT_NEAR(g.last<mav::msg::VfrHud>().alt, 488.f, 0.2f);
+  g.command(512, mav::msg::AttitudeQuaternion::kId);
+  g.ack(512);
+  EXPECT_NEAR(g.last<mav::msg::AttitudeQuaternion>().q1, 1.f, 0.01f) << "level";
+}
+
 // A board without a battery (here the simulator's switched off: cells 0): SYS_STATUS says unknown as the
 // MAVLink spec has it (UINT16_MAX mV, -1 cA, -1 %), no battery sensor bit, no BATTERY_STATUS.
 TEST(Link, NoBatteryReportedAsUnknown) {

@@ -23,7 +23,8 @@ constexpr uint8_t kModeFlagCustom = e::mav_mode_flag::kCustomModeEnabled,
 constexpr uint8_t kStateStandby = e::mav_state::kStandby, kStateActive = e::mav_state::kActive,
                   kStateCritical = e::mav_state::kCritical;
 constexpr uint8_t kResultAccepted = e::mav_result::kAccepted, kResultDenied = e::mav_result::kDenied,
-                  kResultUnsupported = e::mav_result::kUnsupported;
+                  kResultUnsupported = e::mav_result::kUnsupported,
+                  kResultTemporarilyRejected = e::mav_result::kTemporarilyRejected;
 constexpr uint8_t kSeverityCritical = e::mav_severity::kCritical, kSeverityWarning = e::mav_severity::kWarning,
                   kSeverityNotice = e::mav_severity::kNotice, kSeverityInfo = e::mav_severity::kInfo;
 constexpr uint8_t kParamTypeInt32 = e::mav_param_type::kInt32, kParamTypeReal32 = e::mav_param_type::kReal32;
@@ -548,9 +549,6 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
       accept();
       return send_available_modes(index);
     }
-    case msg::CurrentMode::kId:
-      accept();
-      return send_current_mode();
     case msg::Heartbeat::kId:
       accept();
       return send_heartbeat();
@@ -560,24 +558,26 @@ void Link::handle_request_message(const Frame& f, const msg::CommandLong& c) {
     case msg::ProtocolVersion::kId:
       accept();
       return send_protocol_version();
-    case msg::AvailableModesMonitor::kId:
+    default: {
+      // A streamed message: one now, its interval unchanged. Refused while there is nothing to report.
+      const int s = stream_index(id);
+      if (s < 0) {
+        core::TextBuilder(why, sizeof why)
+            .put("REQUEST_MESSAGE: message ")
+            .put_uint(id)
+            .put(" not sent by this vehicle");
+        return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
+      }
+      if (!stream_ready(s)) {
+        if (s == kStreamBattery)
+          return refuse(c.command, kResultUnsupported, f.sysid, f.compid,
+                        "REQUEST_MESSAGE: this vehicle has no battery");
+        core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" has no data yet");
+        return refuse(c.command, kResultTemporarilyRejected, f.sysid, f.compid, why);
+      }
       accept();
-      return send_modes_monitor();
-    case msg::ExtendedSysState::kId:
-      accept();
-      return send_extended_sys_state();
-    case msg::HomePosition::kId:
-      accept();
-      return send_home_position();
-    case msg::BatteryStatus::kId:
-      battery_sub_.update(battery_);
-      if (battery_.timestamp == 0)
-        return refuse(c.command, kResultUnsupported, f.sysid, f.compid, "REQUEST_MESSAGE: this vehicle has no battery");
-      accept();
-      return send_battery_status();
-    default:
-      core::TextBuilder(why, sizeof why).put("REQUEST_MESSAGE: message ").put_uint(id).put(" not sent by this vehicle");
-      return refuse(c.command, kResultUnsupported, f.sysid, f.compid, why);
+      return send_stream(s, ctx_.clock.now_us());
+    }
   }
 }
 
@@ -905,121 +905,164 @@ void Link::check_setpoint_loss(uint64_t now) {
 }
 
 void Link::send_telemetry(uint64_t now) {
-  const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
   lpos_sub_.copy(lpos_);
-  if (heartbeat_gate_.due(now, 1000000)) send_heartbeat();       // fixed: a ground station's link timeout
-  if (stream_due(kStreamCurrentMode, now)) send_current_mode();  // also on every change (drain_inboxes)
-  // A ground station asks for AVAILABLE_MODES again when its seq changes.
-  if (stream_due(kStreamModesMonitor, now)) send_modes_monitor();
-  if (stream_due(kStreamSysStatus, now)) {
-    msg::SysStatus s;
-    battery_sub_.update(battery_);
-    const bool battery = battery_.timestamp != 0 && battery_.connected;
-    s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health =
-        kSensors | (battery ? ss::kSensorBattery : 0);
-    // The MAVLink spec's unknowns without a battery: UINT16_MAX mV, -1 cA, -1 %.
-    s.voltage_battery = battery ? static_cast<uint16_t>(lrintf(fminf(battery_.voltage_v * 1000.f, 65534.f))) : 0xFFFF;
-    s.current_battery = battery ? current_ca(battery_) : -1;
-    s.battery_remaining = battery ? remaining_pct(battery_) : -1;
-    const ParserStats& ps = parser_.stats();
-    const uint32_t total = ps.frames_ok + ps.lost;
-    s.drop_rate_comm = static_cast<uint16_t>(total ? (10000ull * ps.lost) / total : 0);
-    s.errors_comm = static_cast<uint16_t>(ps.crc_errors > 0xFFFF ? 0xFFFF : ps.crc_errors);
-    send(s);
-  }
-  if (stream_due(kStreamExtendedSysState, now)) send_extended_sys_state();
-  // HOME_POSITION every 2 s (PX4's rate) and at once when the commander sets home (at arming).
+  if (heartbeat_gate_.due(now, 1000000)) send_heartbeat();  // fixed: a ground station's link timeout
+  // HOME_POSITION also at once when the commander sets home (at arming); CURRENT_MODE also on every change
+  // (drain_inboxes); a ground station asks for AVAILABLE_MODES again when the monitor's seq changes.
   const bool home_set = home_sub_.update(home_);
-  if (stream_due(kStreamHomePosition, now) || home_set) send_home_position();
-  if (stream_due(kStreamAttitude, now)) {
-    att_sub_.copy(att_);
-    angvel_sub_.copy(angvel_);
-    if (att_.timestamp) {
+  for (int s = 0; s < kStreamCount; ++s) {
+    const bool due = stream_due(s, now);
+    if (due || (s == kStreamHomePosition && home_set)) send_stream(s, now);
+  }
+}
+
+// Whether stream s has anything to say yet (REQUEST_MESSAGE refuses it until then; the streams skip it).
+bool Link::stream_ready(int s) {
+  switch (s) {
+    case kStreamAttitude:
+      att_sub_.copy(att_);
+      return att_.timestamp != 0;
+    case kStreamLocalPosition:
+    case kStreamGlobalPosition:
+    case kStreamAltitude:
+    case kStreamVfrHud:
+      lpos_sub_.copy(lpos_);
+      return lpos_.timestamp != 0;
+    case kStreamBattery:
+      battery_sub_.update(battery_);
+      return battery_.timestamp != 0;
+    default:
+      return true;
+  }
+}
+
+// One message of stream s, now: for its interval and for REQUEST_MESSAGE alike.
+void Link::send_stream(int s, uint64_t now) {
+  if (!stream_ready(s)) return;
+  const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
+  // GLOBAL_POSITION_INT, ALTITUDE, VFR_HUD: the local frame placed at the fixed home.
+  const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
+  const float amsl = config_.home_alt_amsl - lpos_.z;
+  switch (s) {
+    case kStreamSysStatus:
+      return send_sys_status();
+    case kStreamAttitude: {
+      angvel_sub_.copy(angvel_);
       msg::AttitudeQuaternion a;
       a.time_boot_ms = t_ms;
       a.q1 = att_.q[0], a.q2 = att_.q[1], a.q3 = att_.q[2], a.q4 = att_.q[3];
       a.rollspeed = angvel_.xyz[0], a.pitchspeed = angvel_.xyz[1], a.yawspeed = angvel_.xyz[2];
-      send(a);
+      return send(a);
     }
-  }
-  if (stream_due(kStreamLocalPosition, now)) {
-    if (lpos_.timestamp) {
+    case kStreamLocalPosition: {
       msg::LocalPositionNed l;
       l.time_boot_ms = t_ms;
       l.x = lpos_.x, l.y = lpos_.y, l.z = lpos_.z;
       l.vx = lpos_.vx, l.vy = lpos_.vy, l.vz = lpos_.vz;
-      send(l);
+      return send(l);
     }
+    case kStreamGlobalPosition: {
+      msg::GlobalPositionInt g;
+      to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon);
+      g.time_boot_ms = t_ms;
+      g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
+      g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
+      g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
+      g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
+      g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
+      g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(heading_deg(lpos_.heading) * 100.f)) % 36000u);
+      return send(g);
+    }
+    case kStreamAltitude: {
+      msg::Altitude alt;
+      alt.time_usec = now;
+      alt.altitude_monotonic = amsl;
+      alt.altitude_amsl = amsl;
+      alt.altitude_local = -lpos_.z;
+      alt.altitude_relative = rel;
+      alt.altitude_terrain = nan_f();
+      alt.bottom_clearance = nan_f();
+      return send(alt);
+    }
+    case kStreamActuators:
+    case kStreamServoOutput:
+      return send_outputs(s == kStreamServoOutput, now);
+    case kStreamVfrHud:
+      return send_vfr_hud(amsl);
+    case kStreamBattery:
+      return send_battery_status();
+    case kStreamCurrentMode:
+      return send_current_mode();
+    case kStreamModesMonitor:
+      return send_modes_monitor();
+    case kStreamExtendedSysState:
+      return send_extended_sys_state();
+    case kStreamHomePosition:
+      return send_home_position();
+    default:
+      return;
   }
-  // GLOBAL_POSITION_INT, ALTITUDE, VFR_HUD: the local frame placed at the fixed home.
-  const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
-  const float amsl = config_.home_alt_amsl - lpos_.z;
-  if (stream_due(kStreamGlobalPosition, now) && lpos_.timestamp) {
-    msg::GlobalPositionInt g;
-    to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon);
-    g.time_boot_ms = t_ms;
-    g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
-    g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
-    g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
-    g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
-    g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
-    g.hdg = static_cast<uint16_t>(static_cast<uint32_t>(lrintf(heading_deg(lpos_.heading) * 100.f)) % 36000u);
-    send(g);
-  }
-  if (stream_due(kStreamAltitude, now) && lpos_.timestamp) {
-    msg::Altitude alt;
-    alt.time_usec = now;
-    alt.altitude_monotonic = amsl;
-    alt.altitude_amsl = amsl;
-    alt.altitude_local = -lpos_.z;
-    alt.altitude_relative = rel;
-    alt.altitude_terrain = nan_f();
-    alt.bottom_clearance = nan_f();
-    send(alt);
-  }
-  const bool actuators = stream_due(kStreamActuators, now), servos = stream_due(kStreamServoOutput, now);
-  if (actuators || servos) motors_sub_.copy(motors_);
-  const uint64_t outputs_us = motors_.timestamp ? motors_.timestamp : now;  // as PX4: the outputs' time
-  if (actuators) {
-    // As PX4 fills it from actuator_outputs: active = the number of outputs, the values in us.
+}
+
+void Link::send_sys_status() {
+  msg::SysStatus s;
+  battery_sub_.update(battery_);
+  const bool battery = battery_.timestamp != 0 && battery_.connected;
+  s.onboard_control_sensors_present = s.onboard_control_sensors_enabled = s.onboard_control_sensors_health =
+      kSensors | (battery ? ss::kSensorBattery : 0);
+  // The MAVLink spec's unknowns without a battery: UINT16_MAX mV, -1 cA, -1 %.
+  s.voltage_battery = battery ? static_cast<uint16_t>(lrintf(fminf(battery_.voltage_v * 1000.f, 65534.f))) : 0xFFFF;
+  s.current_battery = battery ? current_ca(battery_) : -1;
+  s.battery_remaining = battery ? remaining_pct(battery_) : -1;
+  const ParserStats& ps = parser_.stats();
+  const uint32_t total = ps.frames_ok + ps.lost;
+  s.drop_rate_comm = static_cast<uint16_t>(total ? (10000ull * ps.lost) / total : 0);
+  s.errors_comm = static_cast<uint16_t>(ps.crc_errors > 0xFFFF ? 0xFFFF : ps.crc_errors);
+  send(s);
+}
+
+// ACTUATOR_OUTPUT_STATUS, or SERVO_OUTPUT_RAW (`servo`): the motors' PWM as PX4 fills both from
+// actuator_outputs, stamped with the outputs' time.
+void Link::send_outputs(bool servo, uint64_t now) {
+  motors_sub_.copy(motors_);
+  const uint64_t outputs_us = motors_.timestamp ? motors_.timestamp : now;
+  if (!servo) {
+    // active = the number of outputs, the values in us.
     msg::ActuatorOutputStatus o;
     o.time_usec = outputs_us;
     o.active = static_cast<uint32_t>(motor_outputs());
     for (int i = 0; i < motor_outputs(); ++i) o.actuator[i] = motor_pwm(i);
-    send(o);
+    return send(o);
   }
-  if (servos) {
-    // The same values (PX4's SERVO_OUTPUT_RAW_0 from the same actuator_outputs), port 0 (MAIN);
-    // outputs past the motors 0 (unused). time_usec is 32 bits here: it wraps as PX4's does.
-    msg::ServoOutputRaw o;
-    o.time_usec = static_cast<uint32_t>(outputs_us);
-    uint16_t pwm[16] = {};
-    for (int i = 0; i < motor_outputs(); ++i) pwm[i] = motor_pwm(i);
-    o.servo1_raw = pwm[0], o.servo2_raw = pwm[1], o.servo3_raw = pwm[2], o.servo4_raw = pwm[3];
-    o.servo5_raw = pwm[4], o.servo6_raw = pwm[5], o.servo7_raw = pwm[6], o.servo8_raw = pwm[7];
-    o.servo9_raw = pwm[8], o.servo10_raw = pwm[9], o.servo11_raw = pwm[10], o.servo12_raw = pwm[11];
-    o.servo13_raw = pwm[12], o.servo14_raw = pwm[13], o.servo15_raw = pwm[14], o.servo16_raw = pwm[15];
-    o.port = 0;
-    send(o);
-  }
-  if (stream_due(kStreamVfrHud, now) && lpos_.timestamp) {
-    // As PX4 fills it: no airspeed sensor (NaN), horizontal ground speed, heading in whole degrees
-    // 0..359, throttle = 100 x |thrust setpoint| while armed (0 disarmed), altitude AMSL, climb = -vz.
-    msg::VfrHud h;
-    h.airspeed = nan_f();
-    h.groundspeed = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
-    h.heading = static_cast<int16_t>(static_cast<int>(heading_deg(lpos_.heading)) % 360);  // whole, truncated as PX4
-    const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
-    ::nnfc::msg::vehicle_thrust_setpoint_s thrust{};
-    thrust_sub_.copy(thrust);
-    const float t =
-        sqrtf(thrust.xyz[0] * thrust.xyz[0] + thrust.xyz[1] * thrust.xyz[1] + thrust.xyz[2] * thrust.xyz[2]);
-    h.throttle = armed && isfinite(t) ? static_cast<uint16_t>(fminf(100.f * t, 65535.f)) : 0;
-    h.alt = amsl;
-    h.climb = -lpos_.vz;
-    send(h);
-  }
-  if (stream_due(kStreamBattery, now)) send_battery_status();
+  // PX4's SERVO_OUTPUT_RAW_0, port 0 (MAIN); outputs past the motors 0 (unused). time_usec is 32 bits
+  // here: it wraps as PX4's does.
+  msg::ServoOutputRaw o;
+  o.time_usec = static_cast<uint32_t>(outputs_us);
+  uint16_t pwm[16] = {};
+  for (int i = 0; i < motor_outputs(); ++i) pwm[i] = motor_pwm(i);
+  o.servo1_raw = pwm[0], o.servo2_raw = pwm[1], o.servo3_raw = pwm[2], o.servo4_raw = pwm[3];
+  o.servo5_raw = pwm[4], o.servo6_raw = pwm[5], o.servo7_raw = pwm[6], o.servo8_raw = pwm[7];
+  o.servo9_raw = pwm[8], o.servo10_raw = pwm[9], o.servo11_raw = pwm[10], o.servo12_raw = pwm[11];
+  o.servo13_raw = pwm[12], o.servo14_raw = pwm[13], o.servo15_raw = pwm[14], o.servo16_raw = pwm[15];
+  o.port = 0;
+  send(o);
+}
+
+// As PX4 fills it: no airspeed sensor (NaN), horizontal ground speed, heading in whole degrees 0..359,
+// throttle = 100 x |thrust setpoint| while armed (0 disarmed), altitude AMSL, climb = -vz.
+void Link::send_vfr_hud(float amsl) {
+  msg::VfrHud h;
+  h.airspeed = nan_f();
+  h.groundspeed = sqrtf(lpos_.vx * lpos_.vx + lpos_.vy * lpos_.vy);
+  h.heading = static_cast<int16_t>(static_cast<int>(heading_deg(lpos_.heading)) % 360);  // whole, truncated as PX4
+  const bool armed = status_.arming_state == ::nnfc::msg::vehicle_status_s::kArmingStateArmed;
+  ::nnfc::msg::vehicle_thrust_setpoint_s thrust{};
+  thrust_sub_.copy(thrust);
+  const float t = sqrtf(thrust.xyz[0] * thrust.xyz[0] + thrust.xyz[1] * thrust.xyz[1] + thrust.xyz[2] * thrust.xyz[2]);
+  h.throttle = armed && isfinite(t) ? static_cast<uint16_t>(fminf(100.f * t, 65535.f)) : 0;
+  h.alt = amsl;
+  h.climb = -lpos_.vz;
+  send(h);
 }
 
 int Link::motor_outputs() const {

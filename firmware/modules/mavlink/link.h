@@ -225,6 +225,11 @@ class Link final : public core::WorkItem {
   void to_global(float x, float y, float z, int32_t* lat_e7, int32_t* lon_e7, float* amsl = nullptr) const;
   uint8_t landed_state() const;  // MAV_LANDED_STATE
   void send_telemetry(uint64_t now);
+  bool stream_ready(int s);  // something to send (REQUEST_MESSAGE refuses the stream until then)
+  void send_stream(int s, uint64_t now);
+  void send_sys_status();
+  void send_outputs(bool servo, uint64_t now);  // ACTUATOR_OUTPUT_STATUS, or SERVO_OUTPUT_RAW
+  void send_vfr_hud(float amsl);
   // The PWM value (us) PX4 would output for motor i now (LinkConfig's pwm_*).
   uint16_t motor_pwm(int i) const;
   int motor_outputs() const;  // the airframe's motors, at most actuator_motors' kMaxMotors
