@@ -20,21 +20,23 @@ void make_observation(const float target_ned[3], const float p[3], const float v
   neural_control::build_observation(q, p, v, w, target_ned, obs);
 }
 
-namespace {
-// The training envelope's limits scaled by margin (< 1: tighter than the vehicle's), the thrust band about
-// hover narrowed alike; the values stay inside each parameter's range.
-void tighten_envelope(core::Params& p, float margin) {
-  auto scale = [&](const char* name, float (*f)(float, float)) {
+void tighten_envelope(core::Params& p, const TaskConfig::EnvelopeMargin& m) {
+  // f(value) for the parameter `name` where its margin is under 1.
+  auto tighten = [&](const char* name, double margin, auto f) {
+    if (margin >= 1) return;
     const int i = p.find(name);
-    if (i < 0 || p.set(i, f(p.get(i), margin)) != core::ParamResult::Ok)
+    if (i < 0 || p.set(i, f(p.get(i), static_cast<float>(margin))) != core::ParamResult::Ok)
       throw std::logic_error(std::string("position task: cannot tighten ") + name);
   };
-  for (const char* n : {"NN_MAX_TILT", "NN_MAX_RATE", "NN_MAX_YAW_RATE", "NN_MAX_SPEED", "NN_MAX_POS_ERR"})
-    scale(n, [](float v, float m) { return v * m; });
-  scale("NN_THR_MIN", [](float v, float m) { return 1.f - (1.f - v) * m; });
-  scale("NN_THR_MAX", [](float v, float m) { return 1.f + (v - 1.f) * m; });
+  const auto times = [](float v, float k) { return v * k; };
+  tighten("NN_MAX_TILT", m.tilt, times);
+  tighten("NN_MAX_RATE", m.rates, times);
+  tighten("NN_MAX_YAW_RATE", m.rates, times);
+  tighten("NN_MAX_SPEED", m.speed, times);
+  tighten("NN_MAX_POS_ERR", m.position, times);
+  tighten("NN_THR_MIN", m.thrust, [](float v, float k) { return 1.f - (1.f - v) * k; });
+  tighten("NN_THR_MAX", m.thrust, [](float v, float k) { return 1.f + (v - 1.f) * k; });
 }
-}  // namespace
 
 RewardTerms reward_terms(const RewardConfig& r, const float o[kObsSize], const float a[kActSize],
                          const float ap[kActSize], float dt_scale) {
@@ -143,7 +145,7 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
     core::Params params;
     if (params.add(neural_control::kParams) != core::ParamResult::Ok)
       throw std::logic_error("position task: the neural module's parameters do not fit a parameter store");
-    if (task.envelope_margin < 1) tighten_envelope(params, static_cast<float>(task.envelope_margin));
+    tighten_envelope(params, task.envelope_margin);
     const core::Airframe airframe = sitl::airframe_from_robot(robot_);
     envelope_.resize(n_);
     for (auto& e : envelope_) e.configure(params, airframe);

@@ -40,6 +40,10 @@ RewardTerms reward_terms(const RewardConfig& r, const float obs[kObsSize], const
 // world NED), body rates (FRD), as make_observation takes them.
 void batch_state(const sim::Batch& batch, int i, float p[3], float v[3], float q[4], float w[3]);
 
+// The neural module's envelope parameters in `p` scaled by the task's training margins (< 1: tighter than
+// the vehicle's; the thrust band about hover narrowed alike); a margin of 1 leaves its parameters as they are.
+void tighten_envelope(core::Params& p, const TaskConfig::EnvelopeMargin& m);
+
 // Random start (world NED relative to the target at the origin) per the task's init ranges.
 sim::VehicleStateT<float> sample_start(const TaskConfig& task, Rng& rng, float hover_rotor_speed);
 

@@ -98,7 +98,18 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("crash_tilt_deg", c.crash_tilt_deg, 1, 180);
   top.get("heading_slew_deg_s", c.heading_slew_deg_s, 0, 3600);
   top.get("envelope_termination", c.envelope_termination);
-  top.get("envelope_margin", c.envelope_margin, 0.1, 1);
+  if (top.node()["envelope_margin"] && top.node()["envelope_margin"].IsScalar()) {
+    double all = 1.0;
+    top.get("envelope_margin", all, 0.1, 1);
+    c.envelope_margin = {all, all, all, all, all};
+  } else {
+    auto m = top.sub("envelope_margin");
+    m.get("tilt", c.envelope_margin.tilt, 0.1, 1);
+    m.get("rates", c.envelope_margin.rates, 0.1, 1);
+    m.get("speed", c.envelope_margin.speed, 0.1, 1);
+    m.get("position", c.envelope_margin.position, 0.1, 1);
+    m.get("thrust", c.envelope_margin.thrust, 0.1, 1);
+  }
   {
     auto a = top.sub("action");
     a.get("thrust_min", c.thrust_min, 0, 1000);

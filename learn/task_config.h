@@ -82,9 +82,17 @@ struct TaskConfig {
   // every policy step on the true state from the episode's second step on; a fault ends the episode as a
   // crash. The deployed eval counts such a start as failed; on the vehicle it is a failover.
   bool envelope_termination = false;
-  // That envelope tighter than the vehicle's by this factor (limits x margin; the thrust band about hover
-  // narrowed alike), so a policy that keeps it in training keeps the real one on a noisy estimate. 1: as deployed.
-  double envelope_margin = 1.0;
+  // That envelope tighter than the vehicle's by these factors (limits x margin; the thrust band about hover
+  // narrowed alike), so a policy that keeps it in training keeps the real one on a noisy estimate. 1: as
+  // deployed. YAML `envelope_margin`: one number for all, or a mapping of the groups below.
+  struct EnvelopeMargin {
+    double tilt = 1.0;      // NN_MAX_TILT (the predicted tilt)
+    double rates = 1.0;     // NN_MAX_RATE, NN_MAX_YAW_RATE
+    double speed = 1.0;     // NN_MAX_SPEED
+    double position = 1.0;  // NN_MAX_POS_ERR (the predicted stop)
+    double thrust = 1.0;    // NN_THR_MIN..NN_THR_MAX about hover
+    bool operator==(const EnvelopeMargin&) const = default;
+  } envelope_margin;
   InitRanges init;
   ObsNoise noise;
   Randomization randomization;

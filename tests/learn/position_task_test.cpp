@@ -9,6 +9,7 @@
 
 #include "learn/position_task.h"
 #include "learn/task_config.h"
+#include "modules/neural_control/neural_control_params.h"
 #include "sim/robot_config.h"
 
 using namespace nnfc::learn;
@@ -248,6 +249,52 @@ TEST(TaskConfig, SpatialSmoothnessPerturbsLikeTheObservationNoise) {
   EXPECT_THROW(parse_task_config("ppo: {spatial_smoothness_noise: {gyro: 1}}\n", "t.yaml"), TaskConfigError);
 }
 
+// envelope_margin: one number tightens every limit group, a mapping only the groups it names; each group
+// moves exactly its parameters (the thrust band about hover), a margin of 1 none.
+TEST(TaskConfig, EnvelopeMarginPerLimitGroup) {
+  using M = TaskConfig::EnvelopeMargin;
+  EXPECT_EQ(parse_task_config("envelope_margin: 0.8\n", "t.yaml").envelope_margin, (M{0.8, 0.8, 0.8, 0.8, 0.8}));
+  EXPECT_EQ(parse_task_config("envelope_margin: {rates: 0.7, thrust: 0.9}\n", "t.yaml").envelope_margin,
+            (M{1, 0.7, 1, 1, 0.9}));
+  EXPECT_EQ(parse_task_config("episode_s: 5\n", "t.yaml").envelope_margin, M{});
+  EXPECT_THROW(parse_task_config("envelope_margin: {gyro: 0.8}\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(parse_task_config("envelope_margin: {rates: 0}\n", "t.yaml"), TaskConfigError);
+  EXPECT_THROW(parse_task_config("envelope_margin: 1.5\n", "t.yaml"), TaskConfigError);
+
+  const char* names[] = {"NN_MAX_TILT",    "NN_MAX_RATE", "NN_MAX_YAW_RATE", "NN_MAX_SPEED",
+                         "NN_MAX_POS_ERR", "NN_THR_MIN",  "NN_THR_MAX"};
+  auto tightened = [&](const M& m) {
+    nnfc::core::Params p;
+    EXPECT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+    std::vector<float> before;
+    for (const char* n : names) before.push_back(p.get(p.find(n)));
+    tighten_envelope(p, m);
+    std::vector<float> ratio;
+    for (std::size_t k = 0; k < before.size(); ++k) {
+      const float v = p.get(p.find(names[k]));
+      ratio.push_back(k < 5 ? v / before[k] : (v - 1.f) / (before[k] - 1.f));  // the band about hover
+    }
+    return ratio;
+  };
+  const std::vector<float> none(7, 1.f);
+  EXPECT_EQ(tightened(M{}), none);
+  auto only = [&](std::initializer_list<int> which, float k) {
+    std::vector<float> r = none;
+    for (int i : which) r[i] = k;
+    return r;
+  };
+  auto near = [](const std::vector<float>& a, const std::vector<float>& b) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (std::fabs(a[k] - b[k]) > 1e-5f) return false;
+    return true;
+  };
+  EXPECT_TRUE(near(tightened(M{0.5, 1, 1, 1, 1}), only({0}, 0.5f)));
+  EXPECT_TRUE(near(tightened(M{1, 0.5, 1, 1, 1}), only({1, 2}, 0.5f)));
+  EXPECT_TRUE(near(tightened(M{1, 1, 0.5, 1, 1}), only({3}, 0.5f)));
+  EXPECT_TRUE(near(tightened(M{1, 1, 1, 0.5, 1}), only({4}, 0.5f)));
+  EXPECT_TRUE(near(tightened(M{1, 1, 1, 1, 0.5}), only({5, 6}, 0.5f)));
+}
+
 TEST(TaskConfig, ErrorsNameFileAndKey) {
   try {
     parse_task_config("reward:\n  pos_far_wieght: 1\n", "t.yaml");
@@ -364,8 +411,8 @@ TEST(PositionEnv, EnvelopeTerminationEndsTheEpisodeWhereTheModuleWouldFailOver) 
   EXPECT_GT(with, 1);   // the first step, judged on the start itself, passes
   EXPECT_LT(with, 40);  // and the flip trips within 0.4 s
   EXPECT_EQ(without, -1);
-  // A training margin trips the same flip earlier (NN_MAX_RATE x 0.5).
-  task.envelope_margin = 0.5;
+  // A training margin trips the same flip earlier (every limit x 0.5).
+  task.envelope_margin = {0.5, 0.5, 0.5, 0.5, 0.5};
   const int tight = first_done(true);
   EXPECT_GT(tight, 1);
   EXPECT_LT(tight, with);
