@@ -9,9 +9,10 @@ crash_distance: 6.5          # m from the target
 # eval 56% -> 76% (slew) -> 86% (and the envelope), square overshoot 0.12 -> 0.03 m.
 heading_slew_deg_s: 90
 envelope_termination: true
-# That envelope 20% tighter in training (limits x 0.8): the deployed eval's failures were trips of the real
-# one on starts the policy reached in time (with the CAPS term: lmf 92% -> 96%, square RMSE +0.01 m).
-envelope_margin: 0.8
+# Its rate limits 20% tighter in training (x 0.8): without, 4 of the deployed eval's starts trip NN_MAX_RATE
+# (eval 94%). The other limits as deployed: all x 0.8 cost square RMSE (seed 2: 0.365-0.367 m nominal and
+# 0.372 with mass x1.2 -> 0.360-0.362 and 0.368-0.369; tilt x 0.8 alone 0.369-0.371).
+envelope_margin: {rates: 0.8}
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
   position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
