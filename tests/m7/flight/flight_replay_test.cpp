@@ -10,8 +10,8 @@
 // and newlib's and glibc's sinf/cosf/atan2f may differ in the last ulp: rounding differences of ~1e-7
 // per operation. The replay is open loop (recorded inputs, no feedback through a simulator), so they
 // do not grow through the flight's dynamics, only through the firmware's own state (estimator,
-// integrators, filters). Measured on the recorded SITL flight: worst 4.3e-7 of maximum thrust (about
-// 9 uN of a 20 N motor; the earlier recording's worst was 1.04e-6 of the command). 1e-5 leaves an order of
+// integrators, filters). Measured on the recorded SITL flight: worst 2.4e-7 of maximum thrust (about
+// 5 uN of a 20 N motor; earlier recordings 4.3e-7, and 1.04e-6 of the command). 1e-5 leaves an order of
 // magnitude for other compilers and flags, while any real divergence (a different branch, a lost
 // message, a wrong kernel or plan) shows as 1e-3 or more.
 // Commands are compared as thrust, in units of the motor's maximum thrust, through the firmware's own
