@@ -9,7 +9,8 @@ crash_distance: 6.5          # m from the target
 heading_slew_deg_s: 90
 envelope_termination: true
 # That envelope 20% tighter in training (limits x 0.8): the deployed eval's failures were trips of the real
-# one on starts the policy reached in time (with the CAPS term: lmf 92% -> 96%, square RMSE +0.01 m).
+# one on starts the policy reached in time (with the CAPS term: lmf 92% -> 96%, square RMSE +0.01 m). Unlike
+# position.yaml all limits: with the rate limits alone lmf's eval drops to 93% (models/README.md).
 envelope_margin: 0.8
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
