@@ -731,6 +731,12 @@ TEST(Link, BatteryFromTheSimulatorsModel) {
 // (QGroundControl and MAVSDK ask for some of them on connection), each exactly once, ACCEPTED first.
 TEST(Link, RequestMessageAnswersEveryStreamedMessage) {
   Gcs g;
+  g.command(512, mav::msg::LocalPositionNed::kId);  // before the first estimate
+  const auto early = g.ack(512, 0.001);
+  EXPECT_EQ(early.result, 1) << "TEMPORARILY_REJECTED";
+  EXPECT_TRUE(g.all<mav::msg::LocalPositionNed>().empty());
+  ASSERT_FALSE(g.texts().empty());
+  EXPECT_EQ(g.texts().back(), "REQUEST_MESSAGE: message 32 has no data yet");
   g.run(1.0);
   const uint32_t streamed[] = {mav::msg::SysStatus::kId,
                                mav::msg::AttitudeQuaternion::kId,
