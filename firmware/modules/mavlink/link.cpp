@@ -912,11 +912,12 @@ void Link::send_telemetry(uint64_t now) {
   const bool home_set = home_sub_.update(home_);
   for (int s = 0; s < kStreamCount; ++s) {
     const bool due = stream_due(s, now);
-    if (due || (s == kStreamHomePosition && home_set)) send_stream(s, now);
+    if ((due || (s == kStreamHomePosition && home_set)) && stream_ready(s)) send_stream(s, now);
   }
 }
 
-// Whether stream s has anything to say yet (REQUEST_MESSAGE refuses it until then; the streams skip it).
+// Whether stream s has anything to say yet (REQUEST_MESSAGE refuses it until then; the streams skip it);
+// it also takes the topics send_stream reads.
 bool Link::stream_ready(int s) {
   switch (s) {
     case kStreamAttitude:
@@ -936,13 +937,12 @@ bool Link::stream_ready(int s) {
   }
 }
 
-// One message of stream s, now: for its interval and for REQUEST_MESSAGE alike.
+// One message of stream s, now, once stream_ready(s): for its interval and for REQUEST_MESSAGE alike.
 void Link::send_stream(int s, uint64_t now) {
-  if (!stream_ready(s)) return;
   const uint32_t t_ms = static_cast<uint32_t>(now / 1000);
   // GLOBAL_POSITION_INT, ALTITUDE, VFR_HUD: the local frame placed at the fixed home.
-  const float rel = home_.timestamp ? home_.z - lpos_.z : -lpos_.z;  // above the takeoff point
-  const float amsl = config_.home_alt_amsl - lpos_.z;
+  const auto amsl = [&] { return config_.home_alt_amsl - lpos_.z; };
+  const auto above_takeoff = [&] { return home_.timestamp ? home_.z - lpos_.z : -lpos_.z; };
   switch (s) {
     case kStreamSysStatus:
       return send_sys_status();
@@ -965,8 +965,8 @@ void Link::send_stream(int s, uint64_t now) {
       msg::GlobalPositionInt g;
       to_global(lpos_.x, lpos_.y, lpos_.z, &g.lat, &g.lon);
       g.time_boot_ms = t_ms;
-      g.alt = static_cast<int32_t>(lrintf(amsl * 1000.f));
-      g.relative_alt = static_cast<int32_t>(lrintf(rel * 1000.f));
+      g.alt = static_cast<int32_t>(lrintf(amsl() * 1000.f));
+      g.relative_alt = static_cast<int32_t>(lrintf(above_takeoff() * 1000.f));
       g.vx = static_cast<int16_t>(lrintf(lpos_.vx * 100.f));
       g.vy = static_cast<int16_t>(lrintf(lpos_.vy * 100.f));
       g.vz = static_cast<int16_t>(lrintf(lpos_.vz * 100.f));
@@ -976,10 +976,9 @@ void Link::send_stream(int s, uint64_t now) {
     case kStreamAltitude: {
       msg::Altitude alt;
       alt.time_usec = now;
-      alt.altitude_monotonic = amsl;
-      alt.altitude_amsl = amsl;
+      alt.altitude_monotonic = alt.altitude_amsl = amsl();
       alt.altitude_local = -lpos_.z;
-      alt.altitude_relative = rel;
+      alt.altitude_relative = above_takeoff();
       alt.altitude_terrain = nan_f();
       alt.bottom_clearance = nan_f();
       return send(alt);
@@ -988,7 +987,7 @@ void Link::send_stream(int s, uint64_t now) {
     case kStreamServoOutput:
       return send_outputs(s == kStreamServoOutput, now);
     case kStreamVfrHud:
-      return send_vfr_hud(amsl);
+      return send_vfr_hud(amsl());
     case kStreamBattery:
       return send_battery_status();
     case kStreamCurrentMode:
@@ -1079,11 +1078,10 @@ uint16_t Link::motor_pwm(int i) const {
   return static_cast<uint16_t>(lrintf(config_.pwm_min + u * (config_.pwm_max - config_.pwm_min)));
 }
 
-// BATTERY_STATUS as PX4 fills it, from battery_status (the SITL board's battery model): not sent while
-// none was published (a board without a battery sensor; SYS_STATUS then says unknown).
+// BATTERY_STATUS as PX4 fills it, from battery_status (the SITL board's battery model), once
+// stream_ready took it: never while none was published (a board without a battery sensor; SYS_STATUS
+// then says unknown).
 void Link::send_battery_status() {
-  battery_sub_.update(battery_);
-  if (battery_.timestamp == 0) return;
   const bool on = battery_.connected;
   msg::BatteryStatus b;
   b.id = 0;
