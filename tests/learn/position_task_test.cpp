@@ -132,6 +132,34 @@ TEST(Reward, TiltAndYawTermsHandComputed) {
               0.75 - 0.25 * (1 - std::exp(-(1 - c30) / 0.5)) - 0.1 * 0.5236, 1e-5);
 }
 
+namespace {
+// A task that starts exactly at the target, level, at rest, without noise or randomization.
+TaskConfig still_start_task() {
+  TaskConfig task;
+  task.init = InitRanges{0, 0, 0, 0, 0};
+  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
+  task.noise = ObsNoise{0, 0, 0, 0};
+  return task;
+}
+
+// The action of hover thrust: each motor m g / 4; a = 2 T / 8 - 1.
+float hover_action(const nnfc::sim::RobotConfig& robot) {
+  return 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+}
+
+// n vehicles holding hover thrust for `steps` policy steps: the last observations.
+std::vector<float> hover_flight(const nnfc::sim::RobotConfig& robot, const TaskConfig& task, int n, std::uint64_t seed,
+                                int steps) {
+  PositionEnv env(robot, task, n, seed, 2);
+  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), rew(n);
+  std::vector<std::uint8_t> done(n), tout(n);
+  std::vector<float> act(static_cast<std::size_t>(n) * kActSize, hover_action(robot));
+  env.reset(seed, obs.data());
+  for (int t = 0; t < steps; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
+  return obs;
+}
+}  // namespace
+
 TEST(PositionEnv, TiltBeyondLimitIsACrash) {
   const auto robot = nnfc::sim::load_robot_config(robot_path());
   TaskConfig task;
@@ -143,8 +171,7 @@ TEST(PositionEnv, TiltBeyondLimitIsACrash) {
     PositionEnv env(robot, task, 8, 3, 2);
     std::vector<float> obs(8 * kObsSize), rew(8);
     std::vector<std::uint8_t> done(8), tout(8);
-    const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
-    std::vector<float> act(8 * kActSize, hover_a);
+    std::vector<float> act(8 * kActSize, hover_action(robot));
     env.reset(3, obs.data());
     env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
     for (int i = 0; i < 8; ++i) {
@@ -169,31 +196,6 @@ TEST(PositionEnv, CrashEndsEpisodeWithoutTimeout) {
     EXPECT_LT(rew[i], -task.reward.crash_penalty + 3.0);
   }
 }
-
-namespace {
-// A task that starts exactly at the target, level, at rest, without noise or randomization.
-TaskConfig still_start_task() {
-  TaskConfig task;
-  task.init = InitRanges{0, 0, 0, 0, 0};
-  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
-  task.noise = ObsNoise{0, 0, 0, 0};
-  return task;
-}
-
-// n vehicles holding hover thrust (each motor m g / 4; a = 2 T / 8 - 1) for `steps` policy steps: the
-// last observations.
-std::vector<float> hover_flight(const nnfc::sim::RobotConfig& robot, const TaskConfig& task, int n, std::uint64_t seed,
-                                int steps) {
-  PositionEnv env(robot, task, n, seed, 2);
-  std::vector<float> obs(static_cast<std::size_t>(n) * kObsSize), rew(n);
-  std::vector<std::uint8_t> done(n), tout(n);
-  const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
-  std::vector<float> act(static_cast<std::size_t>(n) * kActSize, hover_a);
-  env.reset(seed, obs.data());
-  for (int t = 0; t < steps; ++t) env.step(act.data(), obs.data(), rew.data(), done.data(), tout.data());
-  return obs;
-}
-}  // namespace
 
 TEST(PositionEnv, HoverActionHoldsAltitudeAndSameSeedSameRun) {
   const auto robot = nnfc::sim::load_robot_config(robot_path());
@@ -342,12 +344,10 @@ double seen_yaw_deg(const float* o) { return std::atan2(o[6], o[3]) * 180.0 / M_
 
 TEST(PositionEnv, HeadingSlewTurnsTheHeldFrameAtTheSlewRate) {
   const auto robot = nnfc::sim::load_robot_config(robot_path());
-  TaskConfig task;
-  task.init = InitRanges{0, 0, 180, 0, 0};  // at the target, level, at rest, any heading
-  task.episode_s = 100;                     // no env's (staggered) episode ends within the run
-  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
-  task.noise = ObsNoise{0, 0, 0, 0};
-  const float hover_a = 2.f * static_cast<float>(robot.mass * 9.80665 / 4.0) / 8.f - 1.f;
+  TaskConfig task = still_start_task();
+  task.init.yaw_deg = 180;  // any heading
+  task.episode_s = 100;     // no env's (staggered) episode ends within the run
+  const float hover_a = hover_action(robot);
   auto run = [&](double slew, int steps) {
     task.heading_slew_deg_s = slew;
     PositionEnv env(robot, task, 8, 4, 2);
@@ -379,10 +379,7 @@ TEST(PositionEnv, HeadingSlewTurnsTheHeldFrameAtTheSlewRate) {
 
 TEST(PositionEnv, EnvelopeTerminationEndsTheEpisodeWhereTheModuleWouldFailOver) {
   const auto robot = nnfc::sim::load_robot_config(robot_path());
-  TaskConfig task;
-  task.init = InitRanges{0, 0, 0, 0, 0};
-  task.randomization = Randomization{0, 0, 0, 0, 0, 0, 0};
-  task.noise = ObsNoise{0, 0, 0, 0};
+  TaskConfig task = still_start_task();
   task.crash_distance = 1000;  // only the envelope ends an episode here
   // Motors 0 and 3 full, 1 and 2 off: a roll/pitch flip that passes NN_MAX_RATE (500 deg/s) within
   // tenths of a second, long before the vehicle flies far.
