@@ -168,6 +168,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
     so.estimator_only = true;
     auto& d = st[i];
     d.board = std::make_unique<sitl::Sitl>(robot, so);
+    if (!opt.hover_thrust_estimate && d.board->params().set("HTE_TAU", 0.f) != core::ParamResult::Ok)
+      throw std::logic_error("deployed eval: the estimator has no HTE_TAU");
     d.board->vehicle().reset(s);
     d.t0 = d.board->time();
     auto& t = d.board->topics();
@@ -246,13 +248,22 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       std::vector<float> u(static_cast<std::size_t>(M));
       float thrust[neural_control::kActionSize] = {};
       bool finite = true;
+      // The module's command: the policy's newtons scaled by the board estimator's hover thrust estimate,
+      // published so that the estimator sees the commands it measures against (neural_control.cpp).
+      auto& topics = d.board->topics();
+      const float scale = neural_control::thrust_scale_of_ratio(topics.hover_thrust_estimate.latest().thrust_ratio);
+      msg::actuator_motors_s out{};
+      out.timestamp = d.board->now_us();
+      for (int j = 0; j < msg::actuator_motors_s::kMaxMotors; ++j) out.control[j] = NAN;
       for (int j = 0; j < M; ++j) {
         const float th = neural_control::action_to_thrust(a[j], spec);
         if (j < neural_control::kActionSize) thrust[j] = th;
         finite = finite && std::isfinite(a[j]);
-        u[j] = core::thrust_to_command(th, max_thrust[j], thr_fac[j]);
+        u[j] = core::thrust_to_command(th * scale, max_thrust[j], thr_fac[j]);
         d.board->vehicle().set_command(j, u[j]);
+        if (j < msg::actuator_motors_s::kMaxMotors) out.control[j] = u[j];
       }
+      topics.actuator_motors.publish(out);
       const double t = d.board->time() - d.t0;
       // The envelope's command checks, after inference (the module's order: a non-finite output first),
       // unless a state check of this step faulted already; the first fault is recorded, at this step.

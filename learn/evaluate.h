@@ -32,12 +32,15 @@ struct EvalOptions {
   // whose envelope faults fails (on the vehicle the neural mode fails over to position mode there).
   bool envelope = true;
   const core::Params* envelope_params = nullptr;  // the NN_* limits (neural_control_params.h); nullptr: defaults
-  double position = 2.0;                          // deployed: start position error up to this per axis, m
-  double speed = 1.0;                             // deployed: start speed up to this, m/s
-  double hold_s = 2.0;                            // actuation-quality hold window at the end of each start
-  int threads = 0;       // deployed: vehicles stepped in parallel (0: all cores); the policy runs batched
-  double rate_hz = 100;  // ideal: policy rate
-  int substeps = 2;      // physics steps per policy step
+  // Deployed: the board estimator's hover thrust estimate scales the policy's newtons, as in the neural
+  // module (false: HTE_TAU 0, the commands are the policy's newtons through the curve alone).
+  bool hover_thrust_estimate = true;
+  double position = 2.0;  // deployed: start position error up to this per axis, m
+  double speed = 1.0;     // deployed: start speed up to this, m/s
+  double hold_s = 2.0;    // actuation-quality hold window at the end of each start
+  int threads = 0;        // deployed: vehicles stepped in parallel (0: all cores); the policy runs batched
+  double rate_hz = 100;   // ideal: policy rate
+  int substeps = 2;       // physics steps per policy step
   int starts = 100;
   double distance = 1.0;  // start this far from the target, random direction
   double reach_s = 2.0;

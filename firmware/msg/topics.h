@@ -8,6 +8,7 @@
 #include "msg/actuator_motors.h"
 #include "msg/battery_status.h"
 #include "msg/home_position.h"
+#include "msg/hover_thrust_estimate.h"
 #include "msg/mission_status.h"
 #include "msg/mode_status.h"
 #include "msg/neural_control.h"
@@ -49,7 +50,8 @@
   X(mission_status, mission_status_s)                       \
   X(home_position, home_position_s)                         \
   X(mode_status, mode_status_s)                             \
-  X(battery_status, battery_status_s)
+  X(battery_status, battery_status_s)                       \
+  X(hover_thrust_estimate, hover_thrust_estimate_s)
 
 namespace nnfc::msg {
 

@@ -41,6 +41,7 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   ASSERT_EQ(p.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
   ASSERT_EQ(p.set("NN_YAW_SLEW", 0.f), nnfc::core::ParamResult::Ok);
   o.envelope_params = &p;
+  o.hover_thrust_estimate = false;  // its scale would move the commands of a constant action
   const float a = s.hover_action();
   std::vector<std::array<float, 15>> seen;
   const BatchPolicy hover = [&](const float* obs, int n, float* act) {
@@ -71,6 +72,29 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   EXPECT_NEAR(changed, s.robot.estimate.rate_hz * o.duration_s, 5);
 }
 
+// The neural module scales the policy's newtons by the board estimator's hover thrust estimate; the
+// deployed eval flies the same commands. A constant action on tumbling starts: the estimate moves (drag
+// along the thrust axis, the rotors' lag) and with it the commands; without it they stay put.
+TEST(DeployedEval, CommandsFollowTheBoardsHoverThrustEstimate) {
+  X500Task s;
+  EvalOptions o = eval_options(s.task);
+  o.starts = 4;
+  o.duration_s = 2.0;
+  o.envelope = false;
+  const float a = s.hover_action();
+  const BatchPolicy hover = [&](const float*, int n, float* act) {
+    for (int i = 0; i < n * kActSize; ++i) act[i] = a;
+  };
+  const EvalResult on = evaluate_position(s.robot, s.task, hover, o);
+  o.hover_thrust_estimate = false;
+  const EvalResult off = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_DOUBLE_EQ(off.actuation.mean_abs_change, 0.0);
+  EXPECT_GT(on.actuation.mean_abs_change, 0.0);
+  EXPECT_GT(on.actuation.hold_std, 1e-5);
+  // A slow estimate on a nominal vehicle: it moves the commands by a fraction of a percent, not more.
+  EXPECT_LT(on.actuation.hold_std, 0.005);
+}
+
 TEST(DeployedEval, IdealModeRunsAtTheTaskRate) {
   X500Task s;
   EvalOptions o = eval_options(s.task);
@@ -96,6 +120,9 @@ TEST(DeployedEval, ChatteringCommandsScoreTheirSwing) {
   o.starts = 3;
   o.duration_s = 2.5;
   o.speed = 0;
+  // Its estimate reads the swing's lost thrust (the rotors' speed lags, thrust goes with its square) and
+  // would scale the commands; the figures here are the curve's alone.
+  o.hover_thrust_estimate = false;
   const float a = s.hover_action();
   int k = 0;
   const BatchPolicy chatter = [&](const float*, int n, float* act) {

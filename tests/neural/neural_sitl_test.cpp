@@ -33,9 +33,10 @@ struct Flight {
   std::shared_ptr<nc::NeuralSitl> neural;
   double gyro_period = 1.0 / 650.0;
 
-  explicit Flight(const std::string& policy_file = "", uint64_t seed = 1) {
+  explicit Flight(const std::string& policy_file = "", uint64_t seed = 1, const nnfc::sim::ParamScales& scales = {}) {
     sitl::SitlOptions o;
     o.seed = seed;
+    o.vehicle_scales = scales;
     sim = std::make_unique<sitl::Sitl>(robot, o);
     sitl::load_param_file(source("configs/params/x500.yaml"), sim->params());
     sitl::load_param_file(source("configs/missions/square.yaml"), sim->params());
@@ -128,6 +129,48 @@ TEST(NeuralSitl, AerialGymX500PolicyFliesTheSquare) {
   EXPECT_GT(neural_flight.neural->module->steps(), 6u * 5u * 600u) << "the policy flew the whole square";
   EXPECT_LT(nf.summary.rmse, 0.5);
   EXPECT_TRUE(cf.summary.completed) << cf.summary.failure;
+}
+
+// A vehicle 20% heavier than the airframe the firmware believes: the estimator's hover thrust estimate
+// finds 1/1.2 while the cascade takes off, and the neural module's newtons, scaled by it, hold the
+// square's first corner as on the model vehicle. With the estimator off (HTE_TAU 0) the policy sags.
+TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
+  nnfc::sim::ParamScales heavier;
+  heavier.mass = 1.2;
+  double hover_error[2] = {0, 0};
+  for (const bool on : {true, false}) {
+    Flight f("", 1, heavier);
+    if (!on) {
+      ASSERT_EQ(f.sim->params().set("HTE_TAU", 0.f), nnfc::core::ParamResult::Ok);
+    }
+    double ratio_in_neural = NAN, ratio_armed = NAN;
+    f.sim->add_step_observer([&](const sitl::Sitl&) {
+      const auto& hte = f.sim->topics().hover_thrust_estimate;
+      if (!hte.published()) return;
+      if (f.mode() == f.neural->mode_id) ratio_in_neural = hte.latest().thrust_ratio;
+      if (f.sim->commander().armed()) ratio_armed = hte.latest().thrust_ratio;
+    });
+    sitl::SquareFlightOptions o;
+    o.flight_mode = "neural";
+    const sitl::SquareFlight nf = sitl::fly_square(*f.sim, o);
+    ASSERT_TRUE(nf.summary.completed) << nf.summary.failure;
+    EXPECT_EQ(nf.summary.failsafes, 0);
+    hover_error[on ? 0 : 1] = nf.summary.hover_error;
+    if (on) {
+      EXPECT_NEAR(ratio_in_neural, 1 / 1.2, 0.01) << "the estimate while the neural mode flew";
+      // Still the vehicle's at the last armed step: the ground's push at touchdown is not taken for thrust.
+      EXPECT_NEAR(ratio_armed, 1 / 1.2, 0.01);
+      // Disarmed after the landing: back to 1, not valid.
+      EXPECT_FALSE(f.sim->commander().armed());
+      EXPECT_FLOAT_EQ(f.sim->topics().hover_thrust_estimate.latest().thrust_ratio, 1.f);
+      EXPECT_FALSE(f.sim->topics().hover_thrust_estimate.latest().valid);
+    } else {
+      EXPECT_FLOAT_EQ(ratio_in_neural, 1.f);
+    }
+  }
+  std::printf("heavier vehicle, hover error: estimate on %.4f m, off %.4f m\n", hover_error[0], hover_error[1]);
+  EXPECT_LT(hover_error[0], 0.006);
+  EXPECT_GT(hover_error[1], 0.012);
 }
 
 TEST(NeuralSitl, ModeSwitchRoundTrips) {

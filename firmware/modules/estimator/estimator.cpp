@@ -11,6 +11,8 @@ bool Estimator::init() {
   gyro_sub_.subscribe(ctx_.topics.sensor_gyro);
   accel_sub_.subscribe(ctx_.topics.sensor_accel);
   odom_sub_.subscribe(ctx_.topics.vehicle_odometry);
+  motors_sub_.subscribe(ctx_.topics.actuator_motors);
+  status_sub_.subscribe(ctx_.topics.vehicle_status);
   update_params();
   return trigger_on(ctx_.topics.sensor_gyro) && trigger_on(ctx_.topics.vehicle_odometry);
 }
@@ -24,6 +26,42 @@ void Estimator::update_params() {
     dgyro_lpf_[i].set_cutoff(rate, p.get(p.find("IMU_DGYRO_CUTOFF")));
   }
   filters_started_ = false;
+  const int fac = p.find("THR_MDL_FAC");
+  hte_.configure(p.get(p.find("HTE_TAU")), p.get(p.find("HTE_THR_RANGE")), ctx_.airframe, fac >= 0 ? p.get(fac) : 0.f);
+}
+
+void Estimator::update_hover_thrust(const msg::sensor_accel_s& accel) {
+  // Published also while off (HTE_TAU 0: ratio 1), so that switching it off in flight takes back its scale.
+  if (!accel.timestamp_sample || accel.timestamp_sample == last_accel_sample_) return;
+  const float dt = last_accel_sample_ ? (accel.timestamp_sample - last_accel_sample_) * 1e-6f : 0.f;
+  last_accel_sample_ = accel.timestamp_sample;
+  msg::actuator_motors_s m{};
+  motors_sub_.copy(m);
+  // Flying: armed, not landed by the commander's detector and higher than kMinHeightM above home (the
+  // ground's push on the legs reads as thrust while the detector is still deciding, at touchdown and
+  // spool-up). A board without a commander (the trainer's deployed eval, whose starts are in the air)
+  // has no status and no home and is taken as flying.
+  msg::vehicle_status_s st{};
+  status_sub_.copy(st);
+  const bool armed = st.arming_state == msg::vehicle_status_s::kArmingStateArmed;
+  if (st.timestamp && !armed) hte_.reset();
+  const auto& home = ctx_.topics.home_position;
+  const FilterOutput& o = filter_->output();
+  const bool high = !home.published() || (o.position_valid && home.latest().z - o.position.z > kMinHeightM);
+  const float f[3] = {accel.x, accel.y, accel.z};
+  hte_.update(f, m.control, m.timestamp ? msg::actuator_motors_s::kMaxMotors : 0, dt,
+              high && (!st.timestamp || (armed && !st.landed)));
+  // 50 Hz on average whatever the sample period (a gap restarts the schedule).
+  if (accel.timestamp_sample < next_hte_publish_) return;
+  next_hte_publish_ += kHtePublishIntervalUs;
+  if (next_hte_publish_ <= accel.timestamp_sample) next_hte_publish_ = accel.timestamp_sample + kHtePublishIntervalUs;
+  msg::hover_thrust_estimate_s h{};
+  h.timestamp = ctx_.clock.now_us();
+  h.timestamp_sample = accel.timestamp_sample;
+  h.thrust_ratio = hte_.ratio();
+  h.hover_thrust = hte_.hover_command();
+  h.valid = hte_.valid();
+  ctx_.topics.hover_thrust_estimate.publish(h);
 }
 
 void Estimator::run() {
@@ -40,6 +78,7 @@ void Estimator::run() {
     msg::sensor_accel_s accel{};
     accel_sub_.copy(accel);
     filter_->predict(gyro, accel);
+    update_hover_thrust(accel);
     Vec3 raw{gyro.x, gyro.y, gyro.z};
     if (!filters_started_) {
       for (int i = 0; i < 3; ++i) {

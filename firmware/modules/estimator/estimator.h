@@ -2,10 +2,12 @@
 // vehicle_angular_velocity (low-passed, with its derivative) and vehicle_attitude out on every gyro
 // sample (650 Hz on the paper's board), vehicle_local_position out on every external estimate (its
 // position carried forward over the estimate's latency with its velocity; while the external estimate is
-// lost, at 100 Hz with the position invalid and the dead-reckoned vertical velocity).
+// lost, at 100 Hz with the position invalid and the dead-reckoned vertical velocity), and
+// hover_thrust_estimate at 50 Hz (ratio 1 while the hover thrust estimator is off, HTE_TAU 0).
 #pragma once
 #include "core/context.h"
 #include "core/low_pass_filter.h"
+#include "modules/estimator/hover_thrust_estimator.h"
 #include "modules/estimator/state_filter.h"
 
 namespace nnfc::estimator {
@@ -20,12 +22,19 @@ class Estimator final : public core::WorkItem {
 
  private:
   void update_params();
+  void update_hover_thrust(const msg::sensor_accel_s& accel);
   core::Context& ctx_;
   ExternalPoseFilter default_filter_;
   StateFilter* filter_;
   core::Subscription<msg::sensor_gyro_s> gyro_sub_;
   core::Subscription<msg::sensor_accel_s> accel_sub_;
   core::Subscription<msg::vehicle_odometry_s> odom_sub_;
+  core::Subscription<msg::actuator_motors_s> motors_sub_;
+  core::Subscription<msg::vehicle_status_s> status_sub_;
+  HoverThrustEstimator hte_;
+  uint64_t last_accel_sample_ = 0, next_hte_publish_ = 0;
+  static constexpr uint64_t kHtePublishIntervalUs = 20000;
+  static constexpr float kMinHeightM = 0.5f;  // the hover thrust estimator learns only above this
   core::LowPassFilter2 gyro_lpf_[3], dgyro_lpf_[3];
   core::Vec3 last_rate_;
   uint64_t last_gyro_sample_ = 0;

@@ -9,5 +9,12 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("angular acceleration low-pass cutoff (D terms)")},
     {"IMU_GYRO_RATEMAX", core::ParamType::Int32, 650.f, 50.f, 8000.f, "Hz",
      NNFC_PARAM_TEXT("gyro rate the filters are designed for")},
+    {"HTE_TAU", core::ParamType::Float, 1.f, 0.f, 30.f, "s",
+     NNFC_PARAM_TEXT("hover thrust estimator time constant (0: off, thrust ratio 1)")},
+    {"HTE_THR_RANGE", core::ParamType::Float, 0.4f, 0.f, 0.9f, "",
+     NNFC_PARAM_TEXT("largest deviation of the estimated thrust ratio from 1")},
+    // The thrust curve the estimator models the commands with: the same definition as mc_control's.
+    {"THR_MDL_FAC", core::ParamType::Float, 0.f, 0.f, 1.f, "",
+     NNFC_PARAM_TEXT("thrust curve: thrust = ((1-f) c + f c^2) max_thrust")},
 };
 }  // namespace nnfc::estimator

@@ -249,8 +249,11 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   m.timestamp = now;
   m.timestamp_sample = angvel.timestamp_sample;
   m.reversible_flags = 0;
+  // The policy's newtons are the model vehicle's: on one that delivers another thrust per command (heavier,
+  // weaker motors, a sagging battery) the hover thrust estimate scales them back to it.
+  const float scale = thrust_scale_of_ratio(ctx_.topics.hover_thrust_estimate.latest().thrust_ratio);
   for (int i = 0; i < kActionSize; ++i)
-    m.control[i] = core::thrust_to_command(thrust[i], ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
+    m.control[i] = core::thrust_to_command(thrust[i] * scale, ctx_.airframe.motors[i].max_thrust, thr_mdl_fac_);
   for (int i = kActionSize; i < msg::actuator_motors_s::kMaxMotors; ++i) m.control[i] = NAN;
   ctx_.topics.actuator_motors.publish(m);
   ++steps_;

@@ -43,10 +43,16 @@ bool json_number(const char* json, size_t size, const char* key, float* out) {
   for (size_t i = 0; i + klen + 2 <= size; ++i) {
     if (json[i] != '"' || memcmp(json + i + 1, key, klen) != 0 || json[i + 1 + klen] != '"') continue;
     size_t j = i + klen + 2;
-    while (j < size && (json[j] == ' ' || json[j] == '\t' || json[j] == '\n' || json[j] == '\r')) ++j;
-    if (j >= size || json[j] != ':') return false;
-    ++j;
-    while (j < size && (json[j] == ' ' || json[j] == '\t' || json[j] == '\n' || json[j] == '\r')) ++j;
+    // Whitespace, the colon, whitespace: one pass that takes a single ':' (no second one).
+    bool colon = false;
+    for (; j < size; ++j) {
+      const char c = json[j];
+      if (c == ':' && !colon)
+        colon = true;
+      else if (c != ' ' && c != '\t' && c != '\n' && c != '\r')
+        break;
+    }
+    if (!colon) return false;
     double sign = 1, v = 0;
     if (j < size && (json[j] == '-' || json[j] == '+')) sign = json[j++] == '-' ? -1 : 1;
     bool digits = false;

@@ -39,6 +39,7 @@ constexpr logger::LoggedTopic kLogged[] = {
     {"vehicle_local_position", 0}, {"vehicle_attitude", 10000}, {"vehicle_angular_velocity", 10000},
     {"trajectory_setpoint", 0},    {"actuator_motors", 10000},  {"vehicle_status", 0},
     {"neural_control", 10000},     {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
+    {"hover_thrust_estimate", 0},
 };
 
 // Module storage (static: no heap, and too large for a stack frame); the logger last, so that it runs

@@ -1,0 +1,43 @@
+// Hover thrust estimator: the thrust the motors deliver per newton the airframe's thrust model predicts
+// for the commands sent, relative to the airframe's mass (msg/hover_thrust_estimate.h). In flight the
+// accelerometer's specific force along the thrust axis times the airframe mass is the thrust delivered
+// (plus body-z drag and wind, small and zero-mean here); the commands through max_thrust and THR_MDL_FAC
+// give the thrust modelled. Both are low-passed with one time constant, so the motors' lag (tens of ms)
+// cancels in the ratio. It starts at 1 and glides to the measured value, so a consumer can apply it from
+// the first sample without a step. PX4's mc_hover_thrust_estimator estimates the same quantity as a hover
+// command (a Kalman filter on vertical acceleration); the ratio is what the neural mode's newton actions
+// need: divided by it they fly the vehicle the policy was trained for.
+#pragma once
+#include "core/airframe.h"
+
+namespace nnfc::estimator {
+
+class HoverThrustEstimator {
+ public:
+  // tau_s <= 0: off (the ratio stays 1). range: the ratio is kept within [1 - range, 1 + range]. Called
+  // again (a parameter changed) it keeps the estimate.
+  void configure(float tau_s, float range, const core::Airframe& airframe, float thr_mdl_fac);
+  // Back to ratio 1, not valid (disarmed, landed, parameters changed).
+  void reset();
+  // One accelerometer sample (body FRD specific force, m/s^2) with the motor commands in force while it
+  // was taken (normalized, NaN = off), dt s since the last sample. Not flying (`airborne` false, motors off
+  // or below 30% of hover thrust): the estimate holds.
+  void update(const float accel_frd[3], const float* control, int num_controls, float dt, bool airborne);
+
+  bool enabled() const { return tau_ > 0.f; }
+  float ratio() const { return ratio_; }
+  bool valid() const { return airborne_s_ >= 3.f * tau_ && tau_ > 0.f; }  // 95% of the way from 1
+  // Normalized collective command that holds the vehicle at this ratio (the motors' mean curve).
+  float hover_command() const;
+
+ private:
+  core::Airframe airframe_{};
+  float tau_ = 0.f, range_ = 0.f, thr_mdl_fac_ = 0.f;
+  float weight_n_ = 0.f;     // airframe mass x g
+  float delivered_n_ = 0.f;  // low-passed mass x specific force along -z
+  float modelled_n_ = 0.f;   // low-passed modelled thrust along -z
+  float airborne_s_ = 0.f;
+  float ratio_ = 1.f;
+};
+
+}  // namespace nnfc::estimator
