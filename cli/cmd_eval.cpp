@@ -37,6 +37,7 @@ struct EvalArgs {
   bool json = false;
   bool ideal = false;
   bool no_envelope = false;
+  bool no_hover_thrust_estimate = false;
 };
 
 int run_eval(const EvalArgs& a) {
@@ -45,6 +46,7 @@ int run_eval(const EvalArgs& a) {
   learn::EvalOptions eo = learn::eval_options(task);
   eo.deployed = !a.ideal;
   eo.envelope = !a.no_envelope;
+  eo.hover_thrust_estimate = !a.no_hover_thrust_estimate;
   if (a.rate) {
     eo.rate_hz = *a.rate;
     eo.substeps = 1;
@@ -197,6 +199,9 @@ RegisterCommand reg{
       sub.add_flag("--no-envelope", a->no_envelope,
                    "deployed eval without the neural module's safety envelope (by default a start it fails over counts "
                    "as failed)");
+      sub.add_flag("--no-hover-thrust-estimate", a->no_hover_thrust_estimate,
+                   "deployed eval with the estimator's hover thrust estimate off (HTE_TAU 0): the policy's newtons "
+                   "unscaled");
       sub.add_option("--rate", a->rate,
                      "ideal eval: policy rate in Hz (default: the task's; physics then steps once per policy step)")
           ->check(CLI::Range(1.0, 10000.0));
@@ -227,6 +232,8 @@ RegisterCommand reg{
           throw std::invalid_argument("--rate: only with --ideal (the deployed eval runs at the firmware's rate)");
         if (a->no_envelope && a->ideal)
           throw std::invalid_argument("--no-envelope: only for the deployed eval (the ideal one runs no envelope)");
+        if (a->no_hover_thrust_estimate && a->ideal)
+          throw std::invalid_argument("--no-hover-thrust-estimate: only for the deployed eval");
         if (a->substeps && !a->ideal) throw std::invalid_argument("--substeps: only with --ideal");
         if (a->starts && a->trace_start >= *a->starts)
           throw std::invalid_argument("--trace-start " + std::to_string(a->trace_start) + ": only " +

@@ -34,6 +34,12 @@ std::vector<VehicleParam> vehicle_params(const sim::RobotConfig& robot) {
                                  "has one THR_MDL_FAC");
     v.push_back({"THR_MDL_FAC", static_cast<float>(f), "motor_model.thrust_curve_factor"});
   }
+  if (!robot.motors.empty()) {
+    // The hover thrust estimator's motor lag: the motors' mean of the rise and fall time constants.
+    double tau = 0;
+    for (const auto& m : robot.motors) tau += 0.5 * (m.time_constant_up + m.time_constant_down);
+    v.push_back({"HTE_MOT_TAU", static_cast<float>(tau / robot.motors.size()), "motor_model.time_constant_up/down"});
+  }
   if (robot.gyro.rate_hz > 0)
     v.push_back({"IMU_GYRO_RATEMAX", static_cast<float>(std::lround(robot.gyro.rate_hz)), "gyro.rate_hz"});
   return v;

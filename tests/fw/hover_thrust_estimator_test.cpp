@@ -36,10 +36,12 @@ float accel_z(const float control[4], float f, float mass, float thrust_scale) {
   return -t / mass;
 }
 
-// Feeds `seconds` of samples; the commands wobble around hover as a controller's would.
+// Feeds `seconds` of samples; the commands wobble +-10% around the ones that hold this vehicle, as a
+// controller's would (instant motors: the estimator's motor lag is configured 0 here).
 void fly(HoverThrustEstimator& e, float seconds, float mass, float thrust_scale, float f = 0.f, bool airborne = true) {
+  const float hover = nnfc::core::thrust_fraction_to_command(mass * nnfc::core::kGravity / (40.f * thrust_scale), f);
   for (int k = 0; k < static_cast<int>(seconds / kDt); ++k) {
-    const float c = 0.5f + 0.05f * std::sin(0.01f * k);
+    const float c = hover * (1.f + 0.1f * std::sin(0.01f * k));
     const float control[4] = {c, c, c, c};
     const float acc[3] = {0.f, 0.f, accel_z(control, f, mass, thrust_scale)};
     e.update(acc, control, 4, kDt, airborne);
@@ -53,7 +55,7 @@ TEST(HoverThrustEstimator, FindsTheThrustDeliveredPerModelledNewton) {
   for (const Case c : {Case{2.4f, 1.f, 0.f, 1.f / 1.2f}, Case{2.f, 0.85f, 0.f, 0.85f}, Case{2.f, 1.f, 0.3f, 1.f},
                        Case{2.4f, 0.85f, 0.3f, 0.85f / 1.2f}, Case{1.6f, 1.f, 0.f, 1.25f}}) {
     HoverThrustEstimator e;
-    e.configure(1.f, 0.4f, quad(), c.f);
+    e.configure(1.f, 0.4f, quad(), c.f, 0.f);
     fly(e, 6.f, c.mass, c.thrust_scale, c.f);
     EXPECT_NEAR(e.ratio(), c.want, 0.005f) << "mass " << c.mass << " thrust x" << c.thrust_scale << " f " << c.f;
     EXPECT_TRUE(e.valid());
@@ -66,7 +68,7 @@ TEST(HoverThrustEstimator, FindsTheThrustDeliveredPerModelledNewton) {
 
 TEST(HoverThrustEstimator, GlidesFromOneAndIsValidAfterThreeTimeConstants) {
   HoverThrustEstimator e;
-  e.configure(1.f, 0.4f, quad(), 0.f);
+  e.configure(1.f, 0.4f, quad(), 0.f, 0.f);
   EXPECT_FLOAT_EQ(e.ratio(), 1.f);
   EXPECT_FALSE(e.valid());
   float last = 1.f;
@@ -81,16 +83,17 @@ TEST(HoverThrustEstimator, GlidesFromOneAndIsValidAfterThreeTimeConstants) {
   }
   fly(e, 0.01f, 2.4f, 1.f);
   EXPECT_TRUE(e.valid());
-  // One time constant in, about 63% of the way from 1 to 1/1.2 (first order).
+  // One time constant in, about two thirds of the way from 1 to 1/1.2 (a ratio of two first-order
+  // filters started at the model's weight: close to, not exactly, first order).
   HoverThrustEstimator g;
-  g.configure(1.f, 0.4f, quad(), 0.f);
+  g.configure(1.f, 0.4f, quad(), 0.f, 0.f);
   fly(g, 1.f, 2.4f, 1.f);
-  EXPECT_NEAR((1.f - g.ratio()) / (1.f - 1.f / 1.2f), 0.632f, 0.02f);
+  EXPECT_NEAR((1.f - g.ratio()) / (1.f - 1.f / 1.2f), 0.65f, 0.05f);
 }
 
 TEST(HoverThrustEstimator, HoldsWhileNotFlying) {
   HoverThrustEstimator e;
-  e.configure(1.f, 0.4f, quad(), 0.f);
+  e.configure(1.f, 0.4f, quad(), 0.f, 0.f);
   fly(e, 6.f, 2.4f, 1.f);
   const float found = e.ratio();
   // On the ground with motors off (NaN), idling (below 30% of hover), or told not airborne: no change,
@@ -104,7 +107,7 @@ TEST(HoverThrustEstimator, HoldsWhileNotFlying) {
   }
   EXPECT_FLOAT_EQ(e.ratio(), found);
   // Reconfigured (a parameter changed in flight): kept. Reset (disarmed): 1, not valid.
-  e.configure(1.f, 0.4f, quad(), 0.f);
+  e.configure(1.f, 0.4f, quad(), 0.f, 0.f);
   EXPECT_FLOAT_EQ(e.ratio(), found);
   EXPECT_TRUE(e.valid());
   e.reset();
@@ -114,23 +117,60 @@ TEST(HoverThrustEstimator, HoldsWhileNotFlying) {
 
 TEST(HoverThrustEstimator, OffStaysAtOneAndTheRangeBoundsIt) {
   HoverThrustEstimator off;
-  off.configure(0.f, 0.4f, quad(), 0.f);
+  off.configure(0.f, 0.4f, quad(), 0.f, 0.f);
   fly(off, 3.f, 2.4f, 1.f);
   EXPECT_FLOAT_EQ(off.ratio(), 1.f);
   EXPECT_FALSE(off.valid());
   // Switched off after it had learnt: back to 1.
   HoverThrustEstimator e;
-  e.configure(1.f, 0.4f, quad(), 0.f);
+  e.configure(1.f, 0.4f, quad(), 0.f, 0.f);
   fly(e, 6.f, 2.4f, 1.f);
-  e.configure(0.f, 0.4f, quad(), 0.f);
+  e.configure(0.f, 0.4f, quad(), 0.f, 0.f);
   EXPECT_FLOAT_EQ(e.ratio(), 1.f);
-  // Free fall with the motors at hover (a broken accelerometer reads 0): the ratio stops at 1 - range.
+  // A vehicle farther from the model than the range: the ratio stops at its edge.
   HoverThrustEstimator r;
-  r.configure(0.5f, 0.3f, quad(), 0.f);
-  fly(r, 6.f, 1e9f, 1.f);
-  EXPECT_FLOAT_EQ(r.ratio(), 0.7f);
-  fly(r, 6.f, 0.5f, 1.f);  // four times the thrust per mass
-  EXPECT_FLOAT_EQ(r.ratio(), 1.3f);
+  r.configure(0.5f, 0.1f, quad(), 0.f, 0.f);
+  fly(r, 6.f, 2.4f, 1.f);
+  EXPECT_FLOAT_EQ(r.ratio(), 0.9f);
+  fly(r, 6.f, 1.6f, 1.f);
+  EXPECT_FLOAT_EQ(r.ratio(), 1.1f);
+}
+
+TEST(HoverThrustEstimator, LearnsNearHoverOnly) {
+  HoverThrustEstimator e;
+  e.configure(1.f, 0.4f, quad(), 0.f, 0.f);
+  // Climbing out at 1.5 g or sinking at 0.5 g (a corner, a braking manoeuvre; a broken accelerometer
+  // reading 0): whatever the commands, the estimate holds.
+  const float c[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+  for (const float g : {1.5f, 0.5f, 0.f})
+    for (int k = 0; k < 3000; ++k) {
+      const float acc[3] = {0.f, 0.f, -g * nnfc::core::kGravity};
+      e.update(acc, c, 4, kDt, true);
+    }
+  EXPECT_FLOAT_EQ(e.ratio(), 1.f);
+  EXPECT_FALSE(e.valid());
+}
+
+TEST(HoverThrustEstimator, ModelsTheMotorsLag) {
+  // Commands stepping +-8% around hover every 0.25 s; the motors deliver them through a 30 ms lag. With
+  // that lag modelled the ratio stays at 1; without it each step reads as a thrust error.
+  auto worst = [](float modelled_tau) {
+    HoverThrustEstimator e;
+    e.configure(1.f, 0.4f, quad(), 0.f, modelled_tau);
+    const float hover = 2.f * nnfc::core::kGravity / 40.f;
+    float delivered = 0.92f * hover, dev = 0.f;  // the motors at the first command already
+    for (int k = 0; k < 650 * 6; ++k) {
+      const float c = hover * ((k / 162) % 2 ? 1.08f : 0.92f);
+      delivered += kDt / (0.03f + kDt) * (c - delivered);
+      const float control[4] = {c, c, c, c};
+      const float acc[3] = {0.f, 0.f, -40.f * delivered / 2.f};
+      e.update(acc, control, 4, kDt, true);
+      dev = std::fmax(dev, std::fabs(e.ratio() - 1.f));
+    }
+    return dev;
+  };
+  EXPECT_LT(worst(0.03f), 0.0005f);
+  EXPECT_GT(worst(0.f), 0.002f);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The vehicle's own firmware parameters come from the robot file (THR_MDL_FAC from the motors' thrust
-// curve, IMU_GYRO_RATEMAX from the gyro rate); a parameter file that contradicts them is refused with a
-// message naming both files, one that agrees or only tunes is applied.
+// curve, HTE_MOT_TAU from their time constants, IMU_GYRO_RATEMAX from the gyro rate); a parameter file that contradicts
+// them is refused with a message naming both files, one that agrees or only tunes is applied.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -30,6 +30,8 @@ TEST(VehicleParams, ComeFromTheRobotFile) {
   sitl::Sitl a(x500);
   EXPECT_EQ(param(a, "THR_MDL_FAC"), 1.f);  // the store's default is 0
   EXPECT_EQ(param(a, "IMU_GYRO_RATEMAX"), 650.f);
+  // The mean of the rise and fall time constants (12.5 and 25 ms); the store's default is 20 ms.
+  EXPECT_FLOAT_EQ(param(a, "HTE_MOT_TAU"), 0.01875f);
   const auto hexa = sim::load_robot_config(source("configs/robots/hexa.yaml"));
   sitl::Sitl b(hexa);
   EXPECT_EQ(param(b, "THR_MDL_FAC"), 0.5f);

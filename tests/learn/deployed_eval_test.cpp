@@ -160,6 +160,9 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   using nnfc::neural_control::Fault;
   X500Task s;
   EvalOptions o = at_target(s);
+  // A constant action holds the target only with the model's thrust: the hover thrust estimate reads the
+  // accelerometer's bias (0.05 m/s^2 std) as up to 1% of thrust and the vehicle would drift 10-15 cm.
+  o.hover_thrust_estimate = false;
   const float a = s.hover_action();
   const BatchPolicy hover = [&](const float*, int n, float* act) {
     for (int i = 0; i < n * kActSize; ++i) act[i] = a;

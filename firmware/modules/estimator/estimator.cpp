@@ -27,7 +27,8 @@ void Estimator::update_params() {
   }
   filters_started_ = false;
   const int fac = p.find("THR_MDL_FAC");
-  hte_.configure(p.get(p.find("HTE_TAU")), p.get(p.find("HTE_THR_RANGE")), ctx_.airframe, fac >= 0 ? p.get(fac) : 0.f);
+  hte_.configure(p.get(p.find("HTE_TAU")), p.get(p.find("HTE_THR_RANGE")), ctx_.airframe, fac >= 0 ? p.get(fac) : 0.f,
+                 p.get(p.find("HTE_MOT_TAU")));
 }
 
 void Estimator::update_hover_thrust(const msg::sensor_accel_s& accel) {

@@ -11,6 +11,8 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("gyro rate the filters are designed for")},
     {"HTE_TAU", core::ParamType::Float, 1.f, 0.f, 30.f, "s",
      NNFC_PARAM_TEXT("hover thrust estimator time constant (0: off, thrust ratio 1)")},
+    {"HTE_MOT_TAU", core::ParamType::Float, 0.02f, 0.f, 1.f, "s",
+     NNFC_PARAM_TEXT("motor time constant the hover thrust estimator lags the commanded thrust by")},
     {"HTE_THR_RANGE", core::ParamType::Float, 0.4f, 0.f, 0.9f, "",
      NNFC_PARAM_TEXT("largest deviation of the estimated thrust ratio from 1")},
     // The thrust curve the estimator models the commands with: the same definition as mc_control's.
