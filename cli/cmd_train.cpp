@@ -91,6 +91,8 @@ int run_train(const TrainArgs& a) {
   learn::PositionEnv env(robot, task, task.num_envs, task.ppo.seed, task.ppo.threads);
   learn::Ppo ppo(env, task.ppo);
   const learn::EvalOptions eo = learn::eval_options(task);
+  learn::EvalOptions eo_periodic = eo;  // the quality bar's figures only: no spectral smoothness
+  eo_periodic.spectral_smoothness = false;
 
   std::ofstream csv(out / "curve.csv");
   csv << "iteration,env_steps,wall_s,mean_return,mean_length,success,crash_rate,final_dist_m,kl,lr,mean_std,"
@@ -114,7 +116,7 @@ int run_train(const TrainArgs& a) {
     std::optional<learn::EvalResult> ev;
     if (st.iteration % a.eval_every == 0) {
       const auto te = Clock::now();
-      ev = learn::evaluate_position(robot, task, learn::dense_policy(ppo.export_policy()), eo);
+      ev = learn::evaluate_position(robot, task, learn::dense_policy(ppo.export_policy()), eo_periodic);
       tot_eval += std::chrono::duration<double>(Clock::now() - te).count();
       last_eval = *ev;
     }

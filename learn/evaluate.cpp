@@ -327,7 +327,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         hold.first = q;
         break;
       }
-    ps.actuation = metrics::actuation_quality(d.commands, rate_hz, {hold});
+    ps.actuation = metrics::actuation_quality(d.commands, rate_hz, {hold}, {}, opt.spectral_smoothness);
     // The largest one-step change also counts the step from the hover command before the start to the
     // policy's first (in flight: the cascade's last command, or the policy's own before a setpoint jump).
     if (!d.commands.empty())
@@ -460,8 +460,8 @@ EvalResult evaluate_ideal(const sim::RobotConfig& robot, const TaskConfig& task,
     r.per_start[i].crashed = crashed[i];
     const std::size_t hold = static_cast<std::size_t>(std::lround(opt.hold_s * opt.rate_hz));
     const std::size_t len = commands[i].size();
-    r.per_start[i].actuation =
-        metrics::actuation_quality(commands[i], opt.rate_hz, {{len > hold ? len - hold : 0, len}});
+    r.per_start[i].actuation = metrics::actuation_quality(
+        commands[i], opt.rate_hz, {{len > hold ? len - hold : 0, len}}, {}, opt.spectral_smoothness);
     if (crashed[i]) ++r.crashes;
     if (!crashed[i] && reach >= 0 && reach <= opt.reach_s + 1e-9) {
       ++r.successes;

@@ -35,6 +35,9 @@ struct EvalOptions {
   // Deployed: the board estimator's hover thrust estimate scales the policy's newtons, as in the neural
   // module (false: HTE_TAU 0, the commands are the policy's newtons through the curve alone).
   bool hover_thrust_estimate = true;
+  // false: the CAPS spectral smoothness is not computed (NaN): most of an eval's cost, and no part of the
+  // quality bar (training's periodic evals; the final one computes it).
+  bool spectral_smoothness = true;
   double position = 2.0;  // deployed: start position error up to this per axis, m
   double speed = 1.0;     // deployed: start speed up to this, m/s
   double hold_s = 2.0;    // actuation-quality hold window at the end of each start

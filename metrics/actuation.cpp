@@ -40,7 +40,7 @@ double window_std(const CommandSeries& u, const Window& w) {
 }
 
 ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const std::vector<Window>& holds,
-                                   Window span) {
+                                   Window span, bool spectral) {
   ActuationQuality q;
   q.rate_hz = rate_hz;
   if (span.size() == 0) span = {0, u.size()};
@@ -64,12 +64,14 @@ ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const
     saturated +=
         std::any_of(u[k].begin(), u[k].end(), [](float c) { return c < kCommandFloor || c > kCommandCeiling; });
   q.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(n);
-  std::vector<float> flat(n * m);
-  for (std::size_t k = 0; k < n; ++k)
-    for (std::size_t j = 0; j < m; ++j) flat[k * m + j] = u[span.first + k][j];
-  double sm = 0;
-  for (std::size_t j = 0; j < m; ++j) sm += spectral_smoothness(flat.data() + j, n, m, rate_hz);
-  q.smoothness = sm / static_cast<double>(m);
+  if (spectral) {
+    std::vector<float> flat(n * m);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t j = 0; j < m; ++j) flat[k * m + j] = u[span.first + k][j];
+    double sm = 0;
+    for (std::size_t j = 0; j < m; ++j) sm += spectral_smoothness(flat.data() + j, n, m, rate_hz);
+    q.smoothness = sm / static_cast<double>(m);
+  }
   double sum = 0;
   for (const Window& w : holds) {
     const double s = window_std(u, w);

@@ -47,8 +47,9 @@ double spectral_smoothness(const float* x, std::size_t n, std::size_t stride, do
 double window_std(const CommandSeries& u, const Window& w);
 
 // All figures: change and smoothness over `span` (the whole series when span is empty), std over `holds`.
+// spectral false: smoothness is left NaN (its DFT is most of the cost; for evals that do not report it).
 ActuationQuality actuation_quality(const CommandSeries& u, double rate_hz, const std::vector<Window>& holds,
-                                   Window span = {});
+                                   Window span = {}, bool spectral = true);
 
 // Averages over several flights or starts (NaN entries are skipped; hold_std_max is the worst).
 ActuationQuality average(const std::vector<ActuationQuality>& qs);

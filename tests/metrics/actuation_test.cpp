@@ -110,5 +110,20 @@ TEST(Actuation, SaturationCountsStepsWithAnyMotorAtTheFloorOrCeiling) {
   EXPECT_TRUE(std::isnan(none.max_abs_change));
 }
 
+// Without the spectral figure (training's periodic evals) every other figure is the same; Sm is NaN,
+// and averages skip it.
+TEST(Actuation, SpectralSmoothnessCanBeLeftOut) {
+  const auto u = sine(650, 650, 0.1, 5, 0.5);
+  const auto full = actuation_quality(u, 650, {{0, 650}});
+  const auto lean = actuation_quality(u, 650, {{0, 650}}, {}, false);
+  EXPECT_GT(full.smoothness, 0.0);
+  EXPECT_TRUE(std::isnan(lean.smoothness));
+  EXPECT_DOUBLE_EQ(lean.hold_std, full.hold_std);
+  EXPECT_DOUBLE_EQ(lean.mean_abs_change, full.mean_abs_change);
+  EXPECT_DOUBLE_EQ(lean.saturated_fraction, full.saturated_fraction);
+  EXPECT_DOUBLE_EQ(lean.max_abs_change, full.max_abs_change);
+  EXPECT_DOUBLE_EQ(average({lean, full}).smoothness, full.smoothness);
+}
+
 }  // namespace
 }  // namespace nnfc::metrics
