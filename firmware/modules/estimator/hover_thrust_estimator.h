@@ -1,14 +1,14 @@
 // Hover thrust estimator: the thrust the motors deliver per newton the airframe's thrust model predicts
 // for the commands sent, relative to the airframe's mass (msg/hover_thrust_estimate.h). In flight the
 // accelerometer's specific force along the thrust axis times the airframe mass is the thrust delivered
-// (plus body-z drag and wind, small and zero-mean here); the commands through max_thrust and THR_MDL_FAC,
-// each lagged by the motors' time constant (HTE_MOT_TAU), give the thrust modelled. Both are low-passed
-// with one time constant (HTE_TAU). Without the motor lag the ratio dips 1.5% at each of the square's
-// corners (the thrust asked for arrives tens of ms later), enough to move a policy's marginal starts. It starts at 1
-// and glides to the measured value, so a consumer can apply it from the first sample without a step. PX4's
-// mc_hover_thrust_estimator estimates the same quantity as a hover command (a Kalman filter on vertical acceleration);
-// the ratio is what the neural mode's newton actions need: divided by it they fly the vehicle the policy was trained
-// for.
+// (plus body-z drag, wind and the accelerometer's bias: small here); the commands through max_thrust and
+// THR_MDL_FAC, each lagged by the motors' time constant (HTE_MOT_TAU), give the thrust modelled. Both are
+// low-passed with one time constant (HTE_TAU), from samples near hover. Without the motor lag the ratio
+// dipped 1.5% at each of the square's corners (the thrust asked for arrives tens of ms later); with it,
+// 0.7%. It starts at 1 and glides to the measured value, so a consumer can apply it from the first sample
+// without a step. PX4's mc_hover_thrust_estimator estimates the same quantity as a hover command (a
+// Kalman filter on vertical acceleration); the ratio is what the neural mode's newton actions need:
+// divided by it they fly the vehicle of the airframe the policy was trained for.
 #pragma once
 #include "core/airframe.h"
 
@@ -19,7 +19,7 @@ class HoverThrustEstimator {
   // tau_s <= 0: off (the ratio stays 1). range: the ratio is kept within [1 - range, 1 + range]. Called
   // again (a parameter changed) it keeps the estimate.
   void configure(float tau_s, float range, const core::Airframe& airframe, float thr_mdl_fac, float motor_tau_s);
-  // Back to ratio 1, not valid (disarmed, landed, parameters changed).
+  // Back to ratio 1, not valid (disarmed).
   void reset();
   // One accelerometer sample (body FRD specific force, m/s^2) with the motor commands in force while it
   // was taken (normalized, NaN = off), dt s since the last sample. Not flying (`airborne` false, motors off
