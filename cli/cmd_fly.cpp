@@ -232,6 +232,8 @@ int run_fly(const FlyArgs& a) {
     j["step_us_max"] = neural ? Json(timing->step_max) : Json();
     j["actuation"] = s.scored ? actuation_json(s.actuation, 4) : actuation_json(unscored_actuation(), 4);
     j["heading_error_deg"] = heading;
+    j["hover_thrust_ratio"] = json_num(s.thrust_ratio, 4);
+    j["hover_thrust_ratio_valid"] = s.thrust_ratio_valid;
     j["csv"] = a.csv;
 #ifdef NNFC_HAVE_HITL
     if (hitl) j["hitl"] = hitl_json(hitl_report);
@@ -257,6 +259,9 @@ int run_fly(const FlyArgs& a) {
     for (double h : s.heading_error_deg)
       head += " " + (std::isfinite(h) ? std::to_string(h).substr(0, 5) : std::string("n/a"));
     std::printf("  heading error to the setpoint yaw over the last 2 s of each segment, deg:%s\n", head.c_str());
+    if (std::isfinite(s.thrust_ratio))
+      std::printf("  hover thrust estimate at the mission's end: %.3f of the airframe model's thrust per command%s\n",
+                  s.thrust_ratio, s.thrust_ratio_valid ? "" : " (not valid: HTE_TAU 0, or not long enough in the air)");
     const auto& q = s.actuation;
     std::printf("  motor commands (%s Hz): std while holding %s (worst %s), mean |du| per step %s, smoothness Sm %s\n",
                 text_num(scored(q.rate_hz), 0).c_str(), fmt4(scored(q.hold_std)).c_str(),

@@ -110,6 +110,10 @@ SquareFlight fly_square(Sitl& sitl, const SquareFlightOptions& opt) {
   if (!sitl.run_until([&] { return ms_topic.latest().finished; }, timeline.duration() + 10.0))
     return fail("mission did not finish");
   const size_t mission_last = flight.samples.size();
+  if (const auto& hte = sitl.topics().hover_thrust_estimate; hte.published()) {
+    sum.thrust_ratio = hte.latest().thrust_ratio;
+    sum.thrust_ratio_valid = hte.latest().valid;
+  }
   a = sitl.set_mode("position");
   if (!ok(a)) return fail(std::string("position mode refused: ") + a.reason);
   a = sitl.command(vehicle_command_s::kNavLand);

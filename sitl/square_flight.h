@@ -48,9 +48,13 @@ struct SquareSummary {
   double hover_error = 0;     // m RMS, first segment (hold at the start point), after its first second
   bool figure_eight = false;  // the mission was the figure-eight (no corners: reach times and overshoot unused)
   std::vector<double> heading_error_deg;  // per segment: mean |yaw - setpoint yaw| over its last 2 s
-  double flight_time = 0;                 // s simulated
-  double wall_time = 0;                   // s
-  double realtime_factor = 0;             // simulated / wall
+  // The estimator's hover thrust estimate when the mission finished (thrust delivered per modelled newton;
+  // 1/1.2 with mass x1.2), and whether it was valid; NaN if the board never published one.
+  double thrust_ratio = NAN;
+  bool thrust_ratio_valid = false;
+  double flight_time = 0;      // s simulated
+  double wall_time = 0;        // s
+  double realtime_factor = 0;  // simulated / wall
   // Motor commands over the square, at the rate they were issued (every actuator_motors publish); hold
   // windows: the last 2 s of each of the 6 segments, when the vehicle should sit still at its setpoint.
   metrics::ActuationQuality actuation;

@@ -158,6 +158,8 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
     hover_error[on ? 0 : 1] = nf.summary.hover_error;
     if (on) {
       EXPECT_NEAR(ratio_in_neural, 1 / 1.2, 0.01) << "the estimate while the neural mode flew";
+      EXPECT_DOUBLE_EQ(nf.summary.thrust_ratio, ratio_in_neural) << "the flight's summary reports it";
+      EXPECT_TRUE(nf.summary.thrust_ratio_valid);
       // Still the vehicle's at the last armed step: the ground's push at touchdown is not taken for thrust.
       EXPECT_NEAR(ratio_armed, 1 / 1.2, 0.01);
       // Disarmed after the landing: back to 1, not valid.
@@ -166,6 +168,7 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
       EXPECT_FALSE(f.sim->topics().hover_thrust_estimate.latest().valid);
     } else {
       EXPECT_FLOAT_EQ(ratio_in_neural, 1.f);
+      EXPECT_FALSE(nf.summary.thrust_ratio_valid);
     }
   }
   std::printf("heavier vehicle, hover error: estimate on %.4f m, off %.4f m\n", hover_error[0], hover_error[1]);
