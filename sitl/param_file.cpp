@@ -27,17 +27,15 @@ std::vector<VehicleParam> vehicle_params(const sim::RobotConfig& robot) {
   std::vector<VehicleParam> v;
   if (!robot.motors.empty()) {
     const double f = robot.motors.front().thrust_curve_factor;
-    for (const auto& m : robot.motors)
+    double tau = 0;  // the hover thrust estimator's motor lag: the mean of the rise and fall time constants
+    for (const auto& m : robot.motors) {
       if (m.thrust_curve_factor != f)
         throw std::runtime_error(robot.source +
                                  ": motors: thrust_curve_factor differs between motors; the firmware "
                                  "has one THR_MDL_FAC");
+      tau += 0.5 * (m.time_constant_up + m.time_constant_down);
+    }
     v.push_back({"THR_MDL_FAC", static_cast<float>(f), "motor_model.thrust_curve_factor"});
-  }
-  if (!robot.motors.empty()) {
-    // The hover thrust estimator's motor lag: the motors' mean of the rise and fall time constants.
-    double tau = 0;
-    for (const auto& m : robot.motors) tau += 0.5 * (m.time_constant_up + m.time_constant_down);
     v.push_back({"HTE_MOT_TAU", static_cast<float>(tau / robot.motors.size()), "motor_model.time_constant_up/down"});
   }
   if (robot.gyro.rate_hz > 0)
