@@ -249,7 +249,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       float thrust[neural_control::kActionSize] = {};
       bool finite = true;
       // The module's command: the policy's newtons scaled by the board estimator's hover thrust estimate,
-      // published so that the estimator sees the commands it measures against (neural_control.cpp).
+      // published as the module publishes it: the board applies it to the motors at its next step, and
+      // the estimator sees the commands it measures against (neural_control.cpp).
       auto& topics = d.board->topics();
       const float scale = neural_control::thrust_scale_of_ratio(topics.hover_thrust_estimate.latest().thrust_ratio);
       msg::actuator_motors_s out{};
@@ -260,7 +261,6 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         if (j < neural_control::kActionSize) thrust[j] = th;
         finite = finite && std::isfinite(a[j]);
         u[j] = core::thrust_to_command(th * scale, max_thrust[j], thr_fac[j]);
-        d.board->vehicle().set_command(j, u[j]);
         if (j < msg::actuator_motors_s::kMaxMotors) out.control[j] = u[j];
       }
       topics.actuator_motors.publish(out);
