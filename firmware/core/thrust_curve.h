@@ -12,7 +12,19 @@
 #pragma once
 #include <math.h>
 
+#include "core/params.h"
+
 namespace nnfc::core {
+
+// THR_MDL_FAC, the curve's factor f as the firmware parameter (PX4's name): the one definition that every
+// module mapping thrust through the curve registers (the store keeps one entry for identical ones).
+inline constexpr ParamDef kThrMdlFacParam = {"THR_MDL_FAC",
+                                             ParamType::Float,
+                                             0.f,
+                                             0.f,
+                                             1.f,
+                                             "",
+                                             NNFC_PARAM_TEXT("thrust curve: thrust = ((1-f) c + f c^2) max_thrust")};
 
 namespace detail {
 inline float curve_sqrt(float x) { return sqrtf(x); }

@@ -1,5 +1,6 @@
 #pragma once
 #include "core/params.h"
+#include "core/thrust_curve.h"
 
 namespace nnfc::estimator {
 inline constexpr core::ParamDef kParams[] = {
@@ -15,8 +16,6 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("motor time constant the hover thrust estimator lags the commanded thrust by")},
     {"HTE_THR_RANGE", core::ParamType::Float, 0.4f, 0.f, 0.9f, "",
      NNFC_PARAM_TEXT("largest deviation of the estimated thrust ratio from 1")},
-    // The thrust curve the estimator models the commands with: the same definition as mc_control's.
-    {"THR_MDL_FAC", core::ParamType::Float, 0.f, 0.f, 1.f, "",
-     NNFC_PARAM_TEXT("thrust curve: thrust = ((1-f) c + f c^2) max_thrust")},
+    core::kThrMdlFacParam,  // the thrust curve the estimator models the commands with
 };
 }  // namespace nnfc::estimator

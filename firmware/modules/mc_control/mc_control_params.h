@@ -4,6 +4,7 @@
 // inertia and mass. Per-robot values live in configs/params/<robot>.yaml.
 #pragma once
 #include "core/params.h"
+#include "core/thrust_curve.h"
 
 namespace nnfc::mc_control {
 
@@ -56,7 +57,7 @@ inline constexpr ParamDef kParams[] = {
     {"MC_YAWRATE_D", F, 0.f, 0.f, 5.f, "", NNFC_PARAM_TEXT("yaw rate D")},
     {"MC_YR_INT_LIM", F, 10.f, 0.f, 500.f, "rad/s^2", NNFC_PARAM_TEXT("yaw rate integrator limit")},
     // control allocation
-    {"THR_MDL_FAC", F, 0.f, 0.f, 1.f, "", NNFC_PARAM_TEXT("thrust curve: thrust = ((1-f) c + f c^2) max_thrust")},
+    core::kThrMdlFacParam,
 };
 
 }  // namespace nnfc::mc_control

@@ -1,8 +1,9 @@
 // neural_control's parameters: the safety envelope's limits (envelope.h; the reasoning behind each
 // default is in README.md beside this file) and the inference budget. THR_MDL_FAC is the vehicle's
-// thrust curve, shared with mc_control (same definition, so the store keeps one).
+// thrust curve (core::kThrMdlFacParam, shared with mc_control and the estimator: the store keeps one).
 #pragma once
 #include "core/params.h"
+#include "core/thrust_curve.h"
 
 namespace nnfc::neural_control {
 
@@ -39,8 +40,7 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("failsafe when one inference takes longer (SITL: modeled target time)")},
     {"NN_YAW_SLEW", ParamType::Float, 90.f, 0.f, 3600.f, "deg/s",
      NNFC_PARAM_TEXT("the heading the policy holds follows the setpoint yaw at most this fast (0: at once)")},
-    {"THR_MDL_FAC", ParamType::Float, 0.f, 0.f, 1.f, "",
-     NNFC_PARAM_TEXT("thrust curve: thrust = ((1-f) c + f c^2) max_thrust")},
+    core::kThrMdlFacParam,
 };
 
 }  // namespace nnfc::neural_control
