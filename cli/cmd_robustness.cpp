@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 
 struct Entry {
   std::string label, robot, controller, policy;
+  std::vector<std::string> params = {};  // NAME=VALUE overrides for this entry's flights
 };
 
 struct Condition {
@@ -74,9 +75,19 @@ Entry parse_entry(const std::string& s) {
   std::vector<std::string> f;
   std::stringstream ss(s);
   for (std::string part; std::getline(ss, part, ',');) f.push_back(part);
-  if (f.size() < 3 || f.size() > 4 || f[0].empty())
-    throw std::runtime_error("--entry '" + s + "': expected LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite]");
-  return {f[0], f[1], f[2], f.size() == 4 ? f[3] : ""};
+  if (f.size() < 3 || f[0].empty())
+    throw std::runtime_error("--entry '" + s +
+                             "': expected LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite][,NAME=VALUE...]");
+  Entry e{f[0], f[1], f[2], "", {}};
+  for (size_t i = 3; i < f.size(); ++i) {
+    if (f[i].find('=') != std::string::npos)
+      e.params.push_back(f[i]);
+    else if (i == 3)
+      e.policy = f[i];
+    else
+      throw std::runtime_error("--entry '" + s + "': '" + f[i] + "' after the policy is not a NAME=VALUE parameter");
+  }
+  return e;
 }
 
 struct Args {
@@ -105,6 +116,7 @@ int run(const Args& a) {
         spec.robot = entries[e].robot;
         spec.controller = entries[e].controller;
         spec.policy = entries[e].policy;
+        spec.param_overrides = entries[e].params;
         spec.options.seed = seed;
         conds[c].apply(spec.options);
         SquareRun run = prepare_square_run(spec);
@@ -207,10 +219,9 @@ RegisterCommand reg{
     "robustness", "Fly controllers through the SITL square across harsher conditions; one table and one figure",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<Args>();
-      sub.add_option(
-          "--entry", a->entries,
-          "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite] (repeatable; default: the shipped policies, PX4's policy where "
-          "../shared has it, the cascade)");
+      sub.add_option("--entry", a->entries,
+                     "LABEL,ROBOT.yaml,CONTROLLER[,POLICY.tflite][,NAME=VALUE...] (repeatable; parameters override the "
+                     "entry's; default: the shipped policies, PX4's policy where ../shared has it, the cascade)");
       sub.add_option("--seeds", a->seeds, "sensor-noise seeds")->delimiter(',')->capture_default_str();
       sub.add_option("-o,--out", a->out, "output folder (robustness.md, .json and the figure)")->capture_default_str();
       sub.add_option("--figure-format", a->figure_format, "format of the figure robustness.*")

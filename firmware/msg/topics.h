@@ -7,6 +7,7 @@
 #include "core/topic.h"
 #include "msg/actuator_motors.h"
 #include "msg/battery_status.h"
+#include "msg/external_force_estimate.h"
 #include "msg/home_position.h"
 #include "msg/hover_thrust_estimate.h"
 #include "msg/mission_status.h"
@@ -51,7 +52,8 @@
   X(home_position, home_position_s)                         \
   X(mode_status, mode_status_s)                             \
   X(battery_status, battery_status_s)                       \
-  X(hover_thrust_estimate, hover_thrust_estimate_s)
+  X(hover_thrust_estimate, hover_thrust_estimate_s)         \
+  X(external_force_estimate, external_force_estimate_s)
 
 namespace nnfc::msg {
 

@@ -61,6 +61,9 @@ expect_error bench_m7_nobuild "the Cortex-M7 build $tmp/no_m7 does not exist.*cm
 mkdir -p part_m7/bench/m7
 expect_error bench_m7_partial "part_m7 is missing 9 of the 9 files it needs \\(bench/m7/m7_policy_bench_m7.elf, " -- bench m7 --build-dir part_m7
 
+# robustness: an entry's fields after the policy are NAME=VALUE parameters, nothing else.
+expect_error robustness_entry_field "'extra' after the policy is not a NAME=VALUE parameter" -- robustness --entry "a,$robot,neural,$policy,extra"
+
 # export: every option is checked before any file is written.
 expect_error export_cdir "--c-array" -- export "$policy" -o m.tflite --c-array nodir/m.c
 expect_error export_robot "missing.yaml" -- export "$policy" -o m.tflite --px4 px4 --robot missing.yaml

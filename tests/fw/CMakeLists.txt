@@ -2,7 +2,7 @@
 # timeline), and closed loop against the simulator (cascade stages, whole square flights).
 nnfc_gtest(test_fw_core SOURCES topics_test.cpp params_test.cpp math_test.cpp thrust_curve_test.cpp text_builder_test.cpp LIBS nnfc_fw_core)
 nnfc_gtest(test_fw_modules SOURCES allocation_test.cpp commander_test.cpp setpoint_square_test.cpp vehicle_params_test.cpp
-                                  disarmed_motors_test.cpp hover_thrust_estimator_test.cpp
+                                  disarmed_motors_test.cpp hover_thrust_estimator_test.cpp external_force_estimator_test.cpp
            LIBS nnfc_fw_modules nnfc_sitl)
 nnfc_gtest(test_sitl SOURCES cascade_test.cpp flights_test.cpp LIBS nnfc_sitl)
 

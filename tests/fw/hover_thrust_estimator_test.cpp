@@ -121,6 +121,10 @@ TEST(HoverThrustEstimator, OffStaysAtOneAndTheRangeBoundsIt) {
   fly(off, 3.f, 2.4f, 1.f);
   EXPECT_FLOAT_EQ(off.ratio(), 1.f);
   EXPECT_FALSE(off.valid());
+  // Its motor model still runs: the external force estimate takes the thrust delivered from it.
+  const float c = 0.5f, control[4] = {c, c, c, c}, acc[3] = {0.f, 0.f, -9.f};
+  off.update(acc, control, 4, 0.01f, true);
+  EXPECT_FLOAT_EQ(off.thrust_now(), 40.f * nnfc::core::command_to_thrust_fraction(c, 0.f));
   // Switched off after it had learnt: back to 1.
   HoverThrustEstimator e;
   e.configure(1.f, 0.4f, quad(), 0.f, 0.f);

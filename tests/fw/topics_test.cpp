@@ -194,7 +194,7 @@ TEST(MessageFormats, EveryTopicStartsWithTimestampAndHasUniqueName) {
     EXPECT_EQ(f.fields[0].offset, 0) << f.name;
     EXPECT_EQ(t.find(f.name), &topic);
   });
-  EXPECT_EQ(n, 22);
+  EXPECT_EQ(n, 23);
   // Each topic stores exactly the struct its table describes (that the table lists every member is
   // NNFC_MSG_FORMAT's static_assert, at compile time).
 #define NNFC_X(member, type) EXPECT_EQ(t.member.size(), sizeof(msg::type)) << #member;

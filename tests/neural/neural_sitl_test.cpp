@@ -176,6 +176,44 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
   EXPECT_GT(hover_error[1], 0.012);
 }
 
+// A steady push (1.5 N north, 1 N east: a breeze on the x500) in the neural mode's hold: the estimator's
+// external force estimate finds it, and with NN_EXTF_K the policy leans into it and keeps its point
+// instead of being blown off it. x500_ppo settles 0.09 m off without: a stiffness of 1.8 N / (1.656 kg x
+// 0.09 m) = 12 /s^2, the NN_EXTF_K that cancels a steady push.
+TEST(NeuralSitl, LeansIntoAnExternalForceWithNnExtfK) {
+  double offset[2] = {0, 0};
+  for (const bool lean : {false, true}) {
+    Flight f;
+    if (lean) {
+      ASSERT_EQ(f.sim->params().set("NN_EXTF_K", 12.f), nnfc::core::ParamResult::Ok);
+    }
+    f.take_off();
+    ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
+    const auto hold = f.sim->vehicle().state().position;
+    f.sim->vehicle().set_external_wrench({1.5, 1.0, 0}, {0, 0, 0});
+    f.sim->run_for(4.0);
+    double sum = 0;
+    int n = 0;
+    f.sim->add_step_observer([&](const sitl::Sitl& s) {
+      sum += (s.vehicle().state().position - hold).head<2>().norm();
+      ++n;
+    });
+    f.sim->run_for(2.0);
+    offset[lean] = sum / n;
+    EXPECT_EQ(f.mode(), f.neural->mode_id);
+    EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+    const msg::external_force_estimate_s& e = f.sim->topics().external_force_estimate.latest();
+    EXPECT_TRUE(e.valid);
+    EXPECT_NEAR(e.force[0], 1.5, 0.2);
+    EXPECT_NEAR(e.force[1], 1.0, 0.2);
+    EXPECT_NEAR(e.force[2], 0.0, 0.2);
+  }
+  std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (NN_EXTF_K 12) %.3f m\n", offset[0],
+              offset[1]);
+  EXPECT_GT(offset[0], 0.07);
+  EXPECT_LT(offset[1], offset[0] / 4);
+}
+
 TEST(NeuralSitl, ModeSwitchRoundTrips) {
   Flight f;  // compiled-in default policy
   f.take_off();

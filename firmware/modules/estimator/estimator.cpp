@@ -29,6 +29,7 @@ void Estimator::update_params() {
   const int fac = p.find("THR_MDL_FAC");
   hte_.configure(p.get(p.find("HTE_TAU")), p.get(p.find("HTE_THR_RANGE")), ctx_.airframe, fac >= 0 ? p.get(fac) : 0.f,
                  p.get(p.find("HTE_MOT_TAU")));
+  exf_.configure(p.get(p.find("EXF_TAU")), ctx_.airframe.mass);
 }
 
 void Estimator::update_hover_thrust(const msg::sensor_accel_s& accel) {
@@ -50,8 +51,18 @@ void Estimator::update_hover_thrust(const msg::sensor_accel_s& accel) {
   const FilterOutput& o = filter_->output();
   const bool high = !home.published() || (o.position_valid && home.latest().z - o.position.z > kMinHeightM);
   const float f[3] = {accel.x, accel.y, accel.z};
-  hte_.update(f, m.control, m.timestamp ? msg::actuator_motors_s::kMaxMotors : 0, dt,
-              high && (!st.timestamp || (armed && !st.landed)));
+  const bool flying = high && (!st.timestamp || (armed && !st.landed));
+  hte_.update(f, m.control, m.timestamp ? msg::actuator_motors_s::kMaxMotors : 0, dt, flying);
+  if (exf_.enabled()) {
+    if (st.timestamp && !armed) exf_.reset();
+    exf_.update(f, o.attitude, hte_.thrust_now(), dt, flying && o.attitude_valid);
+    msg::external_force_estimate_s e{};
+    e.timestamp = ctx_.clock.now_us();
+    e.timestamp_sample = accel.timestamp_sample;
+    exf_.force().to(e.force);
+    e.valid = exf_.valid();
+    ctx_.topics.external_force_estimate.publish(e);
+  }
   // 50 Hz on average whatever the sample period (a gap restarts the schedule).
   if (accel.timestamp_sample < next_hte_publish_) return;
   next_hte_publish_ += kHtePublishIntervalUs;

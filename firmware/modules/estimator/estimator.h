@@ -3,10 +3,12 @@
 // sample (650 Hz on the paper's board), vehicle_local_position out on every external estimate (its
 // position carried forward over the estimate's latency with its velocity; while the external estimate is
 // lost, at 100 Hz with the position invalid and the dead-reckoned vertical velocity), and
-// hover_thrust_estimate at 50 Hz (ratio 1 while the hover thrust estimator is off, HTE_TAU 0).
+// hover_thrust_estimate at 50 Hz (ratio 1 while the hover thrust estimator is off, HTE_TAU 0), and
+// external_force_estimate on every accelerometer sample while EXF_TAU > 0.
 #pragma once
 #include "core/context.h"
 #include "core/low_pass_filter.h"
+#include "modules/estimator/external_force_estimator.h"
 #include "modules/estimator/hover_thrust_estimator.h"
 #include "modules/estimator/state_filter.h"
 
@@ -32,6 +34,7 @@ class Estimator final : public core::WorkItem {
   core::Subscription<msg::actuator_motors_s> motors_sub_;
   core::Subscription<msg::vehicle_status_s> status_sub_;
   HoverThrustEstimator hte_;
+  ExternalForceEstimator exf_;
   uint64_t last_accel_sample_ = 0, next_hte_publish_ = 0;
   static constexpr uint64_t kHtePublishIntervalUs = 20000;
   static constexpr float kMinHeightM = 0.5f;  // the hover thrust estimator learns only above this

@@ -16,6 +16,8 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("motor time constant the hover thrust estimator lags the commanded thrust by")},
     {"HTE_THR_RANGE", core::ParamType::Float, 0.4f, 0.f, 0.9f, "",
      NNFC_PARAM_TEXT("largest deviation of the estimated thrust ratio from 1")},
+    {"EXF_TAU", core::ParamType::Float, 0.03f, 0.f, 10.f, "s",
+     NNFC_PARAM_TEXT("external force estimate low-pass time constant (0: off, not published)")},
     core::kThrMdlFacParam,  // the thrust curve the estimator models the commands with
 };
 }  // namespace nnfc::estimator

@@ -26,12 +26,14 @@ void HoverThrustEstimator::reset() {
   airborne_s_ = 0.f;
   ratio_ = 1.f;
   motors_started_ = false;
+  modelled_now_n_ = 0.f;
 }
 
 void HoverThrustEstimator::update(const float accel_frd[3], const float* control, int num_controls, float dt,
                                   bool airborne) {
-  if (!enabled() || !(dt > 0.f) || !isfinite(accel_frd[2])) return;
+  if (!(dt > 0.f) || !isfinite(accel_frd[2])) return;
   const int n = num_controls < airframe_.num_motors ? num_controls : airframe_.num_motors;
+  modelled_now_n_ = 0.f;
   for (int i = 0; i < n; ++i)
     if (!isfinite(control[i])) {
       motors_started_ = false;  // a motor off: not flying
@@ -46,7 +48,8 @@ void HoverThrustEstimator::update(const float accel_frd[3], const float* control
     modelled -= motor_n_[i] * m.axis[2];
   }
   motors_started_ = true;
-  if (!airborne || n == 0 || modelled < 0.3f * weight_n_) return;
+  modelled_now_n_ = modelled;
+  if (!enabled() || !airborne || n == 0 || modelled < 0.3f * weight_n_) return;
   // Near hover only (the thrust delivered within kHoverBand of the weight): in a manoeuvre the motors'
   // lag and the drag move the ratio by percents, which would then reach the policy as a disturbance.
   const float delivered = -accel_frd[2] * airframe_.mass;

@@ -30,6 +30,9 @@ class HoverThrustEstimator {
   static constexpr float kHoverBand = 0.3f;
   bool enabled() const { return tau_ > 0.f; }
   float ratio() const { return ratio_; }
+  // The thrust along -z body the motors deliver now by the model (lagged commands x ratio), N; 0 with a
+  // motor off. Kept also while the estimator is off (ratio 1): the external force estimate needs it.
+  float thrust_now() const { return modelled_now_n_ * ratio_; }
   bool valid() const { return airborne_s_ >= 3.f * tau_ && tau_ > 0.f; }  // 95% of the way from 1
   // Normalized collective command that holds the vehicle at this ratio (the motors' mean curve).
   float hover_command() const;
@@ -44,6 +47,7 @@ class HoverThrustEstimator {
   float modelled_n_ = 0.f;   // low-passed modelled thrust along -z
   float airborne_s_ = 0.f;
   float ratio_ = 1.f;
+  float modelled_now_n_ = 0.f;  // the last sample's modelled thrust along -z, unfiltered
 };
 
 }  // namespace nnfc::estimator

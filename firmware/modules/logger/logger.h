@@ -24,18 +24,34 @@ struct LoggedTopic {
 
 // What issue 6 asks for, each at the rate it is published.
 inline constexpr LoggedTopic kDefaultTopics[] = {
-    {"vehicle_local_position", 0}, {"vehicle_attitude", 0},     {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},    {"actuator_motors", 0},      {"vehicle_status", 0},
-    {"neural_control", 0},         {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
+    {"vehicle_local_position", 0},
+    {"vehicle_attitude", 0},
+    {"vehicle_angular_velocity", 0},
+    {"trajectory_setpoint", 0},
+    {"actuator_motors", 0},
+    {"vehicle_status", 0},
+    {"neural_control", 0},
+    {"vehicle_control_mode", 0},
+    {"vehicle_command_ack", 0},
     {"hover_thrust_estimate", 0},
+    {"external_force_estimate", 20000},
 };
 // SITL logs (`nnfc fly --ulog`) add the raw IMU samples at the gyro rate: system identification (issue 15)
 // needs them with the motor commands (the board's RAM log keeps the default set).
 inline constexpr LoggedTopic kSitlTopics[] = {
-    {"vehicle_local_position", 0}, {"vehicle_attitude", 0},     {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},    {"actuator_motors", 0},      {"vehicle_status", 0},
-    {"neural_control", 0},         {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
-    {"hover_thrust_estimate", 0},  {"sensor_gyro", 0},          {"sensor_accel", 0},
+    {"vehicle_local_position", 0},
+    {"vehicle_attitude", 0},
+    {"vehicle_angular_velocity", 0},
+    {"trajectory_setpoint", 0},
+    {"actuator_motors", 0},
+    {"vehicle_status", 0},
+    {"neural_control", 0},
+    {"vehicle_control_mode", 0},
+    {"vehicle_command_ack", 0},
+    {"hover_thrust_estimate", 0},
+    {"external_force_estimate", 20000},
+    {"sensor_gyro", 0},
+    {"sensor_accel", 0},
 };
 
 class Logger final : public core::WorkItem {

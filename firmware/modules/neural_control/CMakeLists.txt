@@ -1,7 +1,7 @@
 # neural_control: the neural controller module (freestanding; host and Cortex-M7; its flight mode is an
 # external mode of the commander, fed by the module's mode_status),
 # and the default policy compiled in as a C array generated at build time (never committed).
-add_library(nnfc_fw_neural_control STATIC neural_control.cpp envelope.cpp policy_model.cpp)
+add_library(nnfc_fw_neural_control STATIC neural_control.cpp neural_control_setup.cpp envelope.cpp policy_model.cpp)
 target_link_libraries(nnfc_fw_neural_control PUBLIC nnfc_fw_core nnfc_nn)
 nnfc_firmware_target(nnfc_fw_neural_control)
 # The envelope's square roots never see a negative argument: no errno path (a compare and a branch per
@@ -10,6 +10,9 @@ nnfc_firmware_target(nnfc_fw_neural_control)
 # went over its 32 KiB bar; -Os is smaller and, here, also fewer instructions per step.
 if(NNFC_FIRMWARE_ONLY)
   set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")
+  # What runs once per start, policy or parameter change (the policy checks, the module's setup half):
+  # size over speed, as in nn/ (204 B and 260 B smaller than at -O2; the step keeps -O2).
+  set_source_files_properties(policy_model.cpp neural_control_setup.cpp PROPERTIES COMPILE_OPTIONS -Os)
 else()
   set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 endif()

@@ -1,146 +1,14 @@
+// The neural module's control half: run() and step(), on every gyro sample. Start, policy loading and
+// parameters are in neural_control_setup.cpp.
 #include "modules/neural_control/neural_control.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "core/math.h"
-#include "core/text_builder.h"
 #include "modules/neural_control/action_mapping.h"
-#include "modules/neural_control/inference_cost.h"
-#include "modules/neural_control/neural_control_params.h"
 
 namespace nnfc::neural_control {
-
-namespace {
-void set_error(nn::Error* e, nn::Status s, const char* text) {
-  if (!e) return;
-  e->status = s;
-  core::TextBuilder(e->message, sizeof e->message).put(text);
-}
-}  // namespace
-
-bool NeuralControl::init() {
-  if (ctx_.params.add(kParams) != core::ParamResult::Ok) return false;
-  auto& t = ctx_.topics;
-  angvel_sub_.subscribe(t.vehicle_angular_velocity);
-  att_sub_.subscribe(t.vehicle_attitude);
-  lpos_sub_.subscribe(t.vehicle_local_position);
-  traj_sub_.subscribe(t.trajectory_setpoint);
-  mode_sub_.subscribe(t.vehicle_control_mode);
-  update_params();
-  return t.vehicle_control_mode.register_callback(mode_watch_) && trigger_on(t.vehicle_angular_velocity);
-}
-
-void NeuralControl::ModeWatch::on_publish() {
-  const msg::vehicle_control_mode_s& m = owner->ctx_.topics.vehicle_control_mode.latest();
-  if (!(m.flag_armed && m.nav_state == owner->mode_id_)) owner->mode_left_ = true;
-}
-
-void NeuralControl::publish_status() {
-  if (mode_id_ < 0) return;  // no mode to report on yet
-  msg::mode_status_s s{};
-  s.timestamp = ctx_.clock.now_us();
-  s.nav_state = static_cast<uint8_t>(mode_id_);
-  const char* why = entry_check();
-  s.ready = why == nullptr;
-  s.fault = fault_ != Fault::kNone;
-  s.min_height = envelope_.min_height();
-  const char* reason = s.fault ? fault_reason(fault_) : why ? why : "";
-  core::TextBuilder(s.reason, sizeof s.reason).put(reason);
-  ctx_.topics.mode_status.publish(s);
-}
-
-const nn::ModelBase& NeuralControl::no_model() {
-  static constexpr nn::ModelBase kNone{nn::detail::ModelState{}};
-  return kNone;
-}
-
-bool NeuralControl::load_model(const void* data, size_t size, nn::Error* error) {
-  model_ok_ = false;
-  model_ = &no_model();
-  nn::Error local;
-  nn::Error* err = error ? error : &local;
-  nn::ModelBase* slot = slots_[0].get();
-  if (!slot) {
-    set_error(err, nn::Status::kTooLarge,
-              "this build opens no policy at run time (NNFC_NEURAL_MAX_TENSORS is 0): its policy is prepared at "
-              "build time");
-    return false;
-  }
-  if (slot->open(data, size, err) != nn::Status::kOk) {
-    publish_status();
-    return false;
-  }
-  return use_model(*slot, err);
-}
-
-bool NeuralControl::fits(const nn::ModelBase& model, PolicyInfo* info, nn::Error* err) const {
-  char detail[sizeof err->message];
-  if (check_policy_model(model, info, detail, sizeof detail)) {
-    set_error(err, nn::Status::kBadTensor, detail);
-    return false;
-  }
-  if (model.arena_bytes() > kArenaBytes) {
-    set_error(err, nn::Status::kArenaTooSmall, "model needs a larger arena than NNFC_NEURAL_ARENA_BYTES");
-    return false;
-  }
-  return true;
-}
-
-bool NeuralControl::use_model(const nn::ModelBase& model, nn::Error* error) {
-  model_ok_ = false;
-  model_ = &no_model();
-  nn::Error local;
-  nn::Error* err = error ? error : &local;
-  if (fits(model, &policy_, err) && interp_.init(model, arena_, sizeof arena_, err) == nn::Status::kOk) {
-    model_ = &model;
-    model_ok_ = true;
-    if (model_time_) modeled_inference_us_ = neural_control::modeled_inference_us(model);
-  }
-  publish_status();  // ready or not: the commander's entry check follows
-  return model_ok_;
-}
-
-void NeuralControl::model_inference_time() {
-  model_time_ = true;
-  if (model_ok_) modeled_inference_us_ = neural_control::modeled_inference_us(*model_);
-}
-
-bool NeuralControl::switch_model(const void* data, size_t size, nn::Error* error) {
-  nn::Error local;
-  nn::Error* err = error ? error : &local;
-  nn::ModelBase* spare = slots_[0].get() == model_ ? slots_[1].get() : slots_[0].get();
-  if (!spare) {
-    set_error(err, nn::Status::kTooLarge, "this build opens no policy at run time (NNFC_NEURAL_MAX_TENSORS is 0)");
-    return false;
-  }
-  if (active_) {
-    set_error(err, nn::Status::kBadArgument, "the neural mode is flying: switch policies outside it");
-    return false;
-  }
-  PolicyInfo info;
-  if (spare->open(data, size, err) != nn::Status::kOk || !fits(*spare, &info, err)) return false;
-  return use_model(*spare, err);  // binds it (the same checks pass again)
-}
-
-const char* NeuralControl::entry_check() const {
-  if (!model_ok_) return "no verified policy model loaded";
-  if (ctx_.airframe.num_motors != kActionSize) return "the policy drives 4 motors; the airframe has another count";
-  for (int i = 0; i < kActionSize; ++i)
-    if (!(ctx_.airframe.motors[i].max_thrust > 0)) return "airframe motor max_thrust must be > 0";
-  return nullptr;
-}
-
-void NeuralControl::update_params() {
-  const core::Params& p = ctx_.params;
-  param_generation_ = p.generation();
-  auto v = [&](const char* name) { return p.get(p.find(name)); };
-  envelope_.configure(p, ctx_.airframe);
-  inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
-  thr_mdl_fac_ = v("THR_MDL_FAC");
-  yaw_slew_ = v("NN_YAW_SLEW") * (core::kPi / 180.f);
-  publish_status();  // NN_MIN_HGT may have changed
-}
 
 void NeuralControl::run() {
   const uint64_t t_start = timing_->now_us();
@@ -183,6 +51,11 @@ void NeuralControl::run() {
   if (fault_ != Fault::kNone) publish_status();  // the commander fails over at its next run
 }
 
+// The largest setpoint shift NN_EXTF_K makes (m), against a wrong estimate: one std of the suite's gusts
+// (2 N) is 0.12 m on the x500 with k = 10 and 0.32 m on the lmf with k = 5 (a 0.3 m limit cost lmf_ppo
+// a third of the gain).
+constexpr float kMaxExtfShiftM = 1.0f;
+
 Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel) {
   report_.inference_time = 0;
   if (!model_ok_) return Fault::kNoModel;
@@ -216,6 +89,12 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};
   const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};
+  // Leaning into a push (NN_EXTF_K): the policy sees the horizontal setpoint moved by -F / (m k), so that
+  // its position loop, of stiffness k, answers the estimated external force F as it happens instead of
+  // after F has moved the vehicle. The envelope judges the flight against that setpoint too.
+  const msg::external_force_estimate_s& f = ctx_.topics.external_force_estimate.latest();
+  if (extf_gain_ > 0.f && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
+    for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(f.force[i] * extf_gain_, -kMaxExtfShiftM, kMaxExtfShiftM);
   float* obs = report_.observation;
   build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.

@@ -36,10 +36,10 @@ constexpr size_t kLogBytes = NNFC_M7_FLIGHT_LOG_KB * 1024;
 __attribute__((section(".bss.big.flight_log"))) uint8_t g_log[kLogBytes];
 logger::BufferSink g_sink{g_log, kLogBytes};
 constexpr logger::LoggedTopic kLogged[] = {
-    {"vehicle_local_position", 0}, {"vehicle_attitude", 10000}, {"vehicle_angular_velocity", 10000},
-    {"trajectory_setpoint", 0},    {"actuator_motors", 10000},  {"vehicle_status", 0},
-    {"neural_control", 10000},     {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0},
-    {"hover_thrust_estimate", 0},
+    {"vehicle_local_position", 0}, {"vehicle_attitude", 10000},        {"vehicle_angular_velocity", 10000},
+    {"trajectory_setpoint", 0},    {"actuator_motors", 10000},         {"vehicle_status", 0},
+    {"neural_control", 10000},     {"vehicle_control_mode", 0},        {"vehicle_command_ack", 0},
+    {"hover_thrust_estimate", 0},  {"external_force_estimate", 20000},
 };
 
 // Module storage (static: no heap, and too large for a stack frame); the logger last, so that it runs
