@@ -32,12 +32,15 @@ endif()
 if(TARGET nnfc_m7_flight_image AND TARGET nnfc_fw_mavlink_hil AND TARGET nnfc_fw_neural_default_policy)
   set(_nc ${PROJECT_SOURCE_DIR}/firmware/modules/neural_control)
   nnfc_m7_executable(nnfc_m7_hitl SOURCES flight/hitl_input.cpp uart.cpp
-                     ${_nc}/neural_control.cpp ${_nc}/envelope.cpp ${_nc}/policy_model.cpp
+                     ${_nc}/neural_control.cpp ${_nc}/neural_control_setup.cpp ${_nc}/envelope.cpp ${_nc}/policy_model.cpp
                      LIBS nnfc_m7_flight_image nnfc_fw_mavlink_hil
                      DEFINES NNFC_M7_PREPARED_POLICY NNFC_M7_FLIGHT_LOG_KB=2048  # QEMU's 4 MB: ~75 s of log
                              NNFC_M7_POLICY_UPLOAD_BYTES=65536 NNFC_NEURAL_MAX_TENSORS=32 NNFC_NEURAL_MAX_OPERATORS=16
                              NNFC_NEURAL_ARENA_BYTES=1024)  # int8 exports of the x500 need 608 B
-  set_source_files_properties(${_nc}/envelope.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")  # as the module's own
+  # As the module's own (../../modules/neural_control/CMakeLists.txt). Every source of the module is
+  # listed above: one left to the archive would be compiled without these tables, a class of another layout.
+  set_source_files_properties(${_nc}/envelope.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")
+  set_source_files_properties(${_nc}/policy_model.cpp ${_nc}/neural_control_setup.cpp PROPERTIES COMPILE_OPTIONS -Os)
   get_target_property(policy_file nnfc_fw_neural_default_policy NNFC_POLICY_FILE)
   nnfc_nn_prepared_model(nnfc_m7_hitl ${policy_file} nnfc_prepared_policy)
 endif()
