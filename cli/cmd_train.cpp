@@ -60,6 +60,7 @@ void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& tas
   spec.rate_hz = task.policy_rate_hz;
   spec.thrust_min_n = task.thrust_min;
   spec.thrust_max_n = task.thrust_max;
+  spec.extf_k = task.extf_k;
   n.policy = spec;
   exporter::WriteOptions wo;
   wo.description = "nnfc train (PPO, position task)";

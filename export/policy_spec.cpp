@@ -59,14 +59,15 @@ std::vector<Channel> get_channels(const YAML::Node& n, const char* key, const st
 
 // nlohmann's number output is the shortest text that reads back to the same double, so the spec round-trips.
 std::string to_json(const PolicySpec& spec) {
-  const Json j = {{"nnfc_policy", kPolicySpecVersion},
-                  {"rate_hz", finite(spec.rate_hz, "rate_hz")},
-                  {"frames", spec.frames},
-                  {"observation", channels_json(spec.observation, "an observation range")},
-                  {"action", channels_json(spec.action, "an action range")},
-                  {"thrust",
-                   {{"t_min_n", finite(spec.thrust_min_n, "thrust.t_min_n")},
-                    {"t_max_n", finite(spec.thrust_max_n, "thrust.t_max_n")}}}};
+  Json j = {{"nnfc_policy", kPolicySpecVersion},
+            {"rate_hz", finite(spec.rate_hz, "rate_hz")},
+            {"frames", spec.frames},
+            {"observation", channels_json(spec.observation, "an observation range")},
+            {"action", channels_json(spec.action, "an action range")},
+            {"thrust",
+             {{"t_min_n", finite(spec.thrust_min_n, "thrust.t_min_n")},
+              {"t_max_n", finite(spec.thrust_max_n, "thrust.t_max_n")}}}};
+  if (spec.extf_k > 0) j["extf_k"] = finite(spec.extf_k, "extf_k");
   return j.dump();
 }
 
@@ -89,6 +90,10 @@ PolicySpec policy_spec_from_yaml(const YAML::Node& n, const std::string& where) 
   s.thrust_min_n = get_number(t, "t_min_n", where + ".thrust");
   s.thrust_max_n = get_number(t, "t_max_n", where + ".thrust");
   if (s.thrust_min_n > s.thrust_max_n) throw std::invalid_argument(where + ".thrust: t_min_n > t_max_n");
+  if (n["extf_k"]) {
+    s.extf_k = get_number(n, "extf_k", where);
+    if (!(s.extf_k >= 0)) throw std::invalid_argument(where + ".extf_k: must be >= 0");
+  }
   return s;
 }
 

@@ -32,6 +32,9 @@ struct PolicySpec {
   std::vector<Channel> action;
   double thrust_min_n = 0;  // action -1 -> T_min, +1 -> T_max (newtons per motor)
   double thrust_max_n = 0;
+  // The stiffness the neural module leans the policy into the estimated external force with (NN_EXTF_K,
+  // 1/s^2), as it was trained (task extf_k); 0: none (not written).
+  double extf_k = 0;
 
   bool operator==(const PolicySpec&) const = default;
 };

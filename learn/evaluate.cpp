@@ -42,6 +42,7 @@ EvalOptions eval_options(const TaskConfig& task) {
   o.seed = task.eval_seed;
   o.position = task.eval_position;
   o.speed = task.eval_speed;
+  o.extf_k = task.extf_k;
   return o;
 }
 
@@ -215,7 +216,11 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.dt = d.controls ? static_cast<float>(now - d.last_step_us) * 1e-6f : 0.f;
         d.last_step_us = now;
         float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
-        neural_control::build_observation(att.q, pos, vel, av.xyz, target_a, o);
+        float sp[3] = {target_a[0], target_a[1], target_a[2]};
+        const msg::external_force_estimate_s& f = d.board->topics().external_force_estimate.latest();
+        if (opt.extf_k > 0 && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
+          neural_control::lean_setpoint(sp, f.force, static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
+        neural_control::build_observation(att.q, pos, vel, av.xyz, sp, o);
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.
         if (!d.controls) d.hold_yaw = neural_control::ned_heading(att.q);

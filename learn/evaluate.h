@@ -35,6 +35,9 @@ struct EvalOptions {
   // Deployed: the board estimator's hover thrust estimate scales the policy's newtons, as in the neural
   // module (false: HTE_TAU 0, the commands are the policy's newtons through the curve alone).
   bool hover_thrust_estimate = true;
+  // deployed: the neural module's lean into the board estimator's external force estimate (NN_EXTF_K,
+  // the task's extf_k, which training writes into the policy); 0: none.
+  double extf_k = 0;
   // false: the CAPS spectral smoothness is not computed (NaN): most of an eval's cost, and no part of the
   // quality bar (training's periodic evals; the final one computes it).
   bool spectral_smoothness = true;

@@ -139,6 +139,7 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   history_.assign(static_cast<std::size_t>(n_) * history_len_ * 6, 0.f);
   episode_index_.assign(n_, 0);
   hold_heading_.assign(n_, 0.f);
+  if (task.extf_k > 0) force_est_.assign(3 * static_cast<std::size_t>(n_), 0.f);
   judged_.assign(n_, 0);
   tripped_.assign(n_, 0);
   if (task.envelope_termination) {
@@ -175,6 +176,7 @@ void PositionEnv::start_episode(int i) {
     hold_heading_[i] = neural_control::ned_heading(q);
   }
   if (!envelope_.empty()) envelope_[i].reset(NAN);  // free space: no floor
+  if (!force_est_.empty()) std::fill_n(force_est_.begin() + 3 * static_cast<std::ptrdiff_t>(i), 3, 0.f);
   judged_[i] = 0;
   tripped_[i] = 0;
   steps_[i] = 0;
@@ -218,8 +220,28 @@ void PositionEnv::judge_envelope(int i, float dt) {
   judged_[i] = 1;
 }
 
+void PositionEnv::update_force_estimate(int i, float dt) {
+  float p[3], v[3], q[4], w[3];
+  batch_state(*batch_, i, p, v, q, w);
+  const auto fb = batch_->specific_force_body(i);
+  float t = 0;
+  for (int j = 0; j < kActSize; ++j) t += thrust_[static_cast<std::size_t>(i) * kActSize + j];
+  const float m = static_cast<float>(robot_.mass);
+  const core::Vec3 body{m * static_cast<float>(fb.x()), m * static_cast<float>(fb.y()),
+                        m * static_cast<float>(fb.z()) + t};
+  const core::Vec3 f = core::Quat{q[0], q[1], q[2], q[3]}.rotate(body);
+  const float a = dt / (static_cast<float>(task_.extf_tau_s) + dt);
+  float* e = force_est_.data() + 3 * static_cast<std::size_t>(i);
+  e[0] += a * (f.x - e[0]);
+  e[1] += a * (f.y - e[1]);
+  e[2] += a * (f.z - e[2]);
+}
+
 void PositionEnv::observe(int i, float* obs, bool noisy) {
-  const float target[3] = {0, 0, 0};
+  float target[3] = {0, 0, 0};
+  if (!force_est_.empty())  // the neural module's lean (NN_EXTF_K), on the estimate of the step just flown
+    neural_control::lean_setpoint(target, force_est_.data() + 3 * static_cast<std::size_t>(i),
+                                  static_cast<float>(robot_.mass), static_cast<float>(task_.extf_k));
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
   float p_now[3], v_now[3], q[4], w[3];
   batch_state(*batch_, i, p_now, v_now, q, w);
@@ -286,6 +308,15 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
       for (int i = b; i < e; ++i) judge_envelope(i, policy_dt);
     });
   }
+  const auto& dr = task_.randomization;
+  if (dr.wind_ramp_end_steps > 0 && dr.wind_force_std > 0) {
+    const double x = dr.wind_ramp_end_steps > dr.wind_ramp_start_steps
+                         ? (static_cast<double>(env_steps_) - dr.wind_ramp_start_steps) /
+                               (dr.wind_ramp_end_steps - dr.wind_ramp_start_steps)
+                         : (env_steps_ >= dr.wind_ramp_end_steps ? 1.0 : 0.0);
+    batch_->set_force_disturbance_std(dr.wind_force_std * std::clamp(x, 0.0, 1.0));
+  }
+  env_steps_ += n_;
   const auto t0 = std::chrono::steady_clock::now();
   const int blocks = batch_->block_count();
   for (int s = 0; s < S; ++s) {
@@ -347,6 +378,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
         start_episode(i);
       } else {
         push_history(i);
+        if (!force_est_.empty()) update_force_estimate(i, policy_dt);
       }
       observe(i, obs, true);
     }

@@ -82,6 +82,11 @@ class PositionEnv : public VecEnv {
   // NED heading the policy holds per env (TaskConfig::heading_slew_deg_s > 0): the start's, then slewed
   // toward the target's each policy step; observations and rewards are in its frame.
   std::vector<float> hold_heading_;
+  long long env_steps_ = 0;       // summed over the envs: the wind curriculum's clock
+  std::vector<float> force_est_;  // extf_k: 3 per env, the external force estimate, N, world NED
+  // The estimator's external force estimate (estimator/external_force_estimator.h) from the step just
+  // simulated: the airframe mass x the specific force, minus the thrust asked for, low-passed.
+  void update_force_estimate(int i, float dt);
   void hold_frame(int i, float* o) const;
   // TaskConfig::envelope_termination: one envelope per env; judged_: the episode's first step is past
   // (a start the envelope refuses is the start's doing, not the policy's).

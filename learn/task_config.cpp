@@ -97,6 +97,8 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("crash_distance", c.crash_distance, 0.1, 1000);
   top.get("crash_tilt_deg", c.crash_tilt_deg, 1, 180);
   top.get("heading_slew_deg_s", c.heading_slew_deg_s, 0, 3600);
+  top.get("extf_k", c.extf_k, 0, 100);
+  top.get("extf_tau_s", c.extf_tau_s, 0.001, 10);
   top.get("envelope_termination", c.envelope_termination);
   if (top.node()["envelope_margin"] && top.node()["envelope_margin"].IsScalar()) {
     double all = 1.0;
@@ -143,6 +145,10 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
     s.get("obs_latency_min_steps", c.randomization.obs_latency_min_steps, 0, 16);
     s.get("obs_latency_max_steps", c.randomization.obs_latency_max_steps, 0, 16);
     s.get("wind_force_std", c.randomization.wind_force_std, 0, 100);
+    s.get("wind_ramp_start_steps", c.randomization.wind_ramp_start_steps, 0, 1e12);
+    s.get("wind_ramp_end_steps", c.randomization.wind_ramp_end_steps, 0, 1e12);
+    if (c.randomization.wind_ramp_end_steps < c.randomization.wind_ramp_start_steps)
+      ctx.fail("randomization.wind_ramp_end_steps", "must be >= wind_ramp_start_steps");
     if (c.randomization.obs_latency_max_steps < c.randomization.obs_latency_min_steps)
       ctx.fail("randomization.obs_latency_max_steps", "must be >= obs_latency_min_steps");
     if (c.randomization.obs_noise_scale_max < c.randomization.obs_noise_scale_min)

@@ -60,6 +60,10 @@ struct Randomization {  // uniform multiplicative ranges [1 - x, 1 + x]
   // correlation time), N std; < 0: the robot config's disturbance. A policy that has felt pushes holds
   // against them and against a vehicle heavier or weaker than its config (an unmodelled force too).
   double wind_force_std = -1;
+  // A curriculum for them: no gusts before wind_ramp_start_steps env steps (summed over the envs),
+  // wind_force_std from wind_ramp_end_steps on, linear in between; both 0: gusts from the start. Gusts
+  // from the start slow learning (x500: the bar at 39.3M steps instead of 21.0M).
+  double wind_ramp_start_steps = 0, wind_ramp_end_steps = 0;
 };
 
 struct InitRanges {
@@ -78,6 +82,11 @@ struct TaskConfig {
   // observation in its frame, as the neural module does with NN_YAW_SLEW (its default 90); 0: the
   // target's heading at once (the whole heading error in the first observation).
   double heading_slew_deg_s = 0;
+  // The neural module's lean into the estimated external force (NN_EXTF_K, neural_control README) in
+  // training and in the deployed eval: the target the policy sees moves by -F / (mass extf_k) horizontally,
+  // F estimated as the estimator does (mass x specific force - thrust, low-passed extf_tau_s, as EXF_TAU).
+  // Written into the policy's metadata, where the module takes it from. 0: off.
+  double extf_k = 0, extf_tau_s = 0.03;
   // The neural module's safety envelope (its own code, the NN_* defaults, the nominal airframe) judges
   // every policy step on the true state from the episode's second step on; a fault ends the episode as a
   // crash. The deployed eval counts such a start as failed; on the vehicle it is a failover.

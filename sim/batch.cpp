@@ -386,6 +386,15 @@ void BatchT<T>::set_external_wrench(int i, const Vec3& force_world, const Vec3& 
 }
 
 template <typename T>
+void BatchT<T>::set_force_disturbance_std(double std) {
+  Impl& d = *impl_;
+  robot_.disturbance.force_std = std;
+  const DisturbanceConfig& dc = robot_.disturbance;
+  d.disturb = options_.disturbances && (dc.force_std > 0 || dc.torque_std > 0);
+  d.dist_force_sigma = dc.force_std * std::sqrt(1 - d.dist_phi * d.dist_phi);
+}
+
+template <typename T>
 void BatchT<T>::step_blocks(int first_block, int last_block) {
   if (first_block < 0 || last_block > block_count() || first_block > last_block)
     throw std::out_of_range("sim::Batch::step_blocks: bad block range");

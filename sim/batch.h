@@ -69,6 +69,9 @@ class BatchT {
   T command(int i, int motor) const;
   // Extra wrench added to the random disturbance: force in world NED (N), torque in body FRD (N m).
   void set_external_wrench(int i, const Vec3& force_world, const Vec3& torque_body);
+  // The random disturbance force's std (N per world axis) from the next step on, every vehicle; its
+  // correlation time stays the robot's (a training curriculum ramps the gusts).
+  void set_force_disturbance_std(double std);
 
   // --- stepping
   void step();                                        // all vehicles, one options().dt, on threads() threads

@@ -13,6 +13,10 @@ envelope_termination: true
 # (eval 94%). The other limits as deployed: all x 0.8 cost square RMSE (seed 2: 0.365-0.367 m nominal and
 # 0.372 with mass x1.2 -> 0.360-0.362 and 0.368-0.369; tilt x 0.8 alone 0.369-0.371).
 envelope_margin: {rates: 0.8}
+# The neural module's lean into the estimated external force (NN_EXTF_K), trained with and written into
+# the policy: with the gusts below, the suite's 2 N gust row went from 0.433 m RMSE / 0.41 m overshoot
+# (the previous x500_ppo, leaning or not: 0.378 / 0.17 with k 10) to 0.357 / 0.10.
+extf_k: 10
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons
 init:                        # uniform ranges of the random starts (target at the origin)
   position: 2.0              # m per axis: covers the missions' steps (the square's 1.4 m) and the deployed eval
@@ -39,6 +43,11 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   # (hold std 0.079 at 30 ms with 1-4, 0.008 with 1-6).
   obs_latency_min_steps: 1
   obs_latency_max_steps: 6
+  # Gusts (1 s correlation) from 16M env steps, full from 26M: from the start they slowed the bar to 39.3M
+  # steps (89 s); after it the policy learns to hold against them with the lean.
+  wind_force_std: 2.5
+  wind_ramp_start_steps: 16000000
+  wind_ramp_end_steps: 26000000
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 1.0
@@ -67,9 +76,10 @@ reward:
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  # 320 iterations (the shipped x500_ppo), about 2 min on a 2-core machine: the eval's bar is first met at
-  # 26.2M steps; longer runs drift rougher (hold std 0.0076 here, 0.0087 at 616 iterations).
-  max_env_steps: 41943040
+  # 240 iterations (the shipped x500_ppo), about 70 s on a 2-core machine: the eval's bar is first met at
+  # 21.0M steps; with the gusts the eval drifts between 89% and 96% after it (96% here, 89% at 320
+  # iterations, where the gust row was 0.081 m instead of 0.100).
+  max_env_steps: 31457280
   max_minutes: 30
   checkpoint_every: 50
 ppo:

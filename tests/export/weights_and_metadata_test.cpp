@@ -145,6 +145,15 @@ TEST(PolicySpec, JsonRoundTripAndErrors) {
                 .find("observation[0]: missing key 'max'"),
             std::string::npos);
   EXPECT_NE(err("[1, 2").find("not valid JSON"), std::string::npos);
+  // The lean it was trained with: written only when there is one, read back, never negative.
+  EXPECT_EQ(exporter::to_json(s).find("extf_k"), std::string::npos);
+  exporter::PolicySpec lean = s;
+  lean.extf_k = 10;
+  EXPECT_NE(exporter::to_json(lean).find("\"extf_k\":10"), std::string::npos) << exporter::to_json(lean);
+  EXPECT_EQ(exporter::parse_policy_spec(exporter::to_json(lean), "x"), lean);
+  std::string neg = exporter::to_json(lean);
+  neg.replace(neg.find("\"extf_k\":10"), 12, "\"extf_k\":-1");
+  EXPECT_NE(err(neg).find("spec.json.extf_k: must be >= 0"), std::string::npos) << err(neg);
 }
 
 // The spec's text (nlohmann-json) gives back every double and string exactly: numbers that are no short

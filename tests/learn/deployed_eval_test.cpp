@@ -42,6 +42,7 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   ASSERT_EQ(p.set("NN_YAW_SLEW", 0.f), nnfc::core::ParamResult::Ok);
   o.envelope_params = &p;
   o.hover_thrust_estimate = false;  // its scale would move the commands of a constant action
+  o.extf_k = 0;                     // the lean would move the target with every accelerometer sample
   const float a = s.hover_action();
   std::vector<std::array<float, 15>> seen;
   const BatchPolicy hover = [&](const float* obs, int n, float* act) {
@@ -70,6 +71,14 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   int changed = 0;
   for (size_t k = 1; k < r.trace.size(); ++k) changed += r.trace[k][1] != r.trace[k - 1][1];
   EXPECT_NEAR(changed, s.robot.estimate.rate_hz * o.duration_s, 5);
+
+  // Leaning into the external force as the module does (the task's extf_k): the target the policy sees
+  // follows the board estimator's external force estimate, new on every accelerometer sample.
+  o.extf_k = 10;
+  const EvalResult lean = evaluate_position(s.robot, s.task, hover, o);
+  int lean_changed = 0;
+  for (size_t k = 1; k < lean.trace.size(); ++k) lean_changed += lean.trace[k][1] != lean.trace[k - 1][1];
+  EXPECT_GT(lean_changed, 0.9 * lean.trace.size());
 }
 
 // The neural module scales the policy's newtons by the board estimator's hover thrust estimate; the

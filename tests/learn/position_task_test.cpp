@@ -228,6 +228,55 @@ TEST(PositionEnv, WindForceStdOverridesTheRobotsDisturbance) {
   EXPECT_LT(max_drift(robot, 0), 1e-3f);
 }
 
+// The wind curriculum: no gusts before wind_ramp_start_steps, all of wind_force_std from
+// wind_ramp_end_steps on (8 vehicles x 100 policy steps = 800 env steps here).
+TEST(PositionEnv, WindRampHoldsTheGustsBackUntilItsStart) {
+  auto robot = nnfc::sim::load_robot_config(robot_path());
+  robot.disturbance.force_std = 0;
+  TaskConfig task = still_start_task();
+  task.randomization.wind_force_std = 2;
+  auto max_drift = [&](double start, double end) {
+    task.randomization.wind_ramp_start_steps = start;
+    task.randomization.wind_ramp_end_steps = end;
+    const auto obs = hover_flight(robot, task, 8, 3, 100);
+    float d = 0;
+    for (int i = 0; i < 8; ++i) d = std::max({d, std::abs(obs[i * kObsSize]), std::abs(obs[i * kObsSize + 1])});
+    return d;
+  };
+  EXPECT_LT(max_drift(1e6, 2e6), 1e-3f);  // not started yet
+  EXPECT_GT(max_drift(0, 8), 0.05f);      // full after the first step
+  EXPECT_GT(max_drift(0, 0), 0.05f);      // no ramp: from the start
+}
+
+// extf_k: the target the policy sees moves by -F / (mass k), F the external force estimated from the
+// specific force and the thrust asked for, as the neural module leans. Only what the policy sees: the
+// same seeds fly the same, and the difference is the gusts' push (2 N std) over mass x k.
+TEST(PositionEnv, ExtfKLeansTheTargetIntoTheEstimatedForce) {
+  auto robot = nnfc::sim::load_robot_config(robot_path());
+  robot.disturbance.force_std = 0;
+  TaskConfig task = still_start_task();
+  auto pushes = [&](double wind) {
+    task.randomization.wind_force_std = wind;
+    task.extf_k = 0;
+    const auto plain = hover_flight(robot, task, 8, 3, 100);
+    task.extf_k = 10;
+    const auto lean = hover_flight(robot, task, 8, 3, 100);
+    std::vector<float> f;  // newtons of lean per vehicle: |shift| x mass x k
+    for (int i = 0; i < 8; ++i) {
+      const float dx = lean[i * kObsSize] - plain[i * kObsSize], dy = lean[i * kObsSize + 1] - plain[i * kObsSize + 1];
+      EXPECT_EQ(lean[i * kObsSize + 2], plain[i * kObsSize + 2]) << "no vertical lean";
+      EXPECT_EQ(lean[i * kObsSize + 9], plain[i * kObsSize + 9]) << "the flight itself is the same";
+      f.push_back(std::hypot(dx, dy) * static_cast<float>(robot.mass) * 10.f);
+    }
+    return f;
+  };
+  for (float n : pushes(0)) EXPECT_LT(n, 0.05f) << "no push, no lean";
+  float most = 0;
+  for (float n : pushes(2)) most = std::max(most, n);
+  EXPECT_GT(most, 0.5f);
+  EXPECT_LT(most, 10.f);
+}
+
 TEST(TaskConfig, ShippedConfigLoads) {
   const auto c = load_task_config(std::string(NNFC_SOURCE_DIR) + "/configs/tasks/position.yaml");
   EXPECT_GT(c.policy_rate_hz, 0);

@@ -171,21 +171,29 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
       EXPECT_FALSE(nf.summary.thrust_ratio_valid);
     }
   }
-  std::printf("heavier vehicle, hover error: estimate on %.4f m, off %.4f m\n", hover_error[0], hover_error[1]);
-  EXPECT_LT(hover_error[0], 0.006);
-  EXPECT_GT(hover_error[1], 0.012);
+  // The model vehicle, as the policy hovers it (its own few mm to cm of steady error).
+  Flight model("", 1);
+  sitl::SquareFlightOptions o;
+  o.flight_mode = "neural";
+  const sitl::SquareFlight mf = sitl::fly_square(*model.sim, o);
+  ASSERT_TRUE(mf.summary.completed) << mf.summary.failure;
+  std::printf("hover error: model vehicle %.4f m; heavier vehicle, estimate on %.4f m, off %.4f m\n",
+              mf.summary.hover_error, hover_error[0], hover_error[1]);
+  EXPECT_NEAR(hover_error[0], mf.summary.hover_error, 0.004);
+  EXPECT_GT(hover_error[1], hover_error[0] + 0.008);
 }
 
 // A steady push (1.5 N north, 1 N east: a breeze on the x500) in the neural mode's hold: the estimator's
-// external force estimate finds it, and with NN_EXTF_K the policy leans into it and keeps its point
-// instead of being blown off it. x500_ppo settles 0.09 m off without: a stiffness of 1.8 N / (1.656 kg x
-// 0.09 m) = 12 /s^2, the NN_EXTF_K that cancels a steady push.
-TEST(NeuralSitl, LeansIntoAnExternalForceWithNnExtfK) {
+// external force estimate finds it, and the policy leans into it with the stiffness its metadata declares
+// (x500_ppo: extf_k 10, NN_EXTF_K's default -1) and keeps its point instead of being blown off it
+// (NN_EXTF_K 0).
+TEST(NeuralSitl, LeansIntoAnExternalForceAsItsPolicyDeclares) {
   double offset[2] = {0, 0};
   for (const bool lean : {false, true}) {
     Flight f;
-    if (lean) {
-      ASSERT_EQ(f.sim->params().set("NN_EXTF_K", 12.f), nnfc::core::ParamResult::Ok);
+    EXPECT_FLOAT_EQ(f.neural->module->policy().extf_k, 10.f) << "the default policy, x500_ppo";
+    if (!lean) {
+      ASSERT_EQ(f.sim->params().set("NN_EXTF_K", 0.f), nnfc::core::ParamResult::Ok);
     }
     f.take_off();
     ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
@@ -208,8 +216,8 @@ TEST(NeuralSitl, LeansIntoAnExternalForceWithNnExtfK) {
     EXPECT_NEAR(e.force[1], 1.0, 0.2);
     EXPECT_NEAR(e.force[2], 0.0, 0.2);
   }
-  std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (NN_EXTF_K 12) %.3f m\n", offset[0],
-              offset[1]);
+  std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (the policy's k) %.3f m\n",
+              offset[0], offset[1]);
   EXPECT_GT(offset[0], 0.07);
   EXPECT_LT(offset[1], offset[0] / 4);
 }

@@ -46,6 +46,11 @@ TEST(NeuralPolicyModel, SpecReadFromNnfcMetadata) {
   EXPECT_FLOAT_EQ(info.thrust.t_min_n, 0.5f);
   EXPECT_FLOAT_EQ(info.thrust.t_max_n, 6.25f);
   EXPECT_FLOAT_EQ(info.rate_hz, 250.f);
+  EXPECT_FLOAT_EQ(info.extf_k, 0.f) << "no lean declared";
+  spec.extf_k = 7.5;
+  nt::AlignedBlob lean = nt::constant_policy({0, 0, 0, 0}, &spec);
+  EXPECT_EQ(check(lean, &info), nullptr);
+  EXPECT_FLOAT_EQ(info.extf_k, 7.5f) << "the lean into the external force it was trained with";
 }
 
 TEST(NeuralPolicyModel, WrongShapesRefusedWithNumbers) {

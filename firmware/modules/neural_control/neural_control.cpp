@@ -51,11 +51,6 @@ void NeuralControl::run() {
   if (fault_ != Fault::kNone) publish_status();  // the commander fails over at its next run
 }
 
-// The largest setpoint shift NN_EXTF_K makes (m), against a wrong estimate: one std of the suite's gusts
-// (2 N) is 0.12 m on the x500 with k = 10 and 0.32 m on the lmf with k = 5 (a 0.3 m limit cost lmf_ppo
-// a third of the gain).
-constexpr float kMaxExtfShiftM = 1.0f;
-
 Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& angvel) {
   report_.inference_time = 0;
   if (!model_ok_) return Fault::kNoModel;
@@ -89,12 +84,13 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
 
   const float pos[3] = {lpos.x, lpos.y, lpos.z};
   const float vel[3] = {lpos.vx, lpos.vy, lpos.vz};
-  // Leaning into a push (NN_EXTF_K): the policy sees the horizontal setpoint moved by -F / (m k), so that
-  // its position loop, of stiffness k, answers the estimated external force F as it happens instead of
-  // after F has moved the vehicle. The envelope judges the flight against that setpoint too.
+  // Leaning into a push (NN_EXTF_K, by default the policy's metadata extf_k): the policy sees the horizontal setpoint
+  // moved by -F / (m k), so that its position loop, of stiffness k, answers the estimated external force F as it
+  // happens instead of after F has moved the vehicle. The envelope judges the flight against that setpoint too.
   const msg::external_force_estimate_s& f = ctx_.topics.external_force_estimate.latest();
-  if (extf_gain_ > 0.f && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
-    for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(f.force[i] * extf_gain_, -kMaxExtfShiftM, kMaxExtfShiftM);
+  const float k = extf_k_ < 0.f ? policy_.extf_k : extf_k_;
+  if (k > 0.f && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
+    lean_setpoint(sp, f.force, ctx_.airframe.mass, k);
   float* obs = report_.observation;
   build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.

@@ -163,7 +163,7 @@ class NeuralControl final : public core::WorkItem {
   float hold_[3] = {0, 0, 0};  // NED: entry position, then the last setpoint used
   float hold_yaw_ = 0;         // rad, NED heading: at entry, then toward the setpoint yaw (NN_YAW_SLEW)
   float yaw_slew_ = 0;         // rad/s
-  float extf_gain_ = 0;        // m/N: setpoint shift per newton of external force, 1 / (mass NN_EXTF_K); 0 off
+  float extf_k_ = -1;          // NN_EXTF_K: < 0 the policy's (PolicyInfo::extf_k), 0 off
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;
   msg::neural_control_s report_{};

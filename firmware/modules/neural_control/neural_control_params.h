@@ -40,9 +40,8 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("failsafe when one inference takes longer (SITL: modeled target time)")},
     {"NN_YAW_SLEW", ParamType::Float, 90.f, 0.f, 3600.f, "deg/s",
      NNFC_PARAM_TEXT("the heading the policy holds follows the setpoint yaw at most this fast (0: at once)")},
-    {"NN_EXTF_K", ParamType::Float, 0.f, 0.f, 100.f, "1/s^2",
-     NNFC_PARAM_TEXT(
-         "lean into the external force estimate: the policy's position stiffness it is divided by (0: off)")},
+    {"NN_EXTF_K", ParamType::Float, -1.f, -1.f, 100.f, "1/s^2",
+     NNFC_PARAM_TEXT("lean into the external force estimate with this stiffness (-1: the policy's, 0: off)")},
     core::kThrMdlFacParam,
 };
 

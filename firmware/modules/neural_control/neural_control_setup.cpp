@@ -137,8 +137,7 @@ void NeuralControl::update_params() {
   inference_budget_us_ = static_cast<uint32_t>(v("NN_INF_BUDGET_US"));
   thr_mdl_fac_ = v("THR_MDL_FAC");
   yaw_slew_ = v("NN_YAW_SLEW") * (core::kPi / 180.f);
-  const float k = v("NN_EXTF_K");
-  extf_gain_ = k > 0.f ? 1.f / (ctx_.airframe.mass * k) : 0.f;
+  extf_k_ = v("NN_EXTF_K");
   publish_status();  // NN_MIN_HGT may have changed
 }
 

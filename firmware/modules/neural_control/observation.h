@@ -80,6 +80,16 @@ inline float slew_heading(float hold, float target, float rate, float dt) {
   return hold;
 }
 
+// Leaning into a push (NN_EXTF_K): the horizontal setpoint (NED) moved by -F / (mass k), F the estimated
+// external force (NED, N), so that a policy whose position loop has stiffness k (1/s^2) answers F as it
+// happens. At most kMaxExtfShiftM per axis, against a wrong estimate: one std of the suite's 2 N gusts is
+// 0.12 m on the x500 with k 10 and 0.32 m on the lmf with k 5 (a 0.3 m limit cost lmf_ppo a third of the
+// gain). The module, the trainer (learn/position_task.cpp) and the deployed eval all lean with this.
+inline constexpr float kMaxExtfShiftM = 1.f;
+inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, float k) {
+  for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(force_ned[i] / (mass * k), -kMaxExtfShiftM, kMaxExtfShiftM);
+}
+
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.
 inline float cos_tilt(const float q[4]) { return 1.f - 2.f * (q[1] * q[1] + q[2] * q[2]); }
 

@@ -16,6 +16,7 @@ struct PolicyInfo {
   ThrustSpec thrust;
   bool spec_from_metadata = false;
   float rate_hz = 0.f;  // from the metadata; 0 if not given
+  float extf_k = 0.f;   // the lean into the external force it was trained with (metadata extf_k); 0: none
 };
 
 // nullptr if `model` fits; else why not (static text, e.g. "input 0 has 12 elements, the policy needs 15").
