@@ -22,37 +22,20 @@ struct LoggedTopic {
   uint32_t interval_us;  // at most one message per interval; 0: every publish the logger sees
 };
 
-// What issue 6 asks for, each at the rate it is published.
-inline constexpr LoggedTopic kDefaultTopics[] = {
-    {"vehicle_local_position", 0},
-    {"vehicle_attitude", 0},
-    {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},
-    {"actuator_motors", 0},
-    {"vehicle_status", 0},
-    {"neural_control", 0},
-    {"vehicle_control_mode", 0},
-    {"vehicle_command_ack", 0},
-    {"hover_thrust_estimate", 0},
-    {"external_force_estimate", 20000},
-};
+// What issue 6 asks for, each at the rate it is published (the external force estimate at 50 Hz of its
+// gyro rate). One list for both sets below.
+// clang-format off
+#define NNFC_LOGGER_DEFAULT_TOPICS                                                                  \
+  {"vehicle_local_position", 0}, {"vehicle_attitude", 0}, {"vehicle_angular_velocity", 0},         \
+  {"trajectory_setpoint", 0}, {"actuator_motors", 0}, {"vehicle_status", 0}, {"neural_control", 0}, \
+  {"vehicle_control_mode", 0}, {"vehicle_command_ack", 0}, {"hover_thrust_estimate", 0},            \
+  {"external_force_estimate", 20000}
+// clang-format on
+inline constexpr LoggedTopic kDefaultTopics[] = {NNFC_LOGGER_DEFAULT_TOPICS};
 // SITL logs (`nnfc fly --ulog`) add the raw IMU samples at the gyro rate: system identification (issue 15)
 // needs them with the motor commands (the board's RAM log keeps the default set).
-inline constexpr LoggedTopic kSitlTopics[] = {
-    {"vehicle_local_position", 0},
-    {"vehicle_attitude", 0},
-    {"vehicle_angular_velocity", 0},
-    {"trajectory_setpoint", 0},
-    {"actuator_motors", 0},
-    {"vehicle_status", 0},
-    {"neural_control", 0},
-    {"vehicle_control_mode", 0},
-    {"vehicle_command_ack", 0},
-    {"hover_thrust_estimate", 0},
-    {"external_force_estimate", 20000},
-    {"sensor_gyro", 0},
-    {"sensor_accel", 0},
-};
+inline constexpr LoggedTopic kSitlTopics[] = {NNFC_LOGGER_DEFAULT_TOPICS, {"sensor_gyro", 0}, {"sensor_accel", 0}};
+#undef NNFC_LOGGER_DEFAULT_TOPICS
 
 class Logger final : public core::WorkItem {
  public:
