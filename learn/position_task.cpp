@@ -239,9 +239,11 @@ void PositionEnv::update_force_estimate(int i, float dt) {
 
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   float target[3] = {0, 0, 0};
-  if (!force_est_.empty())  // the neural module's lean (NN_EXTF_K), on the estimate of the step just flown
+  const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
+  if (!force_est_.empty() &&
+      lean > 0.f)  // the neural module's lean (NN_EXTF_K), on the estimate of the step just flown
     neural_control::lean_setpoint(target, force_est_.data() + 3 * static_cast<std::size_t>(i),
-                                  static_cast<float>(robot_.mass), static_cast<float>(task_.extf_k));
+                                  static_cast<float>(robot_.mass), static_cast<float>(task_.extf_k) / lean);
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
   float p_now[3], v_now[3], q[4], w[3];
   batch_state(*batch_, i, p_now, v_now, q, w);
@@ -314,7 +316,8 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
                          ? (static_cast<double>(env_steps_) - dr.wind_ramp_start_steps) /
                                (dr.wind_ramp_end_steps - dr.wind_ramp_start_steps)
                          : (env_steps_ >= dr.wind_ramp_end_steps ? 1.0 : 0.0);
-    batch_->set_force_disturbance_std(dr.wind_force_std * std::clamp(x, 0.0, 1.0));
+    wind_ramp_ = static_cast<float>(std::clamp(x, 0.0, 1.0));
+    batch_->set_force_disturbance_std(dr.wind_force_std * wind_ramp_);
   }
   env_steps_ += n_;
   const auto t0 = std::chrono::steady_clock::now();

@@ -275,6 +275,16 @@ TEST(PositionEnv, ExtfKLeansTheTargetIntoTheEstimatedForce) {
   for (float n : pushes(2)) most = std::max(most, n);
   EXPECT_GT(most, 0.5f);
   EXPECT_LT(most, 10.f);
+  // extf_with_wind_ramp: the lean grows with the gusts' ramp; before it starts there is none. Starts at
+  // up to 2 m/s: the drag is a force the estimate sees, gusts or not.
+  task.init.velocity = 2;
+  task.randomization.wind_ramp_start_steps = 1e6;
+  task.randomization.wind_ramp_end_steps = 2e6;
+  most = 0;
+  for (float n : pushes(2)) most = std::max(most, n);
+  EXPECT_GT(most, 0.01f) << "the drag, leaned into";
+  task.extf_with_wind_ramp = true;
+  for (float n : pushes(2)) EXPECT_EQ(n, 0.f) << "the ramp has not started: no lean";
 }
 
 TEST(TaskConfig, ShippedConfigLoads) {
