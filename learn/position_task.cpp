@@ -317,7 +317,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
                                (dr.wind_ramp_end_steps - dr.wind_ramp_start_steps)
                          : (env_steps_ >= dr.wind_ramp_end_steps ? 1.0 : 0.0);
     wind_ramp_ = static_cast<float>(std::clamp(x, 0.0, 1.0));
-    batch_->set_force_disturbance_std(dr.wind_force_std * wind_ramp_);
+    batch_->set_force_disturbance_std(dr.wind_force_std * std::clamp(x, 0.0, 1.0));
   }
   env_steps_ += n_;
   const auto t0 = std::chrono::steady_clock::now();
