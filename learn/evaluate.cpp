@@ -217,9 +217,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.last_step_us = now;
         float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
         float sp[3] = {target_a[0], target_a[1], target_a[2]};
-        const msg::external_force_estimate_s& f = d.board->topics().external_force_estimate.latest();
-        if (opt.extf_k > 0 && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
-          neural_control::lean_setpoint(sp, f.force, static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
+        neural_control::lean_setpoint(sp, d.board->topics().external_force_estimate.latest(), now,
+                                      static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
         neural_control::build_observation(att.q, pos, vel, av.xyz, sp, o);
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.

@@ -54,7 +54,6 @@ void Estimator::update_hover_thrust(const msg::sensor_accel_s& accel) {
   const bool flying = high && (!st.timestamp || (armed && !st.landed));
   hte_.update(f, m.control, m.timestamp ? msg::actuator_motors_s::kMaxMotors : 0, dt, flying);
   if (exf_.enabled()) {
-    if (st.timestamp && !armed) exf_.reset();
     exf_.update(f, o.attitude, hte_.thrust_now(), dt, flying && o.attitude_valid);
     msg::external_force_estimate_s e{};
     e.timestamp = ctx_.clock.now_us();

@@ -87,10 +87,8 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   // Leaning into a push (NN_EXTF_K, by default the policy's metadata extf_k): the policy sees the horizontal setpoint
   // moved by -F / (m k), so that its position loop, of stiffness k, answers the estimated external force F as it
   // happens instead of after F has moved the vehicle. The envelope judges the flight against that setpoint too.
-  const msg::external_force_estimate_s& f = ctx_.topics.external_force_estimate.latest();
-  const float k = extf_k_ < 0.f ? policy_.extf_k : extf_k_;
-  if (k > 0.f && f.valid && now - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
-    lean_setpoint(sp, f.force, ctx_.airframe.mass, k);
+  lean_setpoint(sp, ctx_.topics.external_force_estimate.latest(), now, ctx_.airframe.mass,
+                extf_k_ < 0.f ? policy_.extf_k : extf_k_);
   float* obs = report_.observation;
   build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.

@@ -11,6 +11,7 @@
 #include <math.h>
 
 #include "core/math.h"
+#include "msg/external_force_estimate.h"
 
 namespace nnfc::neural_control {
 
@@ -88,6 +89,12 @@ inline float slew_heading(float hold, float target, float rate, float dt) {
 inline constexpr float kMaxExtfShiftM = 1.f;
 inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, float k) {
   for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(force_ned[i] / (mass * k), -kMaxExtfShiftM, kMaxExtfShiftM);
+}
+// The same from the estimator's topic, as the module and the deployed eval take it: only with k > 0 and a
+// valid estimate no older than its kStaleAfterUs at `now_us`.
+inline void lean_setpoint(float sp[3], const msg::external_force_estimate_s& f, uint64_t now_us, float mass, float k) {
+  if (k > 0.f && f.valid && now_us - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
+    lean_setpoint(sp, f.force, mass, k);
 }
 
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.
