@@ -61,6 +61,7 @@ void write_policy_files(const learn::DenseNet& net, const learn::TaskConfig& tas
   spec.thrust_min_n = task.thrust_min;
   spec.thrust_max_n = task.thrust_max;
   spec.extf_k = task.extf_k;
+  spec.extf_tilt = task.extf_tilt;
   n.policy = spec;
   exporter::WriteOptions wo;
   wo.description = "nnfc train (PPO, position task)";

@@ -68,6 +68,7 @@ std::string to_json(const PolicySpec& spec) {
              {{"t_min_n", finite(spec.thrust_min_n, "thrust.t_min_n")},
               {"t_max_n", finite(spec.thrust_max_n, "thrust.t_max_n")}}}};
   if (spec.extf_k > 0) j["extf_k"] = finite(spec.extf_k, "extf_k");
+  if (spec.extf_tilt > 0) j["extf_tilt"] = finite(spec.extf_tilt, "extf_tilt");
   return j.dump();
 }
 
@@ -93,6 +94,10 @@ PolicySpec policy_spec_from_yaml(const YAML::Node& n, const std::string& where) 
   if (n["extf_k"]) {
     s.extf_k = get_number(n, "extf_k", where);
     if (!(s.extf_k >= 0)) throw std::invalid_argument(where + ".extf_k: must be >= 0");
+  }
+  if (n["extf_tilt"]) {
+    s.extf_tilt = get_number(n, "extf_tilt", where);
+    if (!(s.extf_tilt >= 0)) throw std::invalid_argument(where + ".extf_tilt: must be >= 0");
   }
   return s;
 }

@@ -35,6 +35,9 @@ struct PolicySpec {
   // The stiffness the neural module leans the policy into the estimated external force with (NN_EXTF_K,
   // 1/s^2), as it was trained (task extf_k); 0: none (not written).
   double extf_k = 0;
+  // The gain the module tilts the attitude the policy sees into that estimate with (NN_EXTF_TILT), as it was
+  // trained (task extf_tilt); 0: none (not written).
+  double extf_tilt = 0;
 
   bool operator==(const PolicySpec&) const = default;
 };

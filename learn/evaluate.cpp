@@ -43,6 +43,7 @@ EvalOptions eval_options(const TaskConfig& task) {
   o.position = task.eval_position;
   o.speed = task.eval_speed;
   o.extf_k = task.extf_k;
+  o.extf_tilt = task.extf_tilt;
   return o;
 }
 
@@ -217,9 +218,11 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.last_step_us = now;
         float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
         float sp[3] = {target_a[0], target_a[1], target_a[2]};
-        neural_control::lean_setpoint(sp, d.board->topics().external_force_estimate.latest(), now,
-                                      static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
-        neural_control::build_observation(att.q, pos, vel, av.xyz, sp, o);
+        const msg::external_force_estimate_s& exf = d.board->topics().external_force_estimate.latest();
+        neural_control::lean_setpoint(sp, exf, now, static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
+        float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
+        neural_control::tilt_attitude(q, exf, now, static_cast<float>(robot.mass), static_cast<float>(opt.extf_tilt));
+        neural_control::build_observation(q, pos, vel, av.xyz, sp, o);
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.
         if (!d.controls) d.hold_yaw = neural_control::ned_heading(att.q);

@@ -38,6 +38,7 @@ struct EvalOptions {
   // deployed: the neural module's lean into the board estimator's external force estimate (NN_EXTF_K,
   // the task's extf_k, which training writes into the policy); 0: none.
   double extf_k = 0;
+  double extf_tilt = 0;  // deployed: the module's tilt into that estimate (NN_EXTF_TILT, the task's extf_tilt)
   // false: the CAPS spectral smoothness is not computed (NaN): most of an eval's cost, and no part of the
   // quality bar (training's periodic evals; the final one computes it).
   bool spectral_smoothness = true;

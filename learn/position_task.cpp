@@ -139,7 +139,7 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   history_.assign(static_cast<std::size_t>(n_) * history_len_ * 6, 0.f);
   episode_index_.assign(n_, 0);
   hold_heading_.assign(n_, 0.f);
-  if (task.extf_k > 0) force_est_.assign(3 * static_cast<std::size_t>(n_), 0.f);
+  if (task.extf_k > 0 || task.extf_tilt > 0) force_est_.assign(3 * static_cast<std::size_t>(n_), 0.f);
   judged_.assign(n_, 0);
   tripped_.assign(n_, 0);
   if (task.envelope_termination) {
@@ -240,16 +240,19 @@ void PositionEnv::update_force_estimate(int i, float dt) {
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   float target[3] = {0, 0, 0};
   const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
-  if (!force_est_.empty() &&
-      lean > 0.f)  // the neural module's lean (NN_EXTF_K), on the estimate of the step just flown
-    neural_control::lean_setpoint(target, force_est_.data() + 3 * static_cast<std::size_t>(i),
-                                  static_cast<float>(robot_.mass), static_cast<float>(task_.extf_k) / lean);
+  const float* force = force_est_.empty() ? nullptr : force_est_.data() + 3 * static_cast<std::size_t>(i);
+  if (force && task_.extf_k > 0 && lean > 0.f)  // the neural module's lean (NN_EXTF_K), on the last step's estimate
+    neural_control::lean_setpoint(target, force, static_cast<float>(robot_.mass),
+                                  static_cast<float>(task_.extf_k) / lean);
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
   float p_now[3], v_now[3], q[4], w[3];
   batch_state(*batch_, i, p_now, v_now, q, w);
   const float* h = history_.data() + (static_cast<std::size_t>(i) * history_len_ + obs_latency_[i]) * 6;
   const float p[3] = {h[0], h[1], h[2]};
   const float v[3] = {h[3], h[4], h[5]};
+  if (force && task_.extf_tilt > 0 && lean > 0.f)  // and its tilt (NN_EXTF_TILT)
+    neural_control::tilt_attitude(q, force, static_cast<float>(robot_.mass),
+                                  static_cast<float>(task_.extf_tilt) * lean);
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
   if (!noisy) {
     make_observation(target, p, v, q, w, o);

@@ -84,7 +84,7 @@ class PositionEnv : public VecEnv {
   std::vector<float> hold_heading_;
   long long env_steps_ = 0;       // summed over the envs: the wind curriculum's clock
   float wind_ramp_ = 1.f;         // the curriculum's share of the gusts now (1 without a ramp)
-  std::vector<float> force_est_;  // extf_k: 3 per env, the external force estimate, N, world NED
+  std::vector<float> force_est_;  // extf_k or extf_tilt: 3 per env, the external force estimate, N, world NED
   // The estimator's external force estimate (estimator/external_force_estimator.h) from the step just
   // simulated: the airframe mass x the specific force, minus the thrust asked for, low-passed.
   void update_force_estimate(int i, float dt);

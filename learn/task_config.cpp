@@ -99,6 +99,7 @@ TaskConfig parse_task_config(const std::string& text, const std::string& source)
   top.get("heading_slew_deg_s", c.heading_slew_deg_s, 0, 3600);
   top.get("extf_k", c.extf_k, 0, 100);
   top.get("extf_tau_s", c.extf_tau_s, 0.001, 10);
+  top.get("extf_tilt", c.extf_tilt, 0, 2);
   top.get("extf_with_wind_ramp", c.extf_with_wind_ramp);
   top.get("envelope_termination", c.envelope_termination);
   if (top.node()["envelope_margin"] && top.node()["envelope_margin"].IsScalar()) {

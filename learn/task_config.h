@@ -87,7 +87,11 @@ struct TaskConfig {
   // F estimated as the estimator does (mass x specific force - thrust, low-passed extf_tau_s, as EXF_TAU).
   // Written into the policy's metadata, where the module takes it from. 0: off.
   double extf_k = 0, extf_tau_s = 0.03;
-  bool extf_with_wind_ramp = false;  // the lean grows with the gusts' ramp (none before it starts)
+  // The module's tilt into that estimate (NN_EXTF_TILT): the attitude the policy sees relative to the tilt
+  // that holds extf_tilt x F (observation.h's tilt_attitude), in training and the deployed eval; written into
+  // the policy's metadata. 0: off.
+  double extf_tilt = 0;
+  bool extf_with_wind_ramp = false;  // the lean and the tilt grow with the gusts' ramp (none before it starts)
   // The neural module's safety envelope (its own code, the NN_* defaults, the nominal airframe) judges
   // every policy step on the true state from the episode's second step on; a fault ends the episode as a
   // crash. The deployed eval counts such a start as failed; on the vehicle it is a failover.

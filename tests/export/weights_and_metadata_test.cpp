@@ -154,6 +154,15 @@ TEST(PolicySpec, JsonRoundTripAndErrors) {
   std::string neg = exporter::to_json(lean);
   neg.replace(neg.find("\"extf_k\":10"), 12, "\"extf_k\":-1");
   EXPECT_NE(err(neg).find("spec.json.extf_k: must be >= 0"), std::string::npos) << err(neg);
+  // And the tilt into it, the same way.
+  EXPECT_EQ(exporter::to_json(s).find("extf_tilt"), std::string::npos);
+  exporter::PolicySpec tilt = s;
+  tilt.extf_tilt = 0.75;
+  EXPECT_NE(exporter::to_json(tilt).find("\"extf_tilt\":0.75"), std::string::npos) << exporter::to_json(tilt);
+  EXPECT_EQ(exporter::parse_policy_spec(exporter::to_json(tilt), "x"), tilt);
+  neg = exporter::to_json(tilt);
+  neg.replace(neg.find("\"extf_tilt\":0.75"), 16, "\"extf_tilt\":-1");
+  EXPECT_NE(err(neg).find("spec.json.extf_tilt: must be >= 0"), std::string::npos) << err(neg);
 }
 
 // The spec's text (nlohmann-json) gives back every double and string exactly: numbers that are no short

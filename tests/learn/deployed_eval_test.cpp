@@ -79,6 +79,17 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   int lean_changed = 0;
   for (size_t k = 1; k < lean.trace.size(); ++k) lean_changed += lean.trace[k][1] != lean.trace[k - 1][1];
   EXPECT_GT(lean_changed, 0.9 * lean.trace.size());
+  // Tilting into it (the task's extf_tilt): the attitude seen moves off the one flown, the position does not.
+  o.extf_k = 0;
+  o.extf_tilt = 1;
+  const EvalResult tilt = evaluate_position(s.robot, s.task, hover, o);
+  ASSERT_EQ(tilt.trace.size(), r.trace.size());
+  float most = 0;
+  for (size_t k = 0; k < r.trace.size(); ++k) {
+    EXPECT_EQ(tilt.trace[k][1], r.trace[k][1]) << "the same flight";
+    most = std::max(most, std::abs(tilt.trace[k][1 + 5] - r.trace[k][1 + 5]));
+  }
+  EXPECT_GT(most, 1e-3f) << "the drag and the rotors' lag of the tumbling starts, tilted into";
 }
 
 // The neural module scales the policy's newtons by the board estimator's hover thrust estimate; the

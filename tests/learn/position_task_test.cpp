@@ -287,6 +287,28 @@ TEST(PositionEnv, ExtfKLeansTheTargetIntoTheEstimatedForce) {
   for (float n : pushes(2)) EXPECT_EQ(n, 0.f) << "the ramp has not started: no lean";
 }
 
+// extf_tilt: the attitude the policy sees is relative to the tilt that holds the estimated force
+// (NN_EXTF_TILT); position, velocity and the flight itself stay as they were.
+TEST(PositionEnv, ExtfTiltTurnsTheAttitudeSeenIntoTheEstimatedForce) {
+  auto robot = nnfc::sim::load_robot_config(robot_path());
+  robot.disturbance.force_std = 0;
+  TaskConfig task = still_start_task();
+  task.randomization.wind_force_std = 2;
+  task.extf_tilt = 0;
+  const auto plain = hover_flight(robot, task, 8, 3, 100);
+  task.extf_tilt = 1;
+  const auto tilt = hover_flight(robot, task, 8, 3, 100);
+  float most = 0;
+  for (int i = 0; i < 8; ++i) {
+    for (int j : {0, 1, 2, 9, 10, 11}) EXPECT_EQ(tilt[i * kObsSize + j], plain[i * kObsSize + j]) << "the same flight";
+    // R02 and R12 of the body up axis (ENU): the tilt the policy sees.
+    most = std::max(most, std::hypot(tilt[i * kObsSize + 5] - plain[i * kObsSize + 5],
+                                     tilt[i * kObsSize + 8] - plain[i * kObsSize + 8]));
+  }
+  EXPECT_GT(most, 0.02f) << "gusts of 2 N std on the x500 tilt what it sees by about 0.12";
+  EXPECT_LT(most, 0.5f);
+}
+
 TEST(TaskConfig, ShippedConfigLoads) {
   const auto c = load_task_config(std::string(NNFC_SOURCE_DIR) + "/configs/tasks/position.yaml");
   EXPECT_GT(c.policy_rate_hz, 0);

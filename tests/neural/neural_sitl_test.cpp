@@ -183,43 +183,58 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
   EXPECT_GT(hover_error[1], hover_error[0] + 0.008);
 }
 
-// A steady push (1.5 N north, 1 N east: a breeze on the x500) in the neural mode's hold: the estimator's
-// external force estimate finds it, and the policy leans into it with the stiffness its metadata declares
-// (x500_ppo: extf_k 10, NN_EXTF_K's default -1) and keeps its point instead of being blown off it
-// (NN_EXTF_K 0).
+// A steady push (1.5 N north, 1 N east: a breeze on the x500) in the neural mode's hold, with the
+// parameters given set before take-off: the mean horizontal offset from the hold point over 2 s, after 4 s.
+namespace {
+double push_offset(std::initializer_list<std::pair<const char*, float>> params) {
+  Flight f;
+  for (const auto& [name, value] : params) EXPECT_EQ(f.sim->params().set(name, value), nnfc::core::ParamResult::Ok);
+  f.take_off();
+  EXPECT_TRUE(f.ok(f.sim->set_mode("neural")));
+  const auto hold = f.sim->vehicle().state().position;
+  f.sim->vehicle().set_external_wrench({1.5, 1.0, 0}, {0, 0, 0});
+  f.sim->run_for(4.0);
+  double sum = 0;
+  int n = 0;
+  f.sim->add_step_observer([&](const sitl::Sitl& s) {
+    sum += (s.vehicle().state().position - hold).head<2>().norm();
+    ++n;
+  });
+  f.sim->run_for(2.0);
+  EXPECT_EQ(f.mode(), f.neural->mode_id);
+  EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+  const msg::external_force_estimate_s& e = f.sim->topics().external_force_estimate.latest();
+  EXPECT_TRUE(e.valid);
+  EXPECT_NEAR(e.force[0], 1.5, 0.2);
+  EXPECT_NEAR(e.force[1], 1.0, 0.2);
+  EXPECT_NEAR(e.force[2], 0.0, 0.2);
+  return sum / n;
+}
+}  // namespace
+
+// The estimator's external force estimate finds the push, and the policy leans into it with the stiffness
+// its metadata declares (x500_ppo: extf_k 10, NN_EXTF_K's default -1) and keeps its point instead of being
+// blown off it (NN_EXTF_K 0).
 TEST(NeuralSitl, LeansIntoAnExternalForceAsItsPolicyDeclares) {
-  double offset[2] = {0, 0};
-  for (const bool lean : {false, true}) {
+  {
     Flight f;
     EXPECT_FLOAT_EQ(f.neural->module->policy().extf_k, 10.f) << "the default policy, x500_ppo";
-    if (!lean) {
-      ASSERT_EQ(f.sim->params().set("NN_EXTF_K", 0.f), nnfc::core::ParamResult::Ok);
-    }
-    f.take_off();
-    ASSERT_TRUE(f.ok(f.sim->set_mode("neural")));
-    const auto hold = f.sim->vehicle().state().position;
-    f.sim->vehicle().set_external_wrench({1.5, 1.0, 0}, {0, 0, 0});
-    f.sim->run_for(4.0);
-    double sum = 0;
-    int n = 0;
-    f.sim->add_step_observer([&](const sitl::Sitl& s) {
-      sum += (s.vehicle().state().position - hold).head<2>().norm();
-      ++n;
-    });
-    f.sim->run_for(2.0);
-    offset[lean] = sum / n;
-    EXPECT_EQ(f.mode(), f.neural->mode_id);
-    EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
-    const msg::external_force_estimate_s& e = f.sim->topics().external_force_estimate.latest();
-    EXPECT_TRUE(e.valid);
-    EXPECT_NEAR(e.force[0], 1.5, 0.2);
-    EXPECT_NEAR(e.force[1], 1.0, 0.2);
-    EXPECT_NEAR(e.force[2], 0.0, 0.2);
+    EXPECT_FLOAT_EQ(f.neural->module->policy().extf_tilt, 0.f) << "x500_ppo declares no tilt";
   }
-  std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (the policy's k) %.3f m\n",
-              offset[0], offset[1]);
-  EXPECT_GT(offset[0], 0.07);
-  EXPECT_LT(offset[1], offset[0] / 4);
+  const double off = push_offset({{"NN_EXTF_K", 0.f}}), lean = push_offset({});
+  std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (the policy's k) %.3f m\n", off,
+              lean);
+  EXPECT_GT(off, 0.07);
+  EXPECT_LT(lean, off / 4);
+}
+
+// The lean off and the tilt on (NN_EXTF_TILT 1): the policy sees itself level when it is tilted against the
+// push, and keeps its point too.
+TEST(NeuralSitl, TiltsIntoAnExternalForceWhenAsked) {
+  const double off = push_offset({{"NN_EXTF_K", 0.f}}), tilt = push_offset({{"NN_EXTF_K", 0.f}, {"NN_EXTF_TILT", 1.f}});
+  std::printf("1.8 N push, mean offset from the hold point: %.3f m, tilting into it %.3f m\n", off, tilt);
+  EXPECT_GT(off, 0.07);
+  EXPECT_LT(tilt, off / 4);
 }
 
 TEST(NeuralSitl, ModeSwitchRoundTrips) {

@@ -2,6 +2,7 @@
 // R_ENU = F P R_NED F^T, v_ENU = F P v_NED (CONVENTIONS.md) on random attitudes.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
@@ -102,4 +103,56 @@ TEST(NeuralObservation, MatchesPx4FormulaOnRandomAttitudes) {
     }
     ASSERT_NEAR(nc::cos_tilt(q), R(2, 2), 1e-5);
   }
+}
+
+// NN_EXTF_TILT: the attitude the policy sees is relative to the tilt that holds the external force at hover
+// (thrust along -body z against mass g down plus the push). Expected attitudes from Eigen's axis-angle,
+// not from the code under test: nose up by atan(F / (m g)) holds a push north, right side up one east.
+TEST(NeuralObservation, TiltIntoAForceSeesTheAttitudeThatHoldsItAsLevel) {
+  const float m = 1.5f, g = 9.80665f;
+  auto quat = [](const Eigen::Quaternionf& e) { return std::array<float, 4>{e.w(), e.x(), e.y(), e.z()}; };
+  auto expect_quat = [](const float q[4], const Eigen::Quaternionf& want, const char* what) {
+    const float dot = q[0] * want.w() + q[1] * want.x() + q[2] * want.y() + q[3] * want.z();
+    EXPECT_NEAR(std::abs(dot), 1.f, 1e-6f) << what;
+  };
+  const float north[3] = {2.f, 0.f, 0.f}, east[3] = {0.f, 2.f, 0.f};
+  const float th = std::atan2(2.f, m * g);
+  auto q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitY())));
+  nc::tilt_attitude(q.data(), north, m, 1.f);
+  expect_quat(q.data(), Eigen::Quaternionf::Identity(), "nose up into a push north: level");
+  q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(-th, Eigen::Vector3f::UnitX())));
+  nc::tilt_attitude(q.data(), east, m, 1.f);
+  expect_quat(q.data(), Eigen::Quaternionf::Identity(), "left side down into a push east: level");
+  // Facing east, the same push north: the tilt is about the world's axis, the heading stays.
+  const Eigen::Quaternionf yaw(Eigen::AngleAxisf(1.5707963f, Eigen::Vector3f::UnitZ()));
+  q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitY())) * yaw);
+  nc::tilt_attitude(q.data(), north, m, 1.f);
+  expect_quat(q.data(), yaw, "facing east, tilted into the push: level, facing east");
+  // Half the gain: half the push held; a level vehicle sees itself tilted the other way.
+  q = {1, 0, 0, 0};
+  nc::tilt_attitude(q.data(), north, m, 0.5f);
+  expect_quat(q.data(), Eigen::Quaternionf(Eigen::AngleAxisf(-std::atan2(1.f, m * g), Eigen::Vector3f::UnitY())),
+              "gain 0.5");
+  // A wild estimate (100 N) holds at most kMaxExtfTilt per axis.
+  const float wild[3] = {100.f, -100.f, 50.f};
+  q = {1, 0, 0, 0};
+  nc::tilt_attitude(q.data(), wild, m, 1.f);
+  const Eigen::Vector3f down = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).conjugate() * Eigen::Vector3f::UnitZ();
+  EXPECT_NEAR(down.x() / down.z(), nc::kMaxExtfTilt, 1e-5f);
+  EXPECT_NEAR(down.y() / down.z(), -nc::kMaxExtfTilt, 1e-5f);
+  // From the estimator's topic: only a valid, fresh estimate and a gain > 0 tilt anything.
+  nnfc::msg::external_force_estimate_s f{};
+  f.timestamp = 1000000;
+  f.force[0] = 2.f;
+  f.valid = true;
+  auto seen = [&](uint64_t now, float gain) {
+    float qq[4] = {1, 0, 0, 0};
+    nc::tilt_attitude(qq, f, now, m, gain);
+    return qq[2];
+  };
+  EXPECT_LT(seen(1000000 + nnfc::msg::external_force_estimate_s::kStaleAfterUs, 1.f), -0.01f);
+  EXPECT_EQ(seen(1000001 + nnfc::msg::external_force_estimate_s::kStaleAfterUs, 1.f), 0.f) << "stale";
+  EXPECT_EQ(seen(1000000, 0.f), 0.f) << "off";
+  f.valid = false;
+  EXPECT_EQ(seen(1000000, 1.f), 0.f) << "invalid";
 }

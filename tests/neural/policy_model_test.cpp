@@ -51,6 +51,11 @@ TEST(NeuralPolicyModel, SpecReadFromNnfcMetadata) {
   nt::AlignedBlob lean = nt::constant_policy({0, 0, 0, 0}, &spec);
   EXPECT_EQ(check(lean, &info), nullptr);
   EXPECT_FLOAT_EQ(info.extf_k, 7.5f) << "the lean into the external force it was trained with";
+  EXPECT_FLOAT_EQ(info.extf_tilt, 0.f) << "no tilt declared";
+  spec.extf_tilt = 0.75;
+  nt::AlignedBlob tilt = nt::constant_policy({0, 0, 0, 0}, &spec);
+  EXPECT_EQ(check(tilt, &info), nullptr);
+  EXPECT_FLOAT_EQ(info.extf_tilt, 0.75f) << "the tilt into the external force it was trained with";
 }
 
 TEST(NeuralPolicyModel, WrongShapesRefusedWithNumbers) {

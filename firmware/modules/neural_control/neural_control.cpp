@@ -87,10 +87,13 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   // Leaning into a push (NN_EXTF_K, by default the policy's metadata extf_k): the policy sees the horizontal setpoint
   // moved by -F / (m k), so that its position loop, of stiffness k, answers the estimated external force F as it
   // happens instead of after F has moved the vehicle. The envelope judges the flight against that setpoint too.
-  lean_setpoint(sp, ctx_.topics.external_force_estimate.latest(), now, ctx_.airframe.mass,
-                extf_k_ < 0.f ? policy_.extf_k : extf_k_);
+  const msg::external_force_estimate_s& exf = ctx_.topics.external_force_estimate.latest();
+  lean_setpoint(sp, exf, now, ctx_.airframe.mass, extf_k_ < 0.f ? policy_.extf_k : extf_k_);
+  // Tilting into it (NN_EXTF_TILT): the policy sees the attitude relative to the tilt that holds F.
+  float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
+  tilt_attitude(q, exf, now, ctx_.airframe.mass, extf_tilt_ < 0.f ? policy_.extf_tilt : extf_tilt_);
   float* obs = report_.observation;
-  build_observation(att.q, pos, vel, angvel.xyz, sp, obs);
+  build_observation(q, pos, vel, angvel.xyz, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.
   rotate_observation_heading(obs, enu_yaw_of_ned_heading(hold_yaw_));
   for (int i = 0; i < kObservationSize; ++i)

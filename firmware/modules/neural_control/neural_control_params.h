@@ -42,6 +42,8 @@ inline constexpr core::ParamDef kParams[] = {
      NNFC_PARAM_TEXT("the heading the policy holds follows the setpoint yaw at most this fast (0: at once)")},
     {"NN_EXTF_K", ParamType::Float, -1.f, -1.f, 100.f, "1/s^2",
      NNFC_PARAM_TEXT("lean into the external force estimate with this stiffness (-1: the policy's, 0: off)")},
+    {"NN_EXTF_TILT", ParamType::Float, -1.f, -1.f, 2.f, "",
+     NNFC_PARAM_TEXT("tilt the attitude the policy sees into this x the force estimate (-1: the policy's, 0: off)")},
     core::kThrMdlFacParam,
 };
 

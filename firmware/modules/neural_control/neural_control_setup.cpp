@@ -138,6 +138,7 @@ void NeuralControl::update_params() {
   thr_mdl_fac_ = v("THR_MDL_FAC");
   yaw_slew_ = v("NN_YAW_SLEW") * (core::kPi / 180.f);
   extf_k_ = v("NN_EXTF_K");
+  extf_tilt_ = v("NN_EXTF_TILT");
   publish_status();  // NN_MIN_HGT may have changed
 }
 

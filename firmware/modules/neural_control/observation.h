@@ -90,11 +90,40 @@ inline constexpr float kMaxExtfShiftM = 1.f;
 inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, float k) {
   for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(force_ned[i] / (mass * k), -kMaxExtfShiftM, kMaxExtfShiftM);
 }
-// The same from the estimator's topic, as the module and the deployed eval take it: only with k > 0 and a
-// valid estimate no older than its kStaleAfterUs at `now_us`.
+// The estimator's topic as the module and the deployed eval take it: a valid estimate no older than its
+// kStaleAfterUs at `now_us`, else none.
+inline bool force_usable(const msg::external_force_estimate_s& f, uint64_t now_us) {
+  return f.valid && now_us - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs;
+}
 inline void lean_setpoint(float sp[3], const msg::external_force_estimate_s& f, uint64_t now_us, float mass, float k) {
-  if (k > 0.f && f.valid && now_us - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs)
-    lean_setpoint(sp, f.force, mass, k);
+  if (k > 0.f && force_usable(f, now_us)) lean_setpoint(sp, f.force, mass, k);
+}
+
+// Tilting into a push (NN_EXTF_TILT): the attitude q (body FRD -> NED) the policy sees is pre-rotated by
+// the tilt that holds gain x the estimated horizontal force F at hover: q_seen = conj(q_c) q, q_c the
+// shortest rotation from NED down to (gain F_x, gain F_y, mass g). A policy holding level in what it sees
+// then leans its thrust against F as fast as its attitude loop turns, where the setpoint lean above waits
+// for its position loop. Any policy, none trained for it (models/README.md: PX4's in gusts). At most
+// kMaxExtfTilt (tan) per axis, against a wrong estimate.
+inline constexpr float kMaxExtfTilt = 0.5f;  // tan(26.6 deg): a 6 N push on the x500
+inline void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
+  const float w = mass * core::kGravity;
+  const float hx = core::clamp(gain * force_ned[0], -kMaxExtfTilt * w, kMaxExtfTilt * w);
+  const float hy = core::clamp(gain * force_ned[1], -kMaxExtfTilt * w, kMaxExtfTilt * w);
+  // q_c = (s, -hy, hx, 0) / sqrt(2 n s) with n = |(hx, hy, w)|, s = n + w (> 0); written out, its conjugate
+  // (a, b, c, 0) times q: a fifth of the flash of the general Quat::from_two_vectors and product.
+  const float n = sqrtf(hx * hx + hy * hy + w * w), s = n + w;
+  const float r = 1.f / sqrtf(2.f * n * s);
+  const float a = s * r, b = hy * r, c = -hx * r;
+  const float qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+  q[0] = a * qw - b * qx - c * qy;
+  q[1] = a * qx + b * qw + c * qz;
+  q[2] = a * qy - b * qz + c * qw;
+  q[3] = a * qz + b * qy - c * qx;
+}
+inline void tilt_attitude(float q[4], const msg::external_force_estimate_s& f, uint64_t now_us, float mass,
+                          float gain) {
+  if (gain > 0.f && force_usable(f, now_us)) tilt_attitude(q, f.force, mass, gain);
 }
 
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.

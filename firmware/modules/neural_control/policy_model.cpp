@@ -114,6 +114,7 @@ const char* check_policy_model(const nn::ModelBase& model, PolicyInfo* info, cha
     float rate = 0;
     if (json_number(json, m.size, "rate_hz", &rate) && rate > 0) p.rate_hz = rate;
     if (json_number(json, m.size, "extf_k", &rate) && rate > 0) p.extf_k = rate;
+    if (json_number(json, m.size, "extf_tilt", &rate) && rate > 0) p.extf_tilt = rate;
     break;
   }
   if (info) *info = p;

@@ -15,8 +15,9 @@ inline constexpr const char* kPolicyMetadataName = "nnfc_policy";
 struct PolicyInfo {
   ThrustSpec thrust;
   bool spec_from_metadata = false;
-  float rate_hz = 0.f;  // from the metadata; 0 if not given
-  float extf_k = 0.f;   // the lean into the external force it was trained with (metadata extf_k); 0: none
+  float rate_hz = 0.f;    // from the metadata; 0 if not given
+  float extf_k = 0.f;     // the lean into the external force it was trained with (metadata extf_k); 0: none
+  float extf_tilt = 0.f;  // the tilt into it it was trained with (metadata extf_tilt); 0: none
 };
 
 // nullptr if `model` fits; else why not (static text, e.g. "input 0 has 12 elements, the policy needs 15").
