@@ -91,6 +91,7 @@ struct DeployedStart {
   float dt = 0;
   float hold_yaw = 0;  // NED heading the policy holds: the estimate's at entry, then NN_YAW_SLEW toward the target's
   float pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
+  float sp[3] = {0, 0, 0};  // the target as the policy sees it (leaned), which the module's envelope judges
   double t0 = 0;
   int last_outside = -1, controls = 0;  // control step index of the last sample outside the tolerance
   double hover_sum = 0, min_after = 1e9;
@@ -217,7 +218,8 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         d.dt = d.controls ? static_cast<float>(now - d.last_step_us) * 1e-6f : 0.f;
         d.last_step_us = now;
         float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
-        float sp[3] = {target_a[0], target_a[1], target_a[2]};
+        float* sp = d.sp;
+        std::copy_n(target_a, 3, sp);
         const msg::external_force_estimate_s& exf = d.board->topics().external_force_estimate.latest();
         neural_control::lean_setpoint(sp, exf, now, static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
         float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
@@ -276,7 +278,7 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
       // unless a state check of this step faulted already; the first fault is recorded, at this step.
       if (opt.envelope && d.fault == neural_control::Fault::kNone)
         d.fault = !finite ? neural_control::Fault::kNonFiniteOutput
-                          : d.envelope.check_command(d.pos, d.vel, target_a, thrust, d.dt);
+                          : d.envelope.check_command(d.pos, d.vel, d.sp, thrust, d.dt);
       if (d.fault != neural_control::Fault::kNone && r.per_start[i].envelope_fault == 0) {
         r.per_start[i].envelope_fault = static_cast<int>(d.fault);
         r.per_start[i].envelope_fault_s = t;

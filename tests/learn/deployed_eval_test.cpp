@@ -215,6 +215,20 @@ TEST(DeployedEval, TheNeuralModulesEnvelopeJudgesEveryStart) {
   }
   // The hover policy under that floor is no fault; without the envelope the falling flights trip nothing.
   EXPECT_EQ(evaluate_position(s.robot, s.task, hover, o).envelope_trips, 0);
+  // The envelope judges the target as the policy sees it, leaned into the force estimate, as the module's
+  // does: a lean as soft as k 0.001 reads the accelerometer's bias (0.05 m/s^2 std) as a push and moves the
+  // target up to 1 m per axis off the hover, beyond an NN_MAX_POS_ERR of 0.3 m.
+  nnfc::core::Params tight;
+  ASSERT_EQ(tight.add(nnfc::neural_control::kParams), nnfc::core::ParamResult::Ok);
+  ASSERT_EQ(tight.set("NN_MAX_POS_ERR", 0.3f), nnfc::core::ParamResult::Ok);
+  o.envelope_params = &tight;
+  EXPECT_EQ(evaluate_position(s.robot, s.task, hover, o).envelope_trips, 0) << "no lean";
+  o.extf_k = 0.001;
+  const EvalResult leaned = evaluate_position(s.robot, s.task, hover, o);
+  EXPECT_EQ(leaned.envelope_trips, o.starts);
+  for (const auto& st : leaned.per_start) EXPECT_EQ(st.envelope_fault, static_cast<int>(Fault::kPositionErrorLimit));
+  o.extf_k = 0;
+  o.envelope_params = &p;
   o.envelope = false;
   const EvalResult off = evaluate_position(s.robot, s.task, off_motors, o);
   EXPECT_EQ(off.envelope_trips, 0);
