@@ -185,7 +185,7 @@ int run_export(const ExportArgs& a) {
     const Px4ActionMapping p = fit_px4_action_mapping(*net.policy, motor);
     write_px4_export(a.px4, model, p,
                      robot->name + " policy from " + std::filesystem::path(a.weights).filename().string(),
-                     mc.thrust_curve_factor);
+                     mc.thrust_curve_factor, &*net.policy);
     std::printf(
         "wrote %s/{control_net.cpp,control_net.hpp,nnfc_policy.params,README.md}: MC_NN_THRST_COEF %.4f, "
         "MC_NN_MIN_RPM %d, MC_NN_MAX_RPM %d, THR_MDL_FAC %.4f; thrust within %.3f N of nnfc's mapping (%.1f%% of "

@@ -183,7 +183,7 @@ std::vector<std::string> px4_incompatibilities(std::span<const uint8_t> model) {
 }
 
 void write_px4_export(const std::string& dir, std::span<const uint8_t> model, const Px4ActionMapping& p,
-                      const std::string& description, double own_curve) {
+                      const std::string& description, double own_curve, const PolicySpec* spec) {
   const auto why = px4_incompatibilities(model);
   if (!why.empty()) {
     std::string msg = "mc_nn_control cannot run this model:";
@@ -226,6 +226,21 @@ void write_px4_export(const std::string& dir, std::span<const uint8_t> model, co
                 "do is %.3f N at worst.\n",
                 p.thrust_coef, p.min_rpm, p.max_rpm, p.thr_mdl_fac, p.worst_error_n, p.worst_at_action, p.rms_error_n,
                 p.hover_error_n, own_curve, p.own_curve_worst_error_n);
+  // What nnfc's neural module adds to the observation from the external force estimate, which PX4's lacks.
+  std::string wind;
+  if (spec && (spec->extf_k > 0 || spec->extf_tilt > 0)) {
+    std::string declared;
+    for (const auto& [name, v] : {std::pair{"extf_k", spec->extf_k}, std::pair{"extf_tilt", spec->extf_tilt}}) {
+      if (!(v > 0)) continue;
+      char b[48];
+      std::snprintf(b, sizeof b, "%s%s %g", declared.empty() ? "" : ", ", name, v);
+      declared += b;
+    }
+    wind = "\nThe policy was trained leaning into the estimated external force (nnfc_policy metadata: " + declared +
+           "):\nnnfc's neural mode moves its setpoint or tilts its attitude by that estimate; mc_nn_control has no\n"
+           "such input. It flies there as on nnfc with NN_EXTF_K and NN_EXTF_TILT 0: held the same in still air,\n"
+           "blown further off in wind.\n";
+  }
   write_file(
       (d / "README.md").string(),
       "# " + description +
@@ -243,7 +258,8 @@ void write_px4_export(const std::string& dir, std::span<const uint8_t> model, co
           residual +
           (p.min_rpm > 0 ? "\nMC_NN_MIN_RPM is above 0: this needs a module that clamps x at 0 (actions_rescale.hpp); "
                            "older\nversions command below zero under it, which PX4's output treats as disarmed.\n"
-                         : ""));
+                         : "") +
+          wind);
 }
 
 }  // namespace nnfc::exporter

@@ -78,9 +78,10 @@ Px4ActionMapping fit_px4_action_mapping(const PolicySpec& spec, const Px4Motor& 
 std::vector<std::string> px4_incompatibilities(std::span<const uint8_t> model);
 
 // Writes control_net.cpp / control_net.hpp, nnfc_policy.params (QGroundControl's parameter file format)
-// and README.md into dir (motor_thrust_curve: the vehicle's own THR_MDL_FAC, for the README's comparison).
+// and README.md into dir (motor_thrust_curve: the vehicle's own THR_MDL_FAC, for the README's comparison;
+// spec, where given: the policy's, whose lean or tilt into the external force the README says PX4 lacks).
 // Throws on incompatibilities, naming them.
 void write_px4_export(const std::string& dir, std::span<const uint8_t> model, const Px4ActionMapping& mapping,
-                      const std::string& description, double motor_thrust_curve);
+                      const std::string& description, double motor_thrust_curve, const PolicySpec* spec = nullptr);
 
 }  // namespace nnfc::exporter

@@ -126,6 +126,21 @@ TEST(Px4Export, WritesTheModulesFilesWithTheModelBytes) {
   EXPECT_NE(q.str().find("1\t1\tMC_NN_MIN_RPM\t10\t6"), std::string::npos);
   EXPECT_NE(q.str().find("1\t1\tMC_NN_MAX_RPM\t15000\t6"), std::string::npos);
   EXPECT_NE(q.str().find("1\t1\tTHR_MDL_FAC\t0.8000\t9"), std::string::npos);
+  auto readme = [&] {
+    std::ifstream f(dir + "/README.md");
+    std::stringstream r;
+    r << f.rdbuf();
+    return r.str();
+  };
+  EXPECT_EQ(readme().find("leaning into"), std::string::npos) << "no spec, nothing said";
+  // A policy trained leaning into the wind: PX4's module has no such input, and the README says so.
+  exporter::PolicySpec spec = exporter::x500_policy_spec();
+  exporter::write_px4_export(dir, model, p, "test", 1.0, &spec);
+  EXPECT_EQ(readme().find("leaning into"), std::string::npos) << "a policy that declares neither";
+  spec.extf_k = 10;
+  spec.extf_tilt = 0.5;
+  exporter::write_px4_export(dir, model, p, "test", 1.0, &spec);
+  EXPECT_NE(readme().find("(nnfc_policy metadata: extf_k 10, extf_tilt 0.5):"), std::string::npos) << readme();
 }
 
 }  // namespace
