@@ -220,10 +220,10 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         float* o = obs.data() + static_cast<std::size_t>(i) * kObsSize;
         float* sp = d.sp;
         std::copy_n(target_a, 3, sp);
-        const msg::external_force_estimate_s& exf = d.board->topics().external_force_estimate.latest();
-        neural_control::lean_setpoint(sp, exf, now, static_cast<float>(robot.mass), static_cast<float>(opt.extf_k));
         float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
-        neural_control::tilt_attitude(q, exf, now, static_cast<float>(robot.mass), static_cast<float>(opt.extf_tilt));
+        d.envelope.set_external_force(neural_control::apply_external_force(
+            d.board->topics().external_force_estimate.latest(), now, static_cast<float>(robot.mass),
+            static_cast<float>(opt.extf_k), static_cast<float>(opt.extf_tilt), sp, q));
         neural_control::build_observation(q, pos, vel, av.xyz, sp, o);
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.

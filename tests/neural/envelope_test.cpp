@@ -382,6 +382,41 @@ TEST(Envelope, TiltedThrustMovesThePredictedStop) {
   }
 }
 
+// Tilted into a push that the tilt holds (thrust east of m g tan(tilt), the push as much west): the vehicle
+// stays, and with the estimate given the prediction no longer takes it for one accelerating east. A level
+// vehicle under the same push is predicted to drift with it; a wild estimate counts as at most g / 2.
+TEST(Envelope, AnExternalForceMovesThePredictedStop) {
+  const float tilt = deg(25), limit = 0.1f;
+  auto stop_error = [&](float tilt_rad, const float* force) {
+    Rig r;
+    r.set("NN_MAX_POS_ERR", limit);
+    r.q[0] = std::cos(tilt_rad / 2), r.q[1] = std::sin(tilt_rad / 2);
+    EXPECT_EQ(r.env.check_state(r.q, r.vel, r.rates, kDt), nc::Fault::kNone);
+    r.env.set_external_force(force);
+    const nc::Fault f = r.settle(r.hover() / std::cos(tilt_rad));
+    return std::pair{f, std::sqrt(r.env.figures().stop_error_sq)};
+  };
+  const float m = Rig().airframe.mass;
+  const float held[3] = {0.f, -m * kG * std::tan(tilt), 0.f};
+  const auto [blind_fault, blind] = stop_error(tilt, nullptr);
+  const auto [aware_fault, aware] = stop_error(tilt, held);
+  EXPECT_EQ(blind_fault, nc::Fault::kPositionErrorLimit);
+  EXPECT_EQ(aware_fault, nc::Fault::kNone);
+  EXPECT_LT(aware, 0.3f * blind) << blind;
+  const float level = stop_error(0.f, held).second;
+  EXPECT_GT(level, 0.02f) << "a level vehicle drifts with the push until the cascade stops it";
+  const float wild[3] = {0.f, -100.f * m * kG, 0.f}, half_g[3] = {0.f, -0.5f * m * kG, 0.f};
+  EXPECT_FLOAT_EQ(stop_error(0.f, wild).second, stop_error(0.f, half_g).second);
+  EXPECT_NEAR(stop_error(0.f, nullptr).second, 0.f, 1e-3f);
+  // A new entry into the mode forgets it until the module sets it again.
+  Rig r;
+  r.env.set_external_force(held);
+  r.env.reset(0.f);
+  ASSERT_EQ(r.state(), nc::Fault::kNone);
+  EXPECT_EQ(r.settle(r.hover()), nc::Fault::kNone);
+  EXPECT_NEAR(std::sqrt(r.env.figures().stop_error_sq), 0.f, 1e-3f);
+}
+
 TEST(Envelope, SustainedThrustOutsideTheBand) {
   Rig r;
   r.configure(50.f);  // far above the floor (the takeoff point 51 m below)

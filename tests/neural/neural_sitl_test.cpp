@@ -184,20 +184,26 @@ TEST(NeuralSitl, HoverThrustEstimateFliesAHeavierVehicleAsTheModelOne) {
 }
 
 // A steady push (1.5 N north, 1 N east: a breeze on the x500) in the neural mode's hold, with the
-// parameters given set before take-off: the mean horizontal offset from the hold point over 2 s, after 4 s.
+// parameters given set before take-off: the mean horizontal offset from the hold point over 2 s, after 4 s,
+// and the mean distance of the envelope's predicted stop from the setpoint over those 2 s.
 namespace {
-double push_offset(std::initializer_list<std::pair<const char*, float>> params) {
+struct Pushed {
+  double offset = 0, stop_error = 0;
+};
+Pushed push_offset(std::initializer_list<std::pair<const char*, float>> params,
+                   const Eigen::Vector3f& push = {1.5f, 1.0f, 0.f}, bool check_estimate = true) {
   Flight f;
   for (const auto& [name, value] : params) EXPECT_EQ(f.sim->params().set(name, value), nnfc::core::ParamResult::Ok);
   f.take_off();
   EXPECT_TRUE(f.ok(f.sim->set_mode("neural")));
   const auto hold = f.sim->vehicle().state().position;
-  f.sim->vehicle().set_external_wrench({1.5, 1.0, 0}, {0, 0, 0});
+  f.sim->vehicle().set_external_wrench(push, {0, 0, 0});
   f.sim->run_for(4.0);
-  double sum = 0;
+  double sum = 0, stop = 0;
   int n = 0;
   f.sim->add_step_observer([&](const sitl::Sitl& s) {
     sum += (s.vehicle().state().position - hold).head<2>().norm();
+    stop += std::sqrt(f.neural->module->envelope().figures().stop_error_sq);
     ++n;
   });
   f.sim->run_for(2.0);
@@ -205,10 +211,10 @@ double push_offset(std::initializer_list<std::pair<const char*, float>> params) 
   EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
   const msg::external_force_estimate_s& e = f.sim->topics().external_force_estimate.latest();
   EXPECT_TRUE(e.valid);
-  EXPECT_NEAR(e.force[0], 1.5, 0.2);
-  EXPECT_NEAR(e.force[1], 1.0, 0.2);
-  EXPECT_NEAR(e.force[2], 0.0, 0.2);
-  return sum / n;
+  if (check_estimate) {
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(e.force[i], push[i], 0.2) << i;
+  }
+  return {sum / n, stop / n};
 }
 }  // namespace
 
@@ -221,7 +227,7 @@ TEST(NeuralSitl, LeansIntoAnExternalForceAsItsPolicyDeclares) {
     EXPECT_FLOAT_EQ(f.neural->module->policy().extf_k, 10.f) << "the default policy, x500_ppo";
     EXPECT_FLOAT_EQ(f.neural->module->policy().extf_tilt, 0.f) << "x500_ppo declares no tilt";
   }
-  const double off = push_offset({{"NN_EXTF_K", 0.f}}), lean = push_offset({});
+  const double off = push_offset({{"NN_EXTF_K", 0.f}}).offset, lean = push_offset({}).offset;
   std::printf("1.8 N push, mean offset from the hold point: %.3f m, leaning into it (the policy's k) %.3f m\n", off,
               lean);
   EXPECT_GT(off, 0.07);
@@ -231,10 +237,20 @@ TEST(NeuralSitl, LeansIntoAnExternalForceAsItsPolicyDeclares) {
 // The lean off and the tilt on (NN_EXTF_TILT 1): the policy sees itself level when it is tilted against the
 // push, and keeps its point too.
 TEST(NeuralSitl, TiltsIntoAnExternalForceWhenAsked) {
-  const double off = push_offset({{"NN_EXTF_K", 0.f}}), tilt = push_offset({{"NN_EXTF_K", 0.f}, {"NN_EXTF_TILT", 1.f}});
-  std::printf("1.8 N push, mean offset from the hold point: %.3f m, tilting into it %.3f m\n", off, tilt);
+  const double off = push_offset({{"NN_EXTF_K", 0.f}}).offset;
+  const Pushed tilt = push_offset({{"NN_EXTF_K", 0.f}, {"NN_EXTF_TILT", 1.f}});
+  std::printf(
+      "1.8 N push, mean offset from the hold point: %.3f m, tilting into it %.3f m (predicted stop %.3f m off)\n", off,
+      tilt.offset, tilt.stop_error);
   EXPECT_GT(off, 0.07);
-  EXPECT_LT(tilt, off / 4);
+  EXPECT_LT(tilt.offset, off / 4);
+  // The envelope's prediction knows the push too (the module hands it the estimate): held in place against
+  // 4 N (14 deg of tilt), the vehicle is not predicted to run off along its tilt. (The estimate is off by
+  // 0.9 N there: the hover thrust estimator takes the push's share along body z, F sin(tilt), for thrust.)
+  const Pushed strong = push_offset({{"NN_EXTF_K", 0.f}, {"NN_EXTF_TILT", 1.f}}, {4.f, 0.f, 0.f}, false);
+  std::printf("4 N push, tilting into it: %.3f m off, predicted stop %.3f m off\n", strong.offset, strong.stop_error);
+  EXPECT_LT(strong.offset, 0.03);
+  EXPECT_LT(strong.stop_error, 0.03);
 }
 
 TEST(NeuralSitl, ModeSwitchRoundTrips) {

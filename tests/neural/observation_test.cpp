@@ -140,19 +140,41 @@ TEST(NeuralObservation, TiltIntoAForceSeesTheAttitudeThatHoldsItAsLevel) {
   const Eigen::Vector3f down = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).conjugate() * Eigen::Vector3f::UnitZ();
   EXPECT_NEAR(down.x() / down.z(), nc::kMaxExtfTilt, 1e-5f);
   EXPECT_NEAR(down.y() / down.z(), -nc::kMaxExtfTilt, 1e-5f);
-  // From the estimator's topic: only a valid, fresh estimate and a gain > 0 tilt anything.
+}
+
+// From the estimator's topic (module and deployed eval): only a valid, fresh estimate leans (k > 0) or tilts
+// (gain > 0) anything, and only it reaches the envelope.
+TEST(NeuralObservation, AnExternalForceEstimateOnlyWhenValidAndFresh) {
+  const float m = 1.5f;
   nnfc::msg::external_force_estimate_s f{};
   f.timestamp = 1000000;
   f.force[0] = 2.f;
   f.valid = true;
-  auto seen = [&](uint64_t now, float gain) {
-    float qq[4] = {1, 0, 0, 0};
-    nc::tilt_attitude(qq, f, now, m, gain);
-    return qq[2];
+  struct Seen {
+    const float* force;
+    float sp_x, q_y;
   };
-  EXPECT_LT(seen(1000000 + nnfc::msg::external_force_estimate_s::kStaleAfterUs, 1.f), -0.01f);
-  EXPECT_EQ(seen(1000001 + nnfc::msg::external_force_estimate_s::kStaleAfterUs, 1.f), 0.f) << "stale";
-  EXPECT_EQ(seen(1000000, 0.f), 0.f) << "off";
+  auto seen = [&](uint64_t now, float k, float gain) {
+    float sp[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
+    const float* force = nc::apply_external_force(f, now, m, k, gain, sp, q);
+    return Seen{force, sp[0], q[2]};
+  };
+  const uint64_t last = 1000000 + nnfc::msg::external_force_estimate_s::kStaleAfterUs;
+  Seen s = seen(last, 10.f, 1.f);
+  EXPECT_EQ(s.force, f.force);
+  EXPECT_NEAR(s.sp_x, -2.f / (m * 10.f), 1e-6f) << "leaned against the push";
+  EXPECT_LT(s.q_y, -0.01f) << "tilted";
+  s = seen(last, 0.f, 0.f);
+  EXPECT_EQ(s.force, f.force) << "the envelope takes it with the lean and tilt off";
+  EXPECT_EQ(s.sp_x, 0.f);
+  EXPECT_EQ(s.q_y, 0.f);
+  s = seen(last + 1, 10.f, 1.f);
+  EXPECT_EQ(s.force, nullptr) << "stale";
+  EXPECT_EQ(s.sp_x, 0.f);
+  EXPECT_EQ(s.q_y, 0.f);
   f.valid = false;
-  EXPECT_EQ(seen(1000000, 1.f), 0.f) << "invalid";
+  s = seen(1000000, 10.f, 1.f);
+  EXPECT_EQ(s.force, nullptr) << "invalid";
+  EXPECT_EQ(s.sp_x, 0.f);
+  EXPECT_EQ(s.q_y, 0.f);
 }

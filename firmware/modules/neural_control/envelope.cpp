@@ -89,6 +89,7 @@ void Envelope::reset(float home_z) {
   outside_time_ = 0;
   rates_f_[0] = rates_f_[1] = rates_f_[2] = 0;
   ang_acc_f_[0] = ang_acc_f_[1] = 0;
+  ext_a_[0] = ext_a_[1] = 0;
   two_inv_sin_tilt_ = 0;
   lean_[0] = lean_[1] = 0;
   cos_tilt_ = 1;
@@ -168,6 +169,11 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
   return Fault::kNone;
 }
 
+void Envelope::set_external_force(const float* f) {
+  const float most = 0.5f * core::kGravity;
+  for (int i = 0; i < 2; ++i) ext_a_[i] = f ? core::clamp(f[i] * inv_mass_, -most, most) : 0.f;
+}
+
 Fault Envelope::check_command(const float pos[3], const float vel[3], const float sp[3], const float thrust[4],
                               float dt) {
   // Inputs into registers first (the filters' stores could alias them).
@@ -202,10 +208,12 @@ Fault Envelope::check_command(const float pos[3], const float vel[3], const floa
   const float t = react_t_, ht2 = half_react_t2_;
   const float k = thrust_f * two_inv_mass_;
   const float a_t = k * t + half_lv, a_ht2 = k * ht2;
-  const float v1x = vx - h02 * a_t, v1y = vy - h12 * a_t;  // halfway through the levelling
-  float sx = px + vx * t - h02 * a_ht2 + v1x * tl;
-  float sy = py + vy * t - h12 * a_ht2 + v1y * tl;
-  const float v2x = v1x - h02 * half_lv, v2y = v1y - h12 * half_lv;
+  // The external force's acceleration acts through the reaction time and the levelling too.
+  const float ax = ext_a_[0], ay = ext_a_[1], hl = 0.5f * tl, te = t + hl;
+  const float v1x = vx - h02 * a_t + ax * te, v1y = vy - h12 * a_t + ay * te;  // halfway through the levelling
+  float sx = px + vx * t - h02 * a_ht2 + ax * ht2 + v1x * tl;
+  float sy = py + vy * t - h12 * a_ht2 + ay * ht2 + v1y * tl;
+  const float v2x = v1x - h02 * half_lv + ax * hl, v2y = v1y - h12 * half_lv + ay * hl;
   const float acc_z = core::kGravity - 0.5f * k * c;
   const float v2z = vz + acc_z * t;
   float sz = pz + vz * t + acc_z * ht2;

@@ -97,6 +97,11 @@ class Envelope {
   // thrust: the policy's thrust per motor this step (N, motors in the airframe's order, 4 of them); pos,
   // vel, setpoint NED; dt as above.
   Fault check_command(const float pos[3], const float vel[3], const float setpoint[3], const float thrust[4], float dt);
+  // The external force (NED, N; the estimator's estimate) whose horizontal acceleration the prediction
+  // adds while the command holds and the vehicle levels, so that a policy tilted into a push is not taken
+  // for one accelerating away; at most g / 2 per axis, against a wrong estimate. nullptr: none (also
+  // until the first call, and after reset()).
+  void set_external_force(const float* force_ned);
 
   // Made up from the state the checks keep (the hot path stores no figure it already has).
   EnvelopeFigures figures() const;
@@ -125,6 +130,7 @@ class Envelope {
   // From check_state for check_command: (R02, R12) / 2 (body z in world, horizontal), 2 / sin(tilt now)
   // (capped near level; for the levelling's direction).
   float lean_[2] = {0, 0}, two_inv_sin_tilt_ = 0;
+  float ext_a_[2] = {0, 0};  // m/s^2, from set_external_force
   // Figures the checks do not keep otherwise.
   float cos_tilt_ = 1, tilt_pred_ = 0, speed_sq_ = 0, stop_error_sq_ = 0;  // tilt_pred_: rad
   float low_z_ = 0;                                                        // NED z of the lowest predicted point

@@ -87,11 +87,12 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   // Leaning into a push (NN_EXTF_K, by default the policy's metadata extf_k): the policy sees the horizontal setpoint
   // moved by -F / (m k), so that its position loop, of stiffness k, answers the estimated external force F as it
   // happens instead of after F has moved the vehicle. The envelope judges the flight against that setpoint too.
-  const msg::external_force_estimate_s& exf = ctx_.topics.external_force_estimate.latest();
-  lean_setpoint(sp, exf, now, ctx_.airframe.mass, extf_k_ < 0.f ? policy_.extf_k : extf_k_);
-  // Tilting into it (NN_EXTF_TILT): the policy sees the attitude relative to the tilt that holds F.
+  // Tilting into it (NN_EXTF_TILT): the policy sees the attitude relative to the tilt that holds F. The
+  // envelope predicts with F too.
   float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
-  tilt_attitude(q, exf, now, ctx_.airframe.mass, extf_tilt_ < 0.f ? policy_.extf_tilt : extf_tilt_);
+  envelope_.set_external_force(apply_external_force(ctx_.topics.external_force_estimate.latest(), now,
+                                                    ctx_.airframe.mass, extf_k_ < 0.f ? policy_.extf_k : extf_k_,
+                                                    extf_tilt_ < 0.f ? policy_.extf_tilt : extf_tilt_, sp, q));
   float* obs = report_.observation;
   build_observation(q, pos, vel, angvel.xyz, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.

@@ -90,15 +90,6 @@ inline constexpr float kMaxExtfShiftM = 1.f;
 inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, float k) {
   for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(force_ned[i] / (mass * k), -kMaxExtfShiftM, kMaxExtfShiftM);
 }
-// The estimator's topic as the module and the deployed eval take it: a valid estimate no older than its
-// kStaleAfterUs at `now_us`, else none.
-inline bool force_usable(const msg::external_force_estimate_s& f, uint64_t now_us) {
-  return f.valid && now_us - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs;
-}
-inline void lean_setpoint(float sp[3], const msg::external_force_estimate_s& f, uint64_t now_us, float mass, float k) {
-  if (k > 0.f && force_usable(f, now_us)) lean_setpoint(sp, f.force, mass, k);
-}
-
 // Tilting into a push (NN_EXTF_TILT): the attitude q (body FRD -> NED) the policy sees is pre-rotated by
 // the tilt that holds gain x the estimated horizontal force F at hover: q_seen = conj(q_c) q, q_c the
 // shortest rotation from NED down to (gain F_x, gain F_y, mass g). A policy holding level in what it sees
@@ -121,9 +112,15 @@ inline void tilt_attitude(float q[4], const float force_ned[3], float mass, floa
   q[2] = a * qy - b * qz + c * qw;
   q[3] = a * qz + b * qy - c * qx;
 }
-inline void tilt_attitude(float q[4], const msg::external_force_estimate_s& f, uint64_t now_us, float mass,
-                          float gain) {
-  if (gain > 0.f && force_usable(f, now_us)) tilt_attitude(q, f.force, mass, gain);
+// The push as the module and the deployed eval take it from the estimator's topic: a valid estimate no
+// older than its kStaleAfterUs at `now_us`, else none. With one, the setpoint leaned (k > 0) and the
+// attitude tilted (gain > 0); returns the force (NED, N) for the envelope's prediction, nullptr: none.
+inline const float* apply_external_force(const msg::external_force_estimate_s& f, uint64_t now_us, float mass, float k,
+                                         float gain, float sp[3], float q[4]) {
+  if (!f.valid || now_us - f.timestamp > msg::external_force_estimate_s::kStaleAfterUs) return nullptr;
+  if (k > 0.f) lean_setpoint(sp, f.force, mass, k);
+  if (gain > 0.f) tilt_attitude(q, f.force, mass, gain);
+  return f.force;
 }
 
 // cos of the tilt (angle between body z and world z) of a unit quaternion: R22 of R_NED.
