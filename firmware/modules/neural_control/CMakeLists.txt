@@ -11,7 +11,7 @@ nnfc_firmware_target(nnfc_fw_neural_control)
 if(NNFC_FIRMWARE_ONLY)
   set_source_files_properties(envelope.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")
   # The step too since NN_EXTF_TILT: at -O2 its tilt took the neural flash 376 B over the bar; -Os gives back
-  # 570 B for 164 more instructions per step (6,463 of the 7,000 bar). Its square roots are of sums of squares.
+  # 570 B for 164 more instructions per step (6,485 of the 7,000 bar now). Its square roots are of sums of squares.
   set_source_files_properties(neural_control.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-Os")
   # What runs once per start, policy or parameter change (the policy checks, the module's setup half):
   # size over speed, as in nn/ (204 B and 260 B smaller than at -O2).
