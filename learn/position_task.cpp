@@ -239,20 +239,20 @@ void PositionEnv::update_force_estimate(int i, float dt) {
 
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   float target[3] = {0, 0, 0};
-  const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
-  const float* force = force_est_.empty() ? nullptr : force_est_.data() + 3 * static_cast<std::size_t>(i);
-  if (force && task_.extf_k > 0 && lean > 0.f)  // the neural module's lean (NN_EXTF_K), on the last step's estimate
-    neural_control::lean_setpoint(target, force, static_cast<float>(robot_.mass),
-                                  static_cast<float>(task_.extf_k) / lean);
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
   float p_now[3], v_now[3], q[4], w[3];
   batch_state(*batch_, i, p_now, v_now, q, w);
   const float* h = history_.data() + (static_cast<std::size_t>(i) * history_len_ + obs_latency_[i]) * 6;
   const float p[3] = {h[0], h[1], h[2]};
   const float v[3] = {h[3], h[4], h[5]};
-  if (force && task_.extf_tilt > 0 && lean > 0.f)  // and its tilt (NN_EXTF_TILT)
-    neural_control::tilt_attitude(q, force, static_cast<float>(robot_.mass),
-                                  static_cast<float>(task_.extf_tilt) * lean);
+  // The neural module's lean (NN_EXTF_K) and tilt (NN_EXTF_TILT), on the last step's estimate.
+  const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
+  if (!force_est_.empty() && lean > 0.f) {
+    const float* force = force_est_.data() + 3 * static_cast<std::size_t>(i);
+    const float m = static_cast<float>(robot_.mass);
+    if (task_.extf_k > 0) neural_control::lean_setpoint(target, force, m, static_cast<float>(task_.extf_k) / lean);
+    if (task_.extf_tilt > 0) neural_control::tilt_attitude(q, force, m, static_cast<float>(task_.extf_tilt) * lean);
+  }
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
   if (!noisy) {
     make_observation(target, p, v, q, w, o);
@@ -319,8 +319,9 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
                          ? (static_cast<double>(env_steps_) - dr.wind_ramp_start_steps) /
                                (dr.wind_ramp_end_steps - dr.wind_ramp_start_steps)
                          : (env_steps_ >= dr.wind_ramp_end_steps ? 1.0 : 0.0);
-    wind_ramp_ = static_cast<float>(std::clamp(x, 0.0, 1.0));
-    batch_->set_force_disturbance_std(dr.wind_force_std * std::clamp(x, 0.0, 1.0));
+    const double share = std::clamp(x, 0.0, 1.0);
+    wind_ramp_ = static_cast<float>(share);
+    batch_->set_force_disturbance_std(dr.wind_force_std * share);  // in double, as x500_ppo was trained
   }
   env_steps_ += n_;
   const auto t0 = std::chrono::steady_clock::now();

@@ -98,6 +98,12 @@ struct BatchT<T>::Impl {
   double dist_phi = 0, dist_force_sigma = 0, dist_torque_sigma = 0;
   std::vector<Eigen::Matrix<double, 6, 1>> dist;  // per vehicle: force world xyz, torque body xyz
   bool disturb = false;
+  // The Gauss-Markov step sizes (and whether there are gusts at all) from the config's stds and dist_phi.
+  void set_disturbance(const DisturbanceConfig& dc, bool enabled) {
+    disturb = enabled && (dc.force_std > 0 || dc.torque_std > 0);
+    dist_force_sigma = dc.force_std * std::sqrt(1 - dist_phi * dist_phi);
+    dist_torque_sigma = dc.torque_std * std::sqrt(1 - dist_phi * dist_phi);
+  }
   V accel[3], on_ground, touchdown, crashed;
   std::vector<ParamScales> scales;
   std::vector<Rng> rng;
@@ -168,11 +174,8 @@ BatchT<T>::BatchT(const RobotConfig& robot, int n, const SimOptions& options, in
   alloc(d.touchdown, T(0));
   alloc(d.crashed, T(0));
 
-  const DisturbanceConfig& dc = robot_.disturbance;
-  d.disturb = options_.disturbances && (dc.force_std > 0 || dc.torque_std > 0);
-  d.dist_phi = std::exp(-options_.dt / dc.correlation_time);
-  d.dist_force_sigma = dc.force_std * std::sqrt(1 - d.dist_phi * d.dist_phi);
-  d.dist_torque_sigma = dc.torque_std * std::sqrt(1 - d.dist_phi * d.dist_phi);
+  d.dist_phi = std::exp(-options_.dt / robot_.disturbance.correlation_time);
+  d.set_disturbance(robot_.disturbance, options_.disturbances);
   d.dist.assign(static_cast<size_t>(padded_), Eigen::Matrix<double, 6, 1>::Zero());
   d.rng.reserve(static_cast<size_t>(padded_));
   for (int i = 0; i < padded_; ++i) d.rng.emplace_back(options_.seed, first_stream + static_cast<uint64_t>(i));
@@ -387,11 +390,8 @@ void BatchT<T>::set_external_wrench(int i, const Vec3& force_world, const Vec3& 
 
 template <typename T>
 void BatchT<T>::set_force_disturbance_std(double std) {
-  Impl& d = *impl_;
   robot_.disturbance.force_std = std;
-  const DisturbanceConfig& dc = robot_.disturbance;
-  d.disturb = options_.disturbances && (dc.force_std > 0 || dc.torque_std > 0);
-  d.dist_force_sigma = dc.force_std * std::sqrt(1 - d.dist_phi * d.dist_phi);
+  impl_->set_disturbance(robot_.disturbance, options_.disturbances);
 }
 
 template <typename T>

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "core/math.h"
+#include "modules/neural_control/observation.h"
 
 namespace nnfc::neural_control {
 
@@ -170,7 +171,7 @@ Fault Envelope::check_state(const float q[4], const float vel[3], const float ra
 }
 
 void Envelope::set_external_force(const float* f) {
-  const float most = 0.5f * core::kGravity;
+  const float most = kMaxExtfTilt * core::kGravity;  // the most push the module's tilt holds, too
   for (int i = 0; i < 2; ++i) ext_a_[i] = f ? core::clamp(f[i] * inv_mass_, -most, most) : 0.f;
 }
 

@@ -99,7 +99,7 @@ class Envelope {
   Fault check_command(const float pos[3], const float vel[3], const float setpoint[3], const float thrust[4], float dt);
   // The external force (NED, N; the estimator's estimate) whose horizontal acceleration the prediction
   // adds while the command holds and the vehicle levels, so that a policy tilted into a push is not taken
-  // for one accelerating away; at most g / 2 per axis, against a wrong estimate. nullptr: none (also
+  // for one accelerating away; at most kMaxExtfTilt g (g / 2) per axis, against a wrong estimate. nullptr: none (also
   // until the first call, and after reset()).
   void set_external_force(const float* force_ned);
 
