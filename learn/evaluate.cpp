@@ -86,6 +86,7 @@ struct DeployedStart {
   bool ready = false;  // an observation for this step is in obs
   bool crashed = false;
   neural_control::Envelope envelope;
+  neural_control::TiltRate tilt_rate;  // the tilt's turn (observation.h), as the module keeps it
   neural_control::Fault fault = neural_control::Fault::kNone;  // the first; the envelope is not run after it
   uint64_t last_step_us = 0;  // the envelope's dt, from the board's clock as the module takes it
   float dt = 0;
@@ -221,10 +222,11 @@ EvalResult evaluate_deployed(const sim::RobotConfig& robot, const TaskConfig& ta
         float* sp = d.sp;
         std::copy_n(target_a, 3, sp);
         float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
+        float w[3] = {av.xyz[0], av.xyz[1], av.xyz[2]};
         d.envelope.set_external_force(neural_control::apply_external_force(
             d.board->topics().external_force_estimate.latest(), now, static_cast<float>(robot.mass),
-            static_cast<float>(opt.extf_k), static_cast<float>(opt.extf_tilt), sp, q));
-        neural_control::build_observation(q, pos, vel, av.xyz, sp, o);
+            static_cast<float>(opt.extf_k), static_cast<float>(opt.extf_tilt), d.dt, d.tilt_rate, sp, q, w));
+        neural_control::build_observation(q, pos, vel, w, sp, o);
         // The module's heading (neural_control.cpp): from the heading at entry toward the target's (ENU yaw
         // 0) at NN_YAW_SLEW, the observation in that heading's frame; NN_YAW_SLEW 0: the target's at once.
         if (!d.controls) d.hold_yaw = neural_control::ned_heading(att.q);

@@ -140,6 +140,7 @@ PositionEnv::PositionEnv(const sim::RobotConfig& robot, const TaskConfig& task, 
   episode_index_.assign(n_, 0);
   hold_heading_.assign(n_, 0.f);
   if (task.extf_k > 0 || task.extf_tilt > 0) force_est_.assign(3 * static_cast<std::size_t>(n_), 0.f);
+  if (task.extf_tilt > 0) tilt_rate_.assign(static_cast<std::size_t>(n_), {});
   judged_.assign(n_, 0);
   tripped_.assign(n_, 0);
   if (task.envelope_termination) {
@@ -177,6 +178,7 @@ void PositionEnv::start_episode(int i) {
   }
   if (!envelope_.empty()) envelope_[i].reset(NAN);  // free space: no floor
   if (!force_est_.empty()) std::fill_n(force_est_.begin() + 3 * static_cast<std::ptrdiff_t>(i), 3, 0.f);
+  if (!tilt_rate_.empty()) tilt_rate_[static_cast<std::size_t>(i)] = {};
   judged_[i] = 0;
   tripped_[i] = 0;
   steps_[i] = 0;
@@ -237,6 +239,15 @@ void PositionEnv::update_force_estimate(int i, float dt) {
   e[2] += a * (f.z - e[2]);
 }
 
+void PositionEnv::update_tilt_rate(int i, float dt) {
+  const float weight = static_cast<float>(robot_.mass) * core::kGravity;
+  const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
+  float h[2];
+  neural_control::tilt_force(h, force_est_.data() + 3 * static_cast<std::size_t>(i), weight,
+                             static_cast<float>(task_.extf_tilt) * lean);
+  neural_control::update_tilt_rate(tilt_rate_[static_cast<std::size_t>(i)], h, weight, dt);
+}
+
 void PositionEnv::observe(int i, float* obs, bool noisy) {
   float target[3] = {0, 0, 0};
   // Position and velocity as the (late) estimate has them; attitude and rates are current (the gyro).
@@ -251,7 +262,14 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
     const float* force = force_est_.data() + 3 * static_cast<std::size_t>(i);
     const float m = static_cast<float>(robot_.mass);
     if (task_.extf_k > 0) neural_control::lean_setpoint(target, force, m, static_cast<float>(task_.extf_k) / lean);
-    if (task_.extf_tilt > 0) neural_control::tilt_attitude(q, force, m, static_cast<float>(task_.extf_tilt) * lean);
+    if (task_.extf_tilt > 0) {
+      // As the module: the rates relative to the tilt's turn, then the attitude tilted.
+      const float weight = m * core::kGravity;
+      float hf[2];
+      neural_control::tilt_force(hf, force, weight, static_cast<float>(task_.extf_tilt) * lean);
+      neural_control::relative_rates(tilt_rate_[static_cast<std::size_t>(i)], q, w);
+      neural_control::tilt_attitude_holding(q, hf, weight);
+    }
   }
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;
   if (!noisy) {
@@ -386,6 +404,7 @@ void PositionEnv::step(const float* actions, float* obs, float* reward, std::uin
       } else {
         push_history(i);
         if (!force_est_.empty()) update_force_estimate(i, policy_dt);
+        if (!tilt_rate_.empty()) update_tilt_rate(i, policy_dt);
       }
       observe(i, obs, true);
     }

@@ -13,6 +13,7 @@
 #include "learn/thread_pool.h"
 #include "learn/vec_env.h"
 #include "modules/neural_control/envelope.h"
+#include "modules/neural_control/observation.h"
 #include "sim/batch.h"
 
 namespace nnfc::learn {
@@ -85,9 +86,12 @@ class PositionEnv : public VecEnv {
   long long env_steps_ = 0;       // summed over the envs: the wind curriculum's clock
   float wind_ramp_ = 1.f;         // the curriculum's share of the gusts now (1 without a ramp)
   std::vector<float> force_est_;  // extf_k or extf_tilt: 3 per env, the external force estimate, N, world NED
+  std::vector<neural_control::TiltRate> tilt_rate_;  // extf_tilt: the tilt's turn per env (observation.h)
   // The estimator's external force estimate (estimator/external_force_estimator.h) from the step just
   // simulated: the airframe mass x the specific force, minus the thrust asked for, low-passed.
   void update_force_estimate(int i, float dt);
+  // The tilt's turn (observation.h's TiltRate) from the force estimate, once per policy step.
+  void update_tilt_rate(int i, float dt);
   void hold_frame(int i, float* o) const;
   // TaskConfig::envelope_termination: one envelope per env; judged_: the episode's first step is past
   // (a start the envelope refuses is the start's doing, not the policy's).

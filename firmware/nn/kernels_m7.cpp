@@ -90,15 +90,16 @@
 namespace nnfc::nn::kernels {
 namespace {
 
-enum class Clamp { kNone, kLow, kBoth };
+// Two copies of the loop: ReLU's (the policies' hidden layers) and any other clamp. No clamp at all goes
+// through the second with (-inf, inf), 8 instructions more per group of four rows and 870 B less flash
+// than a third copy. (A NaN sum then comes out -inf: the module's output check takes both as non-finite.)
+enum class Clamp { kLow, kBoth };
 
 template <Clamp C>
 __attribute__((noinline)) void row_groups(const float* x, const float* w, const float* bias, float* y, int groups,
                                           uint32_t row_bytes, const float* lohi) {
   const float *xp, *w1, *w2, *w3;
-  if constexpr (C == Clamp::kNone)
-    NNFC_M7_GROUPS_ASM("");
-  else if constexpr (C == Clamp::kLow)
+  if constexpr (C == Clamp::kLow)
     NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW);
   else
     NNFC_M7_GROUPS_ASM(NNFC_M7_CLAMP_LOW NNFC_M7_CLAMP_HIGH);
@@ -136,9 +137,7 @@ __attribute__((noinline)) void fc_general(RowGroups groups, const float* x, cons
 void fully_connected_f32(const float* x, const float* w, const float* bias, float* y, int batches, int in_dim,
                          int out_dim, float lo, float hi) {
   const float lohi[2] = {lo, hi};
-  const RowGroups groups = hi < INFINITY    ? row_groups<Clamp::kBoth>
-                           : lo > -INFINITY ? row_groups<Clamp::kLow>
-                                            : row_groups<Clamp::kNone>;
+  const RowGroups groups = lo > -INFINITY && !(hi < INFINITY) ? row_groups<Clamp::kLow> : row_groups<Clamp::kBoth>;
   if (batches == 1 && bias && (out_dim & 3) == 0 && out_dim > 0)  // the usual policy layer
     groups(x, w, bias, y, out_dim / 4, static_cast<uint32_t>(in_dim) * 4u, lohi);
   else

@@ -155,8 +155,9 @@ TEST(NeuralObservation, AnExternalForceEstimateOnlyWhenValidAndFresh) {
     float sp_x, q_y;
   };
   auto seen = [&](uint64_t now, float k, float gain) {
-    float sp[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};
-    const float* force = nc::apply_external_force(f, now, m, k, gain, sp, q);
+    float sp[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0}, w[3] = {0, 0, 0};
+    nc::TiltRate tr;
+    const float* force = nc::apply_external_force(f, now, m, k, gain, 0.f, tr, sp, q, w);
     return Seen{force, sp[0], q[2]};
   };
   const uint64_t last = 1000000 + nnfc::msg::external_force_estimate_s::kStaleAfterUs;
@@ -177,4 +178,35 @@ TEST(NeuralObservation, AnExternalForceEstimateOnlyWhenValidAndFresh) {
   EXPECT_EQ(s.force, nullptr) << "invalid";
   EXPECT_EQ(s.sp_x, 0.f);
   EXPECT_EQ(s.q_y, 0.f);
+}
+
+// A vehicle that follows the tilt exactly as the push grows (2 N/s, about NED y) turns at the tilt's rate;
+// what the policy sees is level and at rest, the rates too (relative_rates). At the mode's entry (dt 0) the
+// turn starts afresh.
+TEST(NeuralObservation, ATiltThatTurnsIsSeenAtRest) {
+  const float m = 1.5f, w = m * 9.80665f, ramp = 2.f, dt = 1.f / 650.f;
+  nnfc::msg::external_force_estimate_s f{};
+  f.valid = true;
+  nc::TiltRate tr;
+  float seen_rate = 1.f, body_rate = 0.f, seen_tilt = 1.f;
+  for (int k = 0; k <= 650; ++k) {
+    const float t = k * dt, fx = ramp * t;
+    f.timestamp = 1000000 + static_cast<uint64_t>(k) * 1538;
+    f.force[0] = fx;
+    const float th = std::atan2(fx, w);  // about +y: body z (down) toward +x
+    float q[4] = {std::cos(0.5f * th), 0.f, std::sin(0.5f * th), 0.f};
+    body_rate = (ramp / w) / (1.f + (fx / w) * (fx / w));
+    float rates[3] = {0.f, body_rate, 0.f}, sp[3] = {0, 0, 0};
+    nc::apply_external_force(f, f.timestamp, m, 0.f, 1.f, k == 0 ? 0.f : dt, tr, sp, q, rates);
+    seen_rate = std::sqrt(rates[0] * rates[0] + rates[1] * rates[1] + rates[2] * rates[2]);
+    seen_tilt = std::acos(std::min(1.f, nc::cos_tilt(q)));
+  }
+  EXPECT_GT(body_rate, 0.12f);
+  EXPECT_LT(seen_rate, 0.05f * body_rate) << "the policy sees the body's rate relative to the tilt's turn";
+  EXPECT_LT(seen_tilt, 1e-3f);
+  // Entry: dt 0 forgets the turn; the rates pass as they are.
+  float q[4] = {1, 0, 0, 0}, rates[3] = {0.f, 0.1f, 0.f}, sp[3] = {0, 0, 0};
+  nc::apply_external_force(f, f.timestamp, m, 0.f, 1.f, 0.f, tr, sp, q, rates);
+  EXPECT_EQ(rates[1], 0.1f);
+  EXPECT_EQ(tr.turn[1], 0.f);
 }

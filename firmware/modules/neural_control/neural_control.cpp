@@ -87,14 +87,15 @@ Fault NeuralControl::step(uint64_t now, const msg::vehicle_angular_velocity_s& a
   // Leaning into a push (NN_EXTF_K, by default the policy's metadata extf_k): the policy sees the horizontal setpoint
   // moved by -F / (m k), so that its position loop, of stiffness k, answers the estimated external force F as it
   // happens instead of after F has moved the vehicle. The envelope judges the flight against that setpoint too.
-  // Tilting into it (NN_EXTF_TILT): the policy sees the attitude relative to the tilt that holds F. The
-  // envelope predicts with F too.
+  // Tilting into it (NN_EXTF_TILT): the policy sees the attitude relative to the tilt that holds F, and the
+  // rates relative to that tilt's turn. The envelope predicts with F too.
   float q[4] = {att.q[0], att.q[1], att.q[2], att.q[3]};
-  envelope_.set_external_force(apply_external_force(ctx_.topics.external_force_estimate.latest(), now,
-                                                    ctx_.airframe.mass, extf_k_ < 0.f ? policy_.extf_k : extf_k_,
-                                                    extf_tilt_ < 0.f ? policy_.extf_tilt : extf_tilt_, sp, q));
+  float w[3] = {angvel.xyz[0], angvel.xyz[1], angvel.xyz[2]};
+  envelope_.set_external_force(apply_external_force(
+      ctx_.topics.external_force_estimate.latest(), now, ctx_.airframe.mass, extf_k_ < 0.f ? policy_.extf_k : extf_k_,
+      extf_tilt_ < 0.f ? policy_.extf_tilt : extf_tilt_, dt, tilt_rate_, sp, q, w));
   float* obs = report_.observation;
-  build_observation(q, pos, vel, angvel.xyz, sp, obs);
+  build_observation(q, pos, vel, w, sp, obs);
   // Any policy holds ENU yaw 0; seen in the setpoint's heading frame it holds the setpoint's heading.
   rotate_observation_heading(obs, enu_yaw_of_ned_heading(hold_yaw_));
   for (int i = 0; i < kObservationSize; ++i)

@@ -97,29 +97,80 @@ inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, flo
 // for its position loop. Any policy, none trained for it (models/README.md: PX4's in gusts). At most
 // kMaxExtfTilt (tan) per axis, against a wrong estimate.
 inline constexpr float kMaxExtfTilt = 0.5f;  // tan(26.6 deg): a 6 N push on the x500
-inline void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
-  const float w = mass * core::kGravity;
-  const float hx = core::clamp(gain * force_ned[0], -kMaxExtfTilt * w, kMaxExtfTilt * w);
-  const float hy = core::clamp(gain * force_ned[1], -kMaxExtfTilt * w, kMaxExtfTilt * w);
+// The horizontal force the tilt holds, h = gain x F, at most kMaxExtfTilt x the weight w (N) per axis.
+inline void tilt_force(float h[2], const float force_ned[3], float w, float gain) {
+  for (int i = 0; i < 2; ++i) h[i] = core::clamp(gain * force_ned[i], -kMaxExtfTilt * w, kMaxExtfTilt * w);
+}
+// q pre-rotated by the tilt that holds h against the weight w.
+inline void tilt_attitude_holding(float q[4], const float h[2], float w) {
   // q_c = (s, -hy, hx, 0) / sqrt(2 n s) with n = |(hx, hy, w)|, s = n + w (> 0); written out, its conjugate
   // (a, b, c, 0) times q: a fifth of the flash of the general Quat::from_two_vectors and product.
-  const float n = sqrtf(hx * hx + hy * hy + w * w), s = n + w;
+  const float n = sqrtf(h[0] * h[0] + h[1] * h[1] + w * w), s = n + w;
   const float r = 1.f / sqrtf(2.f * n * s);
-  const float a = s * r, b = hy * r, c = -hx * r;
+  const float a = s * r, b = h[1] * r, c = -h[0] * r;
   const float qw = q[0], qx = q[1], qy = q[2], qz = q[3];
   q[0] = a * qw - b * qx - c * qy;
   q[1] = a * qx + b * qw + c * qz;
   q[2] = a * qy - b * qz + c * qw;
   q[3] = a * qz + b * qy - c * qx;
 }
+inline void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
+  const float w = mass * core::kGravity;
+  float h[2];
+  tilt_force(h, force_ned, w, gain);
+  tilt_attitude_holding(q, h, w);
+}
+// The tilt's turn: as the push changes the tilted frame turns, and a policy that saw the body's rates would
+// damp the very turn that follows it. The rates it sees are relative to the tilted frame instead,
+// w_seen = w - R^T w_c, w_c = (-dh_y, dh_x, 0) / weight (NED, small angles), dh/dt the finite difference of
+// h low-passed over kTiltRateTauS (the estimate's noise, differenced). In the suite's 2 N gusts lmf_ppo's
+// worst overshoot with the tilt went 0.22 -> 0.156 m (neural_control/README.md), its hold std at rest +0.0005.
+inline constexpr float kTiltRateTauS = 0.02f;
+struct TiltRate {
+  float h[2] = {0, 0};     // the last h, N
+  float turn[2] = {0, 0};  // w_c's x and y, rad/s (NED)
+  bool primed = false;     // h holds a sample (the first one gives no rate)
+};
+// h's finite difference over dt, low-passed: turn += dt / (tau + dt) (dh / dt - turn), as w_c.
+inline void update_tilt_rate(TiltRate& s, const float h[2], float w, float dt) {
+  if (s.primed) {
+    const float k = 1.f / (kTiltRateTauS + dt), kw = k / w;
+    s.turn[0] += -(h[1] - s.h[1]) * kw - dt * k * s.turn[0];
+    s.turn[1] += (h[0] - s.h[0]) * kw - dt * k * s.turn[1];
+  }
+  s.h[0] = h[0];
+  s.h[1] = h[1];
+  s.primed = true;
+}
+// The body rates wb (FRD, rad/s) made relative to the tilt's turn: wb - R^T w_c, q the body's attitude
+// (FRD -> NED) and R its matrix, of which w_c (no z) needs the first two rows.
+inline void relative_rates(const TiltRate& s, const float q[4], float wb[3]) {
+  const float cx = s.turn[0], cy = s.turn[1];
+  const float qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+  wb[0] -= (1.f - 2.f * (qy * qy + qz * qz)) * cx + 2.f * (qx * qy + qw * qz) * cy;
+  wb[1] -= 2.f * (qx * qy - qw * qz) * cx + (1.f - 2.f * (qx * qx + qz * qz)) * cy;
+  wb[2] -= 2.f * (qx * qz + qw * qy) * cx + 2.f * (qy * qz - qw * qx) * cy;
+}
+
 // The push as the module and the deployed eval take it from the estimator's topic: a valid estimate no
-// older than its kStaleAfterUs at `now_us`, else none. With one, the setpoint leaned (k > 0) and the
-// attitude tilted (gain > 0); returns the force (NED, N) for the envelope's prediction, nullptr: none.
+// older than its kStaleAfterUs at `now_us`, else none. With one, the setpoint leaned (k > 0), and the
+// attitude tilted and the rates w made relative to the tilt's turn (gain > 0; tr carries the turn from the
+// last step, dt > 0 s ago); returns the force (NED, N) for the envelope's prediction, nullptr: none.
 inline const float* apply_external_force(const msg::external_force_estimate_s& f, uint64_t now_us, float mass, float k,
-                                         float gain, float sp[3], float q[4]) {
-  if (!f.valid || now_us - f.timestamp > msg::external_force_estimate_s::kStaleAfterUs) return nullptr;
+                                         float gain, float dt, TiltRate& tr, float sp[3], float q[4], float w[3]) {
+  const bool fresh = f.valid && now_us - f.timestamp <= msg::external_force_estimate_s::kStaleAfterUs;
+  // dt 0 (the mode's entry), no estimate or no tilt: the turn starts afresh at the next sample.
+  if (tr.primed && (!fresh || !(gain > 0.f) || !(dt > 0.f))) tr = {};
+  if (!fresh) return nullptr;
   if (k > 0.f) lean_setpoint(sp, f.force, mass, k);
-  if (gain > 0.f) tilt_attitude(q, f.force, mass, gain);
+  if (gain > 0.f) {
+    const float weight = mass * core::kGravity;
+    float h[2];
+    tilt_force(h, f.force, weight, gain);
+    update_tilt_rate(tr, h, weight, dt);
+    relative_rates(tr, q, w);
+    tilt_attitude_holding(q, h, weight);
+  }
   return f.force;
 }
 
