@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/params.h"
@@ -84,12 +85,15 @@ TEST(DeployedEval, RunsThePolicyOnEveryGyroSampleOnTheEstimatorsView) {
   o.extf_tilt = 1;
   const EvalResult tilt = evaluate_position(s.robot, s.task, hover, o);
   ASSERT_EQ(tilt.trace.size(), r.trace.size());
-  float most = 0;
+  float most = 0, most_rate = 0;
   for (size_t k = 0; k < r.trace.size(); ++k) {
     EXPECT_EQ(tilt.trace[k][1], r.trace[k][1]) << "the same flight";
     most = std::max(most, std::abs(tilt.trace[k][1 + 5] - r.trace[k][1 + 5]));
+    for (int j = 12; j < 15; ++j) most_rate = std::max(most_rate, std::abs(tilt.trace[k][1 + j] - r.trace[k][1 + j]));
   }
   EXPECT_GT(most, 1e-3f) << "the drag and the rotors' lag of the tumbling starts, tilted into";
+  std::printf("tilt: attitude seen up to %.4f off, rates seen up to %.4f rad/s off\n", most, most_rate);
+  EXPECT_GT(most_rate, 1e-2f) << "the rates seen relative to the tilt's turn";
 }
 
 // The neural module scales the policy's newtons by the board estimator's hover thrust estimate; the

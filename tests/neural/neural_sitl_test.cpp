@@ -433,3 +433,34 @@ TEST(NeuralSitl, FailsafeInferenceOverModeledBudget) {
   ASSERT_EQ(f.sim->params().set("NN_INF_BUDGET_US", float(modeled - 1)), nnfc::core::ParamResult::Ok);
   expect_failsafe_recovery(f, w, nc::Fault::kInferenceOverBudget);
 }
+
+// With the tilt the frame the policy holds level in turns while a push comes on; the rates it sees (the
+// module's neural_control report) are the body's relative to that turn. With the tilt off, the gyro's.
+TEST(NeuralSitl, SeesItsRatesRelativeToTheTiltsTurn) {
+  auto most_gap = [](float tilt) {
+    Flight f;
+    EXPECT_EQ(f.sim->params().set("NN_EXTF_K", 0.f), nnfc::core::ParamResult::Ok);
+    EXPECT_EQ(f.sim->params().set("NN_EXTF_TILT", tilt), nnfc::core::ParamResult::Ok);
+    f.take_off();
+    EXPECT_TRUE(f.ok(f.sim->set_mode("neural")));
+    f.sim->run_for(1.0);
+    float most = 0;
+    f.sim->add_step_observer([&](const sitl::Sitl&) {
+      const auto& report = f.sim->topics().neural_control.latest();
+      const auto& gyro = f.sim->topics().vehicle_angular_velocity.latest();
+      const float* o = report.observation + 12;  // the rates, in the policy's frame: compare their size
+      const float seen = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+      const float body = std::sqrt(gyro.xyz[0] * gyro.xyz[0] + gyro.xyz[1] * gyro.xyz[1] + gyro.xyz[2] * gyro.xyz[2]);
+      most = std::max(most, std::abs(seen - body));
+    });
+    f.sim->vehicle().set_external_wrench({3.f, 0.f, 0.f}, {0, 0, 0});
+    f.sim->run_for(0.5);
+    EXPECT_EQ(f.neural->module->fault(), nc::Fault::kNone);
+    return most;
+  };
+  const float off = most_gap(0.f), on = most_gap(1.f);
+  std::printf("a 3 N push coming on: rates seen vs the gyro's, up to %.5f rad/s apart (tilt off), %.4f (on)\n", off,
+              on);
+  EXPECT_LT(off, 1e-4f);
+  EXPECT_GT(on, 0.05f);
+}
