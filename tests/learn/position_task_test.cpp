@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "learn/position_task.h"
@@ -298,15 +299,21 @@ TEST(PositionEnv, ExtfTiltTurnsTheAttitudeSeenIntoTheEstimatedForce) {
   const auto plain = hover_flight(robot, task, 8, 3, 100);
   task.extf_tilt = 1;
   const auto tilt = hover_flight(robot, task, 8, 3, 100);
-  float most = 0;
+  float most = 0, most_rate = 0;
   for (int i = 0; i < 8; ++i) {
     for (int j : {0, 1, 2, 9, 10, 11}) EXPECT_EQ(tilt[i * kObsSize + j], plain[i * kObsSize + j]) << "the same flight";
     // R02 and R12 of the body up axis (ENU): the tilt the policy sees.
     most = std::max(most, std::hypot(tilt[i * kObsSize + 5] - plain[i * kObsSize + 5],
                                      tilt[i * kObsSize + 8] - plain[i * kObsSize + 8]));
+    for (int j = 12; j < 15; ++j)
+      most_rate = std::max(most_rate, std::abs(tilt[i * kObsSize + j] - plain[i * kObsSize + j]));
   }
   EXPECT_GT(most, 0.02f) << "gusts of 2 N std on the x500 tilt what it sees by about 0.12";
   EXPECT_LT(most, 0.5f);
+  // The rates it sees are relative to the tilt's turn (observation.h's relative_rates), as the module's.
+  std::printf("rates seen up to %.4f rad/s off the body's\n", most_rate);
+  EXPECT_GT(most_rate, 0.01f);
+  EXPECT_LT(most_rate, 2.f);
 }
 
 TEST(TaskConfig, ShippedConfigLoads) {
