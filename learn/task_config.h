@@ -88,7 +88,7 @@ struct TaskConfig {
   // Written into the policy's metadata, where the module takes it from. 0: off.
   double extf_k = 0, extf_tau_s = 0.03;
   // The module's tilt into that estimate (NN_EXTF_TILT): the attitude the policy sees relative to the tilt
-  // that holds extf_tilt x F (observation.h's tilt_attitude), in training and the deployed eval; written into
+  // that holds extf_tilt x F (observation.h's tilt_attitude_holding), in training and the deployed eval; written into
   // the policy's metadata. 0: off.
   double extf_tilt = 0;
   bool extf_with_wind_ramp = false;  // the lean and the tilt grow with the gusts' ramp (none before it starts)

@@ -14,6 +14,14 @@ namespace nc = nnfc::neural_control;
 namespace {
 constexpr float kTol = 1e-6f;
 
+// q as the module tilts it into the force F with the gain (apply_external_force's two steps).
+void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
+  const float w = mass * 9.80665f;
+  float h[2];
+  nc::tilt_force(h, force_ned, w, gain);
+  nc::tilt_attitude_holding(q, h, w);
+}
+
 struct Obs {
   float v[15];
 };
@@ -118,25 +126,25 @@ TEST(NeuralObservation, TiltIntoAForceSeesTheAttitudeThatHoldsItAsLevel) {
   const float north[3] = {2.f, 0.f, 0.f}, east[3] = {0.f, 2.f, 0.f};
   const float th = std::atan2(2.f, m * g);
   auto q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitY())));
-  nc::tilt_attitude(q.data(), north, m, 1.f);
+  tilt_attitude(q.data(), north, m, 1.f);
   expect_quat(q.data(), Eigen::Quaternionf::Identity(), "nose up into a push north: level");
   q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(-th, Eigen::Vector3f::UnitX())));
-  nc::tilt_attitude(q.data(), east, m, 1.f);
+  tilt_attitude(q.data(), east, m, 1.f);
   expect_quat(q.data(), Eigen::Quaternionf::Identity(), "left side down into a push east: level");
   // Facing east, the same push north: the tilt is about the world's axis, the heading stays.
   const Eigen::Quaternionf yaw(Eigen::AngleAxisf(1.5707963f, Eigen::Vector3f::UnitZ()));
   q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitY())) * yaw);
-  nc::tilt_attitude(q.data(), north, m, 1.f);
+  tilt_attitude(q.data(), north, m, 1.f);
   expect_quat(q.data(), yaw, "facing east, tilted into the push: level, facing east");
   // Half the gain: half the push held; a level vehicle sees itself tilted the other way.
   q = {1, 0, 0, 0};
-  nc::tilt_attitude(q.data(), north, m, 0.5f);
+  tilt_attitude(q.data(), north, m, 0.5f);
   expect_quat(q.data(), Eigen::Quaternionf(Eigen::AngleAxisf(-std::atan2(1.f, m * g), Eigen::Vector3f::UnitY())),
               "gain 0.5");
   // A wild estimate (100 N) holds at most kMaxExtfTilt per axis.
   const float wild[3] = {100.f, -100.f, 50.f};
   q = {1, 0, 0, 0};
-  nc::tilt_attitude(q.data(), wild, m, 1.f);
+  tilt_attitude(q.data(), wild, m, 1.f);
   const Eigen::Vector3f down = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).conjugate() * Eigen::Vector3f::UnitZ();
   EXPECT_NEAR(down.x() / down.z(), nc::kMaxExtfTilt, 1e-5f);
   EXPECT_NEAR(down.y() / down.z(), -nc::kMaxExtfTilt, 1e-5f);

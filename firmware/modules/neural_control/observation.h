@@ -114,12 +114,6 @@ inline void tilt_attitude_holding(float q[4], const float h[2], float w) {
   q[2] = a * qy - b * qz + c * qw;
   q[3] = a * qz + b * qy - c * qx;
 }
-inline void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
-  const float w = mass * core::kGravity;
-  float h[2];
-  tilt_force(h, force_ned, w, gain);
-  tilt_attitude_holding(q, h, w);
-}
 // The tilt's turn: as the push changes the tilted frame turns, and a policy that saw the body's rates would
 // damp the very turn that follows it. The rates it sees are relative to the tilted frame instead,
 // w_seen = w - R^T w_c, w_c = (-dh_y, dh_x, 0) / weight (NED, small angles), dh/dt the finite difference of
