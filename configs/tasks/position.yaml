@@ -77,8 +77,9 @@ reward:
 train:
   num_envs: 4096
   # 240 iterations (the shipped x500_ppo), about 70 s on a 2-core machine: the eval's bar is first met at
-  # 26.2M steps, 57-58 s (21.0M before the deployed eval's envelope judged as the module's); with the gusts the eval drifts between 89% and 96% after it (96% here, 89% at 320
-  # iterations, where the gust row was 0.081 m instead of 0.100).
+  # 26.2M steps, 57-58 s (21.0M before the deployed eval's envelope judged as the module's); with the
+  # gusts the eval drifts between 89% and 96% after it (96% here, 89% at 320 iterations, where the gust
+  # row was 0.081 m instead of 0.100).
   max_env_steps: 31457280
   max_minutes: 30
   checkpoint_every: 50
