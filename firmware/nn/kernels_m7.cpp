@@ -91,8 +91,9 @@ namespace nnfc::nn::kernels {
 namespace {
 
 // Two copies of the loop: ReLU's (the policies' hidden layers) and any other clamp. No clamp at all goes
-// through the second with (-inf, inf), 8 instructions more per group of four rows and 870 B less flash
-// than a third copy. (A NaN sum then comes out -inf: the module's output check takes both as non-finite.)
+// through the second with (-inf, inf): 8 instructions more per group of four rows (the X500 policy's
+// inference +3 in all, its dispatch shorter) and 870 B less flash than a third copy. (A NaN sum then comes
+// out -inf: the module's output check takes both as non-finite.)
 enum class Clamp { kLow, kBoth };
 
 template <Clamp C>
