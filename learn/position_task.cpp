@@ -263,12 +263,11 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
     const float m = static_cast<float>(robot_.mass);
     if (task_.extf_k > 0) neural_control::lean_setpoint(target, force, m, static_cast<float>(task_.extf_k) / lean);
     if (task_.extf_tilt > 0) {
-      // As the module: the rates relative to the tilt's turn, then the attitude tilted.
-      const float weight = m * core::kGravity;
-      float hf[2];
-      neural_control::tilt_force(hf, force, weight, static_cast<float>(task_.extf_tilt) * lean);
-      neural_control::relative_rates(tilt_rate_[static_cast<std::size_t>(i)], q, w);
-      neural_control::tilt_attitude_holding(q, hf, weight);
+      // As the module: the rates relative to the tilt's turn, then the attitude tilted into this step's
+      // h (update_tilt_rate's, from the same estimate).
+      const neural_control::TiltRate& tr = tilt_rate_[static_cast<std::size_t>(i)];
+      neural_control::relative_rates(tr, q, w);
+      neural_control::tilt_attitude_holding(q, tr.h, m * core::kGravity);
     }
   }
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;

@@ -164,8 +164,8 @@ class NeuralControl final : public core::WorkItem {
   float hold_yaw_ = 0;         // rad, NED heading: at entry, then toward the setpoint yaw (NN_YAW_SLEW)
   float yaw_slew_ = 0;         // rad/s
   float extf_k_ = -1;          // NN_EXTF_K: < 0 the policy's (PolicyInfo::extf_k), 0 off
-  TiltRate tilt_rate_;         // the tilt's turn (observation.h), reset at entry (dt 0)
   float extf_tilt_ = -1;       // NN_EXTF_TILT: < 0 the policy's (PolicyInfo::extf_tilt), 0 off
+  TiltRate tilt_rate_;         // the tilt's turn (observation.h), reset at entry (dt 0)
   Fault fault_ = Fault::kNone;
   uint32_t steps_ = 0;
   msg::neural_control_s report_{};
