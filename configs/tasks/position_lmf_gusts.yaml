@@ -2,7 +2,8 @@
 # estimated external force in ramped 2 N gusts, its tilt limit tighter and its smoothing terms lighter.
 # Seed 1 (`nnfc train --robot configs/robots/lmf.yaml --task configs/tasks/position_lmf_gusts.yaml --seed 1`,
 # AVX-512): eval 98%, every suite row met but the gusts' overshoot, 0.107 m against 0.10 (RMSE 0.368 there;
-# lmf_ppo 0.536 / 0.70), hold std at rest 0.0059 (lmf_ppo 0.0037). Seeds 2-5 do worse (0.125-0.134 m).
+# lmf_ppo 0.536 / 0.70), hold std at rest 0.0059 (lmf_ppo 0.0037). Seeds 2-8 do worse (0.119-0.134 m or
+# failovers), and flight seed 8 fails over with seed 1 too; the bar at 72.6 s (models/README.md).
 task: position
 policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
