@@ -88,7 +88,9 @@ class PositionEnv : public VecEnv {
   std::vector<float> force_est_;  // extf_k or extf_tilt: 3 per env, the external force estimate, N, world NED
   std::vector<neural_control::TiltRate> tilt_rate_;  // extf_tilt: the tilt's turn per env (observation.h)
   // The estimator's external force estimate (estimator/external_force_estimator.h) from the step just
-  // simulated: the airframe mass x the specific force, minus the thrust asked for, low-passed.
+  // simulated: the airframe mass x the specific force, minus the thrust asked for, low-passed. Its formula
+  // without its resets: ExternalForceEstimator itself resets on a zero thrust, which exploration asks for
+  // at times, and x500_ppo would no longer train byte for byte from its config (tried 2026-12-25).
   void update_force_estimate(int i, float dt);
   // The tilt's turn (observation.h's TiltRate) from the force estimate, once per policy step.
   void update_tilt_rate(int i, float dt);
