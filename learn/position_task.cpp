@@ -239,13 +239,17 @@ void PositionEnv::update_force_estimate(int i, float dt) {
   e[2] += a * (f.z - e[2]);
 }
 
-void PositionEnv::update_tilt_rate(int i, float dt) {
-  const float weight = static_cast<float>(robot_.mass) * core::kGravity;
+void PositionEnv::tilt_force(int i, float h[3]) const {
   const float lean = task_.extf_with_wind_ramp ? wind_ramp_ : 1.f;
-  float h[2];
-  neural_control::tilt_force(h, force_est_.data() + 3 * static_cast<std::size_t>(i), weight,
+  neural_control::tilt_force(h, force_est_.data() + 3 * static_cast<std::size_t>(i),
+                             static_cast<float>(robot_.mass) * core::kGravity,
                              static_cast<float>(task_.extf_tilt) * lean);
-  neural_control::update_tilt_rate(tilt_rate_[static_cast<std::size_t>(i)], h, weight, dt);
+}
+
+void PositionEnv::update_tilt_rate(int i, float dt) {
+  float h[3];
+  tilt_force(i, h);
+  neural_control::update_tilt_rate(tilt_rate_[static_cast<std::size_t>(i)], h, dt);
 }
 
 void PositionEnv::observe(int i, float* obs, bool noisy) {
@@ -263,11 +267,12 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
     const float m = static_cast<float>(robot_.mass);
     if (task_.extf_k > 0) neural_control::lean_setpoint(target, force, m, static_cast<float>(task_.extf_k) / lean);
     if (task_.extf_tilt > 0) {
-      // As the module: the rates relative to the tilt's turn, then the attitude tilted into this step's
-      // h (update_tilt_rate's, from the same estimate).
-      const neural_control::TiltRate& tr = tilt_rate_[static_cast<std::size_t>(i)];
-      neural_control::relative_rates(tr, q, w);
-      neural_control::tilt_attitude_holding(q, tr.h, m * core::kGravity);
+      // As the module: the rates relative to the tilt's turn, then the attitude tilted into this step's h
+      // (update_tilt_rate's, from the same estimate; at an episode's start, before any, the zero estimate's).
+      float ht[3];
+      tilt_force(i, ht);
+      neural_control::relative_rates(tilt_rate_[static_cast<std::size_t>(i)], q, w);
+      neural_control::tilt_attitude_holding(q, ht);
     }
   }
   float* o = obs + static_cast<std::size_t>(i) * kObsSize;

@@ -94,6 +94,7 @@ class PositionEnv : public VecEnv {
   void update_force_estimate(int i, float dt);
   // The tilt's turn (observation.h's TiltRate) from the force estimate, once per policy step.
   void update_tilt_rate(int i, float dt);
+  void tilt_force(int i, float h[3]) const;  // the h the tilt holds on env i's estimate (observation.h)
   void hold_frame(int i, float* o) const;
   // TaskConfig::envelope_termination: one envelope per env; judged_: the episode's first step is past
   // (a start the envelope refuses is the start's doing, not the policy's).

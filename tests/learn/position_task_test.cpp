@@ -316,6 +316,25 @@ TEST(PositionEnv, ExtfTiltTurnsTheAttitudeSeenIntoTheEstimatedForce) {
   EXPECT_LT(most_rate, 2.f);
 }
 
+// An episode's first observation, before any estimate: the zero estimate tilts nothing (and the tilt's
+// state, fresh, gives no NaN).
+TEST(PositionEnv, ExtfTiltStartsFromTheZeroEstimate) {
+  auto robot = nnfc::sim::load_robot_config(robot_path());
+  TaskConfig task = still_start_task();
+  auto first = [&](double tilt) {
+    task.extf_tilt = tilt;
+    PositionEnv env(robot, task, 4, 3, 2);
+    std::vector<float> obs(4 * kObsSize);
+    env.reset(3, obs.data());
+    return obs;
+  };
+  const auto plain = first(0), tilt = first(1);
+  for (std::size_t k = 0; k < tilt.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(tilt[k])) << "observation " << k;
+    EXPECT_NEAR(tilt[k], plain[k], 1e-6f) << "observation " << k;
+  }
+}
+
 TEST(TaskConfig, ShippedConfigLoads) {
   const auto c = load_task_config(std::string(NNFC_SOURCE_DIR) + "/configs/tasks/position.yaml");
   EXPECT_GT(c.policy_rate_hz, 0);

@@ -17,9 +17,9 @@ constexpr float kTol = 1e-6f;
 // q as the module tilts it into the force F with the gain (apply_external_force's two steps).
 void tilt_attitude(float q[4], const float force_ned[3], float mass, float gain) {
   const float w = mass * 9.80665f;
-  float h[2];
+  float h[3];
   nc::tilt_force(h, force_ned, w, gain);
-  nc::tilt_attitude_holding(q, h, w);
+  nc::tilt_attitude_holding(q, h);
 }
 
 struct Obs {
@@ -141,13 +141,28 @@ TEST(NeuralObservation, TiltIntoAForceSeesTheAttitudeThatHoldsItAsLevel) {
   tilt_attitude(q.data(), north, m, 0.5f);
   expect_quat(q.data(), Eigen::Quaternionf(Eigen::AngleAxisf(-std::atan2(1.f, m * g), Eigen::Vector3f::UnitY())),
               "gain 0.5");
-  // A wild estimate (100 N) holds at most kMaxExtfTilt per axis.
-  const float wild[3] = {100.f, -100.f, 50.f};
-  q = {1, 0, 0, 0};
-  tilt_attitude(q.data(), wild, m, 1.f);
-  const Eigen::Vector3f down = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).conjugate() * Eigen::Vector3f::UnitZ();
-  EXPECT_NEAR(down.x() / down.z(), nc::kMaxExtfTilt, 1e-5f);
-  EXPECT_NEAR(down.y() / down.z(), -nc::kMaxExtfTilt, 1e-5f);
+  // A push that also lifts leaves less thrust to hold, so the same push north takes more tilt (one that
+  // presses down, less).
+  for (const float up : {-4.f, 3.f}) {
+    const float lifted[3] = {2.f, 0.f, up};
+    q = quat(Eigen::Quaternionf(Eigen::AngleAxisf(std::atan2(2.f, m * g + up), Eigen::Vector3f::UnitY())));
+    tilt_attitude(q.data(), lifted, m, 1.f);
+    expect_quat(q.data(), Eigen::Quaternionf::Identity(), up < 0 ? "lifted: tilted further, level" : "pressed: level");
+  }
+  // A wild estimate (100 N) holds at most kMaxExtfTilt of the weight per axis, and the weight x (1 +-
+  // kMaxExtfLift) down.
+  auto tan_seen = [&](const float force[3]) {
+    std::array<float, 4> l = {1, 0, 0, 0};
+    tilt_attitude(l.data(), force, m, 1.f);
+    const Eigen::Vector3f d = Eigen::Quaternionf(l[0], l[1], l[2], l[3]).conjugate() * Eigen::Vector3f::UnitZ();
+    return std::array<float, 2>{d.x() / d.z(), d.y() / d.z()};
+  };
+  const float wild_down[3] = {100.f, -100.f, 50.f}, wild_up[3] = {100.f, -100.f, -50.f};
+  const float most = nc::kMaxExtfTilt / (1.f + nc::kMaxExtfLift), least = nc::kMaxExtfTilt / (1.f - nc::kMaxExtfLift);
+  EXPECT_NEAR(tan_seen(wild_down)[0], most, 1e-5f);
+  EXPECT_NEAR(tan_seen(wild_down)[1], -most, 1e-5f);
+  EXPECT_NEAR(tan_seen(wild_up)[0], least, 1e-5f);
+  EXPECT_NEAR(tan_seen(wild_up)[1], -least, 1e-5f);
 }
 
 // From the estimator's topic (module and deployed eval): only a valid, fresh estimate leans (k > 0) or tilts
@@ -188,22 +203,26 @@ TEST(NeuralObservation, AnExternalForceEstimateOnlyWhenValidAndFresh) {
   EXPECT_EQ(s.q_y, 0.f);
 }
 
-// A vehicle that follows the tilt exactly as the push grows (2 N/s, about NED y) turns at the tilt's rate;
-// what the policy sees is level and at rest, the rates too (relative_rates). At the mode's entry (dt 0) the
-// turn starts afresh.
+// A vehicle that follows the tilt exactly as the push grows (2 N/s north, and lifting at 2 N/s: about NED
+// y) turns at the tilt's rate; what the policy sees is level and at rest, the rates too (relative_rates).
+// At the mode's entry (dt 0) the turn starts afresh.
 TEST(NeuralObservation, ATiltThatTurnsIsSeenAtRest) {
   const float m = 1.5f, w = m * 9.80665f, ramp = 2.f, dt = 1.f / 650.f;
   nnfc::msg::external_force_estimate_s f{};
   f.valid = true;
   nc::TiltRate tr;
   float seen_rate = 1.f, body_rate = 0.f, seen_tilt = 1.f;
+  // About +y: body z (down) toward +x, holding (fx, 0, w + fz).
+  auto tilt_at = [&](float t) { return std::atan2(ramp * t, w - ramp * t); };
   for (int k = 0; k <= 650; ++k) {
     const float t = k * dt, fx = ramp * t;
     f.timestamp = 1000000 + static_cast<uint64_t>(k) * 1538;
     f.force[0] = fx;
-    const float th = std::atan2(fx, w);  // about +y: body z (down) toward +x
+    f.force[2] = -ramp * t;
+    const float th = tilt_at(t);
     float q[4] = {std::cos(0.5f * th), 0.f, std::sin(0.5f * th), 0.f};
-    body_rate = (ramp / w) / (1.f + (fx / w) * (fx / w));
+    // d/dt atan2(a t, w - a t) = a w / ((a t)^2 + (w - a t)^2)
+    body_rate = ramp * w / (fx * fx + (w - fx) * (w - fx));
     float rates[3] = {0.f, body_rate, 0.f}, sp[3] = {0, 0, 0};
     nc::apply_external_force(f, f.timestamp, m, 0.f, 1.f, k == 0 ? 0.f : dt, tr, sp, q, rates);
     seen_rate = std::sqrt(rates[0] * rates[0] + rates[1] * rates[1] + rates[2] * rates[2]);

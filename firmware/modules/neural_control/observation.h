@@ -91,20 +91,26 @@ inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, flo
   for (int i = 0; i < 2; ++i) sp[i] -= core::clamp(force_ned[i] / (mass * k), -kMaxExtfShiftM, kMaxExtfShiftM);
 }
 // Tilting into a push (NN_EXTF_TILT): the attitude q (body FRD -> NED) the policy sees is pre-rotated by
-// the tilt that holds gain x the estimated horizontal force F at hover: q_seen = conj(q_c) q, q_c the
-// shortest rotation from NED down to (gain F_x, gain F_y, mass g). A policy holding level in what it sees
-// then leans its thrust against F as fast as its attitude loop turns, where the setpoint lean above waits
-// for its position loop. Any policy, none trained for it (models/README.md: PX4's in gusts). At most
-// kMaxExtfTilt (tan) per axis, against a wrong estimate.
+// the tilt that holds gain x the estimated force F at hover: q_seen = conj(q_c) q, q_c the shortest
+// rotation from NED down to h = (gain F_x, gain F_y, mass g + gain F_z), the weight and the push that the
+// thrust holds. A policy holding level in what it sees then leans its thrust against F as fast as its
+// attitude loop turns, where the setpoint lean above waits for its position loop. Any policy, none trained
+// for it (models/README.md: PX4's in gusts). At most kMaxExtfTilt (tan) per axis of the weight and the
+// weight x (1 +- kMaxExtfLift) down, against a wrong estimate.
 inline constexpr float kMaxExtfTilt = 0.5f;  // tan(26.6 deg): a 6 N push on the x500
-// The horizontal force the tilt holds, h = gain x F, at most kMaxExtfTilt x the weight w (N) per axis.
-inline void tilt_force(float h[2], const float force_ned[3], float w, float gain) {
+// The push's down part counts: a gust that lifts leaves less thrust to lean, so the same sideways push
+// takes more tilt (lmf, 2 N gusts: the worst overshoot 0.107 -> 0.062 m with it, models/README.md).
+inline constexpr float kMaxExtfLift = 0.5f;
+// h = (gain F_x, gain F_y, w + gain F_z) within those bounds, w the weight (N).
+inline void tilt_force(float h[3], const float force_ned[3], float w, float gain) {
   for (int i = 0; i < 2; ++i) h[i] = core::clamp(gain * force_ned[i], -kMaxExtfTilt * w, kMaxExtfTilt * w);
+  h[2] = core::clamp(w + gain * force_ned[2], (1.f - kMaxExtfLift) * w, (1.f + kMaxExtfLift) * w);
 }
-// q pre-rotated by the tilt that holds h against the weight w.
-inline void tilt_attitude_holding(float q[4], const float h[2], float w) {
-  // q_c = (s, -hy, hx, 0) / sqrt(2 n s) with n = |(hx, hy, w)|, s = n + w (> 0); written out, its conjugate
+// q pre-rotated by the tilt that holds h (h[2] > 0).
+inline void tilt_attitude_holding(float q[4], const float h[3]) {
+  // q_c = (s, -hy, hx, 0) / sqrt(2 n s) with n = |h|, s = n + hz (> 0); written out, its conjugate
   // (a, b, c, 0) times q: a fifth of the flash of the general Quat::from_two_vectors and product.
+  const float w = h[2];
   const float n = sqrtf(h[0] * h[0] + h[1] * h[1] + w * w), s = n + w;
   const float r = 1.f / sqrtf(2.f * n * s);
   const float a = s * r, b = h[1] * r, c = -h[0] * r;
@@ -116,24 +122,24 @@ inline void tilt_attitude_holding(float q[4], const float h[2], float w) {
 }
 // The tilt's turn: as the push changes the tilted frame turns, and a policy that saw the body's rates would
 // damp the very turn that follows it. The rates it sees are relative to the tilted frame instead,
-// w_seen = w - R^T w_c, w_c = (-dh_y, dh_x, 0) / weight (NED, small angles), dh/dt the finite difference of
-// h low-passed over kTiltRateTauS (the estimate's noise, differenced). In the suite's 2 N gusts lmf_ppo's
+// w_seen = w - R^T w_c, w_c the x and y of h x dh / |h|^2 (NED), dh/dt the finite difference of h
+// low-passed over kTiltRateTauS (the estimate's noise, differenced). In the suite's 2 N gusts lmf_ppo's
 // worst overshoot with the tilt went 0.22 -> 0.156 m (neural_control/README.md), its hold std at rest +0.0005.
 inline constexpr float kTiltRateTauS = 0.02f;
 struct TiltRate {
-  float h[2] = {0, 0};     // the last h, N
+  float h[3] = {0, 0, 0};  // the last h, N
   float turn[2] = {0, 0};  // w_c's x and y, rad/s (NED)
   bool primed = false;     // h holds a sample (the first one gives no rate)
 };
-// h's finite difference over dt, low-passed: turn += dt / (tau + dt) (dh / dt - turn), as w_c.
-inline void update_tilt_rate(TiltRate& s, const float h[2], float w, float dt) {
+// h's turn over dt, low-passed: turn += dt / (tau + dt) (h x dh / (|h|^2 dt) - turn), as w_c.
+inline void update_tilt_rate(TiltRate& s, const float h[3], float dt) {
   if (s.primed) {
-    const float k = 1.f / (kTiltRateTauS + dt), kw = k / w;
-    s.turn[0] += -(h[1] - s.h[1]) * kw - dt * k * s.turn[0];
-    s.turn[1] += (h[0] - s.h[0]) * kw - dt * k * s.turn[1];
+    const float k = 1.f / (kTiltRateTauS + dt), kn = k / (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    const float d0 = h[0] - s.h[0], d1 = h[1] - s.h[1], d2 = h[2] - s.h[2];
+    s.turn[0] += (h[1] * d2 - h[2] * d1) * kn - dt * k * s.turn[0];
+    s.turn[1] += (h[2] * d0 - h[0] * d2) * kn - dt * k * s.turn[1];
   }
-  s.h[0] = h[0];
-  s.h[1] = h[1];
+  for (int i = 0; i < 3; ++i) s.h[i] = h[i];
   s.primed = true;
 }
 // The body rates wb (FRD, rad/s) made relative to the tilt's turn: wb - R^T w_c, q the body's attitude
@@ -159,11 +165,11 @@ inline const float* apply_external_force(const msg::external_force_estimate_s& f
   if (k > 0.f) lean_setpoint(sp, f.force, mass, k);
   if (gain > 0.f) {
     const float weight = mass * core::kGravity;
-    float h[2];
+    float h[3];
     tilt_force(h, f.force, weight, gain);
-    update_tilt_rate(tr, h, weight, dt);
+    update_tilt_rate(tr, h, dt);
     relative_rates(tr, q, w);
-    tilt_attitude_holding(q, h, weight);
+    tilt_attitude_holding(q, h);
   }
   return f.force;
 }
