@@ -269,9 +269,13 @@ void PositionEnv::observe(int i, float* obs, bool noisy) {
     if (task_.extf_tilt > 0) {
       // As the module: the rates relative to the tilt's turn, then the attitude tilted into this step's h
       // (update_tilt_rate's, from the same estimate; at an episode's start, before any, the zero estimate's).
+      const neural_control::TiltRate& tr = tilt_rate_[static_cast<std::size_t>(i)];
       float ht[3];
-      tilt_force(i, ht);
-      neural_control::relative_rates(tilt_rate_[static_cast<std::size_t>(i)], q, w);
+      if (tr.primed)
+        for (int k = 0; k < 3; ++k) ht[k] = tr.h[k];
+      else
+        tilt_force(i, ht);
+      neural_control::relative_rates(tr, q, w);
       neural_control::tilt_attitude_holding(q, ht);
     }
   }

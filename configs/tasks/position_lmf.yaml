@@ -18,7 +18,7 @@ envelope_termination: true
 envelope_margin: {tilt: 0.75, rates: 0.8, speed: 0.8, position: 0.8, thrust: 0.8}
 # The neural module's tilt into the estimated force (NN_EXTF_TILT, written into the policy's metadata, so
 # lmf_ppo flies with it), growing with the gusts' ramp below: the suite's 2 N gust row 0.536 m RMSE / 0.70 m
-# overshoot -> 0.369 / 0.099 (models/README.md).
+# overshoot -> 0.368 / 0.094 (models/README.md).
 extf_tilt: 1
 extf_with_wind_ramp: true
 action: {thrust_min: 0.0, thrust_max: 8.0}   # a in [-1,1] -> T = (a+1)/2 (max-min) + min, newtons

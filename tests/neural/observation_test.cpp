@@ -204,8 +204,9 @@ TEST(NeuralObservation, AnExternalForceEstimateOnlyWhenValidAndFresh) {
 }
 
 // A vehicle that follows the tilt exactly as the push grows (2 N/s north, and lifting at 2 N/s: about NED
-// y) turns at the tilt's rate; what the policy sees is level and at rest, the rates too (relative_rates).
-// At the mode's entry (dt 0) the turn starts afresh.
+// y), kTiltTauS behind it (the tilt's low-pass: a ramp's lag), turns at the tilt's rate; what the policy
+// sees is level and at rest, the rates too (relative_rates). At the mode's entry (dt 0) the turn starts
+// afresh.
 TEST(NeuralObservation, ATiltThatTurnsIsSeenAtRest) {
   const float m = 1.5f, w = m * 9.80665f, ramp = 2.f, dt = 1.f / 650.f;
   nnfc::msg::external_force_estimate_s f{};
@@ -219,10 +220,11 @@ TEST(NeuralObservation, ATiltThatTurnsIsSeenAtRest) {
     f.timestamp = 1000000 + static_cast<uint64_t>(k) * 1538;
     f.force[0] = fx;
     f.force[2] = -ramp * t;
-    const float th = tilt_at(t);
+    const float lagged = std::max(0.f, t - nc::kTiltTauS), fl = ramp * lagged;
+    const float th = tilt_at(lagged);
     float q[4] = {std::cos(0.5f * th), 0.f, std::sin(0.5f * th), 0.f};
     // d/dt atan2(a t, w - a t) = a w / ((a t)^2 + (w - a t)^2)
-    body_rate = ramp * w / (fx * fx + (w - fx) * (w - fx));
+    body_rate = ramp * w / (fl * fl + (w - fl) * (w - fl));
     float rates[3] = {0.f, body_rate, 0.f}, sp[3] = {0, 0, 0};
     nc::apply_external_force(f, f.timestamp, m, 0.f, 1.f, k == 0 ? 0.f : dt, tr, sp, q, rates);
     seen_rate = std::sqrt(rates[0] * rates[0] + rates[1] * rates[1] + rates[2] * rates[2]);
@@ -236,4 +238,24 @@ TEST(NeuralObservation, ATiltThatTurnsIsSeenAtRest) {
   nc::apply_external_force(f, f.timestamp, m, 0.f, 1.f, 0.f, tr, sp, q, rates);
   EXPECT_EQ(rates[1], 0.1f);
   EXPECT_EQ(tr.turn[1], 0.f);
+}
+
+// The tilt follows a push that comes on at once over kTiltTauS (63% of it by then); the lean at once.
+TEST(NeuralObservation, TheTiltFollowsAStepLowPassed) {
+  const float m = 1.5f, w = m * 9.80665f, dt = 1.f / 650.f;
+  nnfc::msg::external_force_estimate_s f{};
+  f.valid = true;
+  nc::TiltRate tr;
+  const int n = static_cast<int>(std::lround(nc::kTiltTauS / dt));
+  for (int k = 0; k <= n; ++k) {
+    f.timestamp = 1000000 + static_cast<uint64_t>(k) * 1538;
+    f.force[0] = k == 0 ? 0.f : 3.f;
+    float q[4] = {1, 0, 0, 0}, rates[3] = {0, 0, 0}, sp[3] = {0, 0, 0};
+    nc::apply_external_force(f, f.timestamp, m, 10.f, 1.f, k == 0 ? 0.f : dt, tr, sp, q, rates);
+    if (k > 0) {
+      EXPECT_NEAR(sp[0], -3.f / (m * 10.f), 1e-6f) << "the lean at once, step " << k;
+    }
+  }
+  EXPECT_NEAR(tr.h[0], 3.f * (1.f - std::exp(-1.f)), 0.03f);
+  EXPECT_NEAR(tr.h[2], w, 1e-4f);
 }

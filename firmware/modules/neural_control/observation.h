@@ -99,7 +99,7 @@ inline void lean_setpoint(float sp[3], const float force_ned[3], float mass, flo
 // weight x (1 +- kMaxExtfLift) down, against a wrong estimate.
 inline constexpr float kMaxExtfTilt = 0.5f;  // tan(26.6 deg): a 6 N push on the x500
 // The push's down part counts: a gust that lifts leaves less thrust to lean, so the same sideways push
-// takes more tilt (lmf, 2 N gusts: the worst overshoot 0.107 -> 0.062 m with it, models/README.md).
+// takes more tilt (lmf, 2 N gusts: the worst overshoot 0.107 -> 0.072 m with it, models/README.md).
 inline constexpr float kMaxExtfLift = 0.5f;
 // h = (gain F_x, gain F_y, w + gain F_z) within those bounds, w the weight (N).
 inline void tilt_force(float h[3], const float force_ned[3], float w, float gain) {
@@ -126,21 +126,31 @@ inline void tilt_attitude_holding(float q[4], const float h[3]) {
 // low-passed over kTiltRateTauS (the estimate's noise, differenced). In the suite's 2 N gusts lmf_ppo's
 // worst overshoot with the tilt went 0.22 -> 0.156 m (neural_control/README.md), its hold std at rest +0.0005.
 inline constexpr float kTiltRateTauS = 0.02f;
+// The tilt follows h low-passed over kTiltTauS (on top of the estimator's EXF_TAU): the simulator's gusts
+// change within the policy's reaction, and a tilt that chases them works the motors for little position
+// (lmf_ppo, trained with it, suite gusts: mean |du| 0.0037 -> 0.0023, worst overshoot 0.099 -> 0.094 m;
+// policies not trained with it hold gusts less well: PX4's 0.144 -> 0.281 m; neural_control/README.md).
+inline constexpr float kTiltTauS = 0.07f;
 struct TiltRate {
-  float h[3] = {0, 0, 0};  // the last h, N
+  float h[3] = {0, 0, 0};  // h low-passed over kTiltTauS, N: the h the tilt holds
   float turn[2] = {0, 0};  // w_c's x and y, rad/s (NED)
   bool primed = false;     // h holds a sample (the first one gives no rate)
 };
-// h's turn over dt, low-passed: turn += dt / (tau + dt) (h x dh / (|h|^2 dt) - turn), as w_c.
-inline void update_tilt_rate(TiltRate& s, const float h[3], float dt) {
-  if (s.primed) {
-    const float k = 1.f / (kTiltRateTauS + dt), kn = k / (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-    const float d0 = h[0] - s.h[0], d1 = h[1] - s.h[1], d2 = h[2] - s.h[2];
-    s.turn[0] += (h[1] * d2 - h[2] * d1) * kn - dt * k * s.turn[0];
-    s.turn[1] += (h[2] * d0 - h[0] * d2) * kn - dt * k * s.turn[1];
+// A new h (the first one as it is), low-passed into s.h, and s.h's turn over dt, low-passed too:
+// turn += dt / (tau + dt) (s.h x ds.h / (|s.h|^2 dt) - turn), as w_c.
+inline void update_tilt_rate(TiltRate& s, const float h_in[3], float dt) {
+  if (!s.primed) {
+    for (int i = 0; i < 3; ++i) s.h[i] = h_in[i];
+    s.primed = true;
+    return;
   }
-  for (int i = 0; i < 3; ++i) s.h[i] = h[i];
-  s.primed = true;
+  float d[3];
+  const float a = dt / (kTiltTauS + dt);
+  for (int i = 0; i < 3; ++i) s.h[i] += d[i] = a * (h_in[i] - s.h[i]);
+  const float* h = s.h;
+  const float k = 1.f / (kTiltRateTauS + dt), kn = k / (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+  s.turn[0] += (h[1] * d[2] - h[2] * d[1]) * kn - dt * k * s.turn[0];
+  s.turn[1] += (h[2] * d[0] - h[0] * d[2]) * kn - dt * k * s.turn[1];
 }
 // The body rates wb (FRD, rad/s) made relative to the tilt's turn: wb - R^T w_c, q the body's attitude
 // (FRD -> NED) and R its matrix, of which w_c (no z) needs the first two rows.
@@ -169,7 +179,7 @@ inline const float* apply_external_force(const msg::external_force_estimate_s& f
     tilt_force(h, f.force, weight, gain);
     update_tilt_rate(tr, h, dt);
     relative_rates(tr, q, w);
-    tilt_attitude_holding(q, h);
+    tilt_attitude_holding(q, tr.h);
   }
   return f.force;
 }
