@@ -1,8 +1,8 @@
 # Aerial Gym's PX4 position-setpoint task (CONVENTIONS.md), trained by `nnfc train`: the shipped lmf_ppo's
 # variant of position.yaml (tilt scale 0.5, a sharp heading term, lighter velocity penalty 0.01, far scale 2 m),
 # tilting into the estimated external force in ramped 2 N gusts. Seed 1 (`nnfc train --robot
-# configs/robots/lmf.yaml --task configs/tasks/position_lmf.yaml --seed 1`) is lmf_ppo; seeds 2 and 3 end
-# below the eval bar (92%, 90%; models/README.md).
+# configs/robots/lmf.yaml --task configs/tasks/position_lmf.yaml --seed 1`) is lmf_ppo; seeds 2 and 3 miss
+# the gust row's overshoot bar (0.130, 0.139 m; seed 3 also the eval bar, 92%; models/README.md).
 task: position
 policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
