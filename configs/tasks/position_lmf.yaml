@@ -2,7 +2,7 @@
 # variant of position.yaml (tilt scale 0.5, a sharp heading term, lighter velocity penalty 0.01, far scale 2 m),
 # tilting into the estimated external force in ramped 2 N gusts. Seed 1 (`nnfc train --robot
 # configs/robots/lmf.yaml --task configs/tasks/position_lmf.yaml --seed 1`) is lmf_ppo; seeds 2 and 3 miss
-# the gust row's overshoot bar (0.130, 0.139 m; seed 3 also the eval bar, 92%; models/README.md).
+# the gust row's overshoot bar and the eval bar (0.150 m and 94%, 0.113 m and 93%; models/README.md).
 task: position
 policy_rate_hz: 100          # policy (and action hold) rate
 sim_substeps: 2              # physics steps per policy step (RK4, dt = 1 / (rate * substeps))
@@ -45,10 +45,11 @@ randomization:               # uniform multiplicative ranges [1-x, 1+x] per epis
   # suite 30 ms). Without it the policy limit-cycles on SITL's 10 ms (hold std 0.13 -> 0.008 with it).
   obs_latency_min_steps: 1
   obs_latency_max_steps: 6
-  # Gusts (1 s correlation) ramped in from about where the quality bar is met (28.8M steps) to the end.
+  # Gusts (1 s correlation) ramped in over 24M-32M steps: the bar at 26.2M steps (ramped over 26M-34M,
+  # seed 1 met it at 28.8M, 58-68 s: over the issue's 60 s in two of three runs; models/README.md).
   wind_force_std: 2.0
-  wind_ramp_start_steps: 26000000
-  wind_ramp_end_steps: 34000000
+  wind_ramp_start_steps: 24000000
+  wind_ramp_end_steps: 32000000
 reward:
   pos_far_weight: 1.0
   pos_far_scale: 2.0
@@ -77,8 +78,9 @@ reward:
   crash_penalty: 10.0
 train:
   num_envs: 4096
-  # 260 iterations, where the gusts' ramp is done and the eval 97%; at 280-320 it drifts to 93-94% (the
-  # gusts trade the far starts' precision). Without the gusts and the tilt, 320 (the previous lmf_ppo).
+  # 260 iterations, after the gusts' ramp; the eval is 98% / 97% / 96% / 95% at 26.2M / 28.8M / 31.5M /
+  # 34.1M steps and drifts lower after (the gusts trade the far starts' precision). Without the gusts and
+  # the tilt, 320 (the previous lmf_ppo).
   max_env_steps: 34078720
   max_minutes: 30
   checkpoint_every: 50

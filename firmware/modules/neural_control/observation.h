@@ -128,7 +128,7 @@ inline void tilt_attitude_holding(float q[4], const float h[3]) {
 inline constexpr float kTiltRateTauS = 0.02f;
 // The tilt follows h low-passed over kTiltTauS (on top of the estimator's EXF_TAU): the simulator's gusts
 // change within the policy's reaction, and a tilt that chases them works the motors for little position
-// (lmf_ppo, trained with it, suite gusts: mean |du| 0.0037 -> 0.0023, worst overshoot 0.099 -> 0.094 m;
+// (an lmf config trained with it, suite gusts: mean |du| 0.0037 -> 0.0023, worst overshoot 0.099 -> 0.094 m;
 // policies not trained with it hold gusts less well: PX4's 0.144 -> 0.281 m; neural_control/README.md).
 inline constexpr float kTiltTauS = 0.07f;
 struct TiltRate {
